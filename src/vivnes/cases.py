@@ -1,0 +1,83 @@
+"""Run NES designs together with their locked baselines, and tabulate the results.
+
+:func:`run_with_baseline` is what a sweep, a swarm or the CLI calls: one
+batched integration holding every NES row and the locked-NES baseline ("LO")
+of each distinct (structure, flow, m_r, run) - the baseline does not depend
+on r_r or zeta_theta, so designs that share m_r and U share one baseline run.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+import pandas as pd
+
+from .integrate import BatchResult, simulate
+from .metrics import suppression
+from .params import Parameters
+from .regimes import RegimeThresholds, classify, modulation
+
+
+def baseline_key(p: Parameters) -> Parameters:
+    """The parameters that define p's locked baseline (NES-only fields normalised)."""
+    return p.replace(r_r=1.0, zeta_theta=0.0, theta0=0.0, theta_dot0=0.0)
+
+
+@dataclass
+class CaseResults:
+    """NES results, the matching baseline amplitude A_LO, S and the regime, row by row."""
+
+    params: list[Parameters]
+    nes: BatchResult
+    lo: BatchResult
+    lo_index: np.ndarray  # row i's baseline is lo row lo_index[i]
+    regime: np.ndarray
+
+    @property
+    def A_LO(self) -> np.ndarray:
+        return self.lo.A[self.lo_index]
+
+    @property
+    def S(self) -> np.ndarray:
+        return suppression(self.nes.A, self.A_LO)
+
+    def table(self) -> pd.DataFrame:
+        """One row per design: inputs, derived Omega, and every summary quantity."""
+        r = self.nes
+        df = pd.DataFrame({
+            "m_r": [p.m_r for p in self.params], "r_r": [p.r_r for p in self.params],
+            "zeta_theta": [p.zeta_theta for p in self.params],
+            "U": [p.U for p in self.params], "Omega": [p.Omega for p in self.params],
+            "A": r.A, "A_LO": self.A_LO, "S": self.S, "regime": self.regime,
+            "E_LO": r.E_LO, "E_NES": r.E_NES, "E": r.E, "nes_share": r.nes_share,
+            "nes_share_max": r.nes_share_max, "theta_dot_abs_mean": r.theta_dot_abs_mean,
+            "revolutions": r.revolutions, "modulation": modulation(r.peak_min, r.peak_max),
+            "lyapunov": r.lyapunov, "n_peaks": r.n_peaks,
+            "peaks_truncated": r.peaks_truncated,
+            "blew_up": r.blew_up, "tau_blowup": r.tau_blowup,
+            "lo_blew_up": self.lo.blew_up[self.lo_index],
+        })
+        df["eta_maxima"] = [r.peaks_of(i).tolist() for i in range(len(r))]
+        df["lo_eta_maxima"] = [self.lo.peaks_of(int(j)).tolist() for j in self.lo_index]
+        return df
+
+
+def run_with_baseline(params: Sequence[Parameters], *, thresholds: RegimeThresholds | None = None,
+                      record: bool = False, **kw) -> CaseResults:
+    """Integrate the designs ``params`` and their locked baselines in one batched call.
+
+    Keywords go to :func:`vivnes.integrate.simulate` (``max_peaks`` etc.); the
+    Lyapunov exponent is always computed, since the classifier needs it.
+    """
+    params = list(params)
+    keys: dict[Parameters, int] = {}
+    lo_index = np.array([keys.setdefault(baseline_key(p), len(keys)) for p in params], dtype=np.int64)
+    lo_params = list(keys)
+    allp = params + lo_params
+    locked = np.r_[np.zeros(len(params), bool), np.ones(len(lo_params), bool)]
+    res = simulate(allp, locked=locked, record=record, lyapunov=True, **kw)
+    nes = res.take(slice(0, len(params)))
+    lo = res.take(slice(len(params), None))
+    regime = classify(nes, thresholds or RegimeThresholds())
+    return CaseResults(params, nes, lo, lo_index, regime)

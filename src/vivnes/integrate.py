@@ -1,0 +1,456 @@
+"""Batched fixed-step RK4 integrator (the paper's method), compiled with numba.
+
+One call, :func:`simulate`, integrates N parameter sets in parallel over the
+available cores; each trajectory runs entirely in compiled code, with no
+Python work per step.  It always returns the *summary* of every trajectory
+(the running sums the metrics need, accumulated over the permanent regime
+tau >= tau_permanent) and, with ``record=True``, also the full states on the
+Delta-tau grid.  A 10,000-point sweep in summary mode holds only O(N) numbers
+plus at most ``max_peaks`` eta maxima per trajectory.
+
+A trajectory whose state becomes non-finite, or exceeds ``blowup_bound`` in
+absolute value (theta excepted: it grows without bound during rotation), is
+stopped and flagged with the tau at which it happened (``tau_blowup``); its
+metrics are NaN *and* ``blew_up`` is True, so a blow-up never passes as a
+NaN amplitude.
+
+Chaos indicator: with ``lyapunov=True`` each trajectory carries a shadow
+trajectory started ``lyap_d0`` away; the separation is renormalised every
+``lyap_renorm`` steps (Benettin et al. 1980) and the logarithmic growth
+accumulated over the permanent regime gives the largest Lyapunov exponent
+[1 / unit tau].
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+from numba import njit, prange
+
+from .model import energies, eom_locked, eom_nes
+from .params import STATE_NAMES, Parameters
+from .trig import REDUCE_MAX, sincos
+
+# Rows of the per-lane coefficient array inside the kernel (columns of `coef`).
+_C_A, _C_RR, _C_ZETA, _C_CD, _C_CL, _C_ZT, _C_LAM, _C_OM, _C_A0, _C_DT, _C_LOCKED = range(11)
+_NCOEF = 11
+
+# Columns of the accumulator array filled by the kernel.
+(_N, _ETA_MEAN, _ETA_M2, _E_LO, _E_NES, _E_TOT, _SHARE, _SHARE_MAX,
+ _TD_MEAN, _TD_M2, _TD_ABS, _TD_ABS_MAX, _TD_ABS_MIN,
+ _TH_START, _TH_END, _TH_MIN, _TH_MAX, _PK_MIN, _PK_MAX, _NPK,
+ _LYAP, _LYAP_T, _TAU_BLOWUP) = range(23)
+_NACC = 23
+
+
+LANES = 64  # most trajectories one thread advances in lockstep (a block)
+LANE_QUANTUM = 16  # a block's width is a multiple of this (the SIMD loop's unrolled width)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _f_nes(y0, y1, y2, y3, y4, y5, cf, j):
+    """d/dtau of the 6-state of lane j with the NES free: Eq. (2)."""
+    eta_dd, theta_dd, q_dd = eom_nes(y0, y1, y2, y3, y4, y5, cf[_C_A, j], cf[_C_RR, j],
+                                     cf[_C_ZETA, j], cf[_C_CD, j], cf[_C_CL, j], cf[_C_ZT, j],
+                                     cf[_C_LAM, j], cf[_C_OM, j], cf[_C_A0, j])
+    return y1, eta_dd, y3, theta_dd, y5, q_dd
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _f_locked(y0, y1, y2, y3, y4, y5, cf, j):
+    """d/dtau of the 6-state of lane j with the NES locked (theta frozen)."""
+    eta_dd, q_dd = eom_locked(y0, y1, y4, y5, cf[_C_ZETA, j], cf[_C_CD, j], cf[_C_CL, j],
+                              cf[_C_LAM, j], cf[_C_OM, j], cf[_C_A0, j])
+    return y1, eta_dd, 0.0, 0.0, y5, q_dd
+
+
+def _make_rk4_step(f):
+    """A compiled RK4 stepper for the derivative ``f`` (one per model, so the
+    lane loop has no branch and LLVM vectorises it across lanes)."""
+
+    @njit(cache=True, error_model="numpy")
+    def rk4_step(Y, cf, h):
+        """One classical 4th-order Runge-Kutta step of size h for every lane of Y, in place."""
+        hh = 0.5 * h
+        s = h / 6.0
+        for j in range(Y.shape[1]):
+            y0, y1, y2, y3, y4, y5 = Y[0, j], Y[1, j], Y[2, j], Y[3, j], Y[4, j], Y[5, j]
+            a0, a1, a2, a3, a4, a5 = f(y0, y1, y2, y3, y4, y5, cf, j)
+            b0, b1, b2, b3, b4, b5 = f(y0 + hh * a0, y1 + hh * a1, y2 + hh * a2, y3 + hh * a3,
+                                       y4 + hh * a4, y5 + hh * a5, cf, j)
+            c0, c1, c2, c3, c4, c5 = f(y0 + hh * b0, y1 + hh * b1, y2 + hh * b2, y3 + hh * b3,
+                                       y4 + hh * b4, y5 + hh * b5, cf, j)
+            d0, d1, d2, d3, d4, d5 = f(y0 + h * c0, y1 + h * c1, y2 + h * c2, y3 + h * c3,
+                                       y4 + h * c4, y5 + h * c5, cf, j)
+            Y[0, j] = y0 + s * (a0 + 2.0 * (b0 + c0) + d0)
+            Y[1, j] = y1 + s * (a1 + 2.0 * (b1 + c1) + d1)
+            Y[2, j] = y2 + s * (a2 + 2.0 * (b2 + c2) + d2)
+            Y[3, j] = y3 + s * (a3 + 2.0 * (b3 + c3) + d3)
+            Y[4, j] = y4 + s * (a4 + 2.0 * (b4 + c4) + d4)
+            Y[5, j] = y5 + s * (a5 + 2.0 * (b5 + c5) + d5)
+
+    return rk4_step
+
+
+_rk4_step_nes = _make_rk4_step(_f_nes)
+_rk4_step_locked = _make_rk4_step(_f_locked)
+
+
+@njit(cache=True, error_model="numpy")
+def _accumulate(A, Y, cf, n):
+    """Add the current sample of every lane to the permanent-regime sums A[:, j];
+    n is the sample's count (1 for the first).  Branch-free, so it vectorises."""
+    inv_n = 1.0 / n
+    first = n == 1.0
+    for j in range(A.shape[1]):
+        y0, y1, y2, y3 = Y[0, j], Y[1, j], Y[2, j], Y[3, j]
+        d = y0 - A[_ETA_MEAN, j]
+        A[_ETA_MEAN, j] += d * inv_n
+        A[_ETA_M2, j] += d * (y0 - A[_ETA_MEAN, j])
+        sn, cs = sincos(y2)
+        e_lo, e_nes = energies(y0, y1, sn, cs, y3, cf[_C_A, j], cf[_C_RR, j])
+        e = e_lo + e_nes
+        share = 100.0 * e_nes / e if e > 0.0 else 0.0
+        A[_E_LO, j] += e_lo
+        A[_E_NES, j] += e_nes
+        A[_E_TOT, j] += e
+        A[_SHARE, j] += share
+        A[_SHARE_MAX, j] = max(A[_SHARE_MAX, j], share)
+        d = y3 - A[_TD_MEAN, j]
+        A[_TD_MEAN, j] += d * inv_n
+        A[_TD_M2, j] += d * (y3 - A[_TD_MEAN, j])
+        A[_TD_ABS, j] += abs(y3)
+        A[_TD_ABS_MAX, j] = max(A[_TD_ABS_MAX, j], abs(y3))
+        A[_TD_ABS_MIN, j] = min(A[_TD_ABS_MIN, j], abs(y3))
+        A[_TH_START, j] = y2 if first else A[_TH_START, j]
+        A[_TH_END, j] = y2
+        A[_TH_MIN, j] = min(A[_TH_MIN, j], y2)
+        A[_TH_MAX, j] = max(A[_TH_MAX, j], y2)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _bad(Y, j, bound):
+    # "not (|x| < bound)" is also true for NaN; theta must stay where sincos is valid
+    return (not (abs(Y[0, j]) < bound) or not (abs(Y[1, j]) < bound)
+            or not (abs(Y[2, j]) <= REDUCE_MAX) or not (abs(Y[3, j]) < bound)
+            or not (abs(Y[4, j]) < bound) or not (abs(Y[5, j]) < bound))
+
+
+@njit(cache=True, error_model="numpy")
+def _run_block(rows, coef, y_init, h, n_steps, i_perm, locked, bound, lyap_on, d0, renorm,
+               acc, peaks, final, rec, record):
+    """Integrate the trajectories ``rows`` (one block: they share h, n_steps,
+    i_perm and locked) in lockstep.  With ``lyap_on``, lanes L..2L-1 carry the
+    shadow trajectories of lanes 0..L-1 for the Lyapunov exponent."""
+    L = rows.shape[0]
+    W = 2 * L if lyap_on else L
+    cf = np.empty((_NCOEF, W))
+    Y = np.empty((6, W))
+    e = d0 / math.sqrt(6.0)  # shadow displaced along (1, ..., 1) / sqrt(6)
+    for j in range(W):
+        r = rows[j % L]
+        cf[:, j] = coef[r]
+        for i in range(6):
+            moved = j >= L and not (locked and (i == 2 or i == 3))
+            Y[i, j] = y_init[r, i] + (e if moved else 0.0)
+    A = np.zeros((_NACC, L))
+    for j in range(L):
+        A[_SHARE_MAX, j] = -math.inf
+        A[_TD_ABS_MAX, j] = -math.inf
+        A[_TD_ABS_MIN, j] = math.inf
+        A[_TH_MIN, j] = math.inf
+        A[_TH_MAX, j] = -math.inf
+        A[_PK_MIN, j] = math.inf
+        A[_PK_MAX, j] = -math.inf
+        A[_TAU_BLOWUP, j] = math.nan
+    alive = np.ones(L, dtype=np.bool_)
+    eta_m1 = Y[0, :L].copy()  # eta one sample back
+    eta_m2 = np.full(L, math.nan)  # eta two samples back
+    npk = np.zeros(L, dtype=np.int64)
+    max_peaks = peaks.shape[1]
+    n_acc = 0.0
+    if record:
+        for j in range(L):
+            rec[rows[j], 0, :] = Y[:, j]
+    if i_perm == 0:
+        n_acc += 1.0
+        _accumulate(A, Y, cf, n_acc)
+    for k in range(1, n_steps + 1):
+        if locked:
+            _rk4_step_locked(Y, cf, h)
+        else:
+            _rk4_step_nes(Y, cf, h)
+        for j in range(L):
+            if alive[j] and _bad(Y, j, bound):
+                alive[j] = False
+                A[_TAU_BLOWUP, j] = k * h
+                final[rows[j], :] = Y[:, j]
+                Y[:, j] = 0.0  # keep the dead lane's arithmetic finite
+                if lyap_on:
+                    Y[:, j + L] = 0.0
+        if record:
+            for j in range(L):
+                if alive[j]:
+                    rec[rows[j], k, :] = Y[:, j]
+        if k >= i_perm:
+            n_acc += 1.0
+            _accumulate(A, Y, cf, n_acc)
+            if k - 1 >= i_perm:
+                for j in range(L):
+                    # the previous sample is a local maximum if above both neighbours
+                    if eta_m1[j] > eta_m2[j] and eta_m1[j] >= Y[0, j] and alive[j]:
+                        if npk[j] < max_peaks:
+                            peaks[rows[j], npk[j]] = eta_m1[j]
+                        npk[j] += 1
+                        A[_PK_MIN, j] = min(A[_PK_MIN, j], eta_m1[j])
+                        A[_PK_MAX, j] = max(A[_PK_MAX, j], eta_m1[j])
+        for j in range(L):
+            eta_m2[j] = eta_m1[j]
+            eta_m1[j] = Y[0, j]
+        if lyap_on and k % renorm == 0:
+            for j in range(L):
+                js = j + L
+                dist = 0.0
+                for i in range(6):
+                    dist += (Y[i, js] - Y[i, j]) ** 2
+                dist = math.sqrt(dist)
+                if not (dist > 0.0 and dist < math.inf):
+                    dist = d0  # degenerate: restart the shadow, count no growth
+                if k >= i_perm + renorm:
+                    A[_LYAP, j] += math.log(dist / d0)
+                    A[_LYAP_T, j] += renorm * h
+                f = d0 / dist
+                for i in range(6):
+                    Y[i, js] = Y[i, j] + f * (Y[i, js] - Y[i, j])
+    for j in range(L):
+        r = rows[j]
+        A[_N, j] = n_acc
+        A[_NPK, j] = npk[j]
+        if alive[j]:
+            final[r, :] = Y[:, j]
+    # lanes that repeat a row (padding) write the same values again: harmless
+    for j in range(L):
+        acc[rows[j], :] = A[:, j]
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def _integrate_blocks(blocks, widths, coef, y_init, h, n_steps, i_perm, locked, bound, lyap_on,
+                      d0, renorm, acc, peaks, final, rec, record):
+    for b in prange(blocks.shape[0]):
+        _run_block(blocks[b, :widths[b]], coef, y_init, h[b], n_steps[b], i_perm[b], locked[b],
+                   bound, lyap_on, d0, renorm, acc, peaks, final, rec, record)
+
+
+def _blocks(keys: list[tuple]) -> tuple[np.ndarray, np.ndarray]:
+    """Group row indices by key (the rows of one block share h, n_steps, i_perm and
+    locked) into blocks of at most LANES rows, each padded with its last row to a
+    multiple of LANE_QUANTUM.  Returns (blocks, widths)."""
+    groups: dict[tuple, list[int]] = {}
+    for i, key in enumerate(keys):
+        groups.setdefault(key, []).append(i)
+    rows, widths = [], []
+    for idx in groups.values():
+        for s in range(0, len(idx), LANES):
+            blk = idx[s:s + LANES]
+            width = -(-len(blk) // LANE_QUANTUM) * LANE_QUANTUM
+            rows.append(blk + [blk[-1]] * (LANES - len(blk)))
+            widths.append(width)
+    return np.array(rows, dtype=np.int64), np.array(widths, dtype=np.int64)
+
+
+def steps(p: Parameters) -> tuple[int, int]:
+    """(n_steps, i_perm): number of RK4 steps and index of the first permanent sample.
+
+    The grid is tau_k = k dt, k = 0..n_steps, with n_steps = ceil(tau_end/dt)
+    (so the run reaches at least tau_end) and the permanent regime the samples
+    with tau_k >= tau_permanent.
+    """
+    n_steps = math.ceil(p.tau_end / p.dt - 1e-9)
+    i_perm = math.ceil(p.tau_permanent / p.dt - 1e-9)
+    return n_steps, i_perm
+
+
+def coefficients(p: Parameters, locked: bool = False) -> np.ndarray:
+    """The kernel's coefficient row for one parameter set."""
+    row = np.empty(_NCOEF)
+    row[_C_A], row[_C_RR], row[_C_ZETA], row[_C_CD] = p.a, p.r_r, p.zeta, p.c_d
+    row[_C_CL], row[_C_ZT], row[_C_LAM], row[_C_OM] = p.c_l, p.zeta_theta, p.lam, p.Omega
+    row[_C_A0], row[_C_DT], row[_C_LOCKED] = p.A0, p.dt, 1.0 if locked else 0.0
+    return row
+
+
+@dataclass
+class BatchResult:
+    """Summary (and optionally full states) of N trajectories, in input order.
+
+    All per-trajectory arrays have length N; quantities are over the
+    permanent regime tau >= tau_permanent and dimensionless (energies by k D^2).
+
+    Attributes
+    ----------
+    A : sqrt(2) std(eta), the characteristic amplitude [-] (paper Sec. 3)
+    eta_mean : mean of eta [-]
+    E_LO, E_NES, E : mean energies [-]
+    nes_share : mean of the instantaneous NES share 100 E_NES / E [%]
+    nes_share_max : its maximum [%]
+    theta_dot_mean, theta_dot_std, theta_dot_abs_mean, theta_dot_abs_max, theta_dot_abs_min :
+        statistics of theta' [rad per unit tau]
+    theta_min, theta_max : range of theta [rad]; revolutions : net turns (theta_end - theta_start) / 2 pi
+    n_peaks : number of local maxima of eta; peaks : (N, max_peaks) their values, NaN-padded
+        (``peaks_truncated`` marks rows where more maxima existed than were kept)
+    peak_min, peak_max : smallest and largest maximum (over all, kept or not)
+    lyapunov : largest Lyapunov exponent [1/tau] (NaN unless ``lyapunov=True``)
+    blew_up, tau_blowup : blow-up flag and the tau where it happened (NaN if none)
+    final_state : (N, 6) state at the last step reached
+    locked : whether each row is the locked-NES baseline
+    tau, states : the grid and the (N, n_steps+1, 6) states, only with ``record=True``
+    """
+
+    A: np.ndarray
+    eta_mean: np.ndarray
+    E_LO: np.ndarray
+    E_NES: np.ndarray
+    E: np.ndarray
+    nes_share: np.ndarray
+    nes_share_max: np.ndarray
+    theta_dot_mean: np.ndarray
+    theta_dot_std: np.ndarray
+    theta_dot_abs_mean: np.ndarray
+    theta_dot_abs_max: np.ndarray
+    theta_dot_abs_min: np.ndarray
+    theta_min: np.ndarray
+    theta_max: np.ndarray
+    revolutions: np.ndarray
+    n_peaks: np.ndarray
+    peaks: np.ndarray
+    peaks_truncated: np.ndarray
+    peak_min: np.ndarray
+    peak_max: np.ndarray
+    lyapunov: np.ndarray
+    blew_up: np.ndarray
+    tau_blowup: np.ndarray
+    final_state: np.ndarray
+    locked: np.ndarray
+    tau: np.ndarray | None = None
+    states: np.ndarray | None = None
+
+    def __len__(self) -> int:
+        return len(self.A)
+
+    def peaks_of(self, i: int) -> np.ndarray:
+        """The kept eta maxima of trajectory i (bifurcation-diagram points)."""
+        return self.peaks[i, : min(int(self.n_peaks[i]), self.peaks.shape[1])]
+
+    def take(self, idx) -> "BatchResult":
+        """The rows ``idx`` (an index array or slice) as a new result."""
+        out = {}
+        for name, val in self.__dict__.items():
+            if name == "tau" or val is None:
+                out[name] = val
+            else:
+                out[name] = val[idx]
+        return BatchResult(**out)
+
+
+def simulate(params: Parameters | Sequence[Parameters], *, locked: bool | Sequence[bool] = False,
+             record: bool = False, lyapunov: bool = False, max_peaks: int = 512,
+             blowup_bound: float = 1e6, lyap_d0: float = 1e-8, lyap_renorm: int = 10,
+             initial_states: np.ndarray | None = None) -> BatchResult:
+    """Integrate one or many parameter sets with RK4 in one compiled, parallel call.
+
+    Parameters
+    ----------
+    params : one :class:`Parameters` or a sequence of them (each row may
+        differ in every field, Delta-tau and tau_end included)
+    locked : per row (or for all), integrate the locked-NES baseline instead
+    record : keep the full states on the Delta-tau grid (all rows must then
+        share dt, tau_end); memory N * (n_steps + 1) * 6 * 8 bytes
+    lyapunov : also estimate the largest Lyapunov exponent (about doubles the cost)
+    max_peaks : how many eta maxima to keep per row (all are counted)
+    blowup_bound : |state| beyond this counts as blow-up
+    lyap_d0, lyap_renorm : initial separation and renormalisation interval (steps)
+    initial_states : (N, 6) starting states overriding the parameters' own
+        (used by continuation sweeps)
+    """
+    plist = [params] if isinstance(params, Parameters) else list(params)
+    n = len(plist)
+    if n == 0:
+        raise ValueError("simulate: no parameter sets given")
+    lk = np.broadcast_to(np.asarray(locked, dtype=bool), (n,))
+    if max_peaks < 1 or lyap_renorm < 1 or not blowup_bound > 0 or not lyap_d0 > 0:
+        raise ValueError("simulate: max_peaks, lyap_renorm must be >= 1; blowup_bound, lyap_d0 > 0")
+    coef = np.stack([coefficients(p, bool(l)) for p, l in zip(plist, lk)])
+    grid = [steps(p) for p in plist]
+    keys = [(p.dt, g[0], g[1], bool(l)) for p, g, l in zip(plist, grid, lk)]
+    blocks, widths = _blocks(keys)
+    first = blocks[:, 0]
+    h = np.array([plist[i].dt for i in first], dtype=np.float64)
+    n_steps = np.array([grid[i][0] for i in first], dtype=np.int64)
+    i_perm = np.array([grid[i][1] for i in first], dtype=np.int64)
+    blk_locked = lk[first].copy()
+    if initial_states is None:
+        y_init = np.array([p.initial_state for p in plist], dtype=np.float64)
+    else:
+        y_init = np.ascontiguousarray(initial_states, dtype=np.float64)
+        if y_init.shape != (n, 6) or not np.isfinite(y_init).all():
+            raise ValueError(f"simulate: initial_states must be a finite ({n}, 6) array")
+    if record:
+        if len(set(k[:2] for k in keys)) != 1:
+            raise ValueError("simulate(record=True): all parameter sets must share dt and tau_end")
+        rec = np.full((n, int(n_steps[0]) + 1, 6), np.nan)
+    else:
+        rec = np.empty((1, 1, 6))
+    acc = np.empty((n, _NACC))
+    peaks = np.full((n, max_peaks), np.nan)
+    final = np.empty((n, 6))
+    _integrate_blocks(blocks, widths, coef, y_init, h, n_steps, i_perm, blk_locked, float(blowup_bound),
+                      bool(lyapunov), float(lyap_d0), int(lyap_renorm), acc, peaks, final, rec,
+                      bool(record))
+    return _result(acc, peaks, final, lk.copy(), plist, rec if record else None, lyapunov)
+
+
+def _result(acc, peaks, final, locked, plist, rec, lyapunov) -> BatchResult:
+    blew = np.isfinite(acc[:, _TAU_BLOWUP])
+    nan_if = lambda x: np.where(blew, np.nan, x)  # noqa: E731
+    nperm = acc[:, _N]
+    npk = acc[:, _NPK].astype(np.int64)
+    peaks = peaks.copy()
+    peaks[blew] = np.nan
+    tau = None
+    if rec is not None:
+        tau = np.arange(rec.shape[1]) * plist[0].dt
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return BatchResult(
+            A=nan_if(np.sqrt(2.0 * acc[:, _ETA_M2] / nperm)),
+            eta_mean=nan_if(acc[:, _ETA_MEAN]),
+            E_LO=nan_if(acc[:, _E_LO] / nperm),
+            E_NES=nan_if(acc[:, _E_NES] / nperm),
+            E=nan_if(acc[:, _E_TOT] / nperm),
+            nes_share=nan_if(acc[:, _SHARE] / nperm),
+            nes_share_max=nan_if(acc[:, _SHARE_MAX]),
+            theta_dot_mean=nan_if(acc[:, _TD_MEAN]),
+            theta_dot_std=nan_if(np.sqrt(acc[:, _TD_M2] / nperm)),
+            theta_dot_abs_mean=nan_if(acc[:, _TD_ABS] / nperm),
+            theta_dot_abs_max=nan_if(acc[:, _TD_ABS_MAX]),
+            theta_dot_abs_min=nan_if(acc[:, _TD_ABS_MIN]),
+            theta_min=nan_if(acc[:, _TH_MIN]),
+            theta_max=nan_if(acc[:, _TH_MAX]),
+            revolutions=nan_if((acc[:, _TH_END] - acc[:, _TH_START]) / (2.0 * np.pi)),
+            n_peaks=np.where(blew, 0, npk),
+            peaks=peaks,
+            peaks_truncated=(npk > peaks.shape[1]) & ~blew,
+            peak_min=nan_if(np.where(npk > 0, acc[:, _PK_MIN], np.nan)),
+            peak_max=nan_if(np.where(npk > 0, acc[:, _PK_MAX], np.nan)),
+            lyapunov=nan_if(acc[:, _LYAP] / acc[:, _LYAP_T]) if lyapunov else np.full(len(acc), np.nan),
+            blew_up=blew,
+            tau_blowup=acc[:, _TAU_BLOWUP].copy(),
+            final_state=final,
+            locked=locked,
+            tau=tau,
+            states=rec,
+        )
+
+
+__all__ = ["BatchResult", "simulate", "steps", "coefficients", "STATE_NAMES"]

@@ -1,0 +1,82 @@
+"""Quantities of SPEC section 3 computed from a recorded trajectory.
+
+The batched integrator accumulates the same quantities on the fly (summary
+mode); these functions compute them from full time series, for the
+``solve_ivp`` reference path, for plotting and for tests, which hold the two
+against each other.  All quantities are dimensionless (energies by k D^2).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .model import energies
+from .params import Parameters
+
+
+def permanent(tau: np.ndarray, tau_permanent: float, dt: float) -> np.ndarray:
+    """Boolean mask of the permanent regime, the samples with tau >= tau_permanent.
+
+    Uses the integrator's own rule (sample index k >= ceil(tau_permanent/dt))
+    so that both paths pick exactly the same samples.
+    """
+    i_perm = int(np.ceil(tau_permanent / dt - 1e-9))
+    return np.arange(len(tau)) >= i_perm
+
+
+def amplitude(eta: np.ndarray) -> float:
+    """Characteristic amplitude A = sqrt(2) std(eta) (paper Sec. 3), population std."""
+    return float(np.sqrt(2.0) * np.std(eta))
+
+
+def suppression(A_nes, A_lo):
+    """Suppression efficiency S = 1 - A_NES / A_LO (paper Eq. 3)."""
+    return 1.0 - np.asarray(A_nes) / np.asarray(A_lo)
+
+
+def energy_series(states: np.ndarray, a: float, r_r: float) -> dict[str, np.ndarray]:
+    """E_LO, E_NES, E and the NES share 100 E_NES / E [%] at every sample of
+    ``states`` (shape (n, 6), columns as :data:`vivnes.STATE_NAMES`)."""
+    th = states[:, 2]
+    e_lo, e_nes = energies(states[:, 0], states[:, 1], np.sin(th), np.cos(th), states[:, 3], a, r_r)
+    e = e_lo + e_nes
+    with np.errstate(invalid="ignore", divide="ignore"):
+        share = np.where(e > 0.0, 100.0 * e_nes / e, 0.0)
+    return {"E_LO": e_lo, "E_NES": e_nes, "E": e, "nes_share": share}
+
+
+def local_maxima(eta: np.ndarray) -> np.ndarray:
+    """Values of the local maxima of eta: samples above the previous one and not
+    below the next (the bifurcation-diagram points; same rule as the integrator)."""
+    eta = np.asarray(eta)
+    if len(eta) < 3:
+        return eta[:0]
+    mid = eta[1:-1]
+    return mid[(mid > eta[:-2]) & (mid >= eta[2:])]
+
+
+def summarize(tau: np.ndarray, states: np.ndarray, p: Parameters,
+              locked: bool = False) -> dict[str, float | np.ndarray]:
+    """The summary quantities of one recorded trajectory over its permanent
+    regime, under the names of :class:`vivnes.integrate.BatchResult` (the
+    Lyapunov exponent, which needs the dynamics, is NaN)."""
+    w = permanent(tau, p.tau_permanent, p.dt)
+    s = states[w]
+    en = energy_series(s, p.a, p.r_r)
+    td = s[:, 3]
+    peaks = local_maxima(s[:, 0])
+    return {
+        "A": amplitude(s[:, 0]), "eta_mean": float(s[:, 0].mean()),
+        "E_LO": float(en["E_LO"].mean()), "E_NES": float(en["E_NES"].mean()),
+        "E": float(en["E"].mean()), "nes_share": float(en["nes_share"].mean()),
+        "nes_share_max": float(en["nes_share"].max()),
+        "theta_dot_mean": float(td.mean()), "theta_dot_std": float(td.std()),
+        "theta_dot_abs_mean": float(np.abs(td).mean()),
+        "theta_dot_abs_max": float(np.abs(td).max()),
+        "theta_dot_abs_min": float(np.abs(td).min()),
+        "theta_min": float(s[:, 2].min()), "theta_max": float(s[:, 2].max()),
+        "revolutions": float((s[-1, 2] - s[0, 2]) / (2.0 * np.pi)),
+        "n_peaks": len(peaks), "peaks": peaks,
+        "peak_min": float(peaks.min()) if len(peaks) else np.nan,
+        "peak_max": float(peaks.max()) if len(peaks) else np.nan,
+        "lyapunov": np.nan, "blew_up": not np.isfinite(states).all(), "locked": locked,
+    }

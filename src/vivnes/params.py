@@ -1,0 +1,212 @@
+"""Parameters of the cylinder + wake oscillator + rotational NES model.
+
+One typed, immutable object, :class:`Parameters`, holds everything a single
+simulation needs: the structure, the flow, the wake oscillator, the NES and the
+run settings.  Every field carries its unit, its source (paper or assumption,
+see ``SPEC.md`` section 2) and its allowed range in :data:`FIELDS`; validation,
+the command-line flags and their ``--help`` text are all generated from that
+one table.  Derived quantities (omega, Omega, c_d, c_l, a, mu, k) are computed
+in one place: the properties of :class:`Parameters`.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+
+
+class ParameterError(ValueError):
+    """A parameter is outside its allowed range (the message names the field)."""
+
+
+@dataclass(frozen=True)
+class FieldSpec:
+    unit: str
+    help: str
+    lo: float = -math.inf          # lower bound
+    lo_open: bool = False          # True: value must be > lo; False: >= lo
+    hi: float = math.inf
+
+    def check(self, name: str, value: float) -> None:
+        if not isinstance(value, (int, float)) or isinstance(value, bool):
+            raise ParameterError(f"{name}: expected a number, got {value!r}")
+        if not math.isfinite(value):
+            raise ParameterError(f"{name}: must be a finite number, got {value!r} "
+                                 f"(allowed: {self.range_text()})")
+        ok_lo = value > self.lo if self.lo_open else value >= self.lo
+        if not (ok_lo and value <= self.hi):
+            raise ParameterError(f"{name} = {value!r} is out of range; allowed: {self.range_text()}")
+
+    def range_text(self) -> str:
+        if self.lo == -math.inf and self.hi == math.inf:
+            return "any finite number"
+        left = f"{'>' if self.lo_open else '>='} {self.lo:g}"
+        if self.hi == math.inf:
+            return left
+        return f"{left} and <= {self.hi:g}"
+
+
+def _pos(unit: str, help: str) -> FieldSpec:
+    return FieldSpec(unit, help, lo=0.0, lo_open=True)
+
+
+def _nonneg(unit: str, help: str) -> FieldSpec:
+    return FieldSpec(unit, help, lo=0.0)
+
+
+def _any(unit: str, help: str) -> FieldSpec:
+    return FieldSpec(unit, help)
+
+
+#: Every field of :class:`Parameters`: unit, meaning (with its source) and range.
+FIELDS: dict[str, FieldSpec] = {
+    # structure (paper, after Dai et al. 2017)
+    "m": _pos("kg/m", "cylinder mass per unit length (paper: 0.044)"),
+    "omega0": _pos("rad/s", "natural frequency sqrt(k/m) of the bare cylinder (paper: 62.8)"),
+    "zeta": _nonneg("-", "structural damping ratio, held for every m_r (paper: 0.0013)"),
+    # fluid and wake oscillator (paper, after Facchinetti et al. 2004)
+    "rho": _nonneg("kg/m^3", "fluid density (paper: 1.225)"),
+    "D": _pos("m", "cylinder diameter (ASSUMED 0.03: the paper never gives D)"),
+    "C_D": _nonneg("-", "mean sectional drag coefficient (paper: 1.2)"),
+    "C_L0": _nonneg("-", "lift coefficient of the fixed cylinder (paper: 0.3)"),
+    "St": _pos("-", "Strouhal number (paper: 0.2)"),
+    "lam": _nonneg("-", "van der Pol parameter lambda (paper: 0.24)"),
+    "A0": _any("-", "acceleration-coupling coefficient A_0 (paper: 15)"),
+    "U": _nonneg("m/s", "free-stream flow speed (not given by the paper)"),
+    # NES
+    "m_r": _nonneg("-", "NES mass ratio m_n/m"),
+    "r_r": _pos("-", "NES radius ratio r_0/D"),
+    "zeta_theta": _nonneg("-", "NES angular damping ratio c_theta/(2 m_n r_0^2 omega)"),
+    # run (paper, Sec. 3)
+    "tau_end": _pos("-", "dimensionless end time tau = omega t (paper: 2000)"),
+    "dt": _pos("-", "RK4 time step in tau (paper: 0.1)"),
+    "tau_permanent": _nonneg("-", "start of the permanent regime in tau (paper: 1000)"),
+    "eta0": _any("-", "initial eta = y/D (paper: 0.01)"),
+    "eta_dot0": _any("-", "initial d(eta)/d(tau) (paper: 0)"),
+    "theta0": _any("rad", "initial NES angle (paper: pi/2)"),
+    "theta_dot0": _any("-", "initial d(theta)/d(tau) in rad per unit tau (paper: 0)"),
+    "q0": _any("-", "initial wake variable q = 2 C_L/C_L0 (paper: 0)"),
+    "q_dot0": _any("-", "initial d(q)/d(tau) (paper: 0)"),
+}
+
+#: Names of the six state variables, in the integrator's order.
+STATE_NAMES = ("eta", "eta_dot", "theta", "theta_dot", "q", "q_dot")
+
+
+@dataclass(frozen=True)
+class Parameters:
+    """All inputs of one simulation; SI units for dimensional fields.
+
+    Defaults are the paper's values (Sec. 3) plus the assumed diameter
+    ``D = 0.03 m``; ``U`` defaults to the flow speed at which Omega = 1 for
+    ``m_r = 0``.  Construct with keywords; :meth:`replace` gives a modified
+    copy.  Construction validates every field (:class:`ParameterError`).
+    """
+
+    m: float = 0.044
+    omega0: float = 62.8
+    zeta: float = 0.0013
+    rho: float = 1.225
+    D: float = 0.03
+    C_D: float = 1.2
+    C_L0: float = 0.3
+    St: float = 0.2
+    lam: float = 0.24
+    A0: float = 15.0
+    U: float = 1.5
+    m_r: float = 0.1
+    r_r: float = 0.05
+    zeta_theta: float = 0.05
+    tau_end: float = 2000.0
+    dt: float = 0.1
+    tau_permanent: float = 1000.0
+    eta0: float = 0.01
+    eta_dot0: float = 0.0
+    theta0: float = math.pi / 2
+    theta_dot0: float = 0.0
+    q0: float = 0.0
+    q_dot0: float = 0.0
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            FIELDS[f.name].check(f.name, getattr(self, f.name))
+        if not self.tau_end > self.tau_permanent:
+            raise ParameterError(
+                f"tau_end = {self.tau_end!r} must be greater than tau_permanent = "
+                f"{self.tau_permanent!r} (the permanent regime must not be empty)")
+        if self.dt > self.tau_end - self.tau_permanent:
+            raise ParameterError(
+                f"dt = {self.dt!r} is out of range; allowed: > 0 and <= tau_end - tau_permanent "
+                f"= {self.tau_end - self.tau_permanent:g}")
+
+    def replace(self, **changes: float) -> "Parameters":
+        """A copy with some fields changed (validated again)."""
+        return dataclasses.replace(self, **changes)
+
+    def asdict(self) -> dict[str, float]:
+        return dataclasses.asdict(self)
+
+    # ---- derived quantities: the one place they are computed ----------------
+    @property
+    def a(self) -> float:
+        """Mass fraction a = m_r / (1 + m_r) [-]."""
+        return self.m_r / (1.0 + self.m_r)
+
+    @property
+    def omega(self) -> float:
+        """Natural frequency with the NES mass, omega0 / sqrt(1 + m_r) [rad/s] (k fixed)."""
+        return self.omega0 / math.sqrt(1.0 + self.m_r)
+
+    @property
+    def k(self) -> float:
+        """Stiffness k = m omega0^2 [N/m per m], fixed for every m_r."""
+        return self.m * self.omega0 ** 2
+
+    @property
+    def omega_f(self) -> float:
+        """Strouhal shedding frequency 2 pi St U / D [rad/s]."""
+        return 2.0 * math.pi * self.St * self.U / self.D
+
+    @property
+    def Omega(self) -> float:
+        """Frequency ratio omega_f / omega [-]."""
+        return self.omega_f / self.omega
+
+    @property
+    def mu(self) -> float:
+        """Mass ratio (m + m_n) / (rho D^2) [-] (Facchinetti's mu); inf when rho = 0."""
+        return math.inf if self.rho == 0 else self.m * (1.0 + self.m_r) / (self.rho * self.D ** 2)
+
+    @property
+    def c_d(self) -> float:
+        """Fluid damping rho D C_D U / (2 (m + m_n) omega) [-]."""
+        return self.rho * self.D * self.C_D * self.U / (2.0 * self.m * (1.0 + self.m_r) * self.omega)
+
+    @property
+    def c_l(self) -> float:
+        """Lift coupling rho C_L0 U^2 / (4 (m + m_n) omega^2) [-].
+
+        Dimensionless form of the paper's Eq. (2) lift term: the paper writes an
+        extra factor D, which would give units of length (SPEC section 1).
+        """
+        return self.rho * self.C_L0 * self.U ** 2 / (4.0 * self.m * (1.0 + self.m_r) * self.omega ** 2)
+
+    @property
+    def initial_state(self) -> tuple[float, float, float, float, float, float]:
+        """(eta, eta', theta, theta', q, q') at tau = 0."""
+        return (self.eta0, self.eta_dot0, self.theta0, self.theta_dot0, self.q0, self.q_dot0)
+
+    def derived(self) -> dict[str, float]:
+        """The derived quantities by name (for reports and JSON output)."""
+        return {"a": self.a, "omega": self.omega, "k": self.k, "omega_f": self.omega_f,
+                "Omega": self.Omega, "mu": self.mu, "c_d": self.c_d, "c_l": self.c_l}
+
+
+def U_at_Omega(Omega: float, base: Parameters | None = None, m_r: float | None = None) -> float:
+    """Flow speed U [m/s] at which the frequency ratio equals ``Omega`` for ``m_r``.
+
+    U = Omega * D * omega0 / (2 pi St sqrt(1 + m_r)).
+    """
+    base = base or Parameters()
+    m_r = base.m_r if m_r is None else m_r
+    return Omega * base.D * base.omega0 / (2.0 * math.pi * base.St * math.sqrt(1.0 + m_r))

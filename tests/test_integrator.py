@@ -1,0 +1,96 @@
+"""RK4 integrator: conservation, order, batching, agreement with DOP853, blow-up."""
+import numpy as np
+import pytest
+
+from vivnes import Parameters, simulate
+from vivnes.metrics import energy_series, summarize
+from vivnes.reference import solve_reference
+
+CONSERVATIVE = dict(zeta=0.0, zeta_theta=0.0, C_D=0.0, C_L0=0.0)
+
+
+def test_energy_conserved_in_conservative_limit():
+    p = Parameters(**CONSERVATIVE, m_r=0.3, r_r=0.1, U=1.4, eta0=0.3, theta_dot0=2.0,
+                   tau_end=200.0, tau_permanent=0.0, dt=0.01)
+    r = simulate(p, record=True)
+    E = energy_series(r.states[0], p.a, p.r_r)["E"]
+    drift = np.abs(E - E[0]).max() / E[0]
+    assert drift < 1e-6
+    # the same start with NES damping loses energy: the test above can fail
+    r = simulate(p.replace(zeta_theta=0.05), record=True)
+    E2 = energy_series(r.states[0], p.a, p.r_r)["E"]
+    assert E2[-1] < 0.9 * E2[0]
+
+
+def test_rk4_fourth_order():
+    """Error at tau = 20 on a smooth (non-chaotic, rotating) case shrinks 16x per halving."""
+    base = Parameters(m_r=0.2, r_r=0.1, zeta_theta=0.1, U=1.4, eta0=0.2, theta_dot0=1.0,
+                      tau_end=20.0, tau_permanent=10.0)
+    _, ref = solve_reference(base.replace(dt=0.5), rtol=1e-13, atol=1e-14)
+    errs = []
+    for dt in (0.1, 0.05, 0.025):
+        r = simulate(base.replace(dt=dt))
+        errs.append(np.abs(r.final_state[0] - ref[-1]).max())
+    ratios = np.array(errs[:-1]) / np.array(errs[1:])
+    assert np.all((ratios > 13) & (ratios < 19)), ratios
+
+
+def test_batched_equals_one_at_a_time_bit_for_bit():
+    rng = np.random.default_rng(3)
+    ps = [Parameters(m_r=rng.uniform(0.01, 0.5), r_r=rng.uniform(0.05, 0.5),
+                     zeta_theta=rng.uniform(0, 0.2), U=rng.uniform(1.1, 1.8),
+                     tau_end=300.0, tau_permanent=150.0,
+                     dt=0.1 if i % 3 else 0.05) for i in range(37)]
+    locked = [i % 5 == 0 for i in range(37)]
+    batch = simulate(ps, locked=locked, lyapunov=True)
+    for i, (p, lk) in enumerate(zip(ps, locked)):
+        one = simulate(p, locked=lk, lyapunov=True)
+        for name, val in one.__dict__.items():
+            if val is None or name == "tau":
+                continue
+            np.testing.assert_array_equal(getattr(batch, name)[i], val[0], err_msg=name)
+
+
+def test_deterministic_across_calls():
+    ps = [Parameters(U=u, tau_end=300.0, tau_permanent=100.0) for u in np.linspace(1.2, 1.7, 20)]
+    a, b = simulate(ps, lyapunov=True), simulate(ps, lyapunov=True)
+    for name in ("A", "E", "lyapunov", "final_state", "peaks"):
+        np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
+
+
+def test_summary_mode_matches_recorded_series():
+    ps = [Parameters(m_r=0.1, r_r=0.05, zeta_theta=0.05, U=u, tau_end=400.0, tau_permanent=200.0)
+          for u in (1.0, 1.35, 1.5)]
+    r = simulate(ps, record=True)
+    for i, p in enumerate(ps):
+        s = summarize(r.tau, r.states[i], p)
+        for key in ("A", "E_LO", "E_NES", "E", "nes_share", "theta_dot_mean", "theta_dot_std",
+                    "theta_dot_abs_max", "theta_min", "theta_max", "revolutions", "peak_min",
+                    "peak_max"):
+            assert getattr(r, key)[i] == pytest.approx(s[key], rel=1e-9, abs=1e-12), key
+        np.testing.assert_array_equal(r.peaks_of(i), s["peaks"])
+
+
+# Non-chaotic examples of the paper's parameter sets (Figs 2, 3, 4 sets), Lyapunov ~ 0 there.
+NON_CHAOTIC = [dict(m_r=0.1, r_r=0.5, zeta_theta=0.2, U=1.6),
+               dict(m_r=0.2, r_r=0.1, zeta_theta=0.2, U=1.4),
+               dict(m_r=0.1, r_r=0.05, zeta_theta=0.05, U=1.34)]
+
+
+@pytest.mark.parametrize("kw", NON_CHAOTIC)
+def test_amplitude_agrees_with_dop853(kw):
+    p = Parameters(**kw)
+    r = simulate(p, lyapunov=True)
+    assert r.lyapunov[0] < 0.005
+    tau, states = solve_reference(p)
+    ref = summarize(tau, states, p)
+    assert r.A[0] == pytest.approx(ref["A"], rel=0.01)
+
+
+def test_blow_up_is_flagged_not_nan():
+    ps = [Parameters(U=1.4), Parameters(U=1.4, dt=20.0, tau_permanent=500.0)]
+    r = simulate(ps)
+    assert list(r.blew_up) == [False, True]
+    assert np.isfinite(r.tau_blowup[1]) and 0 < r.tau_blowup[1] <= 2000
+    assert np.isnan(r.tau_blowup[0]) and np.isfinite(r.A[0])
+    assert np.isnan(r.A[1]) and r.n_peaks[1] == 0
