@@ -14,8 +14,8 @@ import numpy as np
 import pandas as pd
 
 from .integrate import BatchResult, simulate
-from .metrics import suppression
-from .params import Parameters
+from .metrics import energy_series, suppression
+from .params import STATE_NAMES, Parameters
 from .regimes import RegimeThresholds, classify, modulation
 
 
@@ -81,3 +81,31 @@ def run_with_baseline(params: Sequence[Parameters], *, thresholds: RegimeThresho
     lo = res.take(slice(len(params), None))
     regime = classify(nes, thresholds or RegimeThresholds())
     return CaseResults(params, nes, lo, lo_index, regime)
+
+
+def states_frame(tau: np.ndarray, states: np.ndarray, a: float, r_r: float) -> pd.DataFrame:
+    """A recorded trajectory as a table: tau, the six states and the energies."""
+    df = pd.DataFrame(states, columns=list(STATE_NAMES))
+    df.insert(0, "tau", tau)
+    for k, v in energy_series(states, a, r_r).items():
+        df[k] = v
+    return df
+
+
+def summary_record(cr: CaseResults, i: int = 0) -> dict:
+    """Results of row i with every parameter used, derived ones included
+    (JSON-ready: non-finite numbers become None)."""
+    row = cr.table().iloc[i]
+    p = cr.params[i]
+    out = {"A": row.A, "A_LO": row.A_LO, "S": row.S, "regime": str(row.regime),
+           "E_LO": row.E_LO, "E_NES": row.E_NES, "E": row.E, "nes_share": row.nes_share,
+           "lyapunov": row.lyapunov, "revolutions": row.revolutions,
+           "blew_up": bool(row.blew_up), "tau_blowup": row.tau_blowup,
+           **p.asdict(), **p.derived()}
+    clean = {}
+    for k, v in out.items():
+        if isinstance(v, (np.floating, float)):
+            v = float(v)
+            v = v if np.isfinite(v) else None
+        clean[k] = v
+    return clean

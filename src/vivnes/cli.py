@@ -11,20 +11,13 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
-import math
 import os
 import sys
 from pathlib import Path
 
-import pandas as pd
-
-from .cases import run_with_baseline
+from .cases import run_with_baseline, states_frame, summary_record
 from .io import write_parquet
-from .metrics import energy_series
-from .params import FIELDS, STATE_NAMES, ParameterError, Parameters
-
-_COLUMNS = ("tau",) + STATE_NAMES
-
+from .params import FIELDS, ParameterError, Parameters
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, no usage dump
@@ -61,34 +54,22 @@ def _check_out(out: str) -> None:
         raise ParameterError(f"--out {out}: directory {parent} does not exist or is not writable")
 
 
-def _finite(x):
-    return x if isinstance(x, float) and math.isfinite(x) else (None if isinstance(x, float) else x)
-
-
 def simulate_command(args: argparse.Namespace) -> dict:
     values = {f.name: getattr(args, f.name) for f in dataclasses.fields(Parameters)}
     p = Parameters(**values)
     _check_out(args.out)
     cr = run_with_baseline([p], record=True)
-    run = cr.lo if args.baseline else cr.nes
-    states = run.states[0]
-    df = pd.DataFrame(states, columns=STATE_NAMES)
-    df.insert(0, "tau", run.tau)
-    for k, v in energy_series(states, 0.0 if args.baseline else p.a, p.r_r).items():
-        df[k] = v
-    row = cr.table().iloc[0]
-    A_LO = float(cr.A_LO[0])
+    result = summary_record(cr)
     if args.baseline:
-        A, S, regime = A_LO, 0.0, "locked"
-        means = {k: float(getattr(cr.lo, k)[0]) for k in ("E_LO", "E_NES", "E", "nes_share")}
+        lo = cr.lo
+        df = states_frame(lo.tau, lo.states[0], 0.0, p.r_r)
+        result.update(A=result["A_LO"], S=0.0, regime="locked", lyapunov=None, revolutions=0.0,
+                      blew_up=bool(lo.blew_up[0]),
+                      tau_blowup=float(lo.tau_blowup[0]) if lo.blew_up[0] else None,
+                      **{k: float(getattr(lo, k)[0]) for k in ("E_LO", "E_NES", "E", "nes_share")})
     else:
-        A, S, regime = float(row.A), float(row.S), str(row.regime)
-        means = {k: float(row[k]) for k in ("E_LO", "E_NES", "E", "nes_share")}
-    result = {"A": A, "A_LO": A_LO, "S": S, "regime": regime, **means,
-              "lyapunov": float(row.lyapunov), "revolutions": float(row.revolutions),
-              "blew_up": bool(run.blew_up[0]), "tau_blowup": float(run.tau_blowup[0]),
-              "baseline": bool(args.baseline), **p.asdict(), **p.derived()}
-    result = {k: _finite(v) for k, v in result.items()}
+        df = states_frame(cr.nes.tau, cr.nes.states[0], p.a, p.r_r)
+    result["baseline"] = bool(args.baseline)
     write_parquet(df, args.out, metadata=result)
     return result
 

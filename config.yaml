@@ -1,0 +1,62 @@
+# vivnes configuration: every model choice of SPEC.md is a key here.
+# Source of each value: "paper" (the paper states it), or "ASSUMED" (the paper is silent;
+# the decision is SPEC.md's). Edit a value and rerun `snakemake -j2 all`: only the jobs
+# that use it rerun.
+
+physics:             # structure, fluid, wake oscillator (SI units)
+  m: 0.044           # kg/m, cylinder mass per unit length (paper, after Dai et al. 2017)
+  omega0: 62.8       # rad/s, sqrt(k/m) of the bare cylinder; k is fixed for every m_r (paper)
+  zeta: 0.0013       # structural damping ratio, held for every m_r (paper)
+  rho: 1.225         # kg/m^3, air (paper)
+  D: 0.03            # m, cylinder diameter (ASSUMED: the paper never gives D)
+  C_D: 1.2           # mean sectional drag coefficient (paper)
+  C_L0: 0.3          # lift coefficient of the fixed cylinder (paper)
+  St: 0.2            # Strouhal number (paper)
+  lam: 0.24          # van der Pol lambda (paper)
+  A0: 15.0           # acceleration coupling A_0 (paper)
+
+run:                 # integrator and initial state (paper, Sec. 3, unless marked)
+  tau_end: 2000.0    # dimensionless end time (paper)
+  dt: 0.1            # RK4 step in tau (paper: "Runge-Kutta", dtau = 0.1)
+  tau_permanent: 1000.0   # start of the permanent regime (paper)
+  initial: {eta0: 0.01, eta_dot0: 0.0, theta0: 1.5707963267948966, theta_dot0: 0.0, q0: 0.0, q_dot0: 0.0}
+  max_peaks: 512     # eta maxima kept per point (ASSUMED; all are counted)
+  blowup_bound: 1.0e+6  # |state| beyond this counts as blow-up (ASSUMED)
+  lyap_d0: 1.0e-8    # initial separation of the Lyapunov shadow trajectory (ASSUMED)
+  lyap_renorm: 10    # renormalise the shadow every this many steps (ASSUMED)
+
+classifier:          # regime thresholds (ASSUMED; definitions in src/vivnes/regimes.py)
+  lyapunov_min: 0.01           # 1/tau: largest Lyapunov exponent above this -> chaotic
+  locked_theta_range_max: 0.1  # rad: NES excursion below this -> locked
+  rotation_min_revolutions: 1.0
+  rotation_cv_max: 0.25        # std(theta')/|mean theta'| below this (with >= 1 turn) -> rotation
+  smr_modulation_min: 0.2      # envelope modulation of the eta maxima above this -> SMR ...
+  smr_min_revolutions: 1.0     # ... if theta's range covers this many turns
+
+regimes:             # Figs 2-6: the paper's parameter sets; U is not given (ASSUMED, chosen
+                     # inside the lock-in band where the classifier finds the named regime)
+  scan_U: {start: 0.9, stop: 2.1, n: 241}   # m/s: grid on which the named regime is searched
+  fig02: {regime: locked,   m_r: 0.1, r_r: 0.5,  zeta_theta: 0.2,  U: 1.30}
+  fig03: {regime: periodic, m_r: 0.2, r_r: 0.1,  zeta_theta: 0.2,  U: 1.40}
+  fig04: {regime: SMR,      m_r: 0.1, r_r: 0.05, zeta_theta: 0.05, U: 1.50}  # no SMR at any U: shown as found
+  fig05: {regime: rotation, m_r: 0.5, r_r: 0.05, zeta_theta: 0.0,  U: 1.14}
+  fig06: {regime: chaotic,  m_r: 0.1, r_r: 0.1,  zeta_theta: 0.0,  U: 1.50}
+
+sweeps:              # Figs 7-8: bifurcation diagrams, one job per curve
+  fig07:
+    vary: r_r        # the paper's values are not given (ASSUMED set spanning the PSO bounds)
+    values: [0.05, 0.1, 0.2, 0.3, 0.5]
+    fixed: {m_r: 0.3, zeta_theta: 0.1}          # paper
+    U: {start: 0.9, stop: 2.0, n: 441}          # m/s (ASSUMED: covers every curve's lock-in)
+  fig08:
+    vary: m_r
+    values: [0.01, 0.05, 0.1, 0.2, 0.3]         # ASSUMED set spanning the PSO bounds
+    fixed: {r_r: 0.05, zeta_theta: 0.1}         # paper
+    U: {start: 0.9, stop: 2.0, n: 441}
+
+plot:                # figure layout only: changing these reruns plots, never simulations
+  width_in: 3.5      # inches (one journal column)
+  regime_height_in: 4.2
+  bifurcation_height_in: 3.2
+  fontsize: 7.0
+  marker_size: 0.8

@@ -1,0 +1,105 @@
+"""Figures: regime time responses (Figs 2-6) and bifurcation diagrams (Figs 7, 8).
+
+Functions take tables (pandas) and plain values and return a matplotlib
+Figure; :func:`save_pdf` writes it atomically with deterministic bytes (no
+creation date in the PDF metadata).
+"""
+from __future__ import annotations
+
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from .io import atomic_path  # noqa: E402
+
+COLUMN_WIDTH_IN = 3.5  # a journal column
+
+
+def save_pdf(fig, path: str | os.PathLike) -> None:
+    """Save ``fig`` as a vector PDF, atomically and reproducibly."""
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format="pdf", metadata={"CreationDate": None, "ModDate": None,
+                                                 "Producer": "vivnes / matplotlib"})
+    plt.close(fig)
+
+
+def _style(fontsize: float) -> dict:
+    return {"font.size": fontsize, "axes.labelsize": fontsize, "legend.fontsize": fontsize - 1,
+            "xtick.labelsize": fontsize - 1, "ytick.labelsize": fontsize - 1,
+            "svg.hashsalt": "vivnes"}
+
+
+def regime_figure(ts: pd.DataFrame, info: dict, width_in: float = COLUMN_WIDTH_IN,
+                  height_in: float = 4.2, fontsize: float = 7.0):
+    """eta(tau) (baseline behind it), theta'(tau) and the NES energy share.
+
+    ``ts`` has columns tau, eta, theta_dot, nes_share and eta_LO; ``info`` the
+    case's parameters and results (m_r, r_r, zeta_theta, U, Omega, regime,
+    expected, A, A_LO, S, tau_permanent, found_at).
+    """
+    with plt.rc_context(_style(fontsize)):
+        fig, axes = plt.subplots(3, 1, figsize=(width_in, height_in), sharex=True,
+                                 constrained_layout=True)
+        ax = axes[0]
+        ax.plot(ts.tau, ts.eta_LO, color="0.75", lw=0.4, label="locked NES (LO)")
+        ax.plot(ts.tau, ts.eta, color="C0", lw=0.4, label="NES")
+        ax.set_ylabel(r"$\eta = y/D$ [-]")
+        ax.legend(loc="lower right", ncol=2, frameon=False, fontsize=fontsize - 1.5)
+        axes[1].plot(ts.tau, ts.theta_dot, color="C1", lw=0.4)
+        axes[1].set_ylabel(r"$\theta'$ [rad per unit $\tau$]")
+        axes[2].plot(ts.tau, ts.nes_share, color="C2", lw=0.4)
+        axes[2].set_ylabel("NES energy [%]")
+        axes[2].set_ylim(0, 100)
+        axes[2].set_xlabel(r"$\tau = \omega t$ [-]")
+        for a in axes:
+            a.axvspan(info["tau_permanent"], ts.tau.iloc[-1], color="0.93", zorder=-1, lw=0)
+        verdict = info["regime"]
+        named = info["expected"]
+        head = (f"$m_r$={info['m_r']:g}, $r_r$={info['r_r']:g}, $\\zeta_\\theta$={info['zeta_theta']:g}, "
+                f"U={info['U']:g} m/s ($\\Omega$={info['Omega']:.3f})")
+        tail = (f"classifier: {verdict}; A={info['A']:.3f}, $A_{{LO}}$={info['A_LO']:.3f}, "
+                f"S={info['S']:.2f}")
+        if verdict != named:
+            found = info.get("found_at") or []
+            tail += (f"\npaper: {named}; found at {len(found)} of {info.get('n_scan', 0)} "
+                     f"scanned U" + ("" if found else " (none)"))
+        axes[0].set_title(head + "\n" + tail, fontsize=fontsize - 0.5)
+    return fig
+
+
+def bifurcation_figure(curves: list[tuple[str, pd.DataFrame]], title: str,
+                       width_in: float = COLUMN_WIDTH_IN, height_in: float = 2.8,
+                       fontsize: float = 7.0, marker_size: float = 0.8):
+    """Local maxima of eta over the permanent regime against U, one colour per
+    curve, A = sqrt(2) std(eta) as a line, and each curve's locked-NES baseline
+    (A_LO, dashed).  Blown-up points are left off (and counted in the legend)."""
+    with plt.rc_context(_style(fontsize)):
+        fig, ax = plt.subplots(figsize=(width_in, height_in), constrained_layout=True)
+        drawn_lo: set[tuple] = set()  # curves that share a baseline (Fig 7) draw it once
+        for k, (label, df) in enumerate(curves):
+            color = f"C{k % 10}"
+            ok = ~df.blew_up.to_numpy(bool)
+            d = df[ok]
+            U = np.repeat(d.U.to_numpy(), [len(m) for m in d.eta_maxima])
+            pk = np.concatenate([np.asarray(m, float) for m in d.eta_maxima]) if len(d) else []
+            n_bad = int((~ok).sum())
+            ax.plot(U, pk, color=color, marker=".", ms=marker_size, ls="none", mew=0)
+            ax.plot(d.U, d.A, color=color, lw=0.8,
+                    label=label + (f" ({n_bad} diverged)" if n_bad else ""))
+            key = tuple(np.round(df.A_LO.to_numpy(), 12))
+            if key not in drawn_lo:
+                drawn_lo.add(key)
+                first = len(drawn_lo) == 1
+                ax.plot(df.U, df.A_LO, color="k" if first else color, lw=0.6, ls="--",
+                        label="locked NES (LO), $A_{LO}$" if first else None)
+        ax.set_xlabel("U [m/s]")
+        ax.set_ylabel(r"maxima of $\eta$; A [-]")
+        ax.set_title(title, fontsize=fontsize)
+        ax.set_ylim(bottom=0)
+        fig.legend(frameon=False, loc="outside lower center", ncol=3)
+    return fig

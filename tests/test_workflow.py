@@ -1,0 +1,137 @@
+"""The Snakemake workflow end to end on a tiny configuration, in a temporary directory."""
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def tiny_config():
+    cfg = yaml.safe_load((REPO / "config.yaml").read_text())
+    cfg["run"].update(tau_end=60.0, tau_permanent=30.0)
+    cfg["regimes"]["scan_U"] = {"start": 1.2, "stop": 1.6, "n": 4}
+    for sw in cfg["sweeps"].values():
+        sw["values"] = sw["values"][:2]
+        sw["U"] = {"start": 1.2, "stop": 1.6, "n": 6}
+    return cfg
+
+
+@pytest.fixture(scope="module")
+def work(tmp_path_factory):
+    """A copy of the workflow (Snakefile, workflow/, the library's source as the
+    declared inputs) and a tiny config, run once."""
+    d = tmp_path_factory.mktemp("wf")
+    shutil.copy(REPO / "Snakefile", d)
+    shutil.copytree(REPO / "workflow", d / "workflow")
+    shutil.copytree(REPO / "src" / "vivnes", d / "src" / "vivnes",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    write_config(d, tiny_config())
+    r = smk(d, "all")
+    assert r.returncode == 0, r.stdout + r.stderr
+    return d
+
+
+def write_config(d, cfg):
+    (d / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+
+
+def smk(d, *args):
+    return subprocess.run([sys.executable, "-m", "snakemake", "-j2", "--directory", str(d),
+                           "--snakefile", str(d / "Snakefile"), *args],
+                          capture_output=True, text=True)
+
+
+def planned(d, *args):
+    """{rule: count} of the jobs a dry run would execute."""
+    r = smk(d, "-n", "all", *args)
+    assert r.returncode == 0, r.stdout + r.stderr
+    jobs = {}
+    m = re.search(r"Job stats:\n(.*?)\n\n", r.stdout + "\n\n", re.S)
+    if m is None:
+        assert "Nothing to be done" in r.stdout, r.stdout
+        return jobs
+    for line in m.group(1).splitlines()[2:]:
+        name, count = line.split()
+        if name != "total":
+            jobs[name] = int(count)
+    return jobs
+
+
+def test_outputs_exist_and_follow_the_contract(work):
+    for fig in ("fig02", "fig03", "fig04", "fig05", "fig06", "fig07", "fig08"):
+        pdf = (work / "results" / f"{fig}.pdf").read_bytes()
+        assert pdf.startswith(b"%PDF") and b"%%EOF" in pdf[-32:] and b"CreationDate" not in pdf
+    ts = pd.read_parquet(work / "results/data/regimes/fig02.parquet")
+    assert list(ts.columns[:7]) == ["tau", "eta", "eta_dot", "theta", "theta_dot", "q", "q_dot"]
+    assert {"E_LO", "E_NES", "E", "nes_share", "eta_LO"} <= set(ts.columns)
+    curve = pd.read_parquet(work / "results/data/sweeps/fig07/r_r=0.05.parquet")
+    need = {"m_r", "r_r", "zeta_theta", "U", "Omega", "A", "A_LO", "S", "regime", "eta_maxima",
+            "blew_up"}
+    assert need <= set(curve.columns) and len(curve) == 6
+    assert (curve.r_r == 0.05).all() and (curve.m_r == 0.3).all()
+    assert curve.U.is_monotonic_increasing
+    for name in ("regime_example", "sweep_curve", "plot_regime", "plot_bifurcation"):
+        assert any((work / "results" / "logs" / name).rglob("*.log"))
+
+
+def test_second_run_is_a_noop(work):
+    assert planned(work) == {}
+
+
+def test_one_curve_value_reruns_that_curve_and_its_figure(work):
+    cfg = tiny_config()
+    cfg["sweeps"]["fig07"]["values"][1] = 0.15
+    write_config(work, cfg)
+    try:
+        assert planned(work) == {"all": 1, "sweep_curve": 1, "plot_bifurcation": 1}
+    finally:
+        write_config(work, tiny_config())
+
+
+def test_plot_setting_reruns_plots_only(work):
+    cfg = tiny_config()
+    cfg["plot"]["fontsize"] = 8.0
+    write_config(work, cfg)
+    try:
+        assert planned(work) == {"all": 1, "plot_regime": 5, "plot_bifurcation": 2}
+    finally:
+        write_config(work, tiny_config())
+
+
+def test_physics_change_reruns_every_simulation(work):
+    cfg = tiny_config()
+    cfg["physics"]["D"] = 0.031
+    write_config(work, cfg)
+    try:
+        jobs = planned(work)
+        assert jobs["regime_example"] == 5 and jobs["sweep_curve"] == 4
+    finally:
+        write_config(work, tiny_config())
+
+
+def test_library_change_reruns_what_depends_on_it(work):
+    model = work / "src" / "vivnes" / "model.py"
+    model.write_text(model.read_text() + "\n# an edit\n")  # a content change (mtime alone is not)
+    jobs = planned(work)
+    assert jobs["regime_example"] == 5 and jobs["sweep_curve"] == 4 and jobs["plot_regime"] == 5
+
+
+def test_invalid_config_is_refused_before_any_job(work, tmp_path):
+    before = {p: p.stat().st_mtime_ns for p in (work / "results").rglob("*") if p.is_file()}
+    cfg = tiny_config()
+    cfg["sweeps"]["fig07"]["values"][0] = -0.1
+    write_config(work, cfg)
+    try:
+        r = smk(work, "all")
+    finally:
+        write_config(work, tiny_config())
+    assert r.returncode != 0
+    assert "values" in r.stdout + r.stderr and "minimum" in r.stdout + r.stderr
+    after = {p: p.stat().st_mtime_ns for p in (work / "results").rglob("*") if p.is_file()}
+    assert after == before

@@ -1,0 +1,24 @@
+# Shared helpers: the library's source files (inputs of every computing rule, so that a
+# change of the model reruns what depends on it) and the configuration slices each job gets.
+import glob
+import os
+
+LIB = sorted(glob.glob(os.path.join(workflow.basedir, "src", "vivnes", "*.py")))
+REGIME_CASES = [k for k in config["regimes"] if k.startswith("fig")]
+REGIME_FIGS = expand("results/{fig}.pdf", fig=REGIME_CASES)
+SWEEP_FIGS = expand("results/{fig}.pdf", fig=list(config["sweeps"]))
+
+
+def curve_name(vary, value):
+    return f"{vary}={float(value):g}"
+
+
+def curve_files(fig):
+    sw = config["sweeps"][fig]
+    return [f"results/data/sweeps/{fig}/{curve_name(sw['vary'], v)}.parquet" for v in sw["values"]]
+
+
+wildcard_constraints:
+    fig="fig[0-9]+",
+    vary="r_r|m_r|zeta_theta",
+    value="[0-9.eE+-]+",

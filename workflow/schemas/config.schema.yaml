@@ -1,0 +1,120 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: vivnes config.yaml (checked before any job runs)
+type: object
+additionalProperties: false
+required: [physics, run, classifier, regimes, sweeps, plot]
+$defs:
+  pos: {type: number, exclusiveMinimum: 0}
+  nonneg: {type: number, minimum: 0}
+  grid:
+    type: object
+    additionalProperties: false
+    required: [start, stop, n]
+    properties:
+      start: {$ref: "#/$defs/pos"}
+      stop: {$ref: "#/$defs/pos"}
+      n: {type: integer, minimum: 2}
+  regime_case:
+    type: object
+    additionalProperties: false
+    required: [regime, m_r, r_r, zeta_theta, U]
+    properties:
+      regime: {enum: [locked, periodic, SMR, rotation, chaotic]}
+      m_r: {$ref: "#/$defs/nonneg"}
+      r_r: {$ref: "#/$defs/pos"}
+      zeta_theta: {$ref: "#/$defs/nonneg"}
+      U: {$ref: "#/$defs/pos"}
+  sweep:
+    type: object
+    additionalProperties: false
+    required: [vary, values, fixed, U]
+    properties:
+      vary: {enum: [r_r, m_r, zeta_theta]}
+      values: {type: array, minItems: 1, items: {$ref: "#/$defs/nonneg"}}
+      fixed:
+        type: object
+        additionalProperties: false
+        properties:
+          m_r: {$ref: "#/$defs/nonneg"}
+          r_r: {$ref: "#/$defs/pos"}
+          zeta_theta: {$ref: "#/$defs/nonneg"}
+      U: {$ref: "#/$defs/grid"}
+properties:
+  physics:
+    type: object
+    additionalProperties: false
+    required: [m, omega0, zeta, rho, D, C_D, C_L0, St, lam, A0]
+    properties:
+      m: {$ref: "#/$defs/pos"}
+      omega0: {$ref: "#/$defs/pos"}
+      zeta: {$ref: "#/$defs/nonneg"}
+      rho: {$ref: "#/$defs/nonneg"}
+      D: {$ref: "#/$defs/pos"}
+      C_D: {$ref: "#/$defs/nonneg"}
+      C_L0: {$ref: "#/$defs/nonneg"}
+      St: {$ref: "#/$defs/pos"}
+      lam: {$ref: "#/$defs/nonneg"}
+      A0: {type: number}
+  run:
+    type: object
+    additionalProperties: false
+    required: [tau_end, dt, tau_permanent, initial, max_peaks, blowup_bound, lyap_d0, lyap_renorm]
+    properties:
+      tau_end: {$ref: "#/$defs/pos"}
+      dt: {$ref: "#/$defs/pos"}
+      tau_permanent: {$ref: "#/$defs/nonneg"}
+      initial:
+        type: object
+        additionalProperties: false
+        required: [eta0, eta_dot0, theta0, theta_dot0, q0, q_dot0]
+        properties:
+          eta0: {type: number}
+          eta_dot0: {type: number}
+          theta0: {type: number}
+          theta_dot0: {type: number}
+          q0: {type: number}
+          q_dot0: {type: number}
+      max_peaks: {type: integer, minimum: 1}
+      blowup_bound: {$ref: "#/$defs/pos"}
+      lyap_d0: {$ref: "#/$defs/pos"}
+      lyap_renorm: {type: integer, minimum: 1}
+  classifier:
+    type: object
+    additionalProperties: false
+    required: [lyapunov_min, locked_theta_range_max, rotation_min_revolutions, rotation_cv_max,
+               smr_modulation_min, smr_min_revolutions]
+    properties:
+      lyapunov_min: {type: number}
+      locked_theta_range_max: {$ref: "#/$defs/nonneg"}
+      rotation_min_revolutions: {$ref: "#/$defs/nonneg"}
+      rotation_cv_max: {$ref: "#/$defs/nonneg"}
+      smr_modulation_min: {$ref: "#/$defs/nonneg"}
+      smr_min_revolutions: {$ref: "#/$defs/nonneg"}
+  regimes:
+    type: object
+    additionalProperties: false
+    required: [scan_U, fig02, fig03, fig04, fig05, fig06]
+    properties:
+      scan_U: {$ref: "#/$defs/grid"}
+      fig02: {$ref: "#/$defs/regime_case"}
+      fig03: {$ref: "#/$defs/regime_case"}
+      fig04: {$ref: "#/$defs/regime_case"}
+      fig05: {$ref: "#/$defs/regime_case"}
+      fig06: {$ref: "#/$defs/regime_case"}
+  sweeps:
+    type: object
+    additionalProperties: false
+    required: [fig07, fig08]
+    properties:
+      fig07: {$ref: "#/$defs/sweep"}
+      fig08: {$ref: "#/$defs/sweep"}
+  plot:
+    type: object
+    additionalProperties: false
+    required: [width_in, regime_height_in, bifurcation_height_in, fontsize, marker_size]
+    properties:
+      width_in: {$ref: "#/$defs/pos"}
+      regime_height_in: {$ref: "#/$defs/pos"}
+      bifurcation_height_in: {$ref: "#/$defs/pos"}
+      fontsize: {$ref: "#/$defs/pos"}
+      marker_size: {$ref: "#/$defs/pos"}
