@@ -7,15 +7,21 @@ configfile: "config.yaml"
 
 
 validate(config, "workflow/schemas/config.schema.yaml")
+from vivnes.settings import config_problems
+
+if config_problems(config):
+    raise ValueError("invalid config.yaml:\n  " + "\n  ".join(config_problems(config)))
 
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/compile.smk"
 include: "workflow/rules/regimes.smk"
 include: "workflow/rules/sweeps.smk"
+include: "workflow/rules/optimisation.smk"
 
 
 rule all:
     input:
         REGIME_FIGS,
         SWEEP_FIGS,
+        PSO_OUTPUTS,

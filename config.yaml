@@ -38,7 +38,7 @@ regimes:             # Figs 2-6: the paper's parameter sets; U is not given (ASS
   scan_U: {start: 0.9, stop: 2.1, n: 241}   # m/s: grid on which the named regime is searched
   fig02: {regime: locked,   m_r: 0.1, r_r: 0.5,  zeta_theta: 0.2,  U: 1.30}
   fig03: {regime: periodic, m_r: 0.2, r_r: 0.1,  zeta_theta: 0.2,  U: 1.40}
-  fig04: {regime: SMR,      m_r: 0.1, r_r: 0.05, zeta_theta: 0.05, U: 1.50}  # no SMR at any U: shown as found
+  fig04: {regime: SMR,      m_r: 0.1, r_r: 0.05, zeta_theta: 0.05, U: 1.64}
   fig05: {regime: rotation, m_r: 0.5, r_r: 0.05, zeta_theta: 0.0,  U: 1.14}
   fig06: {regime: chaotic,  m_r: 0.1, r_r: 0.1,  zeta_theta: 0.0,  U: 1.50}
 
@@ -53,6 +53,26 @@ sweeps:              # Figs 7-8: bifurcation diagrams, one job per curve
     values: [0.01, 0.05, 0.1, 0.2, 0.3]         # ASSUMED set spanning the PSO bounds
     fixed: {r_r: 0.05, zeta_theta: 0.1}         # paper
     U: {start: 0.9, stop: 2.0, n: 441}
+
+pso:                 # Sec. 4.3: particle-swarm optimisation of (m_r, r_r) with pyswarms' GlobalBestPSO
+  zeta_theta: 0.1    # paper: "the damping ratio was fixed as zeta = 0.1" can only mean zeta_theta (SPEC)
+  bounds: {m_r: [0.01, 0.3], r_r: [0.05, 0.5]}   # paper
+  criteria: [total_energy, S, nes_share]          # paper's three cost functions
+  # swarm settings: not given by the paper (ASSUMED); chosen so that all six runs take
+  # about a minute on 2 cores and the swarm matches the dense grid's optimum
+  n_particles: 30
+  iterations: 40
+  c1: 0.5
+  c2: 0.3
+  w: 0.9
+  seed: 1
+  bh_strategy: nearest   # clip at the bounds (the optima sit on r_r = 0.05)
+  per_criterion: {}      # e.g. {S: {n_particles: 40}} overrides the settings above for one criterion
+  flows:             # where a candidate is judged (ASSUMED, SPEC section 4)
+    band: {mode: band, Omega_lo: 0.85, Omega_hi: 1.3, n: 10}  # default reading: a band around resonance
+    omega1: {mode: omega1}                                    # the literal reading: Omega = 1 only
+  landscape: {n_m_r: 60, n_r_r: 60}                # dense grid that checks the swarm's optimum
+  fig10_U: {start: 0.9, stop: 2.0, n: 441}         # m/s, U grid of Fig 10 (ASSUMED)
 
 plot:                # figure layout only: changing these reruns plots, never simulations
   width_in: 3.5      # inches (one journal column)

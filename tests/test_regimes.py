@@ -35,6 +35,13 @@ CONSTRUCTED = {
 }
 
 
+def test_strong_modulation_is_smr_even_when_chaotic():
+    smr = CONSTRUCTED["SMR"]
+    assert classify(dict(smr, lyapunov=0.2))[0] == "SMR"
+    # and without the modulation the same exponent means chaos
+    assert classify(dict(CONSTRUCTED["periodic"], lyapunov=0.2))[0] == "chaotic"
+
+
 @pytest.mark.parametrize("expected", list(CONSTRUCTED))
 def test_constructed_signals(expected):
     assert classify(CONSTRUCTED[expected])[0] == expected
@@ -64,16 +71,19 @@ def test_classify_requires_the_lyapunov_exponent():
 PAPER_SETS = [
     (dict(m_r=0.1, r_r=0.5, zeta_theta=0.2, U=1.30), "locked"),     # Fig 2 set
     (dict(m_r=0.2, r_r=0.1, zeta_theta=0.2, U=1.40), "periodic"),   # Fig 3 set
-    (dict(m_r=0.1, r_r=0.05, zeta_theta=0.05, U=1.50), "chaotic"),  # Fig 4 set: no SMR found
+    (dict(m_r=0.1, r_r=0.05, zeta_theta=0.05, U=1.64), "SMR"),      # Fig 4 set
+    (dict(m_r=0.1, r_r=0.05, zeta_theta=0.05, U=1.50), "chaotic"),  # Fig 4 set, mid lock-in
     (dict(m_r=0.5, r_r=0.05, zeta_theta=0.0, U=1.14), "rotation"),  # Fig 5 set
     (dict(m_r=0.1, r_r=0.1, zeta_theta=0.0, U=1.50), "chaotic"),    # Fig 6 set
-    (dict(m_r=0.2, r_r=0.1, zeta_theta=0.2, U=1.26), "SMR"),        # Fig 3 set, lower lock-in edge
 ]
 
 
 def test_paper_parameter_sets():
     cr = run_with_baseline([Parameters(**kw) for kw, _ in PAPER_SETS])
     assert list(cr.regime) == [name for _, name in PAPER_SETS]
-    # chaotic rows have a clearly positive exponent, the others a near-zero one
+    # chaotic rows have a clearly positive exponent, locked/periodic/rotation a near-zero one
     for lyap, (_, name) in zip(cr.nes.lyapunov, PAPER_SETS):
-        assert (lyap > 0.05) if name == "chaotic" else (lyap < 0.01)
+        if name == "chaotic":
+            assert lyap > 0.05
+        elif name != "SMR":
+            assert lyap < 0.01

@@ -19,6 +19,10 @@ def tiny_config():
     for sw in cfg["sweeps"].values():
         sw["values"] = sw["values"][:2]
         sw["U"] = {"start": 1.2, "stop": 1.6, "n": 6}
+    pso = cfg["pso"]
+    pso.update(n_particles=4, iterations=3, landscape={"n_m_r": 3, "n_r_r": 3},
+               fig10_U={"start": 1.2, "stop": 1.6, "n": 4})
+    pso["flows"]["band"]["n"] = 3
     return cfg
 
 
@@ -64,7 +68,8 @@ def planned(d, *args):
 
 
 def test_outputs_exist_and_follow_the_contract(work):
-    for fig in ("fig02", "fig03", "fig04", "fig05", "fig06", "fig07", "fig08"):
+    for fig in ("fig02", "fig03", "fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "fig10",
+                "fig_pso_landscape", "fig_pso_convergence"):
         pdf = (work / "results" / f"{fig}.pdf").read_bytes()
         assert pdf.startswith(b"%PDF") and b"%%EOF" in pdf[-32:] and b"CreationDate" not in pdf
     ts = pd.read_parquet(work / "results/data/regimes/fig02.parquet")
@@ -76,8 +81,16 @@ def test_outputs_exist_and_follow_the_contract(work):
     assert need <= set(curve.columns) and len(curve) == 6
     assert (curve.r_r == 0.05).all() and (curve.m_r == 0.3).all()
     assert curve.U.is_monotonic_increasing
-    for name in ("regime_example", "sweep_curve", "plot_regime", "plot_bifurcation"):
+    for name in ("regime_example", "sweep_curve", "plot_regime", "plot_bifurcation", "pso_run"):
         assert any((work / "results" / "logs" / name).rglob("*.log"))
+    optima = pd.read_csv(work / "results/tables/pso_optima.csv")
+    assert list(optima.columns) == ["criterion", "flow", "Omega_lo", "Omega_hi", "n_flow", "m_r",
+                                    "r_r", "cost", "A", "A_LO", "S", "nes_share", "regime", "U"]
+    assert len(optima) == 6 and set(optima.flow) == {"band", "omega1"}
+    assert optima.m_r.between(0.01, 0.3).all() and optima.r_r.between(0.05, 0.5).all()
+    hist = pd.read_parquet(work / "results/data/pso/band/S.parquet")
+    assert len(hist) == 4 * 3 and {"iteration", "particle", "m_r", "r_r", "cost", "best_cost"} <= set(hist.columns)
+    assert not list(work.rglob("report.log"))
 
 
 def test_second_run_is_a_noop(work):
@@ -99,7 +112,8 @@ def test_plot_setting_reruns_plots_only(work):
     cfg["plot"]["fontsize"] = 8.0
     write_config(work, cfg)
     try:
-        assert planned(work) == {"all": 1, "plot_regime": 5, "plot_bifurcation": 2}
+        assert planned(work) == {"all": 1, "plot_regime": 5, "plot_bifurcation": 2, "plot_fig09": 1,
+                                 "plot_fig10": 1, "plot_pso_diagnostics": 1}
     finally:
         write_config(work, tiny_config())
 
@@ -110,16 +124,20 @@ def test_physics_change_reruns_every_simulation(work):
     write_config(work, cfg)
     try:
         jobs = planned(work)
-        assert jobs["regime_example"] == 5 and jobs["sweep_curve"] == 4
+        assert jobs["regime_example"] == 5 and jobs["sweep_curve"] == 4 and jobs["pso_run"] == 6
     finally:
         write_config(work, tiny_config())
 
 
-def test_library_change_reruns_what_depends_on_it(work):
-    model = work / "src" / "vivnes" / "model.py"
-    model.write_text(model.read_text() + "\n# an edit\n")  # a content change (mtime alone is not)
-    jobs = planned(work)
-    assert jobs["regime_example"] == 5 and jobs["sweep_curve"] == 4 and jobs["plot_regime"] == 5
+def test_pso_setting_reruns_the_optimisation_only(work):
+    cfg = tiny_config()
+    cfg["pso"]["seed"] = 2
+    write_config(work, cfg)
+    try:
+        jobs = planned(work)
+        assert jobs["pso_run"] == 6 and "sweep_curve" not in jobs and "regime_example" not in jobs
+    finally:
+        write_config(work, tiny_config())
 
 
 def test_invalid_config_is_refused_before_any_job(work, tmp_path):
@@ -135,3 +153,11 @@ def test_invalid_config_is_refused_before_any_job(work, tmp_path):
     assert "values" in r.stdout + r.stderr and "minimum" in r.stdout + r.stderr
     after = {p: p.stat().st_mtime_ns for p in (work / "results").rglob("*") if p.is_file()}
     assert after == before
+
+
+# last: it edits the library copy, after which everything is out of date
+def test_library_change_reruns_what_depends_on_it(work):
+    model = work / "src" / "vivnes" / "model.py"
+    model.write_text(model.read_text() + "\n# an edit\n")  # a content change (mtime alone is not)
+    jobs = planned(work)
+    assert jobs["regime_example"] == 5 and jobs["sweep_curve"] == 4 and jobs["plot_regime"] == 5

@@ -109,3 +109,31 @@ def summary_record(cr: CaseResults, i: int = 0) -> dict:
             v = v if np.isfinite(v) else None
         clean[k] = v
     return clean
+
+
+def example(p: Parameters, thresholds: RegimeThresholds | None = None, **kw) -> tuple[pd.DataFrame, dict]:
+    """One design's full time series (with the baseline's eta as ``eta_LO``) and
+    its :func:`summary_record`."""
+    cr = run_with_baseline([p], thresholds=thresholds, record=True, **kw)
+    df = states_frame(cr.nes.tau, cr.nes.states[0], p.a, p.r_r)
+    df["eta_LO"] = cr.lo.states[0][:, 0]
+    return df, summary_record(cr)
+
+
+def sweep(base: Parameters, U: np.ndarray, thresholds: RegimeThresholds | None = None,
+          log=None, **kw) -> pd.DataFrame:
+    """The design ``base`` at every flow speed of ``U`` [m/s], one row per U
+    (:meth:`CaseResults.table`).  Blown-up points are kept, flagged, and named
+    in ``log`` (a :class:`logging.Logger`); if every point blows up this raises
+    ``RuntimeError``."""
+    cr = run_with_baseline([base.replace(U=float(u)) for u in U], thresholds=thresholds, **kw)
+    table = cr.table()
+    bad = table[table.blew_up | table.lo_blew_up]
+    if log is not None:
+        for _, row in bad.iterrows():
+            log.warning("blow-up at tau=%s: m_r=%g r_r=%g zeta_theta=%g U=%g (baseline blew up: %s)",
+                        row.tau_blowup, row.m_r, row.r_r, row.zeta_theta, row.U, row.lo_blew_up)
+    if len(bad) == len(table):
+        raise RuntimeError(f"every point blew up: m_r={base.m_r:g} r_r={base.r_r:g} "
+                           f"zeta_theta={base.zeta_theta:g}, U in [{min(U):g}, {max(U):g}]")
+    return table

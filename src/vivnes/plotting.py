@@ -18,6 +18,8 @@ import pandas as pd  # noqa: E402
 from .io import atomic_path  # noqa: E402
 
 COLUMN_WIDTH_IN = 3.5  # a journal column
+COST_LABEL = {"total_energy": "cost: mean E [$k D^2$]", "S": "cost: $-S$ [-]",
+              "nes_share": "cost: $-$NES share [%]"}
 
 
 def save_pdf(fig, path: str | os.PathLike) -> None:
@@ -34,41 +36,119 @@ def _style(fontsize: float) -> dict:
             "svg.hashsalt": "vivnes"}
 
 
+def draw_timeseries(axes, ts: pd.DataFrame, info: dict, fontsize: float, legend: bool = True):
+    """Into three stacked axes: eta (baseline behind), theta', NES energy share;
+    the permanent regime shaded."""
+    ax = axes[0]
+    ax.plot(ts.tau, ts.eta_LO, color="0.75", lw=0.4, label="locked NES (LO)")
+    ax.plot(ts.tau, ts.eta, color="C0", lw=0.4, label="NES")
+    ax.set_ylabel(r"$\eta = y/D$ [-]")
+    if legend:
+        ax.legend(loc="lower right", ncol=2, frameon=False, fontsize=fontsize - 1.5)
+    axes[1].plot(ts.tau, ts.theta_dot, color="C1", lw=0.4)
+    axes[1].set_ylabel(r"$\theta'$ [rad per unit $\tau$]")
+    axes[2].plot(ts.tau, ts.nes_share, color="C2", lw=0.4)
+    axes[2].set_ylabel("NES energy [%]")
+    axes[2].set_ylim(0, 100)
+    axes[2].set_xlabel(r"$\tau = \omega t$ [-]")
+    for a in axes:
+        a.axvspan(info["tau_permanent"], ts.tau.iloc[-1], color="0.93", zorder=-1, lw=0)
+
+
+def _design_text(info: dict) -> str:
+    return (f"$m_r$={info['m_r']:.3g}, $r_r$={info['r_r']:.3g}, $\\zeta_\\theta$={info['zeta_theta']:g}, "
+            f"U={info['U']:.4g} m/s ($\\Omega$={info['Omega']:.3f})")
+
+
+def _result_text(info: dict) -> str:
+    return (f"classifier: {info['regime']}; A={info['A']:.3f}, $A_{{LO}}$={info['A_LO']:.3f}, "
+            f"S={info['S']:.2f}")
+
+
 def regime_figure(ts: pd.DataFrame, info: dict, width_in: float = COLUMN_WIDTH_IN,
                   height_in: float = 4.2, fontsize: float = 7.0):
-    """eta(tau) (baseline behind it), theta'(tau) and the NES energy share.
+    """Figs 2-6: eta(tau) (baseline behind it), theta'(tau) and the NES energy share.
 
     ``ts`` has columns tau, eta, theta_dot, nes_share and eta_LO; ``info`` the
     case's parameters and results (m_r, r_r, zeta_theta, U, Omega, regime,
-    expected, A, A_LO, S, tau_permanent, found_at).
+    expected, A, A_LO, S, tau_permanent, found_at, n_scan).
     """
     with plt.rc_context(_style(fontsize)):
         fig, axes = plt.subplots(3, 1, figsize=(width_in, height_in), sharex=True,
                                  constrained_layout=True)
-        ax = axes[0]
-        ax.plot(ts.tau, ts.eta_LO, color="0.75", lw=0.4, label="locked NES (LO)")
-        ax.plot(ts.tau, ts.eta, color="C0", lw=0.4, label="NES")
-        ax.set_ylabel(r"$\eta = y/D$ [-]")
-        ax.legend(loc="lower right", ncol=2, frameon=False, fontsize=fontsize - 1.5)
-        axes[1].plot(ts.tau, ts.theta_dot, color="C1", lw=0.4)
-        axes[1].set_ylabel(r"$\theta'$ [rad per unit $\tau$]")
-        axes[2].plot(ts.tau, ts.nes_share, color="C2", lw=0.4)
-        axes[2].set_ylabel("NES energy [%]")
-        axes[2].set_ylim(0, 100)
-        axes[2].set_xlabel(r"$\tau = \omega t$ [-]")
-        for a in axes:
-            a.axvspan(info["tau_permanent"], ts.tau.iloc[-1], color="0.93", zorder=-1, lw=0)
-        verdict = info["regime"]
-        named = info["expected"]
-        head = (f"$m_r$={info['m_r']:g}, $r_r$={info['r_r']:g}, $\\zeta_\\theta$={info['zeta_theta']:g}, "
-                f"U={info['U']:g} m/s ($\\Omega$={info['Omega']:.3f})")
-        tail = (f"classifier: {verdict}; A={info['A']:.3f}, $A_{{LO}}$={info['A_LO']:.3f}, "
-                f"S={info['S']:.2f}")
-        if verdict != named:
+        draw_timeseries(axes, ts, info, fontsize)
+        tail = _result_text(info)
+        if info["regime"] != info["expected"]:
             found = info.get("found_at") or []
-            tail += (f"\npaper: {named}; found at {len(found)} of {info.get('n_scan', 0)} "
+            tail += (f"\npaper: {info['expected']}; found at {len(found)} of {info.get('n_scan', 0)} "
                      f"scanned U" + ("" if found else " (none)"))
-        axes[0].set_title(head + "\n" + tail, fontsize=fontsize - 0.5)
+        axes[0].set_title(_design_text(info) + "\n" + tail, fontsize=fontsize - 0.5)
+    return fig
+
+
+def optima_figure(series: list[tuple[str, pd.DataFrame, dict]], width_in: float = 7.0,
+                  height_in: float = 4.2, fontsize: float = 7.0):
+    """Fig 9: one column per optimum (label, time series, info), as in Figs 2-6."""
+    with plt.rc_context(_style(fontsize)):
+        fig, axes = plt.subplots(3, len(series), figsize=(width_in, height_in), sharex=True,
+                                 constrained_layout=True, squeeze=False)
+        for k, (label, ts, info) in enumerate(series):
+            draw_timeseries(axes[:, k], ts, info, fontsize, legend=k == 0)
+            axes[0, k].set_title(f"({chr(97 + k)}) {label}\n" + _design_text(info) + "\n"
+                                 + _result_text(info), fontsize=fontsize - 1.5)
+    return fig
+
+
+def landscape_figure(panels: list[dict], width_in: float = 7.0, height_in: float = 4.6,
+                     fontsize: float = 7.0):
+    """The cost landscape per (flow, criterion) panel as a heat map, the swarm's
+    best position over iterations on top, and the grid optimum marked.
+
+    Each panel: flow, criterion, grid (m_r, r_r, cost columns), path (best_m_r,
+    best_r_r per iteration), pso (m_r, r_r).
+    """
+    flows = list(dict.fromkeys(p["flow"] for p in panels))
+    crits = list(dict.fromkeys(p["criterion"] for p in panels))
+    with plt.rc_context(_style(fontsize)):
+        fig, axes = plt.subplots(len(flows), len(crits), figsize=(width_in, height_in),
+                                 constrained_layout=True, squeeze=False)
+        for p in panels:
+            ax = axes[flows.index(p["flow"]), crits.index(p["criterion"])]
+            g = p["grid"]
+            m_r, r_r = np.unique(g.m_r), np.unique(g.r_r)
+            C = g.pivot(index="r_r", columns="m_r", values="cost").to_numpy()
+            C = np.where(np.isfinite(C), C, np.nan)
+            mesh = ax.pcolormesh(m_r, r_r, C, shading="nearest", cmap="viridis", rasterized=True)
+            fig.colorbar(mesh, ax=ax, label=COST_LABEL.get(p["criterion"], "cost"), shrink=0.9)
+            ax.plot(p["path"].best_m_r, p["path"].best_r_r, "-", color="w", lw=0.7,
+                    label="swarm best, by iteration")
+            ax.plot(p["pso"][0], p["pso"][1], "o", mfc="none", mec="r", ms=5, label="PSO optimum")
+            k = int(np.nanargmin(g.cost.to_numpy()))
+            ax.plot(g.m_r.iloc[k], g.r_r.iloc[k], "x", color="m", ms=5, label="grid optimum")
+            ax.set_title(f"{p['criterion']} ({p['flow']})", fontsize=fontsize)
+            ax.set_xlabel("$m_r$ [-]")
+            ax.set_ylabel("$r_r$ [-]")
+        axes[0, 0].legend(frameon=True, fontsize=fontsize - 2, loc="upper right")
+    return fig
+
+
+def convergence_figure(runs: list[dict], width_in: float = 7.0, height_in: float = 2.2,
+                       fontsize: float = 7.0):
+    """Best cost against iteration, one panel per criterion, one line per flow.
+
+    Each run: criterion, flow, history (iteration, best_cost)."""
+    crits = list(dict.fromkeys(r["criterion"] for r in runs))
+    with plt.rc_context(_style(fontsize)):
+        fig, axes = plt.subplots(1, len(crits), figsize=(width_in, height_in),
+                                 constrained_layout=True, squeeze=False)
+        for r in runs:
+            ax = axes[0, crits.index(r["criterion"])]
+            h = r["history"].groupby("iteration").best_cost.first()
+            ax.plot(h.index, h.to_numpy(), drawstyle="steps-post", label=r["flow"])
+            ax.set_title(r["criterion"], fontsize=fontsize)
+            ax.set_xlabel("iteration")
+            ax.set_ylabel("best " + COST_LABEL.get(r["criterion"], "cost"))
+            ax.legend(frameon=False)
     return fig
 
 

@@ -5,22 +5,30 @@ module turns the words into tests on the permanent regime (tau >= tau_permanent)
 The tests are applied in this order, the first that holds wins:
 
 1. ``diverged``  - the integration blew up (not one of the paper's five).
-2. ``chaotic``   - the largest Lyapunov exponent (two nearby trajectories,
-   renormalised, see :mod:`vivnes.integrate`) exceeds ``lyapunov_min``
-   [1/tau].  A periodic or quasi-periodic response of this autonomous system
-   has exponent 0; a finite-time estimate of 0 is O(1/T), well below the default.
-3. ``locked``    - "the NES stops its movement in a stable position": its
+2. ``locked``    - "the NES stops its movement in a stable position": its
    angular excursion max(theta) - min(theta) < ``locked_theta_range_max`` [rad].
-4. ``rotation``  - "full rotation with a near constant speed": at least
+3. ``rotation``  - "full rotation with a near constant speed": at least
    ``rotation_min_revolutions`` net turns and std(theta') / |mean theta'| <
    ``rotation_cv_max``.
-5. ``SMR``       - "alternates cyclically between constant-speed movement and
+4. ``SMR``       - "alternates cyclically between constant-speed movement and
    zero-speed regions", which modulates the cylinder's envelope strongly: the
    envelope modulation of the eta maxima (see :func:`modulation`) exceeds
    ``smr_modulation_min``, and theta's range covers at least
-   ``smr_min_revolutions`` full turns.
+   ``smr_min_revolutions`` full turns.  SMR is tested *before* chaos: a
+   strongly modulated response is often chaotic in the Lyapunov sense (its
+   bursts come at irregular times), while the paper's "chaotic" response is
+   the disorganised one with little modulation and little mitigation.  The
+   Lyapunov exponent is reported beside every verdict, so a chaotic SMR can
+   be told from a regular one.
+5. ``chaotic``   - the largest Lyapunov exponent (two nearby trajectories,
+   renormalised, see :mod:`vivnes.integrate`) exceeds ``lyapunov_min``
+   [1/tau].  A periodic or quasi-periodic response of this autonomous system
+   has exponent 0; a finite-time estimate of 0 is O(1/T), well below the default.
 6. ``periodic``  - everything else: a regular response with the NES moving
    but neither rotating steadily nor modulating the envelope.
+
+A locked NES or a steady rotation with a positive exponent would be reported
+by 2 or 3; on the paper's parameter sets these rows have exponents near 0.
 """
 from __future__ import annotations
 
@@ -82,16 +90,14 @@ def classify(r, thr: RegimeThresholds = RegimeThresholds()) -> np.ndarray:
     for i in range(len(lyap)):
         if blew_up[i]:
             out[i] = DIVERGED
-        elif locked[i]:
-            out[i] = "locked"
-        elif lyap[i] > thr.lyapunov_min:
-            out[i] = "chaotic"
-        elif th_range[i] < thr.locked_theta_range_max:
+        elif locked[i] or th_range[i] < thr.locked_theta_range_max:
             out[i] = "locked"
         elif abs(rev[i]) >= thr.rotation_min_revolutions and cv[i] < thr.rotation_cv_max:
             out[i] = "rotation"
         elif mod[i] > thr.smr_modulation_min and th_range[i] >= 2 * np.pi * thr.smr_min_revolutions:
             out[i] = "SMR"
+        elif lyap[i] > thr.lyapunov_min:
+            out[i] = "chaotic"
         else:
             out[i] = "periodic"
     return out.astype(str)

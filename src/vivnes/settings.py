@@ -37,3 +37,65 @@ def grid(spec: dict) -> np.ndarray:
     if not spec["stop"] > spec["start"]:
         raise ValueError(f"grid: stop ({spec['stop']}) must be greater than start ({spec['start']})")
     return np.linspace(float(spec["start"]), float(spec["stop"]), int(spec["n"]))
+
+
+def flow(spec: dict):
+    """A :class:`vivnes.optimize.Flow` from one entry of ``pso.flows``."""
+    from .optimize import Flow
+
+    spec = dict(spec)
+    if "U" in spec:
+        spec["U"] = tuple(float(u) for u in spec["U"])
+    return Flow(**spec)
+
+
+def swarm_settings(pso: dict, criterion: str) -> dict:
+    """Keyword arguments of :func:`vivnes.optimize.run_pso` for one criterion
+    (the common settings, then that criterion's ``per_criterion`` overrides)."""
+    keys = ("n_particles", "iterations", "c1", "c2", "w", "seed", "bh_strategy")
+    out = {k: pso[k] for k in keys}
+    out.update(pso.get("per_criterion", {}).get(criterion, {}))
+    b = pso["bounds"]
+    out["bounds"] = {"m_r": tuple(b["m_r"]), "r_r": tuple(b["r_r"])}
+    return out
+
+
+def config_problems(config: dict) -> list[str]:
+    """Checks a JSON schema cannot state: ordered bounds and increasing grids.
+
+    Returns one message per problem, each naming the key's path in the YAML.
+    """
+    problems = []
+
+    def grid_ok(path, g):
+        if not g["stop"] > g["start"]:
+            problems.append(f"{path}: stop ({g['stop']}) must be greater than start ({g['start']})")
+
+    grid_ok("regimes.scan_U", config["regimes"]["scan_U"])
+    for fig, sw in config["sweeps"].items():
+        grid_ok(f"sweeps.{fig}.U", sw["U"])
+        if sw["vary"] in sw["fixed"]:
+            problems.append(f"sweeps.{fig}.fixed: must not contain the varied key {sw['vary']!r}")
+        if sw["vary"] == "r_r" and min(sw["values"]) <= 0:
+            problems.append(f"sweeps.{fig}.values: r_r must be > 0")
+    pso = config["pso"]
+    for name, (lo, hi) in pso["bounds"].items():
+        if not lo < hi:
+            problems.append(f"pso.bounds.{name}: low ({lo}) must be below high ({hi})")
+    for name, f in pso["flows"].items():
+        if f["mode"] == "band":
+            if not ("Omega_lo" in f and "Omega_hi" in f and "n" in f):
+                problems.append(f"pso.flows.{name}: a band needs Omega_lo, Omega_hi and n")
+            elif not f["Omega_lo"] < f["Omega_hi"]:
+                problems.append(f"pso.flows.{name}: Omega_lo ({f['Omega_lo']}) must be below "
+                                f"Omega_hi ({f['Omega_hi']})")
+        if f["mode"] == "fixed_U" and not f.get("U"):
+            problems.append(f"pso.flows.{name}: mode fixed_U needs a list U")
+    grid_ok("pso.fig10_U", pso["fig10_U"])
+    run = config["run"]
+    if not run["tau_end"] > run["tau_permanent"]:
+        problems.append(f"run.tau_end ({run['tau_end']}) must be greater than run.tau_permanent "
+                        f"({run['tau_permanent']})")
+    if run["dt"] > run["tau_end"] - run["tau_permanent"]:
+        problems.append("run.dt must not exceed run.tau_end - run.tau_permanent")
+    return problems

@@ -22,3 +22,9 @@ wildcard_constraints:
     fig="fig[0-9]+",
     vary="r_r|m_r|zeta_theta",
     value="[0-9.eE+-]+",
+
+
+def settings_for(criterion):
+    from vivnes.settings import swarm_settings
+
+    return swarm_settings(config["pso"], criterion)

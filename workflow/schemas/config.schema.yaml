@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: vivnes config.yaml (checked before any job runs)
 type: object
 additionalProperties: false
-required: [physics, run, classifier, regimes, sweeps, plot]
+required: [physics, run, classifier, regimes, sweeps, pso, plot]
 $defs:
   pos: {type: number, exclusiveMinimum: 0}
   nonneg: {type: number, minimum: 0}
@@ -14,6 +14,26 @@ $defs:
       start: {$ref: "#/$defs/pos"}
       stop: {$ref: "#/$defs/pos"}
       n: {type: integer, minimum: 2}
+  bound_pair_nonneg:
+    type: array
+    minItems: 2
+    maxItems: 2
+    items: {type: number, minimum: 0}
+  bound_pair_pos:
+    type: array
+    minItems: 2
+    maxItems: 2
+    items: {type: number, exclusiveMinimum: 0}
+  flow:
+    type: object
+    additionalProperties: false
+    required: [mode]
+    properties:
+      mode: {enum: [band, omega1, fixed_U]}
+      Omega_lo: {$ref: "#/$defs/pos"}
+      Omega_hi: {$ref: "#/$defs/pos"}
+      n: {type: integer, minimum: 2}
+      U: {type: array, minItems: 1, items: {$ref: "#/$defs/pos"}}
   regime_case:
     type: object
     additionalProperties: false
@@ -108,6 +128,60 @@ properties:
     properties:
       fig07: {$ref: "#/$defs/sweep"}
       fig08: {$ref: "#/$defs/sweep"}
+  pso:
+    type: object
+    additionalProperties: false
+    required: [zeta_theta, bounds, criteria, n_particles, iterations, c1, c2, w, seed, bh_strategy,
+               per_criterion, flows, landscape, fig10_U]
+    properties:
+      zeta_theta: {$ref: "#/$defs/nonneg"}
+      bounds:
+        type: object
+        additionalProperties: false
+        required: [m_r, r_r]
+        properties:
+          m_r: {$ref: "#/$defs/bound_pair_nonneg"}
+          r_r: {$ref: "#/$defs/bound_pair_pos"}
+      criteria:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [total_energy, S, nes_share]}
+      n_particles: {type: integer, minimum: 1}
+      iterations: {type: integer, minimum: 1}
+      c1: {$ref: "#/$defs/nonneg"}
+      c2: {$ref: "#/$defs/nonneg"}
+      w: {$ref: "#/$defs/nonneg"}
+      seed: {type: integer, minimum: 0}
+      bh_strategy: {enum: [nearest, periodic, reflective, random, shrink, intermediate]}
+      per_criterion:
+        type: object
+        additionalProperties: false
+        patternProperties:
+          "^(total_energy|S|nes_share)$":
+            type: object
+            additionalProperties: false
+            properties:
+              n_particles: {type: integer, minimum: 1}
+              iterations: {type: integer, minimum: 1}
+              c1: {$ref: "#/$defs/nonneg"}
+              c2: {$ref: "#/$defs/nonneg"}
+              w: {$ref: "#/$defs/nonneg"}
+              seed: {type: integer, minimum: 0}
+      flows:
+        type: object
+        additionalProperties: false
+        required: [band, omega1]
+        patternProperties:
+          "^[A-Za-z0-9_]+$": {$ref: "#/$defs/flow"}
+      landscape:
+        type: object
+        additionalProperties: false
+        required: [n_m_r, n_r_r]
+        properties:
+          n_m_r: {type: integer, minimum: 2}
+          n_r_r: {type: integer, minimum: 2}
+      fig10_U: {$ref: "#/$defs/grid"}
   plot:
     type: object
     additionalProperties: false

@@ -1,6 +1,8 @@
 """Figs 2-6 data: full time series of one regime example, and where its named regime occurs."""
+import numpy as np
+
 from vivnes import settings
-from vivnes.cases import run_with_baseline, states_frame, summary_record
+from vivnes.cases import example, run_with_baseline
 from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
 
@@ -13,15 +15,13 @@ log.info("regime example %s: %s", sm.wildcards.fig, describe(case=case, physics=
 opts = settings.simulate_options(P.run)
 thr = settings.thresholds(P.classifier)
 p = settings.parameters(P.physics, P.run, **case)
-cr = run_with_baseline([p], thresholds=thr, record=True, **opts)
+df, info = example(p, thr, **opts)
 scan_U = settings.grid(P.scan_U)
 scan = run_with_baseline([p.replace(U=float(u)) for u in scan_U], thresholds=thr, **opts)
 found = [float(u) for u, reg in zip(scan_U, scan.regime) if reg == expected]
-info = summary_record(cr)
+names, counts = np.unique(scan.regime, return_counts=True)
 info.update(expected=expected, found_at=found, n_scan=len(scan_U),
-            scan_regimes={str(k): int(v) for k, v in zip(*__import__("numpy").unique(scan.regime, return_counts=True))})
-df = states_frame(cr.nes.tau, cr.nes.states[0], p.a, p.r_r)
-df["eta_LO"] = cr.lo.states[0][:, 0]
+            scan_regimes={str(k): int(v) for k, v in zip(names, counts)})
 write_parquet(df, sm.output[0], metadata=info)
 log.info("regime %s (paper: %s); found at %d of %d scanned U", info["regime"], expected,
          len(found), len(scan_U))

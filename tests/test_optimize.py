@@ -1,0 +1,96 @@
+"""PSO of (m_r, r_r): cost functions, determinism, bounds, reported optimum."""
+import os
+
+import numpy as np
+import pytest
+
+from vivnes import Parameters
+from vivnes.metrics import summarize
+from vivnes.optimize import (Flow, Objective, cost_nes_share, cost_S, cost_total_energy,
+                             landscape, run_pso)
+
+SHORT = Parameters(tau_end=120.0, tau_permanent=60.0)
+BOUNDS = {"m_r": (0.01, 0.3), "r_r": (0.05, 0.5)}
+SWARM = dict(n_particles=6, iterations=4, c1=0.5, c2=0.3, w=0.9, seed=7, bounds=BOUNDS)
+
+
+def constructed(a_eta, a_theta_dot, m_r=0.25, r_r=0.1):
+    """eta = a sin(tau), theta = a_theta_dot * tau (steady rotation)."""
+    p = Parameters(m_r=m_r, r_r=r_r)
+    tau = np.arange(20001) * 0.1
+    th = a_theta_dot * tau
+    states = np.column_stack([a_eta * np.sin(tau), a_eta * np.cos(tau), th,
+                              np.full_like(tau, a_theta_dot), 0 * tau, 0 * tau])
+    return p, summarize(tau, states, p)
+
+
+def test_cost_functions_against_hand_computed_values():
+    # band of two points: eta amplitudes 0.2 and 0.4, NES still (theta' = 0)
+    (p, s1), (_, s2) = constructed(0.2, 0.0), constructed(0.4, 0.0)
+    a = p.a
+    # E_LO = (1-a) eta'^2/2 + eta^2/2 averages to (1-a) A^2/4 + A^2/4; E_NES = a eta'^2/2 -> a A^2/4
+    E = lambda A: (1 - a) * A ** 2 / 4 + A ** 2 / 4 + a * A ** 2 / 4  # noqa: E731
+    E_band = np.array([[s1["E"], s2["E"]]])
+    assert cost_total_energy(E_band)[0] == pytest.approx((E(0.2) + E(0.4)) / 2, rel=1e-3)
+    # S over the band: 1 - mean(A) / mean(A_LO), A = sqrt(2) std = amplitude
+    assert cost_S(np.array([[s1["A"], s2["A"]]]), np.array([[0.5, 0.7]]))[0] == \
+        pytest.approx(-(1 - 0.3 / 0.6), rel=1e-3)
+    # NES share with the NES still: E_NES / E = a eta'^2 / (eta'^2 + eta^2) -> mean a/2 ... in %
+    share = np.array([[s1["nes_share"], s2["nes_share"]]])
+    assert cost_nes_share(share)[0] == pytest.approx(-100 * a / 2, rel=1e-3)
+    # with the NES spinning fast its share grows: the cost must move
+    _, s3 = constructed(0.2, 2.0)
+    assert cost_nes_share(np.array([[s3["nes_share"]]]))[0] < cost_nes_share(share)[0]
+
+
+def test_flow_band_speeds_follow_each_design_resonance():
+    f = Flow("band", 0.9, 1.1, 3)
+    for m_r in (0.01, 0.3):
+        p = [SHORT.replace(m_r=m_r, U=float(u)) for u in f.speeds(SHORT, m_r)]
+        assert [q.Omega for q in p] == pytest.approx([0.9, 1.0, 1.1])
+    assert Flow("omega1").n_flow == 1 and Flow("fixed_U", U=(1.2, 1.3)).n_flow == 2
+
+
+def test_swarm_is_deterministic_bounded_and_honest(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    obj = Objective(SHORT, 0.1, Flow("band", 0.9, 1.2, 3))
+    a = run_pso(obj, "S", **SWARM)
+    b = run_pso(Objective(SHORT, 0.1, Flow("band", 0.9, 1.2, 3)), "S", **SWARM)
+    assert (a.best_m_r, a.best_r_r, a.best_cost) == (b.best_m_r, b.best_r_r, b.best_cost)
+    assert a.history.equals(b.history)
+    h = a.history
+    assert h.m_r.between(*BOUNDS["m_r"]).all() and h.r_r.between(*BOUNDS["r_r"]).all()
+    assert len(h) == SWARM["n_particles"] * SWARM["iterations"]
+    fresh = Objective(SHORT, 0.1, Flow("band", 0.9, 1.2, 3)).cost("S", np.array([[a.best_m_r, a.best_r_r]]))
+    assert fresh[0] == a.best_cost
+    assert a.best_cost == h.cost.min() == h.best_cost.iloc[-1]
+    assert not (tmp_path / "report.log").exists()
+    # a different seed explores differently
+    c = run_pso(Objective(SHORT, 0.1, Flow("band", 0.9, 1.2, 3)), "S", **{**SWARM, "seed": 8})
+    assert not c.history.m_r.equals(a.history.m_r)
+
+
+def test_swarm_leaves_numpy_global_state_alone():
+    np.random.seed(123)
+    expected = np.random.random()
+    np.random.seed(123)
+    run_pso(Objective(SHORT, 0.1, Flow("omega1")), "nes_share", **SWARM)
+    assert np.random.random() == expected
+
+
+def test_landscape_equals_pointwise_evaluation():
+    obj = Objective(SHORT, 0.1, Flow("band", 0.9, 1.2, 3))
+    grid = landscape(obj, np.array([0.05, 0.2]), np.array([0.05, 0.3, 0.5]))
+    assert len(grid) == 6
+    one = Objective(SHORT, 0.1, Flow("band", 0.9, 1.2, 3)).evaluate(0.2, 0.3).iloc[0]
+    row = grid[(grid.m_r == 0.2) & (grid.r_r == 0.3)].iloc[0]
+    for c in ("A", "A_LO", "S", "E", "nes_share", "cost_S"):
+        assert row[c] == one[c]
+    # the baselines were integrated once per (m_r, U): 2 m_r x 3 Omega
+    assert obj.n_integrated == 6 * 3 + 2 * 3
+
+
+def test_bounds_must_be_ordered():
+    with pytest.raises(ValueError, match="ordered"):
+        run_pso(Objective(SHORT, 0.1, Flow("omega1")), "S",
+                **{**SWARM, "bounds": {"m_r": (0.3, 0.01), "r_r": (0.05, 0.5)}})

@@ -1,0 +1,162 @@
+# Sec. 4.3: PSO of (m_r, r_r) for the three criteria, under each flow reading; Figs 9-10,
+# the optima table, the landscape check and the convergence plot.
+PSO = config["pso"]
+PSO_FLOWS = list(PSO["flows"])
+PSO_OUTPUTS = [
+    "results/fig09.pdf",
+    "results/fig10.pdf",
+    "results/fig_pso_landscape.pdf",
+    "results/fig_pso_convergence.pdf",
+    "results/tables/pso_optima.csv",
+    "results/tables/pso_optima.md",
+]
+
+
+rule pso_run:
+    """One swarm: one criterion under one flow reading."""
+    input:
+        lib=LIB,
+        kernels="results/logs/compile_kernels.done",
+    output:
+        "results/data/pso/{flow}/{criterion}.parquet",
+    wildcard_constraints:
+        criterion="total_energy|S|nes_share",
+    params:
+        physics=config["physics"],
+        run=config["run"],
+        zeta_theta=PSO["zeta_theta"],
+        flow=lambda w: PSO["flows"][w.flow],
+        swarm=lambda w: settings_for(w.criterion),
+    log:
+        "results/logs/pso_run/{flow}/{criterion}.log",
+    script:
+        "../scripts/pso_run.py"
+
+
+rule pso_landscape:
+    """Every criterion's cost on a dense (m_r, r_r) grid, in one batched call."""
+    input:
+        lib=LIB,
+        kernels="results/logs/compile_kernels.done",
+    output:
+        "results/data/pso/{flow}/landscape.parquet",
+    params:
+        physics=config["physics"],
+        run=config["run"],
+        zeta_theta=PSO["zeta_theta"],
+        flow=lambda w: PSO["flows"][w.flow],
+        bounds=PSO["bounds"],
+        landscape=PSO["landscape"],
+    log:
+        "results/logs/pso_landscape/{flow}.log",
+    script:
+        "../scripts/pso_landscape.py"
+
+
+rule pso_optima:
+    """The optima table: a fresh evaluation of each optimum, its regime at Omega = 1,
+    and PSO's best cost beside the grid's."""
+    input:
+        runs=expand("results/data/pso/{flow}/{criterion}.parquet", flow=PSO_FLOWS,
+                    criterion=PSO["criteria"]),
+        landscapes=expand("results/data/pso/{flow}/landscape.parquet", flow=PSO_FLOWS),
+        lib=LIB,
+    output:
+        csv="results/tables/pso_optima.csv",
+        md="results/tables/pso_optima.md",
+    params:
+        physics=config["physics"],
+        run=config["run"],
+        classifier=config["classifier"],
+        zeta_theta=PSO["zeta_theta"],
+        flows=PSO["flows"],
+    log:
+        "results/logs/pso_optima.log",
+    script:
+        "../scripts/pso_optima.py"
+
+
+rule optimum_timeseries:
+    """Fig 9 data: the band optimum of one criterion at Omega = 1, full time series."""
+    input:
+        optima="results/tables/pso_optima.csv",
+        lib=LIB,
+    output:
+        "results/data/pso/band/{criterion}_timeseries.parquet",
+    params:
+        physics=config["physics"],
+        run=config["run"],
+        classifier=config["classifier"],
+        zeta_theta=PSO["zeta_theta"],
+    log:
+        "results/logs/optimum_timeseries/{criterion}.log",
+    script:
+        "../scripts/optimum_timeseries.py"
+
+
+rule optimum_curve:
+    """Fig 10 data: the band optimum of one criterion over the U grid."""
+    input:
+        optima="results/tables/pso_optima.csv",
+        lib=LIB,
+    output:
+        "results/data/sweeps/fig10/{criterion}.parquet",
+    params:
+        physics=config["physics"],
+        run=config["run"],
+        classifier=config["classifier"],
+        zeta_theta=PSO["zeta_theta"],
+        U=PSO["fig10_U"],
+    log:
+        "results/logs/optimum_curve/{criterion}.log",
+    script:
+        "../scripts/optimum_curve.py"
+
+
+rule plot_fig09:
+    input:
+        series=expand("results/data/pso/band/{criterion}_timeseries.parquet",
+                      criterion=PSO["criteria"]),
+        lib=LIB,
+    output:
+        "results/fig09.pdf",
+    params:
+        plot=config["plot"],
+    log:
+        "results/logs/plot_fig09.log",
+    script:
+        "../scripts/plot_fig09.py"
+
+
+rule plot_fig10:
+    input:
+        curves=expand("results/data/sweeps/fig10/{criterion}.parquet", criterion=PSO["criteria"]),
+        lib=LIB,
+    output:
+        "results/fig10.pdf",
+    params:
+        plot=config["plot"],
+    log:
+        "results/logs/plot_fig10.log",
+    script:
+        "../scripts/plot_fig10.py"
+
+
+rule plot_pso_diagnostics:
+    """The cost landscapes with the swarm's path, and the convergence of the best cost."""
+    input:
+        runs=expand("results/data/pso/{flow}/{criterion}.parquet", flow=PSO_FLOWS,
+                    criterion=PSO["criteria"]),
+        landscapes=expand("results/data/pso/{flow}/landscape.parquet", flow=PSO_FLOWS),
+        lib=LIB,
+    output:
+        landscape="results/fig_pso_landscape.pdf",
+        convergence="results/fig_pso_convergence.pdf",
+    params:
+        plot=config["plot"],
+        flows=PSO_FLOWS,
+        criteria=PSO["criteria"],
+    log:
+        "results/logs/plot_pso_diagnostics.log",
+    script:
+        "../scripts/plot_pso_diagnostics.py"
