@@ -2,12 +2,16 @@
 #   snakemake -j2 all            everything
 #   snakemake results/fig07.pdf  one figure
 from snakemake.utils import validate
+from vivnes.settings import config_problems, yaml_problem
+
+if yaml_problem("config.yaml"):  # Snakemake's own message would not say where
+    raise ValueError(yaml_problem("config.yaml"))
+
 
 configfile: "config.yaml"
 
 
 validate(config, "workflow/schemas/config.schema.yaml")
-from vivnes.settings import config_problems
 
 if config_problems(config):
     raise ValueError("invalid config.yaml:\n  " + "\n  ".join(config_problems(config)))

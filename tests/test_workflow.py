@@ -1,70 +1,18 @@
 """The Snakemake workflow end to end on a tiny configuration, in a temporary directory."""
-import re
-import shutil
-import subprocess
-import sys
-from pathlib import Path
-
+"""The Snakemake workflow end to end on a tiny configuration, in a temporary directory."""
 import pandas as pd
 import pytest
-import yaml
 
-REPO = Path(__file__).resolve().parents[1]
-
-
-def tiny_config():
-    cfg = yaml.safe_load((REPO / "config.yaml").read_text())
-    cfg["run"].update(tau_end=60.0, tau_permanent=30.0)
-    cfg["regimes"]["scan_U"] = {"start": 1.2, "stop": 1.6, "n": 4}
-    for sw in cfg["sweeps"].values():
-        sw["values"] = sw["values"][:2]
-        sw["U"] = {"start": 1.2, "stop": 1.6, "n": 6}
-    pso = cfg["pso"]
-    pso.update(n_particles=4, iterations=3, landscape={"n_m_r": 3, "n_r_r": 3},
-               fig10_U={"start": 1.2, "stop": 1.6, "n": 4})
-    pso["flows"]["band"]["n"] = 3
-    return cfg
+from wfhelp import copy_workflow, planned, smk, tiny_config, write_config
 
 
 @pytest.fixture(scope="module")
 def work(tmp_path_factory):
-    """A copy of the workflow (Snakefile, workflow/, the library's source as the
-    declared inputs) and a tiny config, run once."""
-    d = tmp_path_factory.mktemp("wf")
-    shutil.copy(REPO / "Snakefile", d)
-    shutil.copytree(REPO / "workflow", d / "workflow")
-    shutil.copytree(REPO / "src" / "vivnes", d / "src" / "vivnes",
-                    ignore=shutil.ignore_patterns("__pycache__"))
-    write_config(d, tiny_config())
+    """A copy of the workflow and a tiny config, run once."""
+    d = copy_workflow(tmp_path_factory.mktemp("wf"))
     r = smk(d, "all")
     assert r.returncode == 0, r.stdout + r.stderr
     return d
-
-
-def write_config(d, cfg):
-    (d / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
-
-
-def smk(d, *args):
-    return subprocess.run([sys.executable, "-m", "snakemake", "-j2", "--directory", str(d),
-                           "--snakefile", str(d / "Snakefile"), *args],
-                          capture_output=True, text=True)
-
-
-def planned(d, *args):
-    """{rule: count} of the jobs a dry run would execute."""
-    r = smk(d, "-n", "all", *args)
-    assert r.returncode == 0, r.stdout + r.stderr
-    jobs = {}
-    m = re.search(r"Job stats:\n(.*?)\n\n", r.stdout + "\n\n", re.S)
-    if m is None:
-        assert "Nothing to be done" in r.stdout, r.stdout
-        return jobs
-    for line in m.group(1).splitlines()[2:]:
-        name, count = line.split()
-        if name != "total":
-            jobs[name] = int(count)
-    return jobs
 
 
 def test_outputs_exist_and_follow_the_contract(work):
@@ -97,47 +45,36 @@ def test_second_run_is_a_noop(work):
     assert planned(work) == {}
 
 
-def test_one_curve_value_reruns_that_curve_and_its_figure(work):
+def planned_after(work, edit):
+    """The jobs a dry run plans after ``edit(cfg)`` of the tiny config (then restored)."""
     cfg = tiny_config()
-    cfg["sweeps"]["fig07"]["values"][1] = 0.15
+    edit(cfg)
     write_config(work, cfg)
     try:
-        assert planned(work) == {"all": 1, "sweep_curve": 1, "plot_bifurcation": 1}
+        return planned(work)
     finally:
         write_config(work, tiny_config())
+
+
+def test_one_curve_value_reruns_that_curve_and_its_figure(work):
+    jobs = planned_after(work, lambda c: c["sweeps"]["fig07"]["values"].__setitem__(1, 0.15))
+    assert jobs == {"all": 1, "sweep_curve": 1, "plot_bifurcation": 1}
 
 
 def test_plot_setting_reruns_plots_only(work):
-    cfg = tiny_config()
-    cfg["plot"]["fontsize"] = 8.0
-    write_config(work, cfg)
-    try:
-        assert planned(work) == {"all": 1, "plot_regime": 5, "plot_bifurcation": 2, "plot_fig09": 1,
-                                 "plot_fig10": 1, "plot_pso_diagnostics": 1}
-    finally:
-        write_config(work, tiny_config())
+    jobs = planned_after(work, lambda c: c["plot"].update(fontsize=8.0))
+    assert jobs == {"all": 1, "plot_regime": 5, "plot_bifurcation": 2, "plot_fig09": 1,
+                    "plot_fig10": 1, "plot_pso_diagnostics": 1}
 
 
 def test_physics_change_reruns_every_simulation(work):
-    cfg = tiny_config()
-    cfg["physics"]["D"] = 0.031
-    write_config(work, cfg)
-    try:
-        jobs = planned(work)
-        assert jobs["regime_example"] == 5 and jobs["sweep_curve"] == 4 and jobs["pso_run"] == 6
-    finally:
-        write_config(work, tiny_config())
+    jobs = planned_after(work, lambda c: c["physics"].update(D=0.031))
+    assert jobs["regime_example"] == 5 and jobs["sweep_curve"] == 4 and jobs["pso_run"] == 6
 
 
 def test_pso_setting_reruns_the_optimisation_only(work):
-    cfg = tiny_config()
-    cfg["pso"]["seed"] = 2
-    write_config(work, cfg)
-    try:
-        jobs = planned(work)
-        assert jobs["pso_run"] == 6 and "sweep_curve" not in jobs and "regime_example" not in jobs
-    finally:
-        write_config(work, tiny_config())
+    jobs = planned_after(work, lambda c: c["pso"].update(seed=2))
+    assert jobs["pso_run"] == 6 and "sweep_curve" not in jobs and "regime_example" not in jobs
 
 
 def test_invalid_config_is_refused_before_any_job(work, tmp_path):

@@ -134,6 +134,9 @@ def sweep(base: Parameters, U: np.ndarray, thresholds: RegimeThresholds | None =
             log.warning("blow-up at tau=%s: m_r=%g r_r=%g zeta_theta=%g U=%g (baseline blew up: %s)",
                         row.tau_blowup, row.m_r, row.r_r, row.zeta_theta, row.U, row.lo_blew_up)
     if len(bad) == len(table):
-        raise RuntimeError(f"every point blew up: m_r={base.m_r:g} r_r={base.r_r:g} "
-                           f"zeta_theta={base.zeta_theta:g}, U in [{min(U):g}, {max(U):g}]")
+        msg = (f"every point blew up: m_r={base.m_r:g} r_r={base.r_r:g} "
+               f"zeta_theta={base.zeta_theta:g}, U in [{min(U):g}, {max(U):g}]")
+        if log is not None:
+            log.error("%s", msg)
+        raise RuntimeError(msg)
     return table

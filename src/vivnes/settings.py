@@ -99,3 +99,28 @@ def config_problems(config: dict) -> list[str]:
     if run["dt"] > run["tau_end"] - run["tau_permanent"]:
         problems.append("run.dt must not exceed run.tau_end - run.tau_permanent")
     return problems
+
+
+def sweep(physics: dict, run: dict, classifier: dict, design: dict, U_spec: dict, log=None):
+    """:func:`vivnes.cases.sweep` of ``design`` over the grid ``U_spec``, from config sections."""
+    from .cases import sweep as _sweep
+
+    U = grid(U_spec)
+    base = parameters(physics, run, **design, U=float(U[0]))
+    return _sweep(base, U, thresholds(classifier), log=log, **simulate_options(run))
+
+
+def yaml_problem(path: str) -> str | None:
+    """A YAML syntax error in the file ``path`` as one message with its line, or None."""
+    import yaml
+
+    try:
+        with open(path) as f:
+            yaml.safe_load(f)
+    except FileNotFoundError:
+        return None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "unknown line"
+        return f"{path}: YAML syntax error at {where}: {getattr(exc, 'problem', exc)}"
+    return None

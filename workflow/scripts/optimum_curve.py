@@ -2,7 +2,6 @@
 import pandas as pd
 
 from vivnes import settings
-from vivnes.cases import sweep
 from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
 
@@ -13,12 +12,7 @@ crit = sm.wildcards.criterion
 opt = pd.read_csv(sm.input.optima).set_index(["criterion", "flow"]).loc[(crit, "band")]
 design = {"m_r": float(opt.m_r), "r_r": float(opt.r_r), "zeta_theta": P.zeta_theta}
 log.info("optimum curve %s: %s", crit, describe(design=design, U=P.U))
-U = settings.grid(P.U)
-base = settings.parameters(P.physics, P.run, **design, U=float(U[0]))
-try:
-    table = sweep(base, U, settings.thresholds(P.classifier), log=log, **settings.simulate_options(P.run))
-except RuntimeError as exc:
-    log.error("%s", exc)
-    raise SystemExit(1)
+table = settings.sweep(P.physics, P.run, P.classifier, design, P.U, log=log)
 table.insert(0, "criterion", crit)
 write_parquet(table, sm.output[0], metadata={"criterion": crit, "design": design, "U": P.U})
+log.info("%d points, %d blown up", len(table), int(table.blew_up.sum()))

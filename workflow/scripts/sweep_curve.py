@@ -1,6 +1,5 @@
 """Figs 7-8 data: one bifurcation curve (every U of the grid) with its locked baseline."""
 from vivnes import settings
-from vivnes.cases import sweep
 from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
 
@@ -9,12 +8,6 @@ log = job_logger(sm.log[0])
 P = sm.params
 design = {**P.fixed, **P.design}
 log.info("sweep curve %s: %s", sm.output[0], describe(design=design, U=P.U, physics=P.physics, run=P.run))
-U = settings.grid(P.U)
-base = settings.parameters(P.physics, P.run, **design, U=float(U[0]))
-try:
-    table = sweep(base, U, settings.thresholds(P.classifier), log=log, **settings.simulate_options(P.run))
-except RuntimeError as exc:
-    log.error("%s", exc)
-    raise SystemExit(1)
+table = settings.sweep(P.physics, P.run, P.classifier, design, P.U, log=log)
 write_parquet(table, sm.output[0], metadata={"design": design, "U": P.U})
 log.info("%d points, %d blown up", len(table), int(table.blew_up.sum()))

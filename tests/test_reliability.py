@@ -1,0 +1,120 @@
+"""Reliability: bad configs refused before any work, interruption-safe outputs,
+byte-identical rebuilds, numerical failures as data."""
+import os
+import signal
+import subprocess
+import time
+
+import pandas as pd
+import pyarrow.parquet as pq
+import pytest
+from wfhelp import copy_workflow, outputs, smk, smk_cmd, tiny_config, write_config
+
+
+def edited(edit):
+    cfg = tiny_config()
+    edit(cfg)
+    return cfg
+
+
+BAD_CONFIGS = [
+    ("negative r_r in the Fig 7 set",
+     edited(lambda c: c["sweeps"]["fig07"]["values"].__setitem__(0, -0.05)),
+     ["sweeps", "fig07", "values", "minimum"]),
+    ("unknown top-level key", edited(lambda c: c.update(sweeep={})), ["sweeep", "not allowed"]),
+    ("string for tau_end", edited(lambda c: c["run"].update(tau_end="long")),
+     ["run", "tau_end", "number"]),
+    ("empty U grid", edited(lambda c: c["sweeps"]["fig08"].update(U={})),
+     ["sweeps", "fig08", "U", "required"]),
+    ("PSO bounds reversed", edited(lambda c: c["pso"]["bounds"].update(m_r=[0.3, 0.01])),
+     ["pso.bounds.m_r", "below"]),
+]
+
+
+@pytest.mark.parametrize("name, cfg, words", BAD_CONFIGS, ids=[b[0] for b in BAD_CONFIGS])
+def test_bad_config_is_refused_with_the_key_named(tmp_path, name, cfg, words):
+    d = copy_workflow(tmp_path, cfg)
+    r = smk(d, "-n", "all")
+    text = r.stdout + r.stderr
+    assert r.returncode != 0
+    for w in words:
+        assert w in text, (w, text[-2000:])
+    assert not (d / "results").exists()
+
+
+def test_yaml_syntax_error_names_the_line(tmp_path):
+    d = copy_workflow(tmp_path)
+    lines = (d / "config.yaml").read_text().splitlines()
+    lines[3] = "\t" + lines[3].strip()  # line 4: a tab, which YAML forbids as indentation
+    (d / "config.yaml").write_text("\n".join(lines) + "\n")
+    r = smk(d, "-n", "all")
+    assert r.returncode != 0 and "YAML syntax error at line 4" in r.stdout + r.stderr
+    assert not (d / "results").exists()
+
+
+def test_bad_config_leaves_earlier_results_alone(tmp_path):
+    d = copy_workflow(tmp_path)
+    assert smk(d, "results/fig02.pdf").returncode == 0
+    before = outputs(d)
+    write_config(d, BAD_CONFIGS[0][1])
+    assert smk(d, "all").returncode != 0
+    assert outputs(d) == before
+
+
+def test_interrupted_run_resumes_to_identical_bytes(tmp_path):
+    (tmp_path / "ref").mkdir()
+    (tmp_path / "cut").mkdir()
+    ref, cut = copy_workflow(tmp_path / "ref"), copy_workflow(tmp_path / "cut")
+    r = smk(ref, "all")
+    assert r.returncode == 0, r.stderr
+    proc = subprocess.Popen(smk_cmd(cut, "all"), stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.time() + 120
+    while time.time() < deadline and proc.poll() is None:
+        if len(list((cut / "results" / "data").rglob("*.parquet"))) >= 4:
+            break
+        time.sleep(0.05)
+    assert proc.poll() is None, "the run finished before it could be interrupted"
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    # nothing that looks complete is broken: every visible Parquet reads
+    for p in (cut / "results").rglob("*.parquet"):
+        if not p.name.startswith("."):
+            pq.read_table(p)
+    assert smk(cut, "--unlock").returncode == 0
+    r = smk(cut, "all", "--rerun-incomplete")
+    assert r.returncode == 0, r.stderr
+    assert outputs(cut) == outputs(ref)
+
+
+def test_two_clean_runs_are_byte_identical(tmp_path):
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    a, b = copy_workflow(tmp_path / "a"), copy_workflow(tmp_path / "b")
+    targets = ["results/fig07.pdf", "results/fig02.pdf"]
+    assert smk(a, *targets).returncode == 0 and smk(b, *targets).returncode == 0
+    assert outputs(a) == outputs(b) and len(outputs(a)) >= 5
+
+
+def test_divergent_point_is_flagged_and_left_off(tmp_path):
+    # RK4 at dtau = 0.1 is unstable once Omega dtau exceeds ~2.8: U = 50 m/s is such a point
+    cfg = edited(lambda c: c["sweeps"]["fig07"].update(values=[0.05], U={"start": 1.2, "stop": 50.0, "n": 4}))
+    d = copy_workflow(tmp_path, cfg)
+    r = smk(d, "results/fig07.pdf")
+    assert r.returncode == 0, r.stderr
+    curve = pd.read_parquet(d / "results/data/sweeps/fig07/r_r=0.05.parquet")
+    assert curve.blew_up.tolist() == [False, False, False, True]
+    assert curve.tau_blowup.iloc[3] > 0 and curve.A.iloc[:3].notna().all()
+    log = (d / "results/logs/sweep_curve/fig07/r_r=0.05.log").read_text()
+    assert "blow-up" in log and "U=50" in log
+    assert (d / "results/fig07.pdf").read_bytes().startswith(b"%PDF")
+
+
+def test_curve_whose_points_all_fail_exits_non_zero(tmp_path):
+    cfg = edited(lambda c: c["sweeps"]["fig07"].update(values=[0.05], U={"start": 45.0, "stop": 50.0, "n": 2}))
+    d = copy_workflow(tmp_path, cfg)
+    r = smk(d, "results/fig07.pdf")
+    assert r.returncode != 0
+    log = (d / "results/logs/sweep_curve/fig07/r_r=0.05.log").read_text()
+    assert "every point blew up" in log and "r_r=0.05" in log
+    assert not (d / "results/data/sweeps/fig07/r_r=0.05.parquet").exists()

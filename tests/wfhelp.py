@@ -1,0 +1,71 @@
+"""Helpers for the workflow tests: a copy of the workflow, a tiny config, Snakemake runs."""
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def tiny_config():
+    cfg = yaml.safe_load((REPO / "config.yaml").read_text())
+    cfg["run"].update(tau_end=60.0, tau_permanent=30.0)
+    cfg["regimes"]["scan_U"] = {"start": 1.2, "stop": 1.6, "n": 4}
+    for sw in cfg["sweeps"].values():
+        sw["values"] = sw["values"][:2]
+        sw["U"] = {"start": 1.2, "stop": 1.6, "n": 6}
+    pso = cfg["pso"]
+    pso.update(n_particles=4, iterations=3, landscape={"n_m_r": 3, "n_r_r": 3},
+               fig10_U={"start": 1.2, "stop": 1.6, "n": 4})
+    pso["flows"]["band"]["n"] = 3
+    return cfg
+
+
+def copy_workflow(d: Path, cfg: dict | None = None) -> Path:
+    """Snakefile, workflow/ and the library's source (the declared inputs) in ``d``,
+    with ``cfg`` (default: the tiny config) as its config.yaml."""
+    shutil.copy(REPO / "Snakefile", d)
+    shutil.copytree(REPO / "workflow", d / "workflow")
+    shutil.copytree(REPO / "src" / "vivnes", d / "src" / "vivnes",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    write_config(d, cfg or tiny_config())
+    return d
+
+
+def write_config(d, cfg):
+    (d / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+
+
+def smk_cmd(d, *args):
+    return [sys.executable, "-m", "snakemake", "-j2", "--directory", str(d),
+            "--snakefile", str(d / "Snakefile"), *args]
+
+
+def smk(d, *args):
+    return subprocess.run(smk_cmd(d, *args), capture_output=True, text=True)
+
+
+def planned(d, *args):
+    """{rule: count} of the jobs a dry run of ``all`` would execute."""
+    r = smk(d, "-n", "all", *args)
+    assert r.returncode == 0, r.stdout + r.stderr
+    jobs = {}
+    m = re.search(r"Job stats:\n(.*?)\n\n", r.stdout + "\n\n", re.S)
+    if m is None:
+        assert "Nothing to be done" in r.stdout, r.stdout
+        return jobs
+    for line in m.group(1).splitlines()[2:]:
+        name, count = line.split()
+        if name != "total":
+            jobs[name] = int(count)
+    return jobs
+
+
+def outputs(d: Path) -> dict[str, bytes]:
+    """Every final output (Parquet, CSV, Markdown, PDF) under results/, by relative path."""
+    res = d / "results"
+    return {str(p.relative_to(res)): p.read_bytes() for p in sorted(res.rglob("*"))
+            if p.suffix in (".parquet", ".csv", ".md", ".pdf") and not p.name.startswith(".")}
