@@ -92,6 +92,18 @@ def test_invalid_config_is_refused_before_any_job(work, tmp_path):
     assert after == before
 
 
+def test_plotting_code_change_reruns_plots_only(work):
+    plotting = work / "src" / "vivnes" / "plotting.py"
+    original = plotting.read_text()
+    plotting.write_text(original + "\n# an edit\n")
+    try:
+        jobs = planned(work)
+    finally:
+        plotting.write_text(original)
+    assert jobs == {"all": 1, "plot_regime": 5, "plot_bifurcation": 2, "plot_fig09": 1,
+                    "plot_fig10": 1, "plot_pso_diagnostics": 1}
+
+
 # last: it edits the library copy, after which everything is out of date
 def test_library_change_reruns_what_depends_on_it(work):
     model = work / "src" / "vivnes" / "model.py"

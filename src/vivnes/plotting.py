@@ -181,5 +181,5 @@ def bifurcation_figure(curves: list[tuple[str, pd.DataFrame]], title: str,
         ax.set_ylabel(r"maxima of $\eta$; A [-]")
         ax.set_title(title, fontsize=fontsize)
         ax.set_ylim(bottom=0)
-        fig.legend(frameon=False, loc="outside lower center", ncol=3)
+        fig.legend(frameon=False, loc="outside lower center", ncol=2)
     return fig

@@ -1,9 +1,13 @@
-# Shared helpers: the library's source files (inputs of every computing rule, so that a
-# change of the model reruns what depends on it) and the configuration slices each job gets.
+# Shared helpers: the library's source files (inputs of the rules, so that a change of
+# the code reruns what depends on it) and the configuration slices each job gets.
 import glob
 import os
 
-LIB = sorted(glob.glob(os.path.join(workflow.basedir, "src", "vivnes", "*.py")))
+_SRC = sorted(glob.glob(os.path.join(workflow.basedir, "src", "vivnes", "*.py")))
+# plotting code: inputs of the plot rules only (a plot also depends on its data)
+LIB_PLOT = [f for f in _SRC if os.path.basename(f) in ("plotting.py", "io.py")]
+# everything a computing job can import (the command line and the benchmark excepted)
+LIB = [f for f in _SRC if os.path.basename(f) not in ("plotting.py", "cli.py", "bench.py", "__main__.py")]
 REGIME_CASES = [k for k in config["regimes"] if k.startswith("fig")]
 REGIME_FIGS = expand("results/{fig}.pdf", fig=REGIME_CASES)
 SWEEP_FIGS = expand("results/{fig}.pdf", fig=list(config["sweeps"]))

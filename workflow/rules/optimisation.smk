@@ -117,7 +117,7 @@ rule plot_fig09:
     input:
         series=expand("results/data/pso/band/{criterion}_timeseries.parquet",
                       criterion=PSO["criteria"]),
-        lib=LIB,
+        lib=LIB_PLOT,
     output:
         "results/fig09.pdf",
     params:
@@ -131,7 +131,7 @@ rule plot_fig09:
 rule plot_fig10:
     input:
         curves=expand("results/data/sweeps/fig10/{criterion}.parquet", criterion=PSO["criteria"]),
-        lib=LIB,
+        lib=LIB_PLOT,
     output:
         "results/fig10.pdf",
     params:
@@ -148,7 +148,7 @@ rule plot_pso_diagnostics:
         runs=expand("results/data/pso/{flow}/{criterion}.parquet", flow=PSO_FLOWS,
                     criterion=PSO["criteria"]),
         landscapes=expand("results/data/pso/{flow}/landscape.parquet", flow=PSO_FLOWS),
-        lib=LIB,
+        lib=LIB_PLOT,
     output:
         landscape="results/fig_pso_landscape.pdf",
         convergence="results/fig_pso_convergence.pdf",

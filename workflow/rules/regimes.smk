@@ -23,7 +23,7 @@ rule regime_example:
 rule plot_regime:
     input:
         "results/data/regimes/{fig}.parquet",
-        lib=LIB,
+        lib=LIB_PLOT,
     output:
         "results/{fig}.pdf",
     wildcard_constraints:

@@ -23,7 +23,7 @@ rule sweep_curve:
 rule plot_bifurcation:
     input:
         curves=lambda w: curve_files(w.fig),
-        lib=LIB,
+        lib=LIB_PLOT,
     output:
         "results/{fig}.pdf",
     wildcard_constraints:
