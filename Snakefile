@@ -22,6 +22,7 @@ include: "workflow/rules/compile.smk"
 include: "workflow/rules/regimes.smk"
 include: "workflow/rules/sweeps.smk"
 include: "workflow/rules/optimisation.smk"
+include: "workflow/rules/review.smk"
 
 
 rule all:
@@ -29,3 +30,5 @@ rule all:
         REGIME_FIGS,
         SWEEP_FIGS,
         PSO_OUTPUTS,
+        "results/claims.md",
+        "results/accuracy.md",

@@ -74,6 +74,15 @@ pso:                 # Sec. 4.3: particle-swarm optimisation of (m_r, r_r) with 
   landscape: {n_m_r: 60, n_r_r: 60}                # dense grid that checks the swarm's optimum
   fig10_U: {start: 0.9, stop: 2.0, n: 441}         # m/s, U grid of Fig 10 (ASSUMED)
 
+review:              # the reviewer's view: claims report and integrator accuracy (ASSUMED)
+  lockin_A_LO_min: 0.05      # a U is inside a curve's lock-in band if its baseline's A_LO >= this
+  accuracy:
+    points_per_curve: 4      # sweep points per Fig 7/8 curve re-integrated three ways
+    dt_fine: 0.025           # the finer RK4 step
+    rtol: 1.0e-10            # DOP853 tolerances
+    atol: 1.0e-12
+    rel_tol: 0.01            # |A - A_DOP853| / A_DOP853 above this flags the point
+
 plot:                # figure layout only: changing these reruns plots, never simulations
   width_in: 3.5      # inches (one journal column)
   regime_height_in: 4.2

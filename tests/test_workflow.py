@@ -39,6 +39,18 @@ def test_outputs_exist_and_follow_the_contract(work):
     hist = pd.read_parquet(work / "results/data/pso/band/S.parquet")
     assert len(hist) == 4 * 3 and {"iteration", "particle", "m_r", "r_r", "cost", "best_cost"} <= set(hist.columns)
     assert not list(work.rglob("report.log"))
+    acc = pd.read_parquet(work / "results/tables/accuracy.parquet")
+    assert len(acc) == 5 + 4 * 4  # the regime examples + 4 sampled points of each curve
+    claims = pd.read_csv(work / "results/tables/claims.csv")
+    assert set(claims.verdict) <= {"reproduced", "partly", "not reproduced"} and len(claims) >= 17
+    assert (work / "results/claims.md").read_text().startswith("# Which of the paper's claims")
+
+
+def test_snakemake_report(work):
+    r = smk(work, "--report", "results/report.html")
+    assert r.returncode == 0, r.stdout + r.stderr
+    html = (work / "results/report.html").read_text(errors="replace")
+    assert len(html) > 10_000 and "fig07" in html
 
 
 def test_second_run_is_a_noop(work):
@@ -58,7 +70,8 @@ def planned_after(work, edit):
 
 def test_one_curve_value_reruns_that_curve_and_its_figure(work):
     jobs = planned_after(work, lambda c: c["sweeps"]["fig07"]["values"].__setitem__(1, 0.15))
-    assert jobs == {"all": 1, "sweep_curve": 1, "plot_bifurcation": 1}
+    assert jobs == {"all": 1, "sweep_curve": 1, "plot_bifurcation": 1, "accuracy_curve": 1,
+                    "accuracy_table": 1, "claims": 1}
 
 
 def test_plot_setting_reruns_plots_only(work):

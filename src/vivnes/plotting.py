@@ -154,10 +154,14 @@ def convergence_figure(runs: list[dict], width_in: float = 7.0, height_in: float
 
 def bifurcation_figure(curves: list[tuple[str, pd.DataFrame]], title: str,
                        width_in: float = COLUMN_WIDTH_IN, height_in: float = 2.8,
-                       fontsize: float = 7.0, marker_size: float = 0.8):
+                       fontsize: float = 7.0, marker_size: float = 0.8,
+                       accuracy: list[pd.DataFrame] | None = None):
     """Local maxima of eta over the permanent regime against U, one colour per
     curve, A = sqrt(2) std(eta) as a line, and each curve's locked-NES baseline
-    (A_LO, dashed).  Blown-up points are left off (and counted in the legend)."""
+    (A_LO, dashed).  Blown-up points are left off (and counted in the legend).
+    With ``accuracy`` (one table per curve, columns U, A_rk4,
+    integrator_dependent), the re-integrated points are circled on the A line:
+    filled if reliable, hollow if the answer depends on the integrator."""
     with plt.rc_context(_style(fontsize)):
         fig, ax = plt.subplots(figsize=(width_in, height_in), constrained_layout=True)
         drawn_lo: set[tuple] = set()  # curves that share a baseline (Fig 7) draw it once
@@ -171,6 +175,11 @@ def bifurcation_figure(curves: list[tuple[str, pd.DataFrame]], title: str,
             ax.plot(U, pk, color=color, marker=".", ms=marker_size, ls="none", mew=0)
             ax.plot(d.U, d.A, color=color, lw=0.8,
                     label=label + (f" ({n_bad} diverged)" if n_bad else ""))
+            if accuracy is not None:
+                acc = accuracy[k]
+                dep = acc.integrator_dependent.to_numpy(bool)
+                ax.plot(acc.U[~dep], acc.A_rk4[~dep], "o", color=color, ms=3, mew=0.6)
+                ax.plot(acc.U[dep], acc.A_rk4[dep], "o", mfc="none", mec=color, ms=3, mew=0.6)
             key = tuple(np.round(df.A_LO.to_numpy(), 12))
             if key not in drawn_lo:
                 drawn_lo.add(key)

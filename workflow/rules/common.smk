@@ -22,6 +22,10 @@ def curve_files(fig):
     return [f"results/data/sweeps/{fig}/{curve_name(sw['vary'], v)}.parquet" for v in sw["values"]]
 
 
+def accuracy_files(fig):
+    return [f.replace("/sweeps/", "/accuracy/") for f in curve_files(fig)]
+
+
 wildcard_constraints:
     fig="fig[0-9]+",
     vary="r_r|m_r|zeta_theta",

@@ -62,7 +62,8 @@ rule pso_optima:
         landscapes=expand("results/data/pso/{flow}/landscape.parquet", flow=PSO_FLOWS),
         lib=LIB,
     output:
-        csv="results/tables/pso_optima.csv",
+        csv=report("results/tables/pso_optima.csv", category="Tables",
+                   caption="../report/pso_optima.rst"),
         md="results/tables/pso_optima.md",
     params:
         physics=config["physics"],
@@ -70,6 +71,7 @@ rule pso_optima:
         classifier=config["classifier"],
         zeta_theta=PSO["zeta_theta"],
         flows=PSO["flows"],
+        pso=PSO,
     log:
         "results/logs/pso_optima.log",
     script:
@@ -119,9 +121,10 @@ rule plot_fig09:
                       criterion=PSO["criteria"]),
         lib=LIB_PLOT,
     output:
-        "results/fig09.pdf",
+        report("results/fig09.pdf", category="Figures", caption="../report/fig09.rst"),
     params:
         plot=config["plot"],
+        pso=PSO,
     log:
         "results/logs/plot_fig09.log",
     script:
@@ -133,9 +136,10 @@ rule plot_fig10:
         curves=expand("results/data/sweeps/fig10/{criterion}.parquet", criterion=PSO["criteria"]),
         lib=LIB_PLOT,
     output:
-        "results/fig10.pdf",
+        report("results/fig10.pdf", category="Figures", caption="../report/fig10.rst"),
     params:
         plot=config["plot"],
+        pso=PSO,
     log:
         "results/logs/plot_fig10.log",
     script:
@@ -150,12 +154,15 @@ rule plot_pso_diagnostics:
         landscapes=expand("results/data/pso/{flow}/landscape.parquet", flow=PSO_FLOWS),
         lib=LIB_PLOT,
     output:
-        landscape="results/fig_pso_landscape.pdf",
-        convergence="results/fig_pso_convergence.pdf",
+        landscape=report("results/fig_pso_landscape.pdf", category="Optimisation",
+                         caption="../report/pso_landscape.rst"),
+        convergence=report("results/fig_pso_convergence.pdf", category="Optimisation",
+                           caption="../report/pso_convergence.rst"),
     params:
         plot=config["plot"],
         flows=PSO_FLOWS,
         criteria=PSO["criteria"],
+        pso=PSO,
     log:
         "results/logs/plot_pso_diagnostics.log",
     script:

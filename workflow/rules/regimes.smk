@@ -25,11 +25,12 @@ rule plot_regime:
         "results/data/regimes/{fig}.parquet",
         lib=LIB_PLOT,
     output:
-        "results/{fig}.pdf",
+        report("results/{fig}.pdf", category="Figures", caption="../report/regime.rst"),
     wildcard_constraints:
         fig="fig0[2-6]",
     params:
         plot=config["plot"],
+        case=lambda w: config["regimes"][w.fig],
     log:
         "results/logs/plot_regime/{fig}.log",
     script:

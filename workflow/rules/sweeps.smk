@@ -23,9 +23,10 @@ rule sweep_curve:
 rule plot_bifurcation:
     input:
         curves=lambda w: curve_files(w.fig),
+        accuracy=lambda w: accuracy_files(w.fig),
         lib=LIB_PLOT,
     output:
-        "results/{fig}.pdf",
+        report("results/{fig}.pdf", category="Figures", caption="../report/bifurcation.rst"),
     wildcard_constraints:
         fig="fig0[78]",
     params:

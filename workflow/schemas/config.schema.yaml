@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: vivnes config.yaml (checked before any job runs)
 type: object
 additionalProperties: false
-required: [physics, run, classifier, regimes, sweeps, pso, plot]
+required: [physics, run, classifier, regimes, sweeps, pso, review, plot]
 $defs:
   pos: {type: number, exclusiveMinimum: 0}
   nonneg: {type: number, minimum: 0}
@@ -182,6 +182,22 @@ properties:
           n_m_r: {type: integer, minimum: 2}
           n_r_r: {type: integer, minimum: 2}
       fig10_U: {$ref: "#/$defs/grid"}
+  review:
+    type: object
+    additionalProperties: false
+    required: [lockin_A_LO_min, accuracy]
+    properties:
+      lockin_A_LO_min: {$ref: "#/$defs/pos"}
+      accuracy:
+        type: object
+        additionalProperties: false
+        required: [points_per_curve, dt_fine, rtol, atol, rel_tol]
+        properties:
+          points_per_curve: {type: integer, minimum: 1}
+          dt_fine: {$ref: "#/$defs/pos"}
+          rtol: {$ref: "#/$defs/pos"}
+          atol: {$ref: "#/$defs/pos"}
+          rel_tol: {$ref: "#/$defs/pos"}
   plot:
     type: object
     additionalProperties: false

@@ -13,8 +13,10 @@ for path in sm.input.curves:
     df = pd.read_parquet(path)
     curves.append((f"{names[P.vary]} = {df[P.vary].iloc[0]:g}", df))
 fixed = ", ".join(f"{names[k]} = {v:g}" for k, v in P.fixed.items())
+accuracy = [pd.read_parquet(p) for p in sm.input.accuracy]
 fig = bifurcation_figure(curves, title=f"bifurcation diagram over {names[P.vary]} ({fixed})",
                          width_in=P.plot["width_in"], height_in=P.plot["bifurcation_height_in"],
-                         fontsize=P.plot["fontsize"], marker_size=P.plot["marker_size"])
+                         fontsize=P.plot["fontsize"], marker_size=P.plot["marker_size"],
+                         accuracy=accuracy)
 save_pdf(fig, sm.output[0])
 log.info("wrote %s", sm.output[0])

@@ -21,7 +21,9 @@ scan = run_with_baseline([p.replace(U=float(u)) for u in scan_U], thresholds=thr
 found = [float(u) for u, reg in zip(scan_U, scan.regime) if reg == expected]
 names, counts = np.unique(scan.regime, return_counts=True)
 info.update(expected=expected, found_at=found, n_scan=len(scan_U),
-            scan_regimes={str(k): int(v) for k, v in zip(names, counts)})
+            scan_regimes={str(k): int(v) for k, v in zip(names, counts)},
+            scan_U=[float(u) for u in scan_U], scan_regime=[str(x) for x in scan.regime],
+            scan_A_LO=[float(a) for a in scan.A_LO])
 write_parquet(df, sm.output[0], metadata=info)
 log.info("regime %s (paper: %s); found at %d of %d scanned U", info["regime"], expected,
          len(found), len(scan_U))

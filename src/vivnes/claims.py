@@ -1,0 +1,138 @@
+"""The paper's claims (SPEC section 5), each checked against our runs by a stated rule.
+
+Every rule returns one of :data:`VERDICTS` and is a plain function of numbers,
+so it can be tested on synthetic inputs.  :func:`claims_table` applies them to
+the pipeline's outputs; each row carries the rule in words next to its
+evidence, so a reader can redo the judgement.
+
+"Lock-in band" of a curve: the flow speeds at which its locked baseline's
+amplitude A_LO is at least ``lockin_A_LO_min`` (a config key).
+"""
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+VERDICTS = ("reproduced", "partly", "not reproduced")
+REPRODUCED, PARTLY, NOT = VERDICTS
+
+
+def regime_exists(regimes, A_LO, name: str, lockin_A_LO_min: float) -> str:
+    """reproduced: the regime occurs at a scanned U inside the lock-in band;
+    partly: only outside it; not reproduced: nowhere."""
+    regimes, A_LO = np.asarray(regimes), np.asarray(A_LO, float)
+    hit = regimes == name
+    if (hit & (A_LO >= lockin_A_LO_min)).any():
+        return REPRODUCED
+    return PARTLY if hit.any() else NOT
+
+
+def monotone(x, y, increasing: bool) -> str:
+    """reproduced: y strictly monotone in x the stated way; partly: the end
+    points are ordered that way but not every step; not reproduced otherwise."""
+    order = np.argsort(np.asarray(x, float))
+    y = np.asarray(y, float)[order]
+    d = np.diff(y) if increasing else -np.diff(y)
+    if len(d) and (d > 0).all():
+        return REPRODUCED
+    return PARTLY if len(d) and (y[-1] - y[0]) * (1 if increasing else -1) > 0 else NOT
+
+
+def larger_effect(range_a: float, range_b: float) -> str:
+    """reproduced: the first parameter's effect (range of S) exceeds the second's."""
+    return REPRODUCED if range_a > range_b else NOT
+
+
+def count_rule(n_true: int, n: int) -> str:
+    """reproduced: all n hold; partly: some; not reproduced: none."""
+    return REPRODUCED if n_true == n and n > 0 else (PARTLY if n_true > 0 else NOT)
+
+
+def similar_with_less_mass(m_r_S: float, S_S: float, m_r_others, S_others, tol: float = 0.05) -> str:
+    """reproduced: the S optimum has less mass than every energy optimum and an S
+    within ``tol`` of the best of them; partly: one of the two; not: neither."""
+    less = m_r_S < min(m_r_others)
+    similar = S_S >= max(S_others) - tol
+    return count_rule(int(less) + int(similar), 2)
+
+
+def band_mean(df: pd.DataFrame, column: str, lockin_A_LO_min: float) -> float:
+    """Mean of ``column`` over the curve's lock-in band (NaN if it has none)."""
+    band = (df.A_LO >= lockin_A_LO_min) & ~df.blew_up
+    return float(df.loc[band, column].mean()) if band.any() else float("nan")
+
+
+def lockin_onset(df: pd.DataFrame, lockin_A_LO_min: float) -> float:
+    """The lowest U [m/s] of the curve's lock-in band."""
+    band = df.A_LO >= lockin_A_LO_min
+    return float(df.U[band].min()) if band.any() else float("nan")
+
+
+def _row(claim, where, evidence, rule, verdict):
+    return {"claim": claim, "where": where, "evidence": evidence, "rule": rule, "verdict": verdict}
+
+
+def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.DataFrame],
+                 optima: pd.DataFrame, bounds: dict, lockin_A_LO_min: float = 0.05) -> pd.DataFrame:
+    """All claims with evidence and verdict.
+
+    ``regimes``: the regime examples' metadata (expected, m_r, r_r, zeta_theta,
+    scan_U, scan_regime, scan_A_LO); ``fig07``/``fig08``: the curves' tables;
+    ``optima``: the PSO optima table; ``bounds``: the PSO bounds.
+    """
+    th = lockin_A_LO_min
+    rows = []
+    for r in regimes:
+        name = r["expected"]
+        U, reg, A_LO = (np.asarray(r[k]) for k in ("scan_U", "scan_regime", "scan_A_LO"))
+        inside = U[(reg == name) & (A_LO >= th)]
+        ev = (f"m_r={r['m_r']:g}, r_r={r['r_r']:g}, zeta_theta={r['zeta_theta']:g}: {name} at "
+              f"{int((reg == name).sum())} of {len(U)} scanned U, {len(inside)} inside lock-in"
+              + (f" (U {inside.min():.3g}-{inside.max():.3g} m/s)" if len(inside) else ""))
+        rows.append(_row(f"the {name} regime exists", "Sec. 4.1, Figs 2-6", ev,
+                         "reproduced if found at a U inside the lock-in band; partly if only "
+                         "outside; else not reproduced", regime_exists(reg, A_LO, name, th)))
+    rr = [(float(d.r_r.iloc[0]), band_mean(d, "A", th), band_mean(d, "S", th)) for d in fig07]
+    mr = [(float(d.m_r.iloc[0]), band_mean(d, "A", th), band_mean(d, "S", th), lockin_onset(d, th))
+          for d in fig08]
+    rows.append(_row("smaller r_r mitigates more", "Sec. 4.2, Fig 7",
+                     "lock-in-band mean A by r_r: " + ", ".join(f"{x:g}: {a:.3f}" for x, a, _ in rr),
+                     "reproduced if the mean A rises strictly with r_r; partly if only end to end",
+                     monotone([x[0] for x in rr], [x[1] for x in rr], increasing=True)))
+    d_rr = np.ptp([x[2] for x in rr])
+    d_mr = np.ptp([x[2] for x in mr])
+    rows.append(_row("r_r matters more than m_r", "Sec. 4.2, Figs 7-8",
+                     f"range of lock-in-band mean S: over the r_r set {d_rr:.3f}, over the m_r set "
+                     f"{d_mr:.3f}", "reproduced if the r_r range exceeds the m_r range",
+                     larger_effect(d_rr, d_mr)))
+    rows.append(_row("larger m_r lowers the amplitude", "Sec. 4.2, Fig 8",
+                     "lock-in-band mean A by m_r: " + ", ".join(f"{x[0]:g}: {x[1]:.3f}" for x in mr),
+                     "reproduced if the mean A falls strictly with m_r; partly if only end to end",
+                     monotone([x[0] for x in mr], [x[1] for x in mr], increasing=False)))
+    rows.append(_row("larger m_r moves the curves to lower U", "Sec. 4.2, Fig 8",
+                     "lock-in onset U [m/s] by m_r: " + ", ".join(f"{x[0]:g}: {x[3]:.3f}" for x in mr),
+                     "reproduced if the onset falls strictly with m_r; partly if only end to end",
+                     monotone([x[0] for x in mr], [x[3] for x in mr], increasing=False)))
+    lo_r, hi_m = bounds["r_r"][0], bounds["m_r"][1]
+    for flow, opt in optima.groupby("flow", sort=False):
+        opt = opt.set_index("criterion")
+        desc = "; ".join(f"{c}: m_r={o.m_r:.3g}, r_r={o.r_r:.3g}, S={o.S:.3f}, {o.regime}"
+                         for c, o in opt.iterrows())
+        tag = f" ({flow} reading)"
+        rows.append(_row("all three optima are SMR" + tag, "Sec. 4.3, Fig 9", desc,
+                         "reproduced if all three are SMR at Omega = 1; partly if some",
+                         count_rule(int((opt.regime == "SMR").sum()), len(opt))))
+        rows.append(_row(f"all optima sit at r_r = {lo_r:g}" + tag, "Sec. 4.3", desc,
+                         "reproduced if every optimum's r_r is within 1% of the lower bound; partly if some",
+                         count_rule(int((opt.r_r <= lo_r * 1.01).sum()), len(opt))))
+        energy = opt.loc[[c for c in ("total_energy", "nes_share") if c in opt.index]]
+        rows.append(_row(f"energy criteria put m_r near its upper bound {hi_m:g}" + tag, "Sec. 4.3, Fig 10",
+                         desc, "reproduced if both energy optima have m_r >= 0.9 x the bound; partly if one",
+                         count_rule(int((energy.m_r >= 0.9 * hi_m).sum()), len(energy))))
+        if "S" in opt.index and len(energy):
+            rows.append(_row("S gives similar mitigation with less mass" + tag, "Sec. 4.3, Fig 10", desc,
+                             "reproduced if the S optimum has less m_r than both energy optima and an S "
+                             "within 0.05 of theirs; partly if one of the two",
+                             similar_with_less_mass(opt.loc["S", "m_r"], opt.loc["S", "S"],
+                                                    energy.m_r, energy.S)))
+    return pd.DataFrame(rows)
