@@ -23,6 +23,7 @@ include: "workflow/rules/regimes.smk"
 include: "workflow/rules/sweeps.smk"
 include: "workflow/rules/optimisation.smk"
 include: "workflow/rules/review.smk"
+include: "workflow/rules/beyond.smk"
 
 
 rule all:
@@ -32,3 +33,4 @@ rule all:
         PSO_OUTPUTS,
         "results/claims.md",
         "results/accuracy.md",
+        BEYOND_OUTPUTS,

@@ -48,11 +48,14 @@ sweeps:              # Figs 7-8: bifurcation diagrams, one job per curve
     values: [0.05, 0.1, 0.2, 0.3, 0.5]
     fixed: {m_r: 0.3, zeta_theta: 0.1}          # paper
     U: {start: 0.9, stop: 2.0, n: 441}          # m/s (ASSUMED: covers every curve's lock-in)
+    start: fixed     # fixed (paper: every point from the same initial state) | up | down | both
+                     # (continuation: each point from its neighbour's final state)
   fig08:
     vary: m_r
     values: [0.01, 0.05, 0.1, 0.2, 0.3]         # ASSUMED set spanning the PSO bounds
     fixed: {r_r: 0.05, zeta_theta: 0.1}         # paper
     U: {start: 0.9, stop: 2.0, n: 441}
+    start: fixed
 
 pso:                 # Sec. 4.3: particle-swarm optimisation of (m_r, r_r) with pyswarms' GlobalBestPSO
   zeta_theta: 0.1    # paper: "the damping ratio was fixed as zeta = 0.1" can only mean zeta_theta (SPEC)
@@ -73,6 +76,24 @@ pso:                 # Sec. 4.3: particle-swarm optimisation of (m_r, r_r) with 
     omega1: {mode: omega1}                                    # the literal reading: Omega = 1 only
   landscape: {n_m_r: 60, n_r_r: 60}                # dense grid that checks the swarm's optimum
   fig10_U: {start: 0.9, stop: 2.0, n: 441}         # m/s, U grid of Fig 10 (ASSUMED)
+  fig10_start: fixed                               # as sweeps.figNN.start
+
+maps:                # beyond the paper: regime maps over (U, r_r) and (U, m_r) (ASSUMED grids)
+  points_per_job: 2000   # grid points per Snakemake job (the shards a cluster would run)
+  rr: {like: fig07, values: {start: 0.05, stop: 0.5, n: 40}, U: {start: 0.9, stop: 2.0, n: 200}}
+  mr: {like: fig08, values: {start: 0.01, stop: 0.3, n: 40}, U: {start: 0.9, stop: 2.0, n: 200}}
+                         # like: take m_r / r_r / zeta_theta from that sweep's `fixed`
+
+hysteresis:          # up and down continuation sweeps of one PSO optimum and its baseline
+  criterion: S           # the band optimum of this criterion
+  U: {start: 0.9, stop: 2.0, n: 221}
+  band_tol: 0.02         # |A_up - A_down| above this shades the hysteresis band
+
+basins:              # basins of attraction over (theta(0), theta'(0)); eta(0) etc. as in `run`
+  points_per_job: 1000
+  theta0_n: 40           # theta(0) on [0, 2 pi), evenly
+  theta_dot0: {start: -2.0, stop: 2.0, n: 40}   # rad per unit tau
+  cases: [S_optimum, fig04]   # S_optimum: the band S optimum at Omega = 1; figNN: a regime example
 
 review:              # the reviewer's view: claims report and integrator accuracy (ASSUMED)
   lockin_A_LO_min: 0.05      # a U is inside a curve's lock-in band if its baseline's A_LO >= this

@@ -17,7 +17,8 @@ def work(tmp_path_factory):
 
 def test_outputs_exist_and_follow_the_contract(work):
     for fig in ("fig02", "fig03", "fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "fig10",
-                "fig_pso_landscape", "fig_pso_convergence"):
+                "fig_pso_landscape", "fig_pso_convergence", "fig_regime_map_rr",
+                "fig_regime_map_mr", "fig_hysteresis", "fig_basins"):
         pdf = (work / "results" / f"{fig}.pdf").read_bytes()
         assert pdf.startswith(b"%PDF") and b"%%EOF" in pdf[-32:] and b"CreationDate" not in pdf
     ts = pd.read_parquet(work / "results/data/regimes/fig02.parquet")
@@ -44,6 +45,12 @@ def test_outputs_exist_and_follow_the_contract(work):
     claims = pd.read_csv(work / "results/tables/claims.csv")
     assert set(claims.verdict) <= {"reproduced", "partly", "not reproduced"} and len(claims) >= 17
     assert (work / "results/claims.md").read_text().startswith("# Which of the paper's claims")
+    rmap = pd.read_parquet(work / "results/data/maps/rr.parquet")
+    assert len(rmap) == 12 and len(list((work / "results/data/maps/rr").glob("chunk*.parquet"))) == 3
+    assert {"U", "Omega", "m_r", "r_r", "zeta_theta", "A", "A_LO", "S", "regime", "lyapunov",
+            "blew_up"} <= set(rmap.columns)
+    basin = pd.read_parquet(work / "results/data/basins/fig04.parquet")
+    assert len(basin) == 6 and basin.theta0.nunique() == 3
 
 
 def test_snakemake_report(work):
@@ -55,6 +62,10 @@ def test_snakemake_report(work):
 
 def test_second_run_is_a_noop(work):
     assert planned(work) == {}
+
+
+PLOTS = {"all": 1, "plot_regime": 5, "plot_bifurcation": 2, "plot_fig09": 1, "plot_fig10": 1,
+         "plot_pso_diagnostics": 1, "plot_regime_map": 2, "plot_hysteresis": 1, "plot_basins": 1}
 
 
 def planned_after(work, edit):
@@ -76,8 +87,7 @@ def test_one_curve_value_reruns_that_curve_and_its_figure(work):
 
 def test_plot_setting_reruns_plots_only(work):
     jobs = planned_after(work, lambda c: c["plot"].update(fontsize=8.0))
-    assert jobs == {"all": 1, "plot_regime": 5, "plot_bifurcation": 2, "plot_fig09": 1,
-                    "plot_fig10": 1, "plot_pso_diagnostics": 1}
+    assert jobs == PLOTS
 
 
 def test_physics_change_reruns_every_simulation(work):
@@ -113,8 +123,21 @@ def test_plotting_code_change_reruns_plots_only(work):
         jobs = planned(work)
     finally:
         plotting.write_text(original)
-    assert jobs == {"all": 1, "plot_regime": 5, "plot_bifurcation": 2, "plot_fig09": 1,
-                    "plot_fig10": 1, "plot_pso_diagnostics": 1}
+    assert jobs == PLOTS
+
+
+def test_chunk_size_changes_nothing_in_the_gathered_map(work):
+    before = (work / "results/data/maps/rr.parquet").read_bytes()
+    cfg = tiny_config()
+    cfg["maps"]["points_per_job"] = 7
+    write_config(work, cfg)
+    try:
+        r = smk(work, "results/data/maps/rr.parquet")
+        assert r.returncode == 0, r.stderr
+        assert (work / "results/data/maps/rr.parquet").read_bytes() == before
+    finally:
+        write_config(work, tiny_config())
+        assert smk(work, "results/data/maps/rr.parquet").returncode == 0
 
 
 # last: it edits the library copy, after which everything is out of date

@@ -21,6 +21,12 @@ def tiny_config():
     pso.update(n_particles=4, iterations=3, landscape={"n_m_r": 3, "n_r_r": 3},
                fig10_U={"start": 1.2, "stop": 1.6, "n": 4})
     pso["flows"]["band"]["n"] = 3
+    cfg["maps"]["points_per_job"] = 5  # 12 points per map: 3 shards
+    for m in ("rr", "mr"):
+        cfg["maps"][m]["values"]["n"] = 3
+        cfg["maps"][m]["U"] = {"start": 1.2, "stop": 1.6, "n": 4}
+    cfg["basins"].update(points_per_job=4, theta0_n=3, theta_dot0={"start": -1.0, "stop": 1.0, "n": 2})
+    cfg["hysteresis"]["U"] = {"start": 1.2, "stop": 1.6, "n": 4}
     return cfg
 
 

@@ -13,7 +13,7 @@ from typing import Sequence
 import numpy as np
 import pandas as pd
 
-from .integrate import BatchResult, simulate
+from .integrate import BatchResult, concat, simulate
 from .metrics import energy_series, suppression
 from .params import STATE_NAMES, Parameters
 from .regimes import RegimeThresholds, classify, modulation
@@ -120,14 +120,58 @@ def example(p: Parameters, thresholds: RegimeThresholds | None = None, **kw) -> 
     return df, summary_record(cr)
 
 
+def continuation(base: Parameters, U: np.ndarray, direction: str, locked: bool = False,
+                 **kw) -> tuple[list[Parameters], BatchResult, np.ndarray]:
+    """Sweep U upward (``up``) or downward (``down``), each point started from the
+    final state of its neighbour (Facchinetti et al. 2004); the first point starts
+    from ``base``'s initial state.  theta is handed over modulo 2 pi (only sin and
+    cos of it enter the equations).  A point that blows up hands over ``base``'s
+    initial state instead.  Sequential by nature: one trajectory at a time.
+
+    Returns (parameters, results, initial states), in the order of ``U`` sorted
+    ascending, whatever the direction.
+    """
+    if direction not in ("up", "down"):
+        raise ValueError(f"direction {direction!r}: expected 'up' or 'down'")
+    order = np.argsort(np.asarray(U, float), kind="stable")
+    if direction == "down":
+        order = order[::-1]
+    start = np.array(base.initial_state, float)
+    state = start.copy()
+    parts, inits, params = [], [], []
+    for i in order:
+        p = base.replace(U=float(U[i]))
+        r = simulate(p, locked=locked, initial_states=state[None, :], **kw)
+        parts.append(r)
+        inits.append(state.copy())
+        params.append(p)
+        state = start.copy() if r.blew_up[0] else r.final_state[0].copy()
+        state[2] = np.mod(state[2], 2.0 * np.pi)
+    idx = np.argsort([p.U for p in params], kind="stable")
+    res = concat(parts).take(idx)
+    return [params[j] for j in idx], res, np.array(inits)[idx]
+
+
 def sweep(base: Parameters, U: np.ndarray, thresholds: RegimeThresholds | None = None,
-          log=None, **kw) -> pd.DataFrame:
+          log=None, start: str = "fixed", **kw) -> pd.DataFrame:
     """The design ``base`` at every flow speed of ``U`` [m/s], one row per U
-    (:meth:`CaseResults.table`).  Blown-up points are kept, flagged, and named
-    in ``log`` (a :class:`logging.Logger`); if every point blows up this raises
-    ``RuntimeError``."""
-    cr = run_with_baseline([base.replace(U=float(u)) for u in U], thresholds=thresholds, **kw)
+    (:meth:`CaseResults.table`) and per start: ``fixed`` (every point from the
+    paper's initial state, one batched call), ``up``/``down`` (continuation,
+    design and baseline each continued), or ``both`` (up and down rows).
+    Blown-up points are kept, flagged, and named in ``log`` (a
+    :class:`logging.Logger`); if every point blows up this raises ``RuntimeError``."""
+    if start == "both":
+        return pd.concat([sweep(base, U, thresholds, log, s, **kw) for s in ("up", "down")],
+                         ignore_index=True)
+    if start == "fixed":
+        cr = run_with_baseline([base.replace(U=float(u)) for u in U], thresholds=thresholds, **kw)
+    else:
+        params, nes, _ = continuation(base, U, start, lyapunov=True, **kw)
+        _, lo, _ = continuation(baseline_key(base), U, start, locked=True, **kw)
+        cr = CaseResults(params, nes, lo, np.arange(len(params)),
+                         classify(nes, thresholds or RegimeThresholds()))
     table = cr.table()
+    table.insert(0, "start", start)
     bad = table[table.blew_up | table.lo_blew_up]
     if log is not None:
         for _, row in bad.iterrows():

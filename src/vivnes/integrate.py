@@ -245,8 +245,8 @@ def _integrate_blocks(blocks, widths, coef, y_init, h, n_steps, i_perm, locked, 
 
 def _blocks(keys: list[tuple]) -> tuple[np.ndarray, np.ndarray]:
     """Group row indices by key (the rows of one block share h, n_steps, i_perm and
-    locked) into blocks of at most LANES rows, each padded with its last row to a
-    multiple of LANE_QUANTUM.  Returns (blocks, widths)."""
+    locked) into blocks of at most LANES rows; a block of LANE_QUANTUM rows or more
+    is padded with its last row to a multiple of LANE_QUANTUM.  Returns (blocks, widths)."""
     groups: dict[tuple, list[int]] = {}
     for i, key in enumerate(keys):
         groups.setdefault(key, []).append(i)
@@ -254,7 +254,9 @@ def _blocks(keys: list[tuple]) -> tuple[np.ndarray, np.ndarray]:
     for idx in groups.values():
         for s in range(0, len(idx), LANES):
             blk = idx[s:s + LANES]
-            width = -(-len(blk) // LANE_QUANTUM) * LANE_QUANTUM
+            # small blocks run as they are (no padding work); larger ones are padded
+            # to a multiple of the SIMD loop's width
+            width = len(blk) if len(blk) < LANE_QUANTUM else -(-len(blk) // LANE_QUANTUM) * LANE_QUANTUM
             rows.append(blk + [blk[-1]] * (LANES - len(blk)))
             widths.append(width)
     return np.array(rows, dtype=np.int64), np.array(widths, dtype=np.int64)
@@ -453,4 +455,17 @@ def _result(acc, peaks, final, locked, plist, rec, lyapunov) -> BatchResult:
         )
 
 
-__all__ = ["BatchResult", "simulate", "steps", "coefficients", "STATE_NAMES"]
+
+
+def concat(results: Sequence[BatchResult]) -> BatchResult:
+    """Rows of several results (with the same ``max_peaks``), in order; no states."""
+    out = {}
+    for name in BatchResult.__dataclass_fields__:
+        if name in ("tau", "states"):
+            out[name] = None
+        else:
+            out[name] = np.concatenate([getattr(r, name) for r in results])
+    return BatchResult(**out)
+
+
+__all__ = ["BatchResult", "simulate", "concat", "steps", "coefficients", "STATE_NAMES"]

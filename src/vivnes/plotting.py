@@ -173,8 +173,12 @@ def bifurcation_figure(curves: list[tuple[str, pd.DataFrame]], title: str,
             pk = np.concatenate([np.asarray(m, float) for m in d.eta_maxima]) if len(d) else []
             n_bad = int((~ok).sum())
             ax.plot(U, pk, color=color, marker=".", ms=marker_size, ls="none", mew=0)
-            ax.plot(d.U, d.A, color=color, lw=0.8,
-                    label=label + (f" ({n_bad} diverged)" if n_bad else ""))
+            starts = d.start.unique() if "start" in d else ["fixed"]
+            for s in starts:  # continuation 'both': U increasing solid, decreasing dotted
+                ds = d[d.start == s] if "start" in d else d
+                tag = "" if len(starts) == 1 else f", U {'increasing' if s == 'up' else 'decreasing'}"
+                ax.plot(ds.U, ds.A, color=color, lw=0.8, ls=":" if s == "down" else "-",
+                        label=label + tag + (f" ({n_bad} diverged)" if n_bad else ""))
             if accuracy is not None:
                 acc = accuracy[k]
                 dep = acc.integrator_dependent.to_numpy(bool)
@@ -191,4 +195,110 @@ def bifurcation_figure(curves: list[tuple[str, pd.DataFrame]], title: str,
         ax.set_title(title, fontsize=fontsize)
         ax.set_ylim(bottom=0)
         fig.legend(frameon=False, loc="outside lower center", ncol=2)
+    return fig
+
+
+REGIME_COLORS = {"locked": "#7f7f7f", "periodic": "#1f77b4", "SMR": "#2ca02c",
+                 "rotation": "#ff7f0e", "chaotic": "#d62728", "diverged": "#000000"}
+
+
+def _regime_image(ax, x, y, regime_grid):
+    """Draw a (len(y), len(x)) grid of regime names as discrete colours; returns counts."""
+    from matplotlib.colors import ListedColormap
+
+    names = list(REGIME_COLORS)
+    idx = np.vectorize(names.index)(regime_grid)
+    ax.pcolormesh(x, y, idx, shading="nearest", cmap=ListedColormap(list(REGIME_COLORS.values())),
+                  vmin=-0.5, vmax=len(names) - 0.5, rasterized=True)
+    return {n: int((regime_grid == n).sum()) for n in names}
+
+
+def _regime_legend(ax, counts, fontsize):
+    from matplotlib.patches import Patch
+
+    handles = [Patch(color=REGIME_COLORS[n], label=f"{n} ({c})") for n, c in counts.items() if c]
+    ax.legend(handles=handles, fontsize=fontsize - 1.5, loc="upper right", framealpha=0.8)
+
+
+def regime_map_figure(df: pd.DataFrame, vary: str, fixed: dict, lockin_A_LO_min: float,
+                      width_in: float = COLUMN_WIDTH_IN, height_in: float = 3.0,
+                      fontsize: float = 7.0):
+    """Regime of every (U, vary) grid point, contours of S over it, and the
+    locked baseline's lock-in band (A_LO = lockin_A_LO_min, dashed)."""
+    names = {"r_r": "$r_r$", "m_r": "$m_r$"}
+    U, V = np.unique(df.U), np.unique(df[vary])
+    grid = lambda col: df.pivot(index=vary, columns="U", values=col).to_numpy()  # noqa: E731
+    with plt.rc_context(_style(fontsize)):
+        fig, ax = plt.subplots(figsize=(width_in, height_in), constrained_layout=True)
+        counts = _regime_image(ax, U, V, grid("regime"))
+        S = np.where(np.isfinite(grid("S").astype(float)), grid("S").astype(float), np.nan)
+        cs = ax.contour(U, V, S, levels=[0.5, 0.8, 0.9], colors="w", linewidths=0.6)
+        ax.clabel(cs, fontsize=fontsize - 2, fmt="S=%.1f")
+        ax.contour(U, V, grid("A_LO").astype(float), levels=[lockin_A_LO_min], colors="k",
+                   linestyles="--", linewidths=0.8)
+        ax.plot([], [], "k--", lw=0.8, label="LO lock-in edge")
+        _regime_legend(ax, counts, fontsize)
+        ax.set_xlabel("U [m/s]")
+        ax.set_ylabel(f"{names.get(vary, vary)} [-]")
+        fixed_txt = ", ".join(f"{k}={v:g}" for k, v in fixed.items())
+        ax.set_title(f"regime map ({fixed_txt}); dashed: locked-baseline lock-in edge "
+                     f"($A_{{LO}}$={lockin_A_LO_min:g})", fontsize=fontsize - 1)
+    return fig
+
+
+def hysteresis_figure(curves: dict[tuple[str, str], pd.DataFrame], band_tol: float,
+                      width_in: float = COLUMN_WIDTH_IN, height_in: float = 4.0,
+                      fontsize: float = 7.0):
+    """Up and down continuation sweeps, locked baseline (top) and NES design
+    (bottom): A and the eta maxima; shaded where A_up and A_down differ by
+    more than ``band_tol``."""
+    with plt.rc_context(_style(fontsize)):
+        fig, axes = plt.subplots(2, 1, figsize=(width_in, height_in), sharex=True,
+                                 constrained_layout=True)
+        for ax, system in zip(axes, ("lo", "nes")):
+            up, down = curves[(system, "up")], curves[(system, "down")]
+            for d, color, name in ((up, "C3", "U increasing"), (down, "C0", "U decreasing")):
+                ok = ~d.blew_up.to_numpy(bool)
+                dd = d[ok]
+                Um = np.repeat(dd.U.to_numpy(), [len(m) for m in dd.eta_maxima])
+                pk = np.concatenate([np.asarray(m, float) for m in dd.eta_maxima]) if len(dd) else []
+                ax.plot(Um, pk, ".", color=color, ms=0.8, mew=0)
+                ax.plot(dd.U, dd.A, color=color, lw=0.8, label=name)
+            diff = np.abs(up.A.to_numpy() - down.A.to_numpy()) > band_tol
+            ax.fill_between(up.U, 0, 1, where=diff, color="0.85", transform=ax.get_xaxis_transform(),
+                            lw=0, label="hysteresis band")
+            r = up.iloc[0]
+            what = "locked baseline (LO)" if system == "lo" else "NES"
+            ax.set_title(f"{what}: $m_r$={r.m_r:.3g}" + ("" if system == "lo" else
+                         f", $r_r$={r.r_r:.3g}, $\\zeta_\\theta$={r.zeta_theta:g}"), fontsize=fontsize)
+            ax.set_ylabel(r"maxima of $\eta$; A [-]")
+            ax.set_ylim(bottom=0)
+            ax.legend(frameon=False, fontsize=fontsize - 1.5, loc="upper left")
+        axes[-1].set_xlabel("U [m/s]")
+    return fig
+
+
+def basins_figure(basins: list[tuple[str, pd.DataFrame]], width_in: float = 7.0,
+                  height_in: float = 4.6, fontsize: float = 7.0):
+    """Per design: regime reached (top) and A (bottom) over (theta(0), theta'(0))."""
+    with plt.rc_context(_style(fontsize)):
+        fig, axes = plt.subplots(2, len(basins), figsize=(width_in, height_in),
+                                 constrained_layout=True, squeeze=False)
+        for k, (label, df) in enumerate(basins):
+            T, TD = np.unique(df.theta0), np.unique(df.theta_dot0)
+            grid = lambda col: df.pivot(index="theta_dot0", columns="theta0", values=col).to_numpy()  # noqa: E731
+            ax = axes[0, k]
+            counts = _regime_image(ax, T, TD, grid("regime"))
+            _regime_legend(ax, counts, fontsize)
+            r = df.iloc[0]
+            ax.set_title(f"{label}: $m_r$={r.m_r:.3g}, $r_r$={r.r_r:.3g}, $\\zeta_\\theta$={r.zeta_theta:g}, "
+                         f"U={r.U:.4g} m/s", fontsize=fontsize - 1)
+            ax = axes[1, k]
+            mesh = ax.pcolormesh(T, TD, grid("A").astype(float), shading="nearest", cmap="magma",
+                                 rasterized=True)
+            fig.colorbar(mesh, ax=ax, label="A [-]")
+            for a in axes[:, k]:
+                a.set_xlabel(r"$\theta(0)$ [rad]")
+                a.set_ylabel(r"$\theta'(0)$ [rad per unit $\tau$]")
+                a.plot(np.pi / 2, 0.0, "w*", ms=6, mec="k", mew=0.4)  # the paper's initial state
     return fig

@@ -34,7 +34,7 @@ def thresholds(classifier: dict) -> RegimeThresholds:
 
 def grid(spec: dict) -> np.ndarray:
     """An evenly spaced grid {start, stop, n}, both ends included."""
-    if not spec["stop"] > spec["start"]:
+    if spec["n"] > 1 and not spec["stop"] > spec["start"]:
         raise ValueError(f"grid: stop ({spec['stop']}) must be greater than start ({spec['start']})")
     return np.linspace(float(spec["start"]), float(spec["stop"]), int(spec["n"]))
 
@@ -92,6 +92,13 @@ def config_problems(config: dict) -> list[str]:
         if f["mode"] == "fixed_U" and not f.get("U"):
             problems.append(f"pso.flows.{name}: mode fixed_U needs a list U")
     grid_ok("pso.fig10_U", pso["fig10_U"])
+    for name in ("rr", "mr"):
+        grid_ok(f"maps.{name}.U", config["maps"][name]["U"])
+        grid_ok(f"maps.{name}.values", config["maps"][name]["values"])
+    grid_ok("hysteresis.U", config["hysteresis"]["U"])
+    td = config["basins"]["theta_dot0"]
+    if td["n"] > 1 and not td["stop"] > td["start"]:
+        problems.append(f"basins.theta_dot0: stop ({td['stop']}) must be greater than start ({td['start']})")
     run = config["run"]
     if not run["tau_end"] > run["tau_permanent"]:
         problems.append(f"run.tau_end ({run['tau_end']}) must be greater than run.tau_permanent "
@@ -101,13 +108,14 @@ def config_problems(config: dict) -> list[str]:
     return problems
 
 
-def sweep(physics: dict, run: dict, classifier: dict, design: dict, U_spec: dict, log=None):
+def sweep(physics: dict, run: dict, classifier: dict, design: dict, U_spec: dict, log=None,
+          start: str = "fixed"):
     """:func:`vivnes.cases.sweep` of ``design`` over the grid ``U_spec``, from config sections."""
     from .cases import sweep as _sweep
 
     U = grid(U_spec)
     base = parameters(physics, run, **design, U=float(U[0]))
-    return _sweep(base, U, thresholds(classifier), log=log, **simulate_options(run))
+    return _sweep(base, U, thresholds(classifier), log=log, start=start, **simulate_options(run))
 
 
 def yaml_problem(path: str) -> str | None:

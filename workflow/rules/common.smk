@@ -30,6 +30,7 @@ wildcard_constraints:
     fig="fig[0-9]+",
     vary="r_r|m_r|zeta_theta",
     value="[0-9.eE+-]+",
+    case="S_optimum|total_energy_optimum|nes_share_optimum|fig0[2-6]",
 
 
 def settings_for(criterion):

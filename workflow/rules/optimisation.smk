@@ -109,6 +109,7 @@ rule optimum_curve:
         classifier=config["classifier"],
         zeta_theta=PSO["zeta_theta"],
         U=PSO["fig10_U"],
+        start=PSO["fig10_start"],
     log:
         "results/logs/optimum_curve/{criterion}.log",
     script:

@@ -14,6 +14,7 @@ rule sweep_curve:
         fixed=lambda w: config["sweeps"][w.fig]["fixed"],
         U=lambda w: config["sweeps"][w.fig]["U"],
         design=lambda w: {w.vary: float(w.value)},
+        start=lambda w: config["sweeps"][w.fig]["start"],
     log:
         "results/logs/sweep_curve/{fig}/{vary}={value}.log",
     script:

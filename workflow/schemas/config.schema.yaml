@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: vivnes config.yaml (checked before any job runs)
 type: object
 additionalProperties: false
-required: [physics, run, classifier, regimes, sweeps, pso, review, plot]
+required: [physics, run, classifier, regimes, sweeps, pso, maps, hysteresis, basins, review, plot]
 $defs:
   pos: {type: number, exclusiveMinimum: 0}
   nonneg: {type: number, minimum: 0}
@@ -14,6 +14,14 @@ $defs:
       start: {$ref: "#/$defs/pos"}
       stop: {$ref: "#/$defs/pos"}
       n: {type: integer, minimum: 2}
+  signed_grid:
+    type: object
+    additionalProperties: false
+    required: [start, stop, n]
+    properties:
+      start: {type: number}
+      stop: {type: number}
+      n: {type: integer, minimum: 1}
   bound_pair_nonneg:
     type: array
     minItems: 2
@@ -47,7 +55,7 @@ $defs:
   sweep:
     type: object
     additionalProperties: false
-    required: [vary, values, fixed, U]
+    required: [vary, values, fixed, U, start]
     properties:
       vary: {enum: [r_r, m_r, zeta_theta]}
       values: {type: array, minItems: 1, items: {$ref: "#/$defs/nonneg"}}
@@ -58,6 +66,16 @@ $defs:
           m_r: {$ref: "#/$defs/nonneg"}
           r_r: {$ref: "#/$defs/pos"}
           zeta_theta: {$ref: "#/$defs/nonneg"}
+      U: {$ref: "#/$defs/grid"}
+      start: {$ref: "#/$defs/start"}
+  start: {enum: [fixed, up, down, both]}
+  map:
+    type: object
+    additionalProperties: false
+    required: [like, values, U]
+    properties:
+      like: {enum: [fig07, fig08]}
+      values: {$ref: "#/$defs/grid"}
       U: {$ref: "#/$defs/grid"}
 properties:
   physics:
@@ -132,7 +150,7 @@ properties:
     type: object
     additionalProperties: false
     required: [zeta_theta, bounds, criteria, n_particles, iterations, c1, c2, w, seed, bh_strategy,
-               per_criterion, flows, landscape, fig10_U]
+               per_criterion, flows, landscape, fig10_U, fig10_start]
     properties:
       zeta_theta: {$ref: "#/$defs/nonneg"}
       bounds:
@@ -182,6 +200,36 @@ properties:
           n_m_r: {type: integer, minimum: 2}
           n_r_r: {type: integer, minimum: 2}
       fig10_U: {$ref: "#/$defs/grid"}
+      fig10_start: {$ref: "#/$defs/start"}
+  maps:
+    type: object
+    additionalProperties: false
+    required: [points_per_job, rr, mr]
+    properties:
+      points_per_job: {type: integer, minimum: 1}
+      rr: {$ref: "#/$defs/map"}
+      mr: {$ref: "#/$defs/map"}
+  hysteresis:
+    type: object
+    additionalProperties: false
+    required: [criterion, U, band_tol]
+    properties:
+      criterion: {enum: [total_energy, S, nes_share]}
+      U: {$ref: "#/$defs/grid"}
+      band_tol: {$ref: "#/$defs/pos"}
+  basins:
+    type: object
+    additionalProperties: false
+    required: [points_per_job, theta0_n, theta_dot0, cases]
+    properties:
+      points_per_job: {type: integer, minimum: 1}
+      theta0_n: {type: integer, minimum: 1}
+      theta_dot0: {$ref: "#/$defs/signed_grid"}
+      cases:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: string, pattern: "^(S_optimum|total_energy_optimum|nes_share_optimum|fig0[2-6])$"}
   review:
     type: object
     additionalProperties: false

@@ -12,7 +12,7 @@ crit = sm.wildcards.criterion
 opt = pd.read_csv(sm.input.optima).set_index(["criterion", "flow"]).loc[(crit, "band")]
 design = {"m_r": float(opt.m_r), "r_r": float(opt.r_r), "zeta_theta": P.zeta_theta}
 log.info("optimum curve %s: %s", crit, describe(design=design, U=P.U))
-table = settings.sweep(P.physics, P.run, P.classifier, design, P.U, log=log)
+table = settings.sweep(P.physics, P.run, P.classifier, design, P.U, log=log, start=P.start)
 table.insert(0, "criterion", crit)
 write_parquet(table, sm.output[0], metadata={"criterion": crit, "design": design, "U": P.U})
 log.info("%d points, %d blown up", len(table), int(table.blew_up.sum()))
