@@ -41,7 +41,7 @@ def test_outputs_exist_and_follow_the_contract(work):
     assert len(hist) == 4 * 3 and {"iteration", "particle", "m_r", "r_r", "cost", "best_cost"} <= set(hist.columns)
     assert not list(work.rglob("report.log"))
     acc = pd.read_parquet(work / "results/tables/accuracy.parquet")
-    assert len(acc) == 5 + 4 * 4  # the regime examples + 4 sampled points of each curve
+    assert len(acc) == 5 + 4 * 4 + 3 * 4  # regime examples + 4 sampled points of each curve (Figs 7, 8, 10)
     claims = pd.read_csv(work / "results/tables/claims.csv")
     assert set(claims.verdict) <= {"reproduced", "partly", "not reproduced"} and len(claims) >= 17
     assert (work / "results/claims.md").read_text().startswith("# Which of the paper's claims")

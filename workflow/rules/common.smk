@@ -18,6 +18,8 @@ def curve_name(vary, value):
 
 
 def curve_files(fig):
+    if fig == "fig10":  # the PSO optima, one curve per criterion
+        return [f"results/data/sweeps/fig10/{c}.parquet" for c in config["pso"]["criteria"]]
     sw = config["sweeps"][fig]
     return [f"results/data/sweeps/{fig}/{curve_name(sw['vary'], v)}.parquet" for v in sw["values"]]
 
@@ -30,6 +32,7 @@ wildcard_constraints:
     fig="fig[0-9]+",
     vary="r_r|m_r|zeta_theta",
     value="[0-9.eE+-]+",
+    curve="[A-Za-z0-9_.=+-]+",
     case="S_optimum|total_energy_optimum|nes_share_optimum|fig0[2-6]",
 
 

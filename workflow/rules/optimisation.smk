@@ -134,7 +134,8 @@ rule plot_fig09:
 
 rule plot_fig10:
     input:
-        curves=expand("results/data/sweeps/fig10/{criterion}.parquet", criterion=PSO["criteria"]),
+        curves=curve_files("fig10"),
+        accuracy=accuracy_files("fig10"),
         lib=LIB_PLOT,
     output:
         report("results/fig10.pdf", category="Figures", caption="../report/fig10.rst"),

@@ -6,17 +6,17 @@ ACC = REVIEW["accuracy"]
 rule accuracy_curve:
     """A sample of one curve's points, by RK4 at two steps and by DOP853."""
     input:
-        curve="results/data/sweeps/{fig}/{vary}={value}.parquet",
+        curve="results/data/sweeps/{fig}/{curve}.parquet",
         lib=LIB,
     output:
-        "results/data/accuracy/{fig}/{vary}={value}.parquet",
+        "results/data/accuracy/{fig}/{curve}.parquet",
     params:
         physics=config["physics"],
         run=config["run"],
         classifier=config["classifier"],
         accuracy=ACC,
     log:
-        "results/logs/accuracy_curve/{fig}/{vary}={value}.log",
+        "results/logs/accuracy_curve/{fig}/{curve}.log",
     script:
         "../scripts/accuracy_points.py"
 
@@ -42,7 +42,7 @@ rule accuracy_regimes:
 rule accuracy_table:
     input:
         regimes="results/data/accuracy/regimes.parquet",
-        curves=[f for fig in config["sweeps"] for f in accuracy_files(fig)],
+        curves=[f for fig in [*config["sweeps"], "fig10"] for f in accuracy_files(fig)],
         lib=LIB,
     output:
         parquet="results/tables/accuracy.parquet",

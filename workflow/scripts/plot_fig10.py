@@ -14,6 +14,7 @@ for path in sm.input.curves:
 pl = sm.params.plot
 fig = bifurcation_figure(curves, title=rf"PSO optima (band), $\zeta_\theta$ = {curves[0][1].zeta_theta.iloc[0]:g}",
                          width_in=pl["width_in"], height_in=pl["bifurcation_height_in"],
-                         fontsize=pl["fontsize"], marker_size=pl["marker_size"])
+                         fontsize=pl["fontsize"], marker_size=pl["marker_size"],
+                         accuracy=[pd.read_parquet(p) for p in sm.input.accuracy])
 save_pdf(fig, sm.output[0])
 log.info("wrote %s", sm.output[0])
