@@ -26,6 +26,24 @@ include: "workflow/rules/review.smk"
 include: "workflow/rules/beyond.smk"
 
 
+# light rules run where Snakemake runs, never on a cluster node
+localrules:
+    all,
+    compile_kernels,
+    plot_regime,
+    plot_bifurcation,
+    plot_fig09,
+    plot_fig10,
+    plot_pso_diagnostics,
+    plot_regime_map,
+    plot_hysteresis,
+    plot_basins,
+    gather_map,
+    gather_basin,
+    accuracy_table,
+    claims,
+
+
 rule all:
     input:
         REGIME_FIGS,

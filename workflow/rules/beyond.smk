@@ -53,6 +53,10 @@ rule map_chunk:
         classifier=config["classifier"],
         points=lambda w: {"kind": "map", **map_spec(w.map)},
         size=MAPS["points_per_job"],
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=20,
     log:
         "results/logs/map_chunk/{map}/chunk{k}.log",
     script:
@@ -77,6 +81,10 @@ rule basin_chunk:
                           "theta_dot0": BASINS["theta_dot0"], "design": basin_design(w.case),
                           "zeta_theta": config["pso"]["zeta_theta"]},
         size=BASINS["points_per_job"],
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=20,
     log:
         "results/logs/basin_chunk/{case}/chunk{k}.log",
     script:
@@ -90,6 +98,10 @@ rule gather_map:
         "results/data/maps/{map}.parquet",
     wildcard_constraints:
         map="rr|mr",
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
     log:
         "results/logs/gather/map_{map}.log",
     script:
@@ -101,6 +113,10 @@ rule gather_basin:
         lambda w: basin_chunks(w.case),
     output:
         "results/data/basins/{case}.parquet",
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
     log:
         "results/logs/gather/basin_{case}.log",
     script:
@@ -120,6 +136,10 @@ rule plot_regime_map:
         plot=config["plot"],
         spec=lambda w: map_spec(w.map),
         lockin_A_LO_min=config["review"]["lockin_A_LO_min"],
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
     log:
         "results/logs/plot_regime_map/{map}.log",
     script:
@@ -143,6 +163,10 @@ rule hysteresis_curve:
         criterion=HYST["criterion"],
         zeta_theta=config["pso"]["zeta_theta"],
         U=HYST["U"],
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=30,
     log:
         "results/logs/hysteresis_curve/{system}_{direction}.log",
     script:
@@ -160,6 +184,10 @@ rule plot_hysteresis:
     params:
         plot=config["plot"],
         hysteresis=HYST,
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
     log:
         "results/logs/plot_hysteresis.log",
     script:
@@ -175,6 +203,10 @@ rule plot_basins:
     params:
         plot=config["plot"],
         basins=BASINS,
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
     log:
         "results/logs/plot_basins.log",
     script:

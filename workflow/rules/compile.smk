@@ -7,6 +7,10 @@ rule compile_kernels:
         lib=LIB,
     output:
         touch("results/logs/compile_kernels.done"),
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
     log:
         "results/logs/compile_kernels.log",
     script:

@@ -27,6 +27,10 @@ rule pso_run:
         zeta_theta=PSO["zeta_theta"],
         flow=lambda w: PSO["flows"][w.flow],
         swarm=lambda w: settings_for(w.criterion),
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=30,
     log:
         "results/logs/pso_run/{flow}/{criterion}.log",
     script:
@@ -47,6 +51,10 @@ rule pso_landscape:
         flow=lambda w: PSO["flows"][w.flow],
         bounds=PSO["bounds"],
         landscape=PSO["landscape"],
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
     log:
         "results/logs/pso_landscape/{flow}.log",
     script:
@@ -72,6 +80,10 @@ rule pso_optima:
         zeta_theta=PSO["zeta_theta"],
         flows=PSO["flows"],
         pso=PSO,
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=15,
     log:
         "results/logs/pso_optima.log",
     script:
@@ -90,6 +102,10 @@ rule optimum_timeseries:
         run=config["run"],
         classifier=config["classifier"],
         zeta_theta=PSO["zeta_theta"],
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=15,
     log:
         "results/logs/optimum_timeseries/{criterion}.log",
     script:
@@ -110,6 +126,10 @@ rule optimum_curve:
         zeta_theta=PSO["zeta_theta"],
         U=PSO["fig10_U"],
         start=PSO["fig10_start"],
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=15,
     log:
         "results/logs/optimum_curve/{criterion}.log",
     script:
@@ -126,6 +146,10 @@ rule plot_fig09:
     params:
         plot=config["plot"],
         pso=PSO,
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
     log:
         "results/logs/plot_fig09.log",
     script:
@@ -142,6 +166,10 @@ rule plot_fig10:
     params:
         plot=config["plot"],
         pso=PSO,
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
     log:
         "results/logs/plot_fig10.log",
     script:
@@ -165,6 +193,10 @@ rule plot_pso_diagnostics:
         flows=PSO_FLOWS,
         criteria=PSO["criteria"],
         pso=PSO,
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
     log:
         "results/logs/plot_pso_diagnostics.log",
     script:

@@ -14,6 +14,10 @@ rule regime_example:
         classifier=config["classifier"],
         case=lambda w: config["regimes"][w.fig],
         scan_U=config["regimes"]["scan_U"],
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=15,
     log:
         "results/logs/regime_example/{fig}.log",
     script:
@@ -31,6 +35,10 @@ rule plot_regime:
     params:
         plot=config["plot"],
         case=lambda w: config["regimes"][w.fig],
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
     log:
         "results/logs/plot_regime/{fig}.log",
     script:

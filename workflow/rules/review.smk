@@ -15,6 +15,10 @@ rule accuracy_curve:
         run=config["run"],
         classifier=config["classifier"],
         accuracy=ACC,
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=20,
     log:
         "results/logs/accuracy_curve/{fig}/{curve}.log",
     script:
@@ -33,6 +37,10 @@ rule accuracy_regimes:
         classifier=config["classifier"],
         accuracy=ACC,
         cases={k: v for k, v in config["regimes"].items() if k.startswith("fig")},
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=20,
     log:
         "results/logs/accuracy_regimes.log",
     script:
@@ -51,6 +59,10 @@ rule accuracy_table:
         md="results/accuracy.md",
     params:
         accuracy=ACC,
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
     log:
         "results/logs/accuracy_table.log",
     script:
@@ -71,6 +83,10 @@ rule claims:
     params:
         lockin_A_LO_min=REVIEW["lockin_A_LO_min"],
         bounds=config["pso"]["bounds"],
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
     log:
         "results/logs/claims.log",
     script:

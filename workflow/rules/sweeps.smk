@@ -15,6 +15,10 @@ rule sweep_curve:
         U=lambda w: config["sweeps"][w.fig]["U"],
         design=lambda w: {w.vary: float(w.value)},
         start=lambda w: config["sweeps"][w.fig]["start"],
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=15,
     log:
         "results/logs/sweep_curve/{fig}/{vary}={value}.log",
     script:
@@ -34,6 +38,10 @@ rule plot_bifurcation:
         plot=config["plot"],
         vary=lambda w: config["sweeps"][w.fig]["vary"],
         fixed=lambda w: config["sweeps"][w.fig]["fixed"],
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
     log:
         "results/logs/plot_bifurcation/{fig}.log",
     script:

@@ -1,0 +1,21 @@
+# Run the pipeline on a SLURM cluster through snakemake-executor-plugin-slurm:
+#   snakemake --profile profiles/slurm all
+# Set your site's partition (and account, or pass --slurm-no-account) below or on the
+# command line, e.g. --default-resources slurm_partition=short slurm_account=myproj.
+executor: slurm
+jobs: 50                  # at most this many jobs queued or running at once
+latency-wait: 60          # seconds to wait for outputs on a shared file system
+retries: 1
+rerun-incomplete: true
+default-resources:
+  slurm_partition: "debug"
+  mem_mb: 1000
+  runtime: 20             # minutes
+  cpus_per_task: 1
+# per-rule overrides (each rule also declares its own threads, mem_mb and runtime)
+set-resources:
+  pso_landscape:
+    mem_mb: 2000
+    runtime: 30
+  hysteresis_curve:
+    runtime: 30
