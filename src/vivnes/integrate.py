@@ -34,8 +34,8 @@ from .params import STATE_NAMES, Parameters
 from .trig import REDUCE_MAX, sincos
 
 # Rows of the per-lane coefficient array inside the kernel (columns of `coef`).
-_C_A, _C_RR, _C_ZETA, _C_CD, _C_CL, _C_ZT, _C_LAM, _C_OM, _C_A0, _C_DT, _C_LOCKED = range(11)
-_NCOEF = 11
+_C_A, _C_RR, _C_ZETA, _C_CD, _C_CL, _C_ZT, _C_LAM, _C_OM, _C_A0 = range(9)
+_NCOEF = 9
 
 # Columns of the accumulator array filled by the kernel.
 (_N, _ETA_MEAN, _ETA_M2, _E_LO, _E_NES, _E_TOT, _SHARE, _SHARE_MAX,
@@ -274,12 +274,12 @@ def steps(p: Parameters) -> tuple[int, int]:
     return n_steps, i_perm
 
 
-def coefficients(p: Parameters, locked: bool = False) -> np.ndarray:
+def coefficients(p: Parameters) -> np.ndarray:
     """The kernel's coefficient row for one parameter set."""
     row = np.empty(_NCOEF)
     row[_C_A], row[_C_RR], row[_C_ZETA], row[_C_CD] = p.a, p.r_r, p.zeta, p.c_d
     row[_C_CL], row[_C_ZT], row[_C_LAM], row[_C_OM] = p.c_l, p.zeta_theta, p.lam, p.Omega
-    row[_C_A0], row[_C_DT], row[_C_LOCKED] = p.A0, p.dt, 1.0 if locked else 0.0
+    row[_C_A0] = p.A0
     return row
 
 
@@ -383,7 +383,7 @@ def simulate(params: Parameters | Sequence[Parameters], *, locked: bool | Sequen
     lk = np.broadcast_to(np.asarray(locked, dtype=bool), (n,))
     if max_peaks < 1 or lyap_renorm < 1 or not blowup_bound > 0 or not lyap_d0 > 0:
         raise ValueError("simulate: max_peaks, lyap_renorm must be >= 1; blowup_bound, lyap_d0 > 0")
-    coef = np.stack([coefficients(p, bool(l)) for p, l in zip(plist, lk)])
+    coef = np.stack([coefficients(p) for p in plist])
     grid = [steps(p) for p in plist]
     keys = [(p.dt, g[0], g[1], bool(l)) for p, g, l in zip(plist, grid, lk)]
     blocks, widths = _blocks(keys)
