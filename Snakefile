@@ -4,8 +4,9 @@
 from snakemake.utils import validate
 from vivnes.settings import config_problems, yaml_problem
 
-if yaml_problem("config.yaml"):  # Snakemake's own message would not say where
-    raise ValueError(yaml_problem("config.yaml"))
+_yaml_error = yaml_problem("config.yaml")  # Snakemake's own message would not say where
+if _yaml_error:
+    raise ValueError(_yaml_error)
 
 
 configfile: "config.yaml"
@@ -13,8 +14,9 @@ configfile: "config.yaml"
 
 validate(config, "workflow/schemas/config.schema.yaml")
 
-if config_problems(config):
-    raise ValueError("invalid config.yaml:\n  " + "\n  ".join(config_problems(config)))
+_problems = config_problems(config)
+if _problems:
+    raise ValueError("invalid config.yaml:\n  " + "\n  ".join(_problems))
 
 
 include: "workflow/rules/common.smk"

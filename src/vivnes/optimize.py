@@ -242,6 +242,13 @@ def design_at_omega1(base: Parameters, m_r: float, r_r: float, zeta_theta: float
                         U=U_at_Omega(1.0, base, m_r=m_r))
 
 
+def optimum_design(optima_csv, criterion: str, base: Parameters, zeta_theta: float,
+                   flow: str = "band") -> Parameters:
+    """The optimum of ``criterion`` under ``flow`` from the optima table (CSV), at Omega = 1."""
+    opt = pd.read_csv(optima_csv).set_index(["criterion", "flow"]).loc[(criterion, flow)]
+    return design_at_omega1(base, opt.m_r, opt.r_r, zeta_theta)
+
+
 OPTIMA_COLUMNS = ("criterion", "flow", "Omega_lo", "Omega_hi", "n_flow", "m_r", "r_r", "cost",
                   "A", "A_LO", "S", "nes_share", "regime", "U")
 

@@ -5,14 +5,13 @@ from vivnes import settings
 from vivnes.cases import baseline_key, continuation
 from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
-from vivnes.optimize import design_at_omega1
+from vivnes.optimize import optimum_design
 
 sm = snakemake  # noqa: F821  (injected by Snakemake)
 log = job_logger(sm.log[0])
 P = sm.params
 w = sm.wildcards
-opt = pd.read_csv(sm.input.optima).set_index(["criterion", "flow"]).loc[(P.criterion, "band")]
-p = design_at_omega1(settings.parameters(P.physics, P.run), opt.m_r, opt.r_r, P.zeta_theta)
+p = optimum_design(sm.input.optima, P.criterion, settings.parameters(P.physics, P.run), P.zeta_theta)
 locked = w.system == "lo"
 if locked:
     p = baseline_key(p)

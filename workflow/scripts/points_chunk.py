@@ -1,12 +1,11 @@
 """One shard of a regime map or of a basin grid."""
 import numpy as np
-import pandas as pd
 
 from vivnes import settings
 from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
 from vivnes.maps import basin_points, evaluate, map_points, shard
-from vivnes.optimize import design_at_omega1
+from vivnes.optimize import optimum_design
 
 sm = snakemake  # noqa: F821  (injected by Snakemake)
 log = job_logger(sm.log[0])
@@ -18,8 +17,7 @@ if spec["kind"] == "map":
 else:
     design = dict(spec["design"])
     if "optimum" in design:
-        opt = pd.read_csv(sm.input.optima).set_index(["criterion", "flow"]).loc[(design["optimum"], "band")]
-        p = design_at_omega1(base, opt.m_r, opt.r_r, spec["zeta_theta"])
+        p = optimum_design(sm.input.optima, design["optimum"], base, spec["zeta_theta"])
         design = {"m_r": p.m_r, "r_r": p.r_r, "zeta_theta": p.zeta_theta, "U": p.U}
     theta0 = np.arange(spec["theta0_n"]) * (2 * np.pi / spec["theta0_n"])
     points = basin_points(theta0, settings.grid(spec["theta_dot0"]), design)
