@@ -1,8 +1,10 @@
 # vivnes: rebuild the figures and tables of the rotational-NES VIV paper.
 #   snakemake -j2 all            everything
 #   snakemake results/fig07.pdf  one figure
-from snakemake.utils import validate
+from snakemake.utils import min_version, validate
 from vivnes.settings import config_problems, yaml_problem
+
+min_version("9.0")
 
 _yaml_error = yaml_problem("config.yaml")  # Snakemake's own message would not say where
 if _yaml_error:
@@ -28,29 +30,14 @@ include: "workflow/rules/review.smk"
 include: "workflow/rules/beyond.smk"
 
 
-# light rules run where Snakemake runs, never on a cluster node
-localrules:
-    all,
-    compile_kernels,
-    plot_regime,
-    plot_bifurcation,
-    plot_fig09,
-    plot_fig10,
-    plot_pso_diagnostics,
-    plot_regime_map,
-    plot_hysteresis,
-    plot_basins,
-    gather_map,
-    gather_basin,
-    accuracy_table,
-    claims,
-
-
 rule all:
+    default_target: True
     input:
-        REGIME_FIGS,
-        SWEEP_FIGS,
-        PSO_OUTPUTS,
-        "results/claims.md",
-        "results/accuracy.md",
-        BEYOND_OUTPUTS,
+        figures(*REGIME_CASES, *SWEEP_FIGS, "fig09", "fig10"),
+        figures("fig_pso_landscape", "fig_pso_convergence"),
+        rules.pso_optima.output,
+        rules.pso_optima_md.output,
+        rules.claims.output,
+        rules.accuracy_table.output,
+        figures(*(f"fig_regime_map_{m}" for m in MAP_NAMES), "fig_hysteresis", "fig_basins"),
+    localrule: True

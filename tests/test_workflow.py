@@ -1,5 +1,7 @@
 """The Snakemake workflow end to end on a tiny configuration, in a temporary directory."""
-"""The Snakemake workflow end to end on a tiny configuration, in a temporary directory."""
+import contextlib
+import struct
+
 import pandas as pd
 import pytest
 
@@ -21,6 +23,10 @@ def test_outputs_exist_and_follow_the_contract(work):
                 "fig_regime_map_mr", "fig_hysteresis", "fig_basins"):
         pdf = (work / "results" / f"{fig}.pdf").read_bytes()
         assert pdf.startswith(b"%PDF") and b"%%EOF" in pdf[-32:] and b"CreationDate" not in pdf
+        png = (work / "results" / f"{fig}.png").read_bytes()
+        assert png.startswith(b"\x89PNG\r\n\x1a\n")
+        i = png.index(b"pHYs")  # pixels per metre, both axes, unit 1 = metre
+        assert struct.unpack(">IIB", png[i + 4:i + 13]) == (7874, 7874, 1)  # 200 dpi
     ts = pd.read_parquet(work / "results/data/regimes/fig02.parquet")
     assert list(ts.columns[:7]) == ["tau", "eta", "eta_dot", "theta", "theta_dot", "q", "q_dot"]
     assert {"E_LO", "E_NES", "E", "nes_share", "eta_LO"} <= set(ts.columns)
@@ -115,15 +121,36 @@ def test_invalid_config_is_refused_before_any_job(work, tmp_path):
     assert after == before
 
 
-def test_plotting_code_change_reruns_plots_only(work):
-    plotting = work / "src" / "vivnes" / "plotting.py"
-    original = plotting.read_text()
-    plotting.write_text(original + "\n# an edit\n")
+@contextlib.contextmanager
+def edited_source(work, relpath):
+    """A content change of one file of the workflow copy (mtime alone is not), undone after."""
+    path = work / relpath
+    original = path.read_text()
+    path.write_text(original + "\n# an edit\n")
     try:
-        jobs = planned(work)
+        yield
     finally:
-        plotting.write_text(original)
-    assert jobs == PLOTS
+        path.write_text(original)
+
+
+def test_plotting_code_change_reruns_plots_only(work):
+    with edited_source(work, "src/vivnes/plotting.py"):
+        assert planned(work) == PLOTS
+
+
+def test_claims_code_change_reruns_claims_only(work):
+    with edited_source(work, "src/vivnes/claims.py"):
+        assert planned(work) == {"all": 1, "claims": 1}
+
+
+def test_report_code_change_reruns_the_reports_only(work):
+    with edited_source(work, "src/vivnes/reports.py"):
+        assert planned(work) == {"all": 1, "claims": 1, "accuracy_table": 1, "pso_optima_md": 1}
+
+
+def test_script_change_reruns_that_rule_only(work):
+    with edited_source(work, "workflow/scripts/plot_hysteresis.py"):
+        assert planned(work) == {"all": 1, "plot_hysteresis": 1}
 
 
 def test_chunk_size_changes_nothing_in_the_gathered_map(work):
@@ -140,9 +167,19 @@ def test_chunk_size_changes_nothing_in_the_gathered_map(work):
         assert smk(work, "results/data/maps/rr.parquet").returncode == 0
 
 
+def test_failing_job_logs_its_traceback(work, tmp_path):
+    d = copy_workflow(tmp_path)
+    script = d / "workflow" / "scripts" / "compile_kernels.py"
+    script.write_text(script.read_text().replace("    t0 = time.perf_counter()",
+                                                 "    raise RuntimeError('an injected fault')", 1))
+    r = smk(d, "results/logs/compile_kernels.done")
+    assert r.returncode != 0
+    text = (d / "results" / "logs" / "compile_kernels.log").read_text()
+    assert "job failed" in text and "Traceback" in text and "RuntimeError: an injected fault" in text
+
+
 # last: it edits the library copy, after which everything is out of date
-def test_library_change_reruns_what_depends_on_it(work):
-    model = work / "src" / "vivnes" / "model.py"
-    model.write_text(model.read_text() + "\n# an edit\n")  # a content change (mtime alone is not)
-    jobs = planned(work)
-    assert jobs["regime_example"] == 5 and jobs["sweep_curve"] == 4 and jobs["plot_regime"] == 5
+def test_model_change_reruns_every_simulation(work):
+    everything = planned(work, "--forceall")
+    with edited_source(work, "src/vivnes/model.py"):
+        assert planned(work) == everything

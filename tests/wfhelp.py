@@ -74,4 +74,4 @@ def outputs(d: Path) -> dict[str, bytes]:
     """Every final output (Parquet, CSV, Markdown, PDF) under results/, by relative path."""
     res = d / "results"
     return {str(p.relative_to(res)): p.read_bytes() for p in sorted(res.rglob("*"))
-            if p.suffix in (".parquet", ".csv", ".md", ".pdf") and not p.name.startswith(".")}
+            if p.suffix in (".parquet", ".csv", ".md", ".pdf", ".png") and not p.name.startswith(".")}

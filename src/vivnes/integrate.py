@@ -26,6 +26,7 @@ import math
 from dataclasses import dataclass
 from typing import Sequence
 
+import numba
 import numpy as np
 from numba import njit, prange
 
@@ -43,6 +44,17 @@ _NCOEF = 9
  _TH_START, _TH_END, _TH_MIN, _TH_MAX, _PK_MIN, _PK_MAX, _NPK,
  _LYAP, _LYAP_T, _TAU_BLOWUP) = range(23)
 _NACC = 23
+
+
+def set_threads(n: int) -> int:
+    """Run numba's parallel loops on ``n`` threads (a Snakemake job's ``threads``).
+
+    ``n`` is clipped to [1, numba.config.NUMBA_NUM_THREADS] (the most the
+    process can use); returns the number set.
+    """
+    n = max(1, min(int(n), numba.config.NUMBA_NUM_THREADS))
+    numba.set_num_threads(n)
+    return n
 
 
 LANES = 64  # most trajectories one thread advances in lockstep (a block)

@@ -62,3 +62,15 @@ def markdown_table(df: pd.DataFrame, floatfmt: str = ".4g") -> str:
     rule = "|" + "|".join("---" for _ in df.columns) + "|"
     body = ["| " + " | ".join(cell(v) for v in row) + " |" for row in df.itertuples(index=False)]
     return "\n".join([head, rule, *body])
+
+
+def write_csv(df: pd.DataFrame, path: str | os.PathLike, float_format: str | None = "%.6g") -> None:
+    """Write ``df`` to CSV atomically (no index; floats to 6 significant digits by default)."""
+    with atomic_path(path) as tmp:
+        df.to_csv(tmp, index=False, float_format=float_format)
+
+
+def write_text(text: str, path: str | os.PathLike) -> None:
+    """Write ``text`` (a Markdown report, say) atomically."""
+    with atomic_path(path) as tmp:
+        tmp.write_text(text)

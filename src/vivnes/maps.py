@@ -61,3 +61,16 @@ def evaluate(points: pd.DataFrame, base: Parameters, thresholds=None, **kw) -> p
     for c in RESULT_COLUMNS:
         out[c] = table[c].to_numpy()
     return out
+
+
+def evaluate_shard(points: pd.DataFrame, size: int, k: int, base: Parameters, log=None,
+                   thresholds=None, **kw) -> pd.DataFrame:
+    """:func:`evaluate` of chunk k of ``points``; blown-up points are named in ``log``."""
+    part = shard(points, size, k)
+    table = evaluate(part, base, thresholds, **kw)
+    if log is not None:
+        log.info("shard %d: %d of %d points", k, len(part), len(points))
+        for row in table[table.blew_up].itertuples(index=False):
+            log.warning("blow-up: %s", {c: getattr(row, c) for c in points.columns})
+        log.info("done: %d blown up", int(table.blew_up.sum()))
+    return table

@@ -1,7 +1,7 @@
 """Figures: regime time responses (Figs 2-6) and bifurcation diagrams (Figs 7, 8).
 
 Functions take tables (pandas) and plain values and return a matplotlib
-Figure; :func:`save_pdf` writes it atomically with deterministic bytes (no
+Figure; :func:`save_figure` writes it (PDF and PNG) atomically with deterministic bytes (no
 creation date in the PDF metadata).
 """
 from __future__ import annotations
@@ -18,16 +18,36 @@ import pandas as pd  # noqa: E402
 from .io import atomic_path  # noqa: E402
 
 COLUMN_WIDTH_IN = 3.5  # a journal column
+SYMBOLS = {"r_r": "$r_r$", "m_r": "$m_r$", "zeta_theta": r"$\zeta_\theta$"}  # design fields, as typeset
+TIMESERIES_COLUMNS = ("tau", "eta", "theta_dot", "nes_share", "eta_LO")  # what a time-series figure reads
 COST_LABEL = {"total_energy": "cost: mean E [$k D^2$]", "S": "cost: $-S$ [-]",
               "nes_share": "cost: $-$NES share [%]"}
 
 
-def save_pdf(fig, path: str | os.PathLike) -> None:
-    """Save ``fig`` as a vector PDF, atomically and reproducibly."""
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="pdf", metadata={"CreationDate": None, "ModDate": None,
-                                                 "Producer": "vivnes / matplotlib"})
+PNG_DPI = 200  # the PNG beside every PDF
+RASTER_DPI = 300  # dense dot clouds inside a PDF are drawn as an image at this resolution
+
+
+def save_figure(fig, pdf: str | os.PathLike, png: str | os.PathLike | None = None) -> None:
+    """Save ``fig`` as PDF (vector, dense dot clouds rasterised) and, if ``png`` is
+    given, as a PNG at :data:`PNG_DPI`; each written atomically, with deterministic
+    bytes (no creation date; the same software string)."""
+    with atomic_path(pdf) as tmp:
+        fig.savefig(tmp, format="pdf", dpi=RASTER_DPI,
+                    metadata={"CreationDate": None, "ModDate": None, "Producer": "vivnes / matplotlib"})
+    if png is not None:
+        with atomic_path(png) as tmp:
+            fig.savefig(tmp, format="png", dpi=PNG_DPI, metadata={"Software": "vivnes / matplotlib"})
     plt.close(fig)
+
+
+def _maxima_cloud(d: pd.DataFrame, column: str = "eta_maxima") -> tuple[np.ndarray, np.ndarray]:
+    """(U, maximum) pairs of every recorded eta maximum in ``d`` (one row per U)."""
+    lists = d[column].to_numpy()
+    counts = np.fromiter((len(m) for m in lists), dtype=np.int64, count=len(lists))
+    if counts.sum() == 0:
+        return np.empty(0), np.empty(0)
+    return np.repeat(d.U.to_numpy(), counts), np.concatenate([np.asarray(m, float) for m in lists])
 
 
 def _style(fontsize: float) -> dict:
@@ -169,10 +189,9 @@ def bifurcation_figure(curves: list[tuple[str, pd.DataFrame]], title: str,
             color = f"C{k % 10}"
             ok = ~df.blew_up.to_numpy(bool)
             d = df[ok]
-            U = np.repeat(d.U.to_numpy(), [len(m) for m in d.eta_maxima])
-            pk = np.concatenate([np.asarray(m, float) for m in d.eta_maxima]) if len(d) else []
+            U, pk = _maxima_cloud(d)
             n_bad = int((~ok).sum())
-            ax.plot(U, pk, color=color, marker=".", ms=marker_size, ls="none", mew=0)
+            ax.plot(U, pk, color=color, marker=".", ms=marker_size, ls="none", mew=0, rasterized=True)
             starts = d.start.unique() if "start" in d else ["fixed"]
             for s in starts:  # continuation 'both': U increasing solid, decreasing dotted
                 ds = d[d.start == s] if "start" in d else d
@@ -260,9 +279,8 @@ def hysteresis_figure(curves: dict[tuple[str, str], pd.DataFrame], band_tol: flo
             for d, color, name in ((up, "C3", "U increasing"), (down, "C0", "U decreasing")):
                 ok = ~d.blew_up.to_numpy(bool)
                 dd = d[ok]
-                Um = np.repeat(dd.U.to_numpy(), [len(m) for m in dd.eta_maxima])
-                pk = np.concatenate([np.asarray(m, float) for m in dd.eta_maxima]) if len(dd) else []
-                ax.plot(Um, pk, ".", color=color, ms=0.8, mew=0)
+                Um, pk = _maxima_cloud(dd)
+                ax.plot(Um, pk, ".", color=color, ms=0.8, mew=0, rasterized=True)
                 ax.plot(dd.U, dd.A, color=color, lw=0.8, label=name)
             diff = np.abs(up.A.to_numpy() - down.A.to_numpy()) > band_tol
             ax.fill_between(up.U, 0, 1, where=diff, color="0.85", transform=ax.get_xaxis_transform(),

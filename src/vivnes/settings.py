@@ -132,3 +132,8 @@ def yaml_problem(path: str) -> str | None:
         where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "unknown line"
         return f"{path}: YAML syntax error at {where}: {getattr(exc, 'problem', exc)}"
     return None
+
+
+def accuracy_options(accuracy: dict) -> dict:
+    """Keyword arguments of :func:`vivnes.accuracy.compare` from ``review.accuracy``."""
+    return {k: accuracy[k] for k in ("dt_fine", "rtol", "atol", "rel_tol")}

@@ -1,42 +1,136 @@
-# Shared helpers: the library's source files (inputs of the rules, so that a change of
-# the code reruns what depends on it) and the configuration slices each job gets.
-import glob
+# Shared helpers: the code each rule runs (its inputs, so an edit reruns exactly the
+# jobs that run it), the output lists, and the configuration slices each job gets.
+import ast
+import functools
 import os
+import re
 
-_SRC = sorted(glob.glob(os.path.join(workflow.basedir, "src", "vivnes", "*.py")))
-# plotting code: inputs of the plot rules only (a plot also depends on its data)
-LIB_PLOT = [f for f in _SRC if os.path.basename(f) in ("plotting.py", "io.py")]
-# everything a computing job can import (the command line and the benchmark excepted)
-LIB = [f for f in _SRC if os.path.basename(f) not in ("plotting.py", "cli.py", "bench.py", "__main__.py")]
+SRC = os.path.join(workflow.basedir, "src", "vivnes")
+SCRIPTS = os.path.join(workflow.basedir, "workflow", "scripts")
+
+
+@functools.cache
+def _imports(path):
+    """The vivnes modules that the file ``path`` imports (anywhere in it), as file paths."""
+    tree = ast.parse(open(path).read(), filename=path)
+    in_package = os.path.dirname(path) == SRC
+    names = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names.update(a.name for a in node.names if a.name.split(".")[0] == "vivnes")
+        elif isinstance(node, ast.ImportFrom):
+            if node.level == 1 and in_package:  # from .x import y / from . import x
+                mod = "vivnes" + (f".{node.module}" if node.module else "")
+            elif node.level == 0 and (node.module or "").split(".")[0] == "vivnes":
+                mod = node.module
+            else:
+                continue
+            names.add(mod)
+            names.update(f"{mod}.{a.name}" for a in node.names)  # may name submodules
+    files = {os.path.join(SRC, "__init__.py")} if names else set()
+    for name in names:
+        parts = name.split(".")[1:]
+        f = os.path.join(SRC, *parts) + ".py" if parts else os.path.join(SRC, "__init__.py")
+        if os.path.exists(f):
+            files.add(f)
+    return files
+
+
+@functools.cache
+def code(script):
+    """A rule's code inputs: its script and the import closure of the library modules
+    it uses, computed once when the DAG is built (an edit reruns only what runs it)."""
+    todo = [os.path.join(SCRIPTS, script)]
+    seen = set(todo)
+    while todo:
+        for f in _imports(todo.pop()):
+            if f not in seen:
+                seen.add(f)
+                todo.append(f)
+    return sorted(seen)
+
+
 REGIME_CASES = [k for k in config["regimes"] if k.startswith("fig")]
-REGIME_FIGS = expand("results/{fig}.pdf", fig=REGIME_CASES)
-SWEEP_FIGS = expand("results/{fig}.pdf", fig=list(config["sweeps"]))
+SWEEP_FIGS = list(config["sweeps"])
 
 
 def curve_name(vary, value):
     return f"{vary}={float(value):g}"
 
 
-def curve_files(fig):
-    if fig == "fig10":  # the PSO optima, one curve per criterion
-        return [f"results/data/sweeps/fig10/{c}.parquet" for c in config["pso"]["criteria"]]
+def curve_stems(fig):
+    """The curves of one bifurcation figure: one per swept value, or per PSO criterion (fig10)."""
+    if fig == "fig10":
+        return list(config["pso"]["criteria"])
     sw = config["sweeps"][fig]
-    return [f"results/data/sweeps/{fig}/{curve_name(sw['vary'], v)}.parquet" for v in sw["values"]]
+    return [curve_name(sw["vary"], v) for v in sw["values"]]
+
+
+def curve_files(fig):
+    return expand("results/data/sweeps/{fig}/{curve}.parquet", fig=fig, curve=curve_stems(fig))
 
 
 def accuracy_files(fig):
-    return [f.replace("/sweeps/", "/accuracy/") for f in curve_files(fig)]
+    return expand("results/data/accuracy/{fig}/{curve}.parquet", fig=fig, curve=curve_stems(fig))
+
+
+def alternatives(names):
+    """A wildcard constraint matching exactly the configured names."""
+    return "|".join(re.escape(str(n)) for n in names)
+
+
+PSO = config["pso"]
+PSO_FLOWS = list(PSO["flows"])
+MAPS = config["maps"]
+MAP_NAMES = [k for k in MAPS if k != "points_per_job"]
+BASINS = config["basins"]
+HYST = config["hysteresis"]
+REVIEW = config["review"]
 
 
 wildcard_constraints:
-    fig="fig[0-9]+",
-    vary="r_r|m_r|zeta_theta",
+    criterion=alternatives(PSO["criteria"]),
+    flow=alternatives(PSO_FLOWS),
+    map=alternatives(MAP_NAMES),
+    case=alternatives(BASINS["cases"]),
+    vary=alternatives({sw["vary"] for sw in config["sweeps"].values()}),
     value="[0-9.eE+-]+",
-    curve="[A-Za-z0-9_.=+-]+",
-    case="S_optimum|total_energy_optimum|nes_share_optimum|fig0[2-6]",
+    k="[0-9]+",
 
 
 def settings_for(criterion):
     from vivnes.settings import swarm_settings
 
-    return swarm_settings(config["pso"], criterion)
+    return swarm_settings(PSO, criterion)
+
+
+def map_spec(name):
+    """The map's grid and its fixed design fields (taken from the sweep it is 'like')."""
+    m = MAPS[name]
+    sw = config["sweeps"][m["like"]]
+    return {"vary": sw["vary"], "values": m["values"], "U": m["U"], "fixed": sw["fixed"]}
+
+
+def map_chunks(name):
+    m = MAPS[name]
+    n = m["values"]["n"] * m["U"]["n"]
+    k = -(-n // MAPS["points_per_job"])
+    return expand(rules.map_chunk.output[0], map=name, k=range(k))
+
+
+def basin_chunks(case):
+    n = BASINS["theta0_n"] * BASINS["theta_dot0"]["n"]
+    k = -(-n // BASINS["points_per_job"])
+    return expand(rules.basin_chunk.output[0], case=case, k=range(k))
+
+
+def basin_design(case):
+    if case.endswith("_optimum"):
+        return {"optimum": case[: -len("_optimum")]}
+    c = config["regimes"][case]
+    return {"m_r": c["m_r"], "r_r": c["r_r"], "zeta_theta": c["zeta_theta"], "U": c["U"]}
+
+
+def figures(*stems):
+    """Every figure's PDF and PNG."""
+    return [f"results/{s}.{ext}" for s in stems for ext in ("pdf", "png")]

@@ -1,38 +1,26 @@
 # Sec. 4.3: PSO of (m_r, r_r) for the three criteria, under each flow reading; Figs 9-10,
 # the optima table, the landscape check and the convergence plot.
-PSO = config["pso"]
-PSO_FLOWS = list(PSO["flows"])
-PSO_OUTPUTS = [
-    "results/fig09.pdf",
-    "results/fig10.pdf",
-    "results/fig_pso_landscape.pdf",
-    "results/fig_pso_convergence.pdf",
-    "results/tables/pso_optima.csv",
-    "results/tables/pso_optima.md",
-]
 
 
 rule pso_run:
     """One swarm: one criterion under one flow reading."""
     input:
-        lib=LIB,
-        kernels="results/logs/compile_kernels.done",
+        code=code("pso_run.py"),
+        kernels=rules.compile_kernels.output.done,
     output:
         "results/data/pso/{flow}/{criterion}.parquet",
-    wildcard_constraints:
-        criterion="total_energy|S|nes_share",
+    log:
+        "results/logs/pso_run/{flow}/{criterion}.log",
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=30,
     params:
         physics=config["physics"],
         run=config["run"],
         zeta_theta=PSO["zeta_theta"],
         flow=lambda w: PSO["flows"][w.flow],
         swarm=lambda w: settings_for(w.criterion),
-    threads: 1
-    resources:
-        mem_mb=1500,
-        runtime=30,
-    log:
-        "results/logs/pso_run/{flow}/{criterion}.log",
     script:
         "../scripts/pso_run.py"
 
@@ -40,23 +28,23 @@ rule pso_run:
 rule pso_landscape:
     """Every criterion's cost on a dense (m_r, r_r) grid, in one batched call."""
     input:
-        lib=LIB,
-        kernels="results/logs/compile_kernels.done",
+        code=code("pso_landscape.py"),
+        kernels=rules.compile_kernels.output.done,
     output:
         "results/data/pso/{flow}/landscape.parquet",
+    log:
+        "results/logs/pso_landscape/{flow}.log",
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
     params:
         physics=config["physics"],
         run=config["run"],
         zeta_theta=PSO["zeta_theta"],
         flow=lambda w: PSO["flows"][w.flow],
         bounds=PSO["bounds"],
-        landscape=PSO["landscape"],
-    threads: 1
-    resources:
-        mem_mb=2000,
-        runtime=30,
-    log:
-        "results/logs/pso_landscape/{flow}.log",
+        landscape_grid=PSO["landscape"],
     script:
         "../scripts/pso_landscape.py"
 
@@ -65,14 +53,23 @@ rule pso_optima:
     """The optima table: a fresh evaluation of each optimum, its regime at Omega = 1,
     and PSO's best cost beside the grid's."""
     input:
-        runs=expand("results/data/pso/{flow}/{criterion}.parquet", flow=PSO_FLOWS,
-                    criterion=PSO["criteria"]),
-        landscapes=expand("results/data/pso/{flow}/landscape.parquet", flow=PSO_FLOWS),
-        lib=LIB,
+        runs=expand(rules.pso_run.output[0], flow=PSO_FLOWS, criterion=PSO["criteria"]),
+        landscapes=expand(rules.pso_landscape.output[0], flow=PSO_FLOWS),
+        code=code("pso_optima.py"),
+        kernels=rules.compile_kernels.output.done,
     output:
-        csv=report("results/tables/pso_optima.csv", category="Tables",
-                   caption="../report/pso_optima.rst"),
-        md="results/tables/pso_optima.md",
+        csv=report(
+            "results/tables/pso_optima.csv",
+            category="Tables",
+            caption="../report/pso_optima.rst",
+        ),
+        check="results/tables/pso_check.csv",
+    log:
+        "results/logs/pso_optima.log",
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=15,
     params:
         physics=config["physics"],
         run=config["run"],
@@ -80,34 +77,48 @@ rule pso_optima:
         zeta_theta=PSO["zeta_theta"],
         flows=PSO["flows"],
         pso=PSO,
-    threads: 1
-    resources:
-        mem_mb=1500,
-        runtime=15,
-    log:
-        "results/logs/pso_optima.log",
     script:
         "../scripts/pso_optima.py"
+
+
+rule pso_optima_md:
+    """The optima table and the swarm-versus-grid check as Markdown."""
+    input:
+        optima=rules.pso_optima.output.csv,
+        check=rules.pso_optima.output.check,
+        code=code("pso_optima_md.py"),
+    output:
+        "results/tables/pso_optima.md",
+    log:
+        "results/logs/pso_optima_md.log",
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    localrule: True
+    script:
+        "../scripts/pso_optima_md.py"
 
 
 rule optimum_timeseries:
     """Fig 9 data: the band optimum of one criterion at Omega = 1, full time series."""
     input:
-        optima="results/tables/pso_optima.csv",
-        lib=LIB,
+        optima=rules.pso_optima.output.csv,
+        code=code("optimum_timeseries.py"),
+        kernels=rules.compile_kernels.output.done,
     output:
         "results/data/pso/band/{criterion}_timeseries.parquet",
+    log:
+        "results/logs/optimum_timeseries/{criterion}.log",
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=15,
     params:
         physics=config["physics"],
         run=config["run"],
         classifier=config["classifier"],
         zeta_theta=PSO["zeta_theta"],
-    threads: 1
-    resources:
-        mem_mb=1500,
-        runtime=15,
-    log:
-        "results/logs/optimum_timeseries/{criterion}.log",
     script:
         "../scripts/optimum_timeseries.py"
 
@@ -115,10 +126,17 @@ rule optimum_timeseries:
 rule optimum_curve:
     """Fig 10 data: the band optimum of one criterion over the U grid."""
     input:
-        optima="results/tables/pso_optima.csv",
-        lib=LIB,
+        optima=rules.pso_optima.output.csv,
+        code=code("optimum_curve.py"),
+        kernels=rules.compile_kernels.output.done,
     output:
         "results/data/sweeps/fig10/{criterion}.parquet",
+    log:
+        "results/logs/optimum_curve/{criterion}.log",
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=15,
     params:
         physics=config["physics"],
         run=config["run"],
@@ -126,52 +144,49 @@ rule optimum_curve:
         zeta_theta=PSO["zeta_theta"],
         U=PSO["fig10_U"],
         start=PSO["fig10_start"],
-    threads: 1
-    resources:
-        mem_mb=1500,
-        runtime=15,
-    log:
-        "results/logs/optimum_curve/{criterion}.log",
     script:
         "../scripts/optimum_curve.py"
 
 
 rule plot_fig09:
     input:
-        series=expand("results/data/pso/band/{criterion}_timeseries.parquet",
-                      criterion=PSO["criteria"]),
-        lib=LIB_PLOT,
+        series=expand(rules.optimum_timeseries.output[0], criterion=PSO["criteria"]),
+        code=code("plot_fig09.py"),
     output:
-        report("results/fig09.pdf", category="Figures", caption="../report/fig09.rst"),
-    params:
-        plot=config["plot"],
-        pso=PSO,
+        pdf="results/fig09.pdf",
+        png=report("results/fig09.png", category="Figures", caption="../report/fig09.rst"),
+    log:
+        "results/logs/plot_fig09.log",
+    localrule: True
     threads: 1
     resources:
         mem_mb=500,
         runtime=5,
-    log:
-        "results/logs/plot_fig09.log",
+    params:
+        plot=config["plot"],
+        pso=PSO,
     script:
         "../scripts/plot_fig09.py"
 
 
 rule plot_fig10:
     input:
-        curves=curve_files("fig10"),
+        curves=expand(rules.optimum_curve.output[0], criterion=PSO["criteria"]),
         accuracy=accuracy_files("fig10"),
-        lib=LIB_PLOT,
+        code=code("plot_fig10.py"),
     output:
-        report("results/fig10.pdf", category="Figures", caption="../report/fig10.rst"),
-    params:
-        plot=config["plot"],
-        pso=PSO,
+        pdf="results/fig10.pdf",
+        png=report("results/fig10.png", category="Figures", caption="../report/fig10.rst"),
+    log:
+        "results/logs/plot_fig10.log",
+    localrule: True
     threads: 1
     resources:
         mem_mb=500,
         runtime=5,
-    log:
-        "results/logs/plot_fig10.log",
+    params:
+        plot=config["plot"],
+        pso=PSO,
     script:
         "../scripts/plot_fig10.py"
 
@@ -179,25 +194,31 @@ rule plot_fig10:
 rule plot_pso_diagnostics:
     """The cost landscapes with the swarm's path, and the convergence of the best cost."""
     input:
-        runs=expand("results/data/pso/{flow}/{criterion}.parquet", flow=PSO_FLOWS,
-                    criterion=PSO["criteria"]),
-        landscapes=expand("results/data/pso/{flow}/landscape.parquet", flow=PSO_FLOWS),
-        lib=LIB_PLOT,
+        runs=rules.pso_optima.input.runs,
+        landscapes=rules.pso_optima.input.landscapes,
+        code=code("plot_pso_diagnostics.py"),
     output:
-        landscape=report("results/fig_pso_landscape.pdf", category="Optimisation",
-                         caption="../report/pso_landscape.rst"),
-        convergence=report("results/fig_pso_convergence.pdf", category="Optimisation",
-                           caption="../report/pso_convergence.rst"),
-    params:
-        plot=config["plot"],
-        flows=PSO_FLOWS,
-        criteria=PSO["criteria"],
-        pso=PSO,
+        landscape_pdf="results/fig_pso_landscape.pdf",
+        landscape_png=report(
+            "results/fig_pso_landscape.png",
+            category="Optimisation",
+            caption="../report/pso_landscape.rst",
+        ),
+        convergence_pdf="results/fig_pso_convergence.pdf",
+        convergence_png=report(
+            "results/fig_pso_convergence.png",
+            category="Optimisation",
+            caption="../report/pso_convergence.rst",
+        ),
+    log:
+        "results/logs/plot_pso_diagnostics.log",
+    localrule: True
     threads: 1
     resources:
         mem_mb=500,
         runtime=5,
-    log:
-        "results/logs/plot_pso_diagnostics.log",
+    params:
+        plot=config["plot"],
+        pso=PSO,
     script:
         "../scripts/plot_pso_diagnostics.py"

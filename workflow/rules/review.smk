@@ -1,70 +1,70 @@
 # The reviewer's view: the paper-claims report and the integrator-accuracy table.
-REVIEW = config["review"]
-ACC = REVIEW["accuracy"]
 
 
 rule accuracy_curve:
-    """A sample of one curve's points, by RK4 at two steps and by DOP853."""
+    """A sample of one curve's points, by RK4 at two steps and by the adaptive reference."""
     input:
         curve="results/data/sweeps/{fig}/{curve}.parquet",
-        lib=LIB,
+        code=code("accuracy_curve.py"),
+        kernels=rules.compile_kernels.output.done,
     output:
         "results/data/accuracy/{fig}/{curve}.parquet",
-    params:
-        physics=config["physics"],
-        run=config["run"],
-        classifier=config["classifier"],
-        accuracy=ACC,
+    log:
+        "results/logs/accuracy_curve/{fig}/{curve}.log",
     threads: 1
     resources:
         mem_mb=1500,
         runtime=20,
-    log:
-        "results/logs/accuracy_curve/{fig}/{curve}.log",
+    params:
+        physics=config["physics"],
+        run=config["run"],
+        classifier=config["classifier"],
+        accuracy=REVIEW["accuracy"],
     script:
-        "../scripts/accuracy_points.py"
+        "../scripts/accuracy_curve.py"
 
 
 rule accuracy_regimes:
-    """The regime examples, by RK4 at two steps and by DOP853."""
+    """The regime examples, by RK4 at two steps and by the adaptive reference."""
     input:
-        lib=LIB,
+        code=code("accuracy_regimes.py"),
+        kernels=rules.compile_kernels.output.done,
     output:
         "results/data/accuracy/regimes.parquet",
-    params:
-        physics=config["physics"],
-        run=config["run"],
-        classifier=config["classifier"],
-        accuracy=ACC,
-        cases={k: v for k, v in config["regimes"].items() if k.startswith("fig")},
+    log:
+        "results/logs/accuracy_regimes.log",
     threads: 1
     resources:
         mem_mb=1500,
         runtime=20,
-    log:
-        "results/logs/accuracy_regimes.log",
+    params:
+        physics=config["physics"],
+        run=config["run"],
+        classifier=config["classifier"],
+        accuracy=REVIEW["accuracy"],
+        cases={k: config["regimes"][k] for k in REGIME_CASES},
     script:
-        "../scripts/accuracy_points.py"
+        "../scripts/accuracy_regimes.py"
 
 
 rule accuracy_table:
     input:
-        regimes="results/data/accuracy/regimes.parquet",
-        curves=[f for fig in [*config["sweeps"], "fig10"] for f in accuracy_files(fig)],
-        lib=LIB,
+        regimes=rules.accuracy_regimes.output[0],
+        curves=[f for fig in [*SWEEP_FIGS, "fig10"] for f in accuracy_files(fig)],
+        code=code("accuracy_table.py"),
     output:
         parquet="results/tables/accuracy.parquet",
-        csv=report("results/tables/accuracy.csv", category="Tables",
-                   caption="../report/accuracy.rst"),
+        csv=report("results/tables/accuracy.csv", category="Tables", caption="../report/accuracy.rst"),
         md="results/accuracy.md",
-    params:
-        accuracy=ACC,
+    log:
+        "results/logs/accuracy_table.log",
+    localrule: True
     threads: 1
     resources:
         mem_mb=500,
         runtime=5,
-    log:
-        "results/logs/accuracy_table.log",
+    params:
+        accuracy=REVIEW["accuracy"],
     script:
         "../scripts/accuracy_table.py"
 
@@ -72,22 +72,23 @@ rule accuracy_table:
 rule claims:
     """The paper's claims with the evidence from our runs and a computed verdict."""
     input:
-        regimes=expand("results/data/regimes/{fig}.parquet", fig=REGIME_CASES),
+        regimes=expand(rules.regime_example.output[0], fig=REGIME_CASES),
         fig07=curve_files("fig07"),
         fig08=curve_files("fig08"),
-        optima="results/tables/pso_optima.csv",
-        lib=LIB,
+        optima=rules.pso_optima.output.csv,
+        code=code("claims.py"),
     output:
         md="results/claims.md",
         csv=report("results/tables/claims.csv", category="Tables", caption="../report/claims.rst"),
-    params:
-        lockin_A_LO_min=REVIEW["lockin_A_LO_min"],
-        bounds=config["pso"]["bounds"],
+    log:
+        "results/logs/claims.log",
+    localrule: True
     threads: 1
     resources:
         mem_mb=500,
         runtime=5,
-    log:
-        "results/logs/claims.log",
+    params:
+        lockin_A_LO_min=REVIEW["lockin_A_LO_min"],
+        bounds=PSO["bounds"],
     script:
         "../scripts/claims.py"

@@ -1,12 +1,21 @@
 # Figs 7-8: bifurcation diagrams; every curve is its own job.
 
+
 rule sweep_curve:
     """One curve: every U of the grid, NES and locked baseline, in one batched call."""
     input:
-        lib=LIB,
-        kernels="results/logs/compile_kernels.done",
+        code=code("sweep_curve.py"),
+        kernels=rules.compile_kernels.output.done,
     output:
         "results/data/sweeps/{fig}/{vary}={value}.parquet",
+    log:
+        "results/logs/sweep_curve/{fig}/{vary}={value}.log",
+    wildcard_constraints:
+        fig=alternatives(SWEEP_FIGS),
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=15,
     params:
         physics=config["physics"],
         run=config["run"],
@@ -15,12 +24,6 @@ rule sweep_curve:
         U=lambda w: config["sweeps"][w.fig]["U"],
         design=lambda w: {w.vary: float(w.value)},
         start=lambda w: config["sweeps"][w.fig]["start"],
-    threads: 1
-    resources:
-        mem_mb=1500,
-        runtime=15,
-    log:
-        "results/logs/sweep_curve/{fig}/{vary}={value}.log",
     script:
         "../scripts/sweep_curve.py"
 
@@ -29,20 +32,22 @@ rule plot_bifurcation:
     input:
         curves=lambda w: curve_files(w.fig),
         accuracy=lambda w: accuracy_files(w.fig),
-        lib=LIB_PLOT,
+        code=code("plot_bifurcation.py"),
     output:
-        report("results/{fig}.pdf", category="Figures", caption="../report/bifurcation.rst"),
+        pdf="results/{fig}.pdf",
+        png=report("results/{fig}.png", category="Figures", caption="../report/bifurcation.rst"),
+    log:
+        "results/logs/plot_bifurcation/{fig}.log",
     wildcard_constraints:
-        fig="fig0[78]",
-    params:
-        plot=config["plot"],
-        vary=lambda w: config["sweeps"][w.fig]["vary"],
-        fixed=lambda w: config["sweeps"][w.fig]["fixed"],
+        fig=alternatives(SWEEP_FIGS),
+    localrule: True
     threads: 1
     resources:
         mem_mb=500,
         runtime=5,
-    log:
-        "results/logs/plot_bifurcation/{fig}.log",
+    params:
+        plot=config["plot"],
+        vary=lambda w: config["sweeps"][w.fig]["vary"],
+        fixed=lambda w: config["sweeps"][w.fig]["fixed"],
     script:
         "../scripts/plot_bifurcation.py"

@@ -4,8 +4,12 @@ import pandas as pd
 from vivnes.io import write_parquet
 from vivnes.logs import job_logger
 
-sm = snakemake  # noqa: F821  (injected by Snakemake)
-log = job_logger(sm.log[0])
-table = pd.concat([pd.read_parquet(p) for p in sm.input], ignore_index=True)
-write_parquet(table, sm.output[0])
-log.info("%d shards, %d points", len(sm.input), len(table))
+
+def main(paths_to_chunks, path_to_output, log):
+    table = pd.concat([pd.read_parquet(p) for p in paths_to_chunks], ignore_index=True)
+    write_parquet(table, path_to_output)
+    log.info("%d shards, %d points", len(paths_to_chunks), len(table))
+
+
+if __name__ == "__main__":
+    main(snakemake.input.chunks, snakemake.output[0], job_logger(snakemake.log[0]))

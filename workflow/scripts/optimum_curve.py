@@ -1,17 +1,23 @@
 """Fig 10 data: one band optimum over the U grid, with its locked baseline."""
 from vivnes import settings
+from vivnes.integrate import set_threads
 from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
 from vivnes.optimize import optimum_design
 
-sm = snakemake  # noqa: F821  (injected by Snakemake)
-log = job_logger(sm.log[0])
-P = sm.params
-crit = sm.wildcards.criterion
-opt = optimum_design(sm.input.optima, crit, settings.parameters(P.physics, P.run), P.zeta_theta)
-design = {"m_r": opt.m_r, "r_r": opt.r_r, "zeta_theta": P.zeta_theta}
-log.info("optimum curve %s: %s", crit, describe(design=design, U=P.U))
-table = settings.sweep(P.physics, P.run, P.classifier, design, P.U, log=log, start=P.start)
-table.insert(0, "criterion", crit)
-write_parquet(table, sm.output[0], metadata={"criterion": crit, "design": design, "U": P.U})
-log.info("%d points, %d blown up", len(table), int(table.blew_up.sum()))
+
+def main(path_to_optima, path_to_output, criterion, *, physics, run, classifier, zeta_theta, U,
+         start, log):
+    opt = optimum_design(path_to_optima, criterion, settings.parameters(physics, run), zeta_theta)
+    design = {"m_r": opt.m_r, "r_r": opt.r_r, "zeta_theta": zeta_theta}
+    log.info("optimum curve %s: %s", criterion, describe(design=design, U=U))
+    table = settings.sweep(physics, run, classifier, design, U, log=log, start=start)
+    table.insert(0, "criterion", criterion)
+    write_parquet(table, path_to_output, metadata={"criterion": criterion, "design": design, "U": U})
+    log.info("%d points, %d blown up", len(table), int(table.blew_up.sum()))
+
+
+if __name__ == "__main__":
+    set_threads(snakemake.threads)
+    main(snakemake.input.optima, snakemake.output[0], snakemake.wildcards.criterion,
+         log=job_logger(snakemake.log[0]), **snakemake.params)

@@ -2,12 +2,16 @@
 import pandas as pd
 
 from vivnes.logs import job_logger
-from vivnes.plotting import basins_figure, save_pdf
+from vivnes.plotting import basins_figure, save_figure
 
-sm = snakemake  # noqa: F821  (injected by Snakemake)
-log = job_logger(sm.log[0])
-P = sm.params
-basins = [(case, pd.read_parquet(path)) for case, path in zip(P.basins["cases"], sm.input.basins)]
-fig = basins_figure(basins, width_in=2 * P.plot["width_in"], fontsize=P.plot["fontsize"])
-save_pdf(fig, sm.output[0])
-log.info("wrote %s", sm.output[0])
+
+def main(paths_to_basins, path_to_pdf, path_to_png, *, plot, basins, log):
+    data = [(case, pd.read_parquet(p)) for case, p in zip(basins["cases"], paths_to_basins)]
+    fig = basins_figure(data, width_in=2 * plot["width_in"], fontsize=plot["fontsize"])
+    save_figure(fig, path_to_pdf, path_to_png)
+    log.info("wrote %s", path_to_pdf)
+
+
+if __name__ == "__main__":
+    main(snakemake.input.basins, snakemake.output.pdf, snakemake.output.png,
+         log=job_logger(snakemake.log[0]), **snakemake.params)

@@ -2,21 +2,23 @@
 import pandas as pd
 
 from vivnes.logs import job_logger
-from vivnes.plotting import bifurcation_figure, save_pdf
+from vivnes.plotting import SYMBOLS, bifurcation_figure, save_figure
 
-sm = snakemake  # noqa: F821  (injected by Snakemake)
-log = job_logger(sm.log[0])
-P = sm.params
-names = {"r_r": "$r_r$", "m_r": "$m_r$", "zeta_theta": r"$\zeta_\theta$"}
-curves = []
-for path in sm.input.curves:
-    df = pd.read_parquet(path)
-    curves.append((f"{names[P.vary]} = {df[P.vary].iloc[0]:g}", df))
-fixed = ", ".join(f"{names[k]} = {v:g}" for k, v in P.fixed.items())
-accuracy = [pd.read_parquet(p) for p in sm.input.accuracy]
-fig = bifurcation_figure(curves, title=f"bifurcation diagram over {names[P.vary]} ({fixed})",
-                         width_in=P.plot["width_in"], height_in=P.plot["bifurcation_height_in"],
-                         fontsize=P.plot["fontsize"], marker_size=P.plot["marker_size"],
-                         accuracy=accuracy)
-save_pdf(fig, sm.output[0])
-log.info("wrote %s", sm.output[0])
+
+def main(paths_to_curves, paths_to_accuracy, path_to_pdf, path_to_png, *, plot, vary, fixed, log):
+    curves = []
+    for path in paths_to_curves:
+        df = pd.read_parquet(path)
+        curves.append((f"{SYMBOLS[vary]} = {df[vary].iloc[0]:g}", df))
+    held = ", ".join(f"{SYMBOLS[k]} = {v:g}" for k, v in fixed.items())
+    fig = bifurcation_figure(curves, title=f"bifurcation diagram over {SYMBOLS[vary]} ({held})",
+                             width_in=plot["width_in"], height_in=plot["bifurcation_height_in"],
+                             fontsize=plot["fontsize"], marker_size=plot["marker_size"],
+                             accuracy=[pd.read_parquet(p) for p in paths_to_accuracy])
+    save_figure(fig, path_to_pdf, path_to_png)
+    log.info("wrote %s", path_to_pdf)
+
+
+if __name__ == "__main__":
+    main(snakemake.input.curves, snakemake.input.accuracy, snakemake.output.pdf,
+         snakemake.output.png, log=job_logger(snakemake.log[0]), **snakemake.params)

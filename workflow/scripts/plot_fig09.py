@@ -3,17 +3,21 @@ import pandas as pd
 
 from vivnes.io import read_metadata
 from vivnes.logs import job_logger
-from vivnes.plotting import optima_figure, save_pdf
+from vivnes.plotting import TIMESERIES_COLUMNS, optima_figure, save_figure
 
-sm = snakemake  # noqa: F821  (injected by Snakemake)
-log = job_logger(sm.log[0])
-series = []
-for path in sm.input.series:
-    info = read_metadata(path)
-    ts = pd.read_parquet(path, columns=["tau", "eta", "theta_dot", "nes_share", "eta_LO"])
-    series.append((f"optimum of {info['criterion']} (band)", ts, info))
-pl = sm.params.plot
-fig = optima_figure(series, width_in=2 * pl["width_in"], height_in=pl["regime_height_in"],
-                    fontsize=pl["fontsize"])
-save_pdf(fig, sm.output[0])
-log.info("wrote %s", sm.output[0])
+
+def main(paths_to_series, path_to_pdf, path_to_png, *, plot, pso, log):
+    series = []
+    for path in paths_to_series:
+        info = read_metadata(path)
+        ts = pd.read_parquet(path, columns=list(TIMESERIES_COLUMNS))
+        series.append((f"optimum of {info['criterion']} (band)", ts, info))
+    fig = optima_figure(series, width_in=2 * plot["width_in"], height_in=plot["regime_height_in"],
+                        fontsize=plot["fontsize"])
+    save_figure(fig, path_to_pdf, path_to_png)
+    log.info("wrote %s", path_to_pdf)
+
+
+if __name__ == "__main__":
+    main(snakemake.input.series, snakemake.output.pdf, snakemake.output.png,
+         log=job_logger(snakemake.log[0]), **snakemake.params)

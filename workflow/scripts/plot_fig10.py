@@ -2,19 +2,23 @@
 import pandas as pd
 
 from vivnes.logs import job_logger
-from vivnes.plotting import bifurcation_figure, save_pdf
+from vivnes.plotting import bifurcation_figure, save_figure
 
-sm = snakemake  # noqa: F821  (injected by Snakemake)
-log = job_logger(sm.log[0])
-curves = []
-for path in sm.input.curves:
-    df = pd.read_parquet(path)
-    r = df.iloc[0]
-    curves.append((f"{r.criterion}: $m_r$={r.m_r:.3g}, $r_r$={r.r_r:.3g}", df))
-pl = sm.params.plot
-fig = bifurcation_figure(curves, title=rf"PSO optima (band), $\zeta_\theta$ = {curves[0][1].zeta_theta.iloc[0]:g}",
-                         width_in=pl["width_in"], height_in=pl["bifurcation_height_in"],
-                         fontsize=pl["fontsize"], marker_size=pl["marker_size"],
-                         accuracy=[pd.read_parquet(p) for p in sm.input.accuracy])
-save_pdf(fig, sm.output[0])
-log.info("wrote %s", sm.output[0])
+
+def main(paths_to_curves, paths_to_accuracy, path_to_pdf, path_to_png, *, plot, pso, log):
+    curves = []
+    for path in paths_to_curves:
+        df = pd.read_parquet(path)
+        r = df.iloc[0]
+        curves.append((f"{r.criterion}: $m_r$={r.m_r:.3g}, $r_r$={r.r_r:.3g}", df))
+    fig = bifurcation_figure(curves, title=rf"PSO optima (band), $\zeta_\theta$ = {pso['zeta_theta']:g}",
+                             width_in=plot["width_in"], height_in=plot["bifurcation_height_in"],
+                             fontsize=plot["fontsize"], marker_size=plot["marker_size"],
+                             accuracy=[pd.read_parquet(p) for p in paths_to_accuracy])
+    save_figure(fig, path_to_pdf, path_to_png)
+    log.info("wrote %s", path_to_pdf)
+
+
+if __name__ == "__main__":
+    main(snakemake.input.curves, snakemake.input.accuracy, snakemake.output.pdf,
+         snakemake.output.png, log=job_logger(snakemake.log[0]), **snakemake.params)

@@ -2,16 +2,20 @@
 import pandas as pd
 
 from vivnes.logs import job_logger
-from vivnes.plotting import hysteresis_figure, save_pdf
+from vivnes.plotting import hysteresis_figure, save_figure
 
-sm = snakemake  # noqa: F821  (injected by Snakemake)
-log = job_logger(sm.log[0])
-P = sm.params
-curves = {}
-for path in sm.input.curves:
-    d = pd.read_parquet(path)
-    curves[(d.system.iloc[0], d.direction.iloc[0])] = d
-fig = hysteresis_figure(curves, P.hysteresis["band_tol"], width_in=P.plot["width_in"],
-                        fontsize=P.plot["fontsize"])
-save_pdf(fig, sm.output[0])
-log.info("wrote %s", sm.output[0])
+
+def main(paths_to_curves, path_to_pdf, path_to_png, *, plot, hysteresis, log):
+    curves = {}
+    for path in paths_to_curves:
+        d = pd.read_parquet(path)
+        curves[(d.system.iloc[0], d.direction.iloc[0])] = d
+    fig = hysteresis_figure(curves, hysteresis["band_tol"], width_in=plot["width_in"],
+                            fontsize=plot["fontsize"])
+    save_figure(fig, path_to_pdf, path_to_png)
+    log.info("wrote %s", path_to_pdf)
+
+
+if __name__ == "__main__":
+    main(snakemake.input.curves, snakemake.output.pdf, snakemake.output.png,
+         log=job_logger(snakemake.log[0]), **snakemake.params)

@@ -3,24 +3,29 @@ import pandas as pd
 
 from vivnes.io import read_metadata
 from vivnes.logs import job_logger
-from vivnes.plotting import convergence_figure, landscape_figure, save_pdf
+from vivnes.plotting import convergence_figure, landscape_figure, save_figure
 
-sm = snakemake  # noqa: F821  (injected by Snakemake)
-log = job_logger(sm.log[0])
-pl = sm.params.plot
-lands = {read_metadata(p)["flow"]: pd.read_parquet(p) for p in sm.input.landscapes}
-runs, panels = [], []
-for path in sm.input.runs:
-    meta = read_metadata(path)
-    hist = pd.read_parquet(path)
-    runs.append({"criterion": meta["criterion"], "flow": meta["flow"], "history": hist})
-    g = lands[meta["flow"]]
-    path_best = hist.groupby("iteration")[["best_m_r", "best_r_r"]].first()
-    panels.append({"flow": meta["flow"], "criterion": meta["criterion"],
-                   "grid": g.assign(cost=g[f"cost_{meta['criterion']}"])[["m_r", "r_r", "cost"]],
-                   "path": path_best, "pso": (meta["best_m_r"], meta["best_r_r"])})
-save_pdf(landscape_figure(panels, width_in=2 * pl["width_in"], fontsize=pl["fontsize"]),
-         sm.output.landscape)
-save_pdf(convergence_figure(runs, width_in=2 * pl["width_in"], fontsize=pl["fontsize"]),
-         sm.output.convergence)
-log.info("wrote %s and %s", sm.output.landscape, sm.output.convergence)
+
+def main(paths_to_runs, paths_to_landscapes, outputs, *, plot, pso, log):
+    lands = {read_metadata(p)["flow"]: pd.read_parquet(p) for p in paths_to_landscapes}
+    runs, panels = [], []
+    for path in paths_to_runs:
+        meta = read_metadata(path)
+        hist = pd.read_parquet(path)
+        runs.append({"criterion": meta["criterion"], "flow": meta["flow"], "history": hist})
+        g = lands[meta["flow"]]
+        panels.append({"flow": meta["flow"], "criterion": meta["criterion"],
+                       "grid": g.assign(cost=g[f"cost_{meta['criterion']}"])[["m_r", "r_r", "cost"]],
+                       "path": hist.groupby("iteration")[["best_m_r", "best_r_r"]].first(),
+                       "pso": (meta["best_m_r"], meta["best_r_r"])})
+    width, fs = 2 * plot["width_in"], plot["fontsize"]
+    save_figure(landscape_figure(panels, width_in=width, fontsize=fs), outputs.landscape_pdf,
+                outputs.landscape_png)
+    save_figure(convergence_figure(runs, width_in=width, fontsize=fs), outputs.convergence_pdf,
+                outputs.convergence_png)
+    log.info("wrote %s and %s", outputs.landscape_pdf, outputs.convergence_pdf)
+
+
+if __name__ == "__main__":
+    main(snakemake.input.runs, snakemake.input.landscapes, snakemake.output,
+         log=job_logger(snakemake.log[0]), **snakemake.params)

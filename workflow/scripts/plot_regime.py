@@ -3,14 +3,17 @@ import pandas as pd
 
 from vivnes.io import read_metadata
 from vivnes.logs import job_logger
-from vivnes.plotting import regime_figure, save_pdf
+from vivnes.plotting import TIMESERIES_COLUMNS, regime_figure, save_figure
 
-sm = snakemake  # noqa: F821  (injected by Snakemake)
-log = job_logger(sm.log[0])
-src = sm.input[0]
-ts = pd.read_parquet(src, columns=["tau", "eta", "theta_dot", "nes_share", "eta_LO"])
-pl = sm.params.plot
-fig = regime_figure(ts, read_metadata(src), width_in=pl["width_in"], height_in=pl["regime_height_in"],
-                    fontsize=pl["fontsize"])
-save_pdf(fig, sm.output[0])
-log.info("wrote %s", sm.output[0])
+
+def main(path_to_data, path_to_pdf, path_to_png, *, plot, case, log):
+    ts = pd.read_parquet(path_to_data, columns=list(TIMESERIES_COLUMNS))
+    fig = regime_figure(ts, read_metadata(path_to_data), width_in=plot["width_in"],
+                        height_in=plot["regime_height_in"], fontsize=plot["fontsize"])
+    save_figure(fig, path_to_pdf, path_to_png)
+    log.info("wrote %s", path_to_pdf)
+
+
+if __name__ == "__main__":
+    main(snakemake.input.data, snakemake.output.pdf, snakemake.output.png,
+         log=job_logger(snakemake.log[0]), **snakemake.params)

@@ -2,13 +2,17 @@
 import pandas as pd
 
 from vivnes.logs import job_logger
-from vivnes.plotting import regime_map_figure, save_pdf
+from vivnes.plotting import regime_map_figure, save_figure
 
-sm = snakemake  # noqa: F821  (injected by Snakemake)
-log = job_logger(sm.log[0])
-P = sm.params
-fig = regime_map_figure(pd.read_parquet(sm.input.data), P.spec["vary"], P.spec["fixed"],
-                        P.lockin_A_LO_min, width_in=P.plot["width_in"],
-                        height_in=P.plot["bifurcation_height_in"], fontsize=P.plot["fontsize"])
-save_pdf(fig, sm.output[0])
-log.info("wrote %s", sm.output[0])
+
+def main(path_to_data, path_to_pdf, path_to_png, *, plot, spec, lockin_A_LO_min, log):
+    fig = regime_map_figure(pd.read_parquet(path_to_data), spec["vary"], spec["fixed"],
+                            lockin_A_LO_min, width_in=plot["width_in"],
+                            height_in=plot["bifurcation_height_in"], fontsize=plot["fontsize"])
+    save_figure(fig, path_to_pdf, path_to_png)
+    log.info("wrote %s", path_to_pdf)
+
+
+if __name__ == "__main__":
+    main(snakemake.input.data, snakemake.output.pdf, snakemake.output.png,
+         log=job_logger(snakemake.log[0]), **snakemake.params)

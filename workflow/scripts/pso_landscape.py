@@ -4,22 +4,27 @@ import time
 import numpy as np
 
 from vivnes import settings
+from vivnes.integrate import set_threads
 from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
 from vivnes.optimize import Objective, landscape
 
-sm = snakemake  # noqa: F821  (injected by Snakemake)
-log = job_logger(sm.log[0])
-P = sm.params
-log.info("landscape %s: %s", sm.wildcards.flow, describe(grid=P.landscape, bounds=P.bounds, flow=P.flow))
-flow = settings.flow(P.flow)
-obj = Objective(settings.parameters(P.physics, P.run), P.zeta_theta, flow,
-                settings.simulate_options(P.run))
-m_r = np.linspace(*P.bounds["m_r"], P.landscape["n_m_r"])
-r_r = np.linspace(*P.bounds["r_r"], P.landscape["n_r_r"])
-t0 = time.perf_counter()
-table = landscape(obj, m_r, r_r)
-wall = time.perf_counter() - t0
-write_parquet(table, sm.output[0], metadata={"flow": sm.wildcards.flow, **flow.describe(),
-                                             "grid": P.landscape, "bounds": P.bounds})
-log.info("%d designs, %d trajectories in %.1f s", len(table), obj.n_integrated, wall)
+
+def main(path_to_output, flow_name, *, physics, run, zeta_theta, flow, bounds, landscape_grid, log):
+    log.info("landscape %s: %s", flow_name, describe(grid=landscape_grid, bounds=bounds, flow=flow))
+    fl = settings.flow(flow)
+    obj = Objective(settings.parameters(physics, run), zeta_theta, fl, settings.simulate_options(run))
+    m_r = np.linspace(*bounds["m_r"], landscape_grid["n_m_r"])
+    r_r = np.linspace(*bounds["r_r"], landscape_grid["n_r_r"])
+    t0 = time.perf_counter()
+    table = landscape(obj, m_r, r_r)
+    wall = time.perf_counter() - t0
+    write_parquet(table, path_to_output, metadata={"flow": flow_name, **fl.describe(),
+                                                   "grid": landscape_grid, "bounds": bounds})
+    log.info("%d designs, %d trajectories in %.1f s", len(table), obj.n_integrated, wall)
+
+
+if __name__ == "__main__":
+    set_threads(snakemake.threads)
+    main(snakemake.output[0], snakemake.wildcards.flow, log=job_logger(snakemake.log[0]),
+         **snakemake.params)

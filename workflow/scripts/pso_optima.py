@@ -1,29 +1,27 @@
-"""The optima table (CSV and Markdown): one row per criterion and flow reading."""
+"""The optima table and the swarm-versus-grid check (CSV): one row per criterion and flow."""
 import pandas as pd
 
 from vivnes import settings
-from vivnes.io import atomic_path, markdown_table, read_metadata
+from vivnes.integrate import set_threads
+from vivnes.io import read_metadata, write_csv
 from vivnes.logs import job_logger
 from vivnes.optimize import optima_table
 
-sm = snakemake  # noqa: F821  (injected by Snakemake)
-log = job_logger(sm.log[0])
-P = sm.params
-base = settings.parameters(P.physics, P.run)
-flows = {name: settings.flow(spec) for name, spec in P.flows.items()}
-runs = [read_metadata(path) for path in sm.input.runs]
-landscapes = {read_metadata(path)["flow"]: pd.read_parquet(path) for path in sm.input.landscapes}
-table, check = optima_table(runs, landscapes, base, P.zeta_theta, flows,
-                            settings.thresholds(P.classifier), settings.simulate_options(P.run))
-with atomic_path(sm.output.csv) as tmp:
-    table.to_csv(tmp, index=False, float_format="%.6g")
-md = ["# PSO optima", "", "One row per criterion and flow reading; `A`, `A_LO`, `S`, `nes_share` "
-      "are band means for `band` (a fresh evaluation of the optimum), `regime` and `U` at Omega = 1.",
-      "", markdown_table(table), "",
-      "## Did the swarm find the optimum?", "",
-      "PSO's best cost beside the best cost on the dense grid (same cost function); "
-      "`dm_r`, `dr_r` are the grid spacings.", "", markdown_table(check), ""]
-with atomic_path(sm.output.md) as tmp:
-    tmp.write_text("\n".join(md))
-log.info("\n%s", table.to_string())
-log.info("\n%s", check.to_string())
+
+def main(paths_to_runs, paths_to_landscapes, path_to_csv, path_to_check, *, physics, run,
+         classifier, zeta_theta, flows, pso, log):
+    runs = [read_metadata(p) for p in paths_to_runs]
+    landscapes = {read_metadata(p)["flow"]: pd.read_parquet(p) for p in paths_to_landscapes}
+    table, check = optima_table(runs, landscapes, settings.parameters(physics, run), zeta_theta,
+                                {name: settings.flow(spec) for name, spec in flows.items()},
+                                settings.thresholds(classifier), settings.simulate_options(run))
+    write_csv(table, path_to_csv)
+    write_csv(check, path_to_check)
+    log.info("\n%s", table.to_string())
+    log.info("\n%s", check.to_string())
+
+
+if __name__ == "__main__":
+    set_threads(snakemake.threads)
+    main(snakemake.input.runs, snakemake.input.landscapes, snakemake.output.csv,
+         snakemake.output.check, log=job_logger(snakemake.log[0]), **snakemake.params)

@@ -1,13 +1,19 @@
 """Figs 7-8 data: one bifurcation curve (every U of the grid) with its locked baseline."""
 from vivnes import settings
+from vivnes.integrate import set_threads
 from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
 
-sm = snakemake  # noqa: F821  (injected by Snakemake)
-log = job_logger(sm.log[0])
-P = sm.params
-design = {**P.fixed, **P.design}
-log.info("sweep curve %s: %s", sm.output[0], describe(design=design, U=P.U, physics=P.physics, run=P.run))
-table = settings.sweep(P.physics, P.run, P.classifier, design, P.U, log=log, start=P.start)
-write_parquet(table, sm.output[0], metadata={"design": design, "U": P.U})
-log.info("%d points, %d blown up", len(table), int(table.blew_up.sum()))
+
+def main(path_to_output, *, physics, run, classifier, fixed, design, U, start, log):
+    design = {**fixed, **design}
+    log.info("sweep curve %s: %s", path_to_output,
+             describe(design=design, U=U, physics=physics, run=run))
+    table = settings.sweep(physics, run, classifier, design, U, log=log, start=start)
+    write_parquet(table, path_to_output, metadata={"design": design, "U": U})
+    log.info("%d points, %d blown up", len(table), int(table.blew_up.sum()))
+
+
+if __name__ == "__main__":
+    set_threads(snakemake.threads)
+    main(snakemake.output[0], log=job_logger(snakemake.log[0]), **snakemake.params)

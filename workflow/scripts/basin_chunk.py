@@ -1,0 +1,30 @@
+"""One shard of a basin-of-attraction grid."""
+import numpy as np
+
+from vivnes import settings
+from vivnes.integrate import set_threads
+from vivnes.io import write_parquet
+from vivnes.logs import describe, job_logger
+from vivnes.maps import basin_points, evaluate_shard
+from vivnes.optimize import optimum_design
+
+
+def main(path_to_optima, path_to_output, k, *, physics, run, classifier, theta0_n, theta_dot0,
+         design, zeta_theta, size, log):
+    base = settings.parameters(physics, run)
+    if "optimum" in design:
+        p = optimum_design(path_to_optima, design["optimum"], base, zeta_theta)
+        design = {"m_r": p.m_r, "r_r": p.r_r, "zeta_theta": p.zeta_theta, "U": p.U}
+    theta0 = np.arange(theta0_n) * (2 * np.pi / theta0_n)
+    points = basin_points(theta0, settings.grid(theta_dot0), design)
+    log.info("basin shard %d: %s", k, describe(design=design, theta0_n=theta0_n,
+                                               theta_dot0=theta_dot0, size=size))
+    table = evaluate_shard(points, size, k, base, log=log, thresholds=settings.thresholds(classifier),
+                           **settings.simulate_options(run))
+    write_parquet(table, path_to_output)
+
+
+if __name__ == "__main__":
+    set_threads(snakemake.threads)
+    main(snakemake.input.optima, snakemake.output[0], int(snakemake.wildcards.k),
+         log=job_logger(snakemake.log[0]), **snakemake.params)
