@@ -1,6 +1,6 @@
-# vivnes configuration: every model choice of SPEC.md is a key here.
+# vivnes configuration: every model choice of docs/model.md is a key here.
 # Source of each value: "paper" (the paper states it), or "ASSUMED" (the paper is silent;
-# the decision is SPEC.md's). Edit a value and rerun `snakemake -j2 all`: only the jobs
+# the decision and its reasoning are in docs/model.md §6). Edit a value and rerun `snakemake -j2 all`: only the jobs
 # that use it rerun.
 
 physics:             # structure, fluid, wake oscillator (SI units)
@@ -58,7 +58,7 @@ sweeps:              # Figs 7-8: bifurcation diagrams, one job per curve
     start: fixed
 
 pso:                 # Sec. 4.3: particle-swarm optimisation of (m_r, r_r) with pyswarms' GlobalBestPSO
-  zeta_theta: 0.1    # paper: "the damping ratio was fixed as zeta = 0.1" can only mean zeta_theta (SPEC)
+  zeta_theta: 0.1    # paper: "the damping ratio was fixed as zeta = 0.1" can only mean zeta_theta (docs/model.md §6.6)
   bounds: {m_r: [0.01, 0.3], r_r: [0.05, 0.5]}   # paper
   criteria: [total_energy, S, nes_share]          # paper's three cost functions
   # swarm settings: not given by the paper (ASSUMED); chosen so that all six runs take
@@ -71,7 +71,7 @@ pso:                 # Sec. 4.3: particle-swarm optimisation of (m_r, r_r) with 
   seed: 1
   bh_strategy: nearest   # clip at the bounds (the optima sit on r_r = 0.05)
   per_criterion: {}      # e.g. {S: {n_particles: 40}} overrides the settings above for one criterion
-  flows:             # where a candidate is judged (ASSUMED, SPEC section 4)
+  flows:             # where a candidate is judged (ASSUMED, docs/model.md §6.7)
     band: {mode: band, Omega_lo: 0.85, Omega_hi: 1.3, n: 10}  # default reading: a band around resonance
     omega1: {mode: omega1}                                    # the literal reading: Omega = 1 only
   landscape: {n_m_r: 60, n_r_r: 60}                # dense grid that checks the swarm's optimum

@@ -1,4 +1,4 @@
-"""The code's equations against a symbolic derivation from the Lagrangian (SPEC section 1)."""
+"""The code's equations against a symbolic derivation from the Lagrangian (docs/model.md §2–§3)."""
 import math
 
 import numpy as np
@@ -76,7 +76,7 @@ def test_eom_locked_is_nes_with_theta_frozen():
 
 
 def test_lift_coefficient_is_dimensionless_facchinetti_M():
-    """c_l equals Facchinetti's M = C_L0 / (16 pi^2 St^2 mu) at Omega = 1 (SPEC section 1)."""
+    """c_l equals Facchinetti's M = C_L0 / (16 pi^2 St^2 mu) at Omega = 1 (docs/model.md §3.2)."""
     from vivnes import U_at_Omega
     base = Parameters(m_r=0.2)
     p = base.replace(U=U_at_Omega(1.0, base))

@@ -66,7 +66,7 @@ def test_classify_requires_the_lyapunov_exponent():
         classify(feats)
 
 
-# The paper's five parameter sets (SPEC section 4) at flow speeds inside the
+# The paper's five parameter sets (docs/model.md §6.3) at flow speeds inside the
 # lock-in band where this model shows a regime (see the scan in the README).
 PAPER_SETS = [
     (dict(m_r=0.1, r_r=0.5, zeta_theta=0.2, U=1.30), "locked"),     # Fig 2 set

@@ -1,4 +1,4 @@
-"""Quantities of SPEC section 3 computed from a recorded trajectory.
+"""Quantities of docs/model.md §8 computed from a recorded trajectory.
 
 The batched integrator accumulates the same quantities on the fly (summary
 mode); these functions compute them from full time series, for the

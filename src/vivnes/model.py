@@ -23,7 +23,7 @@ def eom_nes(eta, eta_d, theta, theta_d, q, q_d,
             a, r_r, zeta, c_d, c_l, zeta_theta, lam, Omega, A0):
     """Accelerations of the cylinder + wake + rotational NES, paper Eq. (2).
 
-    Eq. (2), with the lift term made dimensionless (SPEC section 1)::
+    Eq. (2), with the lift term made dimensionless (docs/model.md §3.2)::
 
         eta'' + (2 zeta + c_d) eta' + eta - c_l q = a r_r (theta'' sin(theta) + theta'^2 cos(theta))
         theta'' + 2 zeta_theta theta'           = (1 / r_r) eta'' sin(theta)
@@ -70,7 +70,7 @@ def eom_locked(eta, eta_d, q, q_d, zeta, c_d, c_l, lam, Omega, A0):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def energies(eta, eta_d, sin_theta, cos_theta, theta_d, a, r_r):
-    """Mechanical energies made dimensionless by k D^2 (SPEC section 3).
+    """Mechanical energies made dimensionless by k D^2 (docs/model.md §8.3).
 
     ``E_LO = (1 - a) eta'^2 / 2 + eta^2 / 2`` (cylinder kinetic + spring),
     ``E_NES = a [(eta' - r_r theta' sin theta)^2 + (r_r theta' cos theta)^2] / 2``
