@@ -2,7 +2,13 @@
 #   snakemake -j2 all            everything
 #   snakemake results/fig07.pdf  one figure
 from snakemake.utils import min_version, validate
-from vivnes.settings import config_problems, yaml_problem
+from vivnes.settings import (
+    config_problems,
+    flow_grids_in_m_per_s,
+    variant_configs,
+    variant_problems,
+    yaml_problem,
+)
 
 min_version("9.0")
 
@@ -16,9 +22,13 @@ configfile: "config.yaml"
 
 validate(config, "workflow/schemas/config.schema.yaml")
 
+VARIANT = workflow.modifier.namespace  # None in the main workflow; a variant's module name
 _problems = config_problems(config)
+if VARIANT is None:
+    _problems += variant_problems(config, "workflow/schemas/config.schema.yaml")
 if _problems:
     raise ValueError("invalid config.yaml:\n  " + "\n  ".join(_problems))
+config.update(flow_grids_in_m_per_s(config))  # grids in reduced velocity become m/s
 
 
 include: "workflow/rules/common.smk"
@@ -28,6 +38,11 @@ include: "workflow/rules/sweeps.smk"
 include: "workflow/rules/optimisation.smk"
 include: "workflow/rules/review.smk"
 include: "workflow/rules/beyond.smk"
+
+
+if VARIANT is None:
+
+    include: "workflow/rules/variants.smk"
 
 
 rule all:

@@ -110,3 +110,23 @@ plot:                # figure layout only: changing these reruns plots, never si
   bifurcation_height_in: 3.2
   fontsize: 7.0
   marker_size: 0.8
+
+variants:            # named deep overrides of this file, each built into results/variants/<name>/
+                     # by `snakemake -j2 robustness` (not part of `all`) and checked like it.
+                     # Grids in reduced velocity U_r = U / (f0 D) (f0 = omega0 / 2 pi, about
+                     # 10 Hz) cover the same part of lock-in whatever D; the main grids above
+                     # (0.9-2.1 m/s at D = 0.03 m) are about U_r 3.0-7.0.
+  D_0.02:
+    physics: {D: 0.02}
+    regimes: {scan_U: &scan_U_r {start: 3.0, stop: 7.0, n: 241, unit: U_r}}
+    sweeps: &sweeps_U_r
+      fig07: {U: {start: 3.0, stop: 6.7, n: 441, unit: U_r}}
+      fig08: {U: {start: 3.0, stop: 6.7, n: 441, unit: U_r}}
+  D_0.05:
+    physics: {D: 0.05}
+    regimes: {scan_U: *scan_U_r}
+    sweeps: *sweeps_U_r
+  dt_0.025:          # RK4 at a quarter of the paper's step
+    run: {dt: 0.025}
+  long:              # is the paper's "permanent regime" permanent? judged on tau 9000-10000
+    run: {tau_end: 10000.0, tau_permanent: 9000.0}

@@ -12,6 +12,7 @@ REPO = Path(__file__).resolve().parents[1]
 
 def tiny_config():
     cfg = yaml.safe_load((REPO / "config.yaml").read_text())
+    cfg.pop("variants", None)  # tests/test_variants.py adds its own
     cfg["run"].update(tau_end=60.0, tau_permanent=30.0)
     cfg["regimes"]["scan_U"] = {"start": 1.2, "stop": 1.6, "n": 4}
     for sw in cfg["sweeps"].values():
@@ -54,9 +55,9 @@ def smk(d, *args):
     return subprocess.run(smk_cmd(d, *args), capture_output=True, text=True)
 
 
-def planned(d, *args):
-    """{rule: count} of the jobs a dry run of ``all`` would execute."""
-    r = smk(d, "-n", "all", *args)
+def planned(d, *args, target="all"):
+    """{rule: count} of the jobs a dry run of ``target`` would execute."""
+    r = smk(d, "-n", target, *args)
     assert r.returncode == 0, r.stdout + r.stderr
     jobs = {}
     m = re.search(r"Job stats:\n(.*?)\n\n", r.stdout + "\n\n", re.S)

@@ -137,3 +137,81 @@ def yaml_problem(path: str) -> str | None:
 def accuracy_options(accuracy: dict) -> dict:
     """Keyword arguments of :func:`vivnes.accuracy.compare` from ``review.accuracy``."""
     return {k: accuracy[k] for k in ("dt_fine", "rtol", "atol", "rel_tol")}
+
+
+# --- flow-speed grids in reduced velocity, and named variants of the configuration -------
+
+#: Units a flow-speed grid may be given in: m/s, or the reduced velocity U_r = U / (f0 D)
+#: with f0 = omega0 / (2 pi) the bare cylinder's natural frequency [Hz].
+FLOW_GRID_UNITS = ("m/s", "U_r")
+
+
+def flow_grid_paths(config: dict) -> list[tuple[str, ...]]:
+    """The key paths of every flow-speed grid of the configuration."""
+    paths = [("regimes", "scan_U"), ("pso", "fig10_U"), ("hysteresis", "U")]
+    paths += [("sweeps", fig, "U") for fig in config.get("sweeps", {})]
+    paths += [("maps", name, "U") for name, m in config.get("maps", {}).items() if isinstance(m, dict)]
+    return paths
+
+
+def m_per_s_per_U_r(physics: dict) -> float:
+    """Flow speed [m/s] of one unit of reduced velocity: f0 D = omega0 D / (2 pi)."""
+    return float(physics["omega0"]) * float(physics["D"]) / (2.0 * np.pi)
+
+
+def flow_grids_in_m_per_s(config: dict) -> dict:
+    """A copy of ``config`` whose flow-speed grids given in reduced velocity
+    (``unit: U_r``) are converted to m/s with this configuration's omega0 and D.
+
+    At fixed reduced velocity U scales with D, so a grid in U_r covers the same
+    part of the lock-in band whatever the diameter; grids in m/s are left as they are.
+    """
+    import copy
+
+    out = copy.deepcopy(config)
+    factor = m_per_s_per_U_r(out["physics"])
+    for path in flow_grid_paths(out):
+        parent = out
+        for key in path[:-1]:
+            parent = parent[key]
+        g = parent[path[-1]]
+        if g.pop("unit", "m/s") == "U_r":
+            g["start"], g["stop"] = g["start"] * factor, g["stop"] * factor
+    return out
+
+
+def deep_merge(base: dict, override: dict) -> dict:
+    """``base`` with ``override``'s keys replacing its own, recursively for dicts."""
+    out = dict(base)
+    for k, v in override.items():
+        out[k] = deep_merge(base[k], v) if isinstance(v, dict) and isinstance(base.get(k), dict) else v
+    return out
+
+
+def variant_configs(config: dict) -> dict[str, dict]:
+    """Every named variant (``variants.<name>``) as a whole configuration: the main
+    one (without ``variants``) deep-merged with the variant's overrides."""
+    base = {k: v for k, v in config.items() if k != "variants"}
+    return {name: deep_merge(base, override or {}) for name, override in config.get("variants", {}).items()}
+
+
+def schema_problems(config: dict, schema_path: str) -> list[str]:
+    """JSON-schema violations of ``config``, one message per problem, each naming its key path."""
+    import jsonschema
+    import yaml
+
+    with open(schema_path) as f:
+        schema = yaml.safe_load(f)
+    validator = jsonschema.Draft202012Validator(schema)
+    return [f"{'.'.join(map(str, e.absolute_path)) or '(top level)'}: {e.message}"
+            for e in sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path)))]
+
+
+def variant_problems(config: dict, schema_path: str) -> list[str]:
+    """Every variant checked like the main configuration (schema, then the checks a schema
+    cannot state); each message names the key as ``variants.<name>.<key>``."""
+    problems = []
+    for name, cfg in variant_configs(config).items():
+        found = schema_problems(cfg, schema_path) or config_problems(cfg)
+        problems += [f"variants.{name}.{p}" for p in found]
+    return problems

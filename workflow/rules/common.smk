@@ -134,3 +134,13 @@ def basin_design(case):
 def figures(*stems):
     """Every figure's PDF and PNG."""
     return [f"results/{s}.{ext}" for s in stems for ext in ("pdf", "png")]
+
+
+def variant_module(name):
+    """The module (and rule-name prefix) of the variant ``name``."""
+    return "variant_" + re.sub(r"\W", "_", name) + "_"
+
+
+def variant_rule(name, rule):
+    """The rule ``rule`` of the variant ``name`` (its paths under results/variants/<name>/)."""
+    return getattr(rules, variant_module(name) + rule)

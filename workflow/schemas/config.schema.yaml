@@ -14,6 +14,15 @@ $defs:
       start: {$ref: "#/$defs/pos"}
       stop: {$ref: "#/$defs/pos"}
       n: {type: integer, minimum: 2}
+  flow_grid:  # flow speeds: m/s (default) or reduced velocity U_r = U / (f0 D), f0 = omega0 / (2 pi)
+    type: object
+    additionalProperties: false
+    required: [start, stop, n]
+    properties:
+      start: {$ref: "#/$defs/pos"}
+      stop: {$ref: "#/$defs/pos"}
+      n: {type: integer, minimum: 2}
+      unit: {enum: [m/s, U_r]}
   signed_grid:
     type: object
     additionalProperties: false
@@ -66,7 +75,7 @@ $defs:
           m_r: {$ref: "#/$defs/nonneg"}
           r_r: {$ref: "#/$defs/pos"}
           zeta_theta: {$ref: "#/$defs/nonneg"}
-      U: {$ref: "#/$defs/grid"}
+      U: {$ref: "#/$defs/flow_grid"}
       start: {$ref: "#/$defs/start"}
   start: {enum: [fixed, up, down, both]}
   map:
@@ -76,8 +85,12 @@ $defs:
     properties:
       like: {enum: [fig07, fig08]}
       values: {$ref: "#/$defs/grid"}
-      U: {$ref: "#/$defs/grid"}
+      U: {$ref: "#/$defs/flow_grid"}
 properties:
+  variants:  # named deep overrides of this configuration, each checked like it (see README)
+    type: object
+    propertyNames: {pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$", maxLength: 64}
+    additionalProperties: {type: object}
   physics:
     type: object
     additionalProperties: false
@@ -133,7 +146,7 @@ properties:
     additionalProperties: false
     required: [scan_U, fig02, fig03, fig04, fig05, fig06]
     properties:
-      scan_U: {$ref: "#/$defs/grid"}
+      scan_U: {$ref: "#/$defs/flow_grid"}
       fig02: {$ref: "#/$defs/regime_case"}
       fig03: {$ref: "#/$defs/regime_case"}
       fig04: {$ref: "#/$defs/regime_case"}
@@ -199,7 +212,7 @@ properties:
         properties:
           n_m_r: {type: integer, minimum: 2}
           n_r_r: {type: integer, minimum: 2}
-      fig10_U: {$ref: "#/$defs/grid"}
+      fig10_U: {$ref: "#/$defs/flow_grid"}
       fig10_start: {$ref: "#/$defs/start"}
   maps:
     type: object
@@ -215,7 +228,7 @@ properties:
     required: [criterion, U, band_tol]
     properties:
       criterion: {enum: [total_energy, S, nes_share]}
-      U: {$ref: "#/$defs/grid"}
+      U: {$ref: "#/$defs/flow_grid"}
       band_tol: {$ref: "#/$defs/pos"}
   basins:
     type: object

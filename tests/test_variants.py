@@ -1,0 +1,84 @@
+"""Named variants of the configuration: built side by side, never touching the main results."""
+import pandas as pd
+import pytest
+
+from wfhelp import copy_workflow, outputs, planned, smk, tiny_config, write_config
+
+VARIANTS = {
+    "D_0.05": {"physics": {"D": 0.05},
+               "regimes": {"scan_U": {"start": 4.0, "stop": 5.3, "n": 4, "unit": "U_r"}},
+               "sweeps": {"fig07": {"U": {"start": 4.0, "stop": 5.3, "n": 6, "unit": "U_r"}},
+                          "fig08": {"U": {"start": 4.0, "stop": 5.3, "n": 6, "unit": "U_r"}}}},
+    "dt_0.05": {"run": {"dt": 0.05}},
+}
+
+
+def variant_config(variants=VARIANTS):
+    cfg = tiny_config()
+    cfg["variants"] = variants
+    return cfg
+
+
+@pytest.fixture(scope="module")
+def work(tmp_path_factory):
+    """The main claims built first, then the robustness table with two variants."""
+    d = copy_workflow(tmp_path_factory.mktemp("variants"), variant_config())
+    r = smk(d, "results/claims.md")
+    assert r.returncode == 0, r.stdout + r.stderr
+    before = outputs(d)
+    r = smk(d, "robustness")
+    assert r.returncode == 0, r.stdout + r.stderr
+    return d, before
+
+
+def test_variants_build_into_their_own_folders_and_main_results_are_untouched(work):
+    d, before = work
+    after = outputs(d)
+    assert {k: after[k] for k in before} == before
+    for name in VARIANTS:
+        claims = pd.read_csv(d / "results" / "variants" / name / "tables" / "claims.csv")
+        assert len(claims) >= 17
+    assert not [k for k in after if k not in before and not k.startswith("variants/")
+                and k not in ("robustness.md", "tables/robustness.csv")]
+
+
+def test_robustness_table_has_one_verdict_column_per_variant(work):
+    d, _ = work
+    t = pd.read_csv(d / "results" / "tables" / "robustness.csv")
+    assert list(t.columns) == ["claim", "where", "main", *VARIANTS, "changes", "evidence"]
+    assert set(t[["main", *VARIANTS]].to_numpy().ravel()) <= {"reproduced", "partly", "not reproduced"}
+    assert (d / "results" / "robustness.md").read_text().startswith("# Robustness")
+
+
+def test_a_grid_in_reduced_velocity_scales_with_D(work):
+    d, _ = work
+    curve = pd.read_parquet(d / "results/variants/D_0.05/data/sweeps/fig07/r_r=0.05.parquet")
+    f0D = 62.8 * 0.05 / (2 * 3.141592653589793)  # m/s per unit U_r at D = 0.05 m
+    assert curve.U.min() == pytest.approx(4.0 * f0D) and curve.U.max() == pytest.approx(5.3 * f0D)
+
+
+def test_editing_one_variant_reruns_only_that_variant(work):
+    d, _ = work
+    cfg = variant_config({**VARIANTS, "dt_0.05": {"run": {"dt": 0.04}}})
+    write_config(d, cfg)
+    try:
+        jobs = planned(d, target="robustness")
+    finally:
+        write_config(d, variant_config())
+    assert jobs and all(k.startswith("variant_dt_0_05_") or k in ("robustness_table", "robustness")
+                        for k in jobs), jobs
+
+
+@pytest.mark.parametrize("override, words", [
+    ({"physics": {"D": -0.02}}, ["variants.bad.physics.D", "minimum"]),
+    ({"physics": {"Dee": 0.02}}, ["variants.bad", "Dee"]),
+    ({"run": {"tau_end": 20.0}}, ["variants.bad.run.tau_end"]),
+])
+def test_a_broken_variant_is_refused_before_any_job(tmp_path, override, words):
+    d = copy_workflow(tmp_path, variant_config({"bad": override}))
+    r = smk(d, "-n", "all")
+    text = r.stdout + r.stderr
+    assert r.returncode != 0
+    for w in words:
+        assert w in text, (w, text[-1500:])
+    assert not (d / "results").exists()

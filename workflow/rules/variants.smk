@@ -1,0 +1,55 @@
+# Named variants of the configuration (config `variants:`), each built by the same rules into
+# results/variants/<name>/ as a Snakemake module with its own config, and the robustness table
+# that lines up their claims.  Only the main workflow includes this file (a variant has no
+# variants of its own).
+VARIANTS = variant_configs(config)
+
+for _variant, _vconfig in VARIANTS.items():
+    _vmodule = variant_module(_variant)
+
+    module:
+        name:
+            _vmodule
+        snakefile:
+            "../../Snakefile"
+        config:
+            _vconfig
+        replace_prefix:
+            {"results/": f"results/variants/{_variant}/"}
+
+    use rule * from _vmodule as _vmodule*
+
+
+rule robustness_table:
+    """The claims and the band optima of the main run and of every variant, side by side."""
+    input:
+        claims=[rules.claims.output.csv, *(variant_rule(v, "claims").output.csv for v in VARIANTS)],
+        optima=[
+            rules.pso_optima.output.csv,
+            *(variant_rule(v, "pso_optima").output.csv for v in VARIANTS),
+        ],
+        code=code("robustness.py"),
+    output:
+        md="results/robustness.md",
+        csv=report(
+            "results/tables/robustness.csv", category="Tables", caption="../report/robustness.rst"
+        ),
+    params:
+        names=["main", *VARIANTS],
+        overrides=config.get("variants", {}),
+    log:
+        "results/logs/robustness.log",
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    localrule: True
+    script:
+        "../scripts/robustness.py"
+
+
+rule robustness:
+    """Every variant's claims and optima, and the robustness table (not part of `all`)."""
+    input:
+        rules.robustness_table.output,
+    localrule: True
