@@ -1,0 +1,346 @@
+"""The largest Lyapunov exponent, checked by a second method, and by time window.
+
+The regime classifier's chaos indicator is the two-trajectory (Benettin)
+estimate of :func:`vivnes.integrate.simulate` (``lyapunov=True``): a shadow
+trajectory ``lyap_d0`` away, renormalised every ``lyap_renorm`` RK4 steps, the
+logarithmic growth accumulated over tau >= tau_permanent.  This module gives
+
+* :func:`tangent_lyapunov`, an independent estimate of the same exponent: the
+  variational (tangent-linear) equations ``v' = J(x) v``, with the Jacobian
+  ``J`` derived by sympy from Eq. (2) itself (:func:`equations`: the two
+  coupled accelerations solved symbolically from the equations as written,
+  not from :func:`vivnes.model.eom_nes`), integrated together with the state
+  and renormalised after every step.  ``trajectory="dop853"`` (default)
+  integrates state and tangent with scipy's adaptive DOP853 along its *own*
+  trajectory; ``trajectory="rk4"`` applies the exact linearisation of the
+  kernel's RK4 map along the *same* RK4 trajectory (the state is advanced by
+  :func:`~vivnes.model.eom_nes` with the kernel's arithmetic).  On a chaotic
+  orbit the two trajectories part after a few hundred tau, so they agree only
+  statistically: compare them over the same window, long enough to average.
+* :func:`window_exponents`, finite-time exponents of the kernel over a list
+  of windows [a, b] (one batched :func:`~vivnes.integrate.simulate` call:
+  the run with tau_permanent = a, tau_end = b gives the window [a, b]), and
+  :func:`chaos_end`, the tau at which a chaotic transient ends.
+
+All exponents are per unit of dimensionless time: [1/tau].
+"""
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+from typing import Sequence
+
+import numpy as np
+import pandas as pd
+
+from .integrate import simulate
+from .params import Parameters
+
+#: Coefficients of Eq. (2), in the order the compiled functions take them.
+COEFFICIENTS = ("a", "r_r", "zeta", "c_d", "c_l", "zeta_theta", "lam", "Omega", "A0")
+
+
+@lru_cache(maxsize=1)
+def equations():
+    """Eq. (2) as a first-order system, symbolically: ``(x, c, f, J)``.
+
+    ``x``: the six state symbols (eta, eta', theta, theta', q, q'); ``c``: the
+    coefficient symbols of :data:`COEFFICIENTS`; ``f``: the 6x1 right-hand side
+    dx/dtau; ``J``: its 6x6 Jacobian df/dx.  The accelerations are obtained by
+    solving the two coupled lines of Eq. (2) for eta'' and theta'' with sympy::
+
+        eta'' + (2 zeta + c_d) eta' + eta - c_l q = a r_r (theta'' sin(theta) + theta'^2 cos(theta))
+        theta'' + 2 zeta_theta theta'           = (1 / r_r) eta'' sin(theta)
+        q'' + lam Omega (q^2 - 1) q' + Omega^2 q = A0 eta''
+    """
+    import sympy as sp
+
+    x = sp.symbols("eta eta_d theta theta_d q q_d")
+    c = sp.symbols(" ".join(COEFFICIENTS))
+    eta, eta_d, th, th_d, q, q_d = x
+    a, r_r, zeta, c_d, c_l, zt, lam, Om, A0 = c
+    edd, tdd = sp.symbols("eta_dd theta_dd")
+    line1 = sp.Eq(edd + (2 * zeta + c_d) * eta_d + eta - c_l * q,
+                  a * r_r * (tdd * sp.sin(th) + th_d ** 2 * sp.cos(th)))
+    line2 = sp.Eq(tdd + 2 * zt * th_d, edd * sp.sin(th) / r_r)
+    sol = sp.solve([line1, line2], [edd, tdd], dict=True)[0]
+    qdd = -lam * Om * (q ** 2 - 1) * q_d - Om ** 2 * q + A0 * sol[edd]
+    f = sp.Matrix([eta_d, sp.simplify(sol[edd]), th_d, sp.simplify(sol[tdd]), q_d, qdd])
+    return x, c, f, f.jacobian(sp.Matrix(x))
+
+
+@lru_cache(maxsize=1)
+def _compiled():
+    """numba-compiled ``fj(x0..x5, c0..c8) -> (f0..f5, J00, J01, ..., J55)``."""
+    import sympy as sp
+    from numba import njit
+
+    x, c, f, J = equations()
+    # constant entries as floats, so that the compiled function returns 42 floats
+    exprs = tuple(sp.Float(e) if e.is_Number else e for e in (*f, *J))
+    fn = sp.lambdify(list(x) + list(c), exprs, modules="math", cse=True)
+    return njit(error_model="numpy")(fn)
+
+
+def coefficients(p: Parameters) -> tuple[float, ...]:
+    """The values of :data:`COEFFICIENTS` for ``p``."""
+    return tuple(float(getattr(p, k)) for k in COEFFICIENTS)
+
+
+def rhs_and_jacobian(p: Parameters, y) -> tuple[np.ndarray, np.ndarray]:
+    """dx/dtau (6,) and its Jacobian (6, 6) at the state ``y``, from :func:`equations`."""
+    out = np.array(_compiled()(*(float(v) for v in y), *coefficients(p)))
+    return out[:6], out[6:].reshape(6, 6)
+
+
+@lru_cache(maxsize=1)
+def _tangent_kernels():
+    """(augmented dop853 right-hand side, rk4 tangent runner), compiled."""
+    from numba import njit
+
+    from .model import eom_nes
+
+    fj = _compiled()
+
+    @njit(error_model="numpy")
+    def aug_rhs(y, c):
+        """d/dtau of (x, v): (f(x), J(x) v)."""
+        r = fj(y[0], y[1], y[2], y[3], y[4], y[5], c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8])
+        out = np.empty(12)
+        for i in range(6):
+            out[i] = r[i]
+            s = 0.0
+            for k in range(6):
+                s += r[6 + 6 * i + k] * y[6 + k]
+            out[6 + i] = s
+        return out
+
+    @njit(error_model="numpy")
+    def f_state(y, c):
+        """d/dtau of the state by the kernel's own accelerations (eom_nes)."""
+        e, t, qq = eom_nes(y[0], y[1], y[2], y[3], y[4], y[5],
+                           c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8])
+        return np.array([y[1], e, y[3], t, y[5], qq])
+
+    @njit(error_model="numpy")
+    def jv(x, v, c):
+        r = fj(x[0], x[1], x[2], x[3], x[4], x[5], c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8])
+        out = np.empty(6)
+        for i in range(6):
+            s = 0.0
+            for k in range(6):
+                s += r[6 + 6 * i + k] * v[k]
+            out[i] = s
+        return out
+
+    @njit(error_model="numpy")
+    def rk4_tangent(x, v, c, h, edges, renorm):
+        """RK4 of (x, v) from step 0 to edges[-1]: the state stages are the kernel's
+        (same arithmetic), the tangent stages their exact linearisation.  The
+        tangent is renormalised every ``renorm`` steps; the log growth of the
+        renormalisations at steps edges[i] + renorm, ..., edges[i + 1] is summed
+        into segment i, as the kernel does for its window.  Returns the mean
+        growth rate of each segment."""
+        hh = 0.5 * h
+        s6 = h / 6.0
+        nseg = edges.shape[0] - 1
+        total = np.zeros(nseg)
+        t_acc = np.zeros(nseg)
+        for k in range(1, edges[-1] + 1):
+            a = f_state(x, c)
+            va = jv(x, v, c)
+            xb = x + hh * a
+            b = f_state(xb, c)
+            vb = jv(xb, v + hh * va, c)
+            xc = x + hh * b
+            cc = f_state(xc, c)
+            vc = jv(xc, v + hh * vb, c)
+            xd = x + h * cc
+            d = f_state(xd, c)
+            vd = jv(xd, v + h * vc, c)
+            x = x + s6 * (a + 2.0 * (b + cc) + d)
+            v = v + s6 * (va + 2.0 * (vb + vc) + vd)
+            if k % renorm == 0:
+                n = math.sqrt(np.sum(v * v))
+                for i in range(nseg):
+                    if k >= edges[i] + renorm and k <= edges[i + 1]:
+                        total[i] += math.log(n)
+                        t_acc[i] += renorm * h
+                v = v / n
+        return total / t_acc
+
+    return aug_rhs, rk4_tangent
+
+
+def _unit(v0) -> np.ndarray:
+    v = np.full(6, 1.0) if v0 is None else np.array(v0, dtype=float)
+    if v.shape != (6,) or not np.linalg.norm(v) > 0:
+        raise ValueError("tangent_lyapunov: v0 must be a non-zero vector of 6 numbers")
+    return v / np.linalg.norm(v)
+
+
+def tangent_lyapunov(p: Parameters, tau_window: tuple[float, float] | None = None, *,
+                     trajectory: str = "dop853", v0=None, rtol: float = 1e-10, atol: float = 1e-12,
+                     renorm: int = 10) -> float:
+    """Largest Lyapunov exponent of the NES system from the variational equations.
+
+    The state starts at ``p.initial_state`` and the unit tangent vector ``v0``
+    at tau = 0 (so that, as the kernel's shadow, it has aligned with the most
+    unstable direction by the window); the exponent is the mean logarithmic
+    growth rate of ``|v|`` over ``tau_window``.  ``v' = J(x) v`` is exact
+    (linear): renormalising ``v`` only keeps it finite, the interval is no
+    parameter of the estimate (unlike the kernel's finite separation).
+
+    Parameters
+    ----------
+    p : the design, flow and run (``p.dt`` for the rk4 trajectory)
+    tau_window : (a, b), the window in tau; default (p.tau_permanent, p.tau_end)
+    trajectory : ``"dop853"``: state and tangent integrated together by scipy's
+        DOP853 (``rtol``, ``atol``) along its own trajectory, the tangent
+        renormalised after every step; ``"rk4"``: the exact tangent of the
+        kernel's RK4 map at step ``p.dt`` along the kernel's own trajectory,
+        renormalised every ``renorm`` steps, accumulated as the kernel does
+        (the window is then the step range ceil(a/dt) .. ceil(b/dt))
+    v0 : initial tangent direction (normalised here); default (1, ..., 1), the
+        direction of the kernel's shadow displacement
+
+    Returns
+    -------
+    float
+        the finite-time largest Lyapunov exponent over the window [1/tau]
+    """
+    w = (p.tau_permanent, p.tau_end) if tau_window is None else tuple(map(float, tau_window))
+    return float(tangent_window_exponents(p, [w], trajectory=trajectory, v0=v0, rtol=rtol,
+                                          atol=atol, renorm=renorm)[0])
+
+
+def tangent_window_exponents(p: Parameters, windows: Sequence[tuple[float, float]], *,
+                             trajectory: str = "dop853", v0=None, rtol: float = 1e-10,
+                             atol: float = 1e-12, renorm: int = 10) -> np.ndarray:
+    """:func:`tangent_lyapunov` over several consecutive windows of one trajectory.
+
+    ``windows`` must be consecutive ((a0, b0), (b0, b1), ...); one integration
+    to the last b gives them all.  Other arguments as :func:`tangent_lyapunov`.
+
+    Returns
+    -------
+    numpy.ndarray
+        the finite-time exponent of each window [1/tau]
+    """
+    edges = [float(windows[0][0])] + [float(b) for _, b in windows]
+    if any(float(a) != e for (a, _), e in zip(windows, edges[:-1])) or not 0.0 <= edges[0]:
+        raise ValueError("tangent_window_exponents: windows must be consecutive and start at tau >= 0")
+    if not all(b > a for a, b in zip(edges[:-1], edges[1:])):
+        raise ValueError(f"tangent_window_exponents: empty window in {list(windows)}")
+    aug_rhs, rk4_tangent = _tangent_kernels()
+    c = np.array(coefficients(p))
+    x0 = np.array(p.initial_state, dtype=float)
+    v = _unit(v0)
+    if trajectory == "rk4":
+        k = np.array([math.ceil(e / p.dt - 1e-9) for e in edges], dtype=np.int64)
+        if (np.diff(k) < renorm).any():
+            raise ValueError("tangent_window_exponents: a window is shorter than one renormalisation")
+        return rk4_tangent(x0, v, c, float(p.dt), k, int(renorm))
+    if trajectory != "dop853":
+        raise ValueError(f"trajectory {trajectory!r}: expected 'dop853' or 'rk4'")
+    from scipy.integrate import DOP853
+
+    def fun(t, y):
+        return aug_rhs(y, c)
+
+    y = np.concatenate([x0, v])
+    out = []
+    for i, (t0, t1) in enumerate(zip([0.0] + edges[:-1], edges)):
+        total = 0.0
+        if t1 > t0:
+            solver = DOP853(fun, t0, y, t1, rtol=rtol, atol=atol)
+            while solver.status == "running":
+                solver.step()
+                # v' = J(x) v is linear in v: scaling v, and with it the stored
+                # derivative's v-part (the next step's first stage), changes nothing else
+                n = float(np.linalg.norm(solver.y[6:]))
+                total += math.log(n)
+                solver.y[6:] /= n
+                solver.f[6:] /= n
+            if solver.status != "finished":
+                raise RuntimeError(f"tangent_lyapunov: DOP853 failed at tau={solver.t}")
+            y = solver.y.copy()
+        if i > 0:
+            out.append(total / (t1 - t0))
+    return np.array(out)
+
+
+def windows(start: float = 1000.0, stop: float = 10000.0, width: float = 1000.0) -> list[tuple[float, float]]:
+    """Consecutive windows [start, start + width], ..., ending at ``stop`` [tau]."""
+    n = int(round((stop - start) / width))
+    if n < 1 or not math.isclose(start + n * width, stop):
+        raise ValueError(f"windows: ({stop} - {start}) must be a positive multiple of {width}")
+    return [(start + i * width, start + (i + 1) * width) for i in range(n)]
+
+
+def window_exponents(params: Parameters | Sequence[Parameters], windows: Sequence[tuple[float, float]],
+                     **simulate_kw) -> np.ndarray:
+    """Finite-time Benettin exponents of the RK4 kernel over each window, batched.
+
+    The kernel accumulates the exponent over tau_permanent <= tau <= tau_end,
+    so the window [a, b] is the run with tau_permanent = a, tau_end = b (every
+    run starts from the same initial state, so its trajectory up to b is the
+    same in every window's run).  All runs go into one
+    :func:`~vivnes.integrate.simulate` call; the cost is the sum of the b's.
+
+    Parameters
+    ----------
+    params : one design or several (their own tau_permanent and tau_end are replaced)
+    windows : the (a, b) pairs [tau]
+    simulate_kw : ``lyap_d0``, ``lyap_renorm``, ``blowup_bound``, ... for simulate
+
+    Returns
+    -------
+    numpy.ndarray
+        (n_params, n_windows) exponents [1/tau]; NaN where a run blew up
+    """
+    plist = [params] if isinstance(params, Parameters) else list(params)
+    runs = [p.replace(tau_permanent=float(a), tau_end=float(b)) for p in plist for a, b in windows]
+    kw = {k: v for k, v in simulate_kw.items() if k not in ("lyapunov", "record", "locked")}
+    res = simulate(runs, lyapunov=True, **kw)
+    return res.lyapunov.reshape(len(plist), len(windows))
+
+
+def chaos_end(windows: Sequence[tuple[float, float]], exponents, threshold: float) -> float:
+    """Where a chaotic transient ends, from its finite-time exponents by window.
+
+    Returns the start tau of the first window from which every exponent is
+    at most ``threshold`` [1/tau] (NaN values count as not chaotic); NaN if the
+    last window is still above it (chaos persists to the end of the windows).
+    If no window is above it, this is the first window's start.
+    """
+    lam = np.asarray(exponents, float)
+    above = lam > threshold
+    if len(lam) == 0 or above[-1]:
+        return float("nan")
+    idx = np.flatnonzero(above)
+    first = 0 if len(idx) == 0 else idx[-1] + 1
+    return float(windows[first][0])
+
+
+def chaotic_sample(maps: dict, n: int, regime: str = "chaotic") -> pd.DataFrame:
+    """Up to ``n`` points of each regime map whose ``regime`` is ``regime``,
+    evenly spread over the map's rows in order (deterministic).
+
+    ``maps``: map name -> table with the design columns (U, m_r, r_r,
+    zeta_theta), ``regime`` and ``lyapunov``.  Returns those rows with a ``map``
+    column in front.
+    """
+    parts = []
+    for name, df in maps.items():
+        hit = df[df.regime == regime].reset_index(drop=True)
+        if len(hit) > n:
+            hit = hit.iloc[np.unique(np.linspace(0, len(hit) - 1, n).round().astype(int))]
+        hit = hit.copy()
+        hit.insert(0, "map", name)
+        parts.append(hit)
+    return pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
+
+
+__all__ = ["COEFFICIENTS", "equations", "coefficients", "rhs_and_jacobian", "tangent_lyapunov",
+           "tangent_window_exponents", "windows", "window_exponents", "chaos_end", "chaotic_sample"]
