@@ -1,0 +1,108 @@
+"""The kernel's Lyapunov exponent against the variational equations, and the window tools.
+
+The chaotic and periodic cases are the Fig 6 and Fig 3 examples of config.yaml
+(``regimes.fig06``, ``regimes.fig03``) with the paper's run settings, which are
+the :class:`~vivnes.params.Parameters` defaults.
+"""
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from vivnes import Parameters
+from vivnes.integrate import simulate
+from vivnes.lyapunov import (chaos_end, chaotic_sample, rhs_and_jacobian, tangent_lyapunov,
+                             tangent_window_exponents, window_exponents, windows)
+from vivnes.model import eom_nes
+
+FIG06 = Parameters(m_r=0.1, r_r=0.1, zeta_theta=0.0, U=1.5)   # chaotic example
+FIG03 = Parameters(m_r=0.2, r_r=0.1, zeta_theta=0.2, U=1.40)  # periodic example
+THRESHOLD = 0.01  # classifier.lyapunov_min [1/tau]
+
+
+def f_eom(p, y):
+    e, t, q = eom_nes(*y, p.a, p.r_r, p.zeta, p.c_d, p.c_l, p.zeta_theta, p.lam, p.Omega, p.A0)
+    return np.array([y[1], e, y[3], t, y[5], q])
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_sympy_jacobian_matches_finite_differences_of_eom_nes(seed):
+    rng = np.random.default_rng(seed)
+    p = Parameters(m_r=rng.uniform(0.01, 0.5), r_r=rng.uniform(0.05, 0.5),
+                   zeta_theta=rng.uniform(0, 0.3), U=rng.uniform(0.8, 2.0))
+    for _ in range(10):
+        y = rng.normal(size=6) * [0.3, 0.3, 3, 1, 2, 2]
+        f, J = rhs_and_jacobian(p, y)
+        np.testing.assert_allclose(f, f_eom(p, y), rtol=1e-12, atol=1e-13)
+        h = 1e-6
+        fd = np.column_stack([(f_eom(p, y + h * e) - f_eom(p, y - h * e)) / (2 * h) for e in np.eye(6)])
+        np.testing.assert_allclose(J, fd, rtol=1e-6, atol=1e-7)
+
+
+@pytest.mark.parametrize("trajectory", ["dop853", "rk4"])
+def test_known_exponent_of_the_damped_cylinder(trajectory):
+    """Without lift (C_L0 = 0) and wake feedback into q (A0 = 0), started at
+    theta = theta' = q = q' = 0, the tangent space (d eta, d eta') is invariant
+    and obeys the linear damped oscillator d eta'' + (2 zeta + c_d) d eta' + d eta = 0:
+    its exponent is exactly -(2 zeta + c_d) / 2."""
+    p = Parameters(m_r=0.1, r_r=0.1, zeta_theta=0.1, U=1.5, C_L0=0.0, A0=0.0, theta0=0.0)
+    exact = -(2 * p.zeta + p.c_d) / 2
+    lam = tangent_lyapunov(p, (100.0, 400.0), trajectory=trajectory, v0=[1, 0, 0, 0, 0, 0])
+    assert exact < -0.005
+    assert lam == pytest.approx(exact, rel=0.01)
+
+
+def test_chaotic_fig06_agrees_with_the_kernel():
+    """Same window tau 1000-2000: the kernel's two-trajectory estimate, the exact
+    tangent of the same RK4 trajectory, and DOP853's own trajectory and tangent."""
+    kernel = simulate(FIG06, lyapunov=True).lyapunov[0]
+    same = tangent_lyapunov(FIG06, (1000.0, 2000.0), trajectory="rk4")
+    own = tangent_lyapunov(FIG06, (1000.0, 2000.0), trajectory="dop853")
+    assert kernel > THRESHOLD and own > THRESHOLD
+    assert own == pytest.approx(kernel, rel=0.20)
+    # same trajectory: only the finite separation (d0 = 1e-8) of the kernel differs
+    assert same == pytest.approx(kernel, rel=1e-3)
+
+
+def test_periodic_fig03_is_below_the_chaos_threshold():
+    kernel = simulate(FIG03, lyapunov=True).lyapunov[0]
+    own = tangent_lyapunov(FIG03, (1000.0, 2000.0))
+    same = tangent_lyapunov(FIG03, (1000.0, 2000.0), trajectory="rk4")
+    assert max(abs(kernel), abs(own), abs(same)) < THRESHOLD
+
+
+def test_window_exponents_are_the_single_runs():
+    W = [(1000.0, 1500.0), (1500.0, 2000.0)]
+    got = window_exponents([FIG06, FIG03], W)
+    for i, p in enumerate([FIG06, FIG03]):
+        for j, (a, b) in enumerate(W):
+            one = simulate(p.replace(tau_permanent=a, tau_end=b), lyapunov=True).lyapunov[0]
+            assert got[i, j] == pytest.approx(one, rel=1e-12, abs=1e-15)
+
+
+def test_tangent_windows_are_consecutive_pieces():
+    W = [(1000.0, 1200.0), (1200.0, 1500.0)]
+    parts = tangent_window_exponents(FIG03, W, trajectory="rk4")
+    whole = tangent_lyapunov(FIG03, (1000.0, 1500.0), trajectory="rk4")
+    assert (200 * parts[0] + 300 * parts[1]) / 500 == pytest.approx(whole, rel=1e-9, abs=1e-12)
+    with pytest.raises(ValueError, match="consecutive"):
+        tangent_window_exponents(FIG03, [(1000.0, 1200.0), (1300.0, 1500.0)])
+
+
+def test_windows_and_chaos_end():
+    W = windows(1000, 5000, 1000)
+    assert W == [(1000, 2000), (2000, 3000), (3000, 4000), (4000, 5000)]
+    with pytest.raises(ValueError):
+        windows(1000, 4500, 1000)
+    assert chaos_end(W, [0.2, 0.005, 0.2, 0.001], THRESHOLD) == 4000  # below and staying below
+    assert chaos_end(W, [0.2, 0.2, 0.001, 0.0], THRESHOLD) == 3000
+    assert math.isnan(chaos_end(W, [0.2, 0.001, 0.0, 0.2], THRESHOLD))  # persists
+    assert chaos_end(W, [0.0, 0.0, 0.0, 0.0], THRESHOLD) == 1000
+
+
+def test_chaotic_sample_is_spread_and_deterministic():
+    df = pd.DataFrame({"U": np.arange(10.0), "regime": ["chaotic", "SMR"] * 5})
+    s = chaotic_sample({"rr": df, "mr": df.iloc[:3]}, 3)
+    assert s["map"].tolist() == ["rr"] * 3 + ["mr"] * 2
+    assert s.U.tolist() == [0.0, 4.0, 8.0, 0.0, 2.0]
