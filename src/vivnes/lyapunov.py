@@ -333,7 +333,8 @@ def chaotic_sample(maps: dict, n: int, regime: str = "chaotic") -> pd.DataFrame:
     """
     parts = []
     for name, df in maps.items():
-        hit = df[df.regime == regime].reset_index(drop=True)
+        hit = df[df.regime == regime]
+        hit = hit.assign(row=hit.index).reset_index(drop=True)
         if len(hit) > n:
             hit = hit.iloc[np.unique(np.linspace(0, len(hit) - 1, n).round().astype(int))]
         hit = hit.copy()
@@ -342,5 +343,239 @@ def chaotic_sample(maps: dict, n: int, regime: str = "chaotic") -> pd.DataFrame:
     return pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
 
 
+#: Columns of :func:`review_table`.
+REVIEW_COLUMNS = ("kind", "case", "expected", "m_r", "r_r", "zeta_theta", "U", "method",
+                  "tau_start", "tau_end", "lyapunov")
+METHODS = {"kernel": "RK4 kernel, two trajectories (Benettin)",
+           "rk4_tangent": "tangent of the RK4 map, same trajectory",
+           "dop853_tangent": "DOP853 state + tangent, own trajectory"}
+
+
+def review_table(cases: dict, sample: dict, *, check_window=(1000.0, 2000.0),
+                 windows: Sequence[tuple[float, float]] = (), ensemble: int = 0,
+                 ensemble_rel: float = 1e-6, dop853_windows: bool = False,
+                 rtol: float = 1e-10, atol: float = 1e-12, log=None, **simulate_kw) -> pd.DataFrame:
+    """The Lyapunov review: the independent check, finite-time exponents by window,
+    and an ensemble of nearby starts, as one long table (:data:`REVIEW_COLUMNS`).
+
+    Rows by ``kind``:
+
+    * ``check``: every case of ``cases`` over ``check_window``, by the three
+      :data:`METHODS` (the kernel's run with tau_permanent, tau_end = the window);
+    * ``window``: the kernel's exponent in each of ``windows`` for the cases
+      expected chaotic and for every point of ``sample`` (also DOP853's own
+      trajectory for the chaotic cases if ``dop853_windows``: slow);
+    * ``ensemble``: the kernel's exponent by window for ``ensemble`` starts of
+      each chaotic case with eta(0) scaled by 1 + k ``ensemble_rel``, k = 1..ensemble
+      (case ``<name>~k``).
+
+    Parameters
+    ----------
+    cases : name -> (expected regime, :class:`Parameters`)
+    sample : label -> (regime found by the map, :class:`Parameters`)
+    simulate_kw : ``lyap_d0``, ``lyap_renorm``, ... for the kernel
+
+    Returns
+    -------
+    pandas.DataFrame
+        one row per (case, method, window); ``lyapunov`` in [1/tau]
+    """
+    rows = []
+
+    def add(kind, case, expected, p, method, w, lam):
+        rows.append((kind, case, expected, p.m_r, p.r_r, p.zeta_theta, p.U, method,
+                     float(w[0]), float(w[1]), float(lam)))
+
+    names = list(cases)
+    cw = tuple(map(float, check_window))
+    kern = window_exponents([cases[n][1] for n in names], [cw], **simulate_kw)[:, 0]
+    for n, lam in zip(names, kern):
+        expected, p = cases[n]
+        add("check", n, expected, p, "kernel", cw, lam)
+        add("check", n, expected, p, "rk4_tangent", cw,
+            tangent_lyapunov(p, cw, trajectory="rk4", renorm=int(simulate_kw.get("lyap_renorm", 10))))
+        add("check", n, expected, p, "dop853_tangent", cw, tangent_lyapunov(p, cw, rtol=rtol, atol=atol))
+        if log is not None:
+            log.info("check %s: %s", n, [round(r[-1], 5) for r in rows[-3:]])
+    windows = [tuple(map(float, w)) for w in windows]
+    if windows:
+        chaotic = [n for n in names if cases[n][0] == "chaotic"]
+        runs = [(n, "window", cases[n][0], cases[n][1]) for n in chaotic]
+        runs += [(label, "window", reg, p) for label, (reg, p) in sample.items()]
+        for n in chaotic:
+            p = cases[n][1]
+            runs += [(f"{n}~{k}", "ensemble", "chaotic", p.replace(eta0=p.eta0 * (1 + k * ensemble_rel)))
+                     for k in range(1, ensemble + 1)]
+        lam = window_exponents([r[3] for r in runs], windows, **simulate_kw)
+        for (n, kind, reg, p), row in zip(runs, lam):
+            for w, v in zip(windows, row):
+                add(kind, n, reg, p, "kernel", w, v)
+        if dop853_windows:
+            for n in chaotic:
+                p = cases[n][1]
+                for w, v in zip(windows, tangent_window_exponents(p, windows, rtol=rtol, atol=atol)):
+                    add("window", n, "chaotic", p, "dop853_tangent", w, v)
+    return pd.DataFrame(rows, columns=list(REVIEW_COLUMNS))
+
+
+def check_verdicts(table: pd.DataFrame, threshold: float, rel_tol: float) -> pd.DataFrame:
+    """One row per checked case: the three estimates, DOP853's relative
+    difference from the kernel, and whether the check passes: for a case
+    expected chaotic, DOP853 and kernel both above ``threshold`` and within
+    ``rel_tol`` of each other; otherwise all three below ``threshold`` in magnitude."""
+    chk = table[table.kind == "check"]
+    wide = chk.pivot_table(index=["case", "expected"], columns="method", values="lyapunov",
+                           sort=False).reset_index()
+    out = []
+    for r in wide.itertuples(index=False):
+        k, same, own = r.kernel, r.rk4_tangent, r.dop853_tangent
+        rel = abs(own - k) / abs(k) if k != 0 else float("inf")
+        if r.expected == "chaotic":
+            ok = k > threshold and own > threshold and rel <= rel_tol
+        else:
+            ok = max(abs(k), abs(same), abs(own)) < threshold
+        out.append({"case": r.case, "expected": r.expected, "kernel": k, "rk4_tangent": same,
+                    "dop853_tangent": own, "rel_diff_dop853": rel, "agrees": bool(ok)})
+    return pd.DataFrame(out)
+
+
+def window_wide(table: pd.DataFrame, kind: str, threshold: float, method: str = "kernel") -> pd.DataFrame:
+    """The ``kind`` rows of :func:`review_table` as one row per case, one column
+    per window (``"a-b"``), and ``chaos_ends`` (:func:`chaos_end`; NaN: persists)."""
+    sub = table[(table.kind == kind) & (table.method == method)]
+    out = []
+    for case, g in sub.groupby("case", sort=False):
+        g = g.sort_values("tau_start")
+        w = list(zip(g.tau_start, g.tau_end))
+        row = {"case": case, "regime": g.expected.iloc[0], "U": g.U.iloc[0], "m_r": g.m_r.iloc[0],
+               "r_r": g.r_r.iloc[0], "zeta_theta": g.zeta_theta.iloc[0]}
+        row.update({f"{a:g}-{b:g}": v for (a, b), v in zip(w, g.lyapunov)})
+        row["chaos_ends"] = chaos_end(w, g.lyapunov.to_numpy(), threshold)
+        out.append(row)
+    return pd.DataFrame(out)
+
+
+def transient_sentence(table: pd.DataFrame, case: str, threshold: float) -> str:
+    """A sentence on whether ``case``'s chaos (kernel, by window) is transient, and where it ends."""
+    w = window_wide(table, "window", threshold)
+    w = w[w.case == case]
+    if w.empty:
+        return f"No window exponents for {case}."
+    r = w.iloc[0]
+    cols = [c for c in w.columns if "-" in c and c[0].isdigit()]
+    first, last = cols[0].split("-")[0], cols[-1].split("-")[1]
+    if math.isnan(r.chaos_ends):
+        return (f"{case}: the chaos persists: the finite-time exponent is still above {threshold:g} "
+                f"in the last window, tau {cols[-1]} (it is not shown to be transient up to tau {last}).")
+    if r.chaos_ends <= float(first):
+        return (f"{case}: no chaos in the windows: the exponent is at most {threshold:g} from tau "
+                f"{first} on.")
+    return (f"{case}: the chaos is transient: the finite-time exponent falls to {threshold:g} or "
+            f"below at tau {r.chaos_ends:g} and stays there up to tau {last}.")
+
+
+def ensemble_summary(table: pd.DataFrame, threshold: float) -> pd.DataFrame:
+    """Per chaotic case and window: how many ensemble members are chaotic there."""
+    sub = table[(table.kind == "ensemble") & (table.method == "kernel")].copy()
+    if sub.empty:
+        return pd.DataFrame(columns=["case", "window", "members", "chaotic"])
+    sub["base"] = sub.case.str.split("~").str[0]
+    sub["chaotic"] = sub.lyapunov > threshold
+    g = sub.groupby(["base", "tau_start", "tau_end"], sort=False).agg(
+        members=("chaotic", "size"), chaotic=("chaotic", "sum")).reset_index()
+    g.insert(1, "window", [f"{a:g}-{b:g}" for a, b in zip(g.tau_start, g.tau_end)])
+    return g.rename(columns={"base": "case"}).drop(columns=["tau_start", "tau_end"])
+
+
+def chaos_beyond(table: pd.DataFrame, case: str, tau: float, threshold: float) -> tuple[bool, str]:
+    """Whether ``case``'s kernel exponent stays above ``threshold`` in every
+    window from ``tau`` on, with the evidence in words (for the claims report)."""
+    sub = table[(table.kind == "window") & (table.method == "kernel") & (table.case == case)
+                & (table.tau_start >= tau)].sort_values("tau_start")
+    if sub.empty:
+        return False, f"no window exponents of {case} from tau {tau:g}"
+    ends = chaos_end(list(zip(sub.tau_start, sub.tau_end)), sub.lyapunov.to_numpy(), threshold)
+    ev = (f"{case}: exponent by window from tau {tau:g}: "
+          + ", ".join(f"{a:g}-{b:g}: {v:.3g}" for a, b, v in zip(sub.tau_start, sub.tau_end, sub.lyapunov)))
+    persists = bool((sub.lyapunov > threshold).all())
+    if not persists and not math.isnan(ends):
+        ev += f"; below {threshold:g} from tau {ends:g} on"
+    return persists, ev
+
+
+def review_markdown(table: pd.DataFrame, threshold: float, rel_tol: float) -> str:
+    """results/lyapunov.md: the check, the window tables, the ensemble and the
+    generated sentences, from :func:`review_table`."""
+    from .io import markdown_table
+
+    chk = check_verdicts(table, threshold, rel_tol)
+    cw = table[table.kind == "check"]
+    cw_text = f"{cw.tau_start.iloc[0]:g}-{cw.tau_end.iloc[0]:g}" if len(cw) else "-"
+    text = ["# The largest Lyapunov exponent, checked", "",
+            "Generated by `snakemake results/lyapunov.md` (`src/vivnes/lyapunov.py`). Exponents in "
+            f"1/tau; the classifier calls a point chaotic above {threshold:g} (`classifier.lyapunov_min`).", "",
+            f"## Independent check over tau {cw_text}", "",
+            "Methods: " + "; ".join(f"`{k}`: {v}" for k, v in METHODS.items()) + ". The tangent "
+            "methods integrate the variational equations v' = J(x) v with J derived by sympy from Eq. (2). "
+            "On a chaotic orbit DOP853's trajectory parts from the RK4 one after a few hundred tau, so "
+            "the two agree only as statistics over the window. Rule: a chaotic case agrees if the kernel "
+            f"and DOP853 are both above {threshold:g} and within {100 * rel_tol:g} % of each other; any "
+            f"other case if all three are below {threshold:g} in magnitude.", "",
+            markdown_table(chk), ""]
+    for case, r in chk.set_index("case").iterrows():
+        text.append(f"- {case} ({r.expected}): " + ("agrees" if r.agrees else "does NOT agree")
+                    + f" (kernel {r.kernel:.4g}, DOP853 {r.dop853_tangent:.4g}, same-trajectory "
+                    f"tangent {r.rk4_tangent:.4g}).")
+    text.append("")
+    win = window_wide(table, "window", threshold)
+    if len(win):
+        text += ["## Finite-time exponents by window (RK4 kernel)", "",
+                 "One row per point: the regime examples expected chaotic, then a sample of the "
+                 "regime maps' chaotic points (`case` = map:row). `chaos_ends`: start of the first "
+                 f"window from which the exponent stays at or below {threshold:g} (NaN: still chaotic "
+                 "in the last window).", "", markdown_table(win), ""]
+        for case in table[(table.kind == "window") & (table.expected == "chaotic")
+                          & ~table.case.str.contains(":")].case.unique():
+            text.append("- " + transient_sentence(table, case, threshold))
+        smp = win[win.case.str.contains(":")]
+        if len(smp):
+            first_end = float(table[table.kind == "window"].tau_end.min())
+            parts = []
+            for name, g in smp.groupby(smp.case.str.split(":").str[0], sort=False):
+                parts.append(f"{name} map: {int(g.chaos_ends.isna().sum())} of {len(g)} still chaotic "
+                             f"in the last window, {int((g.chaos_ends <= first_end).sum())} at or below "
+                             f"the threshold from tau {first_end:g} on")
+            text.append("- Map sample: " + "; ".join(parts) + ".")
+        dop = window_wide(table, "window", threshold, method="dop853_tangent")
+        if len(dop):
+            text += ["", "DOP853's own trajectory, same windows:", "", markdown_table(dop)]
+            for r in dop.itertuples(index=False):
+                text.append(f"- {r.case} (DOP853): " + ("still chaotic in the last window"
+                            if math.isnan(r.chaos_ends) else f"chaos ends at tau {r.chaos_ends:g}"))
+        text.append("")
+    ens = ensemble_summary(table, threshold)
+    if len(ens):
+        text += ["## Nearby starts", "",
+                 "The chaotic examples started from eta(0) (1 + k eps), k = 1, 2, ... (eps = "
+                 "`review.lyapunov.ensemble_rel`): how many of the members are chaotic in each window. A chaotic "
+                 "transient ends at a time that depends on the start (and on the integrator).", "",
+                 markdown_table(ens), ""]
+        sub = table[(table.kind == "ensemble") & (table.method == "kernel")]
+        for base in sorted({c.split("~")[0] for c in sub.case}):
+            ends = [chaos_end(list(zip(g.tau_start, g.tau_end)), g.lyapunov.to_numpy(), threshold)
+                    for _, g in sub[sub.case.str.startswith(base + "~")].groupby("case", sort=False)]
+            ends = np.array(ends)
+            fin = ends[np.isfinite(ends)]
+            t0 = float(sub.tau_start.min())
+            at = ", ".join(f"<= {e:g}" if e <= t0 else f"{e:g}" for e in sorted(fin)) or "-"
+            text.append(f"- {base}: {len(fin)} of {len(ends)} nearby starts stop being chaotic within the "
+                        f"windows (chaos ends at tau {at}); "
+                        f"{len(ends) - len(fin)} are still chaotic in the last window.")
+        text.append("")
+    return "\n".join(text)
+
+
 __all__ = ["COEFFICIENTS", "equations", "coefficients", "rhs_and_jacobian", "tangent_lyapunov",
-           "tangent_window_exponents", "windows", "window_exponents", "chaos_end", "chaotic_sample"]
+           "tangent_window_exponents", "windows", "window_exponents", "chaos_end", "chaotic_sample",
+           "review_table", "check_verdicts", "window_wide", "transient_sentence", "ensemble_summary",
+           "chaos_beyond", "review_markdown", "REVIEW_COLUMNS", "METHODS"]
