@@ -4,9 +4,9 @@ import pandas as pd
 import pytest
 
 from vivnes.accuracy import compare, sample_indices
-from vivnes.claims import (NOT, PARTLY, REPRODUCED, band_mean, claims_table, count_rule,
-                           larger_effect, lockin_onset, monotone, regime_exists,
-                           similar_with_less_mass)
+from vivnes.claims import (NOT, PARTLY, REPRODUCED, band_mean, chaos_persists, claims_table,
+                           count_rule, larger_effect, lockin_onset, monotone, peak_share,
+                           regime_exists, share_near_full, similar_with_less_mass)
 from vivnes import Parameters
 
 
@@ -69,6 +69,58 @@ def test_claims_table_verdicts_follow_the_data():
     # the r_r effect (0.45 in S) is smaller than the m_r effect (0.7): not reproduced
     assert v["r_r matters more than m_r"] == NOT
     assert set(t.verdict) <= {REPRODUCED, PARTLY, NOT}
+
+
+def test_peak_share_is_over_the_permanent_regime_only():
+    s = pd.DataFrame({"tau": [0.0, 500.0, 1000.0, 1500.0], "nes_share": [99.0, 98.0, 60.0, 91.0]})
+    assert peak_share(s, 1000.0) == 91.0
+    assert share_near_full([95.0, 91.0, 90.0]) == REPRODUCED
+    assert share_near_full([95.0, 50.0, 30.0]) == PARTLY
+    assert share_near_full([60.0, 50.0]) == NOT
+
+
+def test_chaos_persists():
+    assert chaos_persists([0.2, 0.25, 0.3], 0.01) == REPRODUCED
+    assert chaos_persists([0.2, 0.0, 0.0], 0.01) == PARTLY  # a chaotic transient
+    assert chaos_persists([0.001, 0.2], 0.01) == NOT
+    assert chaos_persists([], 0.01) == NOT
+
+
+def lyapunov_table(fig06_by_window, ensemble_last):
+    rows = []
+    for i, v in enumerate(fig06_by_window):
+        rows.append(("window", "fig06", "kernel", 1000.0 * (i + 1), 1000.0 * (i + 2), v))
+    n = len(fig06_by_window)
+    for k, v in enumerate(ensemble_last):
+        rows.append(("ensemble", f"fig06~{k + 1}", "kernel", 1000.0 * n, 1000.0 * (n + 1), v))
+    return pd.DataFrame(rows, columns=["kind", "case", "method", "tau_start", "tau_end", "lyapunov"])
+
+
+def test_optional_rows_fig09_share_and_lasting_chaos():
+    regimes = [dict(expected="chaotic", m_r=0.1, r_r=0.1, zeta_theta=0.0, scan_U=[1.5],
+                    scan_regime=["chaotic"], scan_A_LO=[0.3])]
+    fig07 = [curve(r, "r_r", [0.01, a, 0.01], [0.01, 0.4, 0.01]) for r, a in ((0.05, 0.02), (0.5, 0.2))]
+    fig08 = [curve(m, "m_r", [0.01, a, 0.01], [0.01, 0.4, 0.01]) for m, a in ((0.01, 0.3), (0.3, 0.02))]
+    optima = pd.DataFrame({"criterion": ["S"], "flow": "band", "m_r": [0.2], "r_r": [0.05],
+                           "S": [0.9], "regime": ["SMR"]})
+    args = (regimes, fig07, fig08, optima, {"m_r": [0.01, 0.3], "r_r": [0.05, 0.5]})
+    base = claims_table(*args)
+    tau = np.arange(0.0, 2000.1, 500.0)
+    fig09 = {"total_energy": pd.DataFrame({"tau": tau, "nes_share": [100, 0, 95, 80, 70.0]}),
+             "S": pd.DataFrame({"tau": tau, "nes_share": [100, 0, 40, 80, 70.0]})}
+    lyap = lyapunov_table([0.26, 0.27, 0.24, 0.003, 0.0], [0.2, 0.0, 0.001])
+    t = claims_table(*args, fig09=fig09, tau_permanent=1000.0, lyapunov=lyap)
+    assert len(t) == len(base) + 2  # existing callers get the same rows
+    v = dict(zip(t.claim, t.verdict))
+    ev = dict(zip(t.claim, t.evidence))
+    share = "the NES energy share comes close to 100 % (band optima)"
+    assert v[share] == PARTLY and "total_energy: 95.0 %" in ev[share] and "S: 80.0 %" in ev[share]
+    chaos = "the fig06 chaos persists beyond tau 2000"
+    assert v[chaos] == PARTLY  # chaotic from 2000 to 4000, then periodic: a transient
+    assert "2000-3000: 0.27" in ev[chaos] and "1 of 3" in ev[chaos]
+    lasting = lyapunov_table([0.26, 0.27, 0.24, 0.3], [])
+    t = claims_table(*args, lyapunov=lasting)
+    assert dict(zip(t.claim, t.verdict))[chaos] == REPRODUCED
 
 
 def test_periodic_point_agrees_across_integrators():

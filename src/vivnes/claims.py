@@ -68,17 +68,50 @@ def lockin_onset(df: pd.DataFrame, lockin_A_LO_min: float) -> float:
     return float(df.U[band].min()) if band.any() else float("nan")
 
 
+def peak_share(series: pd.DataFrame, tau_permanent: float) -> float:
+    """Largest instantaneous NES energy share ``nes_share`` [%] of a time series
+    (columns tau, nes_share) over the permanent regime tau >= tau_permanent."""
+    perm = series.nes_share[series.tau >= tau_permanent]
+    return float(perm.max()) if len(perm) else float("nan")
+
+
+def share_near_full(peaks, level: float = 90.0) -> str:
+    """reproduced: every optimum's peak NES share reaches ``level`` [%]; partly: some do."""
+    peaks = np.asarray(peaks, float)
+    return count_rule(int((peaks >= level).sum()), len(peaks))
+
+
+def chaos_persists(exponents, threshold: float) -> str:
+    """Finite-time Lyapunov exponents [1/tau] of consecutive windows: reproduced
+    if every one is above ``threshold`` (the chaos persists); partly if the first
+    is but a later one is not (a chaotic transient); not reproduced otherwise."""
+    lam = np.asarray(exponents, float)
+    if len(lam) and (lam > threshold).all():
+        return REPRODUCED
+    return PARTLY if len(lam) and lam[0] > threshold else NOT
+
+
 def _row(claim, where, evidence, rule, verdict):
     return {"claim": claim, "where": where, "evidence": evidence, "rule": rule, "verdict": verdict}
 
 
 def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.DataFrame],
-                 optima: pd.DataFrame, bounds: dict, lockin_A_LO_min: float = 0.05) -> pd.DataFrame:
+                 optima: pd.DataFrame, bounds: dict, lockin_A_LO_min: float = 0.05, *,
+                 fig09: dict | None = None, tau_permanent: float = 1000.0, share_level: float = 90.0,
+                 lyapunov: pd.DataFrame | None = None, lyapunov_min: float = 0.01,
+                 chaos_case: str = "fig06", chaos_from: float = 2000.0) -> pd.DataFrame:
     """All claims with evidence and verdict.
 
     ``regimes``: the regime examples' metadata (expected, m_r, r_r, zeta_theta,
     scan_U, scan_regime, scan_A_LO); ``fig07``/``fig08``: the curves' tables;
     ``optima``: the PSO optima table; ``bounds``: the PSO bounds.
+
+    Optional rows: ``fig09``, criterion -> the band optimum's time series at
+    Omega = 1 (columns tau, nes_share [%]), gives "the NES share comes close to
+    100 %" (peak share over tau >= ``tau_permanent`` against ``share_level`` [%]);
+    ``lyapunov``, the table of :func:`vivnes.lyapunov.review_table`, gives
+    whether ``chaos_case``'s chaos persists beyond tau ``chaos_from`` (kernel
+    exponents by window against ``lyapunov_min`` [1/tau]).
     """
     th = lockin_A_LO_min
     rows = []
@@ -135,4 +168,28 @@ def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.
                              "within 0.05 of theirs; partly if one of the two",
                              similar_with_less_mass(opt.loc["S", "m_r"], opt.loc["S", "S"],
                                                     energy.m_r, energy.S)))
+    if fig09:
+        peaks = {c: peak_share(df, tau_permanent) for c, df in fig09.items()}
+        rows.append(_row("the NES energy share comes close to 100 % (band optima)", "Sec. 4.3, Fig 9",
+                         f"largest instantaneous NES share over tau >= {tau_permanent:g}: "
+                         + ", ".join(f"{c}: {v:.1f} %" for c, v in peaks.items()),
+                         f"reproduced if every optimum reaches {share_level:g} %; partly if some",
+                         share_near_full(list(peaks.values()), share_level)))
+    if lyapunov is not None:
+        sub = lyapunov[(lyapunov.kind == "window") & (lyapunov.method == "kernel")
+                       & (lyapunov.case == chaos_case) & (lyapunov.tau_start >= chaos_from)]
+        sub = sub.sort_values("tau_start")
+        ens = lyapunov[(lyapunov.kind == "ensemble") & (lyapunov.method == "kernel")
+                       & lyapunov.case.str.startswith(chaos_case + "~")]
+        ev = (f"{chaos_case}, largest Lyapunov exponent [1/tau] by window: "
+              + ", ".join(f"{a:g}-{b:g}: {v:.3g}" for a, b, v in zip(sub.tau_start, sub.tau_end, sub.lyapunov)))
+        if len(ens) and len(sub):
+            last = ens[ens.tau_start == ens.tau_start.max()]
+            ev += (f"; nearby starts chaotic in the last window: {int((last.lyapunov > lyapunov_min).sum())} "
+                   f"of {len(last)}")
+        rows.append(_row(f"the {chaos_case} chaos persists beyond tau {chaos_from:g}",
+                         "Sec. 4.1; beyond the paper (its runs end at tau_end)", ev if len(sub) else "no windows",
+                         f"reproduced if the exponent is above {lyapunov_min:g} in every window from tau "
+                         f"{chaos_from:g}; partly if only in the first (a chaotic transient); else not "
+                         "reproduced", chaos_persists(sub.lyapunov.to_numpy(), lyapunov_min)))
     return pd.DataFrame(rows)

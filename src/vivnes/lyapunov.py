@@ -487,22 +487,6 @@ def ensemble_summary(table: pd.DataFrame, threshold: float) -> pd.DataFrame:
     return g.rename(columns={"base": "case"}).drop(columns=["tau_start", "tau_end"])
 
 
-def chaos_beyond(table: pd.DataFrame, case: str, tau: float, threshold: float) -> tuple[bool, str]:
-    """Whether ``case``'s kernel exponent stays above ``threshold`` in every
-    window from ``tau`` on, with the evidence in words (for the claims report)."""
-    sub = table[(table.kind == "window") & (table.method == "kernel") & (table.case == case)
-                & (table.tau_start >= tau)].sort_values("tau_start")
-    if sub.empty:
-        return False, f"no window exponents of {case} from tau {tau:g}"
-    ends = chaos_end(list(zip(sub.tau_start, sub.tau_end)), sub.lyapunov.to_numpy(), threshold)
-    ev = (f"{case}: exponent by window from tau {tau:g}: "
-          + ", ".join(f"{a:g}-{b:g}: {v:.3g}" for a, b, v in zip(sub.tau_start, sub.tau_end, sub.lyapunov)))
-    persists = bool((sub.lyapunov > threshold).all())
-    if not persists and not math.isnan(ends):
-        ev += f"; below {threshold:g} from tau {ends:g} on"
-    return persists, ev
-
-
 def review_markdown(table: pd.DataFrame, threshold: float, rel_tol: float) -> str:
     """results/lyapunov.md: the check, the window tables, the ensemble and the
     generated sentences, from :func:`review_table`."""
@@ -578,4 +562,4 @@ def review_markdown(table: pd.DataFrame, threshold: float, rel_tol: float) -> st
 __all__ = ["COEFFICIENTS", "equations", "coefficients", "rhs_and_jacobian", "tangent_lyapunov",
            "tangent_window_exponents", "windows", "window_exponents", "chaos_end", "chaotic_sample",
            "review_table", "check_verdicts", "window_wide", "transient_sentence", "ensemble_summary",
-           "chaos_beyond", "review_markdown", "REVIEW_COLUMNS", "METHODS"]
+           "review_markdown", "REVIEW_COLUMNS", "METHODS"]
