@@ -54,15 +54,29 @@ def test_known_exponent_of_the_damped_cylinder(trajectory):
 
 
 def test_chaotic_fig06_agrees_with_the_kernel():
-    """Same window tau 1000-2000: the kernel's two-trajectory estimate, the exact
-    tangent of the same RK4 trajectory, and DOP853's own trajectory and tangent."""
-    kernel = simulate(FIG06, lyapunov=True).lyapunov[0]
-    same = tangent_lyapunov(FIG06, (1000.0, 2000.0), trajectory="rk4")
-    own = tangent_lyapunov(FIG06, (1000.0, 2000.0), trajectory="dop853")
-    assert kernel > THRESHOLD and own > THRESHOLD
-    assert own == pytest.approx(kernel, rel=0.20)
+    """Window tau 1000-2000.  Fig 6's chaos is a transient whose end moves with
+    any perturbation (roundoff included), so one DOP853 trajectory may leave it
+    inside the window while the kernel's does not: the exponent is compared as a
+    statistic, the mean over the starts chaotic in the window, from the paper's
+    start and five nearby ones (eta(0) (1 + k 1e-6)).  Along the kernel's own RK4
+    trajectory the exact tangent must match its two-trajectory estimate closely."""
+    W = (1000.0, 2000.0)
+    starts = [FIG06.replace(eta0=FIG06.eta0 * (1 + k * 1e-6)) for k in range(6)]
+    kernel = window_exponents(starts, [W])[:, 0]
+    own = np.array([tangent_lyapunov(p, W, trajectory="dop853") for p in starts])
+    assert kernel[0] > THRESHOLD
+    assert (kernel > THRESHOLD).sum() >= 3 and (own > THRESHOLD).sum() >= 3
+    mk, md = kernel[kernel > THRESHOLD].mean(), own[own > THRESHOLD].mean()
+    assert md == pytest.approx(mk, rel=0.20)
     # same trajectory: only the finite separation (d0 = 1e-8) of the kernel differs
-    assert same == pytest.approx(kernel, rel=1e-3)
+    same = tangent_lyapunov(FIG06, W, trajectory="rk4")
+    assert same == pytest.approx(kernel[0], rel=1e-3)
+
+
+def test_compiled_dop853_is_scipys():
+    W = [(100.0, 200.0), (200.0, 300.0)]
+    np.testing.assert_allclose(tangent_window_exponents(FIG03, W, trajectory="dop853"),
+                               tangent_window_exponents(FIG03, W, trajectory="scipy"), rtol=1e-5)
 
 
 def test_periodic_fig03_is_below_the_chaos_threshold():
@@ -106,3 +120,19 @@ def test_chaotic_sample_is_spread_and_deterministic():
     s = chaotic_sample({"rr": df, "mr": df.iloc[:3]}, 3)
     assert s["map"].tolist() == ["rr"] * 3 + ["mr"] * 2
     assert s.U.tolist() == [0.0, 4.0, 8.0, 0.0, 2.0]
+
+
+def test_review_table_and_report_on_short_windows():
+    from vivnes.lyapunov import check_verdicts, review_markdown, review_table
+
+    short = dict(tau_permanent=30.0, tau_end=60.0)
+    cases = {"fig06": ("chaotic", FIG06.replace(**short)), "fig03": ("periodic", FIG03.replace(**short))}
+    sample = {"mr:7": ("chaotic", Parameters(m_r=0.02, r_r=0.05, zeta_theta=0.1, U=1.5, **short))}
+    W = windows(30.0, 90.0, 30.0)
+    t = review_table(cases, sample, check_window=(30.0, 60.0), windows=W, ensemble=2, check_members=2)
+    n = t.groupby("kind").size().to_dict()
+    assert n == {"check": 3 + 3 + 2 * 2, "window": 2 * len(W), "ensemble": 2 * len(W)}
+    v = check_verdicts(t, THRESHOLD, 0.2).set_index("case")
+    assert v.loc["fig06", "starts"] == 3 and math.isnan(v.loc["fig03", "starts"])
+    md = review_markdown(t, THRESHOLD, 0.2)
+    assert md.startswith("# The largest Lyapunov exponent") and "fig06:" in md and "Map sample" in md

@@ -33,7 +33,11 @@ from typing import Sequence
 import numpy as np
 import pandas as pd
 
+from scipy.integrate._ivp import dop853_coefficients as _dc
+from numba import njit
+
 from .integrate import simulate
+from .model import eom_nes
 from .params import Parameters
 
 #: Coefficients of Eq. (2), in the order the compiled functions take them.
@@ -65,7 +69,7 @@ def equations():
     line2 = sp.Eq(tdd + 2 * zt * th_d, edd * sp.sin(th) / r_r)
     sol = sp.solve([line1, line2], [edd, tdd], dict=True)[0]
     qdd = -lam * Om * (q ** 2 - 1) * q_d - Om ** 2 * q + A0 * sol[edd]
-    f = sp.Matrix([eta_d, sp.simplify(sol[edd]), th_d, sp.simplify(sol[tdd]), q_d, qdd])
+    f = sp.Matrix([eta_d, sol[edd], th_d, sol[tdd], q_d, qdd])
     return x, c, f, f.jacobian(sp.Matrix(x))
 
 
@@ -73,7 +77,6 @@ def equations():
 def _compiled():
     """numba-compiled ``fj(x0..x5, c0..c8) -> (f0..f5, J00, J01, ..., J55)``."""
     import sympy as sp
-    from numba import njit
 
     x, c, f, J = equations()
     # constant entries as floats, so that the compiled function returns 42 floats
@@ -93,83 +96,178 @@ def rhs_and_jacobian(p: Parameters, y) -> tuple[np.ndarray, np.ndarray]:
     return out[:6], out[6:].reshape(6, 6)
 
 
-@lru_cache(maxsize=1)
-def _tangent_kernels():
-    """(augmented dop853 right-hand side, rk4 tangent runner), compiled."""
-    from numba import njit
+_fj = None  # the compiled Jacobian (set by _kernels(); a global, so that its callers cache)
 
-    from .model import eom_nes
 
-    fj = _compiled()
+def _kernels():
+    """(augmented right-hand side, rk4 tangent runner, dop853 tangent runner).
 
-    @njit(error_model="numpy")
-    def aug_rhs(y, c):
-        """d/dtau of (x, v): (f(x), J(x) v)."""
-        r = fj(y[0], y[1], y[2], y[3], y[4], y[5], c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8])
-        out = np.empty(12)
-        for i in range(6):
-            out[i] = r[i]
-            s = 0.0
-            for k in range(6):
-                s += r[6 + 6 * i + k] * y[6 + k]
-            out[6 + i] = s
-        return out
+    The functions below are compiled once and cached on disk by numba (they
+    call the sympy-generated ``_fj``, which must be defined first)."""
+    global _fj
+    if _fj is None:
+        _fj = _compiled()
+    return _aug_rhs, _rk4_tangent, _dop853_tangent
 
-    @njit(error_model="numpy")
-    def f_state(y, c):
-        """d/dtau of the state by the kernel's own accelerations (eom_nes)."""
-        e, t, qq = eom_nes(y[0], y[1], y[2], y[3], y[4], y[5],
-                           c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8])
-        return np.array([y[1], e, y[3], t, y[5], qq])
 
-    @njit(error_model="numpy")
-    def jv(x, v, c):
-        r = fj(x[0], x[1], x[2], x[3], x[4], x[5], c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8])
-        out = np.empty(6)
-        for i in range(6):
-            s = 0.0
-            for k in range(6):
-                s += r[6 + 6 * i + k] * v[k]
-            out[i] = s
-        return out
+@njit(cache=True, error_model="numpy")
+def _aug_rhs(y, c):
+    """d/dtau of (x, v): (f(x), J(x) v)."""
+    r = _fj(y[0], y[1], y[2], y[3], y[4], y[5], c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8])
+    out = np.empty(12)
+    for i in range(6):
+        out[i] = r[i]
+        s = 0.0
+        for k in range(6):
+            s += r[6 + 6 * i + k] * y[6 + k]
+        out[6 + i] = s
+    return out
 
-    @njit(error_model="numpy")
-    def rk4_tangent(x, v, c, h, edges, renorm):
-        """RK4 of (x, v) from step 0 to edges[-1]: the state stages are the kernel's
-        (same arithmetic), the tangent stages their exact linearisation.  The
-        tangent is renormalised every ``renorm`` steps; the log growth of the
-        renormalisations at steps edges[i] + renorm, ..., edges[i + 1] is summed
-        into segment i, as the kernel does for its window.  Returns the mean
-        growth rate of each segment."""
-        hh = 0.5 * h
-        s6 = h / 6.0
-        nseg = edges.shape[0] - 1
-        total = np.zeros(nseg)
-        t_acc = np.zeros(nseg)
-        for k in range(1, edges[-1] + 1):
-            a = f_state(x, c)
-            va = jv(x, v, c)
-            xb = x + hh * a
-            b = f_state(xb, c)
-            vb = jv(xb, v + hh * va, c)
-            xc = x + hh * b
-            cc = f_state(xc, c)
-            vc = jv(xc, v + hh * vb, c)
-            xd = x + h * cc
-            d = f_state(xd, c)
-            vd = jv(xd, v + h * vc, c)
-            x = x + s6 * (a + 2.0 * (b + cc) + d)
-            v = v + s6 * (va + 2.0 * (vb + vc) + vd)
-            if k % renorm == 0:
-                n = math.sqrt(np.sum(v * v))
-                for i in range(nseg):
-                    if k >= edges[i] + renorm and k <= edges[i + 1]:
-                        total[i] += math.log(n)
-                        t_acc[i] += renorm * h
-                v = v / n
-        return total / t_acc
 
-    return aug_rhs, rk4_tangent
+@njit(cache=True, error_model="numpy")
+def _f_state(y, c):
+    """d/dtau of the state by the kernel's own accelerations (eom_nes)."""
+    e, t, qq = eom_nes(y[0], y[1], y[2], y[3], y[4], y[5],
+                       c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8])
+    return np.array([y[1], e, y[3], t, y[5], qq])
+
+
+@njit(cache=True, error_model="numpy")
+def _jv(x, v, c):
+    r = _fj(x[0], x[1], x[2], x[3], x[4], x[5], c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8])
+    out = np.empty(6)
+    for i in range(6):
+        s = 0.0
+        for k in range(6):
+            s += r[6 + 6 * i + k] * v[k]
+        out[i] = s
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def _rk4_tangent(x, v, c, h, edges, renorm):
+    """RK4 of (x, v) from step 0 to edges[-1]: the state stages are the kernel's
+    (same arithmetic), the tangent stages their exact linearisation.  The
+    tangent is renormalised every ``renorm`` steps; the log growth of the
+    renormalisations at steps edges[i] + renorm, ..., edges[i + 1] is summed
+    into segment i, as the kernel does for its window.  Returns the mean
+    growth rate of each segment."""
+    hh = 0.5 * h
+    s6 = h / 6.0
+    step = (0.0, hh, hh, h)
+    nseg = edges.shape[0] - 1
+    total = np.zeros(nseg)
+    t_acc = np.zeros(nseg)
+    S = np.empty((4, 6))  # state stages
+    V = np.empty((4, 6))  # tangent stages
+    for k in range(1, edges[-1] + 1):
+        for st in range(4):  # one call site each: short compile
+            xs = x + step[st] * S[st - 1] if st > 0 else x
+            vs = v + step[st] * V[st - 1] if st > 0 else v
+            S[st] = _f_state(xs, c)
+            V[st] = _jv(xs, vs, c)
+        x = x + s6 * (S[0] + 2.0 * (S[1] + S[2]) + S[3])
+        v = v + s6 * (V[0] + 2.0 * (V[1] + V[2]) + V[3])
+        if k % renorm == 0:
+            n = math.sqrt(np.sum(v * v))
+            for i in range(nseg):
+                if k >= edges[i] + renorm and k <= edges[i + 1]:
+                    total[i] += math.log(n)
+                    t_acc[i] += renorm * h
+            v = v / n
+    return total / t_acc
+
+
+_NS = _dc.N_STAGES  # 12 stages, the 13th row of K is f(y_new)
+_A = np.ascontiguousarray(_dc.A[:_NS, :_NS])
+_B = np.ascontiguousarray(_dc.B)
+_E3 = np.ascontiguousarray(_dc.E3)
+_E5 = np.ascontiguousarray(_dc.E5)
+
+
+@njit(cache=True, error_model="numpy")
+def _rms_scaled(x, scale):
+    s = 0.0
+    for i in range(x.shape[0]):
+        s += (x[i] / scale[i]) ** 2
+    return math.sqrt(s / x.shape[0])
+
+
+@njit(cache=True, error_model="numpy")
+def _dop853_tangent(y, c, t, edges, rtol, atol):
+    """scipy's DOP853 (its tableau, error norm and step control) for (x, v),
+    compiled; v renormalised after every accepted step.  From tau = t to
+    edges[-1]; returns the mean log-growth rate of v over each segment
+    [edges[i], edges[i + 1]] (NaN if the step size underflows)."""
+    n = 12
+    nseg = edges.shape[0] - 1
+    out = np.zeros(nseg)
+    f = _aug_rhs(y, c)
+    K = np.empty((_NS + 1, n))
+    # initial step: scipy's select_initial_step, error estimator order 7
+    scale = atol + np.abs(y) * rtol
+    d0, d1 = _rms_scaled(y, scale), _rms_scaled(f, scale)
+    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+    h0 = min(h0, edges[-1] - t)
+    f1 = _aug_rhs(y + h0 * f, c)
+    d2 = _rms_scaled(f1 - f, scale) / h0
+    h1 = max(1e-6, h0 * 1e-3) if (d1 <= 1e-15 and d2 <= 1e-15) else (0.01 / max(d1, d2)) ** (1.0 / 8.0)
+    h_abs = min(100 * h0, h1, edges[-1] - t)
+    seg = -1 if t < edges[0] else 0
+    bound = edges[0] if seg < 0 else edges[1]
+    while True:
+        min_step = 10.0 * 2.220446049250313e-16 * max(abs(t), 1e-300)
+        h_abs = max(h_abs, min_step)
+        rejected = False
+        while True:
+            if h_abs < min_step:
+                out[:] = np.nan
+                return out
+            t_new = min(t + h_abs, bound)
+            h = t_new - t
+            h_abs = abs(h)
+            K[0] = f
+            for s in range(1, _NS + 1):  # stages 1..11, then f(y_new): one call site
+                dy = np.zeros(n)
+                for j in range(s):
+                    dy += K[j] * (_A[s, j] if s < _NS else _B[j])
+                ys = y + dy * h
+                K[s] = _aug_rhs(ys, c)
+            y_new = ys
+            f_new = K[_NS].copy()
+            sc = atol + np.maximum(np.abs(y), np.abs(y_new)) * rtol
+            e5 = np.zeros(n)
+            e3 = np.zeros(n)
+            for j in range(_NS + 1):
+                e5 += K[j] * _E5[j]
+                e3 += K[j] * _E3[j]
+            e5n = np.sum((e5 / sc) ** 2)
+            e3n = np.sum((e3 / sc) ** 2)
+            err = 0.0 if (e5n == 0 and e3n == 0) else h_abs * e5n / math.sqrt((e5n + 0.01 * e3n) * n)
+            if err < 1:
+                factor = 10.0 if err == 0 else min(10.0, 0.9 * err ** -0.125)
+                if rejected:
+                    factor = min(1.0, factor)
+                h_abs *= factor
+                break
+            h_abs *= max(0.2, 0.9 * err ** -0.125)
+            rejected = True
+        t, y, f = t_new, y_new, f_new
+        # v' = J(x) v is linear in v: scaling v and the v-part of f changes nothing else
+        nv = math.sqrt(np.sum(y[6:] ** 2))
+        if seg >= 0:
+            out[seg] += math.log(nv)
+        y[6:] /= nv
+        f[6:] /= nv
+        if t >= bound:
+            seg += 1
+            if seg >= nseg:
+                break
+            bound = edges[seg + 1]
+    for i in range(nseg):
+        out[i] /= edges[i + 1] - edges[i]
+    return out
+
 
 
 def _unit(v0) -> np.ndarray:
@@ -195,9 +293,12 @@ def tangent_lyapunov(p: Parameters, tau_window: tuple[float, float] | None = Non
     ----------
     p : the design, flow and run (``p.dt`` for the rk4 trajectory)
     tau_window : (a, b), the window in tau; default (p.tau_permanent, p.tau_end)
-    trajectory : ``"dop853"``: state and tangent integrated together by scipy's
+    trajectory : ``"dop853"``: state and tangent integrated together by
         DOP853 (``rtol``, ``atol``) along its own trajectory, the tangent
-        renormalised after every step; ``"rk4"``: the exact tangent of the
+        renormalised after every step: scipy's method (tableau, error norm,
+        step control) compiled with numba; ``"scipy"``: the same through
+        ``scipy.integrate.DOP853`` itself (slow; a check of the compiled one);
+        ``"rk4"``: the exact tangent of the
         kernel's RK4 map at step ``p.dt`` along the kernel's own trajectory,
         renormalised every ``renorm`` steps, accumulated as the kernel does
         (the window is then the step range ceil(a/dt) .. ceil(b/dt))
@@ -232,7 +333,7 @@ def tangent_window_exponents(p: Parameters, windows: Sequence[tuple[float, float
         raise ValueError("tangent_window_exponents: windows must be consecutive and start at tau >= 0")
     if not all(b > a for a, b in zip(edges[:-1], edges[1:])):
         raise ValueError(f"tangent_window_exponents: empty window in {list(windows)}")
-    aug_rhs, rk4_tangent = _tangent_kernels()
+    aug_rhs, rk4_tangent, dop853_tangent = _kernels()
     c = np.array(coefficients(p))
     x0 = np.array(p.initial_state, dtype=float)
     v = _unit(v0)
@@ -241,14 +342,16 @@ def tangent_window_exponents(p: Parameters, windows: Sequence[tuple[float, float
         if (np.diff(k) < renorm).any():
             raise ValueError("tangent_window_exponents: a window is shorter than one renormalisation")
         return rk4_tangent(x0, v, c, float(p.dt), k, int(renorm))
-    if trajectory != "dop853":
-        raise ValueError(f"trajectory {trajectory!r}: expected 'dop853' or 'rk4'")
+    y = np.concatenate([x0, v])
+    if trajectory == "dop853":
+        return dop853_tangent(y, c, 0.0, np.array(edges), float(rtol), float(atol))
+    if trajectory != "scipy":
+        raise ValueError(f"trajectory {trajectory!r}: expected 'dop853', 'scipy' or 'rk4'")
     from scipy.integrate import DOP853
 
     def fun(t, y):
         return aug_rhs(y, c)
 
-    y = np.concatenate([x0, v])
     out = []
     for i, (t0, t1) in enumerate(zip([0.0] + edges[:-1], edges)):
         total = 0.0
@@ -256,8 +359,6 @@ def tangent_window_exponents(p: Parameters, windows: Sequence[tuple[float, float
             solver = DOP853(fun, t0, y, t1, rtol=rtol, atol=atol)
             while solver.status == "running":
                 solver.step()
-                # v' = J(x) v is linear in v: scaling v, and with it the stored
-                # derivative's v-part (the next step's first stage), changes nothing else
                 n = float(np.linalg.norm(solver.y[6:]))
                 total += math.log(n)
                 solver.y[6:] /= n
@@ -353,7 +454,7 @@ METHODS = {"kernel": "RK4 kernel, two trajectories (Benettin)",
 
 def review_table(cases: dict, sample: dict, *, check_window=(1000.0, 2000.0),
                  windows: Sequence[tuple[float, float]] = (), ensemble: int = 0,
-                 ensemble_rel: float = 1e-6, dop853_windows: bool = False,
+                 ensemble_rel: float = 1e-6, check_members: int = 0, dop853_windows: bool = False,
                  rtol: float = 1e-10, atol: float = 1e-12, log=None, **simulate_kw) -> pd.DataFrame:
     """The Lyapunov review: the independent check, finite-time exponents by window,
     and an ensemble of nearby starts, as one long table (:data:`REVIEW_COLUMNS`).
@@ -362,6 +463,10 @@ def review_table(cases: dict, sample: dict, *, check_window=(1000.0, 2000.0),
 
     * ``check``: every case of ``cases`` over ``check_window``, by the three
       :data:`METHODS` (the kernel's run with tau_permanent, tau_end = the window);
+      for a case expected chaotic also its nearby starts ``<name>~k``,
+      k = 1..``check_members`` (see ``ensemble``), by the kernel and DOP853: a
+      chaotic transient may end inside the window on one trajectory and not
+      on another, so the exponent is compared as a statistic over these starts;
     * ``window``: the kernel's exponent in each of ``windows`` for the cases
       expected chaotic and for every point of ``sample`` (also DOP853's own
       trajectory for the chaotic cases if ``dop853_windows``: slow);
@@ -397,6 +502,19 @@ def review_table(cases: dict, sample: dict, *, check_window=(1000.0, 2000.0),
         add("check", n, expected, p, "dop853_tangent", cw, tangent_lyapunov(p, cw, rtol=rtol, atol=atol))
         if log is not None:
             log.info("check %s: %s", n, [round(r[-1], 5) for r in rows[-3:]])
+    starts = lambda p, m: [p.replace(eta0=p.eta0 * (1 + k * ensemble_rel)) for k in range(1, m + 1)]  # noqa: E731
+    for n in names:
+        expected, p = cases[n]
+        if expected != "chaotic" or check_members < 1:
+            continue
+        members = starts(p, check_members)
+        kern = window_exponents(members, [cw], **simulate_kw)[:, 0]
+        for k, (q, lam) in enumerate(zip(members, kern), start=1):
+            add("check", f"{n}~{k}", expected, q, "kernel", cw, lam)
+            add("check", f"{n}~{k}", expected, q, "dop853_tangent", cw,
+                tangent_lyapunov(q, cw, rtol=rtol, atol=atol))
+        if log is not None:
+            log.info("check %s: %d nearby starts", n, check_members)
     windows = [tuple(map(float, w)) for w in windows]
     if windows:
         chaotic = [n for n in names if cases[n][0] == "chaotic"]
@@ -404,8 +522,7 @@ def review_table(cases: dict, sample: dict, *, check_window=(1000.0, 2000.0),
         runs += [(label, "window", reg, p) for label, (reg, p) in sample.items()]
         for n in chaotic:
             p = cases[n][1]
-            runs += [(f"{n}~{k}", "ensemble", "chaotic", p.replace(eta0=p.eta0 * (1 + k * ensemble_rel)))
-                     for k in range(1, ensemble + 1)]
+            runs += [(f"{n}~{k}", "ensemble", "chaotic", q) for k, q in enumerate(starts(p, ensemble), 1)]
         lam = window_exponents([r[3] for r in runs], windows, **simulate_kw)
         for (n, kind, reg, p), row in zip(runs, lam):
             for w, v in zip(windows, row):
@@ -419,23 +536,42 @@ def review_table(cases: dict, sample: dict, *, check_window=(1000.0, 2000.0),
 
 
 def check_verdicts(table: pd.DataFrame, threshold: float, rel_tol: float) -> pd.DataFrame:
-    """One row per checked case: the three estimates, DOP853's relative
-    difference from the kernel, and whether the check passes: for a case
-    expected chaotic, DOP853 and kernel both above ``threshold`` and within
-    ``rel_tol`` of each other; otherwise all three below ``threshold`` in magnitude."""
-    chk = table[table.kind == "check"]
-    wide = chk.pivot_table(index=["case", "expected"], columns="method", values="lyapunov",
-                           sort=False).reset_index()
+    """One row per checked case (from the ``check`` rows of :func:`review_table`).
+
+    Columns: the three estimates from the case's own start, DOP853's relative
+    difference from the kernel and ``agrees``: for a case expected chaotic,
+    DOP853 and kernel both above ``threshold`` and within ``rel_tol`` of each
+    other; otherwise all three below ``threshold`` in magnitude.  For a case
+    with nearby starts (``<case>~k``) also, over the case and its starts, the
+    number ``starts``, how many are chaotic (above ``threshold``) by each method
+    and the mean exponent of those (``kernel_mean``, ``dop853_mean``), with
+    ``agrees_mean``: the two means within ``rel_tol`` of each other.
+    """
+    chk = table[table.kind == "check"].copy()
+    chk["base"] = chk.case.str.split("~").str[0]
     out = []
-    for r in wide.itertuples(index=False):
-        k, same, own = r.kernel, r.rk4_tangent, r.dop853_tangent
+    for base, g in chk.groupby("base", sort=False):
+        own_rows = g[g.case == base].set_index("method").lyapunov
+        k, own = own_rows.get("kernel", np.nan), own_rows.get("dop853_tangent", np.nan)
+        same = own_rows.get("rk4_tangent", np.nan)
+        expected = g.expected.iloc[0]
         rel = abs(own - k) / abs(k) if k != 0 else float("inf")
-        if r.expected == "chaotic":
+        if expected == "chaotic":
             ok = k > threshold and own > threshold and rel <= rel_tol
         else:
             ok = max(abs(k), abs(same), abs(own)) < threshold
-        out.append({"case": r.case, "expected": r.expected, "kernel": k, "rk4_tangent": same,
-                    "dop853_tangent": own, "rel_diff_dop853": rel, "agrees": bool(ok)})
+        row = {"case": base, "expected": expected, "kernel": k, "rk4_tangent": same,
+               "dop853_tangent": own, "rel_diff_dop853": rel, "agrees": bool(ok)}
+        if g.case.nunique() > 1:
+            kk = g[g.method == "kernel"].lyapunov.to_numpy()
+            dd = g[g.method == "dop853_tangent"].lyapunov.to_numpy()
+            km = kk[kk > threshold].mean() if (kk > threshold).any() else np.nan
+            dm = dd[dd > threshold].mean() if (dd > threshold).any() else np.nan
+            rm = abs(dm - km) / abs(km)
+            row.update(starts=len(kk), kernel_chaotic=int((kk > threshold).sum()),
+                       dop853_chaotic=int((dd > threshold).sum()), kernel_mean=km, dop853_mean=dm,
+                       rel_diff_mean=rm, agrees_mean=bool(rm <= rel_tol))
+        out.append(row)
     return pd.DataFrame(out)
 
 
@@ -501,15 +637,26 @@ def review_markdown(table: pd.DataFrame, threshold: float, rel_tol: float) -> st
             f"## Independent check over tau {cw_text}", "",
             "Methods: " + "; ".join(f"`{k}`: {v}" for k, v in METHODS.items()) + ". The tangent "
             "methods integrate the variational equations v' = J(x) v with J derived by sympy from Eq. (2). "
-            "On a chaotic orbit DOP853's trajectory parts from the RK4 one after a few hundred tau, so "
-            "the two agree only as statistics over the window. Rule: a chaotic case agrees if the kernel "
-            f"and DOP853 are both above {threshold:g} and within {100 * rel_tol:g} % of each other; any "
-            f"other case if all three are below {threshold:g} in magnitude.", "",
-            markdown_table(chk), ""]
-    for case, r in chk.set_index("case").iterrows():
-        text.append(f"- {case} ({r.expected}): " + ("agrees" if r.agrees else "does NOT agree")
+            "On a chaotic orbit DOP853's trajectory parts from the RK4 one after a few hundred tau (the "
+            "two agree only as statistics over the window), and where the chaos is a transient one "
+            "trajectory may leave it inside the window while another does not. Rule: a chaotic case "
+            f"agrees if the kernel and DOP853 are both above {threshold:g} and within {100 * rel_tol:g} % "
+            f"of each other; any other case if all three are below {threshold:g} in magnitude. For the "
+            "chaotic cases the same comparison is made over nearby starts (eta(0) (1 + k eps), "
+            "`review.lyapunov.check_members`, `ensemble_rel`): `*_chaotic` counts the starts above the "
+            "threshold by each method, `*_mean` is their mean exponent, `agrees_mean` compares the means.",
+            "", markdown_table(chk), ""]
+    for r in chk.itertuples(index=False):
+        text.append(f"- {r.case} ({r.expected}), from its own start: "
+                    + ("agrees" if r.agrees else "does NOT agree")
                     + f" (kernel {r.kernel:.4g}, DOP853 {r.dop853_tangent:.4g}, same-trajectory "
                     f"tangent {r.rk4_tangent:.4g}).")
+        if "starts" in chk.columns and not pd.isna(getattr(r, "starts")):
+            text.append(f"- {r.case} over {int(r.starts)} starts: chaotic in the window on "
+                        f"{int(r.kernel_chaotic)} by the kernel, {int(r.dop853_chaotic)} by DOP853; mean "
+                        f"exponent of those {r.kernel_mean:.4g} (kernel) and {r.dop853_mean:.4g} (DOP853), "
+                        f"{100 * r.rel_diff_mean:.1f} % apart: "
+                        + ("agrees" if r.agrees_mean else "does NOT agree") + ".")
     text.append("")
     win = window_wide(table, "window", threshold)
     if len(win):

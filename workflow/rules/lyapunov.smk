@@ -8,6 +8,7 @@ LYAP = {
     "rtol": 1.0e-10,              # DOP853 tolerances
     "atol": 1.0e-12,
     "rel_tol": 0.2,               # chaotic case: |DOP853 - kernel| / kernel allowed
+    "check_members": 10,          # nearby starts of each chaotic example checked by DOP853 too
     "windows": None,              # {start, stop, width} [tau]; null: 9 windows as long as the
                                   # permanent regime, from tau_permanent (1000-2000, ..., 9000-10000)
     "map_sample": 10,             # chaotic points taken from each regime map (0: none)

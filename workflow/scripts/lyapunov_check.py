@@ -27,6 +27,7 @@ log.info("%d chaotic map points sampled", len(sample))
 W = windows(**L["windows"])
 table = review_table(cases, sample, check_window=L["check_window"], windows=W,
                      ensemble=int(L["ensemble"]), ensemble_rel=float(L["ensemble_rel"]),
+                     check_members=int(L["check_members"]),
                      dop853_windows=bool(L["dop853_windows"]), rtol=float(L["rtol"]),
                      atol=float(L["atol"]), log=log, **settings.simulate_options(P.run))
 threshold = float(P.classifier["lyapunov_min"])
