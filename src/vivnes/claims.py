@@ -182,13 +182,15 @@ def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.
         ens = lyapunov[(lyapunov.kind == "ensemble") & (lyapunov.method == "kernel")
                        & lyapunov.case.str.startswith(chaos_case + "~")]
         ev = (f"{chaos_case}, largest Lyapunov exponent [1/tau] by window: "
-              + ", ".join(f"{a:g}-{b:g}: {v:.3g}" for a, b, v in zip(sub.tau_start, sub.tau_end, sub.lyapunov)))
+              + ", ".join(f"{a:g}-{b:g}: {v:.3g}"
+                          for a, b, v in zip(sub.tau_start, sub.tau_end, sub.lyapunov)))
         if len(ens) and len(sub):
             last = ens[ens.tau_start == ens.tau_start.max()]
             ev += (f"; nearby starts chaotic in the last window: {int((last.lyapunov > lyapunov_min).sum())} "
                    f"of {len(last)}")
         rows.append(_row(f"the {chaos_case} chaos persists beyond tau {chaos_from:g}",
-                         "Sec. 4.1; beyond the paper (its runs end at tau_end)", ev if len(sub) else "no windows",
+                         "Sec. 4.1; beyond the paper (its runs end at tau_end)",
+                         ev if len(sub) else "no windows",
                          f"reproduced if the exponent is above {lyapunov_min:g} in every window from tau "
                          f"{chaos_from:g}; partly if only in the first (a chaotic transient); else not "
                          "reproduced", chaos_persists(sub.lyapunov.to_numpy(), lyapunov_min)))
