@@ -192,6 +192,7 @@ def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.
                          "Sec. 4.1; beyond the paper (its runs end at tau_end)",
                          ev if len(sub) else "no windows",
                          f"reproduced if the exponent is above {lyapunov_min:g} in every window from tau "
-                         f"{chaos_from:g}; partly if in the first of them but not in every one (a chaotic transient); else not "
-                         "reproduced", chaos_persists(sub.lyapunov.to_numpy(), lyapunov_min)))
+                         f"{chaos_from:g}; partly if in the first of them but not in every one (a "
+                         "chaotic transient); else not reproduced",
+                         chaos_persists(sub.lyapunov.to_numpy(), lyapunov_min)))
     return pd.DataFrame(rows)
