@@ -5,7 +5,6 @@ from snakemake.utils import min_version, validate
 from vivnes.settings import (
     config_problems,
     flow_grids_in_m_per_s,
-    variant_configs,
     variant_problems,
     yaml_problem,
 )
@@ -36,8 +35,9 @@ include: "workflow/rules/compile.smk"
 include: "workflow/rules/regimes.smk"
 include: "workflow/rules/sweeps.smk"
 include: "workflow/rules/optimisation.smk"
-include: "workflow/rules/review.smk"
 include: "workflow/rules/beyond.smk"
+include: "workflow/rules/lyapunov.smk"
+include: "workflow/rules/review.smk"
 
 
 if VARIANT is None:
@@ -54,5 +54,6 @@ rule all:
         rules.pso_optima_md.output,
         rules.claims.output,
         rules.accuracy_table.output,
+        rules.lyapunov_check.output,
         figures(*(f"fig_regime_map_{m}" for m in MAP_NAMES), "fig_hysteresis", "fig_basins"),
     localrule: True

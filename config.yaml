@@ -103,6 +103,20 @@ review:              # the reviewer's view: claims report and integrator accurac
     rtol: 1.0e-10            # DOP853 tolerances
     atol: 1.0e-12
     rel_tol: 0.01            # |A - A_DOP853| / A_DOP853 above this flags the point
+  share_level: 90.0          # %: "NES share close to 100 %" means the peak share reaches this
+  lyapunov:                  # the chaos indicator checked (results/lyapunov.md)
+    cases: [fig06, fig03]    # regime examples checked (one chaotic, one periodic)
+    check_window: null       # [a, b] tau window of the check; null: [run.tau_permanent, run.tau_end]
+    rtol: 1.0e-10            # DOP853 tolerances of the tangent-linear estimate
+    atol: 1.0e-12
+    rel_tol: 0.2             # chaotic case: |DOP853 - kernel| / kernel allowed
+    check_members: 10        # nearby starts of each chaotic example also checked by DOP853
+    windows: null            # {start, stop, width} [tau]; null: 9 windows as long as the permanent
+                             # regime, from tau_permanent (1000-2000, ..., 9000-10000)
+    map_sample: 10           # chaotic points taken from each regime map (0: none)
+    ensemble: 20             # nearby starts of each chaotic example: eta(0) (1 + k ensemble_rel),
+    ensemble_rel: 1.0e-6     # k = 1..ensemble
+    dop853_windows: false    # also DOP853 by window for the chaotic cases (slow: ~15 s)
 
 plot:                # figure layout only: changing these reruns plots, never simulations
   width_in: 3.5      # inches (one journal column)
@@ -118,15 +132,19 @@ variants:            # named deep overrides of this file, each built into result
                      # (0.9-2.1 m/s at D = 0.03 m) are about U_r 3.0-7.0.
   D_0.02:
     physics: {D: 0.02}
+    review: &variant_review {lyapunov: {map_sample: 0}}  # the claims need no regime maps
     regimes: {scan_U: &scan_U_r {start: 3.0, stop: 7.0, n: 241, unit: U_r}}
     sweeps: &sweeps_U_r
       fig07: {U: {start: 3.0, stop: 6.7, n: 441, unit: U_r}}
       fig08: {U: {start: 3.0, stop: 6.7, n: 441, unit: U_r}}
   D_0.05:
     physics: {D: 0.05}
+    review: *variant_review
     regimes: {scan_U: *scan_U_r}
     sweeps: *sweeps_U_r
   dt_0.025:          # RK4 at a quarter of the paper's step
     run: {dt: 0.025}
+    review: *variant_review
   long:              # is the paper's "permanent regime" permanent? judged on tau 9000-10000
     run: {tau_end: 10000.0, tau_permanent: 9000.0}
+    review: *variant_review

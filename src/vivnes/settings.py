@@ -215,3 +215,17 @@ def variant_problems(config: dict, schema_path: str) -> list[str]:
         found = schema_problems(cfg, schema_path) or config_problems(cfg)
         problems += [f"variants.{name}.{p}" for p in found]
     return problems
+
+
+def lyapunov_settings(lyapunov: dict, run: dict) -> dict:
+    """``review.lyapunov`` with its null windows resolved from the ``run`` section:
+    the check over [tau_permanent, tau_end], and nine windows as long as the permanent
+    regime from tau_permanent on (1000-2000, ..., 9000-10000 at the paper's settings)."""
+    out = dict(lyapunov)
+    start = float(run["tau_permanent"])
+    width = float(run["tau_end"]) - start
+    if out["check_window"] is None:
+        out["check_window"] = [start, start + width]
+    if out["windows"] is None:
+        out["windows"] = {"start": start, "stop": start + 9 * width, "width": width}
+    return out

@@ -5,6 +5,8 @@ import functools
 import os
 import re
 
+from vivnes.settings import lyapunov_settings, swarm_settings, variant_configs
+
 SRC = os.path.join(workflow.basedir, "src", "vivnes")
 SCRIPTS = os.path.join(workflow.basedir, "workflow", "scripts")
 
@@ -99,8 +101,6 @@ wildcard_constraints:
 
 
 def settings_for(criterion):
-    from vivnes.settings import swarm_settings
-
     return swarm_settings(PSO, criterion)
 
 

@@ -76,6 +76,8 @@ rule claims:
         fig07=curve_files("fig07"),
         fig08=curve_files("fig08"),
         optima=rules.pso_optima.output.csv,
+        fig09=expand(rules.optimum_timeseries.output[0], criterion=PSO["criteria"]),
+        lyapunov=rules.lyapunov_check.output.csv,
         code=code("claims.py"),
     output:
         md="results/claims.md",
@@ -90,5 +92,11 @@ rule claims:
     params:
         lockin_A_LO_min=REVIEW["lockin_A_LO_min"],
         bounds=PSO["bounds"],
+        criteria=PSO["criteria"],
+        tau_permanent=config["run"]["tau_permanent"],
+        chaos_from=config["run"]["tau_end"],
+        lyapunov_min=config["classifier"]["lyapunov_min"],
+        share_level=REVIEW["share_level"],
+        chaos_case=next(k for k in LYAP["cases"] if config["regimes"][k]["regime"] == "chaotic"),
     script:
         "../scripts/claims.py"

@@ -246,7 +246,7 @@ properties:
   review:
     type: object
     additionalProperties: false
-    required: [lockin_A_LO_min, accuracy]
+    required: [lockin_A_LO_min, accuracy, share_level, lyapunov]
     properties:
       lockin_A_LO_min: {$ref: "#/$defs/pos"}
       accuracy:
@@ -259,6 +259,36 @@ properties:
           rtol: {$ref: "#/$defs/pos"}
           atol: {$ref: "#/$defs/pos"}
           rel_tol: {$ref: "#/$defs/pos"}
+      share_level: {type: number, exclusiveMinimum: 0, maximum: 100}
+      lyapunov:
+        type: object
+        additionalProperties: false
+        required: [cases, check_window, rtol, atol, rel_tol, check_members, windows, map_sample,
+                   ensemble, ensemble_rel, dop853_windows]
+        properties:
+          cases: {type: array, minItems: 1, items: {enum: [fig02, fig03, fig04, fig05, fig06]}}
+          check_window:
+            oneOf:
+              - {type: "null"}
+              - {type: array, minItems: 2, maxItems: 2, items: {$ref: "#/$defs/nonneg"}}
+          rtol: {$ref: "#/$defs/pos"}
+          atol: {$ref: "#/$defs/pos"}
+          rel_tol: {$ref: "#/$defs/pos"}
+          check_members: {type: integer, minimum: 0}
+          windows:
+            oneOf:
+              - {type: "null"}
+              - type: object
+                additionalProperties: false
+                required: [start, stop, width]
+                properties:
+                  start: {$ref: "#/$defs/nonneg"}
+                  stop: {$ref: "#/$defs/pos"}
+                  width: {$ref: "#/$defs/pos"}
+          map_sample: {type: integer, minimum: 0}
+          ensemble: {type: integer, minimum: 0}
+          ensemble_rel: {$ref: "#/$defs/pos"}
+          dop853_windows: {type: boolean}
   plot:
     type: object
     additionalProperties: false

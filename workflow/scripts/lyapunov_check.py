@@ -3,36 +3,37 @@ estimate, finite-time exponents by window, and nearby starts of the chaotic exam
 import pandas as pd
 
 from vivnes import settings
-from vivnes.io import atomic_path
+from vivnes.integrate import set_threads
+from vivnes.io import write_csv, write_text
 from vivnes.logs import describe, job_logger
 from vivnes.lyapunov import chaotic_sample, review_markdown, review_table, windows
 
-sm = snakemake  # noqa: F821  (injected by Snakemake)
-log = job_logger(sm.log[0])
-P = sm.params
-L = P.lyapunov
-log.info("settings %s", describe(**L))
+
+def main(paths_to_maps, path_to_csv, path_to_md, *, physics, run, classifier, cases, lyapunov,
+         map_names, log):
+    L = lyapunov
+    log.info("settings %s", describe(**L))
+
+    def design(row):
+        return settings.parameters(physics, run, m_r=float(row["m_r"]), r_r=float(row["r_r"]),
+                                   zeta_theta=float(row["zeta_theta"]), U=float(row["U"]))
+
+    checked = {name: (c["regime"], design(c)) for name, c in cases.items()}
+    maps = {name: pd.read_parquet(path) for name, path in zip(map_names, paths_to_maps)}
+    picked = chaotic_sample(maps, int(L["map_sample"]))
+    sample = {f"{r['map']}:{r['row']}": (r["regime"], design(r)) for _, r in picked.iterrows()}
+    log.info("%d chaotic map points sampled", len(sample))
+    table = review_table(checked, sample, check_window=L["check_window"], windows=windows(**L["windows"]),
+                         ensemble=int(L["ensemble"]), ensemble_rel=float(L["ensemble_rel"]),
+                         check_members=int(L["check_members"]),
+                         dop853_windows=bool(L["dop853_windows"]), rtol=float(L["rtol"]),
+                         atol=float(L["atol"]), log=log, **settings.simulate_options(run))
+    write_csv(table, path_to_csv, float_format=None)
+    write_text(review_markdown(table, float(classifier["lyapunov_min"]), float(L["rel_tol"])), path_to_md)
+    log.info("%d rows", len(table))
 
 
-def design(row):
-    return settings.parameters(P.physics, P.run, m_r=float(row["m_r"]), r_r=float(row["r_r"]),
-                               zeta_theta=float(row["zeta_theta"]), U=float(row["U"]))
-
-
-cases = {name: (c["regime"], design(c)) for name, c in P.cases.items()}
-maps = {name: pd.read_parquet(path) for name, path in zip(P.map_names, sm.input.maps)}
-picked = chaotic_sample(maps, int(L["map_sample"]))
-sample = {f"{r['map']}:{r['row']}": (r["regime"], design(r)) for _, r in picked.iterrows()}
-log.info("%d chaotic map points sampled", len(sample))
-W = windows(**L["windows"])
-table = review_table(cases, sample, check_window=L["check_window"], windows=W,
-                     ensemble=int(L["ensemble"]), ensemble_rel=float(L["ensemble_rel"]),
-                     check_members=int(L["check_members"]),
-                     dop853_windows=bool(L["dop853_windows"]), rtol=float(L["rtol"]),
-                     atol=float(L["atol"]), log=log, **settings.simulate_options(P.run))
-threshold = float(P.classifier["lyapunov_min"])
-with atomic_path(sm.output.csv) as tmp:
-    table.to_csv(tmp, index=False)
-with atomic_path(sm.output.md) as tmp:
-    tmp.write_text(review_markdown(table, threshold, float(L["rel_tol"])))
-log.info("%d rows", len(table))
+if __name__ == "__main__":
+    set_threads(snakemake.threads)
+    main(snakemake.input.maps, snakemake.output.csv, snakemake.output.md,
+         log=job_logger(snakemake.log[0]), **snakemake.params)
