@@ -22,7 +22,7 @@ def _imports(path):
             names.update(a.name for a in node.names if a.name.split(".")[0] == "vivnes")
         elif isinstance(node, ast.ImportFrom):
             if node.level == 1 and in_package:  # from .x import y / from . import x
-                mod = "vivnes" + (f".{node.module}" if node.module else "")
+                mod = f"vivnes.{node.module}" if node.module else "vivnes"
             elif node.level == 0 and (node.module or "").split(".")[0] == "vivnes":
                 mod = node.module
             else:
@@ -138,9 +138,10 @@ def figures(*stems):
 
 def variant_module(name):
     """The module (and rule-name prefix) of the variant ``name``."""
-    return "variant_" + re.sub(r"\W", "_", name) + "_"
+    safe = re.sub(r"\W", "_", name)
+    return f"variant_{safe}_"
 
 
 def variant_rule(name, rule):
     """The rule ``rule`` of the variant ``name`` (its paths under results/variants/<name>/)."""
-    return getattr(rules, variant_module(name) + rule)
+    return getattr(rules, f"{variant_module(name)}{rule}")

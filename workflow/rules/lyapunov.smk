@@ -15,6 +15,12 @@ rule lyapunov_check:
     output:
         csv=report("results/tables/lyapunov.csv", category="Tables", caption="../report/lyapunov.rst"),
         md="results/lyapunov.md",
+    log:
+        "results/logs/lyapunov_check.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         physics=config["physics"],
         run=config["run"],
@@ -22,11 +28,5 @@ rule lyapunov_check:
         cases={k: config["regimes"][k] for k in LYAP["cases"]},
         lyapunov=LYAP,
         map_names=LYAP_MAPS,
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=10,
-    log:
-        "results/logs/lyapunov_check.log",
     script:
         "../scripts/lyapunov_check.py"

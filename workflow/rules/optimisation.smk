@@ -91,11 +91,11 @@ rule pso_optima_md:
         "results/tables/pso_optima.md",
     log:
         "results/logs/pso_optima_md.log",
+    localrule: True
     threads: 1
     resources:
         mem_mb=500,
         runtime=5,
-    localrule: True
     script:
         "../scripts/pso_optima_md.py"
 

@@ -8,8 +8,7 @@ for _variant, _vconfig in VARIANTS.items():
     _vmodule = variant_module(_variant)
 
     module:
-        name:
-            _vmodule
+        name: _vmodule
         snakefile:
             "../../Snakefile"
         config:
@@ -31,19 +30,17 @@ rule robustness_table:
         code=code("robustness.py"),
     output:
         md="results/robustness.md",
-        csv=report(
-            "results/tables/robustness.csv", category="Tables", caption="../report/robustness.rst"
-        ),
-    params:
-        names=["main", *VARIANTS],
-        overrides=config.get("variants", {}),
+        csv=report("results/tables/robustness.csv", category="Tables", caption="../report/robustness.rst"),
     log:
         "results/logs/robustness.log",
+    localrule: True
     threads: 1
     resources:
         mem_mb=500,
         runtime=5,
-    localrule: True
+    params:
+        names=["main", *VARIANTS],
+        overrides=config.get("variants", {}),
     script:
         "../scripts/robustness.py"
 
