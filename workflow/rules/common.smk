@@ -30,12 +30,24 @@ def _imports(path):
             names.add(mod)
             names.update(f"{mod}.{a.name}" for a in node.names)  # may name submodules
     files = {os.path.join(SRC, "__init__.py")} if names else set()
+    # `from vivnes import simulate`: a name the package imports on first use (its _LAZY table)
+    names |= {f"vivnes.{mod}" for n, mod in _lazy_names().items() if f"vivnes.{n}" in names}
     for name in names:
         parts = name.split(".")[1:]
         f = os.path.join(SRC, *parts) + ".py" if parts else os.path.join(SRC, "__init__.py")
         if os.path.exists(f):
             files.add(f)
     return files
+
+
+@functools.cache
+def _lazy_names():
+    """The package's lazily imported names (``_LAZY = {name: module}`` in its __init__)."""
+    tree = ast.parse(open(os.path.join(SRC, "__init__.py")).read())
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(getattr(t, "id", None) == "_LAZY" for t in node.targets):
+            return ast.literal_eval(node.value)
+    return {}
 
 
 @functools.cache
