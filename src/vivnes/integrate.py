@@ -26,9 +26,11 @@ import math
 from dataclasses import dataclass
 from typing import Sequence
 
+import numba
 import numpy as np
 from numba import njit, prange
 
+from .grid import sample_index
 from .model import energies, eom_locked, eom_nes
 from .params import STATE_NAMES, Parameters
 from .trig import REDUCE_MAX, sincos
@@ -37,16 +39,28 @@ from .trig import REDUCE_MAX, sincos
 _C_A, _C_RR, _C_ZETA, _C_CD, _C_CL, _C_ZT, _C_LAM, _C_OM, _C_A0 = range(9)
 _NCOEF = 9
 
-# Columns of the accumulator array filled by the kernel.
+# Columns of the accumulator array filled by the kernels (this one and vivnes.dop853).
+# _ETA_MEAN is the running mean of Welford's update for _ETA_M2 (it is not reported).
 (_N, _ETA_MEAN, _ETA_M2, _E_LO, _E_NES, _E_TOT, _SHARE, _SHARE_MAX,
- _TD_MEAN, _TD_M2, _TD_ABS, _TD_ABS_MAX, _TD_ABS_MIN,
+ _TD_MEAN, _TD_M2, _TD_ABS, _TD_ABS_MAX,
  _TH_START, _TH_END, _TH_MIN, _TH_MAX, _PK_MIN, _PK_MAX, _NPK,
- _LYAP, _LYAP_T, _TAU_BLOWUP) = range(23)
-_NACC = 23
+ _LYAP, _LYAP_T, _TAU_BLOWUP) = range(22)
+_NACC = 22
 
 
 LANES = 64  # most trajectories one thread advances in lockstep (a block)
 LANE_QUANTUM = 16  # a block's width is a multiple of this (the SIMD loop's unrolled width)
+
+
+def set_threads(n: int) -> int:
+    """Run numba's parallel loops on ``n`` threads (a Snakemake job's ``threads``).
+
+    ``n`` is clipped to [1, numba.config.NUMBA_NUM_THREADS] (the most the
+    process can use); returns the number set.
+    """
+    n = max(1, min(int(n), numba.config.NUMBA_NUM_THREADS))
+    numba.set_num_threads(n)
+    return n
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -66,17 +80,88 @@ def _f_locked(y0, y1, y2, y3, y4, y5, cf, j):
     return y1, eta_dd, 0.0, 0.0, y5, q_dd
 
 
-def _make_rk4_step(f):
-    """A compiled RK4 stepper for the derivative ``f`` (one per model, so the
-    lane loop has no branch and LLVM vectorises it across lanes)."""
+@njit(cache=True, inline="always", error_model="numpy")
+def _acc_sample(A, j, y0, y1, y2, y3, sn, cs, a, r_r, inv_n, first):
+    """Add one sample (eta, eta', theta, theta') of column j, with sn, cs = sin, cos of
+    theta, to the permanent-regime sums A[:, j]; inv_n = 1 / (the sample's count),
+    ``first`` for the first.  Branch-free, so a loop over lanes vectorises."""
+    d = y0 - A[_ETA_MEAN, j]
+    A[_ETA_MEAN, j] += d * inv_n
+    A[_ETA_M2, j] += d * (y0 - A[_ETA_MEAN, j])
+    e_lo, e_nes = energies(y0, y1, sn, cs, y3, a, r_r)
+    e = e_lo + e_nes
+    share = 100.0 * e_nes / e if e > 0.0 else 0.0
+    A[_E_LO, j] += e_lo
+    A[_E_NES, j] += e_nes
+    A[_E_TOT, j] += e
+    A[_SHARE, j] += share
+    A[_SHARE_MAX, j] = max(A[_SHARE_MAX, j], share)
+    d = y3 - A[_TD_MEAN, j]
+    A[_TD_MEAN, j] += d * inv_n
+    A[_TD_M2, j] += d * (y3 - A[_TD_MEAN, j])
+    A[_TD_ABS, j] += abs(y3)
+    A[_TD_ABS_MAX, j] = max(A[_TD_ABS_MAX, j], abs(y3))
+    A[_TH_START, j] = y2 if first else A[_TH_START, j]
+    A[_TH_END, j] = y2
+    A[_TH_MIN, j] = min(A[_TH_MIN, j], y2)
+    A[_TH_MAX, j] = max(A[_TH_MAX, j], y2)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _peak(A, j, peaks, row, npk, eta_m2, eta_m1, eta):
+    """Local-maximum test of the middle of three consecutive eta samples (above the
+    earlier, not below the later: the rule of :func:`vivnes.metrics.local_maxima`);
+    a maximum is stored in peaks[row] (while there is room) and counted in
+    A[:, j].  Returns the new count."""
+    if eta_m1 > eta_m2 and eta_m1 >= eta:
+        if npk < peaks.shape[1]:
+            peaks[row, npk] = eta_m1
+        A[_PK_MIN, j] = min(A[_PK_MIN, j], eta_m1)
+        A[_PK_MAX, j] = max(A[_PK_MAX, j], eta_m1)
+        return npk + 1
+    return npk
+
+
+@njit(cache=True, error_model="numpy")
+def _init_acc(A):
+    """The accumulators' starting values (identities of their sums, minima and maxima)."""
+    A[:, :] = 0.0
+    for j in range(A.shape[1]):
+        A[_SHARE_MAX, j] = -math.inf
+        A[_TD_ABS_MAX, j] = -math.inf
+        A[_TH_MIN, j] = math.inf
+        A[_TH_MAX, j] = -math.inf
+        A[_PK_MIN, j] = math.inf
+        A[_PK_MAX, j] = -math.inf
+        A[_TAU_BLOWUP, j] = math.nan
+
+
+def _make_step(f, accumulate: bool, frozen_theta: bool):
+    """A compiled RK4 stepper for the derivative ``f`` (one per model and mode, so the
+    lane loop has no branch and LLVM vectorises it across lanes).
+
+    With ``accumulate`` the same loop first adds each lane's current state (the
+    sample before the step) to the sums A.  That state is also the step's first
+    stage, so sin and cos of its theta, which the accumulation needs, are the ones
+    stage one computes: both are the same pure arithmetic on the same value in one
+    loop body, and LLVM keeps one copy (4 sincos per lane step, not 5).  With
+    ``frozen_theta`` (locked baseline: theta' = 0, so theta never changes) the
+    accumulation takes sin and cos of theta from the arrays SN, CS instead.
+    """
 
     @njit(cache=True, error_model="numpy")
-    def rk4_step(Y, cf, h):
-        """One classical 4th-order Runge-Kutta step of size h for every lane of Y, in place."""
+    def rk4_step(Y, cf, h, j0, j1, A, inv_n, first, SN, CS):
+        """One classical 4th-order Runge-Kutta step of size h for lanes j0..j1-1 of Y, in place."""
         hh = 0.5 * h
         s = h / 6.0
-        for j in range(Y.shape[1]):
+        for j in range(j0, j1):
             y0, y1, y2, y3, y4, y5 = Y[0, j], Y[1, j], Y[2, j], Y[3, j], Y[4, j], Y[5, j]
+            if accumulate:
+                if frozen_theta:
+                    sn, cs = SN[j], CS[j]
+                else:
+                    sn, cs = sincos(y2)
+                _acc_sample(A, j, y0, y1, y2, y3, sn, cs, cf[_C_A, j], cf[_C_RR, j], inv_n, first)
             a0, a1, a2, a3, a4, a5 = f(y0, y1, y2, y3, y4, y5, cf, j)
             b0, b1, b2, b3, b4, b5 = f(y0 + hh * a0, y1 + hh * a1, y2 + hh * a2, y3 + hh * a3,
                                        y4 + hh * a4, y5 + hh * a5, cf, j)
@@ -94,40 +179,20 @@ def _make_rk4_step(f):
     return rk4_step
 
 
-_rk4_step_nes = _make_rk4_step(_f_nes)
-_rk4_step_locked = _make_rk4_step(_f_locked)
+_rk4_step_nes = _make_step(_f_nes, False, False)
+_rk4_step_nes_acc = _make_step(_f_nes, True, False)
+_rk4_step_locked = _make_step(_f_locked, False, True)
+_rk4_step_locked_acc = _make_step(_f_locked, True, True)
 
 
 @njit(cache=True, error_model="numpy")
-def _accumulate(A, Y, cf, n):
-    """Add the current sample of every lane to the permanent-regime sums A[:, j];
-    n is the sample's count (1 for the first).  Branch-free, so it vectorises."""
-    inv_n = 1.0 / n
-    first = n == 1.0
-    for j in range(A.shape[1]):
-        y0, y1, y2, y3 = Y[0, j], Y[1, j], Y[2, j], Y[3, j]
-        d = y0 - A[_ETA_MEAN, j]
-        A[_ETA_MEAN, j] += d * inv_n
-        A[_ETA_M2, j] += d * (y0 - A[_ETA_MEAN, j])
-        sn, cs = sincos(y2)
-        e_lo, e_nes = energies(y0, y1, sn, cs, y3, cf[_C_A, j], cf[_C_RR, j])
-        e = e_lo + e_nes
-        share = 100.0 * e_nes / e if e > 0.0 else 0.0
-        A[_E_LO, j] += e_lo
-        A[_E_NES, j] += e_nes
-        A[_E_TOT, j] += e
-        A[_SHARE, j] += share
-        A[_SHARE_MAX, j] = max(A[_SHARE_MAX, j], share)
-        d = y3 - A[_TD_MEAN, j]
-        A[_TD_MEAN, j] += d * inv_n
-        A[_TD_M2, j] += d * (y3 - A[_TD_MEAN, j])
-        A[_TD_ABS, j] += abs(y3)
-        A[_TD_ABS_MAX, j] = max(A[_TD_ABS_MAX, j], abs(y3))
-        A[_TD_ABS_MIN, j] = min(A[_TD_ABS_MIN, j], abs(y3))
-        A[_TH_START, j] = y2 if first else A[_TH_START, j]
-        A[_TH_END, j] = y2
-        A[_TH_MIN, j] = min(A[_TH_MIN, j], y2)
-        A[_TH_MAX, j] = max(A[_TH_MAX, j], y2)
+def _accumulate(A, Y, cf, inv_n, first, L):
+    """Add the current state of lanes 0..L-1 to the sums A (the last sample of a run,
+    which no step follows; every other sample is added by the stepper)."""
+    for j in range(L):
+        sn, cs = sincos(Y[2, j])
+        _acc_sample(A, j, Y[0, j], Y[1, j], Y[2, j], Y[3, j], sn, cs, cf[_C_A, j], cf[_C_RR, j],
+                    inv_n, first)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -142,10 +207,16 @@ def _bad(Y, j, bound):
 def _run_block(rows, coef, y_init, h, n_steps, i_perm, locked, bound, lyap_on, d0, renorm,
                acc, peaks, final, rec, record):
     """Integrate the trajectories ``rows`` (one block: they share h, n_steps,
-    i_perm and locked) in lockstep.  With ``lyap_on``, lanes L..2L-1 carry the
-    shadow trajectories of lanes 0..L-1 for the Lyapunov exponent."""
+    i_perm and locked) in lockstep.  With ``lyap_on`` (and not ``locked``: a
+    locked baseline needs no chaos indicator), lanes L..2L-1 carry the shadow
+    trajectories of lanes 0..L-1 for the Lyapunov exponent.
+
+    Sample k (the state at tau = k h) enters the sums when k >= i_perm; it is
+    added by step k + 1, whose first stage it is (the last sample after the loop).
+    """
     L = rows.shape[0]
-    W = 2 * L if lyap_on else L
+    shadow = lyap_on and not locked
+    W = 2 * L if shadow else L
     cf = np.empty((_NCOEF, W))
     Y = np.empty((6, W))
     e = d0 / math.sqrt(6.0)  # shadow displaced along (1, ..., 1) / sqrt(6)
@@ -153,63 +224,55 @@ def _run_block(rows, coef, y_init, h, n_steps, i_perm, locked, bound, lyap_on, d
         r = rows[j % L]
         cf[:, j] = coef[r]
         for i in range(6):
-            moved = j >= L and not (locked and (i == 2 or i == 3))
-            Y[i, j] = y_init[r, i] + (e if moved else 0.0)
-    A = np.zeros((_NACC, L))
+            Y[i, j] = y_init[r, i] + (e if j >= L else 0.0)
+    SN = np.empty(L)  # sin, cos of the initial theta: the locked model's theta for good
+    CS = np.empty(L)
     for j in range(L):
-        A[_SHARE_MAX, j] = -math.inf
-        A[_TD_ABS_MAX, j] = -math.inf
-        A[_TD_ABS_MIN, j] = math.inf
-        A[_TH_MIN, j] = math.inf
-        A[_TH_MAX, j] = -math.inf
-        A[_PK_MIN, j] = math.inf
-        A[_PK_MAX, j] = -math.inf
-        A[_TAU_BLOWUP, j] = math.nan
+        SN[j], CS[j] = sincos(Y[2, j])
+    A = np.empty((_NACC, L))
+    _init_acc(A)
     alive = np.ones(L, dtype=np.bool_)
     eta_m1 = Y[0, :L].copy()  # eta one sample back
     eta_m2 = np.full(L, math.nan)  # eta two samples back
     npk = np.zeros(L, dtype=np.int64)
-    max_peaks = peaks.shape[1]
     n_acc = 0.0
     if record:
         for j in range(L):
             rec[rows[j], 0, :] = Y[:, j]
-    if i_perm == 0:
-        n_acc += 1.0
-        _accumulate(A, Y, cf, n_acc)
     for k in range(1, n_steps + 1):
-        if locked:
-            _rk4_step_locked(Y, cf, h)
+        if k - 1 >= i_perm:  # the step adds sample k - 1
+            n_acc += 1.0
+            inv_n = 1.0 / n_acc
+            if locked:
+                _rk4_step_locked_acc(Y, cf, h, 0, L, A, inv_n, n_acc == 1.0, SN, CS)
+            else:
+                _rk4_step_nes_acc(Y, cf, h, 0, L, A, inv_n, n_acc == 1.0, SN, CS)
+        elif locked:
+            _rk4_step_locked(Y, cf, h, 0, L, A, 0.0, False, SN, CS)
         else:
-            _rk4_step_nes(Y, cf, h)
+            _rk4_step_nes(Y, cf, h, 0, L, A, 0.0, False, SN, CS)
+        if shadow:
+            _rk4_step_nes(Y, cf, h, L, W, A, 0.0, False, SN, CS)
         for j in range(L):
             if alive[j] and _bad(Y, j, bound):
                 alive[j] = False
                 A[_TAU_BLOWUP, j] = k * h
                 final[rows[j], :] = Y[:, j]
                 Y[:, j] = 0.0  # keep the dead lane's arithmetic finite
-                if lyap_on:
+                if shadow:
                     Y[:, j + L] = 0.0
         if record:
             for j in range(L):
                 if alive[j]:
                     rec[rows[j], k, :] = Y[:, j]
-        if k >= i_perm:
-            n_acc += 1.0
-            _accumulate(A, Y, cf, n_acc)
-            if k - 1 >= i_perm:
-                for j in range(L):
-                    # the previous sample is a local maximum if above both neighbours
-                    if eta_m1[j] > eta_m2[j] and eta_m1[j] >= Y[0, j] and alive[j]:
-                        if npk[j] < max_peaks:
-                            peaks[rows[j], npk[j]] = eta_m1[j]
-                        npk[j] += 1
-                        A[_PK_MIN, j] = min(A[_PK_MIN, j], eta_m1[j])
-                        A[_PK_MAX, j] = max(A[_PK_MAX, j], eta_m1[j])
+        if k - 2 >= i_perm:  # sample k - 1 and both its neighbours are permanent
+            for j in range(L):
+                if alive[j]:
+                    npk[j] = _peak(A, j, peaks, rows[j], npk[j], eta_m2[j], eta_m1[j], Y[0, j])
         for j in range(L):
             eta_m2[j] = eta_m1[j]
             eta_m1[j] = Y[0, j]
-        if lyap_on and k % renorm == 0:
+        if shadow and k % renorm == 0:
             for j in range(L):
                 js = j + L
                 dist = 0.0
@@ -224,6 +287,9 @@ def _run_block(rows, coef, y_init, h, n_steps, i_perm, locked, bound, lyap_on, d
                 f = d0 / dist
                 for i in range(6):
                     Y[i, js] = Y[i, j] + f * (Y[i, js] - Y[i, j])
+    if n_steps >= i_perm:  # the last sample
+        n_acc += 1.0
+        _accumulate(A, Y, cf, 1.0 / n_acc, n_acc == 1.0, L)
     for j in range(L):
         r = rows[j]
         A[_N, j] = n_acc
@@ -265,13 +331,11 @@ def _blocks(keys: list[tuple]) -> tuple[np.ndarray, np.ndarray]:
 def steps(p: Parameters) -> tuple[int, int]:
     """(n_steps, i_perm): number of RK4 steps and index of the first permanent sample.
 
-    The grid is tau_k = k dt, k = 0..n_steps, with n_steps = ceil(tau_end/dt)
-    (so the run reaches at least tau_end) and the permanent regime the samples
-    with tau_k >= tau_permanent.
+    The grid is tau_k = k dt, k = 0..n_steps, with n_steps the first k reaching
+    tau_end and the permanent regime the samples with tau_k >= tau_permanent
+    (:func:`vivnes.grid.sample_index`).
     """
-    n_steps = math.ceil(p.tau_end / p.dt - 1e-9)
-    i_perm = math.ceil(p.tau_permanent / p.dt - 1e-9)
-    return n_steps, i_perm
+    return sample_index(p.tau_end, p.dt), sample_index(p.tau_permanent, p.dt)
 
 
 def coefficients(p: Parameters) -> np.ndarray:
@@ -293,17 +357,17 @@ class BatchResult:
     Attributes
     ----------
     A : sqrt(2) std(eta), the characteristic amplitude [-] (paper Sec. 3)
-    eta_mean : mean of eta [-]
     E_LO, E_NES, E : mean energies [-]
     nes_share : mean of the instantaneous NES share 100 E_NES / E [%]
     nes_share_max : its maximum [%]
-    theta_dot_mean, theta_dot_std, theta_dot_abs_mean, theta_dot_abs_max, theta_dot_abs_min :
+    theta_dot_mean, theta_dot_std, theta_dot_abs_mean, theta_dot_abs_max :
         statistics of theta' [rad per unit tau]
     theta_min, theta_max : range of theta [rad]; revolutions : net turns (theta_end - theta_start) / 2 pi
     n_peaks : number of local maxima of eta; peaks : (N, max_peaks) their values, NaN-padded
         (``peaks_truncated`` marks rows where more maxima existed than were kept)
     peak_min, peak_max : smallest and largest maximum (over all, kept or not)
-    lyapunov : largest Lyapunov exponent [1/tau] (NaN unless ``lyapunov=True``)
+    lyapunov : largest Lyapunov exponent [1/tau] (NaN unless ``lyapunov=True``, and
+        always NaN on locked-baseline rows, which carry no shadow trajectory)
     blew_up, tau_blowup : blow-up flag and the tau where it happened (NaN if none)
     final_state : (N, 6) state at the last step reached
     locked : whether each row is the locked-NES baseline
@@ -311,7 +375,6 @@ class BatchResult:
     """
 
     A: np.ndarray
-    eta_mean: np.ndarray
     E_LO: np.ndarray
     E_NES: np.ndarray
     E: np.ndarray
@@ -321,7 +384,6 @@ class BatchResult:
     theta_dot_std: np.ndarray
     theta_dot_abs_mean: np.ndarray
     theta_dot_abs_max: np.ndarray
-    theta_dot_abs_min: np.ndarray
     theta_min: np.ndarray
     theta_max: np.ndarray
     revolutions: np.ndarray
@@ -369,7 +431,8 @@ def simulate(params: Parameters | Sequence[Parameters], *, locked: bool | Sequen
     locked : per row (or for all), integrate the locked-NES baseline instead
     record : keep the full states on the Delta-tau grid (all rows must then
         share dt, tau_end); memory N * (n_steps + 1) * 6 * 8 bytes
-    lyapunov : also estimate the largest Lyapunov exponent (about doubles the cost)
+    lyapunov : also estimate the largest Lyapunov exponent of the NES rows (about
+        doubles their cost; locked rows never carry the shadow trajectory)
     max_peaks : how many eta maxima to keep per row (all are counted)
     blowup_bound : |state| beyond this counts as blow-up
     lyap_d0, lyap_renorm : initial separation and renormalisation interval (steps)
@@ -426,7 +489,6 @@ def _result(acc, peaks, final, locked, plist, rec, lyapunov) -> BatchResult:
     with np.errstate(invalid="ignore", divide="ignore"):
         return BatchResult(
             A=nan_if(np.sqrt(2.0 * acc[:, _ETA_M2] / nperm)),
-            eta_mean=nan_if(acc[:, _ETA_MEAN]),
             E_LO=nan_if(acc[:, _E_LO] / nperm),
             E_NES=nan_if(acc[:, _E_NES] / nperm),
             E=nan_if(acc[:, _E_TOT] / nperm),
@@ -436,7 +498,6 @@ def _result(acc, peaks, final, locked, plist, rec, lyapunov) -> BatchResult:
             theta_dot_std=nan_if(np.sqrt(acc[:, _TD_M2] / nperm)),
             theta_dot_abs_mean=nan_if(acc[:, _TD_ABS] / nperm),
             theta_dot_abs_max=nan_if(acc[:, _TD_ABS_MAX]),
-            theta_dot_abs_min=nan_if(acc[:, _TD_ABS_MIN]),
             theta_min=nan_if(acc[:, _TH_MIN]),
             theta_max=nan_if(acc[:, _TH_MAX]),
             revolutions=nan_if((acc[:, _TH_END] - acc[:, _TH_START]) / (2.0 * np.pi)),
@@ -445,7 +506,8 @@ def _result(acc, peaks, final, locked, plist, rec, lyapunov) -> BatchResult:
             peaks_truncated=(npk > peaks.shape[1]) & ~blew,
             peak_min=nan_if(np.where(npk > 0, acc[:, _PK_MIN], np.nan)),
             peak_max=nan_if(np.where(npk > 0, acc[:, _PK_MAX], np.nan)),
-            lyapunov=nan_if(acc[:, _LYAP] / acc[:, _LYAP_T]) if lyapunov else np.full(len(acc), np.nan),
+            lyapunov=(np.where(blew | locked, np.nan, acc[:, _LYAP] / acc[:, _LYAP_T]) if lyapunov
+                      else np.full(len(acc), np.nan)),
             blew_up=blew,
             tau_blowup=acc[:, _TAU_BLOWUP].copy(),
             final_state=final,
@@ -453,8 +515,6 @@ def _result(acc, peaks, final, locked, plist, rec, lyapunov) -> BatchResult:
             tau=tau,
             states=rec,
         )
-
-
 
 
 def concat(results: Sequence[BatchResult]) -> BatchResult:
@@ -468,4 +528,4 @@ def concat(results: Sequence[BatchResult]) -> BatchResult:
     return BatchResult(**out)
 
 
-__all__ = ["BatchResult", "simulate", "concat", "steps", "coefficients", "STATE_NAMES"]
+__all__ = ["BatchResult", "simulate", "concat", "steps", "coefficients", "set_threads", "STATE_NAMES"]
