@@ -49,6 +49,10 @@ _NACC = 22
 
 
 LANES = 64  # most trajectories one thread advances in lockstep (a block)
+# Inside the kernel a block's per-lane arrays are flat, row r of lane j at r * LANES + j:
+# with that compile-time row stride LLVM sees one array per pointer group and
+# vectorises the lane loop (with 2-D arrays, whose row stride is a run-time value, it
+# gave up on the accumulating step: too many groups to check for aliasing).
 LANE_QUANTUM = 16  # a block's width is a multiple of this (the SIMD loop's unrolled width)
 
 
@@ -66,45 +70,61 @@ def set_threads(n: int) -> int:
 @njit(cache=True, inline="always", error_model="numpy")
 def _f_nes(y0, y1, y2, y3, y4, y5, cf, j):
     """d/dtau of the 6-state of lane j with the NES free: Eq. (2)."""
-    eta_dd, theta_dd, q_dd = eom_nes(y0, y1, y2, y3, y4, y5, cf[_C_A, j], cf[_C_RR, j],
-                                     cf[_C_ZETA, j], cf[_C_CD, j], cf[_C_CL, j], cf[_C_ZT, j],
-                                     cf[_C_LAM, j], cf[_C_OM, j], cf[_C_A0, j])
+    eta_dd, theta_dd, q_dd = eom_nes(y0, y1, y2, y3, y4, y5, cf[_C_A * LANES + j],
+                                     cf[_C_RR * LANES + j], cf[_C_ZETA * LANES + j],
+                                     cf[_C_CD * LANES + j], cf[_C_CL * LANES + j],
+                                     cf[_C_ZT * LANES + j], cf[_C_LAM * LANES + j],
+                                     cf[_C_OM * LANES + j], cf[_C_A0 * LANES + j])
     return y1, eta_dd, y3, theta_dd, y5, q_dd
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _f_locked(y0, y1, y2, y3, y4, y5, cf, j):
     """d/dtau of the 6-state of lane j with the NES locked (theta frozen)."""
-    eta_dd, q_dd = eom_locked(y0, y1, y4, y5, cf[_C_ZETA, j], cf[_C_CD, j], cf[_C_CL, j],
-                              cf[_C_LAM, j], cf[_C_OM, j], cf[_C_A0, j])
+    eta_dd, q_dd = eom_locked(y0, y1, y4, y5, cf[_C_ZETA * LANES + j], cf[_C_CD * LANES + j],
+                              cf[_C_CL * LANES + j], cf[_C_LAM * LANES + j],
+                              cf[_C_OM * LANES + j], cf[_C_A0 * LANES + j])
     return y1, eta_dd, 0.0, 0.0, y5, q_dd
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _max(a, b):
+    """max(a, b) as numba's builtin computes it (b if b > a else a), written out:
+    the builtin kept LLVM from vectorising the lane loop (numba 0.68)."""
+    return b if b > a else a
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _min(a, b):
+    """min(a, b) as numba's builtin computes it (b if b < a else a); see :func:`_max`."""
+    return b if b < a else a
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _acc_sample(A, j, y0, y1, y2, y3, sn, cs, a, r_r, inv_n, first):
     """Add one sample (eta, eta', theta, theta') of column j, with sn, cs = sin, cos of
-    theta, to the permanent-regime sums A[:, j]; inv_n = 1 / (the sample's count),
+    theta, to the permanent-regime sums of lane j of A; inv_n = 1 / (the sample's count),
     ``first`` for the first.  Branch-free, so a loop over lanes vectorises."""
-    d = y0 - A[_ETA_MEAN, j]
-    A[_ETA_MEAN, j] += d * inv_n
-    A[_ETA_M2, j] += d * (y0 - A[_ETA_MEAN, j])
+    d = y0 - A[_ETA_MEAN * LANES + j]
+    A[_ETA_MEAN * LANES + j] += d * inv_n
+    A[_ETA_M2 * LANES + j] += d * (y0 - A[_ETA_MEAN * LANES + j])
     e_lo, e_nes = energies(y0, y1, sn, cs, y3, a, r_r)
     e = e_lo + e_nes
     share = 100.0 * e_nes / e if e > 0.0 else 0.0
-    A[_E_LO, j] += e_lo
-    A[_E_NES, j] += e_nes
-    A[_E_TOT, j] += e
-    A[_SHARE, j] += share
-    A[_SHARE_MAX, j] = max(A[_SHARE_MAX, j], share)
-    d = y3 - A[_TD_MEAN, j]
-    A[_TD_MEAN, j] += d * inv_n
-    A[_TD_M2, j] += d * (y3 - A[_TD_MEAN, j])
-    A[_TD_ABS, j] += abs(y3)
-    A[_TD_ABS_MAX, j] = max(A[_TD_ABS_MAX, j], abs(y3))
-    A[_TH_START, j] = y2 if first else A[_TH_START, j]
-    A[_TH_END, j] = y2
-    A[_TH_MIN, j] = min(A[_TH_MIN, j], y2)
-    A[_TH_MAX, j] = max(A[_TH_MAX, j], y2)
+    A[_E_LO * LANES + j] += e_lo
+    A[_E_NES * LANES + j] += e_nes
+    A[_E_TOT * LANES + j] += e
+    A[_SHARE * LANES + j] += share
+    A[_SHARE_MAX * LANES + j] = _max(A[_SHARE_MAX * LANES + j], share)
+    d = y3 - A[_TD_MEAN * LANES + j]
+    A[_TD_MEAN * LANES + j] += d * inv_n
+    A[_TD_M2 * LANES + j] += d * (y3 - A[_TD_MEAN * LANES + j])
+    A[_TD_ABS * LANES + j] += abs(y3)
+    A[_TD_ABS_MAX * LANES + j] = _max(A[_TD_ABS_MAX * LANES + j], abs(y3))
+    A[_TH_START * LANES + j] = y2 if first else A[_TH_START * LANES + j]
+    A[_TH_END * LANES + j] = y2
+    A[_TH_MIN * LANES + j] = _min(A[_TH_MIN * LANES + j], y2)
+    A[_TH_MAX * LANES + j] = _max(A[_TH_MAX * LANES + j], y2)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -112,28 +132,29 @@ def _peak(A, j, peaks, row, npk, eta_m2, eta_m1, eta):
     """Local-maximum test of the middle of three consecutive eta samples (above the
     earlier, not below the later: the rule of :func:`vivnes.metrics.local_maxima`);
     a maximum is stored in peaks[row] (while there is room) and counted in
-    A[:, j].  Returns the new count."""
+    lane j of A.  Returns the new count."""
     if eta_m1 > eta_m2 and eta_m1 >= eta:
         if npk < peaks.shape[1]:
             peaks[row, npk] = eta_m1
-        A[_PK_MIN, j] = min(A[_PK_MIN, j], eta_m1)
-        A[_PK_MAX, j] = max(A[_PK_MAX, j], eta_m1)
+        A[_PK_MIN * LANES + j] = _min(A[_PK_MIN * LANES + j], eta_m1)
+        A[_PK_MAX * LANES + j] = _max(A[_PK_MAX * LANES + j], eta_m1)
         return npk + 1
     return npk
 
 
 @njit(cache=True, error_model="numpy")
 def _init_acc(A):
-    """The accumulators' starting values (identities of their sums, minima and maxima)."""
-    A[:, :] = 0.0
-    for j in range(A.shape[1]):
-        A[_SHARE_MAX, j] = -math.inf
-        A[_TD_ABS_MAX, j] = -math.inf
-        A[_TH_MIN, j] = math.inf
-        A[_TH_MAX, j] = -math.inf
-        A[_PK_MIN, j] = math.inf
-        A[_PK_MAX, j] = -math.inf
-        A[_TAU_BLOWUP, j] = math.nan
+    """The accumulators' starting values (identities of their sums, minima and maxima)
+    in every lane of the flat (_NACC * LANES) array A."""
+    A[:] = 0.0
+    for j in range(LANES):
+        A[_SHARE_MAX * LANES + j] = -math.inf
+        A[_TD_ABS_MAX * LANES + j] = -math.inf
+        A[_TH_MIN * LANES + j] = math.inf
+        A[_TH_MAX * LANES + j] = -math.inf
+        A[_PK_MIN * LANES + j] = math.inf
+        A[_PK_MAX * LANES + j] = -math.inf
+        A[_TAU_BLOWUP * LANES + j] = math.nan
 
 
 def _make_step(f, accumulate: bool, frozen_theta: bool):
@@ -150,18 +171,20 @@ def _make_step(f, accumulate: bool, frozen_theta: bool):
     """
 
     @njit(cache=True, error_model="numpy")
-    def rk4_step(Y, cf, h, j0, j1, A, inv_n, first, SN, CS):
-        """One classical 4th-order Runge-Kutta step of size h for lanes j0..j1-1 of Y, in place."""
+    def rk4_step(Y, cf, h, L, A, inv_n, first, SN, CS):
+        """One classical 4th-order Runge-Kutta step of size h for lanes 0..L-1 of Y, in place."""
         hh = 0.5 * h
         s = h / 6.0
-        for j in range(j0, j1):
-            y0, y1, y2, y3, y4, y5 = Y[0, j], Y[1, j], Y[2, j], Y[3, j], Y[4, j], Y[5, j]
+        for j in range(L):
+            y0, y1, y2 = Y[j], Y[1 * LANES + j], Y[2 * LANES + j]
+            y3, y4, y5 = Y[3 * LANES + j], Y[4 * LANES + j], Y[5 * LANES + j]
             if accumulate:
                 if frozen_theta:
                     sn, cs = SN[j], CS[j]
                 else:
                     sn, cs = sincos(y2)
-                _acc_sample(A, j, y0, y1, y2, y3, sn, cs, cf[_C_A, j], cf[_C_RR, j], inv_n, first)
+                _acc_sample(A, j, y0, y1, y2, y3, sn, cs, cf[_C_A * LANES + j], cf[_C_RR * LANES + j],
+                            inv_n, first)
             a0, a1, a2, a3, a4, a5 = f(y0, y1, y2, y3, y4, y5, cf, j)
             b0, b1, b2, b3, b4, b5 = f(y0 + hh * a0, y1 + hh * a1, y2 + hh * a2, y3 + hh * a3,
                                        y4 + hh * a4, y5 + hh * a5, cf, j)
@@ -169,12 +192,12 @@ def _make_step(f, accumulate: bool, frozen_theta: bool):
                                        y4 + hh * b4, y5 + hh * b5, cf, j)
             d0, d1, d2, d3, d4, d5 = f(y0 + h * c0, y1 + h * c1, y2 + h * c2, y3 + h * c3,
                                        y4 + h * c4, y5 + h * c5, cf, j)
-            Y[0, j] = y0 + s * (a0 + 2.0 * (b0 + c0) + d0)
-            Y[1, j] = y1 + s * (a1 + 2.0 * (b1 + c1) + d1)
-            Y[2, j] = y2 + s * (a2 + 2.0 * (b2 + c2) + d2)
-            Y[3, j] = y3 + s * (a3 + 2.0 * (b3 + c3) + d3)
-            Y[4, j] = y4 + s * (a4 + 2.0 * (b4 + c4) + d4)
-            Y[5, j] = y5 + s * (a5 + 2.0 * (b5 + c5) + d5)
+            Y[j] = y0 + s * (a0 + 2.0 * (b0 + c0) + d0)
+            Y[1 * LANES + j] = y1 + s * (a1 + 2.0 * (b1 + c1) + d1)
+            Y[2 * LANES + j] = y2 + s * (a2 + 2.0 * (b2 + c2) + d2)
+            Y[3 * LANES + j] = y3 + s * (a3 + 2.0 * (b3 + c3) + d3)
+            Y[4 * LANES + j] = y4 + s * (a4 + 2.0 * (b4 + c4) + d4)
+            Y[5 * LANES + j] = y5 + s * (a5 + 2.0 * (b5 + c5) + d5)
 
     return rk4_step
 
@@ -190,17 +213,17 @@ def _accumulate(A, Y, cf, inv_n, first, L):
     """Add the current state of lanes 0..L-1 to the sums A (the last sample of a run,
     which no step follows; every other sample is added by the stepper)."""
     for j in range(L):
-        sn, cs = sincos(Y[2, j])
-        _acc_sample(A, j, Y[0, j], Y[1, j], Y[2, j], Y[3, j], sn, cs, cf[_C_A, j], cf[_C_RR, j],
-                    inv_n, first)
+        sn, cs = sincos(Y[2 * LANES + j])
+        _acc_sample(A, j, Y[j], Y[1 * LANES + j], Y[2 * LANES + j], Y[3 * LANES + j],
+                    sn, cs, cf[_C_A * LANES + j], cf[_C_RR * LANES + j], inv_n, first)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _bad(Y, j, bound):
     # "not (|x| < bound)" is also true for NaN; theta must stay where sincos is valid
-    return (not (abs(Y[0, j]) < bound) or not (abs(Y[1, j]) < bound)
-            or not (abs(Y[2, j]) <= REDUCE_MAX) or not (abs(Y[3, j]) < bound)
-            or not (abs(Y[4, j]) < bound) or not (abs(Y[5, j]) < bound))
+    return (not (abs(Y[j]) < bound) or not (abs(Y[1 * LANES + j]) < bound)
+            or not (abs(Y[2 * LANES + j]) <= REDUCE_MAX) or not (abs(Y[3 * LANES + j]) < bound)
+            or not (abs(Y[4 * LANES + j]) < bound) or not (abs(Y[5 * LANES + j]) < bound))
 
 
 @njit(cache=True, error_model="numpy")
@@ -208,97 +231,104 @@ def _run_block(rows, coef, y_init, h, n_steps, i_perm, locked, bound, lyap_on, d
                acc, peaks, final, rec, record):
     """Integrate the trajectories ``rows`` (one block: they share h, n_steps,
     i_perm and locked) in lockstep.  With ``lyap_on`` (and not ``locked``: a
-    locked baseline needs no chaos indicator), lanes L..2L-1 carry the shadow
-    trajectories of lanes 0..L-1 for the Lyapunov exponent.
+    locked baseline needs no chaos indicator), the lanes of ``Ys`` carry the
+    shadow trajectories of those of ``Y`` for the Lyapunov exponent.
 
     Sample k (the state at tau = k h) enters the sums when k >= i_perm; it is
     added by step k + 1, whose first stage it is (the last sample after the loop).
     """
     L = rows.shape[0]
     shadow = lyap_on and not locked
-    W = 2 * L if shadow else L
-    cf = np.empty((_NCOEF, W))
-    Y = np.empty((6, W))
+    cf = np.zeros(_NCOEF * LANES)
+    Y = np.zeros(6 * LANES)
+    Ys = np.zeros(6 * LANES if shadow else 0)
     e = d0 / math.sqrt(6.0)  # shadow displaced along (1, ..., 1) / sqrt(6)
-    for j in range(W):
-        r = rows[j % L]
-        cf[:, j] = coef[r]
-        for i in range(6):
-            Y[i, j] = y_init[r, i] + (e if j >= L else 0.0)
-    SN = np.empty(L)  # sin, cos of the initial theta: the locked model's theta for good
-    CS = np.empty(L)
     for j in range(L):
-        SN[j], CS[j] = sincos(Y[2, j])
-    A = np.empty((_NACC, L))
+        r = rows[j]
+        for i in range(_NCOEF):
+            cf[i * LANES + j] = coef[r, i]
+        for i in range(6):
+            Y[i * LANES + j] = y_init[r, i]
+            if shadow:
+                Ys[i * LANES + j] = y_init[r, i] + e
+    SN = np.empty(LANES)  # sin, cos of the initial theta: the locked model's theta for good
+    CS = np.empty(LANES)
+    for j in range(L):
+        SN[j], CS[j] = sincos(Y[2 * LANES + j])
+    A = np.empty(_NACC * LANES)
     _init_acc(A)
     alive = np.ones(L, dtype=np.bool_)
-    eta_m1 = Y[0, :L].copy()  # eta one sample back
+    eta_m1 = Y[:L].copy()  # eta one sample back
     eta_m2 = np.full(L, math.nan)  # eta two samples back
     npk = np.zeros(L, dtype=np.int64)
     n_acc = 0.0
     if record:
         for j in range(L):
-            rec[rows[j], 0, :] = Y[:, j]
+            for i in range(6):
+                rec[rows[j], 0, i] = Y[i * LANES + j]
     for k in range(1, n_steps + 1):
         if k - 1 >= i_perm:  # the step adds sample k - 1
             n_acc += 1.0
             inv_n = 1.0 / n_acc
             if locked:
-                _rk4_step_locked_acc(Y, cf, h, 0, L, A, inv_n, n_acc == 1.0, SN, CS)
+                _rk4_step_locked_acc(Y, cf, h, L, A, inv_n, n_acc == 1.0, SN, CS)
             else:
-                _rk4_step_nes_acc(Y, cf, h, 0, L, A, inv_n, n_acc == 1.0, SN, CS)
+                _rk4_step_nes_acc(Y, cf, h, L, A, inv_n, n_acc == 1.0, SN, CS)
         elif locked:
-            _rk4_step_locked(Y, cf, h, 0, L, A, 0.0, False, SN, CS)
+            _rk4_step_locked(Y, cf, h, L, A, 0.0, False, SN, CS)
         else:
-            _rk4_step_nes(Y, cf, h, 0, L, A, 0.0, False, SN, CS)
+            _rk4_step_nes(Y, cf, h, L, A, 0.0, False, SN, CS)
         if shadow:
-            _rk4_step_nes(Y, cf, h, L, W, A, 0.0, False, SN, CS)
+            _rk4_step_nes(Ys, cf, h, L, A, 0.0, False, SN, CS)
         for j in range(L):
             if alive[j] and _bad(Y, j, bound):
                 alive[j] = False
-                A[_TAU_BLOWUP, j] = k * h
-                final[rows[j], :] = Y[:, j]
-                Y[:, j] = 0.0  # keep the dead lane's arithmetic finite
-                if shadow:
-                    Y[:, j + L] = 0.0
+                A[_TAU_BLOWUP * LANES + j] = k * h
+                for i in range(6):
+                    final[rows[j], i] = Y[i * LANES + j]
+                    Y[i * LANES + j] = 0.0  # keep the dead lane's arithmetic finite
+                    if shadow:
+                        Ys[i * LANES + j] = 0.0
         if record:
             for j in range(L):
                 if alive[j]:
-                    rec[rows[j], k, :] = Y[:, j]
+                    for i in range(6):
+                        rec[rows[j], k, i] = Y[i * LANES + j]
         if k - 2 >= i_perm:  # sample k - 1 and both its neighbours are permanent
             for j in range(L):
                 if alive[j]:
-                    npk[j] = _peak(A, j, peaks, rows[j], npk[j], eta_m2[j], eta_m1[j], Y[0, j])
+                    npk[j] = _peak(A, j, peaks, rows[j], npk[j], eta_m2[j], eta_m1[j], Y[j])
         for j in range(L):
             eta_m2[j] = eta_m1[j]
-            eta_m1[j] = Y[0, j]
+            eta_m1[j] = Y[j]
         if shadow and k % renorm == 0:
             for j in range(L):
-                js = j + L
                 dist = 0.0
                 for i in range(6):
-                    dist += (Y[i, js] - Y[i, j]) ** 2
+                    dist += (Ys[i * LANES + j] - Y[i * LANES + j]) ** 2
                 dist = math.sqrt(dist)
                 if not (dist > 0.0 and dist < math.inf):
                     dist = d0  # degenerate: restart the shadow, count no growth
                 if k >= i_perm + renorm:
-                    A[_LYAP, j] += math.log(dist / d0)
-                    A[_LYAP_T, j] += renorm * h
+                    A[_LYAP * LANES + j] += math.log(dist / d0)
+                    A[_LYAP_T * LANES + j] += renorm * h
                 f = d0 / dist
                 for i in range(6):
-                    Y[i, js] = Y[i, j] + f * (Y[i, js] - Y[i, j])
+                    Ys[i * LANES + j] = Y[i * LANES + j] + f * (Ys[i * LANES + j] - Y[i * LANES + j])
     if n_steps >= i_perm:  # the last sample
         n_acc += 1.0
         _accumulate(A, Y, cf, 1.0 / n_acc, n_acc == 1.0, L)
     for j in range(L):
         r = rows[j]
-        A[_N, j] = n_acc
-        A[_NPK, j] = npk[j]
+        A[_N * LANES + j] = n_acc
+        A[_NPK * LANES + j] = npk[j]
         if alive[j]:
-            final[r, :] = Y[:, j]
+            for i in range(6):
+                final[r, i] = Y[i * LANES + j]
     # lanes that repeat a row (padding) write the same values again: harmless
     for j in range(L):
-        acc[rows[j], :] = A[:, j]
+        for c in range(_NACC):
+            acc[rows[j], c] = A[c * LANES + j]
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
