@@ -1,8 +1,10 @@
 """Reference path: the same equations through scipy's adaptive DOP853.
 
-For validation only (accuracy tables, tests): a trajectory from
-:func:`solve_reference` is sampled on the same Delta-tau grid as the RK4
-integrator, so :func:`vivnes.metrics.summarize` treats both alike.
+The anchor of the tests: a trajectory from :func:`solve_reference` is sampled
+on the same Delta-tau grid as the RK4 integrator, so
+:func:`vivnes.metrics.summarize` treats both alike.  The accuracy table uses
+the compiled, batched :func:`vivnes.dop853.simulate_dop853` instead (same
+algorithm, seconds instead of minutes), which the tests hold against this one.
 """
 from __future__ import annotations
 
