@@ -94,3 +94,21 @@ def test_bounds_must_be_ordered():
     with pytest.raises(ValueError, match="ordered"):
         run_pso(Objective(SHORT, 0.1, Flow("omega1")), "S",
                 **{**SWARM, "bounds": {"m_r": (0.3, 0.01), "r_r": (0.05, 0.5)}})
+
+
+def test_evaluation_integrates_baselines_only_for_S():
+    flow = Flow("band", 0.9, 1.2, 3)
+    X = np.array([[0.05, 0.1], [0.2, 0.3], [0.05, 0.4]])  # two designs share m_r (and so U)
+    full = Objective(SHORT, 0.1, flow).evaluate(X[:, 0], X[:, 1])
+    for crit in ("total_energy", "nes_share"):
+        obj = Objective(SHORT, 0.1, flow)
+        c = obj.cost(crit, X)
+        assert obj.n_integrated == 3 * 3  # the designs alone
+        np.testing.assert_array_equal(c, full[f"cost_{crit}"].to_numpy())  # bit for bit
+    obj = Objective(SHORT, 0.1, flow)
+    np.testing.assert_array_equal(obj.cost("S", X), full["cost_S"].to_numpy())
+    assert obj.n_integrated == 3 * 3 + 2 * 3  # baselines once per distinct (m_r, U)
+    obj.cost("S", X)
+    assert obj.n_integrated == 2 * 3 * 3 + 2 * 3  # cached: no baseline twice
+    ev = Objective(SHORT, 0.1, flow).evaluate(X[:, 0], X[:, 1], ("nes_share",))
+    assert ev.A_LO.isna().all() and list(ev.filter(like="cost_").columns) == ["cost_nes_share"]

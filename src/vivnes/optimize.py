@@ -12,8 +12,9 @@ Omega = omega_f / omega takes each value depends on m_r), quantities
 averaged over the band; or the single point Omega = 1; or fixed flow speeds.
 
 :class:`Objective` evaluates a whole swarm (or a grid) in one batched call of
-the integrator, the locked baselines included; a baseline depends on (m_r, U)
-only and is cached, so it is never integrated twice.
+the integrator, with the locked baselines only where the criterion needs them
+(S); a baseline depends on (m_r, U) only and is cached, so it is never
+integrated twice.
 """
 from __future__ import annotations
 
@@ -95,9 +96,20 @@ class Flow:
                 "n_flow": self.n_flow}
 
 
+#: the criteria whose cost needs the locked baselines
+NEEDS_BASELINE = frozenset({"S"})
+
+
 @dataclass
 class Objective:
-    """Costs of designs (m_r, r_r) at fixed zeta_theta, judged over ``flow``."""
+    """Costs of designs (m_r, r_r) at fixed zeta_theta, judged over ``flow``.
+
+    Only the criteria that need them (``S``) integrate locked baselines: a swarm
+    for ``total_energy`` or ``nes_share`` integrates the designs alone.  A
+    baseline depends on (m_r, U) only; each distinct one is integrated once per
+    :class:`Objective` and cached.  ``n_integrated`` counts every trajectory
+    integrated (designs and baselines).
+    """
 
     base: Parameters
     zeta_theta: float
@@ -106,12 +118,19 @@ class Objective:
     _lo_cache: dict = field(default_factory=dict, repr=False)
     n_integrated: int = 0
 
-    def evaluate(self, m_r, r_r) -> pd.DataFrame:
-        """Band quantities and the three costs of each design, one integrator call.
+    def evaluate(self, m_r, r_r, criteria=CRITERIA) -> pd.DataFrame:
+        """Band quantities and the costs of ``criteria`` for each design, one integrator call.
 
         Columns: m_r, r_r, A, A_LO (band means), S, E, nes_share (band means),
-        blew_up, and cost_<criterion> for every criterion (inf if any point blew up).
+        blew_up, and cost_<criterion> for each of ``criteria`` (inf if any point
+        blew up: a design's, or for S also a baseline's).  Without S among
+        ``criteria`` no baseline is integrated and A_LO, S are NaN.
         """
+        criteria = tuple(criteria)
+        unknown = [c for c in criteria if c not in CRITERIA]
+        if unknown:
+            raise ValueError(f"criteria {unknown}: expected some of {CRITERIA}")
+        with_lo = any(c in NEEDS_BASELINE for c in criteria)
         m_r = np.atleast_1d(np.asarray(m_r, float))
         r_r = np.atleast_1d(np.asarray(r_r, float))
         n, nf = len(m_r), self.flow.n_flow
@@ -120,7 +139,7 @@ class Objective:
                                  U=float(u))
                for m, r, us in zip(m_r, r_r, speeds) for u in us]
         lo_keys = [(float(m), float(u)) for m, us in zip(m_r, speeds) for u in us]
-        missing = list(dict.fromkeys(k for k in lo_keys if k not in self._lo_cache))
+        missing = list(dict.fromkeys(k for k in lo_keys if k not in self._lo_cache)) if with_lo else []
         lo = [self.base.replace(m_r=m, U=u) for m, u in missing]
         res = simulate(nes + lo, locked=[False] * len(nes) + [True] * len(lo), **self.sim_options)
         self.n_integrated += len(nes) + len(lo)
@@ -129,23 +148,29 @@ class Objective:
         A = res.A[: len(nes)].reshape(n, nf)
         E = res.E[: len(nes)].reshape(n, nf)
         share = res.nes_share[: len(nes)].reshape(n, nf)
-        A_LO = np.array([self._lo_cache[k][0] for k in lo_keys]).reshape(n, nf)
-        blew = (res.blew_up[: len(nes)].reshape(n, nf).any(axis=1)
-                | np.array([self._lo_cache[k][1] for k in lo_keys]).reshape(n, nf).any(axis=1))
+        blew_nes = res.blew_up[: len(nes)].reshape(n, nf).any(axis=1)
+        if with_lo:
+            A_LO = np.array([self._lo_cache[k][0] for k in lo_keys]).reshape(n, nf)
+            blew_lo = np.array([self._lo_cache[k][1] for k in lo_keys]).reshape(n, nf).any(axis=1)
+        else:
+            A_LO = np.full((n, nf), np.nan)
+            blew_lo = np.zeros(n, bool)
         costs = {"total_energy": cost_total_energy(E), "S": cost_S(A, A_LO),
                  "nes_share": cost_nes_share(share)}
         df = pd.DataFrame({"m_r": m_r, "r_r": r_r, "A": A.mean(1), "A_LO": A_LO.mean(1),
                            "S": -costs["S"], "E": E.mean(1), "nes_share": share.mean(1),
-                           "blew_up": blew})
-        for c in CRITERIA:
+                           "blew_up": blew_nes | blew_lo})
+        for c in criteria:
+            blew = blew_nes | blew_lo if c in NEEDS_BASELINE else blew_nes
             df[f"cost_{c}"] = np.where(blew, np.inf, costs[c])
         return df
 
     def cost(self, criterion: str, X: np.ndarray) -> np.ndarray:
-        """pyswarms objective: X is (n_particles, 2) with columns (m_r, r_r)."""
+        """pyswarms objective: X is (n_particles, 2) with columns (m_r, r_r); returns
+        the (n_particles,) costs of ``criterion`` (only what it needs is integrated)."""
         if criterion not in CRITERIA:
             raise ValueError(f"criterion {criterion!r}: expected one of {CRITERIA}")
-        return self.evaluate(X[:, 0], X[:, 1])[f"cost_{criterion}"].to_numpy()
+        return self.evaluate(X[:, 0], X[:, 1], (criterion,))[f"cost_{criterion}"].to_numpy()
 
 
 @contextlib.contextmanager
