@@ -94,3 +94,46 @@ def test_blow_up_is_flagged_not_nan():
     assert np.isfinite(r.tau_blowup[1]) and 0 < r.tau_blowup[1] <= 2000
     assert np.isnan(r.tau_blowup[0]) and np.isfinite(r.A[0])
     assert np.isnan(r.A[1]) and r.n_peaks[1] == 0
+
+
+def test_locked_rows_carry_no_shadow_and_nes_rows_are_unchanged_by_it():
+    ps = [Parameters(m_r=0.2, r_r=0.1, zeta_theta=0.2, U=1.4, tau_end=300.0, tau_permanent=150.0)] * 2
+    r = simulate(ps, locked=[False, True], lyapunov=True)
+    assert np.isfinite(r.lyapunov[0]) and np.isnan(r.lyapunov[1])
+    plain = simulate(ps, locked=[False, True])
+    for name in ("A", "E", "nes_share", "final_state", "peaks"):
+        np.testing.assert_array_equal(getattr(r, name), getattr(plain, name), err_msg=name)
+
+
+def test_run_with_baseline_can_skip_the_chaos_indicator():
+    from vivnes.cases import UNCLASSIFIED, run_with_baseline
+
+    ps = [Parameters(m_r=0.2, r_r=0.1, zeta_theta=0.2, U=u, tau_end=300.0, tau_permanent=150.0)
+          for u in (1.3, 1.4)]
+    full, quick = run_with_baseline(ps), run_with_baseline(ps, lyapunov=False)
+    np.testing.assert_array_equal(full.S, quick.S)
+    assert (quick.regime == UNCLASSIFIED).all() and UNCLASSIFIED not in set(full.regime)
+
+
+def test_set_threads():
+    import numba
+
+    from vivnes.integrate import set_threads
+
+    old = numba.get_num_threads()
+    try:
+        assert set_threads(1) == 1 and numba.get_num_threads() == 1
+        assert set_threads(10_000) == numba.config.NUMBA_NUM_THREADS
+    finally:
+        numba.set_num_threads(old)
+
+
+def test_plot_and_io_modules_do_not_import_numba():
+    import subprocess
+    import sys
+
+    code = ("import sys, vivnes, vivnes.io, vivnes.plotting, vivnes.settings; "
+            "assert 'numba' not in sys.modules, 'numba imported'; "
+            "from vivnes import Parameters, simulate; assert 'numba' in sys.modules")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr

@@ -1,6 +1,16 @@
 """vivnes: cylinder VIV with a rotational nonlinear energy sink (wake-oscillator model)."""
 from .params import FIELDS, ParameterError, Parameters, STATE_NAMES, U_at_Omega
-from .integrate import BatchResult, simulate
+
+_LAZY = {"BatchResult": "integrate", "simulate": "integrate"}  # numba is imported on first use
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        import importlib
+
+        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 __all__ = ["FIELDS", "ParameterError", "Parameters", "STATE_NAMES", "U_at_Omega",
            "BatchResult", "simulate"]

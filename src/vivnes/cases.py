@@ -19,6 +19,9 @@ from .params import STATE_NAMES, Parameters
 from .regimes import RegimeThresholds, classify, modulation
 
 
+UNCLASSIFIED = "unclassified"  # the regime of a row integrated without the chaos indicator
+
+
 def baseline_key(p: Parameters) -> Parameters:
     """The parameters that define p's locked baseline (NES-only fields normalised)."""
     return p.replace(r_r=1.0, zeta_theta=0.0, theta0=0.0, theta_dot0=0.0)
@@ -64,11 +67,13 @@ class CaseResults:
 
 
 def run_with_baseline(params: Sequence[Parameters], *, thresholds: RegimeThresholds | None = None,
-                      record: bool = False, **kw) -> CaseResults:
+                      record: bool = False, lyapunov: bool = True, **kw) -> CaseResults:
     """Integrate the designs ``params`` and their locked baselines in one batched call.
 
-    Keywords go to :func:`vivnes.integrate.simulate` (``max_peaks`` etc.); the
-    Lyapunov exponent is always computed, since the classifier needs it.
+    Keywords go to :func:`vivnes.integrate.simulate` (``max_peaks`` etc.).  With
+    ``lyapunov`` (default) the designs carry the Lyapunov shadow trajectory the
+    classifier needs; ``lyapunov=False`` about halves the designs' cost for a
+    caller that needs no regime: ``regime`` is then ``UNCLASSIFIED`` on every row.
     """
     params = list(params)
     keys: dict[Parameters, int] = {}
@@ -76,10 +81,13 @@ def run_with_baseline(params: Sequence[Parameters], *, thresholds: RegimeThresho
     lo_params = list(keys)
     allp = params + lo_params
     locked = np.r_[np.zeros(len(params), bool), np.ones(len(lo_params), bool)]
-    res = simulate(allp, locked=locked, record=record, lyapunov=True, **kw)
+    res = simulate(allp, locked=locked, record=record, lyapunov=lyapunov, **kw)
     nes = res.take(slice(0, len(params)))
     lo = res.take(slice(len(params), None))
-    regime = classify(nes, thresholds or RegimeThresholds())
+    if lyapunov:
+        regime = classify(nes, thresholds or RegimeThresholds())
+    else:
+        regime = np.full(len(params), UNCLASSIFIED)
     return CaseResults(params, nes, lo, lo_index, regime)
 
 
@@ -153,23 +161,26 @@ def continuation(base: Parameters, U: np.ndarray, direction: str, locked: bool =
 
 
 def sweep(base: Parameters, U: np.ndarray, thresholds: RegimeThresholds | None = None,
-          log=None, start: str = "fixed", **kw) -> pd.DataFrame:
+          log=None, start: str = "fixed", lyapunov: bool = True, **kw) -> pd.DataFrame:
     """The design ``base`` at every flow speed of ``U`` [m/s], one row per U
     (:meth:`CaseResults.table`) and per start: ``fixed`` (every point from the
     paper's initial state, one batched call), ``up``/``down`` (continuation,
     design and baseline each continued), or ``both`` (up and down rows).
+    ``lyapunov=False`` skips the chaos indicator (regime ``UNCLASSIFIED``).
     Blown-up points are kept, flagged, and named in ``log`` (a
     :class:`logging.Logger`); if every point blows up this raises ``RuntimeError``."""
     if start == "both":
-        return pd.concat([sweep(base, U, thresholds, log, s, **kw) for s in ("up", "down")],
+        return pd.concat([sweep(base, U, thresholds, log, s, lyapunov, **kw) for s in ("up", "down")],
                          ignore_index=True)
     if start == "fixed":
-        cr = run_with_baseline([base.replace(U=float(u)) for u in U], thresholds=thresholds, **kw)
+        cr = run_with_baseline([base.replace(U=float(u)) for u in U], thresholds=thresholds,
+                               lyapunov=lyapunov, **kw)
     else:
-        params, nes, _ = continuation(base, U, start, lyapunov=True, **kw)
+        params, nes, _ = continuation(base, U, start, lyapunov=lyapunov, **kw)
         _, lo, _ = continuation(baseline_key(base), U, start, locked=True, **kw)
-        cr = CaseResults(params, nes, lo, np.arange(len(params)),
-                         classify(nes, thresholds or RegimeThresholds()))
+        regime = (classify(nes, thresholds or RegimeThresholds()) if lyapunov
+                  else np.full(len(params), UNCLASSIFIED))
+        cr = CaseResults(params, nes, lo, np.arange(len(params)), regime)
     table = cr.table()
     table.insert(0, "start", start)
     bad = table[table.blew_up | table.lo_blew_up]
