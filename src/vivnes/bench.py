@@ -1,21 +1,29 @@
-"""Benchmark: ``python -m vivnes.bench [--n 1000] [--n-ref 3] [--seed 0]``.
+"""Benchmark: ``python -m vivnes.bench [--n 1000] [--n-ref 3] [--seed 0] [--repeat 3]``.
 
 Integrates ``n`` random (m_r, r_r) designs at the paper's settings (tau 2000,
 Delta-tau 0.1, zeta_theta 0.1, U at Omega = 1 for each m_r) in summary mode
-with the batched RK4 integrator, and a sample of ``n_ref`` of them with
-``scipy.integrate.solve_ivp`` (RK45, rtol 1e-6) and a plain numpy right-hand
-side, the way a researcher would write it; prints trajectories per second
-for both and their ratio.  Compile time (first call) is reported apart.
+with the batched RK4 integrator, and, in the same run, the same designs with
+two peers: a plain numba RK4 as a researcher fluent in numba would write it
+(:func:`peer_amplitudes`: one trajectory per ``prange`` iteration, the six
+states as scalar locals, libm ``math.sin``/``math.cos``, only A computed), and
+a sample of ``n_ref`` with ``scipy.integrate.solve_ivp`` (RK45, rtol 1e-6) and
+a numpy right-hand side, the way a first script would.  Prints trajectories
+per second (median of ``repeat`` timings) and the ratios.  Compile time
+(first call) is reported apart.
 """
 from __future__ import annotations
 
 import argparse
 import time
 
+import math
+
 import numpy as np
+from numba import njit, prange
 from scipy.integrate import solve_ivp
 
-from .integrate import simulate
+from .grid import sample_index
+from .integrate import coefficients, simulate
 from .params import Parameters, U_at_Omega
 
 
@@ -37,6 +45,80 @@ def numpy_rhs(p: Parameters):
     return f
 
 
+@njit(cache=True)
+def _peer_rhs(eta, eta_d, th, th_d, q, q_d, a, r_r, zeta, c_d, c_l, zt, lam, Om, A0):
+    """Eq. (2) with libm sin/cos, scalars in and out."""
+    s, c = math.sin(th), math.cos(th)
+    f_eta = -(2.0 * zeta + c_d) * eta_d - eta + c_l * q + a * r_r * th_d * th_d * c
+    f_th = -2.0 * zt * th_d
+    eta_dd = (f_eta + a * r_r * s * f_th) / (1.0 - a * s * s)
+    th_dd = f_th + s * eta_dd / r_r
+    q_dd = -lam * Om * (q * q - 1.0) * q_d - Om * Om * q + A0 * eta_dd
+    return eta_d, eta_dd, th_d, th_dd, q_d, q_dd
+
+
+@njit(cache=True, parallel=True)
+def peer_amplitudes(coef, y_init, h, n_steps, i_perm):
+    """A = sqrt(2) std(eta) over the samples k >= i_perm of RK4 with step h [-],
+    one trajectory per prange iteration (coef rows as
+    :func:`vivnes.integrate.coefficients`, y_init rows the initial states)."""
+    n = coef.shape[0]
+    out = np.empty(n)
+    for r in prange(n):
+        a, r_r, zeta, c_d, c_l = coef[r, 0], coef[r, 1], coef[r, 2], coef[r, 3], coef[r, 4]
+        zt, lam, Om, A0 = coef[r, 5], coef[r, 6], coef[r, 7], coef[r, 8]
+        y0, y1, y2, y3, y4, y5 = (y_init[r, 0], y_init[r, 1], y_init[r, 2], y_init[r, 3],
+                                  y_init[r, 4], y_init[r, 5])
+        cnt, mean, m2 = 0, 0.0, 0.0
+        for k in range(n_steps + 1):
+            if k >= i_perm:
+                cnt += 1
+                d = y0 - mean
+                mean += d / cnt
+                m2 += d * (y0 - mean)
+            if k == n_steps:
+                break
+            k0, k1, k2, k3, k4, k5 = _peer_rhs(y0, y1, y2, y3, y4, y5, a, r_r, zeta, c_d, c_l,
+                                               zt, lam, Om, A0)
+            l0, l1, l2, l3, l4, l5 = _peer_rhs(y0 + 0.5 * h * k0, y1 + 0.5 * h * k1,
+                                               y2 + 0.5 * h * k2, y3 + 0.5 * h * k3,
+                                               y4 + 0.5 * h * k4, y5 + 0.5 * h * k5,
+                                               a, r_r, zeta, c_d, c_l, zt, lam, Om, A0)
+            m0, m1, m2_, m3, m4, m5 = _peer_rhs(y0 + 0.5 * h * l0, y1 + 0.5 * h * l1,
+                                                y2 + 0.5 * h * l2, y3 + 0.5 * h * l3,
+                                                y4 + 0.5 * h * l4, y5 + 0.5 * h * l5,
+                                                a, r_r, zeta, c_d, c_l, zt, lam, Om, A0)
+            n0, n1, n2, n3, n4, n5 = _peer_rhs(y0 + h * m0, y1 + h * m1, y2 + h * m2_,
+                                               y3 + h * m3, y4 + h * m4, y5 + h * m5,
+                                               a, r_r, zeta, c_d, c_l, zt, lam, Om, A0)
+            y0 += h / 6.0 * (k0 + 2.0 * l0 + 2.0 * m0 + n0)
+            y1 += h / 6.0 * (k1 + 2.0 * l1 + 2.0 * m1 + n1)
+            y2 += h / 6.0 * (k2 + 2.0 * l2 + 2.0 * m2_ + n2)
+            y3 += h / 6.0 * (k3 + 2.0 * l3 + 2.0 * m3 + n3)
+            y4 += h / 6.0 * (k4 + 2.0 * l4 + 2.0 * m4 + n4)
+            y5 += h / 6.0 * (k5 + 2.0 * l5 + 2.0 * m5 + n5)
+        out[r] = math.sqrt(2.0 * m2 / cnt)
+    return out
+
+
+def run_peer(ps: list[Parameters]) -> np.ndarray:
+    """:func:`peer_amplitudes` of parameter sets sharing dt, tau_end, tau_permanent."""
+    p = ps[0]
+    coef = np.stack([coefficients(q) for q in ps])
+    y_init = np.array([q.initial_state for q in ps], dtype=np.float64)
+    return peer_amplitudes(coef, y_init, p.dt, sample_index(p.tau_end, p.dt),
+                           sample_index(p.tau_permanent, p.dt))
+
+
+def _median_time(f, repeat: int) -> tuple[float, object]:
+    times, out = [], None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        out = f()
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times)), out
+
+
 def designs(n: int, seed: int) -> list[Parameters]:
     rng = np.random.default_rng(seed)
     m_r = rng.uniform(0.01, 0.3, n)
@@ -50,29 +132,41 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--n", type=int, default=1000, help="designs for the batched integrator")
     ap.add_argument("--n-ref", type=int, default=3, help="designs for solve_ivp (slow)")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--repeat", type=int, default=3, help="timings per integrator (median)")
     args = ap.parse_args(argv)
     ps = designs(args.n, args.seed)
     t0 = time.perf_counter()
     simulate(ps[:1])
+    simulate(ps[:1], lyapunov=True)
+    run_peer(ps[:1])
     t_first = time.perf_counter() - t0
-    results = {}
-    for lyap in (False, True):
-        t0 = time.perf_counter()
-        r = simulate(ps, lyapunov=lyap)
-        results[lyap] = time.perf_counter() - t0
+    # interleaved so that a change in the machine's load hits both alike
+    t_batch, t_peer, t_lyap = [], [], []
+    for _ in range(args.repeat):
+        t, r = _median_time(lambda: simulate(ps), 1)
+        t_batch.append(t)
+        t, A_peer = _median_time(lambda: run_peer(ps), 1)
+        t_peer.append(t)
+        t_lyap.append(_median_time(lambda: simulate(ps, lyapunov=True), 1)[0])
     assert not r.blew_up.any()
+    tb, tp, tl = (float(np.median(x)) for x in (t_batch, t_peer, t_lyap))
+    rel = np.abs(A_peer / r.A - 1.0)
     t0 = time.perf_counter()
     for p in ps[: args.n_ref]:
         solve_ivp(numpy_rhs(p), (0.0, p.tau_end), p.initial_state, method="RK45", rtol=1e-6)
     t_ref = (time.perf_counter() - t0) / args.n_ref
-    rate = args.n / results[False]
+    rate, rate_peer = args.n / tb, args.n / tp
     print(f"first call (compile or load from cache): {t_first:.2f} s")
-    print(f"batched RK4, summary mode: {args.n} trajectories in {results[False]:.3f} s "
-          f"= {rate:.0f} trajectories/s")
-    print(f"  with the Lyapunov shadow (classifier on): {args.n / results[True]:.0f} trajectories/s")
+    print(f"batched RK4, summary mode: {args.n} trajectories in {tb:.3f} s "
+          f"= {rate:.0f} trajectories/s (median of {args.repeat})")
+    print(f"  with the Lyapunov shadow (classifier on): {args.n / tl:.0f} trajectories/s")
+    print(f"plain numba RK4 peer (prange per trajectory, scalar states, libm sin/cos, A only): "
+          f"{tp:.3f} s = {rate_peer:.0f} trajectories/s (median of {args.repeat})")
+    print(f"  batched / peer: {rate / rate_peer:.2f}x; peer A vs batched A: median relative "
+          f"difference {np.median(rel):.1e} (libm vs vivnes.trig sin/cos; chaotic rows diverge)")
     print(f"solve_ivp RK45 rtol 1e-6, numpy rhs: {t_ref:.2f} s per trajectory "
           f"= {1 / t_ref:.3f} trajectories/s (mean of {args.n_ref})")
-    print(f"speed-up: {rate * t_ref:.0f}x")
+    print(f"speed-up over solve_ivp: {rate * t_ref:.0f}x")
 
 
 if __name__ == "__main__":

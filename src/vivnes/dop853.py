@@ -27,8 +27,8 @@ from numba import njit, prange
 from scipy.integrate._ivp import dop853_coefficients as _dc
 
 from .integrate import (_C_A, _C_A0, _C_CD, _C_CL, _C_LAM, _C_OM, _C_RR, _C_ZETA, _C_ZT, _N, _NACC,
-                        _NPK, _TAU_BLOWUP, LANES, BatchResult, _acc_sample, _init_acc, _peak,
-                        _result, coefficients, steps)
+                        _NPK, _TAU_BLOWUP, LANES, BatchResult, _acc_sample, _add_peak, _init_acc,
+                        _is_peak, _result, coefficients, steps)
 from .model import eom_locked, eom_nes
 from .params import Parameters
 from .trig import REDUCE_MAX, sincos
@@ -208,7 +208,8 @@ def _trajectory(r, cf, y_init, dt, n_steps, i_perm, locked, rtol, atol, bound, A
                     _acc_sample(A, 0, z[0], z[1], z[2], z[3], sn, cs, a, r_r, 1.0 / n_acc,
                                 n_acc == 1.0)
                 if k - 2 >= i_perm:  # sample k - 1 and both its neighbours are permanent
-                    npk = _peak(A, 0, peaks, r, npk, eta_m2, eta_m1, z[0])
+                    if _is_peak(eta_m2, eta_m1, z[0]):
+                        npk = _add_peak(A, 0, peaks, r, npk, eta_m1)
                 eta_m2, eta_m1 = eta_m1, z[0]
                 k += 1
         t = t_new

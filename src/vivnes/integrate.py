@@ -128,18 +128,24 @@ def _acc_sample(A, j, y0, y1, y2, y3, sn, cs, a, r_r, inv_n, first):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _peak(A, j, peaks, row, npk, eta_m2, eta_m1, eta):
-    """Local-maximum test of the middle of three consecutive eta samples (above the
-    earlier, not below the later: the rule of :func:`vivnes.metrics.local_maxima`);
-    a maximum is stored in peaks[row] (while there is room) and counted in
-    lane j of A.  Returns the new count."""
-    if eta_m1 > eta_m2 and eta_m1 >= eta:
-        if npk < peaks.shape[1]:
-            peaks[row, npk] = eta_m1
-        A[_PK_MIN * LANES + j] = _min(A[_PK_MIN * LANES + j], eta_m1)
-        A[_PK_MAX * LANES + j] = _max(A[_PK_MAX * LANES + j], eta_m1)
-        return npk + 1
-    return npk
+def _is_peak(eta_m2, eta_m1, eta):
+    """Is the middle of three consecutive eta samples a local maximum: above the
+    earlier, not below the later (the rule of :func:`vivnes.metrics.local_maxima`)?"""
+    return eta_m1 > eta_m2 and eta_m1 >= eta
+
+
+@njit(cache=True, error_model="numpy")
+def _add_peak(A, j, peaks, row, npk, eta_max):
+    """Record the npk-th local maximum eta_max of lane j: stored in peaks[row] while
+    there is room, always counted in A's extrema.  Returns the new count.  (Not
+    inlined: it runs once per oscillation, and the per-lane loop that tests for
+    maxima stays free of array arguments, whose reference counting cost more
+    than the test.)"""
+    if npk < peaks.shape[1]:
+        peaks[row, npk] = eta_max
+    A[_PK_MIN * LANES + j] = _min(A[_PK_MIN * LANES + j], eta_max)
+    A[_PK_MAX * LANES + j] = _max(A[_PK_MAX * LANES + j], eta_max)
+    return npk + 1
 
 
 @njit(cache=True, error_model="numpy")
@@ -219,11 +225,12 @@ def _accumulate(A, Y, cf, inv_n, first, L):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _bad(Y, j, bound):
-    # "not (|x| < bound)" is also true for NaN; theta must stay where sincos is valid
-    return (not (abs(Y[j]) < bound) or not (abs(Y[1 * LANES + j]) < bound)
-            or not (abs(Y[2 * LANES + j]) <= REDUCE_MAX) or not (abs(Y[3 * LANES + j]) < bound)
-            or not (abs(Y[4 * LANES + j]) < bound) or not (abs(Y[5 * LANES + j]) < bound))
+def _bad(y0, y1, y2, y3, y4, y5, bound):
+    """Has a state left the trusted range?  "not (|x| < bound)" is also true for NaN;
+    theta must stay where sincos is valid (scalars in: no array reference counting
+    in the per-lane loop)."""
+    return (not (abs(y0) < bound)) | (not (abs(y1) < bound)) | (not (abs(y2) <= REDUCE_MAX)) \
+        | (not (abs(y3) < bound)) | (not (abs(y4) < bound)) | (not (abs(y5) < bound))
 
 
 @njit(cache=True, error_model="numpy")
@@ -280,27 +287,29 @@ def _run_block(rows, coef, y_init, h, n_steps, i_perm, locked, bound, lyap_on, d
             _rk4_step_nes(Y, cf, h, L, A, 0.0, False, SN, CS)
         if shadow:
             _rk4_step_nes(Ys, cf, h, L, A, 0.0, False, SN, CS)
-        for j in range(L):
-            if alive[j] and _bad(Y, j, bound):
-                alive[j] = False
-                A[_TAU_BLOWUP * LANES + j] = k * h
-                for i in range(6):
-                    final[rows[j], i] = Y[i * LANES + j]
-                    Y[i * LANES + j] = 0.0  # keep the dead lane's arithmetic finite
-                    if shadow:
-                        Ys[i * LANES + j] = 0.0
+        peaks_on = k - 2 >= i_perm  # sample k - 1 and both its neighbours are permanent
+        for j in range(L):  # one scalar pass: blow-up test, eta maxima, eta history
+            eta = Y[j]
+            if alive[j]:
+                if _bad(eta, Y[LANES + j], Y[2 * LANES + j], Y[3 * LANES + j], Y[4 * LANES + j],
+                        Y[5 * LANES + j], bound):
+                    alive[j] = False
+                    A[_TAU_BLOWUP * LANES + j] = k * h
+                    for i in range(6):
+                        final[rows[j], i] = Y[i * LANES + j]
+                        Y[i * LANES + j] = 0.0  # keep the dead lane's arithmetic finite
+                        if shadow:
+                            Ys[i * LANES + j] = 0.0
+                    eta = 0.0
+                elif peaks_on and _is_peak(eta_m2[j], eta_m1[j], eta):
+                    npk[j] = _add_peak(A, j, peaks, rows[j], npk[j], eta_m1[j])
+            eta_m2[j] = eta_m1[j]
+            eta_m1[j] = eta
         if record:
             for j in range(L):
                 if alive[j]:
                     for i in range(6):
                         rec[rows[j], k, i] = Y[i * LANES + j]
-        if k - 2 >= i_perm:  # sample k - 1 and both its neighbours are permanent
-            for j in range(L):
-                if alive[j]:
-                    npk[j] = _peak(A, j, peaks, rows[j], npk[j], eta_m2[j], eta_m1[j], Y[j])
-        for j in range(L):
-            eta_m2[j] = eta_m1[j]
-            eta_m1[j] = Y[j]
         if shadow and k % renorm == 0:
             for j in range(L):
                 dist = 0.0
