@@ -39,6 +39,7 @@ MIN_FACTOR = 0.2    # the most a step may shrink after a rejection
 MAX_FACTOR = 10.0   # the most a step may grow after an acceptance
 ERROR_ORDER = 7     # order of the error estimator: error ~ h^(ERROR_ORDER + 1)
 MAX_STEPS = 10_000_000  # accepted + rejected steps per trajectory before giving up
+_RK4_ONLY = frozenset({"lyap_d0", "lyap_renorm"})  # options of simulate() without meaning here
 
 _N_STAGES = _dc.N_STAGES                  # 12 stages per step
 _A = np.ascontiguousarray(_dc.A, dtype=np.float64)  # (16, 16): 12 stages + 1 + 3 dense-output stages
@@ -244,7 +245,7 @@ def _integrate(coef, y_init, dt, n_steps, i_perm, locked, rtol, atol, bound, acc
 def simulate_dop853(params: Parameters | Sequence[Parameters], *,
                     locked: bool | Sequence[bool] = False, rtol: float = 1e-10,
                     atol: float = 1e-12, max_peaks: int = 512, blowup_bound: float = 1e6,
-                    initial_states: np.ndarray | None = None, **_ignored) -> BatchResult:
+                    initial_states: np.ndarray | None = None, **rk4_only) -> BatchResult:
     """Integrate one or many parameter sets with adaptive DOP853 in one compiled call.
 
     Parameters
@@ -256,8 +257,8 @@ def simulate_dop853(params: Parameters | Sequence[Parameters], *,
     blowup_bound : |state| beyond this counts as blow-up (so does a step size
         below 10 ulp of tau, or more than ``MAX_STEPS`` steps)
     initial_states : (N, 6) starting states overriding the parameters' own
-    **_ignored : RK4-only options (``lyapunov``, ``lyap_d0``, ``lyap_renorm``),
-        accepted so that callers can pass the same options to both integrators
+    **rk4_only : the RK4-only options ``lyap_d0``, ``lyap_renorm`` (ignored), accepted
+        so that callers can pass the same options to both integrators
 
     Returns
     -------
@@ -266,6 +267,9 @@ def simulate_dop853(params: Parameters | Sequence[Parameters], *,
         :func:`vivnes.integrate.simulate` defines them (``lyapunov`` is NaN);
         ``n_steps`` (attribute added on this result) counts the DOP853 steps tried.
     """
+    unknown = set(rk4_only) - _RK4_ONLY
+    if unknown:
+        raise TypeError(f"simulate_dop853: unexpected options {sorted(unknown)}")
     plist = [params] if isinstance(params, Parameters) else list(params)
     n = len(plist)
     if n == 0:
