@@ -14,11 +14,20 @@ stopped and flagged with the tau at which it happened (``tau_blowup``); its
 metrics are NaN *and* ``blew_up`` is True, so a blow-up never passes as a
 NaN amplitude.
 
-Chaos indicator: with ``lyapunov=True`` each trajectory carries a shadow
+Chaos indicator: with ``lyapunov=True`` each NES trajectory carries a shadow
 trajectory started ``lyap_d0`` away; the separation is renormalised every
 ``lyap_renorm`` steps (Benettin et al. 1980) and the logarithmic growth
 accumulated over the permanent regime gives the largest Lyapunov exponent
-[1 / unit tau].
+[1 / unit tau].  Locked baselines carry no shadow (their exponent is NaN).
+
+How it is fast: trajectories that share dt, the grid and the model run in
+blocks of up to ``LANES`` lanes, advanced in lockstep by one thread (blocks in
+parallel), so the lane loop of a step is a SIMD loop (AVX2 on x86: 4 lanes per
+instruction).  Each state's sin and cos of theta are computed once: the sums of
+sample k are added inside the loop of step k + 1, whose first stage evaluates
+the same sincos (4 per lane step, not 5).  Arithmetic is plain IEEE (no
+fastmath, no contraction into FMA), so a trajectory's result does not depend on
+the batch it runs in, bit for bit.
 """
 from __future__ import annotations
 
