@@ -3,6 +3,7 @@ import numpy as np
 import pytest
 
 from vivnes import Parameters, simulate
+from vivnes.integrate import steps
 from vivnes.metrics import energy_series, summarize
 from vivnes.reference import solve_reference
 
@@ -96,6 +97,17 @@ def test_blow_up_is_flagged_not_nan():
     assert np.isnan(r.A[1]) and r.n_peaks[1] == 0
 
 
+def test_first_permanent_sample_is_never_a_maximum():
+    """A maximum needs both neighbours in the permanent regime (as metrics.local_maxima
+    on the permanent slice); here the first permanent sample tops the one before it."""
+    p = Parameters(m_r=0.2, r_r=0.1, zeta_theta=0.2, U=1.4, tau_end=300.0, tau_permanent=151.6)
+    r = simulate(p, record=True)
+    eta, i = r.states[0][:, 0], steps(p)[1]
+    assert eta[i] > eta[i - 1] and eta[i] >= eta[i + 1]  # the case the rule must exclude
+    np.testing.assert_array_equal(r.peaks_of(0), summarize(r.tau, r.states[0], p)["peaks"])
+    assert eta[i] not in r.peaks_of(0)
+
+
 def test_locked_rows_carry_no_shadow_and_nes_rows_are_unchanged_by_it():
     ps = [Parameters(m_r=0.2, r_r=0.1, zeta_theta=0.2, U=1.4, tau_end=300.0, tau_permanent=150.0)] * 2
     r = simulate(ps, locked=[False, True], lyapunov=True)
@@ -132,7 +144,7 @@ def test_plot_and_io_modules_do_not_import_numba():
     import subprocess
     import sys
 
-    code = ("import sys, vivnes, vivnes.io, vivnes.plotting, vivnes.settings; "
+    code = ("import sys, vivnes, vivnes.io, vivnes.logs, vivnes.plotting, vivnes.settings; "
             "assert 'numba' not in sys.modules, 'numba imported'; "
             "from vivnes import Parameters, simulate; assert 'numba' in sys.modules")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
