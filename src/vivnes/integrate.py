@@ -172,6 +172,15 @@ def _init_acc(A):
         A[_TAU_BLOWUP * LANES + j] = math.nan
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _bad(y0, y1, y2, y3, y4, y5, bound):
+    """Has a state left the trusted range?  "not (|x| < bound)" is also true for NaN;
+    theta must stay where sincos is valid (scalars in: no array reference counting
+    in the per-lane loop)."""
+    return (not (abs(y0) < bound)) | (not (abs(y1) < bound)) | (not (abs(y2) <= REDUCE_MAX)) \
+        | (not (abs(y3) < bound)) | (not (abs(y4) < bound)) | (not (abs(y5) < bound))
+
+
 def _make_step(f, accumulate: bool, frozen_theta: bool):
     """A compiled RK4 stepper for the derivative ``f`` (one per model and mode, so the
     lane loop has no branch and LLVM vectorises it across lanes).
@@ -186,10 +195,12 @@ def _make_step(f, accumulate: bool, frozen_theta: bool):
     """
 
     @njit(cache=True, error_model="numpy")
-    def rk4_step(Y, cf, h, L, A, inv_n, first, SN, CS):
-        """One classical 4th-order Runge-Kutta step of size h for lanes 0..L-1 of Y, in place."""
+    def rk4_step(Y, cf, h, L, A, inv_n, first, SN, CS, bound):
+        """One classical 4th-order Runge-Kutta step of size h for lanes 0..L-1 of Y, in
+        place.  Returns how many lanes left the trusted range (:func:`_bad`) with it."""
         hh = 0.5 * h
         s = h / 6.0
+        n_bad = 0
         for j in range(L):
             y0, y1, y2 = Y[j], Y[1 * LANES + j], Y[2 * LANES + j]
             y3, y4, y5 = Y[3 * LANES + j], Y[4 * LANES + j], Y[5 * LANES + j]
@@ -207,12 +218,16 @@ def _make_step(f, accumulate: bool, frozen_theta: bool):
                                        y4 + hh * b4, y5 + hh * b5, cf, j)
             d0, d1, d2, d3, d4, d5 = f(y0 + h * c0, y1 + h * c1, y2 + h * c2, y3 + h * c3,
                                        y4 + h * c4, y5 + h * c5, cf, j)
-            Y[j] = y0 + s * (a0 + 2.0 * (b0 + c0) + d0)
-            Y[1 * LANES + j] = y1 + s * (a1 + 2.0 * (b1 + c1) + d1)
-            Y[2 * LANES + j] = y2 + s * (a2 + 2.0 * (b2 + c2) + d2)
-            Y[3 * LANES + j] = y3 + s * (a3 + 2.0 * (b3 + c3) + d3)
-            Y[4 * LANES + j] = y4 + s * (a4 + 2.0 * (b4 + c4) + d4)
-            Y[5 * LANES + j] = y5 + s * (a5 + 2.0 * (b5 + c5) + d5)
+            z0 = y0 + s * (a0 + 2.0 * (b0 + c0) + d0)
+            z1 = y1 + s * (a1 + 2.0 * (b1 + c1) + d1)
+            z2 = y2 + s * (a2 + 2.0 * (b2 + c2) + d2)
+            z3 = y3 + s * (a3 + 2.0 * (b3 + c3) + d3)
+            z4 = y4 + s * (a4 + 2.0 * (b4 + c4) + d4)
+            z5 = y5 + s * (a5 + 2.0 * (b5 + c5) + d5)
+            Y[j], Y[1 * LANES + j], Y[2 * LANES + j] = z0, z1, z2
+            Y[3 * LANES + j], Y[4 * LANES + j], Y[5 * LANES + j] = z3, z4, z5
+            n_bad += 1 if _bad(z0, z1, z2, z3, z4, z5, bound) else 0
+        return n_bad
 
     return rk4_step
 
@@ -231,15 +246,6 @@ def _accumulate(A, Y, cf, inv_n, first, L):
         sn, cs = sincos(Y[2 * LANES + j])
         _acc_sample(A, j, Y[j], Y[1 * LANES + j], Y[2 * LANES + j], Y[3 * LANES + j],
                     sn, cs, cf[_C_A * LANES + j], cf[_C_RR * LANES + j], inv_n, first)
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _bad(y0, y1, y2, y3, y4, y5, bound):
-    """Has a state left the trusted range?  "not (|x| < bound)" is also true for NaN;
-    theta must stay where sincos is valid (scalars in: no array reference counting
-    in the per-lane loop)."""
-    return (not (abs(y0) < bound)) | (not (abs(y1) < bound)) | (not (abs(y2) <= REDUCE_MAX)) \
-        | (not (abs(y3) < bound)) | (not (abs(y4) < bound)) | (not (abs(y5) < bound))
 
 
 @njit(cache=True, error_model="numpy")
@@ -287,21 +293,19 @@ def _run_block(rows, coef, y_init, h, n_steps, i_perm, locked, bound, lyap_on, d
             n_acc += 1.0
             inv_n = 1.0 / n_acc
             if locked:
-                _rk4_step_locked_acc(Y, cf, h, L, A, inv_n, n_acc == 1.0, SN, CS)
+                n_bad = _rk4_step_locked_acc(Y, cf, h, L, A, inv_n, n_acc == 1.0, SN, CS, bound)
             else:
-                _rk4_step_nes_acc(Y, cf, h, L, A, inv_n, n_acc == 1.0, SN, CS)
+                n_bad = _rk4_step_nes_acc(Y, cf, h, L, A, inv_n, n_acc == 1.0, SN, CS, bound)
         elif locked:
-            _rk4_step_locked(Y, cf, h, L, A, 0.0, False, SN, CS)
+            n_bad = _rk4_step_locked(Y, cf, h, L, A, 0.0, False, SN, CS, bound)
         else:
-            _rk4_step_nes(Y, cf, h, L, A, 0.0, False, SN, CS)
+            n_bad = _rk4_step_nes(Y, cf, h, L, A, 0.0, False, SN, CS, bound)
         if shadow:
-            _rk4_step_nes(Ys, cf, h, L, A, 0.0, False, SN, CS)
-        peaks_on = k - 2 >= i_perm  # sample k - 1 and both its neighbours are permanent
-        for j in range(L):  # one scalar pass: blow-up test, eta maxima, eta history
-            eta = Y[j]
-            if alive[j]:
-                if _bad(eta, Y[LANES + j], Y[2 * LANES + j], Y[3 * LANES + j], Y[4 * LANES + j],
-                        Y[5 * LANES + j], bound):
+            _rk4_step_nes(Ys, cf, h, L, A, 0.0, False, SN, CS, bound)
+        if n_bad > 0:  # a lane blew up (dead lanes are zero and stay so: never counted again)
+            for j in range(L):
+                if alive[j] and _bad(Y[j], Y[LANES + j], Y[2 * LANES + j], Y[3 * LANES + j],
+                                     Y[4 * LANES + j], Y[5 * LANES + j], bound):
                     alive[j] = False
                     A[_TAU_BLOWUP * LANES + j] = k * h
                     for i in range(6):
@@ -309,11 +313,13 @@ def _run_block(rows, coef, y_init, h, n_steps, i_perm, locked, bound, lyap_on, d
                         Y[i * LANES + j] = 0.0  # keep the dead lane's arithmetic finite
                         if shadow:
                             Ys[i * LANES + j] = 0.0
-                    eta = 0.0
-                elif peaks_on and _is_peak(eta_m2[j], eta_m1[j], eta):
+        if k - 2 >= i_perm:  # sample k - 1 and both its neighbours are permanent
+            for j in range(L):
+                if alive[j] and _is_peak(eta_m2[j], eta_m1[j], Y[j]):
                     npk[j] = _add_peak(A, j, peaks, rows[j], npk[j], eta_m1[j])
+        for j in range(L):
             eta_m2[j] = eta_m1[j]
-            eta_m1[j] = eta
+            eta_m1[j] = Y[j]
         if record:
             for j in range(L):
                 if alive[j]:
