@@ -1,5 +1,5 @@
 """vivnes: cylinder VIV with a rotational nonlinear energy sink (wake-oscillator model)."""
-from .params import FIELDS, ParameterError, Parameters, STATE_NAMES, U_at_Omega
+from .params import FIELDS, STATE_NAMES, ParameterError, Parameters, U_at_Omega
 
 _LAZY = {"BatchResult": "integrate", "simulate": "integrate"}  # numba is imported on first use
 

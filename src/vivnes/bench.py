@@ -14,9 +14,8 @@ per second (median of ``repeat`` timings) and the ratios.  Compile time
 from __future__ import annotations
 
 import argparse
-import time
-
 import math
+import time
 
 import numpy as np
 from numba import njit, prange

@@ -208,9 +208,9 @@ def _trajectory(r, cf, y_init, dt, n_steps, i_perm, locked, rtol, atol, bound, A
                     sn, cs = sincos(z[2])
                     _acc_sample(A, 0, z[0], z[1], z[2], z[3], sn, cs, a, r_r, 1.0 / n_acc,
                                 n_acc == 1.0)
-                if k - 2 >= i_perm:  # sample k - 1 and both its neighbours are permanent
-                    if _is_peak(eta_m2, eta_m1, z[0]):
-                        npk = _add_peak(A, 0, peaks, r, npk, eta_m1)
+                # sample k - 1 is a maximum if it and both its neighbours are permanent
+                if k - 2 >= i_perm and _is_peak(eta_m2, eta_m1, z[0]):
+                    npk = _add_peak(A, 0, peaks, r, npk, eta_m1)
                 eta_m2, eta_m1 = eta_m1, z[0]
                 k += 1
         t = t_new
