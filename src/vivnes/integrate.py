@@ -14,11 +14,20 @@ stopped and flagged with the tau at which it happened (``tau_blowup``); its
 metrics are NaN *and* ``blew_up`` is True, so a blow-up never passes as a
 NaN amplitude.
 
-Chaos indicator: with ``lyapunov=True`` each trajectory carries a shadow
+Chaos indicator: with ``lyapunov=True`` each NES trajectory carries a shadow
 trajectory started ``lyap_d0`` away; the separation is renormalised every
 ``lyap_renorm`` steps (Benettin et al. 1980) and the logarithmic growth
 accumulated over the permanent regime gives the largest Lyapunov exponent
-[1 / unit tau].
+[1 / unit tau].  Locked baselines carry no shadow (their exponent is NaN).
+
+How it is fast: trajectories that share dt, the grid and the model run in
+blocks of up to ``LANES`` lanes, advanced in lockstep by one thread (blocks in
+parallel), so the lane loop of a step is a SIMD loop (AVX2 on x86: 4 lanes per
+instruction).  Each state's sin and cos of theta are computed once: the sums of
+sample k are added inside the loop of step k + 1, whose first stage evaluates
+the same sincos (4 per lane step, not 5).  Arithmetic is plain IEEE (no
+fastmath, no contraction into FMA), so a trajectory's result does not depend on
+the batch it runs in, bit for bit.
 """
 from __future__ import annotations
 
@@ -30,6 +39,7 @@ import numba
 import numpy as np
 from numba import njit, prange
 
+from .grid import sample_index
 from .model import energies, eom_locked, eom_nes
 from .params import STATE_NAMES, Parameters
 from .trig import REDUCE_MAX, sincos
@@ -38,12 +48,21 @@ from .trig import REDUCE_MAX, sincos
 _C_A, _C_RR, _C_ZETA, _C_CD, _C_CL, _C_ZT, _C_LAM, _C_OM, _C_A0 = range(9)
 _NCOEF = 9
 
-# Columns of the accumulator array filled by the kernel.
+# Columns of the accumulator array filled by the kernels (this one and vivnes.dop853).
+# _ETA_MEAN is the running mean of Welford's update for _ETA_M2 (it is not reported).
 (_N, _ETA_MEAN, _ETA_M2, _E_LO, _E_NES, _E_TOT, _SHARE, _SHARE_MAX,
- _TD_MEAN, _TD_M2, _TD_ABS, _TD_ABS_MAX, _TD_ABS_MIN,
+ _TD_MEAN, _TD_M2, _TD_ABS, _TD_ABS_MAX,
  _TH_START, _TH_END, _TH_MIN, _TH_MAX, _PK_MIN, _PK_MAX, _NPK,
- _LYAP, _LYAP_T, _TAU_BLOWUP) = range(23)
-_NACC = 23
+ _LYAP, _LYAP_T, _TAU_BLOWUP) = range(22)
+_NACC = 22
+
+
+LANES = 64  # most trajectories one thread advances in lockstep (a block)
+# Inside the kernel a block's per-lane arrays are flat, row r of lane j at r * LANES + j:
+# with that compile-time row stride LLVM sees one array per pointer group and
+# vectorises the lane loop (with 2-D arrays, whose row stride is a run-time value, it
+# gave up on the accumulating step: too many groups to check for aliasing).
+LANE_QUANTUM = 16  # a block's width is a multiple of this (the SIMD loop's unrolled width)
 
 
 def set_threads(n: int) -> int:
@@ -57,38 +76,141 @@ def set_threads(n: int) -> int:
     return n
 
 
-LANES = 64  # most trajectories one thread advances in lockstep (a block)
-LANE_QUANTUM = 16  # a block's width is a multiple of this (the SIMD loop's unrolled width)
-
-
 @njit(cache=True, inline="always", error_model="numpy")
 def _f_nes(y0, y1, y2, y3, y4, y5, cf, j):
     """d/dtau of the 6-state of lane j with the NES free: Eq. (2)."""
-    eta_dd, theta_dd, q_dd = eom_nes(y0, y1, y2, y3, y4, y5, cf[_C_A, j], cf[_C_RR, j],
-                                     cf[_C_ZETA, j], cf[_C_CD, j], cf[_C_CL, j], cf[_C_ZT, j],
-                                     cf[_C_LAM, j], cf[_C_OM, j], cf[_C_A0, j])
+    eta_dd, theta_dd, q_dd = eom_nes(y0, y1, y2, y3, y4, y5, cf[_C_A * LANES + j],
+                                     cf[_C_RR * LANES + j], cf[_C_ZETA * LANES + j],
+                                     cf[_C_CD * LANES + j], cf[_C_CL * LANES + j],
+                                     cf[_C_ZT * LANES + j], cf[_C_LAM * LANES + j],
+                                     cf[_C_OM * LANES + j], cf[_C_A0 * LANES + j])
     return y1, eta_dd, y3, theta_dd, y5, q_dd
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _f_locked(y0, y1, y2, y3, y4, y5, cf, j):
     """d/dtau of the 6-state of lane j with the NES locked (theta frozen)."""
-    eta_dd, q_dd = eom_locked(y0, y1, y4, y5, cf[_C_ZETA, j], cf[_C_CD, j], cf[_C_CL, j],
-                              cf[_C_LAM, j], cf[_C_OM, j], cf[_C_A0, j])
+    eta_dd, q_dd = eom_locked(y0, y1, y4, y5, cf[_C_ZETA * LANES + j], cf[_C_CD * LANES + j],
+                              cf[_C_CL * LANES + j], cf[_C_LAM * LANES + j],
+                              cf[_C_OM * LANES + j], cf[_C_A0 * LANES + j])
     return y1, eta_dd, 0.0, 0.0, y5, q_dd
 
 
-def _make_rk4_step(f):
-    """A compiled RK4 stepper for the derivative ``f`` (one per model, so the
-    lane loop has no branch and LLVM vectorises it across lanes)."""
+@njit(cache=True, inline="always", error_model="numpy")
+def _max(a, b):
+    """max(a, b) as numba's builtin computes it (b if b > a else a), written out:
+    the builtin kept LLVM from vectorising the lane loop (numba 0.68)."""
+    return b if b > a else a
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _min(a, b):
+    """min(a, b) as numba's builtin computes it (b if b < a else a); see :func:`_max`."""
+    return b if b < a else a
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _acc_sample(A, j, y0, y1, y2, y3, sn, cs, a, r_r, inv_n, first):
+    """Add one sample (eta, eta', theta, theta') of column j, with sn, cs = sin, cos of
+    theta, to the permanent-regime sums of lane j of A; inv_n = 1 / (the sample's count),
+    ``first`` for the first.  Branch-free, so a loop over lanes vectorises."""
+    d = y0 - A[_ETA_MEAN * LANES + j]
+    A[_ETA_MEAN * LANES + j] += d * inv_n
+    A[_ETA_M2 * LANES + j] += d * (y0 - A[_ETA_MEAN * LANES + j])
+    e_lo, e_nes = energies(y0, y1, sn, cs, y3, a, r_r)
+    e = e_lo + e_nes
+    share = 100.0 * e_nes / e if e > 0.0 else 0.0
+    A[_E_LO * LANES + j] += e_lo
+    A[_E_NES * LANES + j] += e_nes
+    A[_E_TOT * LANES + j] += e
+    A[_SHARE * LANES + j] += share
+    A[_SHARE_MAX * LANES + j] = _max(A[_SHARE_MAX * LANES + j], share)
+    d = y3 - A[_TD_MEAN * LANES + j]
+    A[_TD_MEAN * LANES + j] += d * inv_n
+    A[_TD_M2 * LANES + j] += d * (y3 - A[_TD_MEAN * LANES + j])
+    A[_TD_ABS * LANES + j] += abs(y3)
+    A[_TD_ABS_MAX * LANES + j] = _max(A[_TD_ABS_MAX * LANES + j], abs(y3))
+    A[_TH_START * LANES + j] = y2 if first else A[_TH_START * LANES + j]
+    A[_TH_END * LANES + j] = y2
+    A[_TH_MIN * LANES + j] = _min(A[_TH_MIN * LANES + j], y2)
+    A[_TH_MAX * LANES + j] = _max(A[_TH_MAX * LANES + j], y2)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _is_peak(eta_m2, eta_m1, eta):
+    """Is the middle of three consecutive eta samples a local maximum: above the
+    earlier, not below the later (the rule of :func:`vivnes.metrics.local_maxima`)?"""
+    return eta_m1 > eta_m2 and eta_m1 >= eta
+
+
+@njit(cache=True, error_model="numpy")
+def _add_peak(A, j, peaks, row, npk, eta_max):
+    """Record the npk-th local maximum eta_max of lane j: stored in peaks[row] while
+    there is room, always counted in A's extrema.  Returns the new count.  (Not
+    inlined: it runs once per oscillation, and the per-lane loop that tests for
+    maxima stays free of array arguments, whose reference counting cost more
+    than the test.)"""
+    if npk < peaks.shape[1]:
+        peaks[row, npk] = eta_max
+    A[_PK_MIN * LANES + j] = _min(A[_PK_MIN * LANES + j], eta_max)
+    A[_PK_MAX * LANES + j] = _max(A[_PK_MAX * LANES + j], eta_max)
+    return npk + 1
+
+
+@njit(cache=True, error_model="numpy")
+def _init_acc(A):
+    """The accumulators' starting values (identities of their sums, minima and maxima)
+    in every lane of the flat (_NACC * LANES) array A."""
+    A[:] = 0.0
+    for j in range(LANES):
+        A[_SHARE_MAX * LANES + j] = -math.inf
+        A[_TD_ABS_MAX * LANES + j] = -math.inf
+        A[_TH_MIN * LANES + j] = math.inf
+        A[_TH_MAX * LANES + j] = -math.inf
+        A[_PK_MIN * LANES + j] = math.inf
+        A[_PK_MAX * LANES + j] = -math.inf
+        A[_TAU_BLOWUP * LANES + j] = math.nan
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _bad(y0, y1, y2, y3, y4, y5, bound):
+    """Has a state left the trusted range?  "not (|x| < bound)" is also true for NaN;
+    theta must stay where sincos is valid (scalars in: no array reference counting
+    in the per-lane loop)."""
+    return (not (abs(y0) < bound)) | (not (abs(y1) < bound)) | (not (abs(y2) <= REDUCE_MAX)) \
+        | (not (abs(y3) < bound)) | (not (abs(y4) < bound)) | (not (abs(y5) < bound))
+
+
+def _make_step(f, accumulate: bool, frozen_theta: bool):
+    """A compiled RK4 stepper for the derivative ``f`` (one per model and mode, so the
+    lane loop has no branch and LLVM vectorises it across lanes).
+
+    With ``accumulate`` the same loop first adds each lane's current state (the
+    sample before the step) to the sums A.  That state is also the step's first
+    stage, so sin and cos of its theta, which the accumulation needs, are the ones
+    stage one computes: both are the same pure arithmetic on the same value in one
+    loop body, and LLVM keeps one copy (4 sincos per lane step, not 5).  With
+    ``frozen_theta`` (locked baseline: theta' = 0, so theta never changes) the
+    accumulation takes sin and cos of theta from the arrays SN, CS instead.
+    """
 
     @njit(cache=True, error_model="numpy")
-    def rk4_step(Y, cf, h):
-        """One classical 4th-order Runge-Kutta step of size h for every lane of Y, in place."""
+    def rk4_step(Y, cf, h, L, A, inv_n, first, SN, CS, bound):
+        """One classical 4th-order Runge-Kutta step of size h for lanes 0..L-1 of Y, in
+        place.  Returns how many lanes left the trusted range (:func:`_bad`) with it."""
         hh = 0.5 * h
         s = h / 6.0
-        for j in range(Y.shape[1]):
-            y0, y1, y2, y3, y4, y5 = Y[0, j], Y[1, j], Y[2, j], Y[3, j], Y[4, j], Y[5, j]
+        n_bad = 0
+        for j in range(L):
+            y0, y1, y2 = Y[j], Y[1 * LANES + j], Y[2 * LANES + j]
+            y3, y4, y5 = Y[3 * LANES + j], Y[4 * LANES + j], Y[5 * LANES + j]
+            if accumulate:
+                if frozen_theta:
+                    sn, cs = SN[j], CS[j]
+                else:
+                    sn, cs = sincos(y2)
+                _acc_sample(A, j, y0, y1, y2, y3, sn, cs, cf[_C_A * LANES + j], cf[_C_RR * LANES + j],
+                            inv_n, first)
             a0, a1, a2, a3, a4, a5 = f(y0, y1, y2, y3, y4, y5, cf, j)
             b0, b1, b2, b3, b4, b5 = f(y0 + hh * a0, y1 + hh * a1, y2 + hh * a2, y3 + hh * a3,
                                        y4 + hh * a4, y5 + hh * a5, cf, j)
@@ -96,155 +218,141 @@ def _make_rk4_step(f):
                                        y4 + hh * b4, y5 + hh * b5, cf, j)
             d0, d1, d2, d3, d4, d5 = f(y0 + h * c0, y1 + h * c1, y2 + h * c2, y3 + h * c3,
                                        y4 + h * c4, y5 + h * c5, cf, j)
-            Y[0, j] = y0 + s * (a0 + 2.0 * (b0 + c0) + d0)
-            Y[1, j] = y1 + s * (a1 + 2.0 * (b1 + c1) + d1)
-            Y[2, j] = y2 + s * (a2 + 2.0 * (b2 + c2) + d2)
-            Y[3, j] = y3 + s * (a3 + 2.0 * (b3 + c3) + d3)
-            Y[4, j] = y4 + s * (a4 + 2.0 * (b4 + c4) + d4)
-            Y[5, j] = y5 + s * (a5 + 2.0 * (b5 + c5) + d5)
+            z0 = y0 + s * (a0 + 2.0 * (b0 + c0) + d0)
+            z1 = y1 + s * (a1 + 2.0 * (b1 + c1) + d1)
+            z2 = y2 + s * (a2 + 2.0 * (b2 + c2) + d2)
+            z3 = y3 + s * (a3 + 2.0 * (b3 + c3) + d3)
+            z4 = y4 + s * (a4 + 2.0 * (b4 + c4) + d4)
+            z5 = y5 + s * (a5 + 2.0 * (b5 + c5) + d5)
+            Y[j], Y[1 * LANES + j], Y[2 * LANES + j] = z0, z1, z2
+            Y[3 * LANES + j], Y[4 * LANES + j], Y[5 * LANES + j] = z3, z4, z5
+            n_bad += 1 if _bad(z0, z1, z2, z3, z4, z5, bound) else 0
+        return n_bad
 
     return rk4_step
 
 
-_rk4_step_nes = _make_rk4_step(_f_nes)
-_rk4_step_locked = _make_rk4_step(_f_locked)
+_rk4_step_nes = _make_step(_f_nes, False, False)
+_rk4_step_nes_acc = _make_step(_f_nes, True, False)
+_rk4_step_locked = _make_step(_f_locked, False, True)
+_rk4_step_locked_acc = _make_step(_f_locked, True, True)
 
 
 @njit(cache=True, error_model="numpy")
-def _accumulate(A, Y, cf, n):
-    """Add the current sample of every lane to the permanent-regime sums A[:, j];
-    n is the sample's count (1 for the first).  Branch-free, so it vectorises."""
-    inv_n = 1.0 / n
-    first = n == 1.0
-    for j in range(A.shape[1]):
-        y0, y1, y2, y3 = Y[0, j], Y[1, j], Y[2, j], Y[3, j]
-        d = y0 - A[_ETA_MEAN, j]
-        A[_ETA_MEAN, j] += d * inv_n
-        A[_ETA_M2, j] += d * (y0 - A[_ETA_MEAN, j])
-        sn, cs = sincos(y2)
-        e_lo, e_nes = energies(y0, y1, sn, cs, y3, cf[_C_A, j], cf[_C_RR, j])
-        e = e_lo + e_nes
-        share = 100.0 * e_nes / e if e > 0.0 else 0.0
-        A[_E_LO, j] += e_lo
-        A[_E_NES, j] += e_nes
-        A[_E_TOT, j] += e
-        A[_SHARE, j] += share
-        A[_SHARE_MAX, j] = max(A[_SHARE_MAX, j], share)
-        d = y3 - A[_TD_MEAN, j]
-        A[_TD_MEAN, j] += d * inv_n
-        A[_TD_M2, j] += d * (y3 - A[_TD_MEAN, j])
-        A[_TD_ABS, j] += abs(y3)
-        A[_TD_ABS_MAX, j] = max(A[_TD_ABS_MAX, j], abs(y3))
-        A[_TD_ABS_MIN, j] = min(A[_TD_ABS_MIN, j], abs(y3))
-        A[_TH_START, j] = y2 if first else A[_TH_START, j]
-        A[_TH_END, j] = y2
-        A[_TH_MIN, j] = min(A[_TH_MIN, j], y2)
-        A[_TH_MAX, j] = max(A[_TH_MAX, j], y2)
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _bad(Y, j, bound):
-    # "not (|x| < bound)" is also true for NaN; theta must stay where sincos is valid
-    return (not (abs(Y[0, j]) < bound) or not (abs(Y[1, j]) < bound)
-            or not (abs(Y[2, j]) <= REDUCE_MAX) or not (abs(Y[3, j]) < bound)
-            or not (abs(Y[4, j]) < bound) or not (abs(Y[5, j]) < bound))
+def _accumulate(A, Y, cf, inv_n, first, L):
+    """Add the current state of lanes 0..L-1 to the sums A (the last sample of a run,
+    which no step follows; every other sample is added by the stepper)."""
+    for j in range(L):
+        sn, cs = sincos(Y[2 * LANES + j])
+        _acc_sample(A, j, Y[j], Y[1 * LANES + j], Y[2 * LANES + j], Y[3 * LANES + j],
+                    sn, cs, cf[_C_A * LANES + j], cf[_C_RR * LANES + j], inv_n, first)
 
 
 @njit(cache=True, error_model="numpy")
 def _run_block(rows, coef, y_init, h, n_steps, i_perm, locked, bound, lyap_on, d0, renorm,
                acc, peaks, final, rec, record):
     """Integrate the trajectories ``rows`` (one block: they share h, n_steps,
-    i_perm and locked) in lockstep.  With ``lyap_on``, lanes L..2L-1 carry the
-    shadow trajectories of lanes 0..L-1 for the Lyapunov exponent."""
+    i_perm and locked) in lockstep.  With ``lyap_on`` (and not ``locked``: a
+    locked baseline needs no chaos indicator), the lanes of ``Ys`` carry the
+    shadow trajectories of those of ``Y`` for the Lyapunov exponent.
+
+    Sample k (the state at tau = k h) enters the sums when k >= i_perm; it is
+    added by step k + 1, whose first stage it is (the last sample after the loop).
+    """
     L = rows.shape[0]
-    W = 2 * L if lyap_on else L
-    cf = np.empty((_NCOEF, W))
-    Y = np.empty((6, W))
+    shadow = lyap_on and not locked
+    cf = np.zeros(_NCOEF * LANES)
+    Y = np.zeros(6 * LANES)
+    Ys = np.zeros(6 * LANES if shadow else 0)
     e = d0 / math.sqrt(6.0)  # shadow displaced along (1, ..., 1) / sqrt(6)
-    for j in range(W):
-        r = rows[j % L]
-        cf[:, j] = coef[r]
-        for i in range(6):
-            moved = j >= L and not (locked and (i == 2 or i == 3))
-            Y[i, j] = y_init[r, i] + (e if moved else 0.0)
-    A = np.zeros((_NACC, L))
     for j in range(L):
-        A[_SHARE_MAX, j] = -math.inf
-        A[_TD_ABS_MAX, j] = -math.inf
-        A[_TD_ABS_MIN, j] = math.inf
-        A[_TH_MIN, j] = math.inf
-        A[_TH_MAX, j] = -math.inf
-        A[_PK_MIN, j] = math.inf
-        A[_PK_MAX, j] = -math.inf
-        A[_TAU_BLOWUP, j] = math.nan
+        r = rows[j]
+        for i in range(_NCOEF):
+            cf[i * LANES + j] = coef[r, i]
+        for i in range(6):
+            Y[i * LANES + j] = y_init[r, i]
+            if shadow:
+                Ys[i * LANES + j] = y_init[r, i] + e
+    SN = np.empty(LANES)  # sin, cos of the initial theta: the locked model's theta for good
+    CS = np.empty(LANES)
+    for j in range(L):
+        SN[j], CS[j] = sincos(Y[2 * LANES + j])
+    A = np.empty(_NACC * LANES)
+    _init_acc(A)
     alive = np.ones(L, dtype=np.bool_)
-    eta_m1 = Y[0, :L].copy()  # eta one sample back
+    eta_m1 = Y[:L].copy()  # eta one sample back
     eta_m2 = np.full(L, math.nan)  # eta two samples back
     npk = np.zeros(L, dtype=np.int64)
-    max_peaks = peaks.shape[1]
     n_acc = 0.0
     if record:
         for j in range(L):
-            rec[rows[j], 0, :] = Y[:, j]
-    if i_perm == 0:
-        n_acc += 1.0
-        _accumulate(A, Y, cf, n_acc)
+            for i in range(6):
+                rec[rows[j], 0, i] = Y[i * LANES + j]
     for k in range(1, n_steps + 1):
-        if locked:
-            _rk4_step_locked(Y, cf, h)
+        if k - 1 >= i_perm:  # the step adds sample k - 1
+            n_acc += 1.0
+            inv_n = 1.0 / n_acc
+            if locked:
+                n_bad = _rk4_step_locked_acc(Y, cf, h, L, A, inv_n, n_acc == 1.0, SN, CS, bound)
+            else:
+                n_bad = _rk4_step_nes_acc(Y, cf, h, L, A, inv_n, n_acc == 1.0, SN, CS, bound)
+        elif locked:
+            n_bad = _rk4_step_locked(Y, cf, h, L, A, 0.0, False, SN, CS, bound)
         else:
-            _rk4_step_nes(Y, cf, h)
+            n_bad = _rk4_step_nes(Y, cf, h, L, A, 0.0, False, SN, CS, bound)
+        if shadow:
+            _rk4_step_nes(Ys, cf, h, L, A, 0.0, False, SN, CS, bound)
+        if n_bad > 0:  # a lane blew up (dead lanes are zero and stay so: never counted again)
+            for j in range(L):
+                if alive[j] and _bad(Y[j], Y[LANES + j], Y[2 * LANES + j], Y[3 * LANES + j],
+                                     Y[4 * LANES + j], Y[5 * LANES + j], bound):
+                    alive[j] = False
+                    A[_TAU_BLOWUP * LANES + j] = k * h
+                    for i in range(6):
+                        final[rows[j], i] = Y[i * LANES + j]
+                        Y[i * LANES + j] = 0.0  # keep the dead lane's arithmetic finite
+                        if shadow:
+                            Ys[i * LANES + j] = 0.0
+        if k - 2 >= i_perm:  # sample k - 1 and both its neighbours are permanent
+            for j in range(L):
+                if alive[j] and _is_peak(eta_m2[j], eta_m1[j], Y[j]):
+                    npk[j] = _add_peak(A, j, peaks, rows[j], npk[j], eta_m1[j])
         for j in range(L):
-            if alive[j] and _bad(Y, j, bound):
-                alive[j] = False
-                A[_TAU_BLOWUP, j] = k * h
-                final[rows[j], :] = Y[:, j]
-                Y[:, j] = 0.0  # keep the dead lane's arithmetic finite
-                if lyap_on:
-                    Y[:, j + L] = 0.0
+            eta_m2[j] = eta_m1[j]
+            eta_m1[j] = Y[j]
         if record:
             for j in range(L):
                 if alive[j]:
-                    rec[rows[j], k, :] = Y[:, j]
-        if k >= i_perm:
-            n_acc += 1.0
-            _accumulate(A, Y, cf, n_acc)
-            if k - 1 >= i_perm:
-                for j in range(L):
-                    # the previous sample is a local maximum if above both neighbours
-                    if eta_m1[j] > eta_m2[j] and eta_m1[j] >= Y[0, j] and alive[j]:
-                        if npk[j] < max_peaks:
-                            peaks[rows[j], npk[j]] = eta_m1[j]
-                        npk[j] += 1
-                        A[_PK_MIN, j] = min(A[_PK_MIN, j], eta_m1[j])
-                        A[_PK_MAX, j] = max(A[_PK_MAX, j], eta_m1[j])
-        for j in range(L):
-            eta_m2[j] = eta_m1[j]
-            eta_m1[j] = Y[0, j]
-        if lyap_on and k % renorm == 0:
+                    for i in range(6):
+                        rec[rows[j], k, i] = Y[i * LANES + j]
+        if shadow and k % renorm == 0:
             for j in range(L):
-                js = j + L
                 dist = 0.0
                 for i in range(6):
-                    dist += (Y[i, js] - Y[i, j]) ** 2
+                    dist += (Ys[i * LANES + j] - Y[i * LANES + j]) ** 2
                 dist = math.sqrt(dist)
                 if not (dist > 0.0 and dist < math.inf):
                     dist = d0  # degenerate: restart the shadow, count no growth
                 if k >= i_perm + renorm:
-                    A[_LYAP, j] += math.log(dist / d0)
-                    A[_LYAP_T, j] += renorm * h
+                    A[_LYAP * LANES + j] += math.log(dist / d0)
+                    A[_LYAP_T * LANES + j] += renorm * h
                 f = d0 / dist
                 for i in range(6):
-                    Y[i, js] = Y[i, j] + f * (Y[i, js] - Y[i, j])
+                    Ys[i * LANES + j] = Y[i * LANES + j] + f * (Ys[i * LANES + j] - Y[i * LANES + j])
+    if n_steps >= i_perm:  # the last sample
+        n_acc += 1.0
+        _accumulate(A, Y, cf, 1.0 / n_acc, n_acc == 1.0, L)
     for j in range(L):
         r = rows[j]
-        A[_N, j] = n_acc
-        A[_NPK, j] = npk[j]
+        A[_N * LANES + j] = n_acc
+        A[_NPK * LANES + j] = npk[j]
         if alive[j]:
-            final[r, :] = Y[:, j]
+            for i in range(6):
+                final[r, i] = Y[i * LANES + j]
     # lanes that repeat a row (padding) write the same values again: harmless
     for j in range(L):
-        acc[rows[j], :] = A[:, j]
+        for c in range(_NACC):
+            acc[rows[j], c] = A[c * LANES + j]
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
@@ -277,13 +385,11 @@ def _blocks(keys: list[tuple]) -> tuple[np.ndarray, np.ndarray]:
 def steps(p: Parameters) -> tuple[int, int]:
     """(n_steps, i_perm): number of RK4 steps and index of the first permanent sample.
 
-    The grid is tau_k = k dt, k = 0..n_steps, with n_steps = ceil(tau_end/dt)
-    (so the run reaches at least tau_end) and the permanent regime the samples
-    with tau_k >= tau_permanent.
+    The grid is tau_k = k dt, k = 0..n_steps, with n_steps the first k reaching
+    tau_end and the permanent regime the samples with tau_k >= tau_permanent
+    (:func:`vivnes.grid.sample_index`).
     """
-    n_steps = math.ceil(p.tau_end / p.dt - 1e-9)
-    i_perm = math.ceil(p.tau_permanent / p.dt - 1e-9)
-    return n_steps, i_perm
+    return sample_index(p.tau_end, p.dt), sample_index(p.tau_permanent, p.dt)
 
 
 def coefficients(p: Parameters) -> np.ndarray:
@@ -305,17 +411,17 @@ class BatchResult:
     Attributes
     ----------
     A : sqrt(2) std(eta), the characteristic amplitude [-] (paper Sec. 3)
-    eta_mean : mean of eta [-]
     E_LO, E_NES, E : mean energies [-]
     nes_share : mean of the instantaneous NES share 100 E_NES / E [%]
     nes_share_max : its maximum [%]
-    theta_dot_mean, theta_dot_std, theta_dot_abs_mean, theta_dot_abs_max, theta_dot_abs_min :
+    theta_dot_mean, theta_dot_std, theta_dot_abs_mean, theta_dot_abs_max :
         statistics of theta' [rad per unit tau]
     theta_min, theta_max : range of theta [rad]; revolutions : net turns (theta_end - theta_start) / 2 pi
     n_peaks : number of local maxima of eta; peaks : (N, max_peaks) their values, NaN-padded
         (``peaks_truncated`` marks rows where more maxima existed than were kept)
     peak_min, peak_max : smallest and largest maximum (over all, kept or not)
-    lyapunov : largest Lyapunov exponent [1/tau] (NaN unless ``lyapunov=True``)
+    lyapunov : largest Lyapunov exponent [1/tau] (NaN unless ``lyapunov=True``, and
+        always NaN on locked-baseline rows, which carry no shadow trajectory)
     blew_up, tau_blowup : blow-up flag and the tau where it happened (NaN if none)
     final_state : (N, 6) state at the last step reached
     locked : whether each row is the locked-NES baseline
@@ -323,7 +429,6 @@ class BatchResult:
     """
 
     A: np.ndarray
-    eta_mean: np.ndarray
     E_LO: np.ndarray
     E_NES: np.ndarray
     E: np.ndarray
@@ -333,7 +438,6 @@ class BatchResult:
     theta_dot_std: np.ndarray
     theta_dot_abs_mean: np.ndarray
     theta_dot_abs_max: np.ndarray
-    theta_dot_abs_min: np.ndarray
     theta_min: np.ndarray
     theta_max: np.ndarray
     revolutions: np.ndarray
@@ -381,7 +485,8 @@ def simulate(params: Parameters | Sequence[Parameters], *, locked: bool | Sequen
     locked : per row (or for all), integrate the locked-NES baseline instead
     record : keep the full states on the Delta-tau grid (all rows must then
         share dt, tau_end); memory N * (n_steps + 1) * 6 * 8 bytes
-    lyapunov : also estimate the largest Lyapunov exponent (about doubles the cost)
+    lyapunov : also estimate the largest Lyapunov exponent of the NES rows (about
+        doubles their cost; locked rows never carry the shadow trajectory)
     max_peaks : how many eta maxima to keep per row (all are counted)
     blowup_bound : |state| beyond this counts as blow-up
     lyap_d0, lyap_renorm : initial separation and renormalisation interval (steps)
@@ -438,7 +543,6 @@ def _result(acc, peaks, final, locked, plist, rec, lyapunov) -> BatchResult:
     with np.errstate(invalid="ignore", divide="ignore"):
         return BatchResult(
             A=nan_if(np.sqrt(2.0 * acc[:, _ETA_M2] / nperm)),
-            eta_mean=nan_if(acc[:, _ETA_MEAN]),
             E_LO=nan_if(acc[:, _E_LO] / nperm),
             E_NES=nan_if(acc[:, _E_NES] / nperm),
             E=nan_if(acc[:, _E_TOT] / nperm),
@@ -448,7 +552,6 @@ def _result(acc, peaks, final, locked, plist, rec, lyapunov) -> BatchResult:
             theta_dot_std=nan_if(np.sqrt(acc[:, _TD_M2] / nperm)),
             theta_dot_abs_mean=nan_if(acc[:, _TD_ABS] / nperm),
             theta_dot_abs_max=nan_if(acc[:, _TD_ABS_MAX]),
-            theta_dot_abs_min=nan_if(acc[:, _TD_ABS_MIN]),
             theta_min=nan_if(acc[:, _TH_MIN]),
             theta_max=nan_if(acc[:, _TH_MAX]),
             revolutions=nan_if((acc[:, _TH_END] - acc[:, _TH_START]) / (2.0 * np.pi)),
@@ -457,7 +560,8 @@ def _result(acc, peaks, final, locked, plist, rec, lyapunov) -> BatchResult:
             peaks_truncated=(npk > peaks.shape[1]) & ~blew,
             peak_min=nan_if(np.where(npk > 0, acc[:, _PK_MIN], np.nan)),
             peak_max=nan_if(np.where(npk > 0, acc[:, _PK_MAX], np.nan)),
-            lyapunov=nan_if(acc[:, _LYAP] / acc[:, _LYAP_T]) if lyapunov else np.full(len(acc), np.nan),
+            lyapunov=(np.where(blew | locked, np.nan, acc[:, _LYAP] / acc[:, _LYAP_T]) if lyapunov
+                      else np.full(len(acc), np.nan)),
             blew_up=blew,
             tau_blowup=acc[:, _TAU_BLOWUP].copy(),
             final_state=final,
@@ -465,8 +569,6 @@ def _result(acc, peaks, final, locked, plist, rec, lyapunov) -> BatchResult:
             tau=tau,
             states=rec,
         )
-
-
 
 
 def concat(results: Sequence[BatchResult]) -> BatchResult:
@@ -480,4 +582,4 @@ def concat(results: Sequence[BatchResult]) -> BatchResult:
     return BatchResult(**out)
 
 
-__all__ = ["BatchResult", "simulate", "concat", "steps", "coefficients", "STATE_NAMES"]
+__all__ = ["BatchResult", "simulate", "concat", "steps", "coefficients", "set_threads", "STATE_NAMES"]
