@@ -50,12 +50,15 @@ sweeps:              # Figs 7-8: bifurcation diagrams, one job per curve
     U: {start: 0.9, stop: 2.0, n: 441}          # m/s (ASSUMED: covers every curve's lock-in)
     start: fixed     # fixed (paper: every point from the same initial state) | up | down | both
                      # (continuation: each point from its neighbour's final state)
+    classify: false  # also the regime and the Lyapunov exponent of every point (about doubles
+                     # the cost; the regime maps classify a finer grid)
   fig08:
     vary: m_r
     values: [0.01, 0.05, 0.1, 0.2, 0.3]         # ASSUMED set spanning the PSO bounds
     fixed: {r_r: 0.05, zeta_theta: 0.1}         # paper
     U: {start: 0.9, stop: 2.0, n: 441}
     start: fixed
+    classify: false
 
 pso:                 # Sec. 4.3: particle-swarm optimisation of (m_r, r_r) with pyswarms' GlobalBestPSO
   zeta_theta: 0.1    # paper: "the damping ratio was fixed as zeta = 0.1" can only mean zeta_theta (docs/model.md §6.6)
@@ -77,6 +80,7 @@ pso:                 # Sec. 4.3: particle-swarm optimisation of (m_r, r_r) with 
   landscape: {n_m_r: 60, n_r_r: 60}                # dense grid that checks the swarm's optimum
   fig10_U: {start: 0.9, stop: 2.0, n: 441}         # m/s, U grid of Fig 10 (ASSUMED)
   fig10_start: fixed                               # as sweeps.figNN.start
+  fig10_classify: false                            # as sweeps.figNN.classify
 
 maps:                # beyond the paper: regime maps over (U, r_r) and (U, m_r) (ASSUMED grids)
   points_per_job: 2000   # grid points per Snakemake job (the shards a cluster would run)

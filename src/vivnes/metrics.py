@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .grid import sample_index
 from .model import energies
 from .params import Parameters
 
@@ -16,11 +17,10 @@ from .params import Parameters
 def permanent(tau: np.ndarray, tau_permanent: float, dt: float) -> np.ndarray:
     """Boolean mask of the permanent regime, the samples with tau >= tau_permanent.
 
-    Uses the integrator's own rule (sample index k >= ceil(tau_permanent/dt))
-    so that both paths pick exactly the same samples.
+    Uses the integrators' own rule (:func:`vivnes.grid.sample_index`) so that every
+    path picks exactly the same samples.
     """
-    i_perm = int(np.ceil(tau_permanent / dt - 1e-9))
-    return np.arange(len(tau)) >= i_perm
+    return np.arange(len(tau)) >= sample_index(tau_permanent, dt)
 
 
 def amplitude(eta: np.ndarray) -> float:
@@ -65,14 +65,13 @@ def summarize(tau: np.ndarray, states: np.ndarray, p: Parameters,
     td = s[:, 3]
     peaks = local_maxima(s[:, 0])
     return {
-        "A": amplitude(s[:, 0]), "eta_mean": float(s[:, 0].mean()),
+        "A": amplitude(s[:, 0]),
         "E_LO": float(en["E_LO"].mean()), "E_NES": float(en["E_NES"].mean()),
         "E": float(en["E"].mean()), "nes_share": float(en["nes_share"].mean()),
         "nes_share_max": float(en["nes_share"].max()),
         "theta_dot_mean": float(td.mean()), "theta_dot_std": float(td.std()),
         "theta_dot_abs_mean": float(np.abs(td).mean()),
         "theta_dot_abs_max": float(np.abs(td).max()),
-        "theta_dot_abs_min": float(np.abs(td).min()),
         "theta_min": float(s[:, 2].min()), "theta_max": float(s[:, 2].max()),
         "revolutions": float((s[-1, 2] - s[0, 2]) / (2.0 * np.pi)),
         "n_peaks": len(peaks), "peaks": peaks,

@@ -109,13 +109,15 @@ def config_problems(config: dict) -> list[str]:
 
 
 def sweep(physics: dict, run: dict, classifier: dict, design: dict, U_spec: dict, log=None,
-          start: str = "fixed"):
-    """:func:`vivnes.cases.sweep` of ``design`` over the grid ``U_spec``, from config sections."""
+          start: str = "fixed", classify: bool = True):
+    """:func:`vivnes.cases.sweep` of ``design`` over the grid ``U_spec``, from config sections;
+    ``classify=False`` skips the regime (and the Lyapunov exponent it needs), about half the cost."""
     from .cases import sweep as _sweep
 
     U = grid(U_spec)
     base = parameters(physics, run, **design, U=float(U[0]))
-    return _sweep(base, U, thresholds(classifier), log=log, start=start, **simulate_options(run))
+    return _sweep(base, U, thresholds(classifier), log=log, start=start, lyapunov=classify,
+                  **simulate_options(run))
 
 
 def yaml_problem(path: str) -> str | None:

@@ -144,6 +144,7 @@ rule optimum_curve:
         zeta_theta=PSO["zeta_theta"],
         U=PSO["fig10_U"],
         start=PSO["fig10_start"],
+        classify=PSO["fig10_classify"],
     script:
         "../scripts/optimum_curve.py"
 

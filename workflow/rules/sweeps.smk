@@ -24,6 +24,7 @@ rule sweep_curve:
         U=lambda w: config["sweeps"][w.fig]["U"],
         design=lambda w: {w.vary: float(w.value)},
         start=lambda w: config["sweeps"][w.fig]["start"],
+        classify=lambda w: config["sweeps"][w.fig]["classify"],
     script:
         "../scripts/sweep_curve.py"
 

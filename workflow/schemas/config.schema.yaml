@@ -64,7 +64,7 @@ $defs:
   sweep:
     type: object
     additionalProperties: false
-    required: [vary, values, fixed, U, start]
+    required: [vary, values, fixed, U, start, classify]
     properties:
       vary: {enum: [r_r, m_r, zeta_theta]}
       values: {type: array, minItems: 1, items: {$ref: "#/$defs/nonneg"}}
@@ -77,6 +77,7 @@ $defs:
           zeta_theta: {$ref: "#/$defs/nonneg"}
       U: {$ref: "#/$defs/flow_grid"}
       start: {$ref: "#/$defs/start"}
+      classify: {type: boolean}
   start: {enum: [fixed, up, down, both]}
   map:
     type: object
@@ -163,7 +164,7 @@ properties:
     type: object
     additionalProperties: false
     required: [zeta_theta, bounds, criteria, n_particles, iterations, c1, c2, w, seed, bh_strategy,
-               per_criterion, flows, landscape, fig10_U, fig10_start]
+               per_criterion, flows, landscape, fig10_U, fig10_start, fig10_classify]
     properties:
       zeta_theta: {$ref: "#/$defs/nonneg"}
       bounds:
@@ -214,6 +215,7 @@ properties:
           n_r_r: {type: integer, minimum: 2}
       fig10_U: {$ref: "#/$defs/flow_grid"}
       fig10_start: {$ref: "#/$defs/start"}
+      fig10_classify: {type: boolean}
   maps:
     type: object
     additionalProperties: false

@@ -7,11 +7,12 @@ from vivnes.optimize import optimum_design
 
 
 def main(path_to_optima, path_to_output, criterion, *, physics, run, classifier, zeta_theta, U,
-         start, log):
+         start, classify, log):
     opt = optimum_design(path_to_optima, criterion, settings.parameters(physics, run), zeta_theta)
     design = {"m_r": opt.m_r, "r_r": opt.r_r, "zeta_theta": zeta_theta}
     log.info("optimum curve %s: %s", criterion, describe(design=design, U=U))
-    table = settings.sweep(physics, run, classifier, design, U, log=log, start=start)
+    table = settings.sweep(physics, run, classifier, design, U, log=log, start=start,
+                           classify=classify)
     table.insert(0, "criterion", criterion)
     write_parquet(table, path_to_output, metadata={"criterion": criterion, "design": design, "U": U})
     log.info("%d points, %d blown up", len(table), int(table.blew_up.sum()))

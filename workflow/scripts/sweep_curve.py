@@ -5,11 +5,11 @@ from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
 
 
-def main(path_to_output, *, physics, run, classifier, fixed, design, U, start, log):
+def main(path_to_output, *, physics, run, classifier, fixed, design, U, start, classify, log):
     design = {**fixed, **design}
     log.info("sweep curve %s: %s", path_to_output,
              describe(design=design, U=U, physics=physics, run=run))
-    table = settings.sweep(physics, run, classifier, design, U, log=log, start=start)
+    table = settings.sweep(physics, run, classifier, design, U, log=log, start=start, classify=classify)
     write_parquet(table, path_to_output, metadata={"design": design, "U": U})
     log.info("%d points, %d blown up", len(table), int(table.blew_up.sum()))
 
