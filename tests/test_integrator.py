@@ -127,17 +127,22 @@ def test_run_with_baseline_can_skip_the_chaos_indicator():
     assert (quick.regime == UNCLASSIFIED).all() and UNCLASSIFIED not in set(full.regime)
 
 
-def test_set_threads():
+def test_threads_are_clipped_and_never_change_the_numbers():
     import numba
 
     from vivnes.integrate import set_threads
 
-    old = numba.get_num_threads()
+    ps = [Parameters(m_r=0.1, r_r=0.1, zeta_theta=0.0, U=u, tau_end=300.0, tau_permanent=150.0)
+          for u in np.linspace(1.2, 1.7, 70)]  # two blocks, chaotic points among them
     try:
-        assert set_threads(1) == 1 and numba.get_num_threads() == 1
         assert set_threads(10_000) == numba.config.NUMBA_NUM_THREADS
+        many = simulate(ps, lyapunov=True)
+        assert set_threads(0) == 1
+        one = simulate(ps, lyapunov=True)
     finally:
-        numba.set_num_threads(old)
+        set_threads(numba.config.NUMBA_NUM_THREADS)
+    for name in ("A", "E", "lyapunov", "final_state", "peaks"):
+        np.testing.assert_array_equal(getattr(many, name), getattr(one, name))
 
 
 def test_plot_and_io_modules_do_not_import_numba():

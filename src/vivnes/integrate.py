@@ -37,7 +37,7 @@ from typing import Sequence
 
 import numba
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from .grid import sample_index
 from .model import energies, eom_locked, eom_nes
@@ -65,15 +65,37 @@ LANES = 64  # most trajectories one thread advances in lockstep (a block)
 LANE_QUANTUM = 16  # a block's width is a multiple of this (the SIMD loop's unrolled width)
 
 
-def set_threads(n: int) -> int:
-    """Run numba's parallel loops on ``n`` threads (a Snakemake job's ``threads``).
+_threads = max(1, int(numba.config.NUMBA_NUM_THREADS))  # threads of a simulate() call
 
-    ``n`` is clipped to [1, numba.config.NUMBA_NUM_THREADS] (the most the
-    process can use); returns the number set.
+
+def set_threads(n: int) -> int:
+    """Run the integrators on ``n`` threads (a Snakemake job's ``threads``).
+
+    ``n`` is clipped to [1, numba.config.NUMBA_NUM_THREADS] (the cores numba sees);
+    returns the number set.  The default is all of them.
     """
-    n = max(1, min(int(n), numba.config.NUMBA_NUM_THREADS))
-    numba.set_num_threads(n)
-    return n
+    global _threads
+    _threads = max(1, min(int(n), numba.config.NUMBA_NUM_THREADS))
+    return _threads
+
+
+def run_threaded(kernel, n_items: int, *args) -> None:
+    """Call the compiled, GIL-free ``kernel(*args, first, stride)`` on the threads of
+    :func:`set_threads`, thread i taking items i, i + stride, ... of ``n_items``.
+
+    Threads instead of numba's ``prange``: the kernel compiles as a plain loop (a parfor
+    about doubles the compile time), and since every item writes only its own rows the
+    result does not depend on the number of threads.
+    """
+    k = min(_threads, n_items)
+    if k <= 1:
+        kernel(*args, 0, 1)
+        return
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(k) as pool:
+        for f in [pool.submit(kernel, *args, i, k) for i in range(k)]:
+            f.result()
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -355,10 +377,11 @@ def _run_block(rows, coef, y_init, h, n_steps, i_perm, locked, bound, lyap_on, d
             acc[rows[j], c] = A[c * LANES + j]
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def _integrate_blocks(blocks, widths, coef, y_init, h, n_steps, i_perm, locked, bound, lyap_on,
-                      d0, renorm, acc, peaks, final, rec, record):
-    for b in prange(blocks.shape[0]):
+                      d0, renorm, acc, peaks, final, rec, record, first, stride):
+    """Blocks first, first + stride, ... (one thread's share, see :func:`run_threaded`)."""
+    for b in range(first, blocks.shape[0], stride):
         _run_block(blocks[b, :widths[b]], coef, y_init, h[b], n_steps[b], i_perm[b], locked[b],
                    bound, lyap_on, d0, renorm, acc, peaks, final, rec, record)
 
@@ -524,9 +547,9 @@ def simulate(params: Parameters | Sequence[Parameters], *, locked: bool | Sequen
     acc = np.empty((n, _NACC))
     peaks = np.full((n, max_peaks), np.nan)
     final = np.empty((n, 6))
-    _integrate_blocks(blocks, widths, coef, y_init, h, n_steps, i_perm, blk_locked, float(blowup_bound),
-                      bool(lyapunov), float(lyap_d0), int(lyap_renorm), acc, peaks, final, rec,
-                      bool(record))
+    run_threaded(_integrate_blocks, blocks.shape[0], blocks, widths, coef, y_init, h, n_steps, i_perm,
+                 blk_locked, float(blowup_bound), bool(lyapunov), float(lyap_d0), int(lyap_renorm), acc,
+                 peaks, final, rec, bool(record))
     return _result(acc, peaks, final, lk.copy(), plist, rec if record else None, lyapunov)
 
 
