@@ -6,7 +6,7 @@ rule accuracy_curve:
     input:
         curve="results/data/sweeps/{fig}/{curve}.parquet",
         code=code("accuracy_curve.py"),
-        kernels=rules.compile_kernels.output.done,
+        kernels=rules.compile_reference.output.done,
     output:
         "results/data/accuracy/{fig}/{curve}.parquet",
     log:
@@ -28,7 +28,7 @@ rule accuracy_regimes:
     """The regime examples, by RK4 at two steps and by the adaptive reference."""
     input:
         code=code("accuracy_regimes.py"),
-        kernels=rules.compile_kernels.output.done,
+        kernels=rules.compile_reference.output.done,
     output:
         "results/data/accuracy/regimes.parquet",
     log:

@@ -1,0 +1,23 @@
+"""Compile (or load from numba's cache) the DOP853 reference and the tangent-linear kernels."""
+import time
+
+from vivnes.dop853 import simulate_dop853
+from vivnes.integrate import set_threads
+from vivnes.logs import job_logger
+from vivnes.lyapunov import tangent_lyapunov
+from vivnes.params import Parameters
+
+
+def main(log):
+    t0 = time.perf_counter()
+    p = Parameters(tau_end=2.0, tau_permanent=1.0)
+    simulate_dop853(p)
+    simulate_dop853(p, locked=True)
+    tangent_lyapunov(p)
+    tangent_lyapunov(p, trajectory="rk4")
+    log.info("reference kernels ready in %.1f s", time.perf_counter() - t0)
+
+
+if __name__ == "__main__":
+    set_threads(snakemake.threads)
+    main(job_logger(snakemake.log[0]))
