@@ -1,9 +1,12 @@
 """Compiled batched DOP853 against scipy's solve_ivp(DOP853), and its independence of RK4."""
 import numpy as np
 import pytest
+from scipy.integrate import DOP853
+from scipy.integrate._ivp.common import select_initial_step
 
 from vivnes import Parameters, simulate
-from vivnes.dop853 import simulate_dop853
+from vivnes.dop853 import _N_STAGES, _f, _initial_step, _step, simulate_dop853
+from vivnes.integrate import coefficients
 from vivnes.metrics import summarize
 from vivnes.reference import solve_reference
 
@@ -54,3 +57,57 @@ def test_is_independent_of_rk4_and_controls_its_error():
 def test_blow_up_is_flagged():
     r = simulate_dop853(Parameters(**POINTS[0], **SHORT), blowup_bound=1e-3)
     assert r.blew_up[0] and np.isnan(r.A[0]) and 0 <= r.tau_blowup[0] < 300
+
+
+def _model(p, locked):
+    """The compiled right-hand side's arguments and a scipy ``fun(t, y)`` calling it."""
+    args = (coefficients(p), locked)
+
+    def fun(t, y):
+        out = np.empty(6)
+        _f(np.ascontiguousarray(y), args, out)
+        return out
+
+    return args, fun
+
+
+@pytest.mark.parametrize("locked", [False, True])
+def test_initial_step_is_scipys_select_initial_step(locked):
+    p = Parameters(**POINTS[1])
+    args, fun = _model(p, locked)
+    y0 = np.array(p.initial_state, dtype=float)
+    f0 = fun(0.0, y0)
+    for rtol, atol, t_span in [(1e-10, 1e-12, 2000.0), (1e-6, 1e-8, 2000.0), (1e-10, 1e-12, 1e-9)]:
+        ref = select_initial_step(fun, 0.0, y0, t_span, np.inf, f0, 1.0, 7, rtol, atol)
+        assert _initial_step(y0, f0, args, t_span, rtol, atol) == pytest.approx(ref, rel=1e-13)
+
+
+@pytest.mark.parametrize("locked", [False, True])
+def test_step_is_scipys_dop853_step(locked):
+    """Step by step from the same start and a first step size far too large (two
+    tries are rejected before the first step is accepted), the shared stepper
+    tries as many steps and lands where scipy.integrate.DOP853 does, and stops
+    exactly at the bound.  Not to the last bit: scipy sums the stages with BLAS, and the
+    error estimate, a sum of terms that cancel to ~rtol, amplifies that
+    rounding (here tau agrees to ~3e-10 relative, the states as far as
+    that moves them)."""
+    p = Parameters(**POINTS[1])
+    args, fun = _model(p, locked)
+    rtol, atol, t_bound = 1e-8, 1e-10, 5.0
+    ref = DOP853(fun, 0.0, np.array(p.initial_state, dtype=float), t_bound, rtol=rtol, atol=atol)
+    ref.h_abs = 3.0
+    y = np.array(p.initial_state, dtype=float)
+    K = np.empty((_N_STAGES + 1, 6))
+    K[0] = fun(0.0, y)
+    y_new, ytmp = np.empty(6), np.empty(6)
+    t, h_abs, n_tried, nfev0 = 0.0, 3.0, 0, ref.nfev
+    while ref.status == "running":
+        ref.step()
+        t, h, h_abs, n_tried, ok = _step(y, t, h_abs, t_bound, args, rtol, atol, K, y_new, ytmp, n_tried)
+        assert ok and h > 0
+        assert n_tried == (ref.nfev - nfev0) // 12  # 11 stages and f(y_new) per step tried
+        assert t == pytest.approx(ref.t, rel=1e-8)
+        np.testing.assert_allclose(y_new, ref.y, rtol=1e-7, atol=1e-9)
+        y[:] = y_new
+        K[0] = K[_N_STAGES]
+    assert ref.status == "finished" and t == t_bound and n_tried > 10

@@ -16,6 +16,10 @@ RK4 kernel's own accumulation and peak detection (:mod:`vivnes.integrate`), so
 both paths produce the same summary quantities from the same samples, and
 :func:`simulate_dop853` returns the same :class:`~vivnes.integrate.BatchResult`.
 ``tests/test_dop853.py`` holds it against scipy itself.
+
+The step itself (stages, error estimate, step-size control) and the initial
+step are made for any right-hand side by :func:`_make_dop853`;
+:mod:`vivnes.lyapunov` integrates the state with its tangent vector by the same.
 """
 from __future__ import annotations
 
@@ -52,8 +56,12 @@ _N_INTERP = _dc.INTERPOLATOR_POWER        # 7
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _f(y, cf, locked, out):
-    """d/dtau of the 6-state y into out (Eq. (2), or the locked baseline)."""
+def _f(y, args, out):
+    """d/dtau of the 6-state y into out (Eq. (2), or the locked baseline).
+
+    ``args = (cf, locked)``: the row's coefficients (:func:`~vivnes.integrate.coefficients`)
+    and whether the NES is locked."""
+    cf, locked = args
     if locked:
         eta_dd, q_dd = eom_locked(y[0], y[1], y[4], y[5], cf[_C_ZETA], cf[_C_CD], cf[_C_CL],
                                   cf[_C_LAM], cf[_C_OM], cf[_C_A0])
@@ -67,31 +75,145 @@ def _f(y, cf, locked, out):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _rms(x, scale):
+    """Root mean square of x / scale (scipy's norm of a scaled error)."""
     s = 0.0
     for i in range(x.shape[0]):
         s += (x[i] / scale[i]) ** 2
     return math.sqrt(s / x.shape[0])
 
 
-@njit(cache=True, error_model="numpy")
-def _initial_step(y0, f0, cf, locked, t_span, rtol, atol):
-    """First step size (Hairer et al. Sec. II.4, as solve_ivp chooses it)."""
-    n = y0.shape[0]
-    scale = np.empty(n)
-    for i in range(n):
-        scale[i] = atol + abs(y0[i]) * rtol
-    d0, d1 = _rms(y0, scale), _rms(f0, scale)
-    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
-    h0 = min(h0, t_span)
-    y1 = y0 + h0 * f0
-    f1 = np.empty(n)
-    _f(y1, cf, locked, f1)
-    d2 = _rms(f1 - f0, scale) / h0
-    if d1 <= 1e-15 and d2 <= 1e-15:
-        h1 = max(1e-6, h0 * 1e-3)
-    else:
-        h1 = (0.01 / max(d1, d2)) ** (1.0 / (ERROR_ORDER + 1))
-    return min(100.0 * h0, h1, t_span)
+def _make_dop853(f, reset_h_abs: bool):
+    """DOP853 for the right-hand side ``f``, compiled: ``(initial_step, step, stages)``.
+
+    ``f(y, args, out)`` writes dy/dtau at the state ``y`` into ``out`` (the system
+    is autonomous: no tau argument); ``args``, any value numba can pass, goes to
+    it untouched.  One set is made per right-hand side, ``f`` a compile-time
+    constant in each function (the way :func:`vivnes.integrate._make_step` makes
+    the RK4 stepper), so that the compiler can inline it into the stages.
+
+    * ``initial_step(y0, f0, args, t_span, rtol, atol)``: the first step size
+      (Hairer et al. Sec. II.4, scipy's ``select_initial_step`` for an error
+      estimator of order ``ERROR_ORDER``) from y0 with f0 = f(y0), at most t_span;
+    * ``step(y, t, h_abs, t_bound, args, rtol, atol, K, y_new, ytmp, n_tried)``:
+      DOP853 steps tried from (t, y) until one is accepted (see its docstring);
+    * ``stages(y, h, args, K, ytmp, first, stop)``: Runge-Kutta stages first ..
+      stop - 1 of the step of size h from y into the rows of K (rows 0 .. first - 1
+      given): 1 .. 11 for the step, 13 .. 15 for the dense output.
+
+    ``reset_h_abs``: after computing t_new = min(t + h_abs, t_bound), set h_abs
+    to |t_new - t| before the step-size factor multiplies it, as scipy does
+    (True); or multiply the h_abs that was tried (False, :func:`simulate_dop853`'s
+    convention).  The two differ by the rounding of t + h_abs, and after a step
+    cut short by t_bound; on a chaotic orbit that is enough to part the
+    trajectories, so each caller keeps the convention its results were made with.
+
+    numba's cache key of a closure holds a pickle of ``f`` with a per-process
+    id, so these never load from numba's cache themselves: call them from
+    module-level ``cache=True`` functions, whose cached code contains theirs.
+    """
+
+    @njit(cache=True, error_model="numpy")
+    def stages(y, h, args, K, ytmp, first, stop):
+        """Stages first .. stop - 1 from y, step h, into K (tableau rows of ``_A``)."""
+        for s in range(first, stop):
+            for i in range(y.shape[0]):
+                acc = 0.0
+                for m in range(s):
+                    acc += _A[s, m] * K[m, i]
+                ytmp[i] = y[i] + h * acc
+            f(ytmp, args, K[s])
+
+    @njit(cache=True, error_model="numpy")
+    def initial_step(y0, f0, args, t_span, rtol, atol):
+        """First step size [tau] from y0, f0 = f(y0), for an integration over t_span."""
+        n = y0.shape[0]
+        scale = np.empty(n)
+        for i in range(n):
+            scale[i] = atol + abs(y0[i]) * rtol
+        d0, d1 = _rms(y0, scale), _rms(f0, scale)
+        h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+        h0 = min(h0, t_span)
+        y1 = y0 + h0 * f0
+        f1 = np.empty(n)
+        f(y1, args, f1)
+        d2 = _rms(f1 - f0, scale) / h0
+        if d1 <= 1e-15 and d2 <= 1e-15:
+            h1 = max(1e-6, h0 * 1e-3)
+        else:
+            h1 = (0.01 / max(d1, d2)) ** (1.0 / (ERROR_ORDER + 1))
+        return min(100.0 * h0, h1, t_span)
+
+    @njit(cache=True, error_model="numpy")
+    def step(y, t, h_abs, t_bound, args, rtol, atol, K, y_new, ytmp, n_tried):
+        """DOP853 steps from (t, y) of size h_abs, shrunk after each rejection, until
+        one is accepted: scipy's tableau, error norm and step-size control.
+
+        A step never passes t_bound: it is min(t + h_abs, t_bound) - t.  ``K``
+        (at least ``_N_STAGES + 1`` = 13 rows of y's length) holds f(y) in row 0
+        on entry, which is not written; after an accepted step rows 1 .. 11 hold
+        its stages and row 12 f(y_new) (with row 0: what the dense output needs).
+        ``y_new`` receives the new state; ``ytmp`` is scratch.  ``n_tried``
+        counts the steps tried (accepted and rejected) so far.
+
+        The size proposed for the next step is the factor times h_abs (reset to
+        |t_new - t| first if ``reset_h_abs``).
+
+        Returns
+        -------
+        tuple
+            (t_new, h, h_abs, n_tried, ok): the new tau, the step taken, the size
+            proposed for the next step [tau], the updated count; ``ok`` is False
+            (t_new = t) if the step size fell below 10 ulp of t or the count
+            passed ``MAX_STEPS``.
+        """
+        n = y.shape[0]
+        expo = -1.0 / (ERROR_ORDER + 1)
+        min_step = 10.0 * (np.nextafter(t, math.inf) - t)
+        h_abs = max(h_abs, min_step)
+        rejected = False
+        while True:
+            n_tried += 1
+            if h_abs < min_step or n_tried > MAX_STEPS:
+                return t, 0.0, h_abs, n_tried, False
+            t_new = min(t + h_abs, t_bound)
+            h = t_new - t
+            if reset_h_abs:
+                h_abs = abs(h)
+            stages(y, h, args, K, ytmp, 1, _N_STAGES)
+            for i in range(n):
+                acc = 0.0
+                for m in range(_N_STAGES):
+                    acc += _B[m] * K[m, i]
+                y_new[i] = y[i] + h * acc
+            f(y_new, args, K[_N_STAGES])
+            e5 = 0.0
+            e3 = 0.0
+            for i in range(n):
+                scale = atol + max(abs(y[i]), abs(y_new[i])) * rtol
+                s5 = 0.0
+                s3 = 0.0
+                for m in range(_N_STAGES + 1):
+                    s5 += _E5[m] * K[m, i]
+                    s3 += _E3[m] * K[m, i]
+                e5 += (s5 / scale) ** 2
+                e3 += (s3 / scale) ** 2
+            if e5 == 0.0 and e3 == 0.0:
+                err = 0.0
+            else:
+                err = abs(h) * e5 / math.sqrt((e5 + 0.01 * e3) * n)
+            if err < 1.0:
+                factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR, SAFETY * err ** expo)
+                if rejected:
+                    factor = min(1.0, factor)
+                return t_new, h, h_abs * factor, n_tried, True
+            # rejected (a non-finite error estimate counts as the largest rejection)
+            h_abs *= max(MIN_FACTOR, SAFETY * err ** expo) if err < math.inf else MIN_FACTOR
+            rejected = True
+
+    return initial_step, step, stages
+
+
+_initial_step, _step, _stages = _make_dop853(_f, reset_h_abs=False)
 
 
 @njit(cache=True, error_model="numpy")
@@ -99,17 +221,16 @@ def _trajectory(r, cf, y_init, dt, n_steps, i_perm, locked, rtol, atol, bound, A
     """Integrate row r from tau = 0 to n_steps dt, sampling the grid k dt by dense
     output into the sums A (lane 0) and peaks[r].  Returns the number of steps taken."""
     n = 6
+    args = (cf, locked)
     K = np.zeros((_N_EXT, n))
     y = y_init.copy()
     y_new = np.empty(n)
     z = np.empty(n)
     ytmp = np.empty(n)
     F = np.empty((_N_INTERP, n))
-    scale = np.empty(n)
     t_end = n_steps * dt
-    f = np.empty(n)
-    _f(y, cf, locked, f)
-    h_abs = _initial_step(y, f, cf, locked, t_end, rtol, atol)
+    _f(y, args, K[0])
+    h_abs = _initial_step(y, K[0], args, t_end, rtol, atol)
     a, r_r = cf[_C_A], cf[_C_RR]
     # sample 0: the initial state
     n_acc = 0.0
@@ -122,69 +243,16 @@ def _trajectory(r, cf, y_init, dt, n_steps, i_perm, locked, rtol, atol, bound, A
     k = 1  # next grid sample
     t = 0.0
     n_taken = 0
-    expo = -1.0 / (ERROR_ORDER + 1)
     failed = False
     while k <= n_steps:
-        min_step = 10.0 * (np.nextafter(t, math.inf) - t)
-        h_abs = max(h_abs, min_step)
-        rejected = False
-        while True:  # try steps until one is accepted
-            n_taken += 1
-            if h_abs < min_step or n_taken > MAX_STEPS:
-                failed = True
-                break
-            t_new = min(t + h_abs, t_end)
-            h = t_new - t
-            K[0, :] = f
-            for s in range(1, _N_STAGES):
-                for i in range(n):
-                    acc = 0.0
-                    for m in range(s):
-                        acc += _A[s, m] * K[m, i]
-                    ytmp[i] = y[i] + h * acc
-                _f(ytmp, cf, locked, K[s])
-            for i in range(n):
-                acc = 0.0
-                for m in range(_N_STAGES):
-                    acc += _B[m] * K[m, i]
-                y_new[i] = y[i] + h * acc
-            _f(y_new, cf, locked, K[_N_STAGES])
-            e5 = 0.0
-            e3 = 0.0
-            for i in range(n):
-                scale[i] = atol + max(abs(y[i]), abs(y_new[i])) * rtol
-                s5 = 0.0
-                s3 = 0.0
-                for m in range(_N_STAGES + 1):
-                    s5 += _E5[m] * K[m, i]
-                    s3 += _E3[m] * K[m, i]
-                e5 += (s5 / scale[i]) ** 2
-                e3 += (s3 / scale[i]) ** 2
-            if e5 == 0.0 and e3 == 0.0:
-                err = 0.0
-            else:
-                err = abs(h) * e5 / math.sqrt((e5 + 0.01 * e3) * n)
-            if err < 1.0:
-                factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR, SAFETY * err ** expo)
-                if rejected:
-                    factor = min(1.0, factor)
-                h_abs *= factor
-                break
-            # rejected (a non-finite error estimate counts as the largest rejection)
-            factor = max(MIN_FACTOR, SAFETY * err ** expo) if err < math.inf else MIN_FACTOR
-            h_abs *= factor
-            rejected = True
-        if failed:
+        t_new, h, h_abs, n_taken, ok = _step(y, t, h_abs, t_end, args, rtol, atol, K, y_new, ytmp,
+                                             n_taken)
+        if not ok:
+            failed = True
             break
         # dense output on the accepted step [t, t_new]: three more stages
         if k * dt <= t_new:
-            for s in range(_N_STAGES + 1, _N_EXT):
-                for i in range(n):
-                    acc = 0.0
-                    for m in range(s):
-                        acc += _A[s, m] * K[m, i]
-                    ytmp[i] = y[i] + h * acc
-                _f(ytmp, cf, locked, K[s])
+            _stages(y, h, args, K, ytmp, _N_STAGES + 1, _N_EXT)
             for i in range(n):
                 dy = y_new[i] - y[i]
                 F[0, i] = dy
@@ -215,7 +283,7 @@ def _trajectory(r, cf, y_init, dt, n_steps, i_perm, locked, rtol, atol, bound, A
                 k += 1
         t = t_new
         y[:] = y_new
-        f[:] = K[_N_STAGES]
+        K[0, :] = K[_N_STAGES]
         bad = not (abs(y[2]) <= REDUCE_MAX)
         for i in (0, 1, 3, 4, 5):
             bad = bad or not (abs(y[i]) < bound)

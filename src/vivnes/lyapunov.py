@@ -38,8 +38,8 @@ from typing import Sequence
 import numpy as np
 import pandas as pd
 from numba import njit
-from scipy.integrate._ivp import dop853_coefficients as _dc
 
+from .dop853 import _N_STAGES, _make_dop853
 from .integrate import simulate
 from .model import eom_nes
 from .params import Parameters
@@ -115,17 +115,15 @@ def _kernels():
 
 
 @njit(cache=True, error_model="numpy")
-def _aug_rhs(y, c):
-    """d/dtau of (x, v): (f(x), J(x) v)."""
+def _aug_rhs(y, c, out):
+    """d/dtau of (x, v), (f(x), J(x) v), into out (c: the values of :data:`COEFFICIENTS`)."""
     r = _fj(y[0], y[1], y[2], y[3], y[4], y[5], c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8])
-    out = np.empty(12)
     for i in range(6):
         out[i] = r[i]
         s = 0.0
         for k in range(6):
             s += r[6 + 6 * i + k] * y[6 + k]
         out[6 + i] = s
-    return out
 
 
 @njit(cache=True, error_model="numpy")
@@ -182,87 +180,41 @@ def _rk4_tangent(x, v, c, h, edges, renorm):
     return total / t_acc
 
 
-_NS = _dc.N_STAGES  # 12 stages, the 13th row of K is f(y_new)
-_A = np.ascontiguousarray(_dc.A[:_NS, :_NS])
-_B = np.ascontiguousarray(_dc.B)
-_E3 = np.ascontiguousarray(_dc.E3)
-_E5 = np.ascontiguousarray(_dc.E5)
-
-
-@njit(cache=True, error_model="numpy")
-def _rms_scaled(x, scale):
-    s = 0.0
-    for i in range(x.shape[0]):
-        s += (x[i] / scale[i]) ** 2
-    return math.sqrt(s / x.shape[0])
+_initial_step, _step, _ = _make_dop853(_aug_rhs, reset_h_abs=True)  # as scipy.integrate.DOP853
 
 
 @njit(cache=True, error_model="numpy")
 def _dop853_tangent(y, c, t, edges, rtol, atol):
-    """scipy's DOP853 (its tableau, error norm and step control) for (x, v),
-    compiled; v renormalised after every accepted step.  From tau = t to
-    edges[-1]; returns the mean log-growth rate of v over each segment
-    [edges[i], edges[i + 1]] (NaN if the step size underflows)."""
-    n = 12
+    """scipy's DOP853 (its tableau, error norm and step control: :mod:`vivnes.dop853`'s
+    step) for (x, v), compiled; v renormalised after every accepted step.  From
+    tau = t to edges[-1]; returns the mean log-growth rate of v over each segment
+    [edges[i], edges[i + 1]] (NaN if the step size underflows or more than
+    :data:`vivnes.dop853.MAX_STEPS` steps are tried)."""
+    n = y.shape[0]
     nseg = edges.shape[0] - 1
     out = np.zeros(nseg)
-    f = _aug_rhs(y, c)
-    K = np.empty((_NS + 1, n))
-    # initial step: scipy's select_initial_step, error estimator order 7
-    scale = atol + np.abs(y) * rtol
-    d0, d1 = _rms_scaled(y, scale), _rms_scaled(f, scale)
-    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
-    h0 = min(h0, edges[-1] - t)
-    f1 = _aug_rhs(y + h0 * f, c)
-    d2 = _rms_scaled(f1 - f, scale) / h0
-    h1 = max(1e-6, h0 * 1e-3) if (d1 <= 1e-15 and d2 <= 1e-15) else (0.01 / max(d1, d2)) ** (1.0 / 8.0)
-    h_abs = min(100 * h0, h1, edges[-1] - t)
+    y = y.copy()
+    y_new = np.empty(n)
+    ytmp = np.empty(n)
+    K = np.empty((_N_STAGES + 1, n))
+    _aug_rhs(y, c, K[0])
+    h_abs = _initial_step(y, K[0], c, edges[-1] - t, rtol, atol)
     seg = -1 if t < edges[0] else 0
     bound = edges[0] if seg < 0 else edges[1]
+    n_tried = 0
     while True:
-        min_step = 10.0 * 2.220446049250313e-16 * max(abs(t), 1e-300)
-        h_abs = max(h_abs, min_step)
-        rejected = False
-        while True:
-            if h_abs < min_step:
-                out[:] = np.nan
-                return out
-            t_new = min(t + h_abs, bound)
-            h = t_new - t
-            h_abs = abs(h)
-            K[0] = f
-            for s in range(1, _NS + 1):  # stages 1..11, then f(y_new): one call site
-                dy = np.zeros(n)
-                for j in range(s):
-                    dy += K[j] * (_A[s, j] if s < _NS else _B[j])
-                ys = y + dy * h
-                K[s] = _aug_rhs(ys, c)
-            y_new = ys
-            f_new = K[_NS].copy()
-            sc = atol + np.maximum(np.abs(y), np.abs(y_new)) * rtol
-            e5 = np.zeros(n)
-            e3 = np.zeros(n)
-            for j in range(_NS + 1):
-                e5 += K[j] * _E5[j]
-                e3 += K[j] * _E3[j]
-            e5n = np.sum((e5 / sc) ** 2)
-            e3n = np.sum((e3 / sc) ** 2)
-            err = 0.0 if (e5n == 0 and e3n == 0) else h_abs * e5n / math.sqrt((e5n + 0.01 * e3n) * n)
-            if err < 1:
-                factor = 10.0 if err == 0 else min(10.0, 0.9 * err ** -0.125)
-                if rejected:
-                    factor = min(1.0, factor)
-                h_abs *= factor
-                break
-            h_abs *= max(0.2, 0.9 * err ** -0.125)
-            rejected = True
-        t, y, f = t_new, y_new, f_new
+        t, _, h_abs, n_tried, ok = _step(y, t, h_abs, bound, c, rtol, atol, K, y_new, ytmp, n_tried)
+        if not ok:
+            out[:] = np.nan
+            return out
+        y[:] = y_new
+        K[0, :] = K[_N_STAGES]
         # v' = J(x) v is linear in v: scaling v and the v-part of f changes nothing else
         nv = math.sqrt(np.sum(y[6:] ** 2))
         if seg >= 0:
             out[seg] += math.log(nv)
         y[6:] /= nv
-        f[6:] /= nv
+        K[0, 6:] /= nv
         if t >= bound:
             seg += 1
             if seg >= nseg:
@@ -271,7 +223,6 @@ def _dop853_tangent(y, c, t, edges, rtol, atol):
     for i in range(nseg):
         out[i] /= edges[i + 1] - edges[i]
     return out
-
 
 
 def _unit(v0) -> np.ndarray:
@@ -354,7 +305,9 @@ def tangent_window_exponents(p: Parameters, windows: Sequence[tuple[float, float
     from scipy.integrate import DOP853
 
     def fun(t, y):
-        return aug_rhs(y, c)
+        out = np.empty(12)
+        aug_rhs(y, c, out)
+        return out
 
     out = []
     for i, (t0, t1) in enumerate(zip([0.0] + edges[:-1], edges)):
