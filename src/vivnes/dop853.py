@@ -5,9 +5,9 @@ the explicit 8th-order Dormand-Prince pair with its 5th- and 3rd-order error
 estimators and step-size control (Hairer, Norsett & Wanner, *Solving ODEs I*,
 Sec. II.10), the algorithm of ``scipy.integrate.solve_ivp(method="DOP853")``,
 whose Butcher tables it takes from ``scipy.integrate._ivp.dop853_coefficients``.
-Written for numba, it integrates many parameter sets in one call, one
-trajectory per ``prange`` iteration (adaptive steps differ per trajectory, so
-there is no lockstep).
+Written for numba, it integrates many parameter sets in one call, trajectories
+shared out over threads (adaptive steps differ per trajectory, so there is no
+lockstep; :func:`vivnes.integrate.run_threaded`).
 
 Sampling: the step sequence is chosen by the error control alone; the
 Delta-tau grid tau_k = k dt of the RK4 kernel is sampled with DOP853's 7th-order
@@ -27,12 +27,12 @@ import math
 from typing import Sequence
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 from scipy.integrate._ivp import dop853_coefficients as _dc
 
 from .integrate import (_C_A, _C_A0, _C_CD, _C_CL, _C_LAM, _C_OM, _C_RR, _C_ZETA, _C_ZT, _N, _NACC,
                         _NPK, _TAU_BLOWUP, LANES, BatchResult, _acc_sample, _add_peak, _init_acc,
-                        _is_peak, _result, coefficients, steps)
+                        _is_peak, _result, coefficients, initial_state_array, run_threaded, steps)
 from .model import eom_locked, eom_nes
 from .params import Parameters
 from .trig import REDUCE_MAX, sincos
@@ -298,10 +298,11 @@ def _trajectory(r, cf, y_init, dt, n_steps, i_perm, locked, rtol, atol, bound, A
     return n_taken
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def _integrate(coef, y_init, dt, n_steps, i_perm, locked, rtol, atol, bound, acc, peaks, final,
-               n_taken):
-    for r in prange(coef.shape[0]):
+               n_taken, first, stride):
+    """Rows first, first + stride, ... (one thread's share, see :func:`vivnes.integrate.run_threaded`)."""
+    for r in range(first, coef.shape[0], stride):
         A = np.empty(_NACC * LANES)
         _init_acc(A)
         n_taken[r] = _trajectory(r, coef[r], y_init[r], dt[r], n_steps[r], i_perm[r], locked[r],
@@ -348,18 +349,13 @@ def simulate_dop853(params: Parameters | Sequence[Parameters], *,
     coef = np.stack([coefficients(p) for p in plist])
     grid = np.array([steps(p) for p in plist], dtype=np.int64).reshape(n, 2)
     dt = np.array([p.dt for p in plist], dtype=np.float64)
-    if initial_states is None:
-        y_init = np.array([p.initial_state for p in plist], dtype=np.float64)
-    else:
-        y_init = np.ascontiguousarray(initial_states, dtype=np.float64)
-        if y_init.shape != (n, 6) or not np.isfinite(y_init).all():
-            raise ValueError(f"simulate_dop853: initial_states must be a finite ({n}, 6) array")
+    y_init = initial_state_array(plist, initial_states, "simulate_dop853")
     acc = np.empty((n, _NACC))
     peaks = np.full((n, max_peaks), np.nan)
     final = np.empty((n, 6))
     n_taken = np.zeros(n, dtype=np.int64)
-    _integrate(coef, y_init, dt, grid[:, 0].copy(), grid[:, 1].copy(), lk, float(rtol), float(atol),
-               float(blowup_bound), acc, peaks, final, n_taken)
+    run_threaded(_integrate, n, coef, y_init, dt, grid[:, 0].copy(), grid[:, 1].copy(), lk, float(rtol),
+                 float(atol), float(blowup_bound), acc, peaks, final, n_taken)
     res = _result(acc, peaks, final, lk, plist, None, False)
     res.n_steps = n_taken
     return res

@@ -405,6 +405,16 @@ def _blocks(keys: list[tuple]) -> tuple[np.ndarray, np.ndarray]:
     return np.array(rows, dtype=np.int64), np.array(widths, dtype=np.int64)
 
 
+def initial_state_array(plist: Sequence[Parameters], initial_states, who: str) -> np.ndarray:
+    """The (N, 6) starting states: the parameters' own, or ``initial_states`` (checked finite)."""
+    if initial_states is None:
+        return np.array([p.initial_state for p in plist], dtype=np.float64)
+    y_init = np.ascontiguousarray(initial_states, dtype=np.float64)
+    if y_init.shape != (len(plist), 6) or not np.isfinite(y_init).all():
+        raise ValueError(f"{who}: initial_states must be a finite ({len(plist)}, 6) array")
+    return y_init
+
+
 def steps(p: Parameters) -> tuple[int, int]:
     """(n_steps, i_perm): number of RK4 steps and index of the first permanent sample.
 
@@ -525,19 +535,14 @@ def simulate(params: Parameters | Sequence[Parameters], *, locked: bool | Sequen
         raise ValueError("simulate: max_peaks, lyap_renorm must be >= 1; blowup_bound, lyap_d0 > 0")
     coef = np.stack([coefficients(p) for p in plist])
     grid = [steps(p) for p in plist]
-    keys = [(p.dt, g[0], g[1], bool(l)) for p, g, l in zip(plist, grid, lk)]
+    keys = [(p.dt, g[0], g[1], bool(lock)) for p, g, lock in zip(plist, grid, lk)]
     blocks, widths = _blocks(keys)
     first = blocks[:, 0]
     h = np.array([plist[i].dt for i in first], dtype=np.float64)
     n_steps = np.array([grid[i][0] for i in first], dtype=np.int64)
     i_perm = np.array([grid[i][1] for i in first], dtype=np.int64)
     blk_locked = lk[first].copy()
-    if initial_states is None:
-        y_init = np.array([p.initial_state for p in plist], dtype=np.float64)
-    else:
-        y_init = np.ascontiguousarray(initial_states, dtype=np.float64)
-        if y_init.shape != (n, 6) or not np.isfinite(y_init).all():
-            raise ValueError(f"simulate: initial_states must be a finite ({n}, 6) array")
+    y_init = initial_state_array(plist, initial_states, "simulate")
     if record:
         if len(set(k[:2] for k in keys)) != 1:
             raise ValueError("simulate(record=True): all parameter sets must share dt and tau_end")
