@@ -102,11 +102,15 @@ basins:              # basins of attraction over (theta(0), theta'(0)); eta(0) e
 review:              # the reviewer's view: claims report and integrator accuracy (ASSUMED)
   lockin_A_LO_min: 0.05      # a U is inside a curve's lock-in band if its baseline's A_LO >= this
   accuracy:
-    points_per_curve: 4      # sweep points per Fig 7/8 curve re-integrated three ways
+    points_per_curve: 4      # points of each Fig 7/8/10 curve, spread over its whole U grid, re-integrated
+                             # three ways (so are the regime examples and every PSO optimum at each flow point)
+    points_in_lockin: 8      # ... and this many more spread over the curve's lock-in band
+                             # (its rows with A_LO >= lockin_A_LO_min; all of them if fewer)
     dt_fine: 0.025           # the finer RK4 step
     rtol: 1.0e-10            # DOP853 tolerances
     atol: 1.0e-12
     rel_tol: 0.01            # |A - A_DOP853| / A_DOP853 above this flags the point
+    S_tol: 0.02              # an optimum's band S holds if |S_DOP853 - S_RK4| <= this
   share_level: 90.0          # %: "NES share close to 100 %" means the peak share reaches this
   lyapunov:                  # the chaos indicator checked (results/lyapunov.md)
     cases: [fig06, fig03]    # regime examples checked (one chaotic, one periodic)

@@ -10,6 +10,12 @@ answer depends on the integrator: an amplitude difference above ``rel_tol``
 or a positive Lyapunov exponent (chaotic motion, where no two integrators
 follow the same trajectory for long; multistable points show up through the
 first test, when the integrators land on different branches).
+
+Where to look: :func:`lockin_sample` picks a curve's points inside its lock-in band
+(where the NES acts) as well as a few over the whole grid; :func:`optimum_points` and
+:func:`compare_optima` re-integrate every PSO optimum, with its locked baselines, at each
+flow point at which it was judged, and :func:`optima_survival` says whether its band
+suppression S = 1 - mean A / mean A_LO holds under the converged integrator.
 """
 from __future__ import annotations
 
@@ -20,6 +26,11 @@ from .dop853 import simulate_dop853
 from .integrate import simulate
 from .params import Parameters
 
+#: the three integrators, in the order of the table's columns
+INTEGRATORS = ("rk4", "rk4_fine", "dop853")
+#: each RK4 run's reference: DOP853 sampled on the same grid (Delta-tau, or dt_fine)
+REFERENCE = {"rk4": "dop853", "rk4_fine": "dop853_fine"}
+
 
 def _maxima_stats(peaks: np.ndarray) -> tuple[int, float, float]:
     peaks = np.asarray(peaks, float)
@@ -28,34 +39,73 @@ def _maxima_stats(peaks: np.ndarray) -> tuple[int, float, float]:
     return len(peaks), float(peaks.mean()), float(peaks.max())
 
 
+def integrate_three(params: list[Parameters], *, locked: bool = False, dt_fine: float = 0.025,
+                    rtol: float = 1e-10, atol: float = 1e-12, **sim_options) -> dict:
+    """The same parameter sets by the three integrators, each in one batched call.
+
+    Parameters
+    ----------
+    params : the parameter sets (their own ``dt`` is the coarse RK4 step Delta-tau)
+    locked : integrate the locked-NES baselines instead of the designs
+    dt_fine : the finer RK4 step [tau]
+    rtol, atol : DOP853 tolerances [-]
+    **sim_options : to both integrators (``max_peaks``, ``blowup_bound``, ...)
+
+    Returns
+    -------
+    dict
+        ``{"rk4": ..., "rk4_fine": ..., "dop853": ..., "dop853_fine": ...}`` of
+        :class:`vivnes.integrate.BatchResult`: ``dop853`` is the reference sampled on the
+        Delta-tau grid, ``dop853_fine`` the same reference sampled on the ``dt_fine`` grid
+        (each RK4 run is measured against the reference on its own sampling grid, so that
+        a difference is the integrator's error, not a sampling one); the coarse RK4
+        designs carry the Lyapunov exponent [1/tau] (locked rows never do).
+
+    Raises
+    ------
+    RuntimeError
+        if DOP853 fails on any row (blow-up, step-size underflow, too many steps).
+    """
+    params = list(params)
+    coarse = simulate(params, locked=locked, lyapunov=not locked, **sim_options)
+    fine = simulate([p.replace(dt=dt_fine) for p in params], locked=locked, **sim_options)
+    ref = simulate_dop853(params, locked=locked, rtol=rtol, atol=atol, **sim_options)
+    ref_fine = simulate_dop853([p.replace(dt=dt_fine) for p in params], locked=locked, rtol=rtol,
+                               atol=atol, **sim_options)
+    failed = ref.blew_up | ref_fine.blew_up
+    if failed.any():
+        bad = [params[i] for i in np.flatnonzero(failed)]
+        raise RuntimeError(f"DOP853 failed (blow-up, step size underflow or too many steps) on {bad}")
+    return {"rk4": coarse, "rk4_fine": fine, "dop853": ref, "dop853_fine": ref_fine}
+
+
 def compare(params: list[Parameters], dt_fine: float = 0.025, rtol: float = 1e-10,
             atol: float = 1e-12, rel_tol: float = 0.01, lyapunov_min: float = 0.01,
             **sim_options) -> pd.DataFrame:
     """One row per parameter set: A, eta-maxima statistics and their relative
     differences for RK4 (dt, dt_fine) and DOP853 (rtol, atol); the Lyapunov
     exponent [1/tau]; the flag.  ``sim_options`` go to both integrators
-    (``max_peaks``, ``blowup_bound``, ...)."""
+    (``max_peaks``, ``blowup_bound``, ...).
+
+    ``A_dop853`` etc. are the reference sampled on the run's Delta-tau grid, against which
+    ``dA_rk4``, ``dmax_rk4`` are measured; ``dA_rk4_fine``, ``dmax_rk4_fine`` are measured
+    against the reference sampled on the dt_fine grid (``A_dop853_fine``, ...), so that
+    they are RK4's error at dt_fine and not the O(dt) change of the sampled statistics.
+    """
     params = list(params)
-    coarse = simulate(params, lyapunov=True, **sim_options)
-    fine = simulate([p.replace(dt=dt_fine) for p in params], **sim_options)
-    ref = simulate_dop853(params, rtol=rtol, atol=atol, **sim_options)
-    if ref.blew_up.any():
-        bad = [params[i] for i in np.flatnonzero(ref.blew_up)]
-        raise RuntimeError(f"DOP853 failed (blow-up, step size underflow or too many steps) on {bad}")
+    res = integrate_three(params, dt_fine=dt_fine, rtol=rtol, atol=atol, **sim_options)
     rows = []
     for i, p in enumerate(params):
         row = {"m_r": p.m_r, "r_r": p.r_r, "zeta_theta": p.zeta_theta, "U": p.U, "Omega": p.Omega,
-               "lyapunov": float(coarse.lyapunov[i])}
-        for name, A, peaks in (("rk4", coarse.A[i], coarse.peaks_of(i)),
-                               ("rk4_fine", fine.A[i], fine.peaks_of(i)),
-                               ("dop853", ref.A[i], ref.peaks_of(i))):
-            n, mean, top = _maxima_stats(peaks)
-            row.update({f"A_{name}": float(A), f"n_max_{name}": n, f"mean_max_{name}": mean,
-                        f"top_max_{name}": top})
-        for name in ("rk4", "rk4_fine"):
-            row[f"dA_{name}"] = abs(row[f"A_{name}"] - row["A_dop853"]) / abs(row["A_dop853"])
-            row[f"dmax_{name}"] = (abs(row[f"mean_max_{name}"] - row["mean_max_dop853"])
-                                   / abs(row["mean_max_dop853"]))
+               "lyapunov": float(res["rk4"].lyapunov[i])}
+        for name in (*INTEGRATORS, "dop853_fine"):
+            n, mean, top = _maxima_stats(res[name].peaks_of(i))
+            row.update({f"A_{name}": float(res[name].A[i]), f"n_max_{name}": n,
+                        f"mean_max_{name}": mean, f"top_max_{name}": top})
+        for name, ref in REFERENCE.items():
+            row[f"dA_{name}"] = abs(row[f"A_{name}"] - row[f"A_{ref}"]) / abs(row[f"A_{ref}"])
+            row[f"dmax_{name}"] = (abs(row[f"mean_max_{name}"] - row[f"mean_max_{ref}"])
+                                   / abs(row[f"mean_max_{ref}"]))
         row["integrator_dependent"] = bool(max(row["dA_rk4"], row["dA_rk4_fine"]) > rel_tol
                                            or row["lyapunov"] > lyapunov_min)
         rows.append(row)
@@ -65,3 +115,149 @@ def compare(params: list[Parameters], dt_fine: float = 0.025, rtol: float = 1e-1
 def sample_indices(n: int, k: int) -> np.ndarray:
     """k indices spread evenly over 0..n-1 (all of them if k >= n)."""
     return np.unique(np.round(np.linspace(0, n - 1, min(k, n))).astype(int))
+
+
+def lockin_sample(curve: pd.DataFrame, A_LO_min: float, in_lockin: int = 8,
+                  over_grid: int = 4) -> pd.DataFrame:
+    """The points of one bifurcation curve to re-integrate: spread over its lock-in band,
+    and a few over the whole U grid.
+
+    Parameters
+    ----------
+    curve : a sweep table (:meth:`vivnes.cases.CaseResults.table` rows, columns U [m/s]
+        and A_LO [-]; a continuation sweep's repeated U are taken once, the first row)
+    A_LO_min : a U is inside the lock-in band when its locked baseline has A_LO >= this [-]
+    in_lockin : how many points spread evenly (by index, both ends included) over the
+        curve's rows inside the band (all of them if the band has fewer)
+    over_grid : how many points spread evenly over the whole grid (0: none)
+
+    Returns
+    -------
+    pandas.DataFrame
+        The chosen rows in increasing U, with a column ``in_lockin`` (bool).  Rows whose
+        design or baseline blew up under RK4 are never chosen.
+    """
+    c = curve.drop_duplicates("U").sort_values("U", kind="stable").reset_index(drop=True)
+    ok = np.ones(len(c), bool)
+    for col in ("blew_up", "lo_blew_up"):
+        if col in c:
+            ok &= ~c[col].to_numpy(bool)
+    c = c[ok].reset_index(drop=True)
+    band = np.flatnonzero(c.A_LO.to_numpy(float) >= A_LO_min)
+    pick = set(sample_indices(len(c), over_grid).tolist()) if over_grid > 0 else set()
+    if in_lockin > 0 and len(band):
+        pick |= set(band[sample_indices(len(band), in_lockin)].tolist())
+    rows = c.iloc[sorted(pick)].copy()
+    rows["in_lockin"] = rows.A_LO.to_numpy(float) >= A_LO_min
+    return rows
+
+
+def optimum_points(optima: pd.DataFrame, base: Parameters, zeta_theta: float,
+                   flows: dict) -> pd.DataFrame:
+    """Every flow point at which each PSO optimum was judged.
+
+    Parameters
+    ----------
+    optima : the optima table (``results/tables/pso_optima.csv``: criterion, flow, m_r,
+        r_r and the band S it reports)
+    base : the physics and run settings (its m_r, r_r, zeta_theta, U are replaced)
+    zeta_theta : the NES damping ratio of every optimum (``pso.zeta_theta``) [-]
+    flows : the flow readings by name, :class:`vivnes.optimize.Flow`
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per optimum and flow point: criterion, flow, point (0..n_flow-1), m_r,
+        r_r, zeta_theta, U [m/s] (from :meth:`vivnes.optimize.Flow.speeds`, as the swarm
+        judged it) and S_table (the optima table's band S).
+    """
+    rows = []
+    for r in optima.itertuples():
+        for k, u in enumerate(flows[r.flow].speeds(base, float(r.m_r))):
+            rows.append({"criterion": r.criterion, "flow": r.flow, "point": k, "m_r": float(r.m_r),
+                         "r_r": float(r.r_r), "zeta_theta": float(zeta_theta), "U": float(u),
+                         "S_table": float(r.S)})
+    return pd.DataFrame(rows)
+
+
+def compare_optima(points: pd.DataFrame, base: Parameters, *, dt_fine: float = 0.025,
+                   rtol: float = 1e-10, atol: float = 1e-12, rel_tol: float = 0.01,
+                   lyapunov_min: float = 0.01, **sim_options) -> pd.DataFrame:
+    """The optima's flow points and their locked baselines, each by the three integrators.
+
+    Parameters
+    ----------
+    points : :func:`optimum_points`
+    base : the physics and run settings
+    dt_fine, rtol, atol, rel_tol, lyapunov_min, **sim_options : as :func:`compare`
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``points``' identifying columns (criterion, flow, point, S_table), then the
+        :func:`compare` columns of each design, then its baseline's amplitude under each
+        integrator, ``A_LO_rk4``, ``A_LO_rk4_fine``, ``A_LO_dop853`` (and ``A_LO_dop853_fine``,
+        sampled on the dt_fine grid) [-], and their relative differences against DOP853 on
+        the same grid, ``dA_LO_rk4``, ``dA_LO_rk4_fine``.  A baseline depends
+        on (m_r, U) only and, as in :class:`vivnes.optimize.Objective`, is
+        ``base.replace(m_r=m_r, U=U)`` integrated with the NES locked; each distinct one is
+        integrated once.
+    """
+    designs = [base.replace(m_r=r.m_r, r_r=r.r_r, zeta_theta=r.zeta_theta, U=r.U)
+               for r in points.itertuples()]
+    table = compare(designs, dt_fine=dt_fine, rtol=rtol, atol=atol, rel_tol=rel_tol,
+                    lyapunov_min=lyapunov_min, **sim_options)
+    keys = [(float(m), float(u)) for m, u in zip(points.m_r, points.U)]
+    distinct = list(dict.fromkeys(keys))
+    where = {k: j for j, k in enumerate(distinct)}
+    lo = integrate_three([base.replace(m_r=m, U=u) for m, u in distinct], locked=True,
+                         dt_fine=dt_fine, rtol=rtol, atol=atol, **sim_options)
+    idx = np.array([where[k] for k in keys])
+    for name in (*INTEGRATORS, "dop853_fine"):
+        table[f"A_LO_{name}"] = lo[name].A[idx]
+    for name, ref in REFERENCE.items():
+        table[f"dA_LO_{name}"] = (np.abs(table[f"A_LO_{name}"] - table[f"A_LO_{ref}"])
+                                  / np.abs(table[f"A_LO_{ref}"]))
+    ident = points[["criterion", "flow", "point", "S_table"]].reset_index(drop=True)
+    return pd.concat([ident, table], axis=1)
+
+
+def band_suppression(A: np.ndarray, A_LO: np.ndarray) -> float:
+    """A design's band suppression S = 1 - mean A / mean A_LO [-] over its flow points
+    (the quantity the PSO criterion ``S`` maximises, :func:`vivnes.optimize.cost_S`)."""
+    return float(1.0 - np.mean(np.asarray(A, float)) / np.mean(np.asarray(A_LO, float)))
+
+
+def optima_survival(points: pd.DataFrame, S_tol: float) -> pd.DataFrame:
+    """Does each optimum's band S hold under the converged integrator?
+
+    Parameters
+    ----------
+    points : :func:`compare_optima` (one row per optimum and flow point)
+    S_tol : the largest |S_dop853 - S_rk4| [-] for which the optimum's band S holds
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per optimum (criterion, flow; the optima table's order): m_r, r_r, n_flow,
+        S_table (the optima table's S), the band S under each integrator ``S_rk4``,
+        ``S_rk4_fine``, ``S_dop853`` (:func:`band_suppression` of that integrator's A and
+        A_LO; the reference sampled on the Delta-tau grid), ``dS_rk4`` = |S_dop853 - S_rk4|,
+        ``dS_rk4_fine`` (against the reference on the dt_fine grid, ``S_dop853_fine``, when
+        ``points`` has it, else against ``S_dop853``), ``n_dependent`` (flow points flagged
+        ``integrator_dependent``) and ``S_holds`` (dS_rk4 <= S_tol).
+    """
+    rows = []
+    for (criterion, flow), g in points.groupby(["criterion", "flow"], sort=False):
+        row = {"criterion": criterion, "flow": flow, "m_r": float(g.m_r.iloc[0]),
+               "r_r": float(g.r_r.iloc[0]), "n_flow": len(g), "S_table": float(g.S_table.iloc[0])}
+        names = [*INTEGRATORS, *(["dop853_fine"] if "A_dop853_fine" in g else [])]
+        for name in names:
+            row[f"S_{name}"] = band_suppression(g[f"A_{name}"], g[f"A_LO_{name}"])
+        for name, ref in REFERENCE.items():
+            ref = ref if f"S_{ref}" in row else "dop853"
+            row[f"dS_{name}"] = abs(row[f"S_{ref}"] - row[f"S_{name}"])
+        row["n_dependent"] = int(g.integrator_dependent.astype(bool).sum())
+        row["S_holds"] = bool(row["dS_rk4"] <= S_tol)
+        rows.append(row)
+    return pd.DataFrame(rows)

@@ -9,30 +9,72 @@ import pandas as pd
 
 from .io import markdown_table
 
-ACCURACY_COLUMNS = ("source", "m_r", "r_r", "zeta_theta", "U", "A_rk4", "A_rk4_fine", "A_dop853",
-                    "dA_rk4", "dA_rk4_fine", "mean_max_rk4", "mean_max_dop853", "dmax_rk4",
-                    "lyapunov", "integrator_dependent")
+ACCURACY_COLUMNS = ("source", "m_r", "r_r", "zeta_theta", "U", "Omega", "in_lockin", "A_rk4",
+                    "A_rk4_fine", "A_dop853", "dA_rk4", "dA_rk4_fine", "mean_max_rk4",
+                    "mean_max_dop853", "dmax_rk4", "A_LO_dop853", "dA_LO_rk4", "lyapunov",
+                    "integrator_dependent")
+
+SURVIVAL_COLUMNS = ("criterion", "flow", "m_r", "r_r", "n_flow", "S_table", "S_rk4", "S_rk4_fine",
+                    "S_dop853", "S_dop853_fine", "dS_rk4", "dS_rk4_fine", "n_dependent", "S_holds")
 
 
-def accuracy_markdown(table: pd.DataFrame, accuracy: dict) -> str:
-    """``results/accuracy.md``: every re-integrated point, the flag, and a summary line.
+def _median(values) -> str:
+    values = pd.Series(values, dtype=float).dropna()
+    return f"{values.median():.2e}" if len(values) else "n/a"
 
-    ``accuracy`` is the ``review.accuracy`` config section (dt_fine, rtol, atol, rel_tol).
+
+def accuracy_markdown(table: pd.DataFrame, accuracy: dict, optima: pd.DataFrame | None = None,
+                      lockin_A_LO_min: float | None = None) -> str:
+    """``results/accuracy.md``: whether each optimum's band S holds, every re-integrated point,
+    the flag, and summary lines.
+
+    ``accuracy`` is the ``review.accuracy`` config section (dt_fine, rtol, atol, rel_tol,
+    points_per_curve, points_in_lockin, S_tol); ``optima`` is
+    :func:`vivnes.accuracy.optima_survival` (one row per optimum) and ``lockin_A_LO_min``
+    the lock-in threshold ``review.lockin_A_LO_min``; without them those parts are left out.
     """
     dep = table.integrator_dependent.astype(bool)
-    others = table.dA_rk4[~dep]
-    median = f"{others.median():.2e}" if len(others) else "n/a (every point is flagged)"
+    median = _median(table.dA_rk4[~dep]) if (~dep).any() else "n/a (every point is flagged)"
+    band_rule = (f" (A_LO >= {lockin_A_LO_min:g})" if lockin_A_LO_min is not None else "")
     text = [
         "# Integrator accuracy", "",
         f"Each point integrated three ways: RK4 at the run's step, RK4 at dtau = {accuracy['dt_fine']:g}, "
         f"and the adaptive DOP853 reference (rtol {accuracy['rtol']:g}, atol {accuracy['atol']:g}).  "
         "`dA_*` and `dmax_*` are relative differences against DOP853 of A and of the mean eta "
-        "maximum.  `integrator_dependent` is true where an amplitude differs by more than "
+        "maximum, each RK4 run against the reference sampled on its own grid (so that a difference "
+        "is the integrator's error, not a sampling one).  `integrator_dependent` is true where an "
+        "amplitude differs by more than "
         f"{accuracy['rel_tol']:g} or the Lyapunov exponent is positive (chaotic): read no precision "
         "into those points; the bifurcation figures draw them hollow.", "",
+        "The sample: the five regime examples; for every Fig 7, 8 and 10 curve, "
+        f"{accuracy.get('points_in_lockin', 0)} points spread over its lock-in band{band_rule} "
+        f"(`in_lockin`) and {accuracy.get('points_per_curve', 0)} spread over its whole U grid; "
+        "and every PSO optimum at each flow point at which it was judged, with its locked "
+        "baseline (`A_LO_dop853`, `dA_LO_rk4`).", "",
         f"{int(dep.sum())} of {len(table)} points depend on the integrator; "
-        f"median dA_rk4 over the others: {median}.", "",
-        markdown_table(table[[c for c in ACCURACY_COLUMNS if c in table]]), ""]
+        f"median dA_rk4 over the others: {median}."]
+    if "in_lockin" in table:
+        inside = table.in_lockin.fillna(False).astype(bool)
+        d_in = dep[inside]
+        text += ["", f"Inside the curves' lock-in bands: {int(d_in.sum())} of {int(inside.sum())} "
+                 f"points depend on the integrator; median dA_rk4 over the others: "
+                 f"{_median(table.dA_rk4[inside & ~dep])}, dA_rk4_fine: "
+                 f"{_median(table.dA_rk4_fine[inside & ~dep])}."]
+    if optima is not None:
+        held = optima.S_holds.astype(bool)
+        text += [
+            "", "## Do the optima survive a converged integrator?", "",
+            "One row per PSO optimum (criterion and flow reading of `results/tables/pso_optima.csv`): "
+            "its band suppression S = 1 - mean A / mean A_LO over its flow points, computed with each "
+            "integrator's A and A_LO (`S_table` is the optima table's value, RK4 at the run's step; "
+            "`S_dop853_fine` is the reference sampled on the fine step's grid, against which "
+            "`dS_rk4_fine` is measured).  "
+            f"The band S holds when |S_dop853 - S_rk4| <= {accuracy['S_tol']:g} (`S_holds`); "
+            "`n_dependent` counts the flow points flagged integrator-dependent.", "",
+            f"{int(held.sum())} of {len(optima)} optima hold their band S under DOP853.", "",
+            markdown_table(optima[[c for c in SURVIVAL_COLUMNS if c in optima]])]
+    text += ["", "## Every point", "",
+             markdown_table(table[[c for c in ACCURACY_COLUMNS if c in table]]), ""]
     return "\n".join(text)
 
 

@@ -1,8 +1,16 @@
 # The reviewer's view: the paper-claims report and the integrator-accuracy table.
 
 
+def accuracy_settings(*extra):
+    """The integrator settings of ``review.accuracy`` (plus the keys ``extra``): a job gets
+    only the keys it uses, so an edit of another reruns nothing."""
+    keys = ("dt_fine", "rtol", "atol", "rel_tol", *extra)
+    return {k: REVIEW["accuracy"][k] for k in keys}
+
+
 rule accuracy_curve:
-    """A sample of one curve's points, by RK4 at two steps and by the adaptive reference."""
+    """A sample of one curve's points (spread over its lock-in band, and a few over the
+    whole grid), by RK4 at two steps and by the adaptive reference."""
     input:
         curve="results/data/sweeps/{fig}/{curve}.parquet",
         code=code("accuracy_curve.py"),
@@ -19,7 +27,8 @@ rule accuracy_curve:
         physics=config["physics"],
         run=config["run"],
         classifier=config["classifier"],
-        accuracy=REVIEW["accuracy"],
+        accuracy=accuracy_settings("points_per_curve", "points_in_lockin"),
+        lockin_A_LO_min=REVIEW["lockin_A_LO_min"],
     script:
         "../scripts/accuracy_curve.py"
 
@@ -41,20 +50,49 @@ rule accuracy_regimes:
         physics=config["physics"],
         run=config["run"],
         classifier=config["classifier"],
-        accuracy=REVIEW["accuracy"],
+        accuracy=accuracy_settings(),
         cases={k: config["regimes"][k] for k in REGIME_CASES},
     script:
         "../scripts/accuracy_regimes.py"
 
 
+rule accuracy_optima:
+    """Every PSO optimum at each flow point of its reading, with its locked baselines, by
+    RK4 at two steps and by the adaptive reference."""
+    input:
+        optima=rules.pso_optima.output.csv,
+        code=code("accuracy_optima.py"),
+        kernels=rules.compile_kernels.output.done,
+    output:
+        "results/data/accuracy/optima.parquet",
+    log:
+        "results/logs/accuracy_optima.log",
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=20,
+    params:
+        physics=config["physics"],
+        run=config["run"],
+        classifier=config["classifier"],
+        accuracy=accuracy_settings(),
+        zeta_theta=PSO["zeta_theta"],
+        flows=PSO["flows"],
+    script:
+        "../scripts/accuracy_optima.py"
+
+
 rule accuracy_table:
+    """The accuracy table, and whether each optimum's band S holds under the reference."""
     input:
         regimes=rules.accuracy_regimes.output[0],
         curves=[f for fig in [*SWEEP_FIGS, "fig10"] for f in accuracy_files(fig)],
+        optima=rules.accuracy_optima.output[0],
         code=code("accuracy_table.py"),
     output:
         parquet="results/tables/accuracy.parquet",
         csv=report("results/tables/accuracy.csv", category="Tables", caption="../report/accuracy.rst"),
+        optima_csv="results/tables/accuracy_optima.csv",
         md="results/accuracy.md",
     log:
         "results/logs/accuracy_table.log",
@@ -65,6 +103,7 @@ rule accuracy_table:
         runtime=5,
     params:
         accuracy=REVIEW["accuracy"],
+        lockin_A_LO_min=REVIEW["lockin_A_LO_min"],
     script:
         "../scripts/accuracy_table.py"
 

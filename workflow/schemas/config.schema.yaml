@@ -254,13 +254,15 @@ properties:
       accuracy:
         type: object
         additionalProperties: false
-        required: [points_per_curve, dt_fine, rtol, atol, rel_tol]
+        required: [points_per_curve, points_in_lockin, dt_fine, rtol, atol, rel_tol, S_tol]
         properties:
-          points_per_curve: {type: integer, minimum: 1}
+          points_per_curve: {type: integer, minimum: 0}
+          points_in_lockin: {type: integer, minimum: 0}
           dt_fine: {$ref: "#/$defs/pos"}
           rtol: {$ref: "#/$defs/pos"}
           atol: {$ref: "#/$defs/pos"}
           rel_tol: {$ref: "#/$defs/pos"}
+          S_tol: {$ref: "#/$defs/pos"}
       share_level: {type: number, exclusiveMinimum: 0, maximum: 100}
       lyapunov:
         type: object

@@ -1,25 +1,32 @@
-"""Accuracy data: a sample of one curve's points, integrated three ways."""
+"""Accuracy data: a sample of one curve's points (spread over its lock-in band, and a few
+over the whole grid), integrated three ways."""
 import pandas as pd
 
 from vivnes import settings
-from vivnes.accuracy import compare, sample_indices
+from vivnes.accuracy import compare, lockin_sample
 from vivnes.integrate import set_threads
 from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
 
 
-def main(path_to_curve, path_to_output, *, physics, run, classifier, accuracy, log):
+def main(path_to_curve, path_to_output, *, physics, run, classifier, accuracy, lockin_A_LO_min, log):
     curve = pd.read_parquet(path_to_curve)
-    rows = curve.iloc[sample_indices(len(curve), accuracy["points_per_curve"])]
+    rows = lockin_sample(curve, lockin_A_LO_min, accuracy["points_in_lockin"],
+                         accuracy["points_per_curve"])
     designs = [dict(m_r=r.m_r, r_r=r.r_r, zeta_theta=r.zeta_theta, U=r.U) for r in rows.itertuples()]
-    log.info("accuracy of %d points: %s", len(designs), describe(designs=designs, accuracy=accuracy))
+    log.info("accuracy of %d points (%d in the lock-in band, A_LO >= %g): %s", len(designs),
+             int(rows.in_lockin.sum()), lockin_A_LO_min, describe(designs=designs, accuracy=accuracy))
     table = compare([settings.parameters(physics, run, **d) for d in designs],
                     lyapunov_min=classifier["lyapunov_min"], **settings.accuracy_options(accuracy),
                     **settings.simulate_options(run))
     table.insert(0, "source", path_to_curve)
-    write_parquet(table, path_to_output, metadata={"accuracy": accuracy})
-    log.info("%d of %d points depend on the integrator", int(table.integrator_dependent.sum()),
-             len(table))
+    table["in_lockin"] = rows.in_lockin.to_numpy(bool)
+    table["A_LO_curve"] = rows.A_LO.to_numpy(float)
+    write_parquet(table, path_to_output,
+                  metadata={"accuracy": accuracy, "lockin_A_LO_min": lockin_A_LO_min})
+    log.info("%d of %d points depend on the integrator (%d of the %d in lock-in)",
+             int(table.integrator_dependent.sum()), len(table),
+             int(table.integrator_dependent[table.in_lockin].sum()), int(table.in_lockin.sum()))
 
 
 if __name__ == "__main__":

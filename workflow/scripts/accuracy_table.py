@@ -1,20 +1,29 @@
-"""The accuracy table: Parquet, CSV and Markdown."""
+"""The accuracy table: Parquet, CSV and Markdown, and whether each optimum's band S holds."""
 import pandas as pd
 
+from vivnes.accuracy import optima_survival
 from vivnes.io import write_csv, write_parquet, write_text
 from vivnes.logs import job_logger
 from vivnes.reports import accuracy_markdown
 
 
-def main(paths_to_tables, path_to_parquet, path_to_csv, path_to_md, *, accuracy, log):
-    table = pd.concat([pd.read_parquet(p) for p in paths_to_tables], ignore_index=True)
+def main(paths_to_tables, path_to_optima, path_to_parquet, path_to_csv, path_to_optima_csv,
+         path_to_md, *, accuracy, lockin_A_LO_min, log):
+    optima = pd.read_parquet(path_to_optima)
+    survival = optima_survival(optima, accuracy["S_tol"])
+    band = survival[["criterion", "flow", "S_rk4", "S_rk4_fine", "S_dop853", "S_holds"]].rename(
+        columns=lambda c: c if c in ("criterion", "flow") else f"band_{c}")
+    optima = optima.merge(band, on=["criterion", "flow"], how="left", sort=False)
+    table = pd.concat([*(pd.read_parquet(p) for p in paths_to_tables), optima], ignore_index=True)
     write_parquet(table, path_to_parquet)
     write_csv(table, path_to_csv)
-    write_text(accuracy_markdown(table, accuracy), path_to_md)
-    log.info("wrote %s", path_to_md)
+    write_csv(survival, path_to_optima_csv)
+    write_text(accuracy_markdown(table, accuracy, survival, lockin_A_LO_min), path_to_md)
+    log.info("wrote %s; %d of %d optima hold their band S", path_to_md, int(survival.S_holds.sum()),
+             len(survival))
 
 
 if __name__ == "__main__":
-    main([snakemake.input.regimes, *snakemake.input.curves], snakemake.output.parquet,
-         snakemake.output.csv, snakemake.output.md, log=job_logger(snakemake.log[0]),
-         **snakemake.params)
+    main([snakemake.input.regimes, *snakemake.input.curves], snakemake.input.optima,
+         snakemake.output.parquet, snakemake.output.csv, snakemake.output.optima_csv,
+         snakemake.output.md, log=job_logger(snakemake.log[0]), **snakemake.params)

@@ -1,0 +1,31 @@
+"""Accuracy data: every PSO optimum at each flow point of its reading, with its locked
+baselines, integrated three ways."""
+import pandas as pd
+
+from vivnes import settings
+from vivnes.accuracy import compare_optima, optimum_points
+from vivnes.integrate import set_threads
+from vivnes.io import write_parquet
+from vivnes.logs import describe, job_logger
+
+
+def main(path_to_optima, path_to_output, *, physics, run, classifier, accuracy, zeta_theta,
+         flows, log):
+    base = settings.parameters(physics, run)
+    points = optimum_points(pd.read_csv(path_to_optima), base, zeta_theta,
+                            {name: settings.flow(spec) for name, spec in flows.items()})
+    log.info("accuracy of %d optimum flow points: %s", len(points),
+             describe(accuracy=accuracy, zeta_theta=zeta_theta, flows=flows))
+    table = compare_optima(points, base, lyapunov_min=classifier["lyapunov_min"],
+                           **settings.accuracy_options(accuracy), **settings.simulate_options(run))
+    table.insert(0, "source", [f"{c}/{f} optimum" for c, f in zip(table.criterion, table.flow)])
+    write_parquet(table, path_to_output, metadata={"accuracy": accuracy, "zeta_theta": zeta_theta,
+                                                   "flows": flows})
+    log.info("%d of %d points depend on the integrator", int(table.integrator_dependent.sum()),
+             len(table))
+
+
+if __name__ == "__main__":
+    set_threads(snakemake.threads)
+    main(snakemake.input.optima, snakemake.output[0], log=job_logger(snakemake.log[0]),
+         **snakemake.params)
