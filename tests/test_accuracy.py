@@ -5,7 +5,8 @@ import pytest
 
 from vivnes import Parameters
 from vivnes.accuracy import (INTEGRATORS, band_suppression, compare, compare_optima,
-                             lockin_sample, optima_survival, optimum_points)
+                             confirmed_speeds, lockin_sample, optima_survival, optimum_points,
+                             reference_regimes)
 from vivnes.optimize import Flow
 from vivnes.params import U_at_Omega
 from vivnes.reports import accuracy_markdown
@@ -72,6 +73,7 @@ def test_optima_survival_on_synthetic_amplitudes():
                             "S_tol": 0.02, "points_per_curve": 4, "points_in_lockin": 8}, s, 0.05)
     assert "## Do the optima survive a converged integrator?" in md
     assert "1 of 2 optima hold their band S" in md
+    assert "RK4 S > nes_share; DOP853 S > nes_share (the same order)" in md
 
 
 def test_optimum_points_are_the_swarms_flow_points():
@@ -108,3 +110,20 @@ def test_compare_optima_baselines_and_band_S():
     assert (t.dA_LO_rk4_fine < t.dA_LO_rk4).all()  # the locked baseline is periodic: converges
     s = optima_survival(t, 0.02).iloc[0]
     assert s.S_dop853 == pytest.approx(1 - t.A_dop853.mean() / t.A_LO_dop853.mean())
+
+
+def test_confirmed_speeds_keep_only_where_both_agree():
+    ref = pd.DataFrame({"U": [1.2, 1.3, 1.4], "regime_ref": ["SMR", "periodic", "SMR"]})
+    assert confirmed_speeds([1.4, 1.3, 1.2], ref, "SMR") == [1.2, 1.4]
+    assert confirmed_speeds([1.3], ref, "SMR") == []
+    assert confirmed_speeds([1.2 + 1e-15], ref, "SMR") == [1.2 + 1e-15]  # the scan's rounding of U
+
+
+def test_reference_regimes_of_the_locked_and_periodic_examples():
+    from vivnes.regimes import RegimeThresholds
+
+    t = reference_regimes([Parameters(m_r=0.1, r_r=0.5, zeta_theta=0.2, U=1.3),   # Fig 2
+                           Parameters(m_r=0.2, r_r=0.1, zeta_theta=0.2, U=1.4)],  # Fig 3
+                          RegimeThresholds())
+    assert t.regime_ref.tolist() == ["locked", "periodic"]
+    assert (t.lyapunov_fine.abs() < 0.01).all() and (t.A_dop853 > 0).all()

@@ -261,3 +261,53 @@ def optima_survival(points: pd.DataFrame, S_tol: float) -> pd.DataFrame:
         row["S_holds"] = bool(row["dS_rk4"] <= S_tol)
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+#: the BatchResult fields :func:`vivnes.regimes.classify` reads
+_CLASSIFY_FIELDS = ("lyapunov", "theta_min", "theta_max", "theta_dot_mean", "theta_dot_std",
+                    "revolutions", "peak_min", "peak_max", "blew_up", "locked")
+
+
+def reference_regimes(params: list[Parameters], thresholds, *, dt_fine: float = 0.025,
+                      rtol: float = 1e-10, atol: float = 1e-12, **sim_options) -> pd.DataFrame:
+    """The regime of each design under the converged integrators.
+
+    The classifier (:func:`vivnes.regimes.classify`) reads the DOP853 trajectory's summary
+    (theta's range and turns, theta' statistics, the envelope of the eta maxima) for every
+    test; DOP853 computes no Lyapunov exponent, so the one test that needs it, chaotic
+    against periodic, takes the exponent of RK4 at ``dt_fine`` (the same equations at a
+    converged step, Benettin shadow trajectory as in the run).  A point is then *confirmed*
+    in a regime when RK4 at the run's step and this reference name the same one.
+
+    Parameters
+    ----------
+    params : the designs (their own ``dt`` is the run's step; never locked baselines)
+    thresholds : :class:`vivnes.regimes.RegimeThresholds`
+    dt_fine : the RK4 step of the exponent [tau]
+    rtol, atol : DOP853 tolerances [-]
+    **sim_options : to both integrators (``max_peaks``, ``blowup_bound``, ``lyap_d0``, ...)
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per design: U [m/s], ``regime_ref`` (``diverged`` where DOP853 or the fine
+        RK4 run failed),
+        ``lyapunov_fine`` [1/tau] (RK4 at dt_fine) and ``A_dop853`` [-].
+    """
+    from .regimes import classify
+
+    params = list(params)
+    ref = simulate_dop853(params, rtol=rtol, atol=atol, **sim_options)
+    fine = simulate([p.replace(dt=dt_fine) for p in params], lyapunov=True, **sim_options)
+    summary = {k: np.asarray(getattr(ref, k)) for k in _CLASSIFY_FIELDS}
+    summary["blew_up"] = ref.blew_up | fine.blew_up  # either failing: diverged
+    summary["lyapunov"] = np.where(summary["blew_up"], 0.0, fine.lyapunov)
+    return pd.DataFrame({"U": [p.U for p in params], "regime_ref": classify(summary, thresholds),
+                         "lyapunov_fine": fine.lyapunov, "A_dop853": ref.A})
+
+
+def confirmed_speeds(U_found, reference: pd.DataFrame, expected: str) -> list[float]:
+    """The flow speeds [m/s] of ``U_found`` (where RK4 at the run's step finds ``expected``)
+    at which the reference (:func:`reference_regimes`) finds it too, in increasing order."""
+    ref = dict(zip(np.round(reference.U.to_numpy(float), 12), reference.regime_ref))
+    return sorted(float(u) for u in U_found if ref.get(round(float(u), 12)) == expected)

@@ -71,8 +71,16 @@ def accuracy_markdown(table: pd.DataFrame, accuracy: dict, optima: pd.DataFrame 
             "`dS_rk4_fine` is measured).  "
             f"The band S holds when |S_dop853 - S_rk4| <= {accuracy['S_tol']:g} (`S_holds`); "
             "`n_dependent` counts the flow points flagged integrator-dependent.", "",
-            f"{int(held.sum())} of {len(optima)} optima hold their band S under DOP853.", "",
-            markdown_table(optima[[c for c in SURVIVAL_COLUMNS if c in optima]])]
+            f"{int(held.sum())} of {len(optima)} optima hold their band S under DOP853."]
+        for flow, g in optima.groupby("flow", sort=False):
+            if len(g) < 2:
+                continue
+            order = {n: " > ".join(g.sort_values(f"S_{n}", ascending=False, kind="stable").criterion)
+                     for n in ("rk4", "dop853")}
+            same = "the same order" if order["rk4"] == order["dop853"] else "**a different order**"
+            text += ["", f"Flow `{flow}`, optima by band S: RK4 {order['rk4']}; DOP853 "
+                     f"{order['dop853']} ({same})."]
+        text += ["", markdown_table(optima[[c for c in SURVIVAL_COLUMNS if c in optima]])]
     text += ["", "## Every point", "",
              markdown_table(table[[c for c in ACCURACY_COLUMNS if c in table]]), ""]
     return "\n".join(text)

@@ -2,8 +2,8 @@
 
 
 rule regime_example:
-    """Integrate the case (NES and locked baseline, full time series) and search the
-    scan grid of U for the named regime."""
+    """Integrate the case (NES and locked baseline, full time series), search the scan
+    grid of U for the named regime, and confirm it there with the reference integrator."""
     input:
         code=code("regime_example.py"),
         kernels=rules.compile_kernels.output.done,
@@ -23,6 +23,7 @@ rule regime_example:
         classifier=config["classifier"],
         case=lambda w: config["regimes"][w.fig],
         scan_U=config["regimes"]["scan_U"],
+        accuracy={k: REVIEW["accuracy"][k] for k in ("dt_fine", "rtol", "atol")},
     script:
         "../scripts/regime_example.py"
 

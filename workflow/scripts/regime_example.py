@@ -1,17 +1,20 @@
-"""Figs 2-6 data: full time series of one regime example, and where its named regime occurs."""
+"""Figs 2-6 data: full time series of one regime example, where its named regime occurs,
+and where the converged integrators confirm it."""
 import numpy as np
 
 from vivnes import settings
+from vivnes.accuracy import confirmed_speeds, reference_regimes
 from vivnes.cases import example, run_with_baseline
 from vivnes.integrate import set_threads
 from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
 
 
-def main(path_to_output, fig, *, physics, run, classifier, case, scan_U, log):
+def main(path_to_output, fig, *, physics, run, classifier, case, scan_U, accuracy, log):
     case = dict(case)
     expected = case.pop("regime")
-    log.info("regime example %s: %s", fig, describe(case=case, physics=physics, run=run))
+    log.info("regime example %s: %s", fig, describe(case=case, physics=physics, run=run,
+                                                    accuracy=accuracy))
     opts = settings.simulate_options(run)
     thr = settings.thresholds(classifier)
     p = settings.parameters(physics, run, **case)
@@ -20,13 +23,32 @@ def main(path_to_output, fig, *, physics, run, classifier, case, scan_U, log):
     scan = run_with_baseline([p.replace(U=float(u)) for u in U], thresholds=thr, **opts)
     found = [float(u) for u, reg in zip(U, scan.regime) if reg == expected]
     names, counts = np.unique(scan.regime, return_counts=True)
+    # the reference: DOP853's trajectory, with RK4's exponent at the fine step for chaos
+    checked = [p, *(p.replace(U=u) for u in found)]
+    ref = reference_regimes(checked, thr, dt_fine=accuracy["dt_fine"], rtol=accuracy["rtol"],
+                            atol=accuracy["atol"], **opts)
+    confirmed = confirmed_speeds(found, ref.iloc[1:], expected)
+    nearest = min(confirmed, key=lambda u: (abs(u - p.U), u)) if confirmed else None
+    # confirmed at the configured U: both integrators name the regime there, and on the scan
+    # point at that U if the grid has one (a regime that flips between the two, a rounding
+    # error of U apart, is not robust)
+    on_grid = np.isclose(U, p.U, rtol=0.0, atol=1e-9)
+    here = info["regime"] == expected and ref.regime_ref.iloc[0] == expected
+    if on_grid.any():
+        here = here and any(np.isclose(confirmed, p.U, rtol=0.0, atol=1e-9))
     info.update(expected=expected, found_at=found, n_scan=len(U),
                 scan_regimes={str(k): int(v) for k, v in zip(names, counts)},
                 scan_U=[float(u) for u in U], scan_regime=[str(x) for x in scan.regime],
-                scan_A_LO=[float(a) for a in scan.A_LO])
+                scan_A_LO=[float(a) for a in scan.A_LO],
+                confirmed_at=confirmed, regime_reference=str(ref.regime_ref.iloc[0]),
+                lyapunov_fine=float(ref.lyapunov_fine.iloc[0]), U_confirmed=bool(here),
+                nearest_confirmed_U=nearest,
+                reference=("DOP853 trajectory (rtol {rtol:g}, atol {atol:g}); Lyapunov exponent of "
+                           "RK4 at dtau = {dt_fine:g}").format(**accuracy))
     write_parquet(df, path_to_output, metadata=info)
-    log.info("regime %s (paper: %s); found at %d of %d scanned U", info["regime"], expected,
-             len(found), len(U))
+    log.info("regime %s (paper: %s; reference: %s); found at %d of %d scanned U, confirmed by the "
+             "reference at %d; configured U confirmed: %s (nearest confirmed U: %s)", info["regime"],
+             expected, info["regime_reference"], len(found), len(U), len(confirmed), here, nearest)
 
 
 if __name__ == "__main__":
