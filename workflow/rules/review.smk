@@ -1,13 +1,6 @@
 # The reviewer's view: the paper-claims report and the integrator-accuracy table.
 
 
-def accuracy_settings(*extra):
-    """The integrator settings of ``review.accuracy`` (plus the keys ``extra``): a job gets
-    only the keys it uses, so an edit of another reruns nothing."""
-    keys = ("dt_fine", "rtol", "atol", "rel_tol", *extra)
-    return {k: REVIEW["accuracy"][k] for k in keys}
-
-
 rule accuracy_curve:
     """A sample of one curve's points (spread over its lock-in band, and a few over the
     whole grid), by RK4 at two steps and by the adaptive reference."""
@@ -27,7 +20,10 @@ rule accuracy_curve:
         physics=config["physics"],
         run=config["run"],
         classifier=config["classifier"],
-        accuracy=accuracy_settings("points_per_curve", "points_in_lockin"),
+        accuracy={
+            k: REVIEW["accuracy"][k]
+            for k in ("dt_fine", "rtol", "atol", "rel_tol", "points_per_curve", "points_in_lockin")
+        },
         lockin_A_LO_min=REVIEW["lockin_A_LO_min"],
     script:
         "../scripts/accuracy_curve.py"
@@ -50,7 +46,7 @@ rule accuracy_regimes:
         physics=config["physics"],
         run=config["run"],
         classifier=config["classifier"],
-        accuracy=accuracy_settings(),
+        accuracy={k: REVIEW["accuracy"][k] for k in ("dt_fine", "rtol", "atol", "rel_tol")},
         cases={k: config["regimes"][k] for k in REGIME_CASES},
     script:
         "../scripts/accuracy_regimes.py"
@@ -75,7 +71,7 @@ rule accuracy_optima:
         physics=config["physics"],
         run=config["run"],
         classifier=config["classifier"],
-        accuracy=accuracy_settings(),
+        accuracy={k: REVIEW["accuracy"][k] for k in ("dt_fine", "rtol", "atol", "rel_tol")},
         zeta_theta=PSO["zeta_theta"],
         flows=PSO["flows"],
     script:
