@@ -111,6 +111,9 @@ review:              # the reviewer's view: claims report and integrator accurac
     atol: 1.0e-12
     rel_tol: 0.01            # |A - A_DOP853| / A_DOP853 above this flags the point
     S_tol: 0.02              # an optimum's band S holds if |S_DOP853 - S_RK4| <= this
+    confirm_points: 12       # a regime example's named regime is re-checked by the reference at
+                             # the configured U and at this many scanned U where RK4 finds it
+                             # (the nearest to the configured U)
   share_level: 90.0          # %: "NES share close to 100 %" means the peak share reaches this
   lyapunov:                  # the chaos indicator checked (results/lyapunov.md)
     cases: [fig06, fig03]    # regime examples checked (one chaotic, one periodic)

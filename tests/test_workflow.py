@@ -5,6 +5,8 @@ import struct
 import pandas as pd
 import pytest
 
+from vivnes.io import read_metadata
+
 from wfhelp import copy_workflow, planned, smk, tiny_config, write_config
 
 
@@ -47,7 +49,20 @@ def test_outputs_exist_and_follow_the_contract(work):
     assert len(hist) == 4 * 3 and {"iteration", "particle", "m_r", "r_r", "cost", "best_cost"} <= set(hist.columns)
     assert not list(work.rglob("report.log"))
     acc = pd.read_parquet(work / "results/tables/accuracy.parquet")
-    assert len(acc) == 5 + 4 * 4 + 3 * 4  # regime examples + 4 sampled points of each curve (Figs 7, 8, 10)
+    assert acc.source.isin(["fig02", "fig03", "fig04", "fig05", "fig06"]).sum() == 5
+    curves = acc[acc.source.str.startswith("results/data/sweeps/")]
+    assert curves.source.nunique() == 2 + 2 + 3 and (curves.groupby("source").size() >= 4).all()
+    for src, g in curves.groupby("source"):  # every curve: its lock-in rows sampled (up to 8)
+        c = pd.read_parquet(work / src)
+        band = (c.A_LO >= 0.05) & ~c.blew_up & ~c.lo_blew_up
+        assert g.in_lockin.sum() == min(8, band.sum()) and g.U.is_unique
+    assert acc.criterion.notna().sum() == 3 * 3 + 3 * 1  # every optimum at each of its flow points
+    survival = pd.read_csv(work / "results/tables/accuracy_optima.csv")
+    assert len(survival) == 6 and survival.S_holds.dtype == bool
+    assert "## Do the optima survive a converged integrator?" in (work / "results/accuracy.md").read_text()
+    meta = read_metadata(work / "results/data/regimes/fig06.parquet")
+    assert {"confirmed_at", "U_confirmed", "nearest_confirmed_U", "regime_reference"} <= set(meta)
+    assert set(meta["confirmed_at"]) <= set(meta["checked_at"]) <= set(meta["found_at"])
     claims = pd.read_csv(work / "results/tables/claims.csv")
     assert set(claims.verdict) <= {"reproduced", "partly", "not reproduced"} and len(claims) >= 17
     assert (work / "results/claims.md").read_text().startswith("# Which of the paper's claims")

@@ -102,6 +102,10 @@ def regime_figure(ts: pd.DataFrame, info: dict, width_in: float = COLUMN_WIDTH_I
             found = info.get("found_at") or []
             tail += (f"\npaper: {info['expected']}; found at {len(found)} of {info.get('n_scan', 0)} "
                      f"scanned U" + ("" if found else " (none)"))
+        elif info.get("U_confirmed") is False:
+            near = info.get("nearest_confirmed_U")
+            tail += (f"\nnot confirmed by the reference integrator ({info.get('regime_reference')} there); "
+                     + (f"confirmed at U = {near:.3f} m/s" if near is not None else "confirmed at no scanned U"))
         axes[0].set_title(_design_text(info) + "\n" + tail, fontsize=fontsize - 0.5)
     return fig
 

@@ -6,7 +6,7 @@ rule regime_example:
     grid of U for the named regime, and confirm it there with the reference integrator."""
     input:
         code=code("regime_example.py"),
-        kernels=rules.compile_kernels.output.done,
+        kernels=rules.compile_reference.output.done,
     output:
         "results/data/regimes/{fig}.parquet",
     log:
@@ -23,7 +23,7 @@ rule regime_example:
         classifier=config["classifier"],
         case=lambda w: config["regimes"][w.fig],
         scan_U=config["regimes"]["scan_U"],
-        accuracy={k: REVIEW["accuracy"][k] for k in ("dt_fine", "rtol", "atol")},
+        accuracy={k: REVIEW["accuracy"][k] for k in ("dt_fine", "rtol", "atol", "confirm_points")},
     script:
         "../scripts/regime_example.py"
 

@@ -254,10 +254,11 @@ properties:
       accuracy:
         type: object
         additionalProperties: false
-        required: [points_per_curve, points_in_lockin, dt_fine, rtol, atol, rel_tol, S_tol]
+        required: [points_per_curve, points_in_lockin, dt_fine, rtol, atol, rel_tol, S_tol, confirm_points]
         properties:
           points_per_curve: {type: integer, minimum: 0}
           points_in_lockin: {type: integer, minimum: 0}
+          confirm_points: {type: integer, minimum: 0}
           dt_fine: {$ref: "#/$defs/pos"}
           rtol: {$ref: "#/$defs/pos"}
           atol: {$ref: "#/$defs/pos"}

@@ -24,10 +24,11 @@ def main(path_to_output, fig, *, physics, run, classifier, case, scan_U, accurac
     found = [float(u) for u, reg in zip(U, scan.regime) if reg == expected]
     names, counts = np.unique(scan.regime, return_counts=True)
     # the reference: DOP853's trajectory, with RK4's exponent at the fine step for chaos
-    checked = [p, *(p.replace(U=u) for u in found)]
+    nearest_found = sorted(found, key=lambda u: (abs(u - p.U), u))[: accuracy["confirm_points"]]
+    checked = [p, *(p.replace(U=u) for u in nearest_found)]
     ref = reference_regimes(checked, thr, dt_fine=accuracy["dt_fine"], rtol=accuracy["rtol"],
                             atol=accuracy["atol"], **opts)
-    confirmed = confirmed_speeds(found, ref.iloc[1:], expected)
+    confirmed = confirmed_speeds(nearest_found, ref.iloc[1:], expected)
     nearest = min(confirmed, key=lambda u: (abs(u - p.U), u)) if confirmed else None
     # confirmed at the configured U: both integrators name the regime there, and on the scan
     # point at that U if the grid has one (a regime that flips between the two, a rounding
@@ -40,7 +41,8 @@ def main(path_to_output, fig, *, physics, run, classifier, case, scan_U, accurac
                 scan_regimes={str(k): int(v) for k, v in zip(names, counts)},
                 scan_U=[float(u) for u in U], scan_regime=[str(x) for x in scan.regime],
                 scan_A_LO=[float(a) for a in scan.A_LO],
-                confirmed_at=confirmed, regime_reference=str(ref.regime_ref.iloc[0]),
+                checked_at=sorted(nearest_found), confirmed_at=confirmed,
+                regime_reference=str(ref.regime_ref.iloc[0]),
                 lyapunov_fine=float(ref.lyapunov_fine.iloc[0]), U_confirmed=bool(here),
                 nearest_confirmed_U=nearest,
                 reference=("DOP853 trajectory (rtol {rtol:g}, atol {atol:g}); Lyapunov exponent of "
