@@ -64,6 +64,10 @@ def code(script):
     return sorted(seen)
 
 
+# in a variant, the main run's compile jobs (their paths kept out of the variant's prefix)
+MAIN_COMPILED = {
+    k: [] if VARIANT is None else [local(f"results/logs/compile_{k}.done")] for k in ("kernels", "reference")
+}
 REGIME_CASES = [k for k in config["regimes"] if k.startswith("fig")]
 SWEEP_FIGS = list(config["sweeps"])
 

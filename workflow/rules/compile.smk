@@ -1,13 +1,16 @@
 # Compile the integrators once, before the jobs that use them start, so that parallel jobs
-# load numba's cache instead of each compiling the same kernels (the cache lives in
-# src/vivnes/__pycache__ and follows the library's source).  Two rules, so that the
-# reference integrators (needed only by the review jobs) compile while the simulations run.
+# load numba's cache (src/vivnes/__pycache__) instead of each compiling the same kernels.
+# A compile job reruns when any source it imports changes, and then clears the cache
+# first (numba does not notice an edit of a module that a kernel inlines).  Two rules, so
+# that the reference integrators (needed only by the review jobs) compile while the
+# simulations run.  A variant's compile jobs wait for the main ones and clear nothing.
 
 
 rule compile_kernels:
     """The RK4 kernels: every simulation job waits for these."""
     input:
         code=code("compile_kernels.py"),
+        main=MAIN_COMPILED["kernels"],
     output:
         done=touch("results/logs/compile_kernels.done"),
     log:
@@ -17,6 +20,8 @@ rule compile_kernels:
     resources:
         mem_mb=1000,
         runtime=10,
+    params:
+        clear_cache=VARIANT is None,
     script:
         "../scripts/compile_kernels.py"
 
@@ -26,6 +31,7 @@ rule compile_reference:
     input:
         code=code("compile_reference.py"),
         kernels=rules.compile_kernels.output.done,
+        main=MAIN_COMPILED["reference"],
     output:
         done=touch("results/logs/compile_reference.done"),
     log:
@@ -35,5 +41,7 @@ rule compile_reference:
     resources:
         mem_mb=1000,
         runtime=10,
+    params:
+        clear_cache=VARIANT is None,
     script:
         "../scripts/compile_reference.py"

@@ -1,15 +1,17 @@
-"""Compile (or load from numba's cache) the DOP853 reference and the tangent-linear kernels."""
+"""Compile the DOP853 reference and the tangent-linear kernels (after clearing their cache)."""
 import time
 
 from vivnes.dop853 import simulate_dop853
-from vivnes.integrate import set_threads
+from vivnes.integrate import clear_kernel_cache, set_threads
 from vivnes.logs import job_logger
 from vivnes.lyapunov import tangent_lyapunov
 from vivnes.params import Parameters
 
 
-def main(log):
+def main(clear_cache, log):
     t0 = time.perf_counter()
+    if clear_cache:
+        log.info("cleared %d cached kernel files", clear_kernel_cache(["dop853", "lyapunov"]))
     p = Parameters(tau_end=2.0, tau_permanent=1.0)
     simulate_dop853(p)
     simulate_dop853(p, locked=True)
@@ -20,4 +22,4 @@ def main(log):
 
 if __name__ == "__main__":
     set_threads(snakemake.threads)
-    main(job_logger(snakemake.log[0]))
+    main(snakemake.params.clear_cache, job_logger(snakemake.log[0]))
