@@ -2,19 +2,23 @@
 #   snakemake -j2 all            everything
 #   snakemake results/fig07.pdf  one figure
 from snakemake.utils import validate
-from vivnes.settings import config_problems, yaml_problem
+from vivnes import settings
+from vivnes.io import remove_stale_temps
 
-_yaml_error = yaml_problem("config.yaml")  # Snakemake's own message would not say where
-if _yaml_error:
-    raise ValueError(_yaml_error)
+# the raw files first: binary, YAML syntax (with its line), YTE templating (code); before
+# `configfile:`, which would run a YTE template (--configfile ones are read before this file)
+_problems = settings.raw_configs_problems(["config.yaml", *workflow.config_settings.configfiles])
+if _problems:
+    raise ValueError("\n".join(_problems))
 
 
 configfile: "config.yaml"
 
 
-validate(config, "workflow/schemas/config.schema.yaml")
-
-_problems = config_problems(config)
+_problems = settings.finite_problems(config)  # JSON Schema bounds never reject NaN
+if not _problems:
+    validate(config, "workflow/schemas/config.schema.yaml")
+    _problems = settings.config_problems(config)
 if _problems:
     raise ValueError("invalid config.yaml:\n  " + "\n  ".join(_problems))
 
@@ -26,6 +30,15 @@ include: "workflow/rules/sweeps.smk"
 include: "workflow/rules/optimisation.smk"
 include: "workflow/rules/review.smk"
 include: "workflow/rules/beyond.smk"
+
+
+_problems = settings.target_problems(settings.command_line_targets(), final_outputs() + data_outputs(), config)
+if _problems:
+    raise ValueError("\n".join(_problems))
+
+
+onstart:
+    remove_stale_temps("results")  # temporary files of killed writers (never outputs)
 
 
 # light rules run where Snakemake runs, never on a cluster node
@@ -54,3 +67,4 @@ rule all:
         "results/claims.md",
         "results/accuracy.md",
         BEYOND_OUTPUTS,
+        data_outputs(),  # every intermediate too: a missing one is rebuilt

@@ -50,6 +50,52 @@ def shard(points: pd.DataFrame, size: int, k: int) -> pd.DataFrame:
     return points.iloc[k * size:(k + 1) * size]
 
 
+def linspace_at(start: float, stop: float, n: int, idx: np.ndarray) -> np.ndarray:
+    """``np.linspace(start, stop, n)[idx]``, bit for bit, without building the grid."""
+    idx = np.asarray(idx, dtype=np.int64)
+    start, stop = float(start), float(stop)
+    if n == 1:
+        return np.full(idx.shape, start)
+    step = (stop - start) / (n - 1)
+    if step == 0:
+        y = idx / (n - 1) * (stop - start)
+    else:
+        y = idx * step
+    y = y + start
+    return np.where(idx == n - 1, stop, y)
+
+
+def shard_rows(n_points: int, size: int, k: int) -> np.ndarray:
+    """Row numbers of chunk k (0-based) of a point set of ``n_points`` rows."""
+    if not 0 <= k < n_shards(n_points, size):
+        raise IndexError(f"shard {k} of {n_shards(n_points, size)}")
+    return np.arange(k * size, min(n_points, (k + 1) * size), dtype=np.int64)
+
+
+def map_shard(U: dict, vary: str, values: dict, fixed: dict, size: int, k: int) -> pd.DataFrame:
+    """Chunk k of :func:`map_points` on the grids ``U`` and ``values`` ({start, stop, n}),
+    computed from the grid specifications: O(size), whatever the map's size."""
+    nU = int(U["n"])
+    rows = shard_rows(int(values["n"]) * nU, size, k)
+    df = pd.DataFrame({"U": linspace_at(U["start"], U["stop"], nU, rows % nU),
+                       vary: linspace_at(values["start"], values["stop"], int(values["n"]), rows // nU)})
+    for key, v in fixed.items():
+        df[key] = float(v)
+    return df.set_axis(rows)
+
+
+def basin_shard(theta0_n: int, theta_dot0: dict, design: dict, size: int, k: int) -> pd.DataFrame:
+    """Chunk k of :func:`basin_points` with theta(0) on ``theta0_n`` even steps of
+    [0, 2 pi) and theta'(0) on the grid ``theta_dot0``: O(size)."""
+    nd = int(theta_dot0["n"])
+    rows = shard_rows(int(theta0_n) * nd, size, k)
+    df = pd.DataFrame({"theta0": (rows // nd) * (2 * np.pi / theta0_n),
+                       "theta_dot0": linspace_at(theta_dot0["start"], theta_dot0["stop"], nd, rows % nd)})
+    for key, v in design.items():
+        df[key] = float(v)
+    return df.set_axis(rows)
+
+
 def evaluate(points: pd.DataFrame, base: Parameters, thresholds=None, **kw) -> pd.DataFrame:
     """Every point of ``points`` (fields replacing those of ``base``): A, A_LO, S,
     the regime and the chaos indicator (largest Lyapunov exponent), blow-up flag."""

@@ -12,11 +12,32 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
 
 
 class ParameterError(ValueError):
     """A parameter is outside its allowed range (the message names the field)."""
+
+
+#: Most RK4 steps one trajectory may take (tau_end / dt); beyond it the step count
+#: overflows the integrator's counters long before the run could finish.
+MAX_STEPS = 10 ** 9
+
+
+def is_number(value) -> bool:
+    """A real number: Python's int and float, numpy's integer and floating scalars;
+    never a bool (Python's or numpy's)."""
+    if isinstance(value, (bool, np.bool_)):
+        return False
+    return isinstance(value, numbers.Real)
+
+
+def _identity(name: str) -> str:
+    return name
 
 
 @dataclass(frozen=True)
@@ -28,8 +49,12 @@ class FieldSpec:
     hi: float = math.inf
 
     def check(self, name: str, value: float) -> None:
-        if not isinstance(value, (int, float)) or isinstance(value, bool):
+        if not is_number(value):
             raise ParameterError(f"{name}: expected a number, got {value!r}")
+        try:
+            value = float(value)
+        except OverflowError:
+            value = math.inf if value > 0 else -math.inf
         if not math.isfinite(value):
             raise ParameterError(f"{name}: must be a finite number, got {value!r} "
                                  f"(allowed: {self.range_text()})")
@@ -128,16 +153,9 @@ class Parameters:
     q_dot0: float = 0.0
 
     def __post_init__(self) -> None:
-        for f in dataclasses.fields(self):
-            FIELDS[f.name].check(f.name, getattr(self, f.name))
-        if not self.tau_end > self.tau_permanent:
-            raise ParameterError(
-                f"tau_end = {self.tau_end!r} must be greater than tau_permanent = "
-                f"{self.tau_permanent!r} (the permanent regime must not be empty)")
-        if self.dt > self.tau_end - self.tau_permanent:
-            raise ParameterError(
-                f"dt = {self.dt!r} is out of range; allowed: > 0 and <= tau_end - tau_permanent "
-                f"= {self.tau_end - self.tau_permanent:g}")
+        values = check_fields({f.name: getattr(self, f.name) for f in dataclasses.fields(self)})
+        for name, value in values.items():  # numpy scalars and ints become Python floats
+            object.__setattr__(self, name, value)
 
     def replace(self, **changes: float) -> "Parameters":
         """A copy with some fields changed (validated again)."""
@@ -200,6 +218,81 @@ class Parameters:
         """The derived quantities by name (for reports and JSON output)."""
         return {"a": self.a, "omega": self.omega, "k": self.k, "omega_f": self.omega_f,
                 "Omega": self.Omega, "mu": self.mu, "c_d": self.c_d, "c_l": self.c_l}
+
+
+#: Derived quantities that must be finite: name -> (formula, fields it depends on).
+_DERIVED = {
+    "omega": ("omega0 / sqrt(1 + m_r)", ("omega0", "m_r")),
+    "omega_f": ("2 pi St U / D", ("St", "U", "D")),
+    "Omega": ("omega_f / omega", ("St", "U", "D", "omega0", "m_r")),
+    "c_d": ("rho D C_D U / (2 m (1 + m_r) omega)", ("rho", "D", "C_D", "U", "m", "m_r", "omega0")),
+    "c_l": ("rho C_L0 U^2 / (4 m (1 + m_r) omega^2)", ("rho", "C_L0", "U", "m", "m_r", "omega0")),
+    "a": ("m_r / (1 + m_r)", ("m_r",)),
+    "k": ("m omega0^2", ("m", "omega0")),
+}
+
+
+def check_fields(values: dict, label: Callable[[str], str] = _identity) -> dict[str, float]:
+    """Validate the fields ``values`` of :class:`Parameters` (all of them) and return
+    them as Python floats; raise :class:`ParameterError` on the first problem.
+
+    ``label`` turns a field name into the name the user typed (the command line
+    passes ``--tau-end`` for ``tau_end``); every message uses it.
+    """
+    out = {}
+    for name, value in values.items():
+        FIELDS[name].check(label(name), value)
+        out[name] = float(value)
+    L = label
+    te, tp, dt = out["tau_end"], out["tau_permanent"], out["dt"]
+    if not te > tp:
+        raise ParameterError(f"{L('tau_end')} = {te!r} must be greater than {L('tau_permanent')} = "
+                             f"{tp!r} (the permanent regime must not be empty)")
+    span = te - tp
+    if not math.isfinite(span) or dt > span:
+        raise ParameterError(f"{L('dt')} = {dt!r} is out of range; allowed: > 0 and <= "
+                             f"{L('tau_end')} - {L('tau_permanent')} = {span:g}")
+    n_steps = te / dt
+    if not n_steps <= MAX_STEPS:
+        raise ParameterError(f"{L('tau_end')} / {L('dt')} = {te!r} / {dt!r} = {n_steps:.3g} RK4 steps; "
+                             f"allowed: at most {MAX_STEPS:.0e} (lower {L('tau_end')} or raise {L('dt')})")
+    _check_derived(out, label)
+    return out
+
+
+def _check_derived(v: dict, label: Callable[[str], str]) -> None:
+    """Every derived quantity finite (omega also > 0): extreme but finite inputs can
+    overflow or underflow them (``omega0 = 1e-300`` makes omega^2 zero)."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for name, (formula, deps) in _DERIVED.items():
+            try:
+                x = _derive(name, v)
+                what = f"is {x!r}"
+                bad = not math.isfinite(x) or (name == "omega" and not x > 0)
+            except (ZeroDivisionError, OverflowError, ValueError) as exc:
+                what, bad = f"cannot be computed ({exc})", True
+            if bad:
+                given = ", ".join(f"{label(d)} = {v[d]!r}" for d in deps)
+                raise ParameterError(f"derived {name} = {formula} {what}, not a finite positive "
+                                     f"number, at {given}")
+
+
+def _derive(name: str, v: dict) -> float:
+    omega = v["omega0"] / math.sqrt(1.0 + v["m_r"])
+    omega_f = 2.0 * math.pi * v["St"] * v["U"] / v["D"]
+    mass = v["m"] * (1.0 + v["m_r"])
+    return {
+        "omega": lambda: omega,
+        "omega_f": lambda: omega_f,
+        "Omega": lambda: omega_f / omega,
+        "c_d": lambda: v["rho"] * v["D"] * v["C_D"] * v["U"] / (2.0 * mass * omega),
+        "c_l": lambda: v["rho"] * v["C_L0"] * v["U"] ** 2 / (4.0 * mass * omega ** 2),
+        "a": lambda: v["m_r"] / (1.0 + v["m_r"]),
+        "k": lambda: v["m"] * v["omega0"] ** 2,
+    }[name]()
 
 
 def U_at_Omega(Omega: float, base: Parameters | None = None, m_r: float | None = None) -> float:

@@ -13,7 +13,7 @@ rule sweep_curve:
         classifier=config["classifier"],
         fixed=lambda w: config["sweeps"][w.fig]["fixed"],
         U=lambda w: config["sweeps"][w.fig]["U"],
-        design=lambda w: {w.vary: float(w.value)},
+        design=lambda w: {w.vary: curve_value(w)},
         start=lambda w: config["sweeps"][w.fig]["start"],
     threads: 1
     resources:

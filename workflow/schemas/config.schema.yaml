@@ -116,18 +116,18 @@ properties:
       blowup_bound: {$ref: "#/$defs/pos"}
       lyap_d0: {$ref: "#/$defs/pos"}
       lyap_renorm: {type: integer, minimum: 1}
-  classifier:
+  classifier:  # bounds: a threshold outside them switches a regime off or labels everything with it
     type: object
     additionalProperties: false
     required: [lyapunov_min, locked_theta_range_max, rotation_min_revolutions, rotation_cv_max,
                smr_modulation_min, smr_min_revolutions]
     properties:
-      lyapunov_min: {type: number}
-      locked_theta_range_max: {$ref: "#/$defs/nonneg"}
-      rotation_min_revolutions: {$ref: "#/$defs/nonneg"}
-      rotation_cv_max: {$ref: "#/$defs/nonneg"}
-      smr_modulation_min: {$ref: "#/$defs/nonneg"}
-      smr_min_revolutions: {$ref: "#/$defs/nonneg"}
+      lyapunov_min: {type: number, exclusiveMinimum: 0, maximum: 1}        # 1/tau
+      locked_theta_range_max: {type: number, exclusiveMinimum: 0, maximum: 6.283185307179586}  # rad, < one turn
+      rotation_min_revolutions: {type: number, exclusiveMinimum: 0, maximum: 1000}
+      rotation_cv_max: {type: number, exclusiveMinimum: 0, maximum: 1}
+      smr_modulation_min: {type: number, exclusiveMinimum: 0, maximum: 1}  # the modulation is in [0, 1]
+      smr_min_revolutions: {type: number, exclusiveMinimum: 0, maximum: 1000}
   regimes:
     type: object
     additionalProperties: false
@@ -191,7 +191,7 @@ properties:
         additionalProperties: false
         required: [band, omega1]
         patternProperties:
-          "^[A-Za-z0-9_]+$": {$ref: "#/$defs/flow"}
+          "^[A-Za-z0-9_][A-Za-z0-9_.-]*$": {$ref: "#/$defs/flow"}  # a safe file name
       landscape:
         type: object
         additionalProperties: false
@@ -246,6 +246,13 @@ properties:
           rtol: {$ref: "#/$defs/pos"}
           atol: {$ref: "#/$defs/pos"}
           rel_tol: {$ref: "#/$defs/pos"}
+  limits:  # optional: refuse a config whose jobs would exceed these (defaults in vivnes.settings.LIMITS)
+    type: object
+    additionalProperties: false
+    properties:
+      job_memory_gib: {$ref: "#/$defs/pos"}   # estimated memory of one job (default 4)
+      jobs: {type: integer, minimum: 1}       # jobs of `snakemake all` (default 10000)
+      points: {type: integer, minimum: 1}     # points of one sharded grid (default 10000000)
   plot:
     type: object
     additionalProperties: false
