@@ -15,7 +15,7 @@ if _problems:
 configfile: "config.yaml"
 
 
-_problems = settings.finite_problems(config)  # JSON Schema bounds never reject NaN
+_problems = settings.precheck_problems(config)  # NaN (JSON Schema lets it through), unsafe names
 if not _problems:
     validate(config, "workflow/schemas/config.schema.yaml")
     _problems = settings.config_problems(config)

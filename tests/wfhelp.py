@@ -75,3 +75,26 @@ def outputs(d: Path) -> dict[str, bytes]:
     res = d / "results"
     return {str(p.relative_to(res)): p.read_bytes() for p in sorted(res.rglob("*"))
             if p.suffix in (".parquet", ".csv", ".md", ".pdf") and not p.name.startswith(".")}
+
+
+def smk_umask(d, umask, *args):
+    """:func:`smk` with the given umask in the Snakemake process (and so its jobs)."""
+    import os
+
+    return subprocess.run(smk_cmd(d, *args), capture_output=True, text=True,
+                          preexec_fn=lambda: os.umask(umask))
+
+
+def snapshot(d: Path) -> dict[str, tuple[bytes, int, int]]:
+    """Every file under results/ (logs and hidden files included): bytes, mode, mtime."""
+    res = d / "results"
+    if not res.exists():
+        return {}
+    return {str(p.relative_to(res)): (p.read_bytes(), p.stat().st_mode, p.stat().st_mtime_ns)
+            for p in sorted(res.rglob("*")) if p.is_file()}
+
+
+def copy_run(src: Path, dst: Path) -> Path:
+    """A copy of a workflow directory with its results and Snakemake's metadata (mtimes kept)."""
+    shutil.copytree(src, dst, symlinks=True)
+    return dst

@@ -5,6 +5,10 @@ time series of the design (or of the baseline, with ``--baseline``) to one
 Parquet table and prints one JSON object with the results and every
 parameter used, derived ones included.  Bad input exits with status 2 and one
 line on stderr, before any work and without touching ``--out``.
+
+``--out`` must be a new path or an existing regular file (never a symlink, a
+directory, a device or a fifo).  The run's memory is estimated before anything
+is allocated and refused above ``--max-memory-gib`` (default 4).
 """
 from __future__ import annotations
 
@@ -12,12 +16,29 @@ import argparse
 import dataclasses
 import json
 import os
+import stat
 import sys
 from pathlib import Path
 
 from .cases import run_with_baseline, states_frame, summary_record
 from .io import write_parquet
-from .params import FIELDS, ParameterError, Parameters
+from .params import FIELDS, ParameterError, Parameters, check_fields
+from .settings import GIB, job_bytes, recorded_steps, size_text
+
+#: Default of ``--max-memory-gib``: the estimated memory a run may take.
+MAX_MEMORY_GIB = 4.0
+
+
+def version() -> str:
+    """vivnes' version from the installed package's metadata ("unknown" if not installed)."""
+    try:
+        from importlib.metadata import PackageNotFoundError, version as _version
+
+        return _version("vivnes")
+    except (ImportError, PackageNotFoundError):
+        return "unknown (not installed)"
+    except Exception:  # broken metadata: never a traceback for --version
+        return "unknown"
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, no usage dump
@@ -30,6 +51,7 @@ def _flag(name: str) -> str:
 
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="python -m vivnes", description=__doc__.split("\n\n")[1])
+    parser.add_argument("--version", action="version", version=f"vivnes {version()}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     sim = sub.add_parser("simulate", help="integrate one design and its locked baseline",
                          description="Integrate one design (and its locked baseline) with RK4.")
@@ -42,21 +64,55 @@ def build_parser() -> argparse.ArgumentParser:
                               f"(default %(default)s)")
     sim.add_argument("--baseline", action="store_true",
                      help="write the locked-NES baseline (theta frozen) instead of the NES run")
-    sim.add_argument("--out", required=True, help="Parquet file for the time series")
+    sim.add_argument("--out", required=True,
+                     help="Parquet file for the time series: a new path or a regular file (replaced)")
+    sim.add_argument("--max-memory-gib", dest="max_memory_gib", type=float, default=MAX_MEMORY_GIB,
+                     metavar="GiB", help="refuse a run whose estimated memory exceeds this "
+                                         "(default %(default)s)")
     return parser
 
 
+_KINDS = ((stat.S_ISDIR, "a directory"), (stat.S_ISCHR, "a character device"),
+          (stat.S_ISBLK, "a block device"), (stat.S_ISFIFO, "a fifo"), (stat.S_ISSOCK, "a socket"))
+
+
 def _check_out(out: str) -> None:
-    parent = Path(out).resolve().parent
-    if Path(out).is_dir():
-        raise ParameterError(f"--out {out}: is a directory")
+    """``--out`` is a new path or a regular file, in a writable directory."""
+    path = Path(out)
+    try:
+        st = os.lstat(path)
+    except FileNotFoundError:
+        st = None
+    except OSError as exc:
+        raise ParameterError(f"--out {out}: {exc.strerror}")
+    if st is not None:
+        if stat.S_ISLNK(st.st_mode):
+            raise ParameterError(f"--out {out}: is a symbolic link; give a regular file or a new path")
+        for test, what in _KINDS:
+            if test(st.st_mode):
+                raise ParameterError(f"--out {out}: is {what}; give a regular file or a new path")
+        if not stat.S_ISREG(st.st_mode):
+            raise ParameterError(f"--out {out}: is not a regular file; give a regular file or a new path")
+    parent = path.absolute().parent
     if not parent.is_dir() or not os.access(parent, os.W_OK):
         raise ParameterError(f"--out {out}: directory {parent} does not exist or is not writable")
 
 
+def _check_memory(p: Parameters, limit_gib: float) -> None:
+    if not limit_gib > 0:
+        raise ParameterError(f"--max-memory-gib = {limit_gib!r} is out of range; allowed: > 0")
+    steps = recorded_steps(p.tau_end, p.dt)
+    need = job_bytes(1, 512, steps)
+    if need > limit_gib * GIB:
+        raise ParameterError(f"--tau-end / --dt = {p.tau_end:g} / {p.dt:g}: a time series of {steps:,} "
+                             f"steps would need about {size_text(need)}, over --max-memory-gib = "
+                             f"{limit_gib:g}; lower --tau-end or raise --dt")
+
+
 def simulate_command(args: argparse.Namespace) -> dict:
     values = {f.name: getattr(args, f.name) for f in dataclasses.fields(Parameters)}
-    p = Parameters(**values)
+    p = Parameters(**check_fields(values, label=_flag))  # messages name the flags
+    _check_memory(p, args.max_memory_gib)
     _check_out(args.out)
     cr = run_with_baseline([p], record=True)
     result = summary_record(cr)
@@ -80,6 +136,9 @@ def main(argv: list[str] | None = None) -> int:
         result = simulate_command(args)
     except (ParameterError, OSError) as exc:
         print(f"vivnes: error: {exc}", file=sys.stderr)
+        return 2
+    except MemoryError:
+        print("vivnes: error: out of memory; lower --tau-end or raise --dt", file=sys.stderr)
         return 2
     print(json.dumps(result, sort_keys=True))
     return 0

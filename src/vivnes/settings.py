@@ -164,6 +164,37 @@ def finite_problems(config) -> list[str]:
     return problems
 
 
+#: A name that becomes part of a file path (flows, criteria, cases): no "/", no leading dot.
+SAFE_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]*$")
+
+
+def name_problems(config) -> list[str]:
+    """Names that become file names (``pso.flows``, ``pso.criteria``, ``basins.cases``)
+    that are not safe names."""
+    problems = []
+    pso = config.get("pso") if isinstance(config, dict) else None
+    named = []
+    if isinstance(pso, dict):
+        if isinstance(pso.get("flows"), dict):
+            named += [("pso.flows", k) for k in pso["flows"]]
+        if isinstance(pso.get("criteria"), list):
+            named += [(f"pso.criteria[{i}]", k) for i, k in enumerate(pso["criteria"])]
+    basins = config.get("basins") if isinstance(config, dict) else None
+    if isinstance(basins, dict) and isinstance(basins.get("cases"), list):
+        named += [(f"basins.cases[{i}]", k) for i, k in enumerate(basins["cases"])]
+    for path, name in named:
+        if not (isinstance(name, str) and SAFE_NAME.match(name)):
+            problems.append(f"{path}: {name!r} is not a safe name; allowed: letters, digits and _ . - "
+                            f"(not first: . -), pattern {SAFE_NAME.pattern}")
+    return problems
+
+
+def precheck_problems(config) -> list[str]:
+    """What must be refused before the schema runs: :func:`finite_problems` (the
+    schema lets NaN through) and :func:`name_problems` (names become paths)."""
+    return finite_problems(config) + name_problems(config)
+
+
 # ---- the raw file: before Snakemake reads it ---------------------------------------
 
 #: The marker of Snakemake's YTE templating: a config with it runs Python code when loaded.

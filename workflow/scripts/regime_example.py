@@ -1,4 +1,6 @@
 """Figs 2-6 data: full time series of one regime example, and where its named regime occurs."""
+import math
+
 import numpy as np
 
 from vivnes import settings
@@ -16,6 +18,10 @@ opts = settings.simulate_options(P.run)
 thr = settings.thresholds(P.classifier)
 p = settings.parameters(P.physics, P.run, **case)
 df, info = example(p, thr, **opts)
+for k in ("A", "A_LO", "S"):  # a blown-up example is data: NaN (which the plot formats), not None
+    info[k] = math.nan if info[k] is None else info[k]
+if info["blew_up"]:
+    log.warning("blow-up at tau=%s: %s", info["tau_blowup"], describe(case=case))
 scan_U = settings.grid(P.scan_U)
 scan = run_with_baseline([p.replace(U=float(u)) for u in scan_U], thresholds=thr, **opts)
 found = [float(u) for u, reg in zip(scan_U, scan.regime) if reg == expected]
