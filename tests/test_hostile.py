@@ -18,7 +18,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
-from wfhelp import (copy_workflow, outputs, smk, smk_umask, snapshot, tiny_config,
+from wfhelp import (REPO, copy_workflow, outputs, smk, smk_umask, snapshot, tiny_config,
                     write_config)
 
 from vivnes import ParameterError, Parameters, settings
@@ -42,6 +42,12 @@ def built(tmp_path_factory):
     r = smk_umask(d, 0o022, *TARGETS)
     assert r.returncode == 0, r.stderr[-3000:]
     return d
+
+
+def validate_schema(cfg):
+    from snakemake.utils import validate
+
+    validate(cfg, str(REPO / "workflow/schemas/config.schema.yaml"))
 
 
 def edited(edit):
@@ -93,9 +99,17 @@ NONFINITE = [
 
 
 @pytest.mark.parametrize("key, edit", NONFINITE, ids=[k for k, _ in NONFINITE])
-def test_nonfinite_value_is_refused_by_key_path(built, key, edit):
-    out = refused(built, edited(edit))
-    assert f"{key}: must be a finite number" in out, out[-2000:]
+def test_nonfinite_value_named_by_key_path(key, edit):
+    assert f"{key}: must be a finite number" in "\n".join(settings.precheck_problems(edited(edit)))
+
+
+def test_nonfinite_values_refused_before_any_job(built):
+    cfg = fixture_config()
+    for _, edit in NONFINITE:
+        edit(cfg)
+    out = refused(built, cfg)
+    for key, _ in NONFINITE:
+        assert f"{key}: must be a finite number" in out, (key, out[-3000:])
 
 
 def test_nan_from_yaml_text_refused_even_on_a_real_run(built):
@@ -143,8 +157,7 @@ def test_all_rebuilds_a_missing_intermediate(built, tmp_path):
         (tmp_path / "aside.parquet").rename(curve)
     assert r.returncode == 0, r.stderr[-2000:]
     # before: fig07.pdf is up to date, so `all` never rebuilt the missing curve
-    assert "output: results/data/sweeps/fig07/r_r=0.05.parquet
-" in r.stdout
+    assert "output: results/data/sweeps/fig07/r_r=0.05.parquet\n" in r.stdout
 
 
 def test_all_lists_every_declared_data_file(built):
@@ -253,18 +266,29 @@ def test_dry_run_of_a_large_map_takes_seconds(built, tmp_path):
     assert took < 60, f"dry run of 400 shards took {took:.0f} s"
 
 
-@pytest.mark.parametrize("edit, words", [
+SIZES = [
     (lambda c: c["maps"]["rr"]["U"].update(n=10_000_000), ["maps.rr", "30,000,000 points", "limits.points"]),
-    (lambda c: c["run"].update(max_peaks=10 ** 9), ["run.max_peaks = 1,000,000,000", "GiB", "limits.job_memory_gib"]),
+    (lambda c: c["run"].update(max_peaks=10 ** 9), ["run.max_peaks = 1,000,000,000", "GiB",
+                                                     "limits.job_memory_gib"]),
     (lambda c: c["run"].update(tau_end=1e7), ["run.tau_end / run.dt", "GiB", "raise run.dt"]),
     (lambda c: (c["maps"].update(points_per_job=1), c["maps"]["rr"]["U"].update(n=5000)),
      ["15,000 jobs", "limits.jobs", "maps.points_per_job = 1"]),
     (lambda c: c.update(limits={"job_memory_gib": 0.0001}), ["limits.job_memory_gib", "0.0001 GiB"]),
-], ids=["points", "max_peaks", "tau_end", "jobs", "custom-limit"])
-def test_size_guards_refuse_with_the_estimate(built, edit, words):
-    out = refused(built, edited(edit))
+]
+
+
+@pytest.mark.parametrize("edit, words", SIZES, ids=["points", "max_peaks", "tau_end", "jobs", "custom-limit"])
+def test_size_guards_give_the_estimate_and_the_key(edit, words):
+    cfg = edited(edit)
+    validate_schema(cfg)
+    out = "\n".join(settings.config_problems(cfg))
     for w in words:
-        assert w in out, (w, out[-2000:])
+        assert w in out, (w, out)
+
+
+def test_size_guard_refuses_before_any_job(built):
+    out = refused(built, edited(SIZES[1][0]), dry=False)
+    assert "run.max_peaks = 1,000,000,000" in out and "limits.job_memory_gib" in out
 
 
 @pytest.mark.parametrize("args, words", [
@@ -365,15 +389,20 @@ def test_curve_values():
     ("smr_modulation_min", 2.0, "maximum"), ("rotation_cv_max", -0.1, "minimum"),
     ("locked_theta_range_max", 100.0, "maximum"),
 ])
-def test_classifier_thresholds_bounded(built, key, value, word):
-    out = refused(built, edited(lambda c: c["classifier"].update({key: value})))
-    assert "classifier" in out and key in out and word in out, out[-2000:]
+def test_classifier_thresholds_bounded(key, value, word):
+    with pytest.raises(Exception, match=word):
+        validate_schema(edited(lambda c: c["classifier"].update({key: value})))
+
+
+def test_classifier_threshold_refused_before_any_job(built):
+    out = refused(built, edited(lambda c: c["classifier"].update(lyapunov_min=-1)))
+    assert "lyapunov_min" in out and "minimum of 0" in out and "classifier" in out, out[-2000:]
 
 
 # ---- 10. odd targets and names --------------------------------------------------------
 
 
-@pytest.mark.parametrize("target, words", [
+ODD_TARGETS = [
     ("results/fig99.pdf", ["no such figure fig99", "fig02"]),
     ("results/data/sweeps/fig07/r_r=-1.parquet",
      ["no such curve r_r=-1 in sweeps.fig07.values (configured: r_r=0.05, r_r=0.1)"]),
@@ -383,20 +412,26 @@ def test_classifier_thresholds_bounded(built, key, value, word):
     ("results/data/basins/fig99/chunk0.parquet", ["no such basin fig99 in basins.cases"]),
     ("results/data/pso/nowhere/S.parquet", ["no such flow nowhere in pso.flows"]),
     ("results/data/regimes/fig09.parquet", ["no such regime example fig09 in regimes"]),
-])
-def test_odd_target_named_by_its_config_key(built, target, words):
+]
+
+
+def test_odd_targets_named_by_their_config_key(built):
     before = snapshot(built)
-    r = smk(built, target)
+    r = smk(built, *[t for t, _ in ODD_TARGETS], "results/fig02.pdf")
     out = r.stdout + r.stderr
-    assert r.returncode != 0 and all(w in out for w in words), out[-2000:]
+    assert r.returncode != 0, out[-2000:]
+    for target, words in ODD_TARGETS:
+        assert all(w in out for w in words), (target, out[-3000:])
+    assert "results/fig02.pdf" not in out.split("Building DAG")[-1]  # a good target is not named
     assert snapshot(built) == before
 
 
 def test_unsafe_flow_name_refused(built):
     out = refused(built, edited(lambda c: c["pso"]["flows"].update({"a/b": {"mode": "omega1"}})))
     assert "pso.flows: 'a/b' is not a safe name" in out
-    out = refused(built, edited(lambda c: c["pso"]["flows"].update({"..": {"mode": "omega1"}})))
-    assert "'..' is not a safe name" in out
+    for name in ("..", ".hidden", "-x", "a b"):
+        cfg = edited(lambda c: c["pso"]["flows"].update({name: {"mode": "omega1"}}))
+        assert any(f"{name!r} is not a safe name" in m for m in settings.precheck_problems(cfg))
 
 
 # ---- 11. YTE templating is refused before it runs ---------------------------------------
