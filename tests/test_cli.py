@@ -38,8 +38,8 @@ def test_baseline_keeps_theta_frozen(tmp_path):
 
 
 @pytest.mark.parametrize("args, word", [
-    (["--r-r", "0"], "r_r"), (["--r-r", "-1"], "r_r"), (["--m-r", "-0.1"], "m_r"),
-    (["--dt", "0"], "dt"), (["--U", "nan"], "U"), (["--dt", "abc"], "--dt"),
+    (["--r-r", "0"], "--r-r"), (["--r-r", "-1"], "--r-r"), (["--m-r", "-0.1"], "--m-r"),
+    (["--dt", "0"], "--dt"), (["--U", "nan"], "--U"), (["--dt", "abc"], "--dt"),
 ])
 def test_bad_input_one_line_no_output(tmp_path, args, word):
     out = tmp_path / "x.parquet"

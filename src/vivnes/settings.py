@@ -1,7 +1,13 @@
-"""Build library objects from plain settings (the sections of ``config.yaml``).
+"""Build library objects from plain settings (the sections of ``config.yaml``),
+and check a configuration before any job runs.
 
-Knows the layout of the configuration's ``physics``, ``run`` and
-``classifier`` sections, nothing of Snakemake.
+Knows the layout of the configuration, nothing of Snakemake (but for
+:func:`command_line_targets`).  The checks, in the order the Snakefile runs
+them: :func:`raw_config_problem` (the file's bytes: UTF-8, no YTE templating,
+YAML syntax), :func:`precheck_problems` (every number finite, safe names),
+the JSON schema, :func:`config_problems` (everything else), and
+:func:`target_problems` (targets the configuration does not make).  Every
+message names the key's path (``physics.m``, ``sweeps.fig07.values[1]``).
 """
 from __future__ import annotations
 
@@ -64,7 +70,12 @@ def swarm_settings(pso: dict, criterion: str) -> dict:
 
 
 def config_problems(config: dict) -> list[str]:
-    """Checks a JSON schema cannot state: ordered bounds and increasing grids.
+    """Checks a JSON schema cannot state, on a config the schema accepted: ordered
+    bounds and increasing grids, distinct curve names, the sizes of grids, jobs and
+    per-job memory (:func:`size_problems`), and a valid, plausible
+    :class:`~vivnes.params.Parameters` for every configured case
+    (:func:`case_problems`).  Run :func:`precheck_problems` (NaN, unsafe names)
+    before the schema.
 
     Returns one message per problem, each naming the key's path in the YAML.
     """
