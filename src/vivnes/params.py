@@ -49,12 +49,13 @@ class FieldSpec:
     hi: float = math.inf
 
     def check(self, name: str, value: float) -> None:
-        if not is_number(value):
-            raise ParameterError(f"{name}: expected a number, got {value!r}")
-        try:
-            value = float(value)
-        except OverflowError:
-            value = math.inf if value > 0 else -math.inf
+        if type(value) is not float:  # the common case first
+            if not is_number(value):
+                raise ParameterError(f"{name}: expected a number, got {value!r}")
+            try:
+                value = float(value)
+            except OverflowError:
+                value = math.inf if value > 0 else -math.inf
         if not math.isfinite(value):
             raise ParameterError(f"{name}: must be a finite number, got {value!r} "
                                  f"(allowed: {self.range_text()})")
@@ -155,7 +156,8 @@ class Parameters:
     def __post_init__(self) -> None:
         values = check_fields({f.name: getattr(self, f.name) for f in dataclasses.fields(self)})
         for name, value in values.items():  # numpy scalars and ints become Python floats
-            object.__setattr__(self, name, value)
+            if type(getattr(self, name)) is not float:
+                object.__setattr__(self, name, value)
 
     def replace(self, **changes: float) -> "Parameters":
         """A copy with some fields changed (validated again)."""
@@ -262,37 +264,39 @@ def check_fields(values: dict, label: Callable[[str], str] = _identity) -> dict[
 
 def _check_derived(v: dict, label: Callable[[str], str]) -> None:
     """Every derived quantity finite (omega also > 0): extreme but finite inputs can
-    overflow or underflow them (``omega0 = 1e-300`` makes omega^2 zero)."""
-    import warnings
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        for name, (formula, deps) in _DERIVED.items():
-            try:
-                x = _derive(name, v)
-                what = f"is {x!r}"
-                bad = not math.isfinite(x) or (name == "omega" and not x > 0)
-            except (ZeroDivisionError, OverflowError, ValueError) as exc:
-                what, bad = f"cannot be computed ({exc})", True
-            if bad:
-                given = ", ".join(f"{label(d)} = {v[d]!r}" for d in deps)
-                raise ParameterError(f"derived {name} = {formula} {what}, not a finite positive "
-                                     f"number, at {given}")
+    overflow or underflow them (``omega0 = 1e-300`` makes omega^2 zero).  Plain
+    float arithmetic raises (never warns) on overflow and division by zero."""
+    for name in _DERIVED:
+        try:
+            x = _derive(name, v)
+            what = f"is {x!r}"
+            bad = not math.isfinite(x) or (name == "omega" and not x > 0)
+        except (ZeroDivisionError, OverflowError, ValueError) as exc:
+            what, bad = f"cannot be computed ({exc})", True
+        if bad:
+            formula, deps = _DERIVED[name]
+            given = ", ".join(f"{label(d)} = {v[d]!r}" for d in deps)
+            raise ParameterError(f"derived {name} = {formula} {what}, not a finite positive "
+                                 f"number, at {given}")
 
 
 def _derive(name: str, v: dict) -> float:
+    if name == "a":
+        return v["m_r"] / (1.0 + v["m_r"])
+    if name == "k":
+        return v["m"] * v["omega0"] ** 2
     omega = v["omega0"] / math.sqrt(1.0 + v["m_r"])
+    if name == "omega":
+        return omega
     omega_f = 2.0 * math.pi * v["St"] * v["U"] / v["D"]
+    if name == "omega_f":
+        return omega_f
+    if name == "Omega":
+        return omega_f / omega
     mass = v["m"] * (1.0 + v["m_r"])
-    return {
-        "omega": lambda: omega,
-        "omega_f": lambda: omega_f,
-        "Omega": lambda: omega_f / omega,
-        "c_d": lambda: v["rho"] * v["D"] * v["C_D"] * v["U"] / (2.0 * mass * omega),
-        "c_l": lambda: v["rho"] * v["C_L0"] * v["U"] ** 2 / (4.0 * mass * omega ** 2),
-        "a": lambda: v["m_r"] / (1.0 + v["m_r"]),
-        "k": lambda: v["m"] * v["omega0"] ** 2,
-    }[name]()
+    if name == "c_d":
+        return v["rho"] * v["D"] * v["C_D"] * v["U"] / (2.0 * mass * omega)
+    return v["rho"] * v["C_L0"] * v["U"] ** 2 / (4.0 * mass * omega ** 2)  # c_l
 
 
 def U_at_Omega(Omega: float, base: Parameters | None = None, m_r: float | None = None) -> float:
