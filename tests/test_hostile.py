@@ -8,7 +8,6 @@ and mtime) as it was.
 import json
 import math
 import os
-import socket
 import stat
 import subprocess
 import sys
@@ -22,7 +21,7 @@ from wfhelp import (REPO, copy_workflow, outputs, smk, smk_umask, snapshot, tiny
                     write_config)
 
 from vivnes import ParameterError, Parameters, settings
-from vivnes.io import atomic_path, read_metadata, remove_stale_temps
+from vivnes.io import _host, atomic_path, read_metadata
 from vivnes.maps import basin_points, basin_shard, linspace_at, map_points, map_shard, shard
 
 TARGETS = ["results/fig02.pdf", "results/fig03.pdf", "results/fig07.pdf",
@@ -171,7 +170,7 @@ def test_all_lists_every_declared_data_file(built):
 def test_stale_temp_files_removed_at_the_next_run(built):
     dead = subprocess.Popen([sys.executable, "-c", "pass"])
     dead.wait()
-    host = socket.gethostname()
+    host = _host()  # the host name as the writer records it
     res = built / "results"
     stale = res / f".fig10.pdf.{host}.{dead.pid}.0badf00d.tmp"
     legacy = res / ".fig09.pdf.abcd1234.tmp"  # the old mkstemp naming, hours old
@@ -355,7 +354,10 @@ def test_cli_extreme_values_one_line_naming_the_flag(tmp_path, args, flag):
 def test_version():
     from importlib.metadata import version
 
-    for cmd in ([sys.executable, "-m", "vivnes", "--version"],):
+    script = os.path.join(os.path.dirname(sys.executable), "vivnes")
+    cmds = [[sys.executable, "-m", "vivnes", "--version"]] + ([[script, "--version"]]
+                                                              if os.path.exists(script) else [])
+    for cmd in cmds:
         r = subprocess.run(cmd, capture_output=True, text=True)
         assert r.returncode == 0 and r.stdout.strip() == f"vivnes {version('vivnes')}", r
 

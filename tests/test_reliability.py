@@ -85,6 +85,8 @@ def test_interrupted_run_resumes_to_identical_bytes(tmp_path):
     r = smk(cut, "all", "--rerun-incomplete")
     assert r.returncode == 0, r.stderr
     assert outputs(cut) == outputs(ref)
+    # temporary files of the killed writers are gone (removed as the next run starts)
+    assert not list((cut / "results").rglob(".*.tmp"))
 
 
 def test_two_clean_runs_are_byte_identical(tmp_path):

@@ -6,6 +6,9 @@ fields (U, m_r, r_r, zeta_theta, theta0, theta_dot0, ...), in a fixed order.
 one chunk (designs and their locked baselines in one batched call).  Because
 each trajectory's arithmetic does not depend on its batch, gathering the
 chunks gives the same table, bit for bit, whatever the chunk size.
+:func:`map_shard` and :func:`basin_shard` build one chunk's rows straight from
+the grid specifications (O(chunk), never the whole grid): a shard job of a
+map of millions of points costs what its own points cost.
 """
 from __future__ import annotations
 
