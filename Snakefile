@@ -1,13 +1,22 @@
 # vivnes: rebuild the figures and tables of the rotational-NES VIV paper.
 #   snakemake -j2 all            everything
 #   snakemake results/fig07.pdf  one figure
-from snakemake.utils import validate
+from snakemake.utils import min_version, validate
 from vivnes import settings
 from vivnes.io import remove_stale_temps
+from vivnes.settings import (
+    config_problems,
+    flow_grids_in_m_per_s,
+    precheck_problems,
+    raw_configs_problems,
+    variant_problems,
+)
+
+min_version("9.0")
 
 # the raw files first: binary, YAML syntax (with its line), YTE templating (code); before
 # `configfile:`, which would run a YTE template (--configfile ones are read before this file)
-_problems = settings.raw_configs_problems(["config.yaml", *workflow.config_settings.configfiles])
+_problems = raw_configs_problems(["config.yaml", *workflow.config_settings.configfiles])
 if _problems:
     raise ValueError("\n".join(_problems))
 
@@ -15,12 +24,16 @@ if _problems:
 configfile: "config.yaml"
 
 
-_problems = settings.precheck_problems(config)  # NaN (JSON Schema lets it through), unsafe names
+VARIANT = workflow.modifier.namespace  # None in the main workflow; a variant's module name
+_problems = precheck_problems(config)  # NaN (JSON Schema lets it through), unsafe names
 if not _problems:
     validate(config, "workflow/schemas/config.schema.yaml")
-    _problems = settings.config_problems(config)
+    _problems = config_problems(config)
+    if VARIANT is None:
+        _problems += variant_problems(config, "workflow/schemas/config.schema.yaml")
 if _problems:
     raise ValueError("invalid config.yaml:\n  " + "\n  ".join(_problems))
+config.update(flow_grids_in_m_per_s(config))  # grids in reduced velocity become m/s
 
 
 include: "workflow/rules/common.smk"
@@ -28,43 +41,36 @@ include: "workflow/rules/compile.smk"
 include: "workflow/rules/regimes.smk"
 include: "workflow/rules/sweeps.smk"
 include: "workflow/rules/optimisation.smk"
-include: "workflow/rules/review.smk"
 include: "workflow/rules/beyond.smk"
+include: "workflow/rules/lyapunov.smk"
+include: "workflow/rules/review.smk"
 
 
-_problems = settings.target_problems(settings.command_line_targets(), final_outputs() + data_outputs(), config)
-if _problems:
-    raise ValueError("\n".join(_problems))
+if VARIANT is None:
 
-
-onstart:
-    remove_stale_temps("results")  # temporary files of killed writers (never outputs)
-
-
-# light rules run where Snakemake runs, never on a cluster node
-localrules:
-    all,
-    compile_kernels,
-    plot_regime,
-    plot_bifurcation,
-    plot_fig09,
-    plot_fig10,
-    plot_pso_diagnostics,
-    plot_regime_map,
-    plot_hysteresis,
-    plot_basins,
-    gather_map,
-    gather_basin,
-    accuracy_table,
-    claims,
+    include: "workflow/rules/variants.smk"
 
 
 rule all:
+    default_target: True
     input:
-        REGIME_FIGS,
-        SWEEP_FIGS,
-        PSO_OUTPUTS,
-        "results/claims.md",
-        "results/accuracy.md",
-        BEYOND_OUTPUTS,
+        figures(*REGIME_CASES, *SWEEP_FIGS, "fig09", "fig10"),
+        figures("fig_pso_landscape", "fig_pso_convergence"),
+        rules.pso_optima.output,
+        rules.pso_optima_md.output,
+        rules.claims.output,
+        rules.accuracy_table.output,
+        rules.lyapunov_check.output,
+        figures(*(f"fig_regime_map_{m}" for m in MAP_NAMES), "fig_hysteresis", "fig_basins"),
         data_outputs(),  # every intermediate too: a missing one is rebuilt
+    localrule: True
+
+
+if VARIANT is None:
+    # targets this configuration does not make, named by their config key, before any job
+    _problems = settings.target_problems(settings.command_line_targets(), declared_outputs(), config)
+    if _problems:
+        raise ValueError("\n".join(_problems))
+
+    onstart:
+        remove_stale_temps("results")  # temporary files of killed writers (never outputs)

@@ -110,3 +110,22 @@ def evaluate(points: pd.DataFrame, base: Parameters, thresholds=None, **kw) -> p
     for c in RESULT_COLUMNS:
         out[c] = table[c].to_numpy()
     return out
+
+
+def evaluate_shard(points: pd.DataFrame, size: int, k: int, base: Parameters, log=None,
+                   thresholds=None, **kw) -> pd.DataFrame:
+    """:func:`evaluate` of chunk k of ``points``; blown-up points are named in ``log``."""
+    return evaluate_part(shard(points, size, k), k, len(points), base, log, thresholds, **kw)
+
+
+def evaluate_part(part: pd.DataFrame, k: int, n_total: int, base: Parameters, log=None,
+                  thresholds=None, **kw) -> pd.DataFrame:
+    """:func:`evaluate` of ``part``, chunk k of a point set of ``n_total`` points (from
+    :func:`map_shard` or :func:`basin_shard`); blown-up points are named in ``log``."""
+    table = evaluate(part, base, thresholds, **kw)
+    if log is not None:
+        log.info("shard %d: %d of %d points", k, len(part), n_total)
+        for row in table[table.blew_up].itertuples(index=False):
+            log.warning("blow-up: %s", {c: getattr(row, c) for c in part.columns})
+        log.info("done: %d blown up", int(table.blew_up.sum()))
+    return table

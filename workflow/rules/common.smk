@@ -1,82 +1,183 @@
-# Shared helpers: the library's source files (inputs of the rules, so that a change of
-# the code reruns what depends on it) and the configuration slices each job gets.
-import glob
+# Shared helpers: the code each rule runs (its inputs, so an edit reruns exactly the
+# jobs that run it), the output lists, and the configuration slices each job gets.
+import ast
+import functools
 import os
+import re
 
-_SRC = sorted(glob.glob(os.path.join(workflow.basedir, "src", "vivnes", "*.py")))
-# plotting code: inputs of the plot rules only (a plot also depends on its data)
-LIB_PLOT = [f for f in _SRC if os.path.basename(f) in ("plotting.py", "io.py")]
-# everything a computing job can import (the command line and the benchmark excepted)
-LIB = [f for f in _SRC if os.path.basename(f) not in ("plotting.py", "cli.py", "bench.py", "__main__.py")]
+from vivnes.settings import curve_name as settings_curve_name
+from vivnes.settings import curve_value as settings_curve_value
+from vivnes.settings import curve_values, lyapunov_settings, swarm_settings, variant_configs
+
+SRC = os.path.join(workflow.basedir, "src", "vivnes")
+SCRIPTS = os.path.join(workflow.basedir, "workflow", "scripts")
+
+
+@functools.cache
+def _imports(path):
+    """The vivnes modules that the file ``path`` imports (anywhere in it), as file paths."""
+    tree = ast.parse(open(path).read(), filename=path)
+    in_package = os.path.dirname(path) == SRC
+    names = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names.update(a.name for a in node.names if a.name.split(".")[0] == "vivnes")
+        elif isinstance(node, ast.ImportFrom):
+            if node.level == 1 and in_package:  # from .x import y / from . import x
+                mod = "vivnes" + (f".{node.module}" if node.module else "")
+            elif node.level == 0 and (node.module or "").split(".")[0] == "vivnes":
+                mod = node.module
+            else:
+                continue
+            names.add(mod)
+            names.update(f"{mod}.{a.name}" for a in node.names)  # may name submodules
+    files = {os.path.join(SRC, "__init__.py")} if names else set()
+    for name in names:
+        parts = name.split(".")[1:]
+        f = os.path.join(SRC, *parts) + ".py" if parts else os.path.join(SRC, "__init__.py")
+        if os.path.exists(f):
+            files.add(f)
+    return files
+
+
+@functools.cache
+def code(script):
+    """A rule's code inputs: its script and the import closure of the library modules
+    it uses, computed once when the DAG is built (an edit reruns only what runs it)."""
+    todo = [os.path.join(SCRIPTS, script)]
+    seen = set(todo)
+    while todo:
+        for f in _imports(todo.pop()):
+            if f not in seen:
+                seen.add(f)
+                todo.append(f)
+    return sorted(seen)
+
+
 REGIME_CASES = [k for k in config["regimes"] if k.startswith("fig")]
-REGIME_FIGS = expand("results/{fig}.pdf", fig=REGIME_CASES)
-SWEEP_FIGS = expand("results/{fig}.pdf", fig=list(config["sweeps"]))
+SWEEP_FIGS = list(config["sweeps"])
 
 
-def curve_files(fig):
-    if fig == "fig10":  # the PSO optima, one curve per criterion
-        return [f"results/data/sweeps/fig10/{c}.parquet" for c in config["pso"]["criteria"]]
-    from vivnes.settings import curve_values  # names may be rounded; values are the configured ones
+def curve_name(vary, value):
+    return settings_curve_name(vary, value)
 
-    return [f"results/data/sweeps/{fig}/{n}.parquet" for n in curve_values(config["sweeps"][fig])]
+
+def curve_stems(fig):
+    """The curves of one bifurcation figure: one per swept value (its name may be rounded,
+    see curve_value), or per PSO criterion (fig10)."""
+    if fig == "fig10":
+        return list(config["pso"]["criteria"])
+    return list(curve_values(config["sweeps"][fig]))
 
 
 def curve_value(w):
     """The configured value of the curve {w.vary}={w.value} of sweeps.{w.fig} (not the rounded name)."""
-    from vivnes.settings import curve_value as value
+    return settings_curve_value(config, w.fig, w.vary, w.value)
 
-    return value(config, w.fig, w.vary, w.value)
+
+def curve_files(fig):
+    return expand("results/data/sweeps/{fig}/{curve}.parquet", fig=fig, curve=curve_stems(fig))
 
 
 def accuracy_files(fig):
-    return [f.replace("/sweeps/", "/accuracy/") for f in curve_files(fig)]
+    return expand("results/data/accuracy/{fig}/{curve}.parquet", fig=fig, curve=curve_stems(fig))
 
 
-def data_outputs():
-    """Every intermediate file `all` needs (Parquet and tables), from the functions the
-    rules use: `all` requests them too, so that a missing one is rebuilt."""
-    out = expand("results/data/regimes/{fig}.parquet", fig=REGIME_CASES)
-    out += ["results/data/accuracy/regimes.parquet"]
-    for fig in [*config["sweeps"], "fig10"]:
-        out += curve_files(fig) + accuracy_files(fig)
-    out += expand("results/data/pso/{flow}/{criterion}.parquet", flow=PSO_FLOWS, criterion=PSO["criteria"])
-    out += expand("results/data/pso/{flow}/landscape.parquet", flow=PSO_FLOWS)
-    out += expand("results/data/pso/band/{criterion}_timeseries.parquet", criterion=PSO["criteria"])
-    for name in ("rr", "mr"):
-        out += map_chunks(name) + [f"results/data/maps/{name}.parquet"]
-    for case in BASINS["cases"]:
-        out += basin_chunks(case) + [f"results/data/basins/{case}.parquet"]
-    out += expand("results/data/hysteresis/{system}_{direction}.parquet", system=["lo", "nes"],
-                  direction=["up", "down"])
-    out += ["results/tables/pso_optima.csv", "results/tables/pso_optima.md", "results/tables/claims.csv",
-            "results/tables/accuracy.parquet", "results/tables/accuracy.csv"]
-    return out
-
-
-def final_outputs():
-    return [*REGIME_FIGS, *SWEEP_FIGS, *PSO_OUTPUTS, "results/claims.md", "results/accuracy.md",
-            *BEYOND_OUTPUTS]
-
-
-def _one_of(names):
-    import re
-
+def alternatives(names):
+    """A wildcard constraint matching exactly the configured names."""
     return "|".join(re.escape(str(n)) for n in names)
 
 
-# only configured names match (a job never starts on a name the config does not list)
+PSO = config["pso"]
+PSO_FLOWS = list(PSO["flows"])
+MAPS = config["maps"]
+MAP_NAMES = [k for k in MAPS if k != "points_per_job"]
+BASINS = config["basins"]
+HYST = config["hysteresis"]
+REVIEW = config["review"]
+
+
+def declared_outputs():
+    """Every file this configuration makes: what `all` requests, and the outputs of the
+    rules without wildcards (robustness, ...).  Targets outside it are refused."""
+    out = [str(f) for f in rules.all.input]
+    for r in workflow.rules:
+        if not r.has_wildcards():
+            out += [str(f) for f in r.output]
+    return out
+
+
+def data_outputs():
+    """Every intermediate file `all` needs (Parquet and tables), from the functions and
+    rule outputs the rules use: `all` requests them too, so that a missing one is rebuilt
+    (Snakemake does not rebuild a missing input of an up-to-date output)."""
+    out = expand(rules.regime_example.output[0], fig=REGIME_CASES)
+    out += list(rules.accuracy_regimes.output)
+    for fig in [*SWEEP_FIGS, "fig10"]:
+        out += curve_files(fig) + accuracy_files(fig)
+    out += expand(rules.pso_run.output[0], flow=PSO_FLOWS, criterion=PSO["criteria"])
+    out += expand(rules.pso_landscape.output[0], flow=PSO_FLOWS)
+    out += expand(rules.optimum_timeseries.output[0], criterion=PSO["criteria"])
+    for name in MAP_NAMES:
+        out += map_chunks(name) + expand(rules.gather_map.output[0], map=name)
+    for case in BASINS["cases"]:
+        out += basin_chunks(case) + expand(rules.gather_basin.output[0], case=case)
+    out += expand(rules.hysteresis_curve.output[0], system=["lo", "nes"], direction=["up", "down"])
+    return out
+
+
 wildcard_constraints:
-    fig="fig[0-9]+",
-    vary="r_r|m_r|zeta_theta",
-    value=_one_of(sorted({f.rsplit("=", 1)[1][: -len(".parquet")] for fig in config["sweeps"]
-                          for f in curve_files(fig)})),
-    curve=_one_of([f.rsplit("/", 1)[1][: -len(".parquet")] for fig in [*config["sweeps"], "fig10"]
-                   for f in curve_files(fig)]),
-    case=_one_of(config["basins"]["cases"]),
-    flow=_one_of(config["pso"]["flows"]),
+    criterion=alternatives(PSO["criteria"]),
+    flow=alternatives(PSO_FLOWS),
+    map=alternatives(MAP_NAMES),
+    case=alternatives(BASINS["cases"]),
+    vary=alternatives({sw["vary"] for sw in config["sweeps"].values()}),
+    value=alternatives(sorted({c.split("=", 1)[1] for fig in SWEEP_FIGS for c in curve_stems(fig)})),
+    curve=alternatives([c for fig in [*SWEEP_FIGS, "fig10"] for c in curve_stems(fig)]),
+    k="[0-9]+",
 
 
 def settings_for(criterion):
-    from vivnes.settings import swarm_settings
+    return swarm_settings(PSO, criterion)
 
-    return swarm_settings(config["pso"], criterion)
+
+def map_spec(name):
+    """The map's grid and its fixed design fields (taken from the sweep it is 'like')."""
+    m = MAPS[name]
+    sw = config["sweeps"][m["like"]]
+    return {"vary": sw["vary"], "values": m["values"], "U": m["U"], "fixed": sw["fixed"]}
+
+
+def map_chunks(name):
+    m = MAPS[name]
+    n = m["values"]["n"] * m["U"]["n"]
+    k = -(-n // MAPS["points_per_job"])
+    return expand(rules.map_chunk.output[0], map=name, k=range(k))
+
+
+def basin_chunks(case):
+    n = BASINS["theta0_n"] * BASINS["theta_dot0"]["n"]
+    k = -(-n // BASINS["points_per_job"])
+    return expand(rules.basin_chunk.output[0], case=case, k=range(k))
+
+
+def basin_design(case):
+    if case.endswith("_optimum"):
+        return {"optimum": case[: -len("_optimum")]}
+    c = config["regimes"][case]
+    return {"m_r": c["m_r"], "r_r": c["r_r"], "zeta_theta": c["zeta_theta"], "U": c["U"]}
+
+
+def figures(*stems):
+    """Every figure's PDF and PNG."""
+    return [f"results/{s}.{ext}" for s in stems for ext in ("pdf", "png")]
+
+
+def variant_module(name):
+    """The module (and rule-name prefix) of the variant ``name``."""
+    return "variant_" + re.sub(r"\W", "_", name) + "_"
+
+
+def variant_rule(name, rule):
+    """The rule ``rule`` of the variant ``name`` (its paths under results/variants/<name>/)."""
+    return getattr(rules, variant_module(name) + rule)

@@ -14,6 +14,15 @@ $defs:
       start: {$ref: "#/$defs/pos"}
       stop: {$ref: "#/$defs/pos"}
       n: {type: integer, minimum: 2}
+  flow_grid:  # flow speeds: m/s (default) or reduced velocity U_r = U / (f0 D), f0 = omega0 / (2 pi)
+    type: object
+    additionalProperties: false
+    required: [start, stop, n]
+    properties:
+      start: {$ref: "#/$defs/pos"}
+      stop: {$ref: "#/$defs/pos"}
+      n: {type: integer, minimum: 2}
+      unit: {enum: [m/s, U_r]}
   signed_grid:
     type: object
     additionalProperties: false
@@ -66,7 +75,7 @@ $defs:
           m_r: {$ref: "#/$defs/nonneg"}
           r_r: {$ref: "#/$defs/pos"}
           zeta_theta: {$ref: "#/$defs/nonneg"}
-      U: {$ref: "#/$defs/grid"}
+      U: {$ref: "#/$defs/flow_grid"}
       start: {$ref: "#/$defs/start"}
   start: {enum: [fixed, up, down, both]}
   map:
@@ -76,8 +85,12 @@ $defs:
     properties:
       like: {enum: [fig07, fig08]}
       values: {$ref: "#/$defs/grid"}
-      U: {$ref: "#/$defs/grid"}
+      U: {$ref: "#/$defs/flow_grid"}
 properties:
+  variants:  # named deep overrides of this configuration, each checked like it (see README)
+    type: object
+    propertyNames: {pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$", maxLength: 64}
+    additionalProperties: {type: object}
   physics:
     type: object
     additionalProperties: false
@@ -133,7 +146,7 @@ properties:
     additionalProperties: false
     required: [scan_U, fig02, fig03, fig04, fig05, fig06]
     properties:
-      scan_U: {$ref: "#/$defs/grid"}
+      scan_U: {$ref: "#/$defs/flow_grid"}
       fig02: {$ref: "#/$defs/regime_case"}
       fig03: {$ref: "#/$defs/regime_case"}
       fig04: {$ref: "#/$defs/regime_case"}
@@ -199,7 +212,7 @@ properties:
         properties:
           n_m_r: {type: integer, minimum: 2}
           n_r_r: {type: integer, minimum: 2}
-      fig10_U: {$ref: "#/$defs/grid"}
+      fig10_U: {$ref: "#/$defs/flow_grid"}
       fig10_start: {$ref: "#/$defs/start"}
   maps:
     type: object
@@ -215,7 +228,7 @@ properties:
     required: [criterion, U, band_tol]
     properties:
       criterion: {enum: [total_energy, S, nes_share]}
-      U: {$ref: "#/$defs/grid"}
+      U: {$ref: "#/$defs/flow_grid"}
       band_tol: {$ref: "#/$defs/pos"}
   basins:
     type: object
@@ -233,7 +246,7 @@ properties:
   review:
     type: object
     additionalProperties: false
-    required: [lockin_A_LO_min, accuracy]
+    required: [lockin_A_LO_min, accuracy, share_level, lyapunov]
     properties:
       lockin_A_LO_min: {$ref: "#/$defs/pos"}
       accuracy:
@@ -246,6 +259,36 @@ properties:
           rtol: {$ref: "#/$defs/pos"}
           atol: {$ref: "#/$defs/pos"}
           rel_tol: {$ref: "#/$defs/pos"}
+      share_level: {type: number, exclusiveMinimum: 0, maximum: 100}
+      lyapunov:
+        type: object
+        additionalProperties: false
+        required: [cases, check_window, rtol, atol, rel_tol, check_members, windows, map_sample,
+                   ensemble, ensemble_rel, dop853_windows]
+        properties:
+          cases: {type: array, minItems: 1, items: {enum: [fig02, fig03, fig04, fig05, fig06]}}
+          check_window:
+            oneOf:
+              - {type: "null"}
+              - {type: array, minItems: 2, maxItems: 2, items: {$ref: "#/$defs/nonneg"}}
+          rtol: {$ref: "#/$defs/pos"}
+          atol: {$ref: "#/$defs/pos"}
+          rel_tol: {$ref: "#/$defs/pos"}
+          check_members: {type: integer, minimum: 0}
+          windows:
+            oneOf:
+              - {type: "null"}
+              - type: object
+                additionalProperties: false
+                required: [start, stop, width]
+                properties:
+                  start: {$ref: "#/$defs/nonneg"}
+                  stop: {$ref: "#/$defs/pos"}
+                  width: {$ref: "#/$defs/pos"}
+          map_sample: {type: integer, minimum: 0}
+          ensemble: {type: integer, minimum: 0}
+          ensemble_rel: {$ref: "#/$defs/pos"}
+          dop853_windows: {type: boolean}
   limits:  # optional: refuse a config whose jobs would exceed these (defaults in vivnes.settings.LIMITS)
     type: object
     additionalProperties: false

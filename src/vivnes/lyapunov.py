@@ -1,0 +1,718 @@
+"""The largest Lyapunov exponent, checked by a second method, and by time window.
+
+The regime classifier's chaos indicator is the two-trajectory (Benettin)
+estimate of :func:`vivnes.integrate.simulate` (``lyapunov=True``): a shadow
+trajectory ``lyap_d0`` away, renormalised every ``lyap_renorm`` RK4 steps, the
+logarithmic growth accumulated over tau >= tau_permanent.  This module gives
+
+* :func:`tangent_lyapunov`, an independent estimate of the same exponent: the
+  variational (tangent-linear) equations ``v' = J(x) v``, with the Jacobian
+  ``J`` derived by sympy from Eq. (2) itself (:func:`equations`: the two
+  coupled accelerations solved symbolically from the equations as written,
+  not from :func:`vivnes.model.eom_nes`), integrated together with the state
+  and renormalised after every step.  ``trajectory="dop853"`` (default)
+  integrates state and tangent with DOP853 (scipy's method, compiled) along
+  its *own* trajectory; ``trajectory="rk4"`` applies the exact linearisation
+  of the kernel's RK4 map along the *same* RK4 trajectory (the state is
+  advanced by :func:`~vivnes.model.eom_nes` with the kernel's arithmetic), a
+  check of the kernel's finite separation and renormalisation alone.  On a
+  chaotic orbit the RK4 and DOP853 trajectories part after a few hundred tau,
+  so they agree only statistically over the same window.  Where the chaos is
+  a transient (Fig 6's is), its end moves with any perturbation, roundoff
+  included: one trajectory may leave it inside the window while another
+  does not.  :func:`review_table` therefore also compares the two over nearby
+  starts, as a mean over the starts that are chaotic in the window.
+* :func:`window_exponents`, finite-time exponents of the kernel over a list
+  of windows [a, b] (one batched :func:`~vivnes.integrate.simulate` call:
+  the run with tau_permanent = a, tau_end = b gives the window [a, b]), and
+  :func:`chaos_end`, the tau at which a chaotic transient ends.
+
+All exponents are per unit of dimensionless time: [1/tau].
+"""
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+from typing import Sequence
+
+import numpy as np
+import pandas as pd
+from numba import njit
+from scipy.integrate._ivp import dop853_coefficients as _dc
+
+from .integrate import simulate
+from .model import eom_nes
+from .params import Parameters
+
+#: Coefficients of Eq. (2), in the order the compiled functions take them.
+COEFFICIENTS = ("a", "r_r", "zeta", "c_d", "c_l", "zeta_theta", "lam", "Omega", "A0")
+
+
+@lru_cache(maxsize=1)
+def equations():
+    """Eq. (2) as a first-order system, symbolically: ``(x, c, f, J)``.
+
+    ``x``: the six state symbols (eta, eta', theta, theta', q, q'); ``c``: the
+    coefficient symbols of :data:`COEFFICIENTS`; ``f``: the 6x1 right-hand side
+    dx/dtau; ``J``: its 6x6 Jacobian df/dx.  The accelerations are obtained by
+    solving the two coupled lines of Eq. (2) for eta'' and theta'' with sympy::
+
+        eta'' + (2 zeta + c_d) eta' + eta - c_l q = a r_r (theta'' sin(theta) + theta'^2 cos(theta))
+        theta'' + 2 zeta_theta theta'           = (1 / r_r) eta'' sin(theta)
+        q'' + lam Omega (q^2 - 1) q' + Omega^2 q = A0 eta''
+    """
+    import sympy as sp
+
+    x = sp.symbols("eta eta_d theta theta_d q q_d")
+    c = sp.symbols(" ".join(COEFFICIENTS))
+    eta, eta_d, th, th_d, q, q_d = x
+    a, r_r, zeta, c_d, c_l, zt, lam, Om, A0 = c
+    edd, tdd = sp.symbols("eta_dd theta_dd")
+    line1 = sp.Eq(edd + (2 * zeta + c_d) * eta_d + eta - c_l * q,
+                  a * r_r * (tdd * sp.sin(th) + th_d ** 2 * sp.cos(th)))
+    line2 = sp.Eq(tdd + 2 * zt * th_d, edd * sp.sin(th) / r_r)
+    sol = sp.solve([line1, line2], [edd, tdd], dict=True)[0]
+    qdd = -lam * Om * (q ** 2 - 1) * q_d - Om ** 2 * q + A0 * sol[edd]
+    f = sp.Matrix([eta_d, sol[edd], th_d, sol[tdd], q_d, qdd])
+    return x, c, f, f.jacobian(sp.Matrix(x))
+
+
+@lru_cache(maxsize=1)
+def _compiled():
+    """numba-compiled ``fj(x0..x5, c0..c8) -> (f0..f5, J00, J01, ..., J55)``."""
+    import sympy as sp
+
+    x, c, f, J = equations()
+    # constant entries as floats, so that the compiled function returns 42 floats
+    exprs = tuple(sp.Float(e) if e.is_Number else e for e in (*f, *J))
+    fn = sp.lambdify(list(x) + list(c), exprs, modules="math", cse=True)
+    return njit(error_model="numpy")(fn)
+
+
+def coefficients(p: Parameters) -> tuple[float, ...]:
+    """The values of :data:`COEFFICIENTS` for ``p``."""
+    return tuple(float(getattr(p, k)) for k in COEFFICIENTS)
+
+
+def rhs_and_jacobian(p: Parameters, y) -> tuple[np.ndarray, np.ndarray]:
+    """dx/dtau (6,) and its Jacobian (6, 6) at the state ``y``, from :func:`equations`."""
+    out = np.array(_compiled()(*(float(v) for v in y), *coefficients(p)))
+    return out[:6], out[6:].reshape(6, 6)
+
+
+_fj = None  # the compiled Jacobian (set by _kernels(); a global, so that its callers cache)
+
+
+def _kernels():
+    """(augmented right-hand side, rk4 tangent runner, dop853 tangent runner).
+
+    The functions below are compiled once and cached on disk by numba (they
+    call the sympy-generated ``_fj``, which must be defined first)."""
+    global _fj
+    if _fj is None:
+        _fj = _compiled()
+    return _aug_rhs, _rk4_tangent, _dop853_tangent
+
+
+@njit(cache=True, error_model="numpy")
+def _aug_rhs(y, c):
+    """d/dtau of (x, v): (f(x), J(x) v)."""
+    r = _fj(y[0], y[1], y[2], y[3], y[4], y[5], c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8])
+    out = np.empty(12)
+    for i in range(6):
+        out[i] = r[i]
+        s = 0.0
+        for k in range(6):
+            s += r[6 + 6 * i + k] * y[6 + k]
+        out[6 + i] = s
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def _f_state(y, c):
+    """d/dtau of the state by the kernel's own accelerations (eom_nes)."""
+    e, t, qq = eom_nes(y[0], y[1], y[2], y[3], y[4], y[5],
+                       c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8])
+    return np.array([y[1], e, y[3], t, y[5], qq])
+
+
+@njit(cache=True, error_model="numpy")
+def _jv(x, v, c):
+    r = _fj(x[0], x[1], x[2], x[3], x[4], x[5], c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8])
+    out = np.empty(6)
+    for i in range(6):
+        s = 0.0
+        for k in range(6):
+            s += r[6 + 6 * i + k] * v[k]
+        out[i] = s
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def _rk4_tangent(x, v, c, h, edges, renorm):
+    """RK4 of (x, v) from step 0 to edges[-1]: the state stages are the kernel's
+    (same arithmetic), the tangent stages their exact linearisation.  The
+    tangent is renormalised every ``renorm`` steps; the log growth of the
+    renormalisations at steps edges[i] + renorm, ..., edges[i + 1] is summed
+    into segment i, as the kernel does for its window.  Returns the mean
+    growth rate of each segment."""
+    hh = 0.5 * h
+    s6 = h / 6.0
+    step = (0.0, hh, hh, h)
+    nseg = edges.shape[0] - 1
+    total = np.zeros(nseg)
+    t_acc = np.zeros(nseg)
+    S = np.empty((4, 6))  # state stages
+    V = np.empty((4, 6))  # tangent stages
+    for k in range(1, edges[-1] + 1):
+        for st in range(4):  # one call site each: short compile
+            xs = x + step[st] * S[st - 1] if st > 0 else x
+            vs = v + step[st] * V[st - 1] if st > 0 else v
+            S[st] = _f_state(xs, c)
+            V[st] = _jv(xs, vs, c)
+        x = x + s6 * (S[0] + 2.0 * (S[1] + S[2]) + S[3])
+        v = v + s6 * (V[0] + 2.0 * (V[1] + V[2]) + V[3])
+        if k % renorm == 0:
+            n = math.sqrt(np.sum(v * v))
+            for i in range(nseg):
+                if k >= edges[i] + renorm and k <= edges[i + 1]:
+                    total[i] += math.log(n)
+                    t_acc[i] += renorm * h
+            v = v / n
+    return total / t_acc
+
+
+_NS = _dc.N_STAGES  # 12 stages, the 13th row of K is f(y_new)
+_A = np.ascontiguousarray(_dc.A[:_NS, :_NS])
+_B = np.ascontiguousarray(_dc.B)
+_E3 = np.ascontiguousarray(_dc.E3)
+_E5 = np.ascontiguousarray(_dc.E5)
+
+
+@njit(cache=True, error_model="numpy")
+def _rms_scaled(x, scale):
+    s = 0.0
+    for i in range(x.shape[0]):
+        s += (x[i] / scale[i]) ** 2
+    return math.sqrt(s / x.shape[0])
+
+
+@njit(cache=True, error_model="numpy")
+def _dop853_tangent(y, c, t, edges, rtol, atol):
+    """scipy's DOP853 (its tableau, error norm and step control) for (x, v),
+    compiled; v renormalised after every accepted step.  From tau = t to
+    edges[-1]; returns the mean log-growth rate of v over each segment
+    [edges[i], edges[i + 1]] (NaN if the step size underflows)."""
+    n = 12
+    nseg = edges.shape[0] - 1
+    out = np.zeros(nseg)
+    f = _aug_rhs(y, c)
+    K = np.empty((_NS + 1, n))
+    # initial step: scipy's select_initial_step, error estimator order 7
+    scale = atol + np.abs(y) * rtol
+    d0, d1 = _rms_scaled(y, scale), _rms_scaled(f, scale)
+    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+    h0 = min(h0, edges[-1] - t)
+    f1 = _aug_rhs(y + h0 * f, c)
+    d2 = _rms_scaled(f1 - f, scale) / h0
+    h1 = max(1e-6, h0 * 1e-3) if (d1 <= 1e-15 and d2 <= 1e-15) else (0.01 / max(d1, d2)) ** (1.0 / 8.0)
+    h_abs = min(100 * h0, h1, edges[-1] - t)
+    seg = -1 if t < edges[0] else 0
+    bound = edges[0] if seg < 0 else edges[1]
+    while True:
+        min_step = 10.0 * 2.220446049250313e-16 * max(abs(t), 1e-300)
+        h_abs = max(h_abs, min_step)
+        rejected = False
+        while True:
+            if h_abs < min_step:
+                out[:] = np.nan
+                return out
+            t_new = min(t + h_abs, bound)
+            h = t_new - t
+            h_abs = abs(h)
+            K[0] = f
+            for s in range(1, _NS + 1):  # stages 1..11, then f(y_new): one call site
+                dy = np.zeros(n)
+                for j in range(s):
+                    dy += K[j] * (_A[s, j] if s < _NS else _B[j])
+                ys = y + dy * h
+                K[s] = _aug_rhs(ys, c)
+            y_new = ys
+            f_new = K[_NS].copy()
+            sc = atol + np.maximum(np.abs(y), np.abs(y_new)) * rtol
+            e5 = np.zeros(n)
+            e3 = np.zeros(n)
+            for j in range(_NS + 1):
+                e5 += K[j] * _E5[j]
+                e3 += K[j] * _E3[j]
+            e5n = np.sum((e5 / sc) ** 2)
+            e3n = np.sum((e3 / sc) ** 2)
+            err = 0.0 if (e5n == 0 and e3n == 0) else h_abs * e5n / math.sqrt((e5n + 0.01 * e3n) * n)
+            if err < 1:
+                factor = 10.0 if err == 0 else min(10.0, 0.9 * err ** -0.125)
+                if rejected:
+                    factor = min(1.0, factor)
+                h_abs *= factor
+                break
+            h_abs *= max(0.2, 0.9 * err ** -0.125)
+            rejected = True
+        t, y, f = t_new, y_new, f_new
+        # v' = J(x) v is linear in v: scaling v and the v-part of f changes nothing else
+        nv = math.sqrt(np.sum(y[6:] ** 2))
+        if seg >= 0:
+            out[seg] += math.log(nv)
+        y[6:] /= nv
+        f[6:] /= nv
+        if t >= bound:
+            seg += 1
+            if seg >= nseg:
+                break
+            bound = edges[seg + 1]
+    for i in range(nseg):
+        out[i] /= edges[i + 1] - edges[i]
+    return out
+
+
+
+def _unit(v0) -> np.ndarray:
+    v = np.full(6, 1.0) if v0 is None else np.array(v0, dtype=float)
+    if v.shape != (6,) or not np.linalg.norm(v) > 0:
+        raise ValueError("tangent_lyapunov: v0 must be a non-zero vector of 6 numbers")
+    return v / np.linalg.norm(v)
+
+
+def tangent_lyapunov(p: Parameters, tau_window: tuple[float, float] | None = None, *,
+                     trajectory: str = "dop853", v0=None, rtol: float = 1e-10, atol: float = 1e-12,
+                     renorm: int = 10) -> float:
+    """Largest Lyapunov exponent of the NES system from the variational equations.
+
+    The state starts at ``p.initial_state`` and the unit tangent vector ``v0``
+    at tau = 0 (so that, as the kernel's shadow, it has aligned with the most
+    unstable direction by the window); the exponent is the mean logarithmic
+    growth rate of ``|v|`` over ``tau_window``.  ``v' = J(x) v`` is exact
+    (linear): renormalising ``v`` only keeps it finite, the interval is no
+    parameter of the estimate (unlike the kernel's finite separation).
+
+    Parameters
+    ----------
+    p : the design, flow and run (``p.dt`` for the rk4 trajectory)
+    tau_window : (a, b), the window in tau; default (p.tau_permanent, p.tau_end)
+    trajectory : ``"dop853"``: state and tangent integrated together by
+        DOP853 (``rtol``, ``atol``) along its own trajectory, the tangent
+        renormalised after every step: scipy's method (tableau, error norm,
+        step control) compiled with numba; ``"scipy"``: the same through
+        ``scipy.integrate.DOP853`` itself (slow; a check of the compiled one);
+        ``"rk4"``: the exact tangent of the
+        kernel's RK4 map at step ``p.dt`` along the kernel's own trajectory,
+        renormalised every ``renorm`` steps, accumulated as the kernel does
+        (the window is then the step range ceil(a/dt) .. ceil(b/dt))
+    v0 : initial tangent direction (normalised here); default (1, ..., 1), the
+        direction of the kernel's shadow displacement
+
+    Returns
+    -------
+    float
+        the finite-time largest Lyapunov exponent over the window [1/tau]
+    """
+    w = (p.tau_permanent, p.tau_end) if tau_window is None else tuple(map(float, tau_window))
+    return float(tangent_window_exponents(p, [w], trajectory=trajectory, v0=v0, rtol=rtol,
+                                          atol=atol, renorm=renorm)[0])
+
+
+def tangent_window_exponents(p: Parameters, windows: Sequence[tuple[float, float]], *,
+                             trajectory: str = "dop853", v0=None, rtol: float = 1e-10,
+                             atol: float = 1e-12, renorm: int = 10) -> np.ndarray:
+    """:func:`tangent_lyapunov` over several consecutive windows of one trajectory.
+
+    ``windows`` must be consecutive ((a0, b0), (b0, b1), ...); one integration
+    to the last b gives them all.  Other arguments as :func:`tangent_lyapunov`.
+
+    Returns
+    -------
+    numpy.ndarray
+        the finite-time exponent of each window [1/tau]
+    """
+    edges = [float(windows[0][0])] + [float(b) for _, b in windows]
+    if any(float(a) != e for (a, _), e in zip(windows, edges[:-1])) or not 0.0 <= edges[0]:
+        raise ValueError("tangent_window_exponents: windows must be consecutive and start at tau >= 0")
+    if not all(b > a for a, b in zip(edges[:-1], edges[1:])):
+        raise ValueError(f"tangent_window_exponents: empty window in {list(windows)}")
+    aug_rhs, rk4_tangent, dop853_tangent = _kernels()
+    c = np.array(coefficients(p))
+    x0 = np.array(p.initial_state, dtype=float)
+    v = _unit(v0)
+    if trajectory == "rk4":
+        k = np.array([math.ceil(e / p.dt - 1e-9) for e in edges], dtype=np.int64)
+        if (np.diff(k) < renorm).any():
+            raise ValueError("tangent_window_exponents: a window is shorter than one renormalisation")
+        return rk4_tangent(x0, v, c, float(p.dt), k, int(renorm))
+    y = np.concatenate([x0, v])
+    if trajectory == "dop853":
+        return dop853_tangent(y, c, 0.0, np.array(edges), float(rtol), float(atol))
+    if trajectory != "scipy":
+        raise ValueError(f"trajectory {trajectory!r}: expected 'dop853', 'scipy' or 'rk4'")
+    from scipy.integrate import DOP853
+
+    def fun(t, y):
+        return aug_rhs(y, c)
+
+    out = []
+    for i, (t0, t1) in enumerate(zip([0.0] + edges[:-1], edges)):
+        total = 0.0
+        if t1 > t0:
+            solver = DOP853(fun, t0, y, t1, rtol=rtol, atol=atol)
+            while solver.status == "running":
+                solver.step()
+                n = float(np.linalg.norm(solver.y[6:]))
+                total += math.log(n)
+                solver.y[6:] /= n
+                solver.f[6:] /= n
+            if solver.status != "finished":
+                raise RuntimeError(f"tangent_lyapunov: DOP853 failed at tau={solver.t}")
+            y = solver.y.copy()
+        if i > 0:
+            out.append(total / (t1 - t0))
+    return np.array(out)
+
+
+def windows(start: float = 1000.0, stop: float = 10000.0, width: float = 1000.0) -> list[tuple[float, float]]:
+    """Consecutive windows [start, start + width], ..., ending at ``stop`` [tau]."""
+    n = int(round((stop - start) / width))
+    if n < 1 or not math.isclose(start + n * width, stop):
+        raise ValueError(f"windows: ({stop} - {start}) must be a positive multiple of {width}")
+    return [(start + i * width, start + (i + 1) * width) for i in range(n)]
+
+
+def window_exponents(params: Parameters | Sequence[Parameters], windows: Sequence[tuple[float, float]],
+                     **simulate_kw) -> np.ndarray:
+    """Finite-time Benettin exponents of the RK4 kernel over each window, batched.
+
+    The kernel accumulates the exponent over tau_permanent <= tau <= tau_end,
+    so the window [a, b] is the run with tau_permanent = a, tau_end = b (every
+    run starts from the same initial state, so its trajectory up to b is the
+    same in every window's run).  All runs go into one
+    :func:`~vivnes.integrate.simulate` call; the cost is the sum of the b's.
+
+    Parameters
+    ----------
+    params : one design or several (their own tau_permanent and tau_end are replaced)
+    windows : the (a, b) pairs [tau]
+    simulate_kw : ``lyap_d0``, ``lyap_renorm``, ``blowup_bound``, ... for simulate
+
+    Returns
+    -------
+    numpy.ndarray
+        (n_params, n_windows) exponents [1/tau]; NaN where a run blew up
+    """
+    plist = [params] if isinstance(params, Parameters) else list(params)
+    runs = [p.replace(tau_permanent=float(a), tau_end=float(b)) for p in plist for a, b in windows]
+    kw = {k: v for k, v in simulate_kw.items() if k not in ("lyapunov", "record", "locked")}
+    res = simulate(runs, lyapunov=True, **kw)
+    return res.lyapunov.reshape(len(plist), len(windows))
+
+
+def chaos_end(windows: Sequence[tuple[float, float]], exponents, threshold: float) -> float:
+    """Where a chaotic transient ends, from its finite-time exponents by window.
+
+    Returns the start tau of the first window from which every exponent is
+    at most ``threshold`` [1/tau] (NaN values count as not chaotic); NaN if the
+    last window is still above it (chaos persists to the end of the windows).
+    If no window is above it, this is the first window's start.
+    """
+    lam = np.asarray(exponents, float)
+    above = lam > threshold
+    if len(lam) == 0 or above[-1]:
+        return float("nan")
+    idx = np.flatnonzero(above)
+    first = 0 if len(idx) == 0 else idx[-1] + 1
+    return float(windows[first][0])
+
+
+def chaotic_sample(maps: dict, n: int, regime: str = "chaotic") -> pd.DataFrame:
+    """Up to ``n`` points of each regime map whose ``regime`` is ``regime``,
+    evenly spread over the map's rows in order (deterministic).
+
+    ``maps``: map name -> table with the design columns (U, m_r, r_r,
+    zeta_theta), ``regime`` and ``lyapunov``.  Returns those rows with a ``map``
+    column in front.
+    """
+    parts = []
+    for name, df in maps.items():
+        hit = df[df.regime == regime]
+        hit = hit.assign(row=hit.index).reset_index(drop=True)
+        if len(hit) > n:
+            hit = hit.iloc[np.unique(np.linspace(0, len(hit) - 1, n).round().astype(int))]
+        hit = hit.copy()
+        hit.insert(0, "map", name)
+        parts.append(hit)
+    return pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
+
+
+#: Columns of :func:`review_table`.
+REVIEW_COLUMNS = ("kind", "case", "expected", "m_r", "r_r", "zeta_theta", "U", "method",
+                  "tau_start", "tau_end", "lyapunov")
+METHODS = {"kernel": "RK4 kernel, two trajectories (Benettin)",
+           "rk4_tangent": "tangent of the RK4 map, same trajectory",
+           "dop853_tangent": "DOP853 state + tangent, own trajectory"}
+
+
+def review_table(cases: dict, sample: dict, *, check_window=(1000.0, 2000.0),
+                 windows: Sequence[tuple[float, float]] = (), ensemble: int = 0,
+                 ensemble_rel: float = 1e-6, check_members: int = 0, dop853_windows: bool = False,
+                 rtol: float = 1e-10, atol: float = 1e-12, log=None, **simulate_kw) -> pd.DataFrame:
+    """The Lyapunov review: the independent check, finite-time exponents by window,
+    and an ensemble of nearby starts, as one long table (:data:`REVIEW_COLUMNS`).
+
+    Rows by ``kind``:
+
+    * ``check``: every case of ``cases`` over ``check_window``, by the three
+      :data:`METHODS` (the kernel's run with tau_permanent, tau_end = the window);
+      for a case expected chaotic also its nearby starts ``<name>~k``,
+      k = 1..``check_members`` (see ``ensemble``), by the kernel and DOP853: a
+      chaotic transient may end inside the window on one trajectory and not
+      on another, so the exponent is compared as a statistic over these starts;
+    * ``window``: the kernel's exponent in each of ``windows`` for the cases
+      expected chaotic and for every point of ``sample`` (also DOP853's own
+      trajectory for the chaotic cases if ``dop853_windows``: slow);
+    * ``ensemble``: the kernel's exponent by window for ``ensemble`` starts of
+      each chaotic case with eta(0) scaled by 1 + k ``ensemble_rel``, k = 1..ensemble
+      (case ``<name>~k``).
+
+    Parameters
+    ----------
+    cases : name -> (expected regime, :class:`Parameters`)
+    sample : label -> (regime found by the map, :class:`Parameters`)
+    simulate_kw : ``lyap_d0``, ``lyap_renorm``, ... for the kernel
+
+    Returns
+    -------
+    pandas.DataFrame
+        one row per (case, method, window); ``lyapunov`` in [1/tau]
+    """
+    rows = []
+
+    def add(kind, case, expected, p, method, w, lam):
+        rows.append((kind, case, expected, p.m_r, p.r_r, p.zeta_theta, p.U, method,
+                     float(w[0]), float(w[1]), float(lam)))
+
+    names = list(cases)
+    cw = tuple(map(float, check_window))
+    kern = window_exponents([cases[n][1] for n in names], [cw], **simulate_kw)[:, 0]
+    for n, lam in zip(names, kern):
+        expected, p = cases[n]
+        add("check", n, expected, p, "kernel", cw, lam)
+        add("check", n, expected, p, "rk4_tangent", cw,
+            tangent_lyapunov(p, cw, trajectory="rk4", renorm=int(simulate_kw.get("lyap_renorm", 10))))
+        add("check", n, expected, p, "dop853_tangent", cw, tangent_lyapunov(p, cw, rtol=rtol, atol=atol))
+        if log is not None:
+            log.info("check %s: %s", n, [round(r[-1], 5) for r in rows[-3:]])
+    starts = lambda p, m: [p.replace(eta0=p.eta0 * (1 + k * ensemble_rel)) for k in range(1, m + 1)]  # noqa: E731
+    for n in names:
+        expected, p = cases[n]
+        if expected != "chaotic" or check_members < 1:
+            continue
+        members = starts(p, check_members)
+        kern = window_exponents(members, [cw], **simulate_kw)[:, 0]
+        for k, (q, lam) in enumerate(zip(members, kern), start=1):
+            add("check", f"{n}~{k}", expected, q, "kernel", cw, lam)
+            add("check", f"{n}~{k}", expected, q, "dop853_tangent", cw,
+                tangent_lyapunov(q, cw, rtol=rtol, atol=atol))
+        if log is not None:
+            log.info("check %s: %d nearby starts", n, check_members)
+    windows = [tuple(map(float, w)) for w in windows]
+    if windows:
+        chaotic = [n for n in names if cases[n][0] == "chaotic"]
+        runs = [(n, "window", cases[n][0], cases[n][1]) for n in chaotic]
+        runs += [(label, "window", reg, p) for label, (reg, p) in sample.items()]
+        for n in chaotic:
+            p = cases[n][1]
+            runs += [(f"{n}~{k}", "ensemble", "chaotic", q) for k, q in enumerate(starts(p, ensemble), 1)]
+        lam = window_exponents([r[3] for r in runs], windows, **simulate_kw)
+        for (n, kind, reg, p), row in zip(runs, lam):
+            for w, v in zip(windows, row):
+                add(kind, n, reg, p, "kernel", w, v)
+        if dop853_windows:
+            for n in chaotic:
+                p = cases[n][1]
+                for w, v in zip(windows, tangent_window_exponents(p, windows, rtol=rtol, atol=atol)):
+                    add("window", n, "chaotic", p, "dop853_tangent", w, v)
+    return pd.DataFrame(rows, columns=list(REVIEW_COLUMNS))
+
+
+def check_verdicts(table: pd.DataFrame, threshold: float, rel_tol: float) -> pd.DataFrame:
+    """One row per checked case (from the ``check`` rows of :func:`review_table`).
+
+    Columns: the three estimates from the case's own start, DOP853's relative
+    difference from the kernel and ``agrees``: for a case expected chaotic,
+    DOP853 and kernel both above ``threshold`` and within ``rel_tol`` of each
+    other; otherwise all three below ``threshold`` in magnitude.  For a case
+    with nearby starts (``<case>~k``) also, over the case and its starts, the
+    number ``starts``, how many are chaotic (above ``threshold``) by each method
+    and the mean exponent of those (``kernel_mean``, ``dop853_mean``), with
+    ``agrees_mean``: the two means within ``rel_tol`` of each other.
+    """
+    chk = table[table.kind == "check"].copy()
+    chk["base"] = chk.case.str.split("~").str[0]
+    out = []
+    for base, g in chk.groupby("base", sort=False):
+        own_rows = g[g.case == base].set_index("method").lyapunov
+        k, own = own_rows.get("kernel", np.nan), own_rows.get("dop853_tangent", np.nan)
+        same = own_rows.get("rk4_tangent", np.nan)
+        expected = g.expected.iloc[0]
+        rel = abs(own - k) / abs(k) if k != 0 else float("inf")
+        if expected == "chaotic":
+            ok = k > threshold and own > threshold and rel <= rel_tol
+        else:
+            ok = max(abs(k), abs(same), abs(own)) < threshold
+        row = {"case": base, "expected": expected, "kernel": k, "rk4_tangent": same,
+               "dop853_tangent": own, "rel_diff_dop853": rel, "agrees": bool(ok)}
+        if g.case.nunique() > 1:
+            kk = g[g.method == "kernel"].lyapunov.to_numpy()
+            dd = g[g.method == "dop853_tangent"].lyapunov.to_numpy()
+            km = kk[kk > threshold].mean() if (kk > threshold).any() else np.nan
+            dm = dd[dd > threshold].mean() if (dd > threshold).any() else np.nan
+            rm = abs(dm - km) / abs(km)
+            row.update(starts=len(kk), kernel_chaotic=int((kk > threshold).sum()),
+                       dop853_chaotic=int((dd > threshold).sum()), kernel_mean=km, dop853_mean=dm,
+                       rel_diff_mean=rm, agrees_mean=bool(rm <= rel_tol))
+        out.append(row)
+    return pd.DataFrame(out)
+
+
+def window_wide(table: pd.DataFrame, kind: str, threshold: float, method: str = "kernel") -> pd.DataFrame:
+    """The ``kind`` rows of :func:`review_table` as one row per case, one column
+    per window (``"a-b"``), and ``chaos_ends`` (:func:`chaos_end`; NaN: persists)."""
+    sub = table[(table.kind == kind) & (table.method == method)]
+    out = []
+    for case, g in sub.groupby("case", sort=False):
+        g = g.sort_values("tau_start")
+        w = list(zip(g.tau_start, g.tau_end))
+        row = {"case": case, "regime": g.expected.iloc[0], "U": g.U.iloc[0], "m_r": g.m_r.iloc[0],
+               "r_r": g.r_r.iloc[0], "zeta_theta": g.zeta_theta.iloc[0]}
+        row.update({f"{a:g}-{b:g}": v for (a, b), v in zip(w, g.lyapunov)})
+        row["chaos_ends"] = chaos_end(w, g.lyapunov.to_numpy(), threshold)
+        out.append(row)
+    return pd.DataFrame(out)
+
+
+def transient_sentence(table: pd.DataFrame, case: str, threshold: float) -> str:
+    """A sentence on whether ``case``'s chaos (kernel, by window) is transient, and where it ends."""
+    w = window_wide(table, "window", threshold)
+    w = w[w.case == case]
+    if w.empty:
+        return f"No window exponents for {case}."
+    r = w.iloc[0]
+    cols = [c for c in w.columns if "-" in c and c[0].isdigit()]
+    first, last = cols[0].split("-")[0], cols[-1].split("-")[1]
+    if math.isnan(r.chaos_ends):
+        return (f"{case}: the chaos persists: the finite-time exponent is still above {threshold:g} "
+                f"in the last window, tau {cols[-1]} (it is not shown to be transient up to tau {last}).")
+    if r.chaos_ends <= float(first):
+        return (f"{case}: no chaos in the windows: the exponent is at most {threshold:g} from tau "
+                f"{first} on.")
+    return (f"{case}: the chaos is transient: the finite-time exponent falls to {threshold:g} or "
+            f"below at tau {r.chaos_ends:g} and stays there up to tau {last}.")
+
+
+def ensemble_summary(table: pd.DataFrame, threshold: float) -> pd.DataFrame:
+    """Per chaotic case and window: how many ensemble members are chaotic there."""
+    sub = table[(table.kind == "ensemble") & (table.method == "kernel")].copy()
+    if sub.empty:
+        return pd.DataFrame(columns=["case", "window", "members", "chaotic"])
+    sub["base"] = sub.case.str.split("~").str[0]
+    sub["chaotic"] = sub.lyapunov > threshold
+    g = sub.groupby(["base", "tau_start", "tau_end"], sort=False).agg(
+        members=("chaotic", "size"), chaotic=("chaotic", "sum")).reset_index()
+    g.insert(1, "window", [f"{a:g}-{b:g}" for a, b in zip(g.tau_start, g.tau_end)])
+    return g.rename(columns={"base": "case"}).drop(columns=["tau_start", "tau_end"])
+
+
+def review_markdown(table: pd.DataFrame, threshold: float, rel_tol: float) -> str:
+    """results/lyapunov.md: the check, the window tables, the ensemble and the
+    generated sentences, from :func:`review_table`."""
+    from .io import markdown_table
+
+    chk = check_verdicts(table, threshold, rel_tol)
+    cw = table[table.kind == "check"]
+    cw_text = f"{cw.tau_start.iloc[0]:g}-{cw.tau_end.iloc[0]:g}" if len(cw) else "-"
+    text = ["# The largest Lyapunov exponent, checked", "",
+            "Generated by `snakemake results/lyapunov.md` (`src/vivnes/lyapunov.py`). Exponents in "
+            f"1/tau; the classifier calls a point chaotic above {threshold:g} "
+            "(`classifier.lyapunov_min`).", "",
+            f"## Independent check over tau {cw_text}", "",
+            "Methods: " + "; ".join(f"`{k}`: {v}" for k, v in METHODS.items()) + ". The tangent "
+            "methods integrate the variational equations v' = J(x) v with J derived by sympy from Eq. (2). "
+            "On a chaotic orbit DOP853's trajectory parts from the RK4 one after a few hundred tau (the "
+            "two agree only as statistics over the window), and where the chaos is a transient one "
+            "trajectory may leave it inside the window while another does not. Rule: a chaotic case "
+            f"agrees if the kernel and DOP853 are both above {threshold:g} and within {100 * rel_tol:g} % "
+            f"of each other; any other case if all three are below {threshold:g} in magnitude. For the "
+            "chaotic cases the same comparison is made over nearby starts (eta(0) (1 + k eps), "
+            "`review.lyapunov.check_members`, `ensemble_rel`): `*_chaotic` counts the starts above the "
+            "threshold by each method, `*_mean` is their mean exponent, `agrees_mean` compares the means.",
+            "", markdown_table(chk), ""]
+    for r in chk.itertuples(index=False):
+        text.append(f"- {r.case} ({r.expected}), from its own start: "
+                    + ("agrees" if r.agrees else "does NOT agree")
+                    + f" (kernel {r.kernel:.4g}, DOP853 {r.dop853_tangent:.4g}, same-trajectory "
+                    f"tangent {r.rk4_tangent:.4g}).")
+        if "starts" in chk.columns and not pd.isna(getattr(r, "starts")):
+            text.append(f"- {r.case} over {int(r.starts)} starts: chaotic in the window on "
+                        f"{int(r.kernel_chaotic)} by the kernel, {int(r.dop853_chaotic)} by DOP853; mean "
+                        f"exponent of those {r.kernel_mean:.4g} (kernel) and {r.dop853_mean:.4g} (DOP853), "
+                        f"{100 * r.rel_diff_mean:.1f} % apart: "
+                        + ("agrees" if r.agrees_mean else "does NOT agree") + ".")
+    text.append("")
+    win = window_wide(table, "window", threshold)
+    if len(win):
+        text += ["## Finite-time exponents by window (RK4 kernel)", "",
+                 "One row per point: the regime examples expected chaotic, then a sample of the "
+                 "regime maps' chaotic points (`case` = map:row). `chaos_ends`: start of the first "
+                 f"window from which the exponent stays at or below {threshold:g} (NaN: still chaotic "
+                 "in the last window).", "", markdown_table(win), ""]
+        for case in table[(table.kind == "window") & (table.expected == "chaotic")
+                          & ~table.case.str.contains(":")].case.unique():
+            text.append("- " + transient_sentence(table, case, threshold))
+        smp = win[win.case.str.contains(":")]
+        if len(smp):
+            first_end = float(table[table.kind == "window"].tau_end.min())
+            parts = []
+            for name, g in smp.groupby(smp.case.str.split(":").str[0], sort=False):
+                parts.append(f"{name} map: {int(g.chaos_ends.isna().sum())} of {len(g)} still chaotic "
+                             f"in the last window, {int((g.chaos_ends <= first_end).sum())} at or below "
+                             f"the threshold from tau {first_end:g} on")
+            text.append("- Map sample: " + "; ".join(parts) + ".")
+        dop = window_wide(table, "window", threshold, method="dop853_tangent")
+        if len(dop):
+            text += ["", "DOP853's own trajectory, same windows:", "", markdown_table(dop)]
+            for r in dop.itertuples(index=False):
+                text.append(f"- {r.case} (DOP853): " + ("still chaotic in the last window"
+                            if math.isnan(r.chaos_ends) else f"chaos ends at tau {r.chaos_ends:g}"))
+        text.append("")
+    ens = ensemble_summary(table, threshold)
+    if len(ens):
+        text += ["## Nearby starts", "",
+                 "The chaotic examples started from eta(0) (1 + k eps), k = 1, 2, ... (eps = "
+                 "`review.lyapunov.ensemble_rel`): how many of the members are chaotic in each window. "
+                 "A chaotic "
+                 "transient ends at a time that depends on the start (and on the integrator).", "",
+                 markdown_table(ens), ""]
+        sub = table[(table.kind == "ensemble") & (table.method == "kernel")]
+        for base in sorted({c.split("~")[0] for c in sub.case}):
+            ends = [chaos_end(list(zip(g.tau_start, g.tau_end)), g.lyapunov.to_numpy(), threshold)
+                    for _, g in sub[sub.case.str.startswith(base + "~")].groupby("case", sort=False)]
+            ends = np.array(ends)
+            fin = ends[np.isfinite(ends)]
+            t0 = float(sub.tau_start.min())
+            at = ", ".join(f"<= {e:g}" if e <= t0 else f"{e:g}" for e in sorted(fin)) or "-"
+            text.append(f"- {base}: {len(fin)} of {len(ends)} nearby starts stop being chaotic within the "
+                        f"windows (chaos ends at tau {at}); "
+                        f"{len(ends) - len(fin)} are still chaotic in the last window.")
+        text.append("")
+    return "\n".join(text)
+
+
+__all__ = ["COEFFICIENTS", "equations", "coefficients", "rhs_and_jacobian", "tangent_lyapunov",
+           "tangent_window_exponents", "windows", "window_exponents", "chaos_end", "chaotic_sample",
+           "review_table", "check_verdicts", "window_wide", "transient_sentence", "ensemble_summary",
+           "review_markdown", "REVIEW_COLUMNS", "METHODS"]
