@@ -113,7 +113,8 @@ def test_divergent_point_is_flagged_and_left_off(tmp_path):
 
 
 def test_curve_whose_points_all_fail_exits_non_zero(tmp_path):
-    cfg = edited(lambda c: c["sweeps"]["fig07"].update(values=[0.05], U={"start": 45.0, "stop": 50.0, "n": 2}))
+    cfg = edited(lambda c: c["sweeps"]["fig07"].update(values=[0.05],
+                                                       U={"start": 45.0, "stop": 50.0, "n": 2}))
     d = copy_workflow(tmp_path, cfg)
     r = smk(d, "results/fig07.pdf")
     assert r.returncode != 0

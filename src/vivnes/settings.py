@@ -134,13 +134,15 @@ def config_problems(config: dict) -> list[str]:
 
 
 def sweep(physics: dict, run: dict, classifier: dict, design: dict, U_spec: dict, log=None,
-          start: str = "fixed"):
-    """:func:`vivnes.cases.sweep` of ``design`` over the grid ``U_spec``, from config sections."""
+          start: str = "fixed", classify: bool = True):
+    """:func:`vivnes.cases.sweep` of ``design`` over the grid ``U_spec``, from config sections;
+    ``classify=False`` skips the regime (and the Lyapunov exponent it needs), about half the cost."""
     from .cases import sweep as _sweep
 
     U = grid(U_spec)
     base = parameters(physics, run, **design, U=float(U[0]))
-    return _sweep(base, U, thresholds(classifier), log=log, start=start, **simulate_options(run))
+    return _sweep(base, U, thresholds(classifier), log=log, start=start, lyapunov=classify,
+                  **simulate_options(run))
 
 
 # ---- every number finite ----------------------------------------------------------
@@ -350,7 +352,8 @@ def job_sizes(config: dict) -> list[tuple[str, int, int, str]]:
     n_flow = max(_flow_points(f) for f in pso["flows"].values())
     for c in pso["criteria"]:
         n_part = pso.get("per_criterion", {}).get(c, {}).get("n_particles", pso["n_particles"])
-        out.append((f"pso_run {c}", n_part * n_flow, 0, "pso.n_particles x the flow's points (pso.flows.*.n)"))
+        out.append((f"pso_run {c}", n_part * n_flow, 0,
+                    "pso.n_particles x the flow's points (pso.flows.*.n)"))
     ls = pso["landscape"]
     out.append(("pso_landscape", ls["n_m_r"] * ls["n_r_r"] * n_flow, 0,
                 "pso.landscape.n_m_r x n_r_r x the flow's points"))
@@ -597,7 +600,7 @@ def target_problem(target: str, declared: set[str], config: dict) -> str | None:
     t = _norm(target)
     if t in declared or not t.startswith("results/") or t.startswith(("results/logs/", "results/variants/")):
         return None  # a variant's targets are its module's to judge
-    sweeps, pso, maps, basins = config["sweeps"], config["pso"], config["maps"], config["basins"]
+    sweeps, pso, basins = config["sweeps"], config["pso"], config["basins"]
     m = re.fullmatch(r"results/data/(sweeps|accuracy)/([^/]+)/([^/]+)\.parquet", t)
     if m:
         fig, curve = m[2], m[3]

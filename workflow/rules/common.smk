@@ -24,7 +24,7 @@ def _imports(path):
             names.update(a.name for a in node.names if a.name.split(".")[0] == "vivnes")
         elif isinstance(node, ast.ImportFrom):
             if node.level == 1 and in_package:  # from .x import y / from . import x
-                mod = "vivnes" + (f".{node.module}" if node.module else "")
+                mod = f"vivnes.{node.module}" if node.module else "vivnes"
             elif node.level == 0 and (node.module or "").split(".")[0] == "vivnes":
                 mod = node.module
             else:
@@ -32,12 +32,24 @@ def _imports(path):
             names.add(mod)
             names.update(f"{mod}.{a.name}" for a in node.names)  # may name submodules
     files = {os.path.join(SRC, "__init__.py")} if names else set()
+    # `from vivnes import simulate`: a name the package imports on first use (its _LAZY table)
+    names |= {f"vivnes.{mod}" for n, mod in _lazy_names().items() if f"vivnes.{n}" in names}
     for name in names:
         parts = name.split(".")[1:]
         f = os.path.join(SRC, *parts) + ".py" if parts else os.path.join(SRC, "__init__.py")
         if os.path.exists(f):
             files.add(f)
     return files
+
+
+@functools.cache
+def _lazy_names():
+    """The package's lazily imported names (``_LAZY = {name: module}`` in its __init__)."""
+    tree = ast.parse(open(os.path.join(SRC, "__init__.py")).read())
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(getattr(t, "id", None) == "_LAZY" for t in node.targets):
+            return ast.literal_eval(node.value)
+    return {}
 
 
 @functools.cache
@@ -108,9 +120,9 @@ def declared_outputs():
 
 
 def data_outputs():
-    """Every intermediate file `all` needs (Parquet and tables), from the functions and
-    rule outputs the rules use: `all` requests them too, so that a missing one is rebuilt
-    (Snakemake does not rebuild a missing input of an up-to-date output)."""
+    """Every intermediate file `all` needs (Parquet and tables), built from the same
+    functions and outputs as the jobs; `all` requests them too, so that a missing one is
+    rebuilt (Snakemake does not rebuild a missing input of an up-to-date output)."""
     out = expand(rules.regime_example.output[0], fig=REGIME_CASES)
     out += list(rules.accuracy_regimes.output)
     for fig in [*SWEEP_FIGS, "fig10"]:
@@ -175,9 +187,10 @@ def figures(*stems):
 
 def variant_module(name):
     """The module (and rule-name prefix) of the variant ``name``."""
-    return "variant_" + re.sub(r"\W", "_", name) + "_"
+    safe = re.sub(r"\W", "_", name)
+    return f"variant_{safe}_"
 
 
 def variant_rule(name, rule):
     """The rule ``rule`` of the variant ``name`` (its paths under results/variants/<name>/)."""
-    return getattr(rules, variant_module(name) + rule)
+    return getattr(rules, f"{variant_module(name)}{rule}")

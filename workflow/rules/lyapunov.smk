@@ -11,10 +11,16 @@ rule lyapunov_check:
     input:
         maps=expand(rules.gather_map.output[0], map=LYAP_MAPS),
         code=code("lyapunov_check.py"),
-        kernels=rules.compile_kernels.output.done,
+        kernels=rules.compile_reference.output.done,
     output:
         csv=report("results/tables/lyapunov.csv", category="Tables", caption="../report/lyapunov.rst"),
         md="results/lyapunov.md",
+    log:
+        "results/logs/lyapunov_check.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         physics=config["physics"],
         run=config["run"],
@@ -22,11 +28,5 @@ rule lyapunov_check:
         cases={k: config["regimes"][k] for k in LYAP["cases"]},
         lyapunov=LYAP,
         map_names=LYAP_MAPS,
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=10,
-    log:
-        "results/logs/lyapunov_check.log",
     script:
         "../scripts/lyapunov_check.py"

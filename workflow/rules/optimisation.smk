@@ -91,11 +91,11 @@ rule pso_optima_md:
         "results/tables/pso_optima.md",
     log:
         "results/logs/pso_optima_md.log",
+    localrule: True
     threads: 1
     resources:
         mem_mb=500,
         runtime=5,
-    localrule: True
     script:
         "../scripts/pso_optima_md.py"
 
@@ -144,6 +144,7 @@ rule optimum_curve:
         zeta_theta=PSO["zeta_theta"],
         U=PSO["fig10_U"],
         start=PSO["fig10_start"],
+        classify=PSO["fig10_classify"],
     script:
         "../scripts/optimum_curve.py"
 

@@ -1,17 +1,21 @@
-"""Compile (or load from numba's cache) the integrator's kernels."""
+"""Compile (or load from numba's cache) the RK4 kernels every simulation job uses."""
 import time
 
 from vivnes.cases import run_with_baseline
+from vivnes.integrate import set_threads
 from vivnes.logs import job_logger
 from vivnes.params import Parameters
 
 
 def main(log):
     t0 = time.perf_counter()
-    run_with_baseline([Parameters(tau_end=2.0, tau_permanent=1.0)], record=True)
-    run_with_baseline([Parameters(tau_end=2.0, tau_permanent=1.0)])
-    log.info("kernels ready in %.1f s", time.perf_counter() - t0)
+    p = Parameters(tau_end=2.0, tau_permanent=1.0)
+    run_with_baseline([p], record=True)
+    run_with_baseline([p])
+    run_with_baseline([p], lyapunov=False)
+    log.info("RK4 kernels ready in %.1f s", time.perf_counter() - t0)
 
 
 if __name__ == "__main__":
+    set_threads(snakemake.threads)
     main(job_logger(snakemake.log[0]))
