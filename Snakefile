@@ -2,29 +2,35 @@
 #   snakemake -j2 all            everything
 #   snakemake results/fig07.pdf  one figure
 from snakemake.utils import min_version, validate
+from vivnes import settings
+from vivnes.io import remove_stale_temps
 from vivnes.settings import (
     config_problems,
     flow_grids_in_m_per_s,
+    precheck_problems,
+    raw_configs_problems,
     variant_problems,
-    yaml_problem,
 )
 
 min_version("9.0")
 
-_yaml_error = yaml_problem("config.yaml")  # Snakemake's own message would not say where
-if _yaml_error:
-    raise ValueError(_yaml_error)
+# the raw files first: binary, YAML syntax (with its line), YTE templating (code); before
+# `configfile:`, which would run a YTE template (--configfile ones are read before this file)
+_problems = raw_configs_problems(["config.yaml", *workflow.config_settings.configfiles])
+if _problems:
+    raise ValueError("\n".join(_problems))
 
 
 configfile: "config.yaml"
 
 
-validate(config, "workflow/schemas/config.schema.yaml")
-
 VARIANT = workflow.modifier.namespace  # None in the main workflow; a variant's module name
-_problems = config_problems(config)
-if VARIANT is None:
-    _problems += variant_problems(config, "workflow/schemas/config.schema.yaml")
+_problems = precheck_problems(config)  # NaN (JSON Schema lets it through), unsafe names
+if not _problems:
+    validate(config, "workflow/schemas/config.schema.yaml")
+    _problems = config_problems(config)
+    if VARIANT is None:
+        _problems += variant_problems(config, "workflow/schemas/config.schema.yaml")
 if _problems:
     raise ValueError("invalid config.yaml:\n  " + "\n  ".join(_problems))
 config.update(flow_grids_in_m_per_s(config))  # grids in reduced velocity become m/s
@@ -56,4 +62,15 @@ rule all:
         rules.accuracy_table.output,
         rules.lyapunov_check.output,
         figures(*(f"fig_regime_map_{m}" for m in MAP_NAMES), "fig_hysteresis", "fig_basins"),
+        data_outputs(),  # every intermediate too: a missing one is rebuilt
     localrule: True
+
+
+if VARIANT is None:
+    # targets this configuration does not make, named by their config key, before any job
+    _problems = settings.target_problems(settings.command_line_targets(), declared_outputs(), config)
+    if _problems:
+        raise ValueError("\n".join(_problems))
+
+    onstart:
+        remove_stale_temps("results")  # temporary files of killed writers (never outputs)

@@ -85,6 +85,8 @@ def test_interrupted_run_resumes_to_identical_bytes(tmp_path):
     r = smk(cut, "all", "--rerun-incomplete")
     assert r.returncode == 0, r.stderr
     assert outputs(cut) == outputs(ref)
+    # temporary files of the killed writers are gone (removed as the next run starts)
+    assert not list((cut / "results").rglob(".*.tmp"))
 
 
 def test_two_clean_runs_are_byte_identical(tmp_path):
@@ -111,7 +113,8 @@ def test_divergent_point_is_flagged_and_left_off(tmp_path):
 
 
 def test_curve_whose_points_all_fail_exits_non_zero(tmp_path):
-    cfg = edited(lambda c: c["sweeps"]["fig07"].update(values=[0.05], U={"start": 45.0, "stop": 50.0, "n": 2}))
+    cfg = edited(lambda c: c["sweeps"]["fig07"].update(values=[0.05],
+                                                       U={"start": 45.0, "stop": 50.0, "n": 2}))
     d = copy_workflow(tmp_path, cfg)
     r = smk(d, "results/fig07.pdf")
     assert r.returncode != 0

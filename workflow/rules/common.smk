@@ -5,7 +5,9 @@ import functools
 import os
 import re
 
-from vivnes.settings import lyapunov_settings, swarm_settings, variant_configs
+from vivnes.settings import curve_name as settings_curve_name
+from vivnes.settings import curve_value as settings_curve_value
+from vivnes.settings import curve_values, lyapunov_settings, swarm_settings, variant_configs
 
 SRC = os.path.join(workflow.basedir, "src", "vivnes")
 SCRIPTS = os.path.join(workflow.basedir, "workflow", "scripts")
@@ -73,15 +75,20 @@ SWEEP_FIGS = list(config["sweeps"])
 
 
 def curve_name(vary, value):
-    return f"{vary}={float(value):g}"
+    return settings_curve_name(vary, value)
 
 
 def curve_stems(fig):
-    """The curves of one bifurcation figure: one per swept value, or per PSO criterion (fig10)."""
+    """The curves of one bifurcation figure: one per swept value (its name may be rounded,
+    see curve_value), or per PSO criterion (fig10)."""
     if fig == "fig10":
         return list(config["pso"]["criteria"])
-    sw = config["sweeps"][fig]
-    return [curve_name(sw["vary"], v) for v in sw["values"]]
+    return list(curve_values(config["sweeps"][fig]))
+
+
+def curve_value(w):
+    """The configured value of the curve {w.vary}={w.value} of sweeps.{w.fig} (not the rounded name)."""
+    return settings_curve_value(config, w.fig, w.vary, w.value)
 
 
 def curve_files(fig):
@@ -106,13 +113,43 @@ HYST = config["hysteresis"]
 REVIEW = config["review"]
 
 
+def declared_outputs():
+    """Every file this configuration makes: what `all` requests, and the outputs of the
+    rules without wildcards (robustness, ...).  Targets outside it are refused."""
+    out = [str(f) for f in rules.all.input]
+    for r in workflow.rules:
+        if not r.has_wildcards():
+            out += [str(f) for f in r.output]
+    return out
+
+
+def data_outputs():
+    """Every intermediate file `all` needs (Parquet and tables), built from the same
+    functions and outputs as the jobs; `all` requests them too, so that a missing one is
+    rebuilt (Snakemake does not rebuild a missing input of an up-to-date output)."""
+    out = expand(rules.regime_example.output[0], fig=REGIME_CASES)
+    out += list(rules.accuracy_regimes.output)
+    for fig in [*SWEEP_FIGS, "fig10"]:
+        out += curve_files(fig) + accuracy_files(fig)
+    out += expand(rules.pso_run.output[0], flow=PSO_FLOWS, criterion=PSO["criteria"])
+    out += expand(rules.pso_landscape.output[0], flow=PSO_FLOWS)
+    out += expand(rules.optimum_timeseries.output[0], criterion=PSO["criteria"])
+    for name in MAP_NAMES:
+        out += map_chunks(name) + expand(rules.gather_map.output[0], map=name)
+    for case in BASINS["cases"]:
+        out += basin_chunks(case) + expand(rules.gather_basin.output[0], case=case)
+    out += expand(rules.hysteresis_curve.output[0], system=["lo", "nes"], direction=["up", "down"])
+    return out
+
+
 wildcard_constraints:
     criterion=alternatives(PSO["criteria"]),
     flow=alternatives(PSO_FLOWS),
     map=alternatives(MAP_NAMES),
     case=alternatives(BASINS["cases"]),
     vary=alternatives({sw["vary"] for sw in config["sweeps"].values()}),
-    value="[0-9.eE+-]+",
+    value=alternatives(sorted({c.split("=", 1)[1] for fig in SWEEP_FIGS for c in curve_stems(fig)})),
+    curve=alternatives([c for fig in [*SWEEP_FIGS, "fig10"] for c in curve_stems(fig)]),
     k="[0-9]+",
 
 

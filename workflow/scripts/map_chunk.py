@@ -3,16 +3,16 @@ from vivnes import settings
 from vivnes.integrate import set_threads
 from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
-from vivnes.maps import evaluate_shard, map_points
+from vivnes.maps import evaluate_part, map_shard
 
 
 def main(path_to_output, k, *, physics, run, classifier, spec, size, log):
-    points = map_points(settings.grid(spec["U"]), spec["vary"], settings.grid(spec["values"]),
-                        spec["fixed"])
+    # only this shard's points, from the grid specs (a map may hold millions)
+    part = map_shard(spec["U"], spec["vary"], spec["values"], spec["fixed"], size, k)
     log.info("map shard %d: %s", k, describe(spec=spec, size=size))
-    table = evaluate_shard(points, size, k, settings.parameters(physics, run), log=log,
-                           thresholds=settings.thresholds(classifier),
-                           **settings.simulate_options(run))
+    table = evaluate_part(part, k, spec["U"]["n"] * spec["values"]["n"],
+                          settings.parameters(physics, run), log=log,
+                          thresholds=settings.thresholds(classifier), **settings.simulate_options(run))
     write_parquet(table, path_to_output)
 
 

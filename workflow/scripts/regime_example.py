@@ -1,5 +1,7 @@
 """Figs 2-6 data: full time series of one regime example, where its named regime occurs,
 and where the converged integrators confirm it."""
+import math
+
 import numpy as np
 
 from vivnes import settings
@@ -19,6 +21,10 @@ def main(path_to_output, fig, *, physics, run, classifier, case, scan_U, accurac
     thr = settings.thresholds(classifier)
     p = settings.parameters(physics, run, **case)
     df, info = example(p, thr, **opts)
+    for k in ("A", "A_LO", "S"):  # a blown-up example is data: NaN (which the plot formats), not None
+        info[k] = math.nan if info[k] is None else info[k]
+    if info["blew_up"]:
+        log.warning("blow-up at tau=%s: %s", info["tau_blowup"], describe(case=case))
     U = settings.grid(scan_U)
     scan = run_with_baseline([p.replace(U=float(u)) for u in U], thresholds=thr, **opts)
     found = [float(u) for u, reg in zip(U, scan.regime) if reg == expected]
