@@ -5,7 +5,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from vivnes import Parameters, simulate
+from vivnes import Parameters
 from vivnes.cases import continuation, run_with_baseline, sweep
 from vivnes.maps import basin_points, evaluate, map_points, n_shards, shard
 

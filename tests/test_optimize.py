@@ -1,5 +1,4 @@
 """PSO of (m_r, r_r): cost functions, determinism, bounds, reported optimum."""
-import os
 
 import numpy as np
 import pytest

@@ -1,7 +1,8 @@
 """The robustness table: claims of several variants side by side."""
 import pandas as pd
 
-from vivnes.robustness import flat_overrides, optima_by_variant, robustness_markdown, robustness_table, summary
+from vivnes.robustness import (flat_overrides, optima_by_variant, robustness_markdown, robustness_table,
+                               summary)
 
 
 def claims(verdicts, evidence=None):

@@ -46,7 +46,8 @@ def test_outputs_exist_and_follow_the_contract(work):
     assert len(optima) == 6 and set(optima.flow) == {"band", "omega1"}
     assert optima.m_r.between(0.01, 0.3).all() and optima.r_r.between(0.05, 0.5).all()
     hist = pd.read_parquet(work / "results/data/pso/band/S.parquet")
-    assert len(hist) == 4 * 3 and {"iteration", "particle", "m_r", "r_r", "cost", "best_cost"} <= set(hist.columns)
+    assert len(hist) == 4 * 3
+    assert {"iteration", "particle", "m_r", "r_r", "cost", "best_cost"} <= set(hist.columns)
     assert not list(work.rglob("report.log"))
     acc = pd.read_parquet(work / "results/tables/accuracy.parquet")
     assert acc.source.isin(["fig02", "fig03", "fig04", "fig05", "fig06"]).sum() == 5

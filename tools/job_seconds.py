@@ -47,7 +47,7 @@ def main(argv):
         path = logs[-1]
     per_rule = job_seconds(path.read_text().splitlines())
     total = sum(sum(v) for v in per_rule.values())
-    print(f"| rule | jobs | job-seconds | share |\n|---|---|---|---|")
+    print("| rule | jobs | job-seconds | share |\n|---|---|---|---|")
     for rule, secs in sorted(per_rule.items(), key=lambda kv: -sum(kv[1])):
         print(f"| {rule} | {len(secs)} | {sum(secs):.0f} | {100 * sum(secs) / total:.0f} % |")
     print(f"| **all** | {sum(map(len, per_rule.values()))} | {total:.0f} | 100 % |")

@@ -312,6 +312,7 @@ def optima_table(runs: list[dict], landscapes: dict[str, pd.DataFrame], base: Pa
                        "pso_m_r": r["best_m_r"], "pso_r_r": r["best_r_r"],
                        "grid_m_r": float(land.m_r.iloc[k]), "grid_r_r": float(land.r_r.iloc[k]),
                        "dm_r": float(gm[1] - gm[0]), "dr_r": float(gr[1] - gr[0]),
-                       "pso_at_least_as_good": r["best_cost"] <= float(land[f"cost_{r['criterion']}"].iloc[k])})
+                       "pso_at_least_as_good": r["best_cost"]
+                       <= float(land[f"cost_{r['criterion']}"].iloc[k])})
     table = pd.DataFrame(rows, columns=list(OPTIMA_COLUMNS))
     return table, pd.DataFrame(checks)

@@ -80,9 +80,15 @@ def _design_text(info: dict) -> str:
             f"U={info['U']:.4g} m/s ($\\Omega$={info['Omega']:.3f})")
 
 
+def _num(x, fmt):  # None (JSON null) or NaN: a blown-up run has no amplitude
+    return "n/a" if x is None or x != x else format(x, fmt)
+
+
 def _result_text(info: dict) -> str:
-    return (f"classifier: {info['regime']}; A={info['A']:.3f}, $A_{{LO}}$={info['A_LO']:.3f}, "
-            f"S={info['S']:.2f}")
+    if info.get("blew_up"):
+        return f"classifier: {info['regime']}; blew up at $\\tau$={info['tau_blowup']:.4g}"
+    return (f"classifier: {info['regime']}; A={_num(info['A'], '.3f')}, "
+            f"$A_{{LO}}$={_num(info['A_LO'], '.3f')}, S={_num(info['S'], '.2f')}")
 
 
 def regime_figure(ts: pd.DataFrame, info: dict, width_in: float = COLUMN_WIDTH_IN,
@@ -105,7 +111,8 @@ def regime_figure(ts: pd.DataFrame, info: dict, width_in: float = COLUMN_WIDTH_I
         elif info.get("U_confirmed") is False:
             near = info.get("nearest_confirmed_U")
             tail += (f"\nnot confirmed by the reference integrator ({info.get('regime_reference')} there); "
-                     + (f"confirmed at U = {near:.3f} m/s" if near is not None else "confirmed at no scanned U"))
+                     + (f"confirmed at U = {near:.3f} m/s" if near is not None
+                        else "confirmed at no scanned U"))
         axes[0].set_title(_design_text(info) + "\n" + tail, fontsize=fontsize - 0.5)
     return fig
 

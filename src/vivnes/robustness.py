@@ -53,6 +53,11 @@ def robustness_table(claims: dict[str, pd.DataFrame]) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=["claim", "where", *names, "changes", "evidence"])
 
 
+def _variant_columns(table: pd.DataFrame) -> list[str]:
+    """The verdict columns of a :func:`robustness_table`, main first."""
+    return [c for c in table.columns if c not in ("claim", "where", "changes", "evidence")]
+
+
 def optima_by_variant(optima: dict[str, pd.DataFrame], flow: str = "band") -> pd.DataFrame:
     """The optima of one flow reading per variant: variant, criterion, m_r, r_r, S, regime."""
     rows = []
@@ -65,7 +70,7 @@ def optima_by_variant(optima: dict[str, pd.DataFrame], flow: str = "band") -> pd
 
 def summary(table: pd.DataFrame, overrides: dict[str, dict]) -> str:
     """Which verdicts change under which assumption, as a paragraph."""
-    names = [c for c in table.columns if c not in ("claim", "where", "changes", "evidence")]
+    names = _variant_columns(table)
     ref = names[0]
     sentences = []
     for n in names[1:]:
@@ -84,7 +89,7 @@ def summary(table: pd.DataFrame, overrides: dict[str, dict]) -> str:
 
 def robustness_markdown(table: pd.DataFrame, optima: pd.DataFrame, overrides: dict[str, dict]) -> str:
     """``results/robustness.md``: the verdicts per variant, the band optima, the summary."""
-    verdict_cols = ["claim", *[c for c in table.columns if c not in ("claim", "where", "changes", "evidence")]]
+    verdict_cols = ["claim", *_variant_columns(table)]
     variants = "; ".join(f"`{n}`: {', '.join(flat_overrides(o)) or 'as main'}" for n, o in overrides.items())
     text = ["# Robustness of the paper's claims to our assumptions", "",
             "Each variant is the main configuration with the keys below overridden, built by the same "
