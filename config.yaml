@@ -83,7 +83,7 @@ pso:                 # Sec. 4.3: particle-swarm optimisation of (m_r, r_r) with 
   fig10_classify: false                            # as sweeps.figNN.classify
 
 maps:                # beyond the paper: regime maps over (U, r_r) and (U, m_r) (ASSUMED grids)
-  points_per_job: 2000   # grid points per Snakemake job (the shards a cluster would run)
+  points_per_job: 4000   # grid points per Snakemake job (the shards a cluster would run)
   rr: {like: fig07, values: {start: 0.05, stop: 0.5, n: 40}, U: {start: 0.9, stop: 2.0, n: 200}}
   mr: {like: fig08, values: {start: 0.01, stop: 0.3, n: 40}, U: {start: 0.9, stop: 2.0, n: 200}}
                          # like: take m_r / r_r / zeta_theta from that sweep's `fixed`
@@ -94,7 +94,7 @@ hysteresis:          # up and down continuation sweeps of one PSO optimum and it
   band_tol: 0.02         # |A_up - A_down| above this shades the hysteresis band
 
 basins:              # basins of attraction over (theta(0), theta'(0)); eta(0) etc. as in `run`
-  points_per_job: 1000
+  points_per_job: 1600
   theta0_n: 40           # theta(0) on [0, 2 pi), evenly
   theta_dot0: {start: -2.0, stop: 2.0, n: 40}   # rad per unit tau
   cases: [S_optimum, fig04]   # S_optimum: the band S optimum at Omega = 1; figNN: a regime example

@@ -96,7 +96,8 @@ def curve_files(fig):
 
 
 def accuracy_files(fig):
-    return expand("results/data/accuracy/{fig}/{curve}.parquet", fig=fig, curve=curve_stems(fig))
+    """The accuracy sample of a bifurcation figure: one table for all its curves."""
+    return expand("results/data/accuracy/{fig}.parquet", fig=fig)
 
 
 def alternatives(names):

@@ -11,6 +11,7 @@ rule pso_run:
         "results/data/pso/{flow}/{criterion}.parquet",
     log:
         "results/logs/pso_run/{flow}/{criterion}.log",
+    priority: 10  # the longest chain of the run starts first
     threads: 1
     resources:
         mem_mb=1500,
@@ -34,6 +35,7 @@ rule pso_landscape:
         "results/data/pso/{flow}/landscape.parquet",
     log:
         "results/logs/pso_landscape/{flow}.log",
+    priority: 10  # the longest chain of the run starts first
     threads: 1
     resources:
         mem_mb=2000,
@@ -66,6 +68,7 @@ rule pso_optima:
         check="results/tables/pso_check.csv",
     log:
         "results/logs/pso_optima.log",
+    priority: 10  # the longest chain of the run starts first
     threads: 1
     resources:
         mem_mb=1500,
@@ -110,6 +113,7 @@ rule optimum_timeseries:
         "results/data/pso/band/{criterion}_timeseries.parquet",
     log:
         "results/logs/optimum_timeseries/{criterion}.log",
+    priority: 10  # the longest chain of the run starts first
     threads: 1
     resources:
         mem_mb=1500,
@@ -133,6 +137,7 @@ rule optimum_curve:
         "results/data/sweeps/fig10/{criterion}.parquet",
     log:
         "results/logs/optimum_curve/{criterion}.log",
+    priority: 10  # the longest chain of the run starts first
     threads: 1
     resources:
         mem_mb=1500,

@@ -1,17 +1,20 @@
 # The reviewer's view: the paper-claims report and the integrator-accuracy table.
 
 
-rule accuracy_curve:
-    """A sample of one curve's points (spread over its lock-in band, and a few over the
-    whole grid), by RK4 at two steps and by the adaptive reference."""
+rule accuracy_figure:
+    """A sample of each curve's points of one bifurcation figure (spread over the curve's
+    lock-in band, and a few over its whole grid), by RK4 at two steps and by the adaptive
+    reference, in one batch."""
     input:
-        curve="results/data/sweeps/{fig}/{curve}.parquet",
-        code=code("accuracy_curve.py"),
+        curves=lambda w: curve_files(w.fig),
+        code=code("accuracy_figure.py"),
         kernels=rules.compile_reference.output.done,
     output:
-        "results/data/accuracy/{fig}/{curve}.parquet",
+        "results/data/accuracy/{fig}.parquet",
     log:
-        "results/logs/accuracy_curve/{fig}/{curve}.log",
+        "results/logs/accuracy_figure/{fig}.log",
+    wildcard_constraints:
+        fig=alternatives([*SWEEP_FIGS, "fig10"]),
     threads: 1
     resources:
         mem_mb=1500,
@@ -26,7 +29,7 @@ rule accuracy_curve:
         },
         lockin_A_LO_min=REVIEW["lockin_A_LO_min"],
     script:
-        "../scripts/accuracy_curve.py"
+        "../scripts/accuracy_figure.py"
 
 
 rule accuracy_regimes:

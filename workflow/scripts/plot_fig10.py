@@ -5,20 +5,21 @@ from vivnes.logs import job_logger
 from vivnes.plotting import bifurcation_figure, save_figure
 
 
-def main(paths_to_curves, paths_to_accuracy, path_to_pdf, path_to_png, *, plot, pso, log):
+def main(paths_to_curves, path_to_accuracy, path_to_pdf, path_to_png, *, plot, pso, log):
     curves = []
     for path in paths_to_curves:
         df = pd.read_parquet(path)
         r = df.iloc[0]
         curves.append((f"{r.criterion}: $m_r$={r.m_r:.3g}, $r_r$={r.r_r:.3g}", df))
+    acc = pd.read_parquet(path_to_accuracy)  # one table, its `source` column names the curve
     fig = bifurcation_figure(curves, title=rf"PSO optima (band), $\zeta_\theta$ = {pso['zeta_theta']:g}",
                              width_in=plot["width_in"], height_in=plot["bifurcation_height_in"],
                              fontsize=plot["fontsize"], marker_size=plot["marker_size"],
-                             accuracy=[pd.read_parquet(p) for p in paths_to_accuracy])
+                             accuracy=[acc[acc.source == p] for p in paths_to_curves])
     save_figure(fig, path_to_pdf, path_to_png)
     log.info("wrote %s", path_to_pdf)
 
 
 if __name__ == "__main__":
-    main(snakemake.input.curves, snakemake.input.accuracy, snakemake.output.pdf,
+    main(snakemake.input.curves, snakemake.input.accuracy[0], snakemake.output.pdf,
          snakemake.output.png, log=job_logger(snakemake.log[0]), **snakemake.params)

@@ -1,5 +1,5 @@
-"""Accuracy data: a sample of one curve's points (spread over its lock-in band, and a few
-over the whole grid), integrated three ways."""
+"""Accuracy data of one bifurcation figure: a sample of every curve's points (spread over
+its lock-in band, and a few over the whole grid), integrated three ways in one batch."""
 import pandas as pd
 
 from vivnes import settings
@@ -9,17 +9,21 @@ from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
 
 
-def main(path_to_curve, path_to_output, *, physics, run, classifier, accuracy, lockin_A_LO_min, log):
-    curve = pd.read_parquet(path_to_curve)
-    rows = lockin_sample(curve, lockin_A_LO_min, accuracy["points_in_lockin"],
-                         accuracy["points_per_curve"])
+def main(paths_to_curves, path_to_output, *, physics, run, classifier, accuracy, lockin_A_LO_min, log):
+    samples = []
+    for path in paths_to_curves:
+        rows = lockin_sample(pd.read_parquet(path), lockin_A_LO_min, accuracy["points_in_lockin"],
+                             accuracy["points_per_curve"])
+        samples.append(rows.assign(source=path))
+    rows = pd.concat(samples, ignore_index=True)
     designs = [dict(m_r=r.m_r, r_r=r.r_r, zeta_theta=r.zeta_theta, U=r.U) for r in rows.itertuples()]
-    log.info("accuracy of %d points (%d in the lock-in band, A_LO >= %g): %s", len(designs),
-             int(rows.in_lockin.sum()), lockin_A_LO_min, describe(designs=designs, accuracy=accuracy))
+    log.info("accuracy of %d points of %d curves (%d in their lock-in bands, A_LO >= %g): %s",
+             len(designs), len(paths_to_curves), int(rows.in_lockin.sum()), lockin_A_LO_min,
+             describe(designs=designs, accuracy=accuracy))
     table = compare([settings.parameters(physics, run, **d) for d in designs],
                     lyapunov_min=classifier["lyapunov_min"], **settings.accuracy_options(accuracy),
                     **settings.simulate_options(run))
-    table.insert(0, "source", path_to_curve)
+    table.insert(0, "source", rows.source.to_numpy())
     table["in_lockin"] = rows.in_lockin.to_numpy(bool)
     table["A_LO_curve"] = rows.A_LO.to_numpy(float)
     write_parquet(table, path_to_output,
@@ -31,5 +35,5 @@ def main(path_to_curve, path_to_output, *, physics, run, classifier, accuracy, l
 
 if __name__ == "__main__":
     set_threads(snakemake.threads)
-    main(snakemake.input.curve, snakemake.output[0], log=job_logger(snakemake.log[0]),
+    main(snakemake.input.curves, snakemake.output[0], log=job_logger(snakemake.log[0]),
          **snakemake.params)
