@@ -25,14 +25,13 @@ configfile: "config.yaml"
 
 
 VARIANT = workflow.modifier.namespace  # None in the main workflow; a variant's module name
-_problems = precheck_problems(config)  # NaN (JSON Schema lets it through), unsafe names
-if not _problems:
-    validate(config, "workflow/schemas/config.schema.yaml")
-    _problems = config_problems(config)
-    if VARIANT is None:
-        _problems += variant_problems(config, "workflow/schemas/config.schema.yaml")
-if _problems:
-    raise ValueError("invalid config.yaml:\n  " + "\n  ".join(_problems))
+if VARIANT is None:  # a variant's config was checked here already, with its whole key path
+    _problems = precheck_problems(config)  # NaN (JSON Schema lets it through), unsafe names
+    if not _problems:
+        validate(config, "workflow/schemas/config.schema.yaml")
+        _problems = config_problems(config) + variant_problems(config, "workflow/schemas/config.schema.yaml")
+    if _problems:
+        raise ValueError("invalid config.yaml:\n  " + "\n  ".join(_problems))
 config.update(flow_grids_in_m_per_s(config))  # grids in reduced velocity become m/s
 
 

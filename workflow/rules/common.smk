@@ -52,18 +52,23 @@ def _lazy_names():
     return {}
 
 
-@functools.cache
+# one cache for the main workflow and its variants (each module runs this file again)
+_CODE = workflow.__dict__.setdefault("vivnes_code_inputs", {})
+
+
 def code(script):
     """A rule's code inputs: its script and the import closure of the library modules
     it uses, computed once when the DAG is built (an edit reruns only what runs it)."""
-    todo = [os.path.join(SCRIPTS, script)]
-    seen = set(todo)
-    while todo:
-        for f in _imports(todo.pop()):
-            if f not in seen:
-                seen.add(f)
-                todo.append(f)
-    return sorted(seen)
+    if script not in _CODE:
+        todo = [os.path.join(SCRIPTS, script)]
+        seen = set(todo)
+        while todo:
+            for f in _imports(todo.pop()):
+                if f not in seen:
+                    seen.add(f)
+                    todo.append(f)
+        _CODE[script] = sorted(seen)
+    return _CODE[script]
 
 
 # in a variant, the main run's compile jobs (their paths kept out of the variant's prefix)
