@@ -133,3 +133,26 @@ def test_periodic_point_agrees_across_integrators():
 def test_sample_indices():
     assert sample_indices(441, 4).tolist() == [0, 147, 293, 440]
     assert sample_indices(3, 5).tolist() == [0, 1, 2]
+
+
+def test_reference_verdicts_from_the_confirmed_regimes_and_the_optima_survival():
+    base = dict(expected="SMR", m_r=0.1, r_r=0.05, zeta_theta=0.05, U=1.5, scan_U=[1.0, 1.5, 1.6],
+                scan_regime=["SMR", "SMR", "locked"], scan_A_LO=[0.01, 0.3, 0.3])
+    outside = dict(base, checked_at=[1.0, 1.5], confirmed_at=[1.0], U_confirmed=False,
+                   nearest_confirmed_U=1.0)
+    inside = dict(base, checked_at=[1.0, 1.5], confirmed_at=[1.5], U_confirmed=True,
+                  nearest_confirmed_U=1.5)
+    fig = [curve(r, "r_r", [0.01, 0.1, 0.01], [0.01, 0.4, 0.01]).assign(m_r=0.3) for r in (0.05, 0.5)]
+    optima = pd.DataFrame({"criterion": ["S"], "flow": "band", "m_r": [0.2], "r_r": [0.05], "S": [0.9],
+                           "regime": ["SMR"]})
+    survival = pd.DataFrame({"criterion": ["S", "total_energy"], "flow": "band", "S_rk4": [0.91, 0.89],
+                             "S_dop853": [0.915, 0.80], "S_holds": [True, False]})
+    bounds = {"m_r": [0.01, 0.3], "r_r": [0.05, 0.5]}
+    for meta, expected in ((outside, PARTLY), (inside, REPRODUCED)):
+        t = claims_table([meta], fig, fig, optima, bounds, accuracy_optima=survival).set_index("claim")
+        row = t.loc["the SMR regime exists"]
+        assert row.verdict == REPRODUCED and row.reference_verdict == expected
+        assert ("not confirmed (nearest confirmed 1 m/s)" in row.evidence) == (meta is outside)
+        assert t.loc["the band optima's S holds under a converged integrator", "verdict"] == PARTLY
+    plain = claims_table([base], fig, fig, optima, bounds).set_index("claim")
+    assert plain.loc["the SMR regime exists", "reference_verdict"] == ""

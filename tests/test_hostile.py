@@ -163,7 +163,7 @@ def test_all_lists_every_declared_data_file(built):
     r = smk(built, "-n", "all")
     for f in ("results/data/maps/rr/chunk2.parquet", "results/data/basins/fig04/chunk1.parquet",
               "results/data/pso/omega1/landscape.parquet", "results/tables/claims.csv",
-              "results/data/accuracy/fig10/S.parquet"):
+              "results/data/accuracy/fig10.parquet"):
         assert f in r.stdout, f
 
 
@@ -409,7 +409,8 @@ ODD_TARGETS = [
     ("results/data/sweeps/fig07/r_r=-1.parquet",
      ["no such curve r_r=-1 in sweeps.fig07.values (configured: r_r=0.05, r_r=0.1)"]),
     ("results/data/sweeps/fig07/r_r=0.1000001.parquet", ["no such curve r_r=0.1000001"]),
-    ("results/data/accuracy/fig10/XX.parquet", ["no such curve XX of fig10 in pso.criteria"]),
+    ("results/data/sweeps/fig10/XX.parquet", ["no such curve XX of fig10 in pso.criteria"]),
+    ("results/data/accuracy/fig99.parquet", ["no such accuracy table fig99", "fig07, fig08, fig10"]),
     ("results/data/maps/rr/chunk99999.parquet", ["no such shard chunk99999 of maps.rr", "3 shards"]),
     ("results/data/basins/fig99/chunk0.parquet", ["no such basin fig99 in basins.cases"]),
     ("results/data/pso/nowhere/S.parquet", ["no such flow nowhere in pso.flows"]),

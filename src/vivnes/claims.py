@@ -91,15 +91,33 @@ def chaos_persists(exponents, threshold: float) -> str:
     return PARTLY if len(lam) and lam[0] > threshold else NOT
 
 
-def _row(claim, where, evidence, rule, verdict):
-    return {"claim": claim, "where": where, "evidence": evidence, "rule": rule, "verdict": verdict}
+def _row(claim, where, evidence, rule, verdict, reference=""):
+    """One claim; ``reference``: its verdict under the converged integrator, where known."""
+    return {"claim": claim, "where": where, "evidence": evidence, "rule": rule, "verdict": verdict,
+            "reference_verdict": reference}
+
+
+def _confirmation(r: dict, name: str, A_LO_of: dict, th: float) -> tuple[str, str]:
+    """(evidence text, verdict) of a regime example under the reference integrator, from
+    its metadata (``checked_at``, ``confirmed_at``, ``U_confirmed``; empty if absent)."""
+    if "confirmed_at" not in r:
+        return "", ""
+    ok = [u for u in r["confirmed_at"] if A_LO_of.get(round(u, 9), 0.0) >= th]
+    text = (f"; the reference (DOP853; chaos by RK4 at dtau/4) confirms it at {len(r['confirmed_at'])} "
+            f"of {len(r.get('checked_at', []))} checked U ({len(ok)} inside lock-in), the figure's "
+            f"U {r['U']:g} m/s " + ("confirmed" if r.get("U_confirmed") else "not confirmed"
+                                    + (f" (nearest confirmed {r['nearest_confirmed_U']:.4g} m/s)"
+                                       if r.get("nearest_confirmed_U") is not None else "")))
+    verdict = REPRODUCED if ok else (PARTLY if r["confirmed_at"] else NOT)
+    return text, verdict
 
 
 def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.DataFrame],
                  optima: pd.DataFrame, bounds: dict, lockin_A_LO_min: float = 0.05, *,
                  fig09: dict | None = None, tau_permanent: float = 1000.0, share_level: float = 90.0,
                  lyapunov: pd.DataFrame | None = None, lyapunov_min: float = 0.01,
-                 chaos_case: str = "fig06", chaos_from: float = 2000.0) -> pd.DataFrame:
+                 chaos_case: str = "fig06", chaos_from: float = 2000.0,
+                 accuracy_optima: pd.DataFrame | None = None) -> pd.DataFrame:
     """All claims with evidence and verdict.
 
     ``regimes``: the regime examples' metadata (expected, m_r, r_r, zeta_theta,
@@ -111,7 +129,10 @@ def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.
     100 %" (peak share over tau >= ``tau_permanent`` against ``share_level`` [%]);
     ``lyapunov``, the table of :func:`vivnes.lyapunov.review_table`, gives
     whether ``chaos_case``'s chaos persists beyond tau ``chaos_from`` (kernel
-    exponents by window against ``lyapunov_min`` [1/tau]).
+    exponents by window against ``lyapunov_min`` [1/tau]); ``accuracy_optima``, the table of
+    :func:`vivnes.accuracy.optima_survival`, gives whether the band optima's S holds under
+    the converged integrator.  Column ``reference_verdict``: a claim's verdict under the
+    converged integrator where this run knows it (regime examples re-checked by DOP853).
     """
     th = lockin_A_LO_min
     rows = []
@@ -122,9 +143,11 @@ def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.
         ev = (f"m_r={r['m_r']:g}, r_r={r['r_r']:g}, zeta_theta={r['zeta_theta']:g}: {name} at "
               f"{int((reg == name).sum())} of {len(U)} scanned U, {len(inside)} inside lock-in"
               + (f" (U {inside.min():.3g}-{inside.max():.3g} m/s)" if len(inside) else ""))
-        rows.append(_row(f"the {name} regime exists", "Sec. 4.1, Figs 2-6", ev,
+        more, ref_verdict = _confirmation(r, name, dict(zip(np.round(U.astype(float), 9), A_LO)), th)
+        rows.append(_row(f"the {name} regime exists", "Sec. 4.1, Figs 2-6", ev + more,
                          "reproduced if found at a U inside the lock-in band; partly if only "
-                         "outside; else not reproduced", regime_exists(reg, A_LO, name, th)))
+                         "outside; else not reproduced (reference: the same rule on the U it confirms)",
+                         regime_exists(reg, A_LO, name, th), ref_verdict))
     rr = [(float(d.r_r.iloc[0]), band_mean(d, "A", th), band_mean(d, "S", th)) for d in fig07]
     mr = [(float(d.m_r.iloc[0]), band_mean(d, "A", th), band_mean(d, "S", th), lockin_onset(d, th))
           for d in fig08]
@@ -195,4 +218,12 @@ def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.
                          f"{chaos_from:g}; partly if in the first of them but not in every one (a "
                          "chaotic transient); else not reproduced",
                          chaos_persists(sub.lyapunov.to_numpy(), lyapunov_min)))
+    if accuracy_optima is not None:
+        band = accuracy_optima[accuracy_optima.flow == "band"]
+        ev = "; ".join(f"{o.criterion}: S {o.S_rk4:.3f} (RK4) vs {o.S_dop853:.3f} (DOP853)"
+                       for o in band.itertuples())
+        verdict = count_rule(int(band.S_holds.sum()), len(band))
+        rows.append(_row("the band optima's S holds under a converged integrator", "Sec. 4.3",
+                         ev, "reproduced if every band optimum's |S_DOP853 - S_RK4| is within "
+                         "review.accuracy.S_tol; partly if some", verdict, verdict))
     return pd.DataFrame(rows)

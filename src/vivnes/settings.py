@@ -601,9 +601,14 @@ def target_problem(target: str, declared: set[str], config: dict) -> str | None:
     if t in declared or not t.startswith("results/") or t.startswith(("results/logs/", "results/variants/")):
         return None  # a variant's targets are its module's to judge
     sweeps, pso, basins = config["sweeps"], config["pso"], config["basins"]
-    m = re.fullmatch(r"results/data/(sweeps|accuracy)/([^/]+)/([^/]+)\.parquet", t)
+    m = re.fullmatch(r"results/data/accuracy/([^/]+)\.parquet", t)
     if m:
-        fig, curve = m[2], m[3]
+        figs = [*sweeps, "fig10"]
+        return (f"no such accuracy table {m[1]} (one per bifurcation figure of sweeps, and fig10: "
+                f"{', '.join(figs)}; and regimes, optima)")
+    m = re.fullmatch(r"results/data/sweeps/([^/]+)/([^/]+)\.parquet", t)
+    if m:
+        fig, curve = m[1], m[2]
         if fig == "fig10":
             return (f"no such curve {curve} of fig10 in pso.criteria "
                     f"(configured: {', '.join(pso['criteria'])})")

@@ -116,6 +116,7 @@ rule claims:
         optima=rules.pso_optima.output.csv,
         fig09=expand(rules.optimum_timeseries.output[0], criterion=PSO["criteria"]),
         lyapunov=rules.lyapunov_check.output.csv,
+        accuracy_optima=rules.accuracy_table.output.optima_csv,
         code=code("claims.py"),
     output:
         md="results/claims.md",
