@@ -154,21 +154,3 @@ def test_plot_and_io_modules_do_not_import_numba():
             "from vivnes import Parameters, simulate; assert 'numba' in sys.modules")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
-
-
-def test_clear_kernel_cache_removes_only_the_named_modules_cache(tmp_path):
-    import os
-    import subprocess
-    import sys
-
-    mirror = tmp_path / "cache" / "work" / "src" / "vivnes"  # NUMBA_CACHE_DIR mirrors the tree
-    mirror.mkdir(parents=True)
-    for name in ("fakemod_a.f-1.py311.nbi", "fakemod_a.f-1.py311.1.nbc", "fakemod_b.g-2.py311.nbi",
-                 "notes.txt"):
-        (mirror / name).write_text("x")
-    code = "from vivnes.integrate import clear_kernel_cache; print(clear_kernel_cache(['fakemod_a']))"
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                       env={**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")})
-    assert r.returncode == 0, r.stderr
-    assert r.stdout.strip() == "2"
-    assert sorted(p.name for p in mirror.iterdir()) == ["fakemod_b.g-2.py311.nbi", "notes.txt"]

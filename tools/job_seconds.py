@@ -38,14 +38,13 @@ def job_seconds(lines):
 
 
 def main(argv):
-    if len(argv) > 1:
-        path = Path(argv[1])
+    logs = [Path(argv[1])] if len(argv) > 1 else sorted(Path(".snakemake/log").glob("*.snakemake.log"))
+    for path in reversed(logs):
+        per_rule = job_seconds(path.read_text().splitlines())
+        if per_rule:
+            break
     else:
-        logs = sorted(Path(".snakemake/log").glob("*.snakemake.log"))
-        if not logs:
-            sys.exit("no Snakemake log under .snakemake/log/")
-        path = logs[-1]
-    per_rule = job_seconds(path.read_text().splitlines())
+        sys.exit("no Snakemake log with a finished job (.snakemake/log/)")
     total = sum(sum(v) for v in per_rule.values())
     print("| rule | jobs | job-seconds | share |\n|---|---|---|---|")
     for rule, secs in sorted(per_rule.items(), key=lambda kv: -sum(kv[1])):

@@ -79,32 +79,6 @@ def set_threads(n: int) -> int:
     return _threads
 
 
-def clear_kernel_cache(modules: Sequence[str] | None = None) -> int:
-    """Delete numba's cached machine code of this package's modules (all, or the named
-    ones, e.g. ``["dop853", "lyapunov"]``), so that the next call compiles from the
-    current sources; returns the number of files removed.
-
-    numba checks a cached kernel against the source file of the module that defines
-    it, not against the modules it inlines: the RK4 kernels here inline
-    ``model.eom_nes``, so after an edit of ``model.py`` alone they would load stale
-    machine code.  The workflow's compile jobs, which rerun whenever any source they
-    import changes, clear the cache first.
-    """
-    import glob
-    import os
-
-    dirs = [os.path.join(os.path.dirname(os.path.abspath(__file__)), "__pycache__")]
-    if numba.config.CACHE_DIR:  # NUMBA_CACHE_DIR mirrors the source tree below it
-        dirs += glob.glob(os.path.join(numba.config.CACHE_DIR, "**", "vivnes"), recursive=True)
-    removed = 0
-    for d in dirs:
-        for name in modules or ["*"]:
-            for f in glob.glob(os.path.join(d, f"{name}.*.nb[ic]")):
-                os.remove(f)
-                removed += 1
-    return removed
-
-
 def run_threaded(kernel, n_items: int, *args) -> None:
     """Call the compiled, GIL-free ``kernel(*args, first, stride)`` on the threads of
     :func:`set_threads`, thread i taking items i, i + stride, ... of ``n_items``.

@@ -1,7 +1,8 @@
 # Compile the integrators once, before the jobs that use them start, so that parallel jobs
 # load numba's cache (src/vivnes/__pycache__) instead of each compiling the same kernels.
-# A compile job reruns when any source it imports changes, and then clears the cache
-# first (numba does not notice an edit of a module that a kernel inlines).  Two rules, so
+# A compile job reruns when any source it imports changes, and then clears the cache if it
+# was built from other sources (numba does not notice an edit of a module a kernel
+# inlines; vivnes.kernels.refresh_cache).  Two rules, so
 # that the reference integrators (needed only by the review jobs) compile while the
 # simulations run.  A variant's compile jobs wait for the main ones and clear nothing.
 

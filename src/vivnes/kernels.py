@@ -1,0 +1,93 @@
+"""numba's cache of the compiled kernels: compile them once, and keep the cache current.
+
+numba checks a cached kernel against the source file of the module that defines it,
+not against the modules it inlines: the RK4 kernels inline ``model.eom_nes``, so after
+an edit of ``model.py`` alone they would load stale machine code.  :func:`refresh_cache`
+therefore keeps a digest of every source file of the package beside the cache and
+clears the cache when the digest changes; the workflow's compile jobs call it before
+compiling (they rerun whenever a source they import changes).  Code that loads kernels
+outside the workflow after such an edit should call it too, or delete
+``src/vivnes/__pycache__``.
+"""
+from __future__ import annotations
+
+import glob
+import hashlib
+import os
+from typing import Sequence
+
+PACKAGE = os.path.dirname(os.path.abspath(__file__))
+STAMP = "vivnes-sources.sha256"  # the digest the cache was built from, beside the cache
+
+
+def _cache_dirs() -> list[str]:
+    import numba
+
+    dirs = [os.path.join(PACKAGE, "__pycache__")]
+    if numba.config.CACHE_DIR:  # NUMBA_CACHE_DIR mirrors the source tree below it
+        dirs += glob.glob(os.path.join(numba.config.CACHE_DIR, "**", "vivnes"), recursive=True)
+    return dirs
+
+
+def sources_digest() -> str:
+    """SHA-256 of the contents of every ``*.py`` file of the package, in name order."""
+    h = hashlib.sha256()
+    for path in sorted(glob.glob(os.path.join(PACKAGE, "*.py"))):
+        h.update(os.path.basename(path).encode() + b"\0")
+        with open(path, "rb") as f:
+            h.update(f.read())
+    return h.hexdigest()
+
+
+def clear_cache(modules: Sequence[str] | None = None) -> int:
+    """Delete the cached machine code of the package's modules (all, or the named ones,
+    e.g. ``["dop853", "lyapunov"]``); returns the number of files removed."""
+    removed = 0
+    for d in _cache_dirs():
+        for name in modules or ["*"]:
+            for f in glob.glob(os.path.join(d, f"{name}.*.nb[ic]")):
+                os.remove(f)
+                removed += 1
+    return removed
+
+
+def refresh_cache(modules: Sequence[str] | None = None) -> int:
+    """Clear the cache of ``modules`` (all if None) unless it was built from the current
+    sources (the digest stored beside it); returns the number of files removed."""
+    digest = sources_digest()
+    stamp = os.path.join(PACKAGE, "__pycache__", STAMP)
+    try:
+        with open(stamp) as f:
+            if f.read().strip() == digest:
+                return 0
+    except FileNotFoundError:
+        pass
+    removed = clear_cache(modules)
+    os.makedirs(os.path.dirname(stamp), exist_ok=True)
+    with open(stamp, "w") as f:
+        f.write(digest + "\n")
+    return removed
+
+
+def compile_rk4() -> None:
+    """Compile (or load) every RK4 kernel variant the simulation jobs use."""
+    from .cases import run_with_baseline
+    from .params import Parameters
+
+    p = Parameters(tau_end=2.0, tau_permanent=1.0)
+    run_with_baseline([p], record=True)
+    run_with_baseline([p])
+    run_with_baseline([p], lyapunov=False)
+
+
+def compile_reference() -> None:
+    """Compile (or load) the DOP853 reference and the tangent-linear kernels."""
+    from .dop853 import simulate_dop853
+    from .lyapunov import tangent_lyapunov
+    from .params import Parameters
+
+    p = Parameters(tau_end=2.0, tau_permanent=1.0)
+    simulate_dop853(p)
+    simulate_dop853(p, locked=True)
+    tangent_lyapunov(p)
+    tangent_lyapunov(p, trajectory="rk4")

@@ -1,0 +1,47 @@
+"""numba's kernel cache: cleared when, and only when, the package's sources change."""
+import os
+import subprocess
+import sys
+
+
+def run(code, env):
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       env={**os.environ, **env})
+    assert r.returncode == 0, r.stderr
+    return r.stdout.strip()
+
+
+def test_clear_cache_removes_only_the_named_modules_files(tmp_path):
+    mirror = tmp_path / "cache" / "work" / "src" / "vivnes"  # NUMBA_CACHE_DIR mirrors the tree
+    mirror.mkdir(parents=True)
+    for name in ("fakemod_a.f-1.py311.nbi", "fakemod_a.f-1.py311.1.nbc", "fakemod_b.g-2.py311.nbi",
+                 "notes.txt"):
+        (mirror / name).write_text("x")
+    out = run("from vivnes.kernels import clear_cache; print(clear_cache(['fakemod_a']))",
+              {"NUMBA_CACHE_DIR": str(tmp_path / "cache")})
+    assert out == "2"
+    assert sorted(p.name for p in mirror.iterdir()) == ["fakemod_b.g-2.py311.nbi", "notes.txt"]
+
+
+def test_the_digest_follows_every_source_file(tmp_path):
+    import shutil
+
+    from vivnes import kernels
+
+    pkg = tmp_path / "vivnes"
+    shutil.copytree(kernels.PACKAGE, pkg, ignore=shutil.ignore_patterns("__pycache__"))
+    digest = "import vivnes.kernels as k; print(k.sources_digest())"
+    env = {"PYTHONPATH": str(tmp_path)}
+    before = run(digest, env)
+    assert before == run(digest, env)  # deterministic
+    model = pkg / "model.py"
+    model.write_text(model.read_text() + "\n# an edit\n")
+    assert run(digest, env) != before
+    # refresh: a stale cache file of a module is removed once, then the stamp matches
+    (pkg / "__pycache__").mkdir()
+    stale = pkg / "__pycache__" / "fakemod.k-1.py311.nbi"
+    stale.write_text("x")
+    refresh = "import vivnes.kernels as k; print(k.refresh_cache(['fakemod']))"
+    assert run(refresh, env) == "1" and not stale.exists()
+    stale.write_text("x")
+    assert run(refresh, env) == "0" and stale.exists()  # built from these sources: kept
