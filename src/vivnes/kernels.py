@@ -67,27 +67,3 @@ def refresh_cache(modules: Sequence[str] | None = None) -> int:
     with open(stamp, "w") as f:
         f.write(digest + "\n")
     return removed
-
-
-def compile_rk4() -> None:
-    """Compile (or load) every RK4 kernel variant the simulation jobs use."""
-    from .cases import run_with_baseline
-    from .params import Parameters
-
-    p = Parameters(tau_end=2.0, tau_permanent=1.0)
-    run_with_baseline([p], record=True)
-    run_with_baseline([p])
-    run_with_baseline([p], lyapunov=False)
-
-
-def compile_reference() -> None:
-    """Compile (or load) the DOP853 reference and the tangent-linear kernels."""
-    from .dop853 import simulate_dop853
-    from .lyapunov import tangent_lyapunov
-    from .params import Parameters
-
-    p = Parameters(tau_end=2.0, tau_permanent=1.0)
-    simulate_dop853(p)
-    simulate_dop853(p, locked=True)
-    tangent_lyapunov(p)
-    tangent_lyapunov(p, trajectory="rk4")

@@ -1,16 +1,21 @@
 """Compile the RK4 kernels every simulation job uses (numba's cache refreshed first)."""
 import time
 
+from vivnes.cases import run_with_baseline
 from vivnes.integrate import set_threads
-from vivnes.kernels import compile_rk4, refresh_cache
+from vivnes.kernels import refresh_cache
 from vivnes.logs import job_logger
+from vivnes.params import Parameters
 
 
 def main(clear_cache, log):
     t0 = time.perf_counter()
     if clear_cache:
         log.info("cache refreshed: %d stale kernel files removed", refresh_cache())
-    compile_rk4()
+    p = Parameters(tau_end=2.0, tau_permanent=1.0)
+    run_with_baseline([p], record=True)
+    run_with_baseline([p])
+    run_with_baseline([p], lyapunov=False)
     log.info("RK4 kernels ready in %.1f s", time.perf_counter() - t0)
 
 

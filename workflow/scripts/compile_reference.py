@@ -1,9 +1,12 @@
 """Compile the DOP853 reference and the tangent-linear kernels (their cache refreshed first)."""
 import time
 
+from vivnes.dop853 import simulate_dop853
 from vivnes.integrate import set_threads
-from vivnes.kernels import compile_reference, refresh_cache
+from vivnes.kernels import refresh_cache
 from vivnes.logs import job_logger
+from vivnes.lyapunov import tangent_lyapunov
+from vivnes.params import Parameters
 
 
 def main(clear_cache, log):
@@ -11,7 +14,11 @@ def main(clear_cache, log):
     if clear_cache:
         log.info("cache refreshed: %d stale kernel files removed",
                  refresh_cache(["dop853", "lyapunov"]))
-    compile_reference()
+    p = Parameters(tau_end=2.0, tau_permanent=1.0)
+    simulate_dop853(p)
+    simulate_dop853(p, locked=True)
+    tangent_lyapunov(p)
+    tangent_lyapunov(p, trajectory="rk4")
     log.info("reference kernels ready in %.1f s", time.perf_counter() - t0)
 
 
