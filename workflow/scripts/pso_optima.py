@@ -15,8 +15,10 @@ def main(paths_to_runs, paths_to_landscapes, path_to_csv, path_to_check, *, phys
     table, check = optima_table(runs, landscapes, settings.parameters(physics, run), zeta_theta,
                                 {name: settings.flow(spec) for name, spec in flows.items()},
                                 settings.thresholds(classifier), settings.simulate_options(run))
-    write_csv(table, path_to_csv)
-    write_csv(check, path_to_check)
+    # full precision: Figs 9-10, the hysteresis, basins and accuracy jobs read the optimum back
+    # from this table, and a 6-digit m_r moves a chaotic band's S by ~0.01
+    write_csv(table, path_to_csv, float_format=None)
+    write_csv(check, path_to_check, float_format=None)
     log.info("\n%s", table.to_string())
     log.info("\n%s", check.to_string())
 
