@@ -228,6 +228,17 @@ def bifurcation_figure(curves: list[tuple[str, pd.DataFrame]], title: str,
     return fig
 
 
+def configured_bifurcation_figure(curves: list[tuple[str, pd.DataFrame]], sources: list[str],
+                                  accuracy: pd.DataFrame, title: str, plot: dict):
+    """:func:`bifurcation_figure` laid out by the ``plot`` config section; ``accuracy`` is
+    one table for all the curves, its ``source`` column naming each curve's file (``sources``,
+    in the order of ``curves``)."""
+    return bifurcation_figure(curves, title=title, width_in=plot["width_in"],
+                              height_in=plot["bifurcation_height_in"], fontsize=plot["fontsize"],
+                              marker_size=plot["marker_size"],
+                              accuracy=[accuracy[accuracy.source == s] for s in sources])
+
+
 REGIME_COLORS = {"locked": "#7f7f7f", "periodic": "#1f77b4", "SMR": "#2ca02c",
                  "rotation": "#ff7f0e", "chaotic": "#d62728", "diverged": "#000000"}
 

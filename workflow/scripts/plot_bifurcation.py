@@ -2,7 +2,7 @@
 import pandas as pd
 
 from vivnes.logs import job_logger
-from vivnes.plotting import SYMBOLS, bifurcation_figure, save_figure
+from vivnes.plotting import SYMBOLS, configured_bifurcation_figure, save_figure
 
 
 def main(paths_to_curves, path_to_accuracy, path_to_pdf, path_to_png, *, plot, vary, fixed, log):
@@ -10,12 +10,9 @@ def main(paths_to_curves, path_to_accuracy, path_to_pdf, path_to_png, *, plot, v
     for path in paths_to_curves:
         df = pd.read_parquet(path)
         curves.append((f"{SYMBOLS[vary]} = {df[vary].iloc[0]:g}", df))
-    acc = pd.read_parquet(path_to_accuracy)  # one table, its `source` column names the curve
     held = ", ".join(f"{SYMBOLS[k]} = {v:g}" for k, v in fixed.items())
-    fig = bifurcation_figure(curves, title=f"bifurcation diagram over {SYMBOLS[vary]} ({held})",
-                             width_in=plot["width_in"], height_in=plot["bifurcation_height_in"],
-                             fontsize=plot["fontsize"], marker_size=plot["marker_size"],
-                             accuracy=[acc[acc.source == p] for p in paths_to_curves])
+    fig = configured_bifurcation_figure(curves, paths_to_curves, pd.read_parquet(path_to_accuracy),
+                                        f"bifurcation diagram over {SYMBOLS[vary]} ({held})", plot)
     save_figure(fig, path_to_pdf, path_to_png)
     log.info("wrote %s", path_to_pdf)
 

@@ -2,7 +2,7 @@
 import pandas as pd
 
 from vivnes.logs import job_logger
-from vivnes.plotting import bifurcation_figure, save_figure
+from vivnes.plotting import configured_bifurcation_figure, save_figure
 
 
 def main(paths_to_curves, path_to_accuracy, path_to_pdf, path_to_png, *, plot, pso, log):
@@ -11,11 +11,8 @@ def main(paths_to_curves, path_to_accuracy, path_to_pdf, path_to_png, *, plot, p
         df = pd.read_parquet(path)
         r = df.iloc[0]
         curves.append((f"{r.criterion}: $m_r$={r.m_r:.3g}, $r_r$={r.r_r:.3g}", df))
-    acc = pd.read_parquet(path_to_accuracy)  # one table, its `source` column names the curve
-    fig = bifurcation_figure(curves, title=rf"PSO optima (band), $\zeta_\theta$ = {pso['zeta_theta']:g}",
-                             width_in=plot["width_in"], height_in=plot["bifurcation_height_in"],
-                             fontsize=plot["fontsize"], marker_size=plot["marker_size"],
-                             accuracy=[acc[acc.source == p] for p in paths_to_curves])
+    fig = configured_bifurcation_figure(curves, paths_to_curves, pd.read_parquet(path_to_accuracy),
+                                        rf"PSO optima (band), $\zeta_\theta$ = {pso['zeta_theta']:g}", plot)
     save_figure(fig, path_to_pdf, path_to_png)
     log.info("wrote %s", path_to_pdf)
 
