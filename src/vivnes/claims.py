@@ -1,4 +1,4 @@
-"""The paper's claims (SPEC section 5), each checked against our runs by a stated rule.
+"""The paper's claims (docs/model.md §14), each checked against our runs by a stated rule.
 
 Every rule returns one of :data:`VERDICTS` and is a plain function of numbers,
 so it can be tested on synthetic inputs.  :func:`claims_table` applies them to

@@ -1,6 +1,6 @@
 """Particle-swarm optimisation of the NES design (m_r, r_r), paper Sec. 4.3.
 
-Three criteria (SPEC section 4), each turned into a cost to minimise:
+Three criteria (docs/model.md §11.1), each turned into a cost to minimise:
 
 - ``total_energy``: the mean total energy E over tau >= tau_permanent;
 - ``S``: minus the suppression S = 1 - mean A_NES / mean A_LO;

@@ -3,7 +3,7 @@
 One typed, immutable object, :class:`Parameters`, holds everything a single
 simulation needs: the structure, the flow, the wake oscillator, the NES and the
 run settings.  Every field carries its unit, its source (paper or assumption,
-see ``SPEC.md`` section 2) and its allowed range in :data:`FIELDS`; validation,
+see ``docs/model.md`` §5–§6) and its allowed range in :data:`FIELDS`; validation,
 the command-line flags and their ``--help`` text are all generated from that
 one table.  Derived quantities (omega, Omega, c_d, c_l, a, mu, k) are computed
 in one place: the properties of :class:`Parameters`.
@@ -207,7 +207,7 @@ class Parameters:
         """Lift coupling rho C_L0 U^2 / (4 (m + m_n) omega^2) [-].
 
         Dimensionless form of the paper's Eq. (2) lift term: the paper writes an
-        extra factor D, which would give units of length (SPEC section 1).
+        extra factor D, which would give units of length (docs/model.md §3.2).
         """
         return self.rho * self.C_L0 * self.U ** 2 / (4.0 * self.m * (1.0 + self.m_r) * self.omega ** 2)
 
