@@ -112,11 +112,6 @@ def evaluate(points: pd.DataFrame, base: Parameters, thresholds=None, **kw) -> p
     return out
 
 
-def evaluate_shard(points: pd.DataFrame, size: int, k: int, base: Parameters, log=None,
-                   thresholds=None, **kw) -> pd.DataFrame:
-    """:func:`evaluate` of chunk k of ``points``; blown-up points are named in ``log``."""
-    return evaluate_part(shard(points, size, k), k, len(points), base, log, thresholds, **kw)
-
 
 def evaluate_part(part: pd.DataFrame, k: int, n_total: int, base: Parameters, log=None,
                   thresholds=None, **kw) -> pd.DataFrame:
