@@ -6,7 +6,7 @@ import pandas as pd
 import pytest
 
 from vivnes import Parameters
-from vivnes.cases import continuation, run_with_baseline, sweep
+from vivnes.cases import baseline_key, continuation, continuations, run_with_baseline, sweep
 from vivnes.maps import basin_points, evaluate, map_points, n_shards, shard
 
 SHORT = Parameters(tau_end=200.0, tau_permanent=100.0)
@@ -43,6 +43,23 @@ def test_continuation_hands_the_final_state_on():
             handed = res.final_state[a].copy()
             handed[2] = np.mod(handed[2], 2 * np.pi)
             np.testing.assert_array_equal(init[b], handed)
+
+
+def test_chains_in_lockstep_are_each_chain_alone_bit_for_bit():
+    nes = SHORT.replace(m_r=0.1, r_r=0.1, zeta_theta=0.0)  # chaotic points on the way
+    chains = [(nes, "up", False), (nes, "down", False), (baseline_key(nes), "up", True),
+              (baseline_key(nes), "down", True)]
+    U = np.linspace(1.2, 1.7, 6)
+    together = continuations(chains, U, lyapunov=True)
+    for (base, direction, locked), (params, res, init) in zip(chains, together):
+        p1, r1, i1 = continuation(base, U, direction, locked=locked, lyapunov=True)
+        assert params == p1
+        np.testing.assert_array_equal(init, i1)
+        for name in ("A", "lyapunov", "final_state", "peaks", "blew_up"):
+            np.testing.assert_array_equal(getattr(res, name), getattr(r1, name))
+    assert np.isnan(together[2][1].lyapunov).all() and np.isfinite(together[0][1].lyapunov).all()
+    with pytest.raises(ValueError, match="sideways"):
+        continuations([(nes, "sideways", False)], U)
 
 
 def test_continuation_differs_at_the_lock_in_edge_and_not_far_from_it():

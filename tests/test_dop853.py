@@ -111,3 +111,14 @@ def test_step_is_scipys_dop853_step(locked):
         y[:] = y_new
         K[0] = K[_N_STAGES]
     assert ref.status == "finished" and t == t_bound and n_tried > 10
+
+
+def test_tableau_is_scipys_own():
+    """The tables read from scipy's coefficient file are those scipy.integrate uses."""
+    from scipy.integrate._ivp import dop853_coefficients as scipy_dc
+
+    from vivnes.dop853 import _dc
+
+    assert _dc is not scipy_dc and _dc.N_STAGES == scipy_dc.N_STAGES == 12
+    for name in ("A", "B", "C", "E3", "E5", "D"):
+        np.testing.assert_array_equal(getattr(_dc, name), getattr(scipy_dc, name))

@@ -154,3 +154,44 @@ def test_plot_and_io_modules_do_not_import_numba():
             "from vivnes import Parameters, simulate; assert 'numba' in sys.modules")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
+
+
+_WIDTH_PROBE = """
+import json, sys
+import numpy as np
+from vivnes import Parameters, simulate
+from vivnes.target import numba
+ps = [Parameters(m_r=0.1, r_r=0.1, zeta_theta=0.0, U=u, tau_end=300.0, tau_permanent=150.0)
+      for u in np.linspace(1.2, 1.7, 20)]  # chaotic points among them
+r = simulate(ps, lyapunov=True)
+print(json.dumps({"features": numba.config.CPU_FEATURES,
+                  "A": r.A.tolist(), "lyapunov": r.lyapunov.tolist(), "final": r.final_state.tolist()}))
+"""
+
+
+def test_vector_width_never_changes_the_numbers(tmp_path):
+    """The kernel compiled with LLVM's 256-bit preference (VIVNES_PREFER_256=1, in a fresh
+    numba cache) gives the same numbers, bit for bit, as this process's kernel (512-bit
+    vectors on an AVX-512 CPU, vivnes.target), chaotic points included."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    from vivnes.target import FEATURES, numba
+
+    env = {**os.environ, "VIVNES_PREFER_256": "1", "NUMBA_CACHE_DIR": str(tmp_path)}
+    env.pop("NUMBA_CPU_FEATURES", None)
+    out = subprocess.run([sys.executable, "-c", _WIDTH_PROBE], env=env, capture_output=True, text=True,
+                         check=True)
+    narrow = json.loads(out.stdout.splitlines()[-1])
+    assert narrow["features"] is None  # LLVM's own choice for the host
+    if FEATURES is not None:  # an AVX-512 host: this process compiled for 512-bit vectors
+        assert numba.config.CPU_FEATURES == FEATURES and FEATURES.endswith(",-prefer-256-bit")
+    ps = [Parameters(m_r=0.1, r_r=0.1, zeta_theta=0.0, U=u, tau_end=300.0, tau_permanent=150.0)
+          for u in np.linspace(1.2, 1.7, 20)]
+    wide = simulate(ps, lyapunov=True)
+    assert np.isfinite(wide.lyapunov).all() and (wide.lyapunov > 0.01).any()  # chaos is in the sample
+    assert wide.A.tolist() == narrow["A"]
+    assert wide.lyapunov.tolist() == narrow["lyapunov"]
+    assert wide.final_state.tolist() == narrow["final"]

@@ -1,13 +1,5 @@
 """vivnes: cylinder VIV with a rotational nonlinear energy sink (wake-oscillator model)."""
-from importlib.metadata import PackageNotFoundError as _PackageNotFoundError
-from importlib.metadata import version as _version
-
 from .params import FIELDS, STATE_NAMES, ParameterError, Parameters, U_at_Omega
-
-try:
-    __version__ = _version("vivnes")
-except _PackageNotFoundError:  # running from a source tree that was never installed
-    __version__ = "0+unknown"
 
 _LAZY = {"BatchResult": "integrate", "simulate": "integrate"}  # numba is imported on first use
 
@@ -17,6 +9,13 @@ def __getattr__(name):
         import importlib
 
         return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    if name == "__version__":  # looked up on first use: importlib.metadata costs every job ~0.06 s
+        from importlib.metadata import PackageNotFoundError, version
+
+        try:
+            return version("vivnes")
+        except PackageNotFoundError:  # running from a source tree that was never installed
+            return "0+unknown"
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 

@@ -18,12 +18,12 @@ import math
 import time
 
 import numpy as np
-from numba import njit, prange
 from scipy.integrate import solve_ivp
 
 from .grid import sample_index
 from .integrate import coefficients, simulate
 from .params import Parameters, U_at_Omega
+from .target import njit, prange
 
 
 def numpy_rhs(p: Parameters):

@@ -128,36 +128,51 @@ def example(p: Parameters, thresholds: RegimeThresholds | None = None, **kw) -> 
     return df, summary_record(cr)
 
 
-def continuation(base: Parameters, U: np.ndarray, direction: str, locked: bool = False,
-                 **kw) -> tuple[list[Parameters], BatchResult, np.ndarray]:
-    """Sweep U upward (``up``) or downward (``down``), each point started from the
-    final state of its neighbour (Facchinetti et al. 2004); the first point starts
-    from ``base``'s initial state.  theta is handed over modulo 2 pi (only sin and
-    cos of it enter the equations).  A point that blows up hands over ``base``'s
-    initial state instead.  Sequential by nature: one trajectory at a time.
+def continuations(chains: Sequence[tuple[Parameters, str, bool]], U: np.ndarray,
+                  **kw) -> list[tuple[list[Parameters], BatchResult, np.ndarray]]:
+    """Several continuation sweeps over the flow speeds ``U`` [m/s] at once: each chain
+    ``(base, direction, locked)`` sweeps U upward (``up``) or downward (``down``), each
+    point started from the final state of its neighbour (Facchinetti et al. 2004), the
+    first from ``base``'s initial state.  theta is handed over modulo 2 pi (only sin and
+    cos of it enter the equations); a point that blows up hands over ``base``'s initial
+    state instead.  Sequential along U by nature, so the chains advance in lockstep:
+    step i integrates the i-th point of every chain in one batched call (each
+    trajectory's numbers are those it has alone: the kernel's batch contract).
 
-    Returns (parameters, results, initial states), in the order of ``U`` sorted
-    ascending, whatever the direction.
+    Returns one (parameters, results, initial states) per chain, in the order of ``U``
+    sorted ascending, whatever the direction.
     """
-    if direction not in ("up", "down"):
-        raise ValueError(f"direction {direction!r}: expected 'up' or 'down'")
-    order = np.argsort(np.asarray(U, float), kind="stable")
-    if direction == "down":
-        order = order[::-1]
-    start = np.array(base.initial_state, float)
-    state = start.copy()
+    for _, direction, _ in chains:
+        if direction not in ("up", "down"):
+            raise ValueError(f"direction {direction!r}: expected 'up' or 'down'")
+    U = np.asarray(U, float)
+    up = np.argsort(U, kind="stable")
+    orders = [up if direction == "up" else up[::-1] for _, direction, _ in chains]
+    locked = [lk for _, _, lk in chains]
+    starts = np.array([base.initial_state for base, _, _ in chains], float).reshape(len(chains), 6)
+    state = starts.copy()
     parts, inits, params = [], [], []
-    for i in order:
-        p = base.replace(U=float(U[i]))
-        r = simulate(p, locked=locked, initial_states=state[None, :], **kw)
+    for step in range(len(U)):
+        ps = [base.replace(U=float(U[order[step]])) for (base, _, _), order in zip(chains, orders)]
+        r = simulate(ps, locked=locked, initial_states=state, **kw)
         parts.append(r)
         inits.append(state.copy())
-        params.append(p)
-        state = start.copy() if r.blew_up[0] else r.final_state[0].copy()
-        state[2] = np.mod(state[2], 2.0 * np.pi)
-    idx = np.argsort([p.U for p in params], kind="stable")
-    res = concat(parts).take(idx)
-    return [params[j] for j in idx], res, np.array(inits)[idx]
+        params.append(ps)
+        state = np.where(r.blew_up[:, None], starts, r.final_state)
+        state[:, 2] = np.mod(state[:, 2], 2.0 * np.pi)
+    out = []
+    for c in range(len(chains)):
+        chain = [ps[c] for ps in params]
+        idx = np.argsort([p.U for p in chain], kind="stable")
+        res = concat([r.take(slice(c, c + 1)) for r in parts]).take(idx)
+        out.append(([chain[j] for j in idx], res, np.array([s[c] for s in inits])[idx]))
+    return out
+
+
+def continuation(base: Parameters, U: np.ndarray, direction: str, locked: bool = False,
+                 **kw) -> tuple[list[Parameters], BatchResult, np.ndarray]:
+    """One continuation sweep (:func:`continuations` with a single chain)."""
+    return continuations([(base, direction, locked)], U, **kw)[0]
 
 
 def sweep(base: Parameters, U: np.ndarray, thresholds: RegimeThresholds | None = None,
@@ -176,8 +191,8 @@ def sweep(base: Parameters, U: np.ndarray, thresholds: RegimeThresholds | None =
         cr = run_with_baseline([base.replace(U=float(u)) for u in U], thresholds=thresholds,
                                lyapunov=lyapunov, **kw)
     else:
-        params, nes, _ = continuation(base, U, start, lyapunov=lyapunov, **kw)
-        _, lo, _ = continuation(baseline_key(base), U, start, locked=True, **kw)
+        (params, nes, _), (_, lo, _) = continuations(
+            [(base, start, False), (baseline_key(base), start, True)], U, lyapunov=lyapunov, **kw)
         regime = (classify(nes, thresholds or RegimeThresholds()) if lyapunov
                   else np.full(len(params), UNCLASSIFIED))
         cr = CaseResults(params, nes, lo, np.arange(len(params)), regime)

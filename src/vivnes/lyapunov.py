@@ -37,12 +37,12 @@ from typing import Sequence
 
 import numpy as np
 import pandas as pd
-from numba import njit
 
 from .dop853 import _N_STAGES, _make_dop853
 from .integrate import simulate
 from .model import eom_nes
 from .params import Parameters
+from .target import njit
 
 #: Coefficients of Eq. (2), in the order the compiled functions take them.
 COEFFICIENTS = ("a", "r_r", "zeta", "c_d", "c_l", "zeta_theta", "lam", "Omega", "A0")

@@ -13,8 +13,7 @@ by the tests against the symbolic derivation.
 """
 from __future__ import annotations
 
-from numba import njit
-
+from .target import njit
 from .trig import sincos
 
 

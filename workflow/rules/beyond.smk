@@ -112,18 +112,19 @@ rule plot_regime_map:
 
 
 rule hysteresis_curve:
-    """One continuation sweep (up or down) of the optimum or of its locked baseline."""
+    """The continuation sweeps (up and down) of the optimum and of its locked baseline: four
+    chains in lockstep, one job (they read the same optimum and settings)."""
     input:
         optima=rules.pso_optima.output.csv,
         code=code("hysteresis_curve.py"),
         kernels=rules.compile_kernels.output.done,
     output:
-        "results/data/hysteresis/{system}_{direction}.parquet",
+        nes_up="results/data/hysteresis/nes_up.parquet",
+        nes_down="results/data/hysteresis/nes_down.parquet",
+        lo_up="results/data/hysteresis/lo_up.parquet",
+        lo_down="results/data/hysteresis/lo_down.parquet",
     log:
-        "results/logs/hysteresis_curve/{system}_{direction}.log",
-    wildcard_constraints:
-        system="nes|lo",
-        direction="up|down",
+        "results/logs/hysteresis_curve.log",
     threads: 1
     resources:
         mem_mb=1500,
@@ -140,11 +141,7 @@ rule hysteresis_curve:
 
 rule plot_hysteresis:
     input:
-        curves=expand(
-            rules.hysteresis_curve.output[0],
-            system=["lo", "nes"],
-            direction=["up", "down"],
-        ),
+        curves=rules.hysteresis_curve.output,
         code=code("plot_hysteresis.py"),
     output:
         pdf="results/fig_hysteresis.pdf",

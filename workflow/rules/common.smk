@@ -139,12 +139,12 @@ def data_outputs():
         out += curve_files(fig) + accuracy_files(fig)
     out += expand(rules.pso_run.output[0], flow=PSO_FLOWS, criterion=PSO["criteria"])
     out += expand(rules.pso_landscape.output[0], flow=PSO_FLOWS)
-    out += expand(rules.optimum_timeseries.output[0], criterion=PSO["criteria"])
+    out += list(rules.optimum_timeseries.output)
     for name in MAP_NAMES:
         out += map_chunks(name) + expand(rules.gather_map.output[0], map=name)
     for case in BASINS["cases"]:
         out += basin_chunks(case) + expand(rules.gather_basin.output[0], case=case)
-    out += expand(rules.hysteresis_curve.output[0], system=["lo", "nes"], direction=["up", "down"])
+    out += list(rules.hysteresis_curve.output)
     return out
 
 

@@ -104,15 +104,16 @@ rule pso_optima_md:
 
 
 rule optimum_timeseries:
-    """Fig 9 data: the band optimum of one criterion at Omega = 1, full time series."""
+    """Fig 9 data: the band optimum of each criterion at Omega = 1, full time series (one
+    job: every series reads the same optima table and settings)."""
     input:
         optima=rules.pso_optima.output.csv,
         code=code("optimum_timeseries.py"),
         kernels=rules.compile_kernels.output.done,
     output:
-        "results/data/pso/band/{criterion}_timeseries.parquet",
+        expand("results/data/pso/band/{criterion}_timeseries.parquet", criterion=PSO["criteria"]),
     log:
-        "results/logs/optimum_timeseries/{criterion}.log",
+        "results/logs/optimum_timeseries.log",
     priority: 10  # the longest chain of the run starts first
     threads: 1
     resources:
@@ -123,20 +124,22 @@ rule optimum_timeseries:
         run=config["run"],
         classifier=config["classifier"],
         zeta_theta=PSO["zeta_theta"],
+        criteria=PSO["criteria"],
     script:
         "../scripts/optimum_timeseries.py"
 
 
 rule optimum_curve:
-    """Fig 10 data: the band optimum of one criterion over the U grid."""
+    """Fig 10 data: the band optimum of each criterion over the U grid (one job: every curve
+    reads the same optima table and settings)."""
     input:
         optima=rules.pso_optima.output.csv,
         code=code("optimum_curve.py"),
         kernels=rules.compile_kernels.output.done,
     output:
-        "results/data/sweeps/fig10/{criterion}.parquet",
+        curve_files("fig10"),
     log:
-        "results/logs/optimum_curve/{criterion}.log",
+        "results/logs/optimum_curve.log",
     priority: 10  # the longest chain of the run starts first
     threads: 1
     resources:
@@ -150,13 +153,14 @@ rule optimum_curve:
         U=PSO["fig10_U"],
         start=PSO["fig10_start"],
         classify=PSO["fig10_classify"],
+        criteria=PSO["criteria"],
     script:
         "../scripts/optimum_curve.py"
 
 
 rule plot_fig09:
     input:
-        series=expand(rules.optimum_timeseries.output[0], criterion=PSO["criteria"]),
+        series=rules.optimum_timeseries.output,
         code=code("plot_fig09.py"),
     output:
         pdf="results/fig09.pdf",
@@ -177,7 +181,7 @@ rule plot_fig09:
 
 rule plot_fig10:
     input:
-        curves=expand(rules.optimum_curve.output[0], criterion=PSO["criteria"]),
+        curves=rules.optimum_curve.output,
         accuracy=accuracy_files("fig10"),
         code=code("plot_fig10.py"),
     output:

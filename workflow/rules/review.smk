@@ -114,7 +114,7 @@ rule claims:
         fig07=curve_files("fig07"),
         fig08=curve_files("fig08"),
         optima=rules.pso_optima.output.csv,
-        fig09=expand(rules.optimum_timeseries.output[0], criterion=PSO["criteria"]),
+        fig09=rules.optimum_timeseries.output,
         lyapunov=rules.lyapunov_check.output.csv,
         accuracy_optima=rules.accuracy_table.output.optima_csv,
         code=code("claims.py"),

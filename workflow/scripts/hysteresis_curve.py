@@ -1,33 +1,34 @@
-"""One continuation sweep of the optimum (nes) or of its locked baseline (lo)."""
+"""The continuation sweeps (up and down) of one PSO optimum and of its locked baseline,
+the four chains in lockstep."""
 import pandas as pd
 
 from vivnes import settings
-from vivnes.cases import baseline_key, continuation
+from vivnes.cases import baseline_key, continuations
 from vivnes.integrate import set_threads
 from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
 from vivnes.optimize import optimum_design
 
+CHAINS = [("nes", "up"), ("nes", "down"), ("lo", "up"), ("lo", "down")]  # (system, direction)
 
-def main(path_to_optima, path_to_output, system, direction, *, physics, run, criterion, zeta_theta,
-         U, log):
+
+def main(path_to_optima, outputs, *, physics, run, criterion, zeta_theta, U, log):
     p = optimum_design(path_to_optima, criterion, settings.parameters(physics, run), zeta_theta)
-    locked = system == "lo"
-    if locked:
-        p = baseline_key(p)
-    log.info("continuation %s %s: %s", system, direction, describe(m_r=p.m_r, r_r=p.r_r, U=U))
-    params, res, _ = continuation(p, settings.grid(U), direction, locked=locked,
-                                  **settings.simulate_options(run))
-    table = pd.DataFrame({"system": system, "direction": direction, "m_r": p.m_r, "r_r": p.r_r,
-                          "zeta_theta": p.zeta_theta, "U": [q.U for q in params],
-                          "Omega": [q.Omega for q in params], "A": res.A, "blew_up": res.blew_up})
-    table["eta_maxima"] = [res.peaks_of(i).tolist() for i in range(len(res))]
-    write_parquet(table, path_to_output)
-    log.info("%d points, %d blown up", len(table), int(res.blew_up.sum()))
+    log.info("continuation of the %s optimum and its baseline, up and down: %s", criterion,
+             describe(m_r=p.m_r, r_r=p.r_r, U=U))
+    systems = {"nes": p, "lo": baseline_key(p)}
+    chains = [(systems[s], d, s == "lo") for s, d in CHAINS]
+    results = continuations(chains, settings.grid(U), **settings.simulate_options(run))
+    for (system, direction), (params, res, _) in zip(CHAINS, results):
+        q = systems[system]
+        table = pd.DataFrame({"system": system, "direction": direction, "m_r": q.m_r, "r_r": q.r_r,
+                              "zeta_theta": q.zeta_theta, "U": [x.U for x in params],
+                              "Omega": [x.Omega for x in params], "A": res.A, "blew_up": res.blew_up})
+        table["eta_maxima"] = [res.peaks_of(i).tolist() for i in range(len(res))]
+        write_parquet(table, outputs[f"{system}_{direction}"])
+        log.info("%s %s: %d points, %d blown up", system, direction, len(table), int(res.blew_up.sum()))
 
 
 if __name__ == "__main__":
     set_threads(snakemake.threads)
-    w = snakemake.wildcards
-    main(snakemake.input.optima, snakemake.output[0], w.system, w.direction,
-         log=job_logger(snakemake.log[0]), **snakemake.params)
+    main(snakemake.input.optima, snakemake.output, log=job_logger(snakemake.log[0]), **snakemake.params)

@@ -1,4 +1,4 @@
-"""Fig 10 data: one band optimum over the U grid, with its locked baseline."""
+"""Fig 10 data: each band optimum over the U grid, with its locked baseline."""
 from vivnes import settings
 from vivnes.integrate import set_threads
 from vivnes.io import write_parquet
@@ -6,19 +6,19 @@ from vivnes.logs import describe, job_logger
 from vivnes.optimize import optimum_design
 
 
-def main(path_to_optima, path_to_output, criterion, *, physics, run, classifier, zeta_theta, U,
+def main(path_to_optima, paths_to_outputs, *, criteria, physics, run, classifier, zeta_theta, U,
          start, classify, log):
-    opt = optimum_design(path_to_optima, criterion, settings.parameters(physics, run), zeta_theta)
-    design = {"m_r": opt.m_r, "r_r": opt.r_r, "zeta_theta": zeta_theta}
-    log.info("optimum curve %s: %s", criterion, describe(design=design, U=U))
-    table = settings.sweep(physics, run, classifier, design, U, log=log, start=start,
-                           classify=classify)
-    table.insert(0, "criterion", criterion)
-    write_parquet(table, path_to_output, metadata={"criterion": criterion, "design": design, "U": U})
-    log.info("%d points, %d blown up", len(table), int(table.blew_up.sum()))
+    for criterion, path in zip(criteria, paths_to_outputs, strict=True):
+        opt = optimum_design(path_to_optima, criterion, settings.parameters(physics, run), zeta_theta)
+        design = {"m_r": opt.m_r, "r_r": opt.r_r, "zeta_theta": zeta_theta}
+        log.info("optimum curve %s: %s", criterion, describe(design=design, U=U))
+        table = settings.sweep(physics, run, classifier, design, U, log=log, start=start,
+                               classify=classify)
+        table.insert(0, "criterion", criterion)
+        write_parquet(table, path, metadata={"criterion": criterion, "design": design, "U": U})
+        log.info("%d points, %d blown up", len(table), int(table.blew_up.sum()))
 
 
 if __name__ == "__main__":
     set_threads(snakemake.threads)
-    main(snakemake.input.optima, snakemake.output[0], snakemake.wildcards.criterion,
-         log=job_logger(snakemake.log[0]), **snakemake.params)
+    main(snakemake.input.optima, snakemake.output, log=job_logger(snakemake.log[0]), **snakemake.params)

@@ -1,4 +1,4 @@
-"""Fig 9 data: one band optimum at Omega = 1, full time series with its baseline."""
+"""Fig 9 data: each band optimum at Omega = 1, full time series with its baseline."""
 from vivnes import settings
 from vivnes.cases import example
 from vivnes.integrate import set_threads
@@ -7,17 +7,17 @@ from vivnes.logs import describe, job_logger
 from vivnes.optimize import optimum_design
 
 
-def main(path_to_optima, path_to_output, criterion, *, physics, run, classifier, zeta_theta, log):
-    p = optimum_design(path_to_optima, criterion, settings.parameters(physics, run), zeta_theta)
-    log.info("optimum %s: %s", criterion,
-             describe(m_r=p.m_r, r_r=p.r_r, zeta_theta=p.zeta_theta, U=p.U))
-    df, info = example(p, settings.thresholds(classifier), **settings.simulate_options(run))
-    info.update(criterion=criterion, expected="SMR")
-    write_parquet(df, path_to_output, metadata=info)
-    log.info("regime %s, A=%s, S=%s", info["regime"], info["A"], info["S"])
+def main(path_to_optima, paths_to_outputs, *, criteria, physics, run, classifier, zeta_theta, log):
+    for criterion, path in zip(criteria, paths_to_outputs, strict=True):
+        p = optimum_design(path_to_optima, criterion, settings.parameters(physics, run), zeta_theta)
+        log.info("optimum %s: %s", criterion,
+                 describe(m_r=p.m_r, r_r=p.r_r, zeta_theta=p.zeta_theta, U=p.U))
+        df, info = example(p, settings.thresholds(classifier), **settings.simulate_options(run))
+        info.update(criterion=criterion, expected="SMR")
+        write_parquet(df, path, metadata=info)
+        log.info("regime %s, A=%s, S=%s", info["regime"], info["A"], info["S"])
 
 
 if __name__ == "__main__":
     set_threads(snakemake.threads)
-    main(snakemake.input.optima, snakemake.output[0], snakemake.wildcards.criterion,
-         log=job_logger(snakemake.log[0]), **snakemake.params)
+    main(snakemake.input.optima, snakemake.output, log=job_logger(snakemake.log[0]), **snakemake.params)

@@ -1,0 +1,51 @@
+"""The machine numba compiles vivnes's kernels for: full-width vectors on AVX-512 CPUs.
+
+Every module of vivnes that compiles code takes ``njit`` from here, so that this
+module runs before numba builds its code generator.  What it changes: on a CPU with
+AVX-512, LLVM's tuning for that CPU prefers 256-bit vectors (a guard against the
+clock drop of early AVX-512 chips), so the RK4 lane loop ran 4 lanes per instruction
+where the CPU holds 8.  Turning that preference off (the LLVM feature
+``-prefer-256-bit``, passed to numba as ``NUMBA_CPU_FEATURES`` = the host's features
+plus that one) makes the kernel about 1.3x faster on the project's 2-core Xeon
+(``python -m vivnes.bench`` measures it; README, Speed).
+
+Results do not change: the arithmetic is plain IEEE (no fast-math, no FMA
+contraction), and a wider vector only puts more lanes in one instruction, each lane
+doing the same operations in the same order; ``tests/test_integrator.py`` checks
+batched against one-at-a-time, bit for bit.  numba's cache key holds the feature
+string, so kernels cached under one setting are never loaded under the other.
+
+Left alone: a CPU without AVX-512; an ``NUMBA_CPU_FEATURES`` the user set; and
+``VIVNES_PREFER_256=1`` in the environment keeps LLVM's default.
+"""
+from __future__ import annotations
+
+import os
+
+_VAR = "NUMBA_CPU_FEATURES"
+
+
+def wide_vector_features() -> str | None:
+    """The host's LLVM feature string with 256-bit preference off, or None where it
+    does not apply (no AVX-512, or ``VIVNES_PREFER_256`` set)."""
+    if os.environ.get("VIVNES_PREFER_256", "") not in ("", "0"):
+        return None
+    from llvmlite import binding
+
+    features = binding.get_host_cpu_features().flatten()
+    if "+avx512f" not in features.split(","):
+        return None
+    return features + ",-prefer-256-bit"
+
+
+FEATURES = None if _VAR in os.environ else wide_vector_features()  # what this module set, if anything
+if FEATURES is not None:
+    os.environ[_VAR] = FEATURES  # numba reads it when imported
+
+import numba  # noqa: E402  (after the environment is set)
+from numba import njit, prange  # noqa: E402, F401
+
+if FEATURES is not None and numba.config.CPU_FEATURES is None:  # numba was imported before us
+    numba.config.CPU_FEATURES = FEATURES
+
+__all__ = ["FEATURES", "njit", "prange", "wide_vector_features"]
