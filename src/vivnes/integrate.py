@@ -23,11 +23,11 @@ accumulated over the permanent regime gives the largest Lyapunov exponent
 How it is fast: trajectories that share dt, the grid and the model run in
 blocks of up to ``LANES`` lanes, advanced in lockstep by one thread (blocks in
 parallel), so the lane loop of a step is a SIMD loop (AVX2 on x86: 4 lanes per
-instruction; 8 with AVX-512, see :mod:`vivnes.target`).  Each state's sin and cos of theta are computed once: the sums of
-sample k are added inside the loop of step k + 1, whose first stage evaluates
-the same sincos (4 per lane step, not 5).  Arithmetic is plain IEEE (no
-fastmath, no contraction into FMA), so a trajectory's result does not depend on
-the batch it runs in, bit for bit.
+instruction; 8 with AVX-512, see :mod:`vivnes.target`).  Each state's sin and
+cos of theta are computed once: the sums of sample k are added inside the loop
+of step k + 1, whose first stage evaluates the same sincos (4 per lane step,
+not 5).  Arithmetic is plain IEEE (no fastmath, no contraction into FMA), so a
+trajectory's result does not depend on the batch it runs in, bit for bit.
 """
 from __future__ import annotations
 
