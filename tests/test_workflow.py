@@ -1,5 +1,6 @@
 """The Snakemake workflow end to end on a tiny configuration, in a temporary directory."""
 import contextlib
+import re
 import struct
 
 import pandas as pd
@@ -199,3 +200,32 @@ def test_model_change_reruns_every_simulation(work):
     everything = planned(work, "--forceall")
     with edited_source(work, "src/vivnes/model.py"):
         assert planned(work) == everything
+
+
+def rule_inputs(d):
+    """{rule: its input files} from Snakemake's own file graph (``--filegraph``)."""
+    r = smk(d, "--filegraph", "all")
+    assert r.returncode == 0, r.stderr
+    rules = {}
+    for block in r.stdout.split("label=<<table")[1:]:
+        name = re.search(r'<font point-size="18">(\w+)</font>', block).group(1)
+        inputs = block.split("output &rarr;")[0]
+        rules[name] = set(re.findall(r'<font face="monospace">([^<]+)</font>', inputs))
+    return rules
+
+
+def test_every_job_that_runs_a_kernel_waits_for_its_compile_job(work):
+    """A job whose code imports an integrator depends on the job that compiles it, so that
+    it loads numba's cache instead of compiling the kernels itself, beside the compile job."""
+    rules = rule_inputs(work)
+    assert {"regime_example", "accuracy_optima", "pso_run", "plot_regime"} <= set(rules)
+    for name, inputs in rules.items():
+        if name.startswith("compile_"):
+            continue
+        mods = {p.rsplit("/", 1)[-1] for p in inputs if "/src/vivnes/" in p}
+        if mods & {"dop853.py", "lyapunov.py"}:
+            assert "results/logs/compile_reference.done" in inputs, name
+        elif "integrate.py" in mods:
+            assert "results/logs/compile_kernels.done" in inputs, name
+        else:
+            assert not any(p.endswith(".done") for p in inputs), name

@@ -61,7 +61,7 @@ rule accuracy_optima:
     input:
         optima=rules.pso_optima.output.csv,
         code=code("accuracy_optima.py"),
-        kernels=rules.compile_kernels.output.done,
+        kernels=rules.compile_reference.output.done,
     output:
         "results/data/accuracy/optima.parquet",
     log:
@@ -88,6 +88,7 @@ rule accuracy_table:
         curves=[f for fig in [*SWEEP_FIGS, "fig10"] for f in accuracy_files(fig)],
         optima=rules.accuracy_optima.output[0],
         code=code("accuracy_table.py"),
+        kernels=rules.compile_reference.output.done,  # its code imports the reference integrator
     output:
         parquet="results/tables/accuracy.parquet",
         csv=report("results/tables/accuracy.csv", category="Tables", caption="../report/accuracy.rst"),
