@@ -1,5 +1,6 @@
 import math
 
+import numpy as np
 import pytest
 
 from vivnes import ParameterError, Parameters, U_at_Omega
@@ -23,3 +24,25 @@ def test_derived_quantities():
     assert p.c_d == pytest.approx(1.225 * 0.03 * 1.2 * 1.2 / (2 * 0.044 * 1.3 * p.omega))
     assert p.c_l == pytest.approx(1.225 * 0.3 * 1.2 ** 2 / (4 * 0.044 * 1.3 * p.omega ** 2))
     assert p.replace(U=U_at_Omega(1.0, p)).Omega == pytest.approx(1.0)
+
+
+def test_replace_checks_as_construction_does():
+    """replace() checks only what changed (and the rules between fields), yet gives the
+    object and the errors a fresh construction gives."""
+    import dataclasses
+
+    p = Parameters(m_r=0.2, U=1.4)
+    for changes in ({"m_r": 0.3}, {"U": np.float64(1.25), "r_r": np.int64(1)}, {"dt": 0.05, "tau_end": 3000}):
+        q, ref = p.replace(**changes), Parameters(**{**p.asdict(), **changes})
+        assert q == ref and hash(q) == hash(ref) and q.__dict__ == ref.__dict__
+        assert all(type(v) is float for v in q.__dict__.values())
+        assert q == dataclasses.replace(p, **changes)
+    for bad in ({"m_r": -0.1}, {"U": float("nan")}, {"tau_permanent": 5000.0}, {"dt": True},
+                {"D": 1e-320}):
+        with pytest.raises(ParameterError) as fresh:
+            Parameters(**{**p.asdict(), **bad})
+        with pytest.raises(ParameterError) as replaced:
+            p.replace(**bad)
+        assert str(replaced.value) == str(fresh.value)
+    with pytest.raises(TypeError, match="unknown fields"):
+        p.replace(diameter=0.03)

@@ -98,6 +98,16 @@ def _rms(x, scale):
     return math.sqrt(s / x.shape[0])
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _take(y, y_new, K):
+    """Accept a step: y = y_new, and its last stage f(y_new) becomes the next step's first
+    (K[0] = K[_N_STAGES]).  Element by element: a slice assignment compiles numba's
+    shape-mismatch error path with it, about 3 s of compile time for the two kernels."""
+    for i in range(y.shape[0]):
+        y[i] = y_new[i]
+        K[0, i] = K[_N_STAGES, i]
+
+
 def _make_dop853(f, reset_h_abs: bool):
     """DOP853 for the right-hand side ``f``, compiled: ``(initial_step, step, stages)``.
 
@@ -149,10 +159,14 @@ def _make_dop853(f, reset_h_abs: bool):
         d0, d1 = _rms(y0, scale), _rms(f0, scale)
         h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
         h0 = min(h0, t_span)
-        y1 = y0 + h0 * f0
+        y1 = np.empty(n)
+        for i in range(n):
+            y1[i] = y0[i] + h0 * f0[i]
         f1 = np.empty(n)
         f(y1, args, f1)
-        d2 = _rms(f1 - f0, scale) / h0
+        for i in range(n):
+            f1[i] -= f0[i]
+        d2 = _rms(f1, scale) / h0
         if d1 <= 1e-15 and d2 <= 1e-15:
             h1 = max(1e-6, h0 * 1e-3)
         else:
@@ -298,8 +312,7 @@ def _trajectory(r, cf, y_init, dt, n_steps, i_perm, locked, rtol, atol, bound, A
                 eta_m2, eta_m1 = eta_m1, z[0]
                 k += 1
         t = t_new
-        y[:] = y_new
-        K[0, :] = K[_N_STAGES]
+        _take(y, y_new, K)
         bad = not (abs(y[2]) <= REDUCE_MAX)
         for i in (0, 1, 3, 4, 5):
             bad = bad or not (abs(y[i]) < bound)
@@ -308,7 +321,8 @@ def _trajectory(r, cf, y_init, dt, n_steps, i_perm, locked, rtol, atol, bound, A
             break
     if failed:
         A[_TAU_BLOWUP * LANES] = t
-    final[r, :] = y
+    for i in range(n):
+        final[r, i] = y[i]
     A[_N * LANES] = n_acc
     A[_NPK * LANES] = npk
     return n_taken

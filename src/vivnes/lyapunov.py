@@ -38,7 +38,7 @@ from typing import Sequence
 import numpy as np
 import pandas as pd
 
-from .dop853 import _N_STAGES, _make_dop853
+from .dop853 import _N_STAGES, _make_dop853, _take
 from .integrate import simulate
 from .model import eom_nes
 from .params import Parameters
@@ -153,31 +153,44 @@ def _rk4_tangent(x, v, c, h, edges, renorm):
     tangent is renormalised every ``renorm`` steps; the log growth of the
     renormalisations at steps edges[i] + renorm, ..., edges[i + 1] is summed
     into segment i, as the kernel does for its window.  Returns the mean
-    growth rate of each segment."""
+    growth rate of each segment.  (Element by element throughout: whole-array
+    expressions compile numba's shape-mismatch error paths, seconds of compile time.)"""
     hh = 0.5 * h
     s6 = h / 6.0
     step = (0.0, hh, hh, h)
     nseg = edges.shape[0] - 1
     total = np.zeros(nseg)
     t_acc = np.zeros(nseg)
+    x, v = x.copy(), v.copy()
+    xs, vs = np.empty(6), np.empty(6)
     S = np.empty((4, 6))  # state stages
     V = np.empty((4, 6))  # tangent stages
     for k in range(1, edges[-1] + 1):
         for st in range(4):  # one call site each: short compile
-            xs = x + step[st] * S[st - 1] if st > 0 else x
-            vs = v + step[st] * V[st - 1] if st > 0 else v
-            S[st] = _f_state(xs, c)
-            V[st] = _jv(xs, vs, c)
-        x = x + s6 * (S[0] + 2.0 * (S[1] + S[2]) + S[3])
-        v = v + s6 * (V[0] + 2.0 * (V[1] + V[2]) + V[3])
+            for i in range(6):
+                xs[i] = x[i] + step[st] * S[st - 1, i] if st > 0 else x[i]
+                vs[i] = v[i] + step[st] * V[st - 1, i] if st > 0 else v[i]
+            fs, jv = _f_state(xs, c), _jv(xs, vs, c)
+            for i in range(6):
+                S[st, i] = fs[i]
+                V[st, i] = jv[i]
+        for i in range(6):
+            x[i] = x[i] + s6 * (S[0, i] + 2.0 * (S[1, i] + S[2, i]) + S[3, i])
+            v[i] = v[i] + s6 * (V[0, i] + 2.0 * (V[1, i] + V[2, i]) + V[3, i])
         if k % renorm == 0:
-            n = math.sqrt(np.sum(v * v))
+            n2 = 0.0
+            for i in range(6):
+                n2 += v[i] * v[i]
+            n = math.sqrt(n2)
             for i in range(nseg):
                 if k >= edges[i] + renorm and k <= edges[i + 1]:
                     total[i] += math.log(n)
                     t_acc[i] += renorm * h
-            v = v / n
-    return total / t_acc
+            for i in range(6):
+                v[i] = v[i] / n
+    for i in range(nseg):
+        total[i] /= t_acc[i]
+    return total
 
 
 _initial_step, _step, _ = _make_dop853(_aug_rhs, reset_h_abs=True)  # as scipy.integrate.DOP853
@@ -205,16 +218,20 @@ def _dop853_tangent(y, c, t, edges, rtol, atol):
     while True:
         t, _, h_abs, n_tried, ok = _step(y, t, h_abs, bound, c, rtol, atol, K, y_new, ytmp, n_tried)
         if not ok:
-            out[:] = np.nan
+            for i in range(nseg):
+                out[i] = np.nan
             return out
-        y[:] = y_new
-        K[0, :] = K[_N_STAGES]
+        _take(y, y_new, K)
         # v' = J(x) v is linear in v: scaling v and the v-part of f changes nothing else
-        nv = math.sqrt(np.sum(y[6:] ** 2))
+        nv2 = 0.0
+        for i in range(6, n):
+            nv2 += y[i] ** 2
+        nv = math.sqrt(nv2)
         if seg >= 0:
             out[seg] += math.log(nv)
-        y[6:] /= nv
-        K[0, 6:] /= nv
+        for i in range(6, n):
+            y[i] /= nv
+            K[0, i] /= nv
         if t >= bound:
             seg += 1
             if seg >= nseg:

@@ -160,8 +160,22 @@ class Parameters:
                 object.__setattr__(self, name, value)
 
     def replace(self, **changes: float) -> "Parameters":
-        """A copy with some fields changed (validated again)."""
-        return dataclasses.replace(self, **changes)
+        """A copy with some fields changed, validated as :class:`Parameters` would validate
+        it: the changed fields, then the rules between fields and the derived quantities
+        (the unchanged fields were checked when this one was made).  The optimiser and the
+        sweeps make one per trajectory; checking all 23 fields again each time cost
+        a PSO run about a tenth of its time."""
+        unknown = set(changes) - FIELDS.keys()
+        if unknown:
+            raise TypeError(f"Parameters.replace: unknown fields {sorted(unknown)}")
+        values = dict(self.__dict__)
+        for name, value in changes.items():
+            FIELDS[name].check(name, value)
+            values[name] = float(value)
+        _check_between(values, _identity)
+        new = object.__new__(Parameters)
+        new.__dict__.update(values)
+        return new
 
     def asdict(self) -> dict[str, float]:
         return dataclasses.asdict(self)
@@ -245,6 +259,13 @@ def check_fields(values: dict, label: Callable[[str], str] = _identity) -> dict[
     for name, value in values.items():
         FIELDS[name].check(label(name), value)
         out[name] = float(value)
+    _check_between(out, label)
+    return out
+
+
+def _check_between(out: dict[str, float], label: Callable[[str], str]) -> None:
+    """The rules between fields (the run's time grid) and the derived quantities, on
+    checked float fields; raise :class:`ParameterError` on the first problem."""
     L = label
     te, tp, dt = out["tau_end"], out["tau_permanent"], out["dt"]
     if not te > tp:
@@ -259,7 +280,6 @@ def check_fields(values: dict, label: Callable[[str], str] = _identity) -> dict[
         raise ParameterError(f"{L('tau_end')} / {L('dt')} = {te!r} / {dt!r} = {n_steps:.3g} RK4 steps; "
                              f"allowed: at most {MAX_STEPS:.0e} (lower {L('tau_end')} or raise {L('dt')})")
     _check_derived(out, label)
-    return out
 
 
 def _check_derived(v: dict, label: Callable[[str], str]) -> None:
