@@ -45,3 +45,32 @@ def test_the_digest_follows_every_source_file(tmp_path):
     assert run(refresh, env) == "1" and not stale.exists()
     stale.write_text("x")
     assert run(refresh, env) == "0" and stale.exists()  # built from these sources: kept
+
+
+def test_two_groups_refresh_side_by_side(tmp_path):
+    """The RK4 group (all but the reference modules) and the reference group each clear
+    only their own files, once per change of the sources, whatever the order."""
+    import shutil
+
+    from vivnes import kernels
+
+    pkg = tmp_path / "vivnes"
+    shutil.copytree(kernels.PACKAGE, pkg, ignore=shutil.ignore_patterns("__pycache__"))
+    cache = pkg / "__pycache__"
+    cache.mkdir()
+    files = ["integrate.f-1.py311.nbi", "trig.g-2.py311.nbi", "dop853.h-3.py311.nbi",
+             "lyapunov.k-4.py311.1.nbc"]
+    env = {"PYTHONPATH": str(tmp_path)}
+    rk4 = "import vivnes.kernels as k; print(k.refresh_cache(exclude=k.REFERENCE_MODULES))"
+    ref = "import vivnes.kernels as k; print(k.refresh_cache(k.REFERENCE_MODULES))"
+    for f in files:
+        (cache / f).write_text("x")
+    assert run(ref, env) == "2"  # the reference group first: the RK4 files stay
+    assert sorted(p.name for p in cache.glob("*.nb?")) == sorted(files[:2])
+    (cache / files[2]).write_text("x")  # written by the reference compile job
+    assert run(rk4, env) == "2" and sorted(p.name for p in cache.glob("*.nb?")) == [files[2]]
+    for f in files:
+        (cache / f).write_text("x")
+    assert run(rk4, env) == "0" and run(ref, env) == "0"  # both current: nothing removed
+    (pkg / "model.py").write_text((pkg / "model.py").read_text() + "\n# an edit\n")
+    assert run(rk4, env) == "2" and run(ref, env) == "2"  # an edit: each group clears once

@@ -223,9 +223,10 @@ def test_every_job_that_runs_a_kernel_waits_for_its_compile_job(work):
         if name.startswith("compile_"):
             continue
         mods = {p.rsplit("/", 1)[-1] for p in inputs if "/src/vivnes/" in p}
+        done = {p for p in inputs if p.endswith(".done")}
+        need = {"results/logs/compile_kernels.done"} if "integrate.py" in mods else set()
         if mods & {"dop853.py", "lyapunov.py"}:
-            assert "results/logs/compile_reference.done" in inputs, name
-        elif "integrate.py" in mods:
-            assert "results/logs/compile_kernels.done" in inputs, name
-        else:
-            assert not any(p.endswith(".done") for p in inputs), name
+            need.add("results/logs/compile_reference.done")
+        assert done == need, name
+    # the two compile jobs run side by side (each refreshes only its own modules' cache)
+    assert not any(p.endswith(".done") for p in rules["compile_reference"] | rules["compile_kernels"])

@@ -5,7 +5,10 @@ not against the modules it inlines: the RK4 kernels inline ``model.eom_nes``, so
 an edit of ``model.py`` alone they would load stale machine code.  :func:`refresh_cache`
 therefore keeps a digest of every source file of the package beside the cache and
 clears the cache when the digest changes; the workflow's compile jobs call it before
-compiling (they rerun whenever a source they import changes).  Code that loads kernels
+compiling (they rerun whenever a source they import changes).  Each job refreshes only
+its own modules (the RK4 kernels: every module but :data:`REFERENCE_MODULES`; the
+reference kernels: those), with a digest stamp of its own, so that the two compile side
+by side without one deleting what the other has just written.  Code that loads kernels
 outside the workflow after such an edit should call it too, or delete
 ``src/vivnes/__pycache__``.
 """
@@ -18,6 +21,7 @@ from typing import Sequence
 
 PACKAGE = os.path.dirname(os.path.abspath(__file__))
 STAMP = "vivnes-sources.sha256"  # the digest the cache was built from, beside the cache
+REFERENCE_MODULES = ("dop853", "lyapunov")  # the reference kernels' modules (their own compile job)
 
 
 def _cache_dirs() -> list[str]:
@@ -39,30 +43,43 @@ def sources_digest() -> str:
     return h.hexdigest()
 
 
-def clear_cache(modules: Sequence[str] | None = None) -> int:
+def clear_cache(modules: Sequence[str] | None = None, exclude: Sequence[str] = ()) -> int:
     """Delete the cached machine code of the package's modules (all, or the named ones,
-    e.g. ``["dop853", "lyapunov"]``); returns the number of files removed."""
+    e.g. ``["dop853", "lyapunov"]``), but those of ``exclude``; returns the number of
+    files removed."""
     removed = 0
     for d in _cache_dirs():
         for name in modules or ["*"]:
             for f in glob.glob(os.path.join(d, f"{name}.*.nb[ic]")):
+                if os.path.basename(f).split(".", 1)[0] in exclude:
+                    continue
                 os.remove(f)
                 removed += 1
     return removed
 
 
-def refresh_cache(modules: Sequence[str] | None = None) -> int:
-    """Clear the cache of ``modules`` (all if None) unless it was built from the current
-    sources (the digest stored beside it); returns the number of files removed."""
+def _stamp(modules: Sequence[str] | None, exclude: Sequence[str]) -> str:
+    """The digest stamp of one group of modules (one per compile job)."""
+    group = "all" if modules is None else "+".join(sorted(modules))
+    if exclude:
+        group += "-except-" + "+".join(sorted(exclude))
+    name = STAMP if group == "all" else STAMP.replace(".sha256", f".{group}.sha256")
+    return os.path.join(PACKAGE, "__pycache__", name)
+
+
+def refresh_cache(modules: Sequence[str] | None = None, exclude: Sequence[str] = ()) -> int:
+    """Clear the cache of ``modules`` (all if None) but ``exclude``, unless that group was
+    built from the current sources (the digest stored beside it, one stamp per group);
+    returns the number of files removed."""
     digest = sources_digest()
-    stamp = os.path.join(PACKAGE, "__pycache__", STAMP)
+    stamp = _stamp(modules, exclude)
     try:
         with open(stamp) as f:
             if f.read().strip() == digest:
                 return 0
     except FileNotFoundError:
         pass
-    removed = clear_cache(modules)
+    removed = clear_cache(modules, exclude)
     os.makedirs(os.path.dirname(stamp), exist_ok=True)
     with open(stamp, "w") as f:
         f.write(digest + "\n")

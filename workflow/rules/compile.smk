@@ -1,10 +1,10 @@
 # Compile the integrators once, before the jobs that use them start, so that parallel jobs
 # load numba's cache (src/vivnes/__pycache__) instead of each compiling the same kernels.
-# A compile job reruns when any source it imports changes, and then clears the cache if it
-# was built from other sources (numba does not notice an edit of a module a kernel
-# inlines; vivnes.kernels.refresh_cache).  Two rules, so
-# that the reference integrators (needed only by the review jobs) compile while the
-# simulations run.  A variant's compile jobs wait for the main ones and clear nothing.
+# A compile job reruns when any source it imports changes, and then clears its modules'
+# cache if it was built from other sources (numba does not notice an edit of a module a
+# kernel inlines; vivnes.kernels.refresh_cache).  Two rules, each refreshing only its own
+# modules, so that they compile side by side on the two cores at the start of a run.  A
+# variant's compile jobs wait for the main ones and clear nothing.
 
 
 rule compile_kernels:
@@ -31,7 +31,6 @@ rule compile_reference:
     """The adaptive DOP853 reference and the tangent-linear Lyapunov kernels (review jobs)."""
     input:
         code=code("compile_reference.py"),
-        kernels=rules.compile_kernels.output.done,
         main=MAIN_COMPILED["reference"],
     output:
         done=touch("results/logs/compile_reference.done"),

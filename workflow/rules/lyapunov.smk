@@ -11,7 +11,8 @@ rule lyapunov_check:
     input:
         maps=expand(rules.gather_map.output[0], map=LYAP_MAPS),
         code=code("lyapunov_check.py"),
-        kernels=rules.compile_reference.output.done,
+        kernels=rules.compile_kernels.output.done,
+        reference=rules.compile_reference.output.done,
     output:
         csv=report("results/tables/lyapunov.csv", category="Tables", caption="../report/lyapunov.rst"),
         md="results/lyapunov.md",

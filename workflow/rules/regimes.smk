@@ -6,7 +6,8 @@ rule regime_example:
     grid of U for the named regime, and confirm it there with the reference integrator."""
     input:
         code=code("regime_example.py"),
-        kernels=rules.compile_reference.output.done,
+        kernels=rules.compile_kernels.output.done,
+        reference=rules.compile_reference.output.done,
     output:
         "results/data/regimes/{fig}.parquet",
     log:

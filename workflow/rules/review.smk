@@ -8,7 +8,8 @@ rule accuracy_figure:
     input:
         curves=lambda w: curve_files(w.fig),
         code=code("accuracy_figure.py"),
-        kernels=rules.compile_reference.output.done,
+        kernels=rules.compile_kernels.output.done,
+        reference=rules.compile_reference.output.done,
     output:
         "results/data/accuracy/{fig}.parquet",
     log:
@@ -36,7 +37,8 @@ rule accuracy_regimes:
     """The regime examples, by RK4 at two steps and by the adaptive reference."""
     input:
         code=code("accuracy_regimes.py"),
-        kernels=rules.compile_reference.output.done,
+        kernels=rules.compile_kernels.output.done,
+        reference=rules.compile_reference.output.done,
     output:
         "results/data/accuracy/regimes.parquet",
     log:
@@ -61,7 +63,8 @@ rule accuracy_optima:
     input:
         optima=rules.pso_optima.output.csv,
         code=code("accuracy_optima.py"),
-        kernels=rules.compile_reference.output.done,
+        kernels=rules.compile_kernels.output.done,
+        reference=rules.compile_reference.output.done,
     output:
         "results/data/accuracy/optima.parquet",
     log:
@@ -88,7 +91,8 @@ rule accuracy_table:
         curves=[f for fig in [*SWEEP_FIGS, "fig10"] for f in accuracy_files(fig)],
         optima=rules.accuracy_optima.output[0],
         code=code("accuracy_table.py"),
-        kernels=rules.compile_reference.output.done,  # its code imports the reference integrator
+        kernels=rules.compile_kernels.output.done,  # its code imports the integrators
+        reference=rules.compile_reference.output.done,
     output:
         parquet="results/tables/accuracy.parquet",
         csv=report("results/tables/accuracy.csv", category="Tables", caption="../report/accuracy.rst"),

@@ -3,7 +3,7 @@ import time
 
 from vivnes.cases import run_with_baseline
 from vivnes.integrate import set_threads
-from vivnes.kernels import refresh_cache
+from vivnes.kernels import REFERENCE_MODULES, refresh_cache
 from vivnes.logs import job_logger
 from vivnes.params import Parameters
 
@@ -11,7 +11,8 @@ from vivnes.params import Parameters
 def main(clear_cache, log):
     t0 = time.perf_counter()
     if clear_cache:
-        log.info("cache refreshed: %d stale kernel files removed", refresh_cache())
+        log.info("cache refreshed: %d stale kernel files removed",
+                 refresh_cache(exclude=REFERENCE_MODULES))
     p = Parameters(tau_end=2.0, tau_permanent=1.0)
     run_with_baseline([p], record=True)
     run_with_baseline([p])

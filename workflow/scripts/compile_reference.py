@@ -3,7 +3,7 @@ import time
 
 from vivnes.dop853 import simulate_dop853
 from vivnes.integrate import set_threads
-from vivnes.kernels import refresh_cache
+from vivnes.kernels import REFERENCE_MODULES, refresh_cache
 from vivnes.logs import job_logger
 from vivnes.lyapunov import tangent_lyapunov
 from vivnes.params import Parameters
@@ -12,8 +12,7 @@ from vivnes.params import Parameters
 def main(clear_cache, log):
     t0 = time.perf_counter()
     if clear_cache:
-        log.info("cache refreshed: %d stale kernel files removed",
-                 refresh_cache(["dop853", "lyapunov"]))
+        log.info("cache refreshed: %d stale kernel files removed", refresh_cache(REFERENCE_MODULES))
     p = Parameters(tau_end=2.0, tau_permanent=1.0)
     simulate_dop853(p)
     simulate_dop853(p, locked=True)
