@@ -160,11 +160,11 @@ _WIDTH_PROBE = """
 import json, sys
 import numpy as np
 from vivnes import Parameters, simulate
-from vivnes.target import numba
+from numba.core.registry import cpu_target
 ps = [Parameters(m_r=0.1, r_r=0.1, zeta_theta=0.0, U=u, tau_end=300.0, tau_permanent=150.0)
       for u in np.linspace(1.2, 1.7, 20)]  # chaotic points among them
 r = simulate(ps, lyapunov=True)
-print(json.dumps({"features": numba.config.CPU_FEATURES,
+print(json.dumps({"features": cpu_target.target_context.codegen().magic_tuple()[2],
                   "A": r.A.tolist(), "lyapunov": r.lyapunov.tolist(), "final": r.final_state.tolist()}))
 """
 
@@ -178,16 +178,19 @@ def test_vector_width_never_changes_the_numbers(tmp_path):
     import subprocess
     import sys
 
-    from vivnes.target import FEATURES, numba
+    from vivnes.target import FEATURES
 
     env = {**os.environ, "VIVNES_PREFER_256": "1", "NUMBA_CACHE_DIR": str(tmp_path)}
     env.pop("NUMBA_CPU_FEATURES", None)
     out = subprocess.run([sys.executable, "-c", _WIDTH_PROBE], env=env, capture_output=True, text=True,
                          check=True)
     narrow = json.loads(out.stdout.splitlines()[-1])
-    assert narrow["features"] is None  # LLVM's own choice for the host
+    assert "-prefer-256-bit" not in narrow["features"]  # LLVM's own choice for the host
+    from numba.core.registry import cpu_target
+
+    used = cpu_target.target_context.codegen().magic_tuple()[2]  # what the compiler really uses
     if FEATURES is not None:  # an AVX-512 host: this process compiled for 512-bit vectors
-        assert numba.config.CPU_FEATURES == FEATURES and FEATURES.endswith(",-prefer-256-bit")
+        assert used == FEATURES and FEATURES.endswith(",-prefer-256-bit")
     ps = [Parameters(m_r=0.1, r_r=0.1, zeta_theta=0.0, U=u, tau_end=300.0, tau_permanent=150.0)
           for u in np.linspace(1.2, 1.7, 20)]
     wide = simulate(ps, lyapunov=True)

@@ -38,7 +38,7 @@ def test_replace_checks_as_construction_does():
         assert all(type(v) is float for v in q.__dict__.values())
         assert q == dataclasses.replace(p, **changes)
     for bad in ({"m_r": -0.1}, {"U": float("nan")}, {"tau_permanent": 5000.0}, {"dt": True},
-                {"D": 1e-320}):
+                {"D": 1e-320}, {"zeta_theta": -1.0, "m_r": -1.0}):
         with pytest.raises(ParameterError) as fresh:
             Parameters(**{**p.asdict(), **bad})
         with pytest.raises(ParameterError) as replaced:

@@ -218,7 +218,9 @@ def test_every_job_that_runs_a_kernel_waits_for_its_compile_job(work):
     """A job whose code imports an integrator depends on the job that compiles it, so that
     it loads numba's cache instead of compiling the kernels itself, beside the compile job."""
     rules = rule_inputs(work)
-    assert {"regime_example", "accuracy_optima", "pso_run", "plot_regime"} <= set(rules)
+    assert {"results/logs/compile_kernels.done", "results/logs/compile_reference.done",
+            "results/tables/pso_optima.csv"} <= rules["accuracy_optima"]  # the parser reads inputs
+    assert any(p.endswith("/src/vivnes/dop853.py") for p in rules["regime_example"])
     for name, inputs in rules.items():
         if name.startswith("compile_"):
             continue

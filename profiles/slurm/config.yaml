@@ -18,4 +18,4 @@ set-resources:
     mem_mb: 2000
     runtime: 30
   hysteresis_curve:
-    runtime: 30
+    runtime: 60

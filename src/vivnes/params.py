@@ -169,9 +169,10 @@ class Parameters:
         if unknown:
             raise TypeError(f"Parameters.replace: unknown fields {sorted(unknown)}")
         values = dict(self.__dict__)
-        for name, value in changes.items():
-            FIELDS[name].check(name, value)
-            values[name] = float(value)
+        for name in FIELDS:  # in the order construction checks them (the same first error)
+            if name in changes:
+                FIELDS[name].check(name, changes[name])
+                values[name] = float(changes[name])
         _check_between(values, _identity)
         new = object.__new__(Parameters)
         new.__dict__.update(values)

@@ -15,8 +15,13 @@ doing the same operations in the same order; ``tests/test_integrator.py`` checks
 batched against one-at-a-time, bit for bit.  numba's cache key holds the feature
 string, so kernels cached under one setting are never loaded under the other.
 
-Left alone: a CPU without AVX-512; an ``NUMBA_CPU_FEATURES`` the user set; and
-``VIVNES_PREFER_256=1`` in the environment keeps LLVM's default.
+Left alone: a CPU without AVX-512 (or whose features LLVM cannot read); a
+``NUMBA_CPU_FEATURES`` or ``NUMBA_CPU_NAME`` the user set (e.g. ``generic`` for portable
+code); ``NUMBA_ENABLE_AVX=0``; and ``VIVNES_PREFER_256=1`` keeps LLVM's default.  The
+variable set here is inherited by child processes, which then keep it (so a child's
+``VIVNES_PREFER_256`` has no effect: set it before the parent starts).  If numba compiled
+anything before this module ran, its code generator is fixed already and this changes
+nothing (``tests/test_integrator.py`` checks what the code generator really uses).
 """
 from __future__ import annotations
 
@@ -28,17 +33,21 @@ _VAR = "NUMBA_CPU_FEATURES"
 def wide_vector_features() -> str | None:
     """The host's LLVM feature string with 256-bit preference off, or None where it
     does not apply (no AVX-512, or ``VIVNES_PREFER_256`` set)."""
-    if os.environ.get("VIVNES_PREFER_256", "") not in ("", "0"):
+    if os.environ.get("VIVNES_PREFER_256", "") not in ("", "0") or os.environ.get("NUMBA_ENABLE_AVX") == "0":
         return None
     from llvmlite import binding
 
-    features = binding.get_host_cpu_features().flatten()
+    try:
+        features = binding.get_host_cpu_features().flatten()
+    except RuntimeError:  # LLVM cannot read this host's features (numba then uses none)
+        return None
     if "+avx512f" not in features.split(","):
         return None
     return features + ",-prefer-256-bit"
 
 
-FEATURES = None if _VAR in os.environ else wide_vector_features()  # what this module set, if anything
+_USER_SET = _VAR in os.environ or "NUMBA_CPU_NAME" in os.environ
+FEATURES = None if _USER_SET else wide_vector_features()  # what this module set, if anything
 if FEATURES is not None:
     os.environ[_VAR] = FEATURES  # numba reads it when imported
 

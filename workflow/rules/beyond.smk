@@ -128,7 +128,7 @@ rule hysteresis_curve:
     threads: 1
     resources:
         mem_mb=1500,
-        runtime=30,
+        runtime=60,  # four chains
     params:
         physics=config["physics"],
         run=config["run"],

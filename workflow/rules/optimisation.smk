@@ -118,7 +118,7 @@ rule optimum_timeseries:
     threads: 1
     resources:
         mem_mb=1500,
-        runtime=15,
+        runtime=45,  # three criteria
     params:
         physics=config["physics"],
         run=config["run"],
@@ -144,7 +144,7 @@ rule optimum_curve:
     threads: 1
     resources:
         mem_mb=1500,
-        runtime=15,
+        runtime=45,  # three criteria
     params:
         physics=config["physics"],
         run=config["run"],
