@@ -7,7 +7,7 @@ import pytest
 
 from vivnes import Parameters
 from vivnes.cases import baseline_key, continuation, continuations, run_with_baseline, sweep
-from vivnes.maps import basin_points, evaluate, map_points, n_shards, shard
+from vivnes.maps import basin_points, evaluate, map_points, map_shard, n_shards
 
 SHORT = Parameters(tau_end=200.0, tau_permanent=100.0)
 
@@ -19,11 +19,13 @@ def parquet_bytes(df):
 
 
 def test_sharding_does_not_change_the_gathered_table():
-    pts = map_points(np.linspace(1.2, 1.7, 7), "r_r", np.array([0.05, 0.2, 0.5]),
-                     {"m_r": 0.3, "zeta_theta": 0.1})
+    U, V, fixed = {"start": 1.2, "stop": 1.7, "n": 7}, {"start": 0.05, "stop": 0.5, "n": 3}, {
+        "m_r": 0.3, "zeta_theta": 0.1}
+    pts = map_points(np.linspace(1.2, 1.7, 7), "r_r", np.linspace(0.05, 0.5, 3), fixed)
     whole = evaluate(pts, SHORT)
     for size in (1, 4, 8, 21, 100):
-        parts = [evaluate(shard(pts, size, k), SHORT) for k in range(n_shards(len(pts), size))]
+        parts = [evaluate(map_shard(U, "r_r", V, fixed, size, k), SHORT)
+                 for k in range(n_shards(len(pts), size))]
         gathered = pd.concat(parts, ignore_index=True)
         assert parquet_bytes(gathered) == parquet_bytes(whole), size
     assert len(whole) == 21 and set(whole.regime) <= {"locked", "periodic", "SMR", "rotation",
@@ -89,5 +91,8 @@ def test_basin_point_equals_a_single_simulation():
 
 
 def test_shard_index_out_of_range():
-    with pytest.raises(IndexError):
-        shard(pd.DataFrame({"U": [1.0, 2.0]}), 2, 1)
+    U, V = {"start": 1.0, "stop": 2.0, "n": 2}, {"start": 0.1, "stop": 0.1, "n": 1}
+    assert len(map_shard(U, "r_r", V, {}, 2, 0)) == 2
+    for k in (1, -1):
+        with pytest.raises(IndexError):
+            map_shard(U, "r_r", V, {}, 2, k)

@@ -22,7 +22,7 @@ from wfhelp import (REPO, copy_workflow, outputs, smk, smk_umask, snapshot, tiny
 
 from vivnes import ParameterError, Parameters, settings
 from vivnes.io import _host, atomic_path, read_metadata
-from vivnes.maps import basin_points, basin_shard, linspace_at, map_points, map_shard, shard
+from vivnes.maps import basin_points, basin_shard, linspace_at, map_points, map_shard
 
 TARGETS = ["results/fig02.pdf", "results/fig03.pdf", "results/fig07.pdf",
            "results/data/sweeps/fig08/m_r=0.123457.parquet"]
@@ -243,9 +243,9 @@ def test_shard_builds_only_its_own_points():
     full = map_points(np.linspace(0.9, 2.0, 23), "r_r", np.linspace(0.05, 0.5, 7), {"m_r": 0.3})
     TD = {"start": -2.0, "stop": 2.0, "n": 9}
     basins = basin_points(np.arange(5) * (2 * np.pi / 5), np.linspace(-2, 2, 9), {"m_r": 0.1})
-    for k in range(4):
-        assert map_shard(U, "r_r", V, {"m_r": 0.3}, 50, k).equals(shard(full, 50, k))
-        assert basin_shard(5, TD, {"m_r": 0.1}, 12, k).equals(shard(basins, 12, k))
+    for k in range(4):  # chunk k of the whole grid: its rows k*size .. (k+1)*size - 1
+        assert map_shard(U, "r_r", V, {"m_r": 0.3}, 50, k).equals(full.iloc[k * 50:(k + 1) * 50])
+        assert basin_shard(5, TD, {"m_r": 0.1}, 12, k).equals(basins.iloc[k * 12:(k + 1) * 12])
     t = time.perf_counter()  # a 4e9-point map: the last shard, without the grid
     part = map_shard({"start": 0.9, "stop": 2.0, "n": 10 ** 8}, "r_r", V | {"n": 40}, {}, 2000,
                      2 * 10 ** 6 - 1)

@@ -43,14 +43,8 @@ def basin_points(theta0: np.ndarray, theta_dot0: np.ndarray, design: dict) -> pd
 
 
 def n_shards(n_points: int, size: int) -> int:
+    """How many chunks of ``size`` points a point set of ``n_points`` makes (at least one)."""
     return max(1, math.ceil(n_points / size))
-
-
-def shard(points: pd.DataFrame, size: int, k: int) -> pd.DataFrame:
-    """Chunk k (0-based) of ``points``, ``size`` rows each (the last may be shorter)."""
-    if not 0 <= k < n_shards(len(points), size):
-        raise IndexError(f"shard {k} of {n_shards(len(points), size)}")
-    return points.iloc[k * size:(k + 1) * size]
 
 
 def linspace_at(start: float, stop: float, n: int, idx: np.ndarray) -> np.ndarray:
@@ -110,7 +104,6 @@ def evaluate(points: pd.DataFrame, base: Parameters, thresholds=None, **kw) -> p
     for c in RESULT_COLUMNS:
         out[c] = table[c].to_numpy()
     return out
-
 
 
 def evaluate_part(part: pd.DataFrame, k: int, n_total: int, base: Parameters, log=None,
