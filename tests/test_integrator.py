@@ -198,3 +198,16 @@ def test_vector_width_never_changes_the_numbers(tmp_path):
     assert wide.A.tolist() == narrow["A"]
     assert wide.lyapunov.tolist() == narrow["lyapunov"]
     assert wide.final_state.tolist() == narrow["final"]
+
+
+def test_bench_refuses_bad_counts_and_can_skip_solve_ivp(capsys):
+    from vivnes import bench
+
+    for argv in (["--n", "0"], ["--n-ref", "-1"], ["--repeat", "0"]):
+        with pytest.raises(SystemExit) as e:
+            bench.main(argv)
+        assert e.value.code == 2
+        assert "allowed >=" in capsys.readouterr().err
+    bench.main(["--n", "3", "--n-ref", "0", "--repeat", "1"])
+    out = capsys.readouterr().out
+    assert "batched / peer:" in out and "solve_ivp" not in out

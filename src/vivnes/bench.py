@@ -129,10 +129,14 @@ def designs(n: int, seed: int) -> list[Parameters]:
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(prog="python -m vivnes.bench", description=__doc__.split("\n\n")[0])
     ap.add_argument("--n", type=int, default=1000, help="designs for the batched integrator")
-    ap.add_argument("--n-ref", type=int, default=3, help="designs for solve_ivp (slow)")
+    ap.add_argument("--n-ref", type=int, default=3, help="designs for solve_ivp (slow; 0: skip it)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--repeat", type=int, default=3, help="timings per integrator (median)")
     args = ap.parse_args(argv)
+    for name, low in (("n", 1), ("n_ref", 0), ("repeat", 1)):
+        if getattr(args, name) < low:
+            ap.error(f"--{name.replace('_', '-')} = {getattr(args, name)}: allowed >= {low}")
+    args.n_ref = min(args.n_ref, args.n)
     ps = designs(args.n, args.seed)
     t0 = time.perf_counter()
     simulate(ps[:1])
@@ -153,7 +157,7 @@ def main(argv: list[str] | None = None) -> None:
     t0 = time.perf_counter()
     for p in ps[: args.n_ref]:
         solve_ivp(numpy_rhs(p), (0.0, p.tau_end), p.initial_state, method="RK45", rtol=1e-6)
-    t_ref = (time.perf_counter() - t0) / args.n_ref
+    t_ref = (time.perf_counter() - t0) / args.n_ref if args.n_ref else None
     rate, rate_peer = args.n / tb, args.n / tp
     print(f"first call (compile or load from cache): {t_first:.2f} s")
     print(f"batched RK4, summary mode: {args.n} trajectories in {tb:.3f} s "
@@ -163,9 +167,10 @@ def main(argv: list[str] | None = None) -> None:
           f"{tp:.3f} s = {rate_peer:.0f} trajectories/s (median of {args.repeat})")
     print(f"  batched / peer: {rate / rate_peer:.2f}x; peer A vs batched A: median relative "
           f"difference {np.median(rel):.1e} (libm vs vivnes.trig sin/cos; chaotic rows diverge)")
-    print(f"solve_ivp RK45 rtol 1e-6, numpy rhs: {t_ref:.2f} s per trajectory "
-          f"= {1 / t_ref:.3f} trajectories/s (mean of {args.n_ref})")
-    print(f"speed-up over solve_ivp: {rate * t_ref:.0f}x")
+    if t_ref is not None:
+        print(f"solve_ivp RK45 rtol 1e-6, numpy rhs: {t_ref:.2f} s per trajectory "
+              f"= {1 / t_ref:.3f} trajectories/s (mean of {args.n_ref})")
+        print(f"speed-up over solve_ivp: {rate * t_ref:.0f}x")
 
 
 if __name__ == "__main__":
