@@ -6,8 +6,8 @@ AVX-512, LLVM's tuning for that CPU prefers 256-bit vectors (a guard against the
 clock drop of early AVX-512 chips), so the RK4 lane loop ran 4 lanes per instruction
 where the CPU holds 8.  Turning that preference off (the LLVM feature
 ``-prefer-256-bit``, passed to numba as ``NUMBA_CPU_FEATURES`` = the host's features
-plus that one) makes the kernel about 1.3x faster on the project's 2-core Xeon
-(``python -m vivnes.bench`` measures it; README, Speed).
+plus that one) makes the kernel 1.2-1.3x faster on the project's 2-core Xeon
+(compare ``python -m vivnes.bench`` with ``VIVNES_PREFER_256=1 python -m vivnes.bench``).
 
 Results do not change: the arithmetic is plain IEEE (no fast-math, no FMA
 contraction), and a wider vector only puts more lanes in one instruction, each lane
