@@ -4,12 +4,12 @@ import pandas as pd
 import pytest
 
 from vivnes import Parameters
-from vivnes.accuracy import (INTEGRATORS, band_suppression, compare, compare_optima,
-                             confirmed_speeds, lockin_sample, optima_survival, optimum_points,
+from vivnes.accuracy import (compare, compare_optima, confirmed_speeds, lockin_sample, optimum_points,
                              reference_regimes)
 from vivnes.optimize import Flow
 from vivnes.params import U_at_Omega
 from vivnes.reports import accuracy_markdown
+from vivnes.survival import INTEGRATORS, band_suppression, optima_survival
 
 
 def synthetic_curve(n=41, start="fixed"):

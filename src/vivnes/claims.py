@@ -130,7 +130,7 @@ def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.
     ``lyapunov``, the table of :func:`vivnes.lyapunov.review_table`, gives
     whether ``chaos_case``'s chaos persists beyond tau ``chaos_from`` (kernel
     exponents by window against ``lyapunov_min`` [1/tau]); ``accuracy_optima``, the table of
-    :func:`vivnes.accuracy.optima_survival`, gives whether the band optima's S holds under
+    :func:`vivnes.survival.optima_survival`, gives whether the band optima's S holds under
     the converged integrator.  Column ``reference_verdict``: a claim's verdict under the
     converged integrator where this run knows it (regime examples re-checked by DOP853).
     """

@@ -169,10 +169,8 @@ class Parameters:
         if unknown:
             raise TypeError(f"Parameters.replace: unknown fields {sorted(unknown)}")
         values = dict(self.__dict__)
-        for name in FIELDS:  # in the order construction checks them (the same first error)
-            if name in changes:
-                FIELDS[name].check(name, changes[name])
-                values[name] = float(changes[name])
+        # in the order construction checks them (the same first error)
+        values.update(_check_each({name: changes[name] for name in FIELDS if name in changes}))
         _check_between(values, _identity)
         new = object.__new__(Parameters)
         new.__dict__.update(values)
@@ -256,11 +254,17 @@ def check_fields(values: dict, label: Callable[[str], str] = _identity) -> dict[
     ``label`` turns a field name into the name the user typed (the command line
     passes ``--tau-end`` for ``tau_end``); every message uses it.
     """
+    out = _check_each(values, label)
+    _check_between(out, label)
+    return out
+
+
+def _check_each(values: dict, label: Callable[[str], str] = _identity) -> dict[str, float]:
+    """Each of ``values`` against its field's range, in their order; as Python floats."""
     out = {}
     for name, value in values.items():
         FIELDS[name].check(label(name), value)
         out[name] = float(value)
-    _check_between(out, label)
     return out
 
 

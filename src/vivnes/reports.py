@@ -30,7 +30,7 @@ def accuracy_markdown(table: pd.DataFrame, accuracy: dict, optima: pd.DataFrame 
 
     ``accuracy`` is the ``review.accuracy`` config section (dt_fine, rtol, atol, rel_tol,
     points_per_curve, points_in_lockin, S_tol); ``optima`` is
-    :func:`vivnes.accuracy.optima_survival` (one row per optimum) and ``lockin_A_LO_min``
+    :func:`vivnes.survival.optima_survival` (one row per optimum) and ``lockin_A_LO_min``
     the lock-in threshold ``review.lockin_A_LO_min``; without them those parts are left out.
     """
     dep = table.integrator_dependent.astype(bool)

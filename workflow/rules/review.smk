@@ -91,8 +91,6 @@ rule accuracy_table:
         curves=[f for fig in [*SWEEP_FIGS, "fig10"] for f in accuracy_files(fig)],
         optima=rules.accuracy_optima.output[0],
         code=code("accuracy_table.py"),
-        kernels=rules.compile_kernels.output.done,  # its code imports the integrators
-        reference=rules.compile_reference.output.done,
     output:
         parquet="results/tables/accuracy.parquet",
         csv=report("results/tables/accuracy.csv", category="Tables", caption="../report/accuracy.rst"),

@@ -1,7 +1,7 @@
 """The accuracy table: Parquet, CSV and Markdown, and whether each optimum's band S holds."""
 import pandas as pd
 
-from vivnes.accuracy import optima_survival
+from vivnes.survival import optima_survival
 from vivnes.io import write_csv, write_parquet, write_text
 from vivnes.logs import job_logger
 from vivnes.reports import accuracy_markdown
