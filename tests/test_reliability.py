@@ -121,3 +121,29 @@ def test_curve_whose_points_all_fail_exits_non_zero(tmp_path):
     log = (d / "results/logs/sweep_curve/fig07/r_r=0.05.log").read_text()
     assert "every point blew up" in log and "r_r=0.05" in log
     assert not (d / "results/data/sweeps/fig07/r_r=0.05.parquet").exists()
+
+
+_JOB_PROCESS = """
+import atexit, gc, sys
+atexit.register(lambda: print("at exit", gc.get_freeze_count()))  # runs after job_logger's
+from vivnes.logs import job_logger
+print("library use", gc.get_freeze_count())
+log = job_logger(None)
+print("no log file", gc.get_freeze_count())
+log = job_logger(sys.argv[1])
+print("job", gc.get_freeze_count())
+made_later = [[i] for i in range(20000)]
+log.info("the last line")
+"""
+
+
+def test_a_job_process_spares_the_collector_and_still_logs_its_last_line(tmp_path):
+    log = tmp_path / "job.log"
+    r = subprocess.run([os.sys.executable, "-c", _JOB_PROCESS, str(log)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    counts = dict(line.rsplit(" ", 1) for line in r.stdout.splitlines())
+    counts = {k: int(v) for k, v in counts.items()}
+    assert counts["library use"] == 0 and counts["no log file"] == 0  # only a job's process
+    assert counts["job"] > 10000  # the imports' objects, out of the collector's reach
+    assert counts["at exit"] > counts["job"] + 19000  # and the 20,001 made later, at exit
+    assert log.read_text().rstrip().endswith("INFO the last line")

@@ -6,6 +6,7 @@ executor: slurm
 jobs: 50                  # at most this many jobs queued or running at once
 latency-wait: 60          # seconds to wait for outputs on a shared file system
 retries: 1
+scheduler: greedy        # as profiles/default: no linear programme per scheduling pass
 rerun-incomplete: true
 default-resources:
   slurm_partition: "debug"

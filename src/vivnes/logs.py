@@ -1,10 +1,14 @@
 """Logging for batch jobs: one log file per job, the parameters it runs, and its failure.
 
 :func:`job_logger` also routes an uncaught exception, with its traceback, into the
-job's log file before the process exits non-zero, so a failed job's log says why.
+job's log file before the process exits non-zero, so a failed job's log says why, and
+spares the job's short-lived process the garbage collector's passes over the objects
+its imports made (:func:`_spare_collector`).
 """
 from __future__ import annotations
 
+import atexit
+import gc
 import json
 import logging
 import sys
@@ -14,7 +18,8 @@ def job_logger(path: str | None, name: str = "vivnes") -> logging.Logger:
     """A logger writing to ``path`` (and to stderr), with timestamps.
 
     From here on an uncaught exception is logged (traceback included) before Python's
-    own handler runs, so the job still fails with a non-zero exit status.
+    own handler runs, so the job still fails with a non-zero exit status.  With a
+    ``path`` (a job's log) it also calls :func:`_spare_collector`.
     """
     log = logging.getLogger(name)
     log.setLevel(logging.INFO)
@@ -26,7 +31,30 @@ def job_logger(path: str | None, name: str = "vivnes") -> logging.Logger:
         log.addHandler(h)
     if path:
         sys.excepthook = _logging_excepthook(log, sys.__excepthook__)
+        _spare_collector()
     return log
+
+
+_frozen_at_exit = False
+
+
+def _spare_collector() -> None:
+    """Move every object alive now (the imported modules: numba's type registries, pandas,
+    matplotlib, about a million objects) out of the garbage collector's reach, and do
+    the same again at exit.
+
+    A job is a short process: its imports are alive until it ends, yet each full
+    collection walks all of them, and so does the collection Python runs as it shuts
+    down, about 0.2 s of each numba job's life (measured: README, "Speed").  Frozen
+    objects are never collected, which only means cyclic garbage left at exit is not
+    finalised: every output is written and closed before a job returns (atomic writes,
+    ``with`` blocks), and logging flushes its handlers at exit as before.
+    """
+    global _frozen_at_exit
+    gc.freeze()
+    if not _frozen_at_exit:
+        atexit.register(gc.freeze)
+        _frozen_at_exit = True
 
 
 def _logging_excepthook(log: logging.Logger, previous):
