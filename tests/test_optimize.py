@@ -5,7 +5,7 @@ import pytest
 
 from vivnes import Parameters
 from vivnes.metrics import summarize
-from vivnes.optimize import (Flow, Objective, cost_nes_share, cost_S, cost_total_energy,
+from vivnes.optimize import (CRITERIA, Flow, Objective, cost_nes_share, cost_S, cost_total_energy,
                              landscape, run_pso)
 
 SHORT = Parameters(tau_end=120.0, tau_permanent=60.0)
@@ -108,6 +108,31 @@ def test_evaluation_integrates_baselines_only_for_S():
     np.testing.assert_array_equal(obj.cost("S", X), full["cost_S"].to_numpy())
     assert obj.n_integrated == 3 * 3 + 2 * 3  # baselines once per distinct (m_r, U)
     obj.cost("S", X)
-    assert obj.n_integrated == 2 * 3 * 3 + 2 * 3  # cached: no baseline twice
+    assert obj.n_integrated == 3 * 3 + 2 * 3  # cached: no design and no baseline twice
     ev = Objective(SHORT, 0.1, flow).evaluate(X[:, 0], X[:, 1], ("nes_share",))
     assert ev.A_LO.isna().all() and list(ev.filter(like="cost_").columns) == ["cost_nes_share"]
+
+
+def test_a_revisited_design_costs_the_same_without_a_second_integration():
+    """A swarm held at a bound revisits designs exactly: each distinct design is
+    integrated once per Objective (at every flow point), in whatever batch it comes,
+    and its cost is bit for bit the one a fresh Objective computes."""
+    flow = Flow("band", 0.9, 1.2, 3)
+    X = np.array([[0.05, 0.1], [0.2, 0.3]])
+    again = np.array([[0.2, 0.3], [0.3, 0.05], [0.2, 0.3], [0.05, 0.1]])  # repeats, a new one, a repeat
+    for crit in CRITERIA:
+        obj = Objective(SHORT, 0.1, flow)
+        first = obj.cost(crit, X)
+        n_first = obj.n_integrated
+        second = obj.cost(crit, again)
+        # one new design (3 flow points), plus for S its 3 baselines (a new m_r)
+        assert obj.n_integrated - n_first == (6 if crit == "S" else 3)
+        fresh = Objective(SHORT, 0.1, flow).cost(crit, again)
+        np.testing.assert_array_equal(second, fresh)
+        np.testing.assert_array_equal(second[[0, 2, 3]], first[[1, 1, 0]])
+    # the whole swarm: the history of one with the cache equals the costs evaluated afresh
+    res = run_pso(Objective(SHORT, 0.1, flow), "nes_share", **SWARM)
+    h = res.history
+    assert len(h.drop_duplicates(["m_r", "r_r"])) < len(h)  # the swarm did revisit
+    fresh = Objective(SHORT, 0.1, flow).cost("nes_share", h[["m_r", "r_r"]].to_numpy())
+    np.testing.assert_array_equal(h.cost.to_numpy(), fresh)

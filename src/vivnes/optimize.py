@@ -13,8 +13,10 @@ averaged over the band; or the single point Omega = 1; or fixed flow speeds.
 
 :class:`Objective` evaluates a whole swarm (or a grid) in one batched call of
 the integrator, with the locked baselines only where the criterion needs them
-(S); a baseline depends on (m_r, U) only and is cached, so it is never
-integrated twice.
+(S).  Nothing is integrated twice: a design's trajectories depend on (m_r, r_r)
+only and a baseline's on (m_r, U) only, and both are cached (a swarm revisits
+designs: particles held at a bound by ``bh_strategy: nearest`` sit on the same
+point iteration after iteration).
 """
 from __future__ import annotations
 
@@ -105,17 +107,20 @@ class Objective:
     """Costs of designs (m_r, r_r) at fixed zeta_theta, judged over ``flow``.
 
     Only the criteria that need them (``S``) integrate locked baselines: a swarm
-    for ``total_energy`` or ``nes_share`` integrates the designs alone.  A
-    baseline depends on (m_r, U) only; each distinct one is integrated once per
-    :class:`Objective` and cached.  ``n_integrated`` counts every trajectory
-    integrated (designs and baselines).
+    for ``total_energy`` or ``nes_share`` integrates the designs alone.  Each
+    distinct design (m_r, r_r) is integrated once per :class:`Objective`, at every
+    flow point, and each distinct baseline (m_r, U) once; both are cached, and since
+    a trajectory's numbers do not depend on the batch it runs in, a cached cost is
+    the one a new integration would give, bit for bit.  ``n_integrated`` counts
+    every trajectory integrated (designs and baselines).
     """
 
     base: Parameters
     zeta_theta: float
     flow: Flow
     sim_options: dict = field(default_factory=dict)
-    _lo_cache: dict = field(default_factory=dict, repr=False)
+    _nes_cache: dict = field(default_factory=dict, repr=False)  # (m_r, r_r) -> per flow point
+    _lo_cache: dict = field(default_factory=dict, repr=False)  # (m_r, U) -> (A, blew_up)
     n_integrated: int = 0
 
     def evaluate(self, m_r, r_r, criteria=CRITERIA) -> pd.DataFrame:
@@ -134,21 +139,30 @@ class Objective:
         m_r = np.atleast_1d(np.asarray(m_r, float))
         r_r = np.atleast_1d(np.asarray(r_r, float))
         n, nf = len(m_r), self.flow.n_flow
-        speeds = [self.flow.speeds(self.base, float(m)) for m in m_r]
-        nes = [self.base.replace(m_r=float(m), r_r=float(r), zeta_theta=self.zeta_theta,
-                                 U=float(u))
-               for m, r, us in zip(m_r, r_r, speeds) for u in us]
-        lo_keys = [(float(m), float(u)) for m, us in zip(m_r, speeds) for u in us]
+        speeds = {}  # m_r -> its flow speeds
+        for m in m_r:
+            speeds.setdefault(float(m), self.flow.speeds(self.base, float(m)))
+        designs = [(float(m), float(r)) for m, r in zip(m_r, r_r)]
+        new = list(dict.fromkeys(d for d in designs if d not in self._nes_cache))
+        nes = [self.base.replace(m_r=m, r_r=r, zeta_theta=self.zeta_theta, U=float(u))
+               for m, r in new for u in speeds[m]]
+        lo_keys = [(m, float(u)) for m, _ in designs for u in speeds[m]]
         missing = list(dict.fromkeys(k for k in lo_keys if k not in self._lo_cache)) if with_lo else []
         lo = [self.base.replace(m_r=m, U=u) for m, u in missing]
-        res = simulate(nes + lo, locked=[False] * len(nes) + [True] * len(lo), **self.sim_options)
-        self.n_integrated += len(nes) + len(lo)
-        for j, key in enumerate(missing):
-            self._lo_cache[key] = (res.A[len(nes) + j], res.blew_up[len(nes) + j])
-        A = res.A[: len(nes)].reshape(n, nf)
-        E = res.E[: len(nes)].reshape(n, nf)
-        share = res.nes_share[: len(nes)].reshape(n, nf)
-        blew_nes = res.blew_up[: len(nes)].reshape(n, nf).any(axis=1)
+        if nes or lo:
+            res = simulate(nes + lo, locked=[False] * len(nes) + [True] * len(lo), **self.sim_options)
+            self.n_integrated += len(nes) + len(lo)
+            for i, key in enumerate(new):
+                rows = slice(i * nf, (i + 1) * nf)
+                self._nes_cache[key] = (res.A[rows].copy(), res.E[rows].copy(), res.nes_share[rows].copy(),
+                                        bool(res.blew_up[rows].any()))
+            for j, key in enumerate(missing):
+                self._lo_cache[key] = (res.A[len(nes) + j], res.blew_up[len(nes) + j])
+        cached = [self._nes_cache[d] for d in designs]
+        A = np.array([c[0] for c in cached]).reshape(n, nf)
+        E = np.array([c[1] for c in cached]).reshape(n, nf)
+        share = np.array([c[2] for c in cached]).reshape(n, nf)
+        blew_nes = np.array([c[3] for c in cached], dtype=bool)
         if with_lo:
             A_LO = np.array([self._lo_cache[k][0] for k in lo_keys]).reshape(n, nf)
             blew_lo = np.array([self._lo_cache[k][1] for k in lo_keys]).reshape(n, nf).any(axis=1)
