@@ -165,6 +165,17 @@ def test_report_code_change_reruns_the_reports_only(work):
         assert planned(work) == {"all": 1, "claims": 1, "accuracy_table": 1, "pso_optima_md": 1}
 
 
+def test_optimisation_code_change_leaves_the_sweeps_alone(work):
+    # settings.py, which nearly every script imports, no longer imports the integrator's
+    # users (optimize, cases) inside its functions: they were in every job's code inputs
+    with edited_source(work, "src/vivnes/optimize.py"):
+        plan = planned(work)
+    assert {"pso_run", "pso_landscape", "pso_optima", "optimum_curve"} <= set(plan)
+    untouched = {"compile_kernels", "compile_reference", "sweep_curve", "regime_example",
+                 "map_chunk", "plot_regime", "plot_bifurcation", "lyapunov_check"}
+    assert not untouched & set(plan), sorted(untouched & set(plan))
+
+
 def test_script_change_reruns_that_rule_only(work):
     with edited_source(work, "workflow/scripts/plot_hysteresis.py"):
         assert planned(work) == {"all": 1, "plot_hysteresis": 1}

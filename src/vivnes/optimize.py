@@ -53,7 +53,7 @@ def cost_nes_share(share_band: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Flow:
-    """Where a candidate is judged.
+    """Where a candidate is judged (``Flow(**spec)`` for an entry of ``pso.flows``).
 
     ``mode``: ``band`` (n evenly spaced Omega in [Omega_lo, Omega_hi], both ends
     included), ``omega1`` (Omega = 1 only) or ``fixed_U`` (the speeds ``U`` [m/s]
@@ -67,6 +67,7 @@ class Flow:
     U: tuple[float, ...] = ()
 
     def __post_init__(self):
+        object.__setattr__(self, "U", tuple(float(u) for u in self.U))  # a YAML list is fine
         if self.mode not in ("band", "omega1", "fixed_U"):
             raise ValueError(f"flow mode {self.mode!r}: expected band, omega1 or fixed_U")
         if self.mode == "band" and not (0 < self.Omega_lo < self.Omega_hi and self.n >= 2):

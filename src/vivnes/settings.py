@@ -48,16 +48,6 @@ def grid(spec: dict) -> np.ndarray:
     return np.linspace(float(spec["start"]), float(spec["stop"]), int(spec["n"]))
 
 
-def flow(spec: dict):
-    """A :class:`vivnes.optimize.Flow` from one entry of ``pso.flows``."""
-    from .optimize import Flow
-
-    spec = dict(spec)
-    if "U" in spec:
-        spec["U"] = tuple(float(u) for u in spec["U"])
-    return Flow(**spec)
-
-
 def swarm_settings(pso: dict, criterion: str) -> dict:
     """Keyword arguments of :func:`vivnes.optimize.run_pso` for one criterion
     (the common settings, then that criterion's ``per_criterion`` overrides)."""
@@ -133,16 +123,15 @@ def config_problems(config: dict) -> list[str]:
     return problems
 
 
-def sweep(physics: dict, run: dict, classifier: dict, design: dict, U_spec: dict, log=None,
-          start: str = "fixed", classify: bool = True):
-    """:func:`vivnes.cases.sweep` of ``design`` over the grid ``U_spec``, from config sections;
-    ``classify=False`` skips the regime (and the Lyapunov exponent it needs), about half the cost."""
-    from .cases import sweep as _sweep
-
+def sweep_inputs(physics: dict, run: dict, classifier: dict, design: dict, U_spec: dict):
+    """The arguments of :func:`vivnes.cases.sweep` for ``design`` over the grid ``U_spec``,
+    from config sections: ``(base, U, thresholds, options)``, to be called as
+    ``sweep(base, U, thresholds, ..., **options)``.  (This module builds objects and
+    calls no integrator, so a job that only reads the configuration does not depend
+    on the integrator's code.)"""
     U = grid(U_spec)
     base = parameters(physics, run, **design, U=float(U[0]))
-    return _sweep(base, U, thresholds(classifier), log=log, start=start, lyapunov=classify,
-                  **simulate_options(run))
+    return base, U, thresholds(classifier), simulate_options(run)
 
 
 # ---- every number finite ----------------------------------------------------------

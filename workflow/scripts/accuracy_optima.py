@@ -7,13 +7,14 @@ from vivnes.accuracy import compare_optima, optimum_points
 from vivnes.integrate import set_threads
 from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
+from vivnes.optimize import Flow
 
 
 def main(path_to_optima, path_to_output, *, physics, run, classifier, accuracy, zeta_theta,
          flows, log):
     base = settings.parameters(physics, run)
     points = optimum_points(pd.read_csv(path_to_optima), base, zeta_theta,
-                            {name: settings.flow(spec) for name, spec in flows.items()})
+                            {name: Flow(**spec) for name, spec in flows.items()})
     log.info("accuracy of %d optimum flow points: %s", len(points),
              describe(accuracy=accuracy, zeta_theta=zeta_theta, flows=flows))
     table = compare_optima(points, base, lyapunov_min=classifier["lyapunov_min"],

@@ -1,5 +1,6 @@
 """Fig 10 data: each band optimum over the U grid, with its locked baseline."""
 from vivnes import settings
+from vivnes.cases import sweep
 from vivnes.integrate import set_threads
 from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
@@ -12,8 +13,8 @@ def main(path_to_optima, paths_to_outputs, *, criteria, physics, run, classifier
         opt = optimum_design(path_to_optima, criterion, settings.parameters(physics, run), zeta_theta)
         design = {"m_r": opt.m_r, "r_r": opt.r_r, "zeta_theta": zeta_theta}
         log.info("optimum curve %s: %s", criterion, describe(design=design, U=U))
-        table = settings.sweep(physics, run, classifier, design, U, log=log, start=start,
-                               classify=classify)
+        base, grid, thresholds, options = settings.sweep_inputs(physics, run, classifier, design, U)
+        table = sweep(base, grid, thresholds, log=log, start=start, lyapunov=classify, **options)
         table.insert(0, "criterion", criterion)
         write_parquet(table, path, metadata={"criterion": criterion, "design": design, "U": U})
         log.info("%d points, %d blown up", len(table), int(table.blew_up.sum()))

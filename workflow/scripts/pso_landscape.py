@@ -7,12 +7,12 @@ from vivnes import settings
 from vivnes.integrate import set_threads
 from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
-from vivnes.optimize import Objective, landscape
+from vivnes.optimize import Flow, Objective, landscape
 
 
 def main(path_to_output, flow_name, *, physics, run, zeta_theta, flow, bounds, landscape_grid, log):
     log.info("landscape %s: %s", flow_name, describe(grid=landscape_grid, bounds=bounds, flow=flow))
-    fl = settings.flow(flow)
+    fl = Flow(**flow)
     obj = Objective(settings.parameters(physics, run), zeta_theta, fl, settings.simulate_options(run))
     m_r = np.linspace(*bounds["m_r"], landscape_grid["n_m_r"])
     r_r = np.linspace(*bounds["r_r"], landscape_grid["n_r_r"])

@@ -5,7 +5,7 @@ from vivnes import settings
 from vivnes.integrate import set_threads
 from vivnes.io import read_metadata, write_csv
 from vivnes.logs import job_logger
-from vivnes.optimize import optima_table
+from vivnes.optimize import Flow, optima_table
 
 
 def main(paths_to_runs, paths_to_landscapes, path_to_csv, path_to_check, *, physics, run,
@@ -13,7 +13,7 @@ def main(paths_to_runs, paths_to_landscapes, path_to_csv, path_to_check, *, phys
     runs = [read_metadata(p) for p in paths_to_runs]
     landscapes = {read_metadata(p)["flow"]: pd.read_parquet(p) for p in paths_to_landscapes}
     table, check = optima_table(runs, landscapes, settings.parameters(physics, run), zeta_theta,
-                                {name: settings.flow(spec) for name, spec in flows.items()},
+                                {name: Flow(**spec) for name, spec in flows.items()},
                                 settings.thresholds(classifier), settings.simulate_options(run))
     # full precision: Figs 9-10, the hysteresis, basins and accuracy jobs read the optimum back
     # from this table, and a 6-digit m_r moves a chaotic band's S by ~0.01

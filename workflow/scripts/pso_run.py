@@ -5,13 +5,13 @@ from vivnes import settings
 from vivnes.integrate import set_threads
 from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
-from vivnes.optimize import Objective, run_pso
+from vivnes.optimize import Flow, Objective, run_pso
 
 
 def main(path_to_output, flow_name, criterion, *, physics, run, zeta_theta, flow, swarm, log):
     log.info("PSO %s / %s: %s", flow_name, criterion,
              describe(swarm=swarm, flow=flow, zeta_theta=zeta_theta))
-    fl = settings.flow(flow)
+    fl = Flow(**flow)
     obj = Objective(settings.parameters(physics, run), zeta_theta, fl, settings.simulate_options(run))
     t0 = time.perf_counter()
     res = run_pso(obj, criterion, **swarm, progress=lambda i, best: log.info(

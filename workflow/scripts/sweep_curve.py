@@ -1,5 +1,6 @@
 """Figs 7-8 data: one bifurcation curve (every U of the grid) with its locked baseline."""
 from vivnes import settings
+from vivnes.cases import sweep
 from vivnes.integrate import set_threads
 from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
@@ -9,7 +10,8 @@ def main(path_to_output, *, physics, run, classifier, fixed, design, U, start, c
     design = {**fixed, **design}
     log.info("sweep curve %s: %s", path_to_output,
              describe(design=design, U=U, physics=physics, run=run))
-    table = settings.sweep(physics, run, classifier, design, U, log=log, start=start, classify=classify)
+    base, grid, thresholds, options = settings.sweep_inputs(physics, run, classifier, design, U)
+    table = sweep(base, grid, thresholds, log=log, start=start, lyapunov=classify, **options)
     write_parquet(table, path_to_output, metadata={"design": design, "U": U})
     log.info("%d points, %d blown up", len(table), int(table.blew_up.sum()))
 
