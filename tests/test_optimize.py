@@ -48,6 +48,10 @@ def test_flow_band_speeds_follow_each_design_resonance():
         p = [SHORT.replace(m_r=m_r, U=float(u)) for u in f.speeds(SHORT, m_r)]
         assert [q.Omega for q in p] == pytest.approx([0.9, 1.0, 1.1])
     assert Flow("omega1").n_flow == 1 and Flow("fixed_U", U=(1.2, 1.3)).n_flow == 2
+    # a pso.flows entry as YAML gives it (U a list of ints and floats) makes the same Flow
+    from_yaml = Flow(**{"mode": "fixed_U", "U": [1, 1.3]})
+    assert from_yaml == Flow("fixed_U", U=(1.0, 1.3)) and from_yaml.U == (1.0, 1.3)
+    assert hash(from_yaml) == hash(Flow("fixed_U", U=(1.0, 1.3)))
 
 
 def test_swarm_is_deterministic_bounded_and_honest(tmp_path, monkeypatch):
