@@ -2,6 +2,7 @@
 Snakemake's metadata has this run's record, else to the second from the log."""
 import base64
 import json
+import os
 import sys
 from datetime import datetime
 from pathlib import Path
@@ -33,9 +34,14 @@ def stamp(text):
 
 
 def record(metadata, output, start, end):
-    metadata.mkdir(exist_ok=True)
-    name = base64.b64encode(output.encode()).decode()
-    (metadata / name).write_text(json.dumps({"rule": "x", "starttime": start, "endtime": end}))
+    """A record where Snakemake 9 writes it: the output's URL-safe base64 name (cut into
+    ``@`` directories of NAME_MAX - 1 characters where longer)."""
+    name = base64.urlsafe_b64encode(output.encode()).decode()
+    n = os.pathconf(metadata.parent, "PC_NAME_MAX") - 1
+    parts = [name[i:i + n] for i in range(0, len(name), n)]
+    path = metadata.joinpath(*["@" + p for p in parts[:-1]], parts[-1])
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps({"rule": "x", "starttime": start, "endtime": end}))
 
 
 def test_recorded_times_where_they_are_this_runs(tmp_path):
@@ -52,3 +58,20 @@ def test_recorded_times_where_they_are_this_runs(tmp_path):
 def test_without_metadata_the_log_stamps(tmp_path):
     out = job_seconds(LOG.splitlines(), tmp_path / "absent")
     assert out == {"sweep_curve": [3.0], "claims": [3.0]}
+
+
+def test_names_plain_base64_would_miss(tmp_path):
+    """'~' and '?' encode differently in URL-safe base64, and a long path's record is
+    split into directories: both found."""
+    md = tmp_path / "metadata"
+    md.mkdir()
+    odd = "results/data/a~b?c.parquet"
+    assert base64.b64encode(odd.encode()) != base64.urlsafe_b64encode(odd.encode())
+    long = "results/data/" + "x" * 300 + ".parquet"
+    log = LOG.replace("results/data/sweeps/fig07/r_r_0.05.parquet", odd).replace(
+        "results/claims.md", long)
+    record(md, odd, stamp("2026-12-15 02:00:01") + 0.5, stamp("2026-12-15 02:00:04"))
+    record(md, long, stamp("2026-12-15 02:00:02") + 0.25, stamp("2026-12-15 02:00:05"))
+    assert any(p.name.startswith("@") for p in md.iterdir())  # the long one was split
+    out = job_seconds(log.splitlines(), md)
+    assert out == {"sweep_curve": [2.5], "claims": [2.75]}

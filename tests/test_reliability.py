@@ -130,20 +130,26 @@ from vivnes.logs import job_logger
 print("library use", gc.get_freeze_count())
 log = job_logger(None)
 print("no log file", gc.get_freeze_count())
-log = job_logger(sys.argv[1])
-print("job", gc.get_freeze_count())
+if len(sys.argv) > 1:
+    log = job_logger(sys.argv[1])
+    print("job", gc.get_freeze_count())
 made_later = [[i] for i in range(20000)]
 log.info("the last line")
 """
 
 
-def test_a_job_process_spares_the_collector_and_still_logs_its_last_line(tmp_path):
-    log = tmp_path / "job.log"
-    r = subprocess.run([os.sys.executable, "-c", _JOB_PROCESS, str(log)], capture_output=True, text=True)
+def _freeze_counts(*args):
+    r = subprocess.run([os.sys.executable, "-c", _JOB_PROCESS, *args], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
-    counts = dict(line.rsplit(" ", 1) for line in r.stdout.splitlines())
-    counts = {k: int(v) for k, v in counts.items()}
-    assert counts["library use"] == 0 and counts["no log file"] == 0  # only a job's process
-    assert counts["job"] > 10000  # the imports' objects, out of the collector's reach
-    assert counts["at exit"] > counts["job"] + 19000  # and the 20,001 made later, at exit
+    return {k: int(v) for k, v in (line.rsplit(" ", 1) for line in r.stdout.splitlines())}
+
+
+def test_only_a_job_process_spares_the_collector(tmp_path):
+    log = tmp_path / "job.log"
+    job = _freeze_counts(str(log))
+    assert job["job"] > 10000  # the imports' objects, out of the collector's reach
+    assert job["at exit"] > job["job"] + 19000  # and the 20,001 made later, at exit
     assert log.read_text().rstrip().endswith("INFO the last line")
+    # library use (no log file): nothing frozen, not even at exit
+    lib = _freeze_counts()
+    assert lib["library use"] == lib["no log file"] == lib["at exit"] == 0

@@ -12,6 +12,7 @@ reads the newest log under .snakemake/log/.
 """
 import base64
 import json
+import os
 import re
 import sys
 from collections import defaultdict
@@ -25,12 +26,23 @@ JOBID = re.compile(r"^\s+jobid: (\d+)$")
 DONE = re.compile(r"^Finished jobid: (\d+) \(Rule: (\w+)\)$")
 
 
+def record_path(metadata: Path, output: str) -> Path:
+    """Where Snakemake keeps the record of ``output``: its URL-safe base64 name, cut into
+    directories ``@part/.../last`` where longer than a file name may be (Snakemake 9,
+    ``persistence/file.py``)."""
+    max_len = (os.pathconf(metadata, "PC_NAME_MAX") if os.name == "posix" and metadata.is_dir()
+               else 255) or 255
+    name = base64.urlsafe_b64encode(output.encode()).decode()
+    parts = [name[i:i + max_len - 1] for i in range(0, len(name), max_len - 1)]
+    return metadata.joinpath(*["@" + p for p in parts[:-1]], parts[-1])
+
+
 def recorded_span(metadata: Path, output: str | None, finished: datetime):
     """(start, end) [s since the epoch] Snakemake recorded for ``output``, or None when
     there is no record or it is another run's (its end is not within 2 s of ``finished``)."""
     if output is None:
         return None
-    f = metadata / base64.b64encode(output.encode()).decode()
+    f = record_path(metadata, output)
     try:
         rec = json.loads(f.read_text())
         start, end = float(rec["starttime"]), float(rec["endtime"])

@@ -15,7 +15,8 @@ import sys
 
 
 def job_logger(path: str | None, name: str = "vivnes") -> logging.Logger:
-    """A logger writing to ``path`` (and to stderr), with timestamps.
+    """A logger writing to ``path`` (and to stderr), with timestamps; with a ``path``, it
+    also sets the process up as a short-lived job (the traceback hook, the frozen heap).
 
     From here on an uncaught exception is logged (traceback included) before Python's
     own handler runs, so the job still fails with a non-zero exit status.  With a

@@ -120,9 +120,11 @@ class Objective:
     zeta_theta: float
     flow: Flow
     sim_options: dict = field(default_factory=dict)
-    _nes_cache: dict = field(default_factory=dict, repr=False)  # (m_r, r_r) -> per flow point
-    _lo_cache: dict = field(default_factory=dict, repr=False)  # (m_r, U) -> (A, blew_up)
-    n_integrated: int = 0
+    # (m_r, r_r) -> per flow point, and (m_r, U) -> (A, blew_up); valid for the fields
+    # above, so never passed on (dataclasses.replace makes a new, empty cache)
+    _nes_cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+    _lo_cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+    n_integrated: int = field(default=0, init=False, compare=False)
 
     def evaluate(self, m_r, r_r, criteria=CRITERIA) -> pd.DataFrame:
         """Band quantities and the costs of ``criteria`` for each design, one integrator call.
