@@ -18,9 +18,9 @@ def job_logger(path: str | None, name: str = "vivnes") -> logging.Logger:
     """A logger writing to ``path`` (and to stderr), with timestamps; with a ``path``, it
     also sets the process up as a short-lived job (the traceback hook, the frozen heap).
 
-    From here on an uncaught exception is logged (traceback included) before Python's
-    own handler runs, so the job still fails with a non-zero exit status.  With a
-    ``path`` (a job's log) it also calls :func:`_spare_collector`.
+    With a ``path``, from here on an uncaught exception is logged (traceback included)
+    before Python's own handler runs, so the job still fails with a non-zero exit
+    status, and the heap is frozen (:func:`_spare_collector`).
     """
     log = logging.getLogger(name)
     log.setLevel(logging.INFO)
@@ -36,9 +36,6 @@ def job_logger(path: str | None, name: str = "vivnes") -> logging.Logger:
     return log
 
 
-_frozen_at_exit = False
-
-
 def _spare_collector() -> None:
     """Move every object alive now (the imported modules: numba's type registries, pandas,
     matplotlib, about a million objects) out of the garbage collector's reach, and do
@@ -51,11 +48,9 @@ def _spare_collector() -> None:
     finalised: every output is written and closed before a job returns (atomic writes,
     ``with`` blocks), and logging flushes its handlers at exit as before.
     """
-    global _frozen_at_exit
     gc.freeze()
-    if not _frozen_at_exit:
-        atexit.register(gc.freeze)
-        _frozen_at_exit = True
+    atexit.unregister(gc.freeze)  # once, however often a job's logger is made
+    atexit.register(gc.freeze)
 
 
 def _logging_excepthook(log: logging.Logger, previous):

@@ -142,9 +142,7 @@ class Objective:
         m_r = np.atleast_1d(np.asarray(m_r, float))
         r_r = np.atleast_1d(np.asarray(r_r, float))
         n, nf = len(m_r), self.flow.n_flow
-        speeds = {}  # m_r -> its flow speeds
-        for m in m_r:
-            speeds.setdefault(float(m), self.flow.speeds(self.base, float(m)))
+        speeds = {m: self.flow.speeds(self.base, m) for m in dict.fromkeys(map(float, m_r))}
         designs = [(float(m), float(r)) for m, r in zip(m_r, r_r)]
         new = list(dict.fromkeys(d for d in designs if d not in self._nes_cache))
         nes = [self.base.replace(m_r=m, r_r=r, zeta_theta=self.zeta_theta, U=float(u))

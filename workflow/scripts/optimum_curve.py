@@ -9,8 +9,9 @@ from vivnes.optimize import optimum_design
 
 def main(path_to_optima, paths_to_outputs, *, criteria, physics, run, classifier, zeta_theta, U,
          start, classify, log):
+    base = settings.parameters(physics, run)
     for criterion, path in zip(criteria, paths_to_outputs, strict=True):
-        opt = optimum_design(path_to_optima, criterion, settings.parameters(physics, run), zeta_theta)
+        opt = optimum_design(path_to_optima, criterion, base, zeta_theta)
         design = {"m_r": opt.m_r, "r_r": opt.r_r, "zeta_theta": zeta_theta}
         log.info("optimum curve %s: %s", criterion, describe(design=design, U=U))
         base, grid, thresholds, options = settings.sweep_inputs(physics, run, classifier, design, U)

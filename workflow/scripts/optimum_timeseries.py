@@ -8,8 +8,9 @@ from vivnes.optimize import optimum_design
 
 
 def main(path_to_optima, paths_to_outputs, *, criteria, physics, run, classifier, zeta_theta, log):
+    base = settings.parameters(physics, run)
     for criterion, path in zip(criteria, paths_to_outputs, strict=True):
-        p = optimum_design(path_to_optima, criterion, settings.parameters(physics, run), zeta_theta)
+        p = optimum_design(path_to_optima, criterion, base, zeta_theta)
         log.info("optimum %s: %s", criterion,
                  describe(m_r=p.m_r, r_r=p.r_r, zeta_theta=p.zeta_theta, U=p.U))
         df, info = example(p, settings.thresholds(classifier), **settings.simulate_options(run))
