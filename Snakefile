@@ -59,7 +59,7 @@ rule all:
         rules.pso_optima_md.output,
         rules.claims.output,
         rules.accuracy_table.output,
-        rules.lyapunov_check.output,
+        rules.lyapunov_md.output,
         figures(*(f"fig_regime_map_{m}" for m in MAP_NAMES), "fig_hysteresis", "fig_basins"),
         data_outputs(),  # every intermediate too: a missing one is rebuilt
     localrule: True

@@ -3,6 +3,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from vivnes import claims as claims_module
 from vivnes.accuracy import compare, sample_indices
 from vivnes.claims import (NOT, PARTLY, REPRODUCED, band_mean, chaos_persists, claims_table,
                            count_rule, larger_effect, lockin_onset, monotone, peak_share,
@@ -46,7 +47,11 @@ def test_band_helpers():
     assert lockin_onset(c, 0.05) == pytest.approx(1 + 1 / 3)
 
 
-def test_claims_table_verdicts_follow_the_data():
+BOUNDS = {"m_r": [0.01, 0.3], "r_r": [0.05, 0.5]}
+
+
+def synthetic_runs():
+    """(regimes, fig07, fig08) for :func:`claims_table`: one SMR example, two curves each."""
     regimes = [dict(expected="SMR", m_r=0.1, r_r=0.05, zeta_theta=0.05, scan_U=[1.0, 1.5],
                     scan_regime=["locked", "SMR"], scan_A_LO=[0.01, 0.3])]
     fig07 = [curve(r, "r_r", [0.01, a, 0.01], [0.01, 0.4, 0.01]) for r, a in ((0.05, 0.02), (0.5, 0.2))]
@@ -55,10 +60,14 @@ def test_claims_table_verdicts_follow_the_data():
         d["m_r"] = m
     for d in fig08:
         d["r_r"] = 0.05
+    return regimes, fig07, fig08
+
+
+def test_claims_table_verdicts_follow_the_data():
     optima = pd.DataFrame({"criterion": ["total_energy", "S", "nes_share"], "flow": "band",
                            "m_r": [0.29, 0.19, 0.3], "r_r": [0.05, 0.05, 0.05],
                            "S": [0.90, 0.91, 0.89], "regime": ["SMR", "SMR", "chaotic"]})
-    t = claims_table(regimes, fig07, fig08, optima, {"m_r": [0.01, 0.3], "r_r": [0.05, 0.5]})
+    t = claims_table(*synthetic_runs(), optima, BOUNDS)
     v = dict(zip(t.claim, t.verdict))
     assert v["the SMR regime exists"] == REPRODUCED
     assert v["smaller r_r mitigates more"] == REPRODUCED
@@ -69,6 +78,49 @@ def test_claims_table_verdicts_follow_the_data():
     # the r_r effect (0.45 in S) is smaller than the m_r effect (0.7): not reproduced
     assert v["r_r matters more than m_r"] == NOT
     assert set(t.verdict) <= {REPRODUCED, PARTLY, NOT}
+
+
+def test_rule_text_is_formatted_from_the_constant_its_verdict_uses(monkeypatch):
+    """Tightening a rule's threshold changes its verdict and its stated rule together."""
+    optima = pd.DataFrame({"criterion": ["total_energy", "S", "nes_share"], "flow": "band",
+                           "m_r": [0.29, 0.19, 0.3], "r_r": [0.05, 0.0504, 0.05],
+                           "S": [0.90, 0.87, 0.89], "regime": ["SMR", "SMR", "SMR"]})
+    claims = {"sit": "all optima sit at r_r = 0.05 (band reading)",
+              "near": "energy criteria put m_r near its upper bound 0.3 (band reading)",
+              "similar": "S gives similar mitigation with less mass (band reading)"}
+
+    def rows():
+        t = claims_table(*synthetic_runs(), optima, BOUNDS).set_index("claim")
+        return {k: (t.loc[c, "rule"], t.loc[c, "verdict"]) for k, c in claims.items()}
+
+    before = rows()
+    assert before["sit"] == ("reproduced if every optimum's r_r is within 1% of the lower bound; "
+                             "partly if some", REPRODUCED)
+    assert before["near"] == ("reproduced if both energy optima have m_r >= 0.9 x the bound; "
+                              "partly if one", REPRODUCED)
+    assert "an S within 0.05 of theirs" in before["similar"][0] and before["similar"][1] == REPRODUCED
+    monkeypatch.setattr(claims_module, "R_R_AT_BOUND_REL", 0.005)  # 0.0504 is 0.8 % above 0.05
+    monkeypatch.setattr(claims_module, "M_R_NEAR_BOUND", 0.98)  # 0.29 < 0.294
+    monkeypatch.setattr(claims_module, "S_SIMILAR_TOL", 0.01)  # 0.87 < 0.90 - 0.01
+    after = rows()
+    assert after["sit"] == ("reproduced if every optimum's r_r is within 0.5% of the lower bound; "
+                            "partly if some", PARTLY)
+    assert after["near"] == ("reproduced if both energy optima have m_r >= 0.98 x the bound; "
+                             "partly if one", PARTLY)
+    assert "an S within 0.01 of theirs" in after["similar"][0] and after["similar"][1] == PARTLY
+    monkeypatch.setattr(claims_module, "OPTIMA_REGIME", "chaotic")
+    t = claims_table(*synthetic_runs(), optima, BOUNDS).set_index("claim")
+    row = t.loc["all three optima are chaotic (band reading)"]
+    assert row.rule.startswith("reproduced if all three are chaotic at Omega = 1") and row.verdict == NOT
+
+
+def test_monotone_rule_text_names_its_direction():
+    t = claims_table(*synthetic_runs(), pd.DataFrame(columns=["criterion", "flow"]), BOUNDS)
+    rule = dict(zip(t.claim, t.rule))
+    assert rule["smaller r_r mitigates more"] == ("reproduced if the mean A rises strictly with r_r; "
+                                                  "partly if only end to end")
+    assert rule["larger m_r lowers the amplitude"].startswith("reproduced if the mean A falls strictly")
+    assert rule["larger m_r moves the curves to lower U"].startswith("reproduced if the onset falls")
 
 
 def test_peak_share_is_over_the_permanent_regime_only():

@@ -12,8 +12,9 @@ import pytest
 
 from vivnes import Parameters
 from vivnes.integrate import simulate
-from vivnes.lyapunov import (chaos_end, chaotic_sample, rhs_and_jacobian, tangent_lyapunov,
+from vivnes.lyapunov import (chaotic_sample, rhs_and_jacobian, tangent_lyapunov,
                              tangent_window_exponents, window_exponents, windows)
+from vivnes.lyapunov_review import chaos_end
 from vivnes.model import eom_nes
 
 FIG06 = Parameters(m_r=0.1, r_r=0.1, zeta_theta=0.0, U=1.5)   # chaotic example
@@ -123,7 +124,9 @@ def test_chaotic_sample_is_spread_and_deterministic():
 
 
 def test_review_table_and_report_on_short_windows():
-    from vivnes.lyapunov import check_verdicts, review_markdown, review_table
+    from vivnes.lyapunov import review_table
+    from vivnes.lyapunov_review import check_verdicts
+    from vivnes.reports import lyapunov_markdown
 
     short = dict(tau_permanent=30.0, tau_end=60.0)
     cases = {"fig06": ("chaotic", FIG06.replace(**short)), "fig03": ("periodic", FIG03.replace(**short))}
@@ -134,5 +137,5 @@ def test_review_table_and_report_on_short_windows():
     assert n == {"check": 3 + 3 + 2 * 2, "window": 2 * len(W), "ensemble": 2 * len(W)}
     v = check_verdicts(t, THRESHOLD, 0.2).set_index("case")
     assert v.loc["fig06", "starts"] == 3 and math.isnan(v.loc["fig03", "starts"])
-    md = review_markdown(t, THRESHOLD, 0.2)
+    md = lyapunov_markdown(t, THRESHOLD, 0.2)
     assert md.startswith("# The largest Lyapunov exponent") and "fig06:" in md and "Map sample" in md

@@ -1,8 +1,8 @@
 """The robustness table: claims of several variants side by side."""
 import pandas as pd
 
-from vivnes.robustness import (flat_overrides, optima_by_variant, robustness_markdown, robustness_table,
-                               summary)
+from vivnes.reports import robustness_markdown, robustness_summary
+from vivnes.robustness import flat_overrides, optima_by_variant, robustness_table
 
 
 def claims(verdicts, evidence=None):
@@ -33,7 +33,7 @@ def test_summary_names_the_override_and_the_flipped_claims():
     t = robustness_table({"main": claims(["reproduced", "partly", "reproduced"]),
                           "D_0.05": claims(["reproduced", "not reproduced", "reproduced"]),
                           "dt": claims(["reproduced", "partly", "reproduced"])})
-    text = summary(t, {"D_0.05": {"physics": {"D": 0.05}}, "dt": {"run": {"dt": 0.025}}})
+    text = robustness_summary(t, {"D_0.05": {"physics": {"D": 0.05}}, "dt": {"run": {"dt": 0.025}}})
     assert "`D_0.05` (physics.D=0.05) 1 of 3 verdicts change" in text
     assert '"trend B": partly -> not reproduced' in text
     assert "`dt` (run.dt=0.025) every verdict is the same" in text

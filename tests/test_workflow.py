@@ -160,9 +160,23 @@ def test_claims_code_change_reruns_claims_only(work):
         assert planned(work) == {"all": 1, "claims": 1}
 
 
-def test_report_code_change_reruns_the_reports_only(work):
+def test_report_wording_edit_reruns_no_integration(work):
+    """Every report's prose is in reports.py, the Lyapunov review's too: an edit there replans
+    only the jobs that write the reports, none of which integrates (no integrator in its
+    code, no compile job among its inputs); the review's exponents are not recomputed."""
     with edited_source(work, "src/vivnes/reports.py"):
-        assert planned(work) == {"all": 1, "claims": 1, "accuracy_table": 1, "pso_optima_md": 1}
+        plan = planned(work)
+    assert plan == {"all": 1, "claims": 1, "accuracy_table": 1, "pso_optima_md": 1, "lyapunov_md": 1}
+    inputs = rule_inputs(work)
+    for name in set(plan) - {"all"}:
+        mods = {p.rsplit("/", 1)[-1] for p in inputs[name] if "/src/vivnes/" in p}
+        assert not mods & {"integrate.py", "dop853.py", "lyapunov.py"}, (name, sorted(mods))
+        assert not any(p.endswith(".done") for p in inputs[name]), name
+
+
+def test_lyapunov_agreement_setting_rewrites_the_report_only(work):
+    jobs = planned_after(work, lambda c: c["review"]["lyapunov"].update(rel_tol=0.3))
+    assert jobs == {"all": 1, "lyapunov_md": 1}
 
 
 def test_optimisation_code_change_leaves_the_sweeps_alone(work):

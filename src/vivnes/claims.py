@@ -16,6 +16,17 @@ import pandas as pd
 VERDICTS = ("reproduced", "partly", "not reproduced")
 REPRODUCED, PARTLY, NOT = VERDICTS
 
+# The thresholds of the rules of :func:`claims_table`; each row's rule text is formatted
+# from the same constant its verdict uses, so the two cannot drift apart.
+#: The regime every PSO optimum should be in at Omega = 1 (Sec. 4.3).
+OPTIMA_REGIME = "SMR"
+#: An optimum "sits at" the lower r_r bound when its r_r is within this fraction above it.
+R_R_AT_BOUND_REL = 0.01
+#: An energy optimum's m_r is "near its upper bound" from this fraction of the bound on.
+M_R_NEAR_BOUND = 0.9
+#: "Similar mitigation": the S optimum's band S at most this far below the energy optima's best.
+S_SIMILAR_TOL = 0.05
+
 
 def regime_exists(regimes, A_LO, name: str, lockin_A_LO_min: float) -> str:
     """reproduced: the regime occurs at a scanned U inside the lock-in band;
@@ -48,7 +59,8 @@ def count_rule(n_true: int, n: int) -> str:
     return REPRODUCED if n_true == n and n > 0 else (PARTLY if n_true > 0 else NOT)
 
 
-def similar_with_less_mass(m_r_S: float, S_S: float, m_r_others, S_others, tol: float = 0.05) -> str:
+def similar_with_less_mass(m_r_S: float, S_S: float, m_r_others, S_others,
+                           tol: float = S_SIMILAR_TOL) -> str:
     """reproduced: the S optimum has less mass than every energy optimum and an S
     within ``tol`` of the best of them; partly: one of the two; not: neither."""
     less = m_r_S < min(m_r_others)
@@ -89,6 +101,12 @@ def chaos_persists(exponents, threshold: float) -> str:
     if len(lam) and (lam > threshold).all():
         return REPRODUCED
     return PARTLY if len(lam) and lam[0] > threshold else NOT
+
+
+def _monotone_rule(what: str, of: str, increasing: bool) -> str:
+    """The rule text of :func:`monotone` for ``what`` against ``of``."""
+    return (f"reproduced if the {what} {'rises' if increasing else 'falls'} strictly with {of}; "
+            "partly if only end to end")
 
 
 def _row(claim, where, evidence, rule, verdict, reference=""):
@@ -153,7 +171,7 @@ def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.
           for d in fig08]
     rows.append(_row("smaller r_r mitigates more", "Sec. 4.2, Fig 7",
                      "lock-in-band mean A by r_r: " + ", ".join(f"{x:g}: {a:.3f}" for x, a, _ in rr),
-                     "reproduced if the mean A rises strictly with r_r; partly if only end to end",
+                     _monotone_rule("mean A", "r_r", increasing=True),
                      monotone([x[0] for x in rr], [x[1] for x in rr], increasing=True)))
     d_rr = np.ptp([x[2] for x in rr])
     d_mr = np.ptp([x[2] for x in mr])
@@ -163,11 +181,11 @@ def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.
                      larger_effect(d_rr, d_mr)))
     rows.append(_row("larger m_r lowers the amplitude", "Sec. 4.2, Fig 8",
                      "lock-in-band mean A by m_r: " + ", ".join(f"{x[0]:g}: {x[1]:.3f}" for x in mr),
-                     "reproduced if the mean A falls strictly with m_r; partly if only end to end",
+                     _monotone_rule("mean A", "m_r", increasing=False),
                      monotone([x[0] for x in mr], [x[1] for x in mr], increasing=False)))
     rows.append(_row("larger m_r moves the curves to lower U", "Sec. 4.2, Fig 8",
                      "lock-in onset U [m/s] by m_r: " + ", ".join(f"{x[0]:g}: {x[3]:.3f}" for x in mr),
-                     "reproduced if the onset falls strictly with m_r; partly if only end to end",
+                     _monotone_rule("onset", "m_r", increasing=False),
                      monotone([x[0] for x in mr], [x[3] for x in mr], increasing=False)))
     lo_r, hi_m = bounds["r_r"][0], bounds["m_r"][1]
     for flow, opt in optima.groupby("flow", sort=False):
@@ -175,22 +193,24 @@ def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.
         desc = "; ".join(f"{c}: m_r={o.m_r:.3g}, r_r={o.r_r:.3g}, S={o.S:.3f}, {o.regime}"
                          for c, o in opt.iterrows())
         tag = f" ({flow} reading)"
-        rows.append(_row("all three optima are SMR" + tag, "Sec. 4.3, Fig 9", desc,
-                         "reproduced if all three are SMR at Omega = 1; partly if some",
-                         count_rule(int((opt.regime == "SMR").sum()), len(opt))))
+        rows.append(_row(f"all three optima are {OPTIMA_REGIME}" + tag, "Sec. 4.3, Fig 9", desc,
+                         f"reproduced if all three are {OPTIMA_REGIME} at Omega = 1; partly if some",
+                         count_rule(int((opt.regime == OPTIMA_REGIME).sum()), len(opt))))
         rows.append(_row(f"all optima sit at r_r = {lo_r:g}" + tag, "Sec. 4.3", desc,
-                         "reproduced if every optimum's r_r is within 1% of the lower bound; partly if some",
-                         count_rule(int((opt.r_r <= lo_r * 1.01).sum()), len(opt))))
+                         f"reproduced if every optimum's r_r is within {100 * R_R_AT_BOUND_REL:g}% of the "
+                         "lower bound; partly if some",
+                         count_rule(int((opt.r_r <= lo_r * (1 + R_R_AT_BOUND_REL)).sum()), len(opt))))
         energy = opt.loc[[c for c in ("total_energy", "nes_share") if c in opt.index]]
         rows.append(_row(f"energy criteria put m_r near its upper bound {hi_m:g}" + tag, "Sec. 4.3, Fig 10",
-                         desc, "reproduced if both energy optima have m_r >= 0.9 x the bound; partly if one",
-                         count_rule(int((energy.m_r >= 0.9 * hi_m).sum()), len(energy))))
+                         desc, f"reproduced if both energy optima have m_r >= {M_R_NEAR_BOUND:g} x the "
+                         "bound; partly if one",
+                         count_rule(int((energy.m_r >= M_R_NEAR_BOUND * hi_m).sum()), len(energy))))
         if "S" in opt.index and len(energy):
             rows.append(_row("S gives similar mitigation with less mass" + tag, "Sec. 4.3, Fig 10", desc,
                              "reproduced if the S optimum has less m_r than both energy optima and an S "
-                             "within 0.05 of theirs; partly if one of the two",
+                             f"within {S_SIMILAR_TOL:g} of theirs; partly if one of the two",
                              similar_with_less_mass(opt.loc["S", "m_r"], opt.loc["S", "S"],
-                                                    energy.m_r, energy.S)))
+                                                    energy.m_r, energy.S, tol=S_SIMILAR_TOL)))
     if fig09:
         peaks = {c: peak_share(df, tau_permanent) for c, df in fig09.items()}
         rows.append(_row("the NES energy share comes close to 100 % (band optima)", "Sec. 4.3, Fig 9",

@@ -25,7 +25,9 @@ logarithmic growth accumulated over tau >= tau_permanent.  This module gives
 * :func:`window_exponents`, finite-time exponents of the kernel over a list
   of windows [a, b] (one batched :func:`~vivnes.integrate.simulate` call:
   the run with tau_permanent = a, tau_end = b gives the window [a, b]), and
-  :func:`chaos_end`, the tau at which a chaotic transient ends.
+  :func:`review_table`, the review's numbers as one long table (its verdicts and
+  where a chaotic transient ends: :mod:`vivnes.lyapunov_review`; its prose:
+  :func:`vivnes.reports.lyapunov_markdown`).
 
 All exponents are per unit of dimensionless time: [1/tau].
 """
@@ -381,23 +383,6 @@ def window_exponents(params: Parameters | Sequence[Parameters], windows: Sequenc
     return res.lyapunov.reshape(len(plist), len(windows))
 
 
-def chaos_end(windows: Sequence[tuple[float, float]], exponents, threshold: float) -> float:
-    """Where a chaotic transient ends, from its finite-time exponents by window.
-
-    Returns the start tau of the first window from which every exponent is
-    at most ``threshold`` [1/tau] (NaN values count as not chaotic); NaN if the
-    last window is still above it (chaos persists to the end of the windows).
-    If no window is above it, this is the first window's start.
-    """
-    lam = np.asarray(exponents, float)
-    above = lam > threshold
-    if len(lam) == 0 or above[-1]:
-        return float("nan")
-    idx = np.flatnonzero(above)
-    first = 0 if len(idx) == 0 else idx[-1] + 1
-    return float(windows[first][0])
-
-
 def chaotic_sample(maps: dict, n: int, regime: str = "chaotic") -> pd.DataFrame:
     """Up to ``n`` points of each regime map whose ``regime`` is ``regime``,
     evenly spread over the map's rows in order (deterministic).
@@ -421,9 +406,71 @@ def chaotic_sample(maps: dict, n: int, regime: str = "chaotic") -> pd.DataFrame:
 #: Columns of :func:`review_table`.
 REVIEW_COLUMNS = ("kind", "case", "expected", "m_r", "r_r", "zeta_theta", "U", "method",
                   "tau_start", "tau_end", "lyapunov")
-METHODS = {"kernel": "RK4 kernel, two trajectories (Benettin)",
-           "rk4_tangent": "tangent of the RK4 map, same trajectory",
-           "dop853_tangent": "DOP853 state + tangent, own trajectory"}
+
+
+def _row(kind, case, expected, p, method, w, lam) -> tuple:
+    """One row of :func:`review_table` (:data:`REVIEW_COLUMNS`)."""
+    return (kind, case, expected, p.m_r, p.r_r, p.zeta_theta, p.U, method, float(w[0]), float(w[1]),
+            float(lam))
+
+
+def _nearby(p: Parameters, m: int, rel: float) -> list[Parameters]:
+    """``m`` starts near ``p``'s: eta(0) scaled by 1 + k ``rel``, k = 1..m."""
+    return [p.replace(eta0=p.eta0 * (1 + k * rel)) for k in range(1, m + 1)]
+
+
+def _check_rows(cases: dict, cw: tuple, tol: dict, log, simulate_kw: dict) -> list[tuple]:
+    """Every case over the check window ``cw`` by the three methods."""
+    names = list(cases)
+    kern = window_exponents([cases[n][1] for n in names], [cw], **simulate_kw)[:, 0]
+    renorm = int(simulate_kw.get("lyap_renorm", 10))
+    rows = []
+    for n, lam in zip(names, kern):
+        expected, p = cases[n]
+        rows += [_row("check", n, expected, p, "kernel", cw, lam),
+                 _row("check", n, expected, p, "rk4_tangent", cw,
+                      tangent_lyapunov(p, cw, trajectory="rk4", renorm=renorm)),
+                 _row("check", n, expected, p, "dop853_tangent", cw, tangent_lyapunov(p, cw, **tol))]
+        if log is not None:
+            log.info("check %s: %s", n, [round(r[-1], 5) for r in rows[-3:]])
+    return rows
+
+
+def _member_rows(cases: dict, cw: tuple, members: int, rel: float, tol: dict, log,
+                 simulate_kw: dict) -> list[tuple]:
+    """The nearby starts ``<case>~k`` of the chaotic cases over ``cw``, by the kernel and DOP853."""
+    rows = []
+    for n, (expected, p) in cases.items():
+        if expected != "chaotic" or members < 1:
+            continue
+        starts = _nearby(p, members, rel)
+        kern = window_exponents(starts, [cw], **simulate_kw)[:, 0]
+        for k, (q, lam) in enumerate(zip(starts, kern), start=1):
+            rows += [_row("check", f"{n}~{k}", expected, q, "kernel", cw, lam),
+                     _row("check", f"{n}~{k}", expected, q, "dop853_tangent", cw,
+                          tangent_lyapunov(q, cw, **tol))]
+        if log is not None:
+            log.info("check %s: %d nearby starts", n, members)
+    return rows
+
+
+def _window_rows(cases: dict, sample: dict, windows: list, ensemble: int, rel: float,
+                 dop853_windows: bool, tol: dict, simulate_kw: dict) -> list[tuple]:
+    """The kernel by window for the chaotic cases, the sample and the ensemble (one batch),
+    then DOP853's own trajectory by window for the chaotic cases if ``dop853_windows``."""
+    chaotic = [n for n, (expected, _) in cases.items() if expected == "chaotic"]
+    runs = [(n, "window", "chaotic", cases[n][1]) for n in chaotic]
+    runs += [(label, "window", reg, p) for label, (reg, p) in sample.items()]
+    runs += [(f"{n}~{k}", "ensemble", "chaotic", q)
+             for n in chaotic for k, q in enumerate(_nearby(cases[n][1], ensemble, rel), 1)]
+    lam = window_exponents([r[3] for r in runs], windows, **simulate_kw)
+    rows = [_row(kind, n, reg, p, "kernel", w, v)
+            for (n, kind, reg, p), row in zip(runs, lam) for w, v in zip(windows, row)]
+    for n in chaotic if dop853_windows else []:
+        p = cases[n][1]
+        rows += [_row("window", n, "chaotic", p, "dop853_tangent", w, v)
+                 for w, v in zip(windows, tangent_window_exponents(p, windows, **tol))]
+    return rows
 
 
 def review_table(cases: dict, sample: dict, *, check_window=(1000.0, 2000.0),
@@ -436,7 +483,8 @@ def review_table(cases: dict, sample: dict, *, check_window=(1000.0, 2000.0),
     Rows by ``kind``:
 
     * ``check``: every case of ``cases`` over ``check_window``, by the three
-      :data:`METHODS` (the kernel's run with tau_permanent, tau_end = the window);
+      methods ``kernel``, ``rk4_tangent`` and ``dop853_tangent`` (the kernel's run
+      with tau_permanent, tau_end = the window; :data:`vivnes.reports.LYAPUNOV_METHODS`);
       for a case expected chaotic also its nearby starts ``<name>~k``,
       k = 1..``check_members`` (see ``ensemble``), by the kernel and DOP853: a
       chaotic transient may end inside the window on one trajectory and not
@@ -459,230 +507,17 @@ def review_table(cases: dict, sample: dict, *, check_window=(1000.0, 2000.0),
     pandas.DataFrame
         one row per (case, method, window); ``lyapunov`` in [1/tau]
     """
-    rows = []
-
-    def add(kind, case, expected, p, method, w, lam):
-        rows.append((kind, case, expected, p.m_r, p.r_r, p.zeta_theta, p.U, method,
-                     float(w[0]), float(w[1]), float(lam)))
-
-    names = list(cases)
     cw = tuple(map(float, check_window))
-    kern = window_exponents([cases[n][1] for n in names], [cw], **simulate_kw)[:, 0]
-    for n, lam in zip(names, kern):
-        expected, p = cases[n]
-        add("check", n, expected, p, "kernel", cw, lam)
-        add("check", n, expected, p, "rk4_tangent", cw,
-            tangent_lyapunov(p, cw, trajectory="rk4", renorm=int(simulate_kw.get("lyap_renorm", 10))))
-        add("check", n, expected, p, "dop853_tangent", cw, tangent_lyapunov(p, cw, rtol=rtol, atol=atol))
-        if log is not None:
-            log.info("check %s: %s", n, [round(r[-1], 5) for r in rows[-3:]])
-    starts = lambda p, m: [p.replace(eta0=p.eta0 * (1 + k * ensemble_rel)) for k in range(1, m + 1)]  # noqa: E731
-    for n in names:
-        expected, p = cases[n]
-        if expected != "chaotic" or check_members < 1:
-            continue
-        members = starts(p, check_members)
-        kern = window_exponents(members, [cw], **simulate_kw)[:, 0]
-        for k, (q, lam) in enumerate(zip(members, kern), start=1):
-            add("check", f"{n}~{k}", expected, q, "kernel", cw, lam)
-            add("check", f"{n}~{k}", expected, q, "dop853_tangent", cw,
-                tangent_lyapunov(q, cw, rtol=rtol, atol=atol))
-        if log is not None:
-            log.info("check %s: %d nearby starts", n, check_members)
+    tol = {"rtol": rtol, "atol": atol}
+    rows = _check_rows(cases, cw, tol, log, simulate_kw)
+    rows += _member_rows(cases, cw, check_members, ensemble_rel, tol, log, simulate_kw)
     windows = [tuple(map(float, w)) for w in windows]
     if windows:
-        chaotic = [n for n in names if cases[n][0] == "chaotic"]
-        runs = [(n, "window", cases[n][0], cases[n][1]) for n in chaotic]
-        runs += [(label, "window", reg, p) for label, (reg, p) in sample.items()]
-        for n in chaotic:
-            p = cases[n][1]
-            runs += [(f"{n}~{k}", "ensemble", "chaotic", q) for k, q in enumerate(starts(p, ensemble), 1)]
-        lam = window_exponents([r[3] for r in runs], windows, **simulate_kw)
-        for (n, kind, reg, p), row in zip(runs, lam):
-            for w, v in zip(windows, row):
-                add(kind, n, reg, p, "kernel", w, v)
-        if dop853_windows:
-            for n in chaotic:
-                p = cases[n][1]
-                for w, v in zip(windows, tangent_window_exponents(p, windows, rtol=rtol, atol=atol)):
-                    add("window", n, "chaotic", p, "dop853_tangent", w, v)
+        rows += _window_rows(cases, sample, windows, ensemble, ensemble_rel, dop853_windows, tol,
+                             simulate_kw)
     return pd.DataFrame(rows, columns=list(REVIEW_COLUMNS))
 
 
-def check_verdicts(table: pd.DataFrame, threshold: float, rel_tol: float) -> pd.DataFrame:
-    """One row per checked case (from the ``check`` rows of :func:`review_table`).
-
-    Columns: the three estimates from the case's own start, DOP853's relative
-    difference from the kernel and ``agrees``: for a case expected chaotic,
-    DOP853 and kernel both above ``threshold`` and within ``rel_tol`` of each
-    other; otherwise all three below ``threshold`` in magnitude.  For a case
-    with nearby starts (``<case>~k``) also, over the case and its starts, the
-    number ``starts``, how many are chaotic (above ``threshold``) by each method
-    and the mean exponent of those (``kernel_mean``, ``dop853_mean``), with
-    ``agrees_mean``: the two means within ``rel_tol`` of each other.
-    """
-    chk = table[table.kind == "check"].copy()
-    chk["base"] = chk.case.str.split("~").str[0]
-    out = []
-    for base, g in chk.groupby("base", sort=False):
-        own_rows = g[g.case == base].set_index("method").lyapunov
-        k, own = own_rows.get("kernel", np.nan), own_rows.get("dop853_tangent", np.nan)
-        same = own_rows.get("rk4_tangent", np.nan)
-        expected = g.expected.iloc[0]
-        rel = abs(own - k) / abs(k) if k != 0 else float("inf")
-        if expected == "chaotic":
-            ok = k > threshold and own > threshold and rel <= rel_tol
-        else:
-            ok = max(abs(k), abs(same), abs(own)) < threshold
-        row = {"case": base, "expected": expected, "kernel": k, "rk4_tangent": same,
-               "dop853_tangent": own, "rel_diff_dop853": rel, "agrees": bool(ok)}
-        if g.case.nunique() > 1:
-            kk = g[g.method == "kernel"].lyapunov.to_numpy()
-            dd = g[g.method == "dop853_tangent"].lyapunov.to_numpy()
-            km = kk[kk > threshold].mean() if (kk > threshold).any() else np.nan
-            dm = dd[dd > threshold].mean() if (dd > threshold).any() else np.nan
-            rm = abs(dm - km) / abs(km)
-            row.update(starts=len(kk), kernel_chaotic=int((kk > threshold).sum()),
-                       dop853_chaotic=int((dd > threshold).sum()), kernel_mean=km, dop853_mean=dm,
-                       rel_diff_mean=rm, agrees_mean=bool(rm <= rel_tol))
-        out.append(row)
-    return pd.DataFrame(out)
-
-
-def window_wide(table: pd.DataFrame, kind: str, threshold: float, method: str = "kernel") -> pd.DataFrame:
-    """The ``kind`` rows of :func:`review_table` as one row per case, one column
-    per window (``"a-b"``), and ``chaos_ends`` (:func:`chaos_end`; NaN: persists)."""
-    sub = table[(table.kind == kind) & (table.method == method)]
-    out = []
-    for case, g in sub.groupby("case", sort=False):
-        g = g.sort_values("tau_start")
-        w = list(zip(g.tau_start, g.tau_end))
-        row = {"case": case, "regime": g.expected.iloc[0], "U": g.U.iloc[0], "m_r": g.m_r.iloc[0],
-               "r_r": g.r_r.iloc[0], "zeta_theta": g.zeta_theta.iloc[0]}
-        row.update({f"{a:g}-{b:g}": v for (a, b), v in zip(w, g.lyapunov)})
-        row["chaos_ends"] = chaos_end(w, g.lyapunov.to_numpy(), threshold)
-        out.append(row)
-    return pd.DataFrame(out)
-
-
-def transient_sentence(table: pd.DataFrame, case: str, threshold: float) -> str:
-    """A sentence on whether ``case``'s chaos (kernel, by window) is transient, and where it ends."""
-    w = window_wide(table, "window", threshold)
-    w = w[w.case == case]
-    if w.empty:
-        return f"No window exponents for {case}."
-    r = w.iloc[0]
-    cols = [c for c in w.columns if "-" in c and c[0].isdigit()]
-    first, last = cols[0].split("-")[0], cols[-1].split("-")[1]
-    if math.isnan(r.chaos_ends):
-        return (f"{case}: the chaos persists: the finite-time exponent is still above {threshold:g} "
-                f"in the last window, tau {cols[-1]} (it is not shown to be transient up to tau {last}).")
-    if r.chaos_ends <= float(first):
-        return (f"{case}: no chaos in the windows: the exponent is at most {threshold:g} from tau "
-                f"{first} on.")
-    return (f"{case}: the chaos is transient: the finite-time exponent falls to {threshold:g} or "
-            f"below at tau {r.chaos_ends:g} and stays there up to tau {last}.")
-
-
-def ensemble_summary(table: pd.DataFrame, threshold: float) -> pd.DataFrame:
-    """Per chaotic case and window: how many ensemble members are chaotic there."""
-    sub = table[(table.kind == "ensemble") & (table.method == "kernel")].copy()
-    if sub.empty:
-        return pd.DataFrame(columns=["case", "window", "members", "chaotic"])
-    sub["base"] = sub.case.str.split("~").str[0]
-    sub["chaotic"] = sub.lyapunov > threshold
-    g = sub.groupby(["base", "tau_start", "tau_end"], sort=False).agg(
-        members=("chaotic", "size"), chaotic=("chaotic", "sum")).reset_index()
-    g.insert(1, "window", [f"{a:g}-{b:g}" for a, b in zip(g.tau_start, g.tau_end)])
-    return g.rename(columns={"base": "case"}).drop(columns=["tau_start", "tau_end"])
-
-
-def review_markdown(table: pd.DataFrame, threshold: float, rel_tol: float) -> str:
-    """results/lyapunov.md: the check, the window tables, the ensemble and the
-    generated sentences, from :func:`review_table`."""
-    from .io import markdown_table
-
-    chk = check_verdicts(table, threshold, rel_tol)
-    cw = table[table.kind == "check"]
-    cw_text = f"{cw.tau_start.iloc[0]:g}-{cw.tau_end.iloc[0]:g}" if len(cw) else "-"
-    text = ["# The largest Lyapunov exponent, checked", "",
-            "Generated by `snakemake results/lyapunov.md` (`src/vivnes/lyapunov.py`). Exponents in "
-            f"1/tau; the classifier calls a point chaotic above {threshold:g} "
-            "(`classifier.lyapunov_min`).", "",
-            f"## Independent check over tau {cw_text}", "",
-            "Methods: " + "; ".join(f"`{k}`: {v}" for k, v in METHODS.items()) + ". The tangent "
-            "methods integrate the variational equations v' = J(x) v with J derived by sympy from Eq. (2). "
-            "On a chaotic orbit DOP853's trajectory parts from the RK4 one after a few hundred tau (the "
-            "two agree only as statistics over the window), and where the chaos is a transient one "
-            "trajectory may leave it inside the window while another does not. Rule: a chaotic case "
-            f"agrees if the kernel and DOP853 are both above {threshold:g} and within {100 * rel_tol:g} % "
-            f"of each other; any other case if all three are below {threshold:g} in magnitude. For the "
-            "chaotic cases the same comparison is made over nearby starts (eta(0) (1 + k eps), "
-            "`review.lyapunov.check_members`, `ensemble_rel`): `*_chaotic` counts the starts above the "
-            "threshold by each method, `*_mean` is their mean exponent, `agrees_mean` compares the means.",
-            "", markdown_table(chk), ""]
-    for r in chk.itertuples(index=False):
-        text.append(f"- {r.case} ({r.expected}), from its own start: "
-                    + ("agrees" if r.agrees else "does NOT agree")
-                    + f" (kernel {r.kernel:.4g}, DOP853 {r.dop853_tangent:.4g}, same-trajectory "
-                    f"tangent {r.rk4_tangent:.4g}).")
-        if "starts" in chk.columns and not pd.isna(getattr(r, "starts")):
-            text.append(f"- {r.case} over {int(r.starts)} starts: chaotic in the window on "
-                        f"{int(r.kernel_chaotic)} by the kernel, {int(r.dop853_chaotic)} by DOP853; mean "
-                        f"exponent of those {r.kernel_mean:.4g} (kernel) and {r.dop853_mean:.4g} (DOP853), "
-                        f"{100 * r.rel_diff_mean:.1f} % apart: "
-                        + ("agrees" if r.agrees_mean else "does NOT agree") + ".")
-    text.append("")
-    win = window_wide(table, "window", threshold)
-    if len(win):
-        text += ["## Finite-time exponents by window (RK4 kernel)", "",
-                 "One row per point: the regime examples expected chaotic, then a sample of the "
-                 "regime maps' chaotic points (`case` = map:row). `chaos_ends`: start of the first "
-                 f"window from which the exponent stays at or below {threshold:g} (NaN: still chaotic "
-                 "in the last window).", "", markdown_table(win), ""]
-        for case in table[(table.kind == "window") & (table.expected == "chaotic")
-                          & ~table.case.str.contains(":")].case.unique():
-            text.append("- " + transient_sentence(table, case, threshold))
-        smp = win[win.case.str.contains(":")]
-        if len(smp):
-            first_end = float(table[table.kind == "window"].tau_end.min())
-            parts = []
-            for name, g in smp.groupby(smp.case.str.split(":").str[0], sort=False):
-                parts.append(f"{name} map: {int(g.chaos_ends.isna().sum())} of {len(g)} still chaotic "
-                             f"in the last window, {int((g.chaos_ends <= first_end).sum())} at or below "
-                             f"the threshold from tau {first_end:g} on")
-            text.append("- Map sample: " + "; ".join(parts) + ".")
-        dop = window_wide(table, "window", threshold, method="dop853_tangent")
-        if len(dop):
-            text += ["", "DOP853's own trajectory, same windows:", "", markdown_table(dop)]
-            for r in dop.itertuples(index=False):
-                text.append(f"- {r.case} (DOP853): " + ("still chaotic in the last window"
-                            if math.isnan(r.chaos_ends) else f"chaos ends at tau {r.chaos_ends:g}"))
-        text.append("")
-    ens = ensemble_summary(table, threshold)
-    if len(ens):
-        text += ["## Nearby starts", "",
-                 "The chaotic examples started from eta(0) (1 + k eps), k = 1, 2, ... (eps = "
-                 "`review.lyapunov.ensemble_rel`): how many of the members are chaotic in each window. "
-                 "A chaotic "
-                 "transient ends at a time that depends on the start (and on the integrator).", "",
-                 markdown_table(ens), ""]
-        sub = table[(table.kind == "ensemble") & (table.method == "kernel")]
-        for base in sorted({c.split("~")[0] for c in sub.case}):
-            ends = [chaos_end(list(zip(g.tau_start, g.tau_end)), g.lyapunov.to_numpy(), threshold)
-                    for _, g in sub[sub.case.str.startswith(base + "~")].groupby("case", sort=False)]
-            ends = np.array(ends)
-            fin = ends[np.isfinite(ends)]
-            t0 = float(sub.tau_start.min())
-            at = ", ".join(f"<= {e:g}" if e <= t0 else f"{e:g}" for e in sorted(fin)) or "-"
-            text.append(f"- {base}: {len(fin)} of {len(ends)} nearby starts stop being chaotic within the "
-                        f"windows (chaos ends at tau {at}); "
-                        f"{len(ends) - len(fin)} are still chaotic in the last window.")
-        text.append("")
-    return "\n".join(text)
-
-
 __all__ = ["COEFFICIENTS", "equations", "coefficients", "rhs_and_jacobian", "tangent_lyapunov",
-           "tangent_window_exponents", "windows", "window_exponents", "chaos_end", "chaotic_sample",
-           "review_table", "check_verdicts", "window_wide", "transient_sentence", "ensemble_summary",
-           "review_markdown", "REVIEW_COLUMNS", "METHODS"]
+           "tangent_window_exponents", "windows", "window_exponents", "chaotic_sample",
+           "review_table", "REVIEW_COLUMNS"]

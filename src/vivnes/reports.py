@@ -1,13 +1,23 @@
-"""Markdown reports: the accuracy table, the claims report and the PSO optima table.
+"""Markdown reports: the accuracy table, the claims report, the PSO optima table, the
+Lyapunov review and the robustness table.
 
 Each function takes the tables the pipeline built and returns the whole document as
-one string, so the wording lives in the library (and is tested), not in scripts.
+one string, so the wording lives here (and is tested), not in scripts nor beside the
+numerics: the numbers come from :mod:`vivnes.lyapunov_review`, :mod:`vivnes.robustness`
+and the tables themselves.  No function here integrates anything, so a wording edit
+reruns only the jobs that write Markdown.
 """
 from __future__ import annotations
 
+import math
+
+import numpy as np
 import pandas as pd
 
 from .io import markdown_table
+from .lyapunov_review import (check_verdicts, ensemble_chaos_ends, ensemble_summary, kernel_rows,
+                              map_sample_counts, window_wide)
+from .robustness import flat_overrides, variant_columns
 
 ACCURACY_COLUMNS = ("source", "m_r", "r_r", "zeta_theta", "U", "Omega", "in_lockin", "A_rk4",
                     "A_rk4_fine", "A_dop853", "dA_rk4", "dA_rk4_fine", "mean_max_rk4",
@@ -115,4 +125,165 @@ def optima_markdown(table: pd.DataFrame, check: pd.DataFrame) -> str:
         "PSO's best cost beside the best cost on the dense grid (same cost function); `dm_r`, `dr_r` "
         "are the grid spacings.", "",
         markdown_table(check), ""]
+    return "\n".join(text)
+
+
+#: The methods of :func:`vivnes.lyapunov.review_table` (its ``method`` column), in words.
+LYAPUNOV_METHODS = {"kernel": "RK4 kernel, two trajectories (Benettin)",
+                    "rk4_tangent": "tangent of the RK4 map, same trajectory",
+                    "dop853_tangent": "DOP853 state + tangent, own trajectory"}
+
+
+def transient_sentence(table: pd.DataFrame, case: str, threshold: float) -> str:
+    """A sentence on whether ``case``'s chaos (kernel, by window) is transient, and where it ends."""
+    w = window_wide(table, "window", threshold)
+    w = w[w.case == case]
+    if w.empty:
+        return f"No window exponents for {case}."
+    r = w.iloc[0]
+    cols = [c for c in w.columns if "-" in c and c[0].isdigit()]
+    first, last = cols[0].split("-")[0], cols[-1].split("-")[1]
+    if math.isnan(r.chaos_ends):
+        return (f"{case}: the chaos persists: the finite-time exponent is still above {threshold:g} "
+                f"in the last window, tau {cols[-1]} (it is not shown to be transient up to tau {last}).")
+    if r.chaos_ends <= float(first):
+        return (f"{case}: no chaos in the windows: the exponent is at most {threshold:g} from tau "
+                f"{first} on.")
+    return (f"{case}: the chaos is transient: the finite-time exponent falls to {threshold:g} or "
+            f"below at tau {r.chaos_ends:g} and stays there up to tau {last}.")
+
+
+def _lyapunov_check_section(table: pd.DataFrame, threshold: float, rel_tol: float) -> list[str]:
+    """The independent check over the check window: rule, verdict table, one line per case."""
+    chk = check_verdicts(table, threshold, rel_tol)
+    cw = table[table.kind == "check"]
+    cw_text = f"{cw.tau_start.iloc[0]:g}-{cw.tau_end.iloc[0]:g}" if len(cw) else "-"
+    text = [f"## Independent check over tau {cw_text}", "",
+            "Methods: " + "; ".join(f"`{k}`: {v}" for k, v in LYAPUNOV_METHODS.items()) + ". The tangent "
+            "methods integrate the variational equations v' = J(x) v with J derived by sympy from Eq. (2). "
+            "On a chaotic orbit DOP853's trajectory parts from the RK4 one after a few hundred tau (the "
+            "two agree only as statistics over the window), and where the chaos is a transient one "
+            "trajectory may leave it inside the window while another does not. Rule: a chaotic case "
+            f"agrees if the kernel and DOP853 are both above {threshold:g} and within {100 * rel_tol:g} % "
+            f"of each other; any other case if all three are below {threshold:g} in magnitude. For the "
+            "chaotic cases the same comparison is made over nearby starts (eta(0) (1 + k eps), "
+            "`review.lyapunov.check_members`, `ensemble_rel`): `*_chaotic` counts the starts above the "
+            "threshold by each method, `*_mean` is their mean exponent, `agrees_mean` compares the means.",
+            "", markdown_table(chk), ""]
+    for r in chk.itertuples(index=False):
+        text.append(f"- {r.case} ({r.expected}), from its own start: "
+                    + ("agrees" if r.agrees else "does NOT agree")
+                    + f" (kernel {r.kernel:.4g}, DOP853 {r.dop853_tangent:.4g}, same-trajectory "
+                    f"tangent {r.rk4_tangent:.4g}).")
+        if "starts" in chk.columns and not pd.isna(getattr(r, "starts")):
+            text.append(f"- {r.case} over {int(r.starts)} starts: chaotic in the window on "
+                        f"{int(r.kernel_chaotic)} by the kernel, {int(r.dop853_chaotic)} by DOP853; mean "
+                        f"exponent of those {r.kernel_mean:.4g} (kernel) and {r.dop853_mean:.4g} (DOP853), "
+                        f"{100 * r.rel_diff_mean:.1f} % apart: "
+                        + ("agrees" if r.agrees_mean else "does NOT agree") + ".")
+    return text + [""]
+
+
+def _lyapunov_window_section(table: pd.DataFrame, threshold: float) -> list[str]:
+    """The kernel's exponents by window, the transient sentences, the map sample and
+    DOP853's own trajectory by window (nothing if there are no windows)."""
+    win = window_wide(table, "window", threshold)
+    if not len(win):
+        return []
+    text = ["## Finite-time exponents by window (RK4 kernel)", "",
+            "One row per point: the regime examples expected chaotic, then a sample of the "
+            "regime maps' chaotic points (`case` = map:row). `chaos_ends`: start of the first "
+            f"window from which the exponent stays at or below {threshold:g} (NaN: still chaotic "
+            "in the last window).", "", markdown_table(win), ""]
+    for case in table[(table.kind == "window") & (table.expected == "chaotic")
+                      & ~table.case.str.contains(":")].case.unique():
+        text.append("- " + transient_sentence(table, case, threshold))
+    first_end = float(table[table.kind == "window"].tau_end.min())
+    counts = map_sample_counts(win, first_end)
+    if len(counts):
+        text.append("- Map sample: " + "; ".join(
+            f"{c.map} map: {c.persisting} of {c.points} still chaotic in the last window, {c.quiet} at "
+            f"or below the threshold from tau {first_end:g} on" for c in counts.itertuples()) + ".")
+    dop = window_wide(table, "window", threshold, method="dop853_tangent")
+    if len(dop):
+        text += ["", "DOP853's own trajectory, same windows:", "", markdown_table(dop)]
+        for r in dop.itertuples(index=False):
+            text.append(f"- {r.case} (DOP853): " + ("still chaotic in the last window"
+                        if math.isnan(r.chaos_ends) else f"chaos ends at tau {r.chaos_ends:g}"))
+    return text + [""]
+
+
+def _lyapunov_ensemble_section(table: pd.DataFrame, threshold: float) -> list[str]:
+    """How many nearby starts are chaotic in each window, and where each one's chaos ends."""
+    ens = ensemble_summary(table, threshold)
+    if not len(ens):
+        return []
+    text = ["## Nearby starts", "",
+            "The chaotic examples started from eta(0) (1 + k eps), k = 1, 2, ... (eps = "
+            "`review.lyapunov.ensemble_rel`): how many of the members are chaotic in each window. "
+            "A chaotic transient ends at a time that depends on the start (and on the integrator).", "",
+            markdown_table(ens), ""]
+    t0 = float(kernel_rows(table, "ensemble").tau_start.min())
+    for base, ends in ensemble_chaos_ends(table, threshold).items():
+        fin = ends[np.isfinite(ends)]
+        at = ", ".join(f"<= {e:g}" if e <= t0 else f"{e:g}" for e in sorted(fin)) or "-"
+        text.append(f"- {base}: {len(fin)} of {len(ends)} nearby starts stop being chaotic within the "
+                    f"windows (chaos ends at tau {at}); "
+                    f"{len(ends) - len(fin)} are still chaotic in the last window.")
+    return text + [""]
+
+
+def lyapunov_markdown(table: pd.DataFrame, threshold: float, rel_tol: float) -> str:
+    """``results/lyapunov.md``: the check, the window tables, the ensemble and the generated
+    sentences, from the table of :func:`vivnes.lyapunov.review_table`.
+
+    ``threshold``: the classifier's chaos threshold ``classifier.lyapunov_min`` [1/tau];
+    ``rel_tol``: the relative difference within which two estimates agree
+    (``review.lyapunov.rel_tol``).
+    """
+    text = ["# The largest Lyapunov exponent, checked", "",
+            "Generated by `snakemake results/lyapunov.md` (`src/vivnes/lyapunov.py`). Exponents in "
+            f"1/tau; the classifier calls a point chaotic above {threshold:g} "
+            "(`classifier.lyapunov_min`).", ""]
+    text += _lyapunov_check_section(table, threshold, rel_tol)
+    text += _lyapunov_window_section(table, threshold)
+    text += _lyapunov_ensemble_section(table, threshold)
+    return "\n".join(text)
+
+
+def robustness_summary(table: pd.DataFrame, overrides: dict[str, dict]) -> str:
+    """Which verdicts of a :func:`vivnes.robustness.robustness_table` change under which
+    assumption, as a paragraph."""
+    names = variant_columns(table)
+    ref = names[0]
+    sentences = []
+    for n in names[1:]:
+        what = ", ".join(flat_overrides(overrides.get(n, {}))) or "no override"
+        moved = table[table[n] != table[ref]]
+        if moved.empty:
+            sentences.append(f"Under `{n}` ({what}) every verdict is the same as in `{ref}`.")
+        else:
+            items = "; ".join(f"\"{r.claim}\": {r[ref]} -> {r[n]}" for _, r in moved.iterrows())
+            sentences.append(f"Under `{n}` ({what}) {len(moved)} of {len(table)} verdicts change: "
+                             f"{items}.")
+    stable = int((table["changes"] == "").sum())
+    sentences.append(f"{stable} of {len(table)} claims have the same verdict in every variant.")
+    return " ".join(sentences)
+
+
+def robustness_markdown(table: pd.DataFrame, optima: pd.DataFrame, overrides: dict[str, dict]) -> str:
+    """``results/robustness.md``: the verdicts per variant, the band optima, the summary."""
+    verdict_cols = ["claim", *variant_columns(table)]
+    variants = "; ".join(f"`{n}`: {', '.join(flat_overrides(o)) or 'as main'}" for n, o in overrides.items())
+    text = ["# Robustness of the paper's claims to our assumptions", "",
+            "Each variant is the main configuration with the keys below overridden, built by the same "
+            "rules into `results/variants/<name>/`; a verdict is computed by the same rule as in "
+            "`results/claims.md`.", "",
+            f"Variants: {variants}.", "",
+            robustness_summary(table, overrides), "",
+            markdown_table(table[verdict_cols]), "",
+            "## The band optima per variant", "",
+            markdown_table(optima), "",
+            "## Evidence where it differs", "",
+            markdown_table(table[["claim", "evidence"]]), ""]
     return "\n".join(text)

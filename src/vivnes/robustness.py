@@ -4,16 +4,12 @@ A *variant* is the main configuration with a few keys overridden (``variants:`` 
 ``config.yaml``), built by the same rules into its own folder.  This module takes
 each variant's claims table (:func:`vivnes.claims.claims_table`) and PSO optima
 table and lines them up: one row per claim, one verdict column per variant (main
-first), the evidence where it differs, and a generated paragraph saying which
-verdicts change under which assumption.
+first) and the evidence where it differs.  The report on them (which verdicts change
+under which assumption) is :func:`vivnes.reports.robustness_markdown`.
 """
 from __future__ import annotations
 
 import pandas as pd
-
-from .io import markdown_table
-
-MAIN = "main"
 
 
 def flat_overrides(override: dict, prefix: str = "") -> list[str]:
@@ -53,7 +49,7 @@ def robustness_table(claims: dict[str, pd.DataFrame]) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=["claim", "where", *names, "changes", "evidence"])
 
 
-def _variant_columns(table: pd.DataFrame) -> list[str]:
+def variant_columns(table: pd.DataFrame) -> list[str]:
     """The verdict columns of a :func:`robustness_table`, main first."""
     return [c for c in table.columns if c not in ("claim", "where", "changes", "evidence")]
 
@@ -66,40 +62,3 @@ def optima_by_variant(optima: dict[str, pd.DataFrame], flow: str = "band") -> pd
             rows.append({"variant": name, "criterion": r.criterion, "m_r": r.m_r, "r_r": r.r_r,
                          "S": r.S, "regime": r.regime})
     return pd.DataFrame(rows, columns=["variant", "criterion", "m_r", "r_r", "S", "regime"])
-
-
-def summary(table: pd.DataFrame, overrides: dict[str, dict]) -> str:
-    """Which verdicts change under which assumption, as a paragraph."""
-    names = _variant_columns(table)
-    ref = names[0]
-    sentences = []
-    for n in names[1:]:
-        what = ", ".join(flat_overrides(overrides.get(n, {}))) or "no override"
-        moved = table[table[n] != table[ref]]
-        if moved.empty:
-            sentences.append(f"Under `{n}` ({what}) every verdict is the same as in `{ref}`.")
-        else:
-            items = "; ".join(f"\"{r.claim}\": {r[ref]} -> {r[n]}" for _, r in moved.iterrows())
-            sentences.append(f"Under `{n}` ({what}) {len(moved)} of {len(table)} verdicts change: "
-                             f"{items}.")
-    stable = int((table["changes"] == "").sum())
-    sentences.append(f"{stable} of {len(table)} claims have the same verdict in every variant.")
-    return " ".join(sentences)
-
-
-def robustness_markdown(table: pd.DataFrame, optima: pd.DataFrame, overrides: dict[str, dict]) -> str:
-    """``results/robustness.md``: the verdicts per variant, the band optima, the summary."""
-    verdict_cols = ["claim", *_variant_columns(table)]
-    variants = "; ".join(f"`{n}`: {', '.join(flat_overrides(o)) or 'as main'}" for n, o in overrides.items())
-    text = ["# Robustness of the paper's claims to our assumptions", "",
-            "Each variant is the main configuration with the keys below overridden, built by the same "
-            "rules into `results/variants/<name>/`; a verdict is computed by the same rule as in "
-            "`results/claims.md`.", "",
-            f"Variants: {variants}.", "",
-            summary(table, overrides), "",
-            markdown_table(table[verdict_cols]), "",
-            "## The band optima per variant", "",
-            markdown_table(optima), "",
-            "## Evidence where it differs", "",
-            markdown_table(table[["claim", "evidence"]]), ""]
-    return "\n".join(text)

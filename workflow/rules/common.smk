@@ -145,6 +145,7 @@ def data_outputs():
     for case in BASINS["cases"]:
         out += basin_chunks(case) + expand(rules.gather_basin.output[0], case=case)
     out += list(rules.hysteresis_curve.output)
+    out += list(rules.lyapunov_check.output)
     return out
 
 

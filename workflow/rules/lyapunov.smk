@@ -7,15 +7,15 @@ LYAP_MAPS = MAP_NAMES if LYAP["map_sample"] > 0 else []
 
 
 rule lyapunov_check:
-    """The chaos indicator checked: kernel vs variational equations, exponents by window."""
+    """The chaos indicator checked: kernel vs variational equations, exponents by window
+    (the numbers; results/lyapunov.md is lyapunov_md's)."""
     input:
         maps=expand(rules.gather_map.output[0], map=LYAP_MAPS),
         code=code("lyapunov_check.py"),
         kernels=rules.compile_kernels.output.done,
         reference=rules.compile_reference.output.done,
     output:
-        csv=report("results/tables/lyapunov.csv", category="Tables", caption="../report/lyapunov.rst"),
-        md="results/lyapunov.md",
+        "results/data/lyapunov/review.parquet",
     log:
         "results/logs/lyapunov_check.log",
     threads: 1
@@ -25,9 +25,33 @@ rule lyapunov_check:
     params:
         physics=config["physics"],
         run=config["run"],
-        classifier=config["classifier"],
         cases={k: config["regimes"][k] for k in LYAP["cases"]},
-        lyapunov=LYAP,
+        lyapunov={k: v for k, v in LYAP.items() if k != "rel_tol"},  # rel_tol: lyapunov_md's
         map_names=LYAP_MAPS,
     script:
         "../scripts/lyapunov_check.py"
+
+
+rule lyapunov_md:
+    """The Lyapunov review as a table and as Markdown, from lyapunov_check's numbers (a
+    wording edit reruns this job only)."""
+    input:
+        table=rules.lyapunov_check.output[0],
+        code=code("lyapunov_md.py"),
+    output:
+        csv=report("results/tables/lyapunov.csv", category="Tables", caption="../report/lyapunov.rst"),
+        md="results/lyapunov.md",
+    log:
+        "results/logs/lyapunov_md.log",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    params:
+        lyapunov_min=config["classifier"]["lyapunov_min"],
+        rel_tol=LYAP["rel_tol"],
+        cases=LYAP["cases"],  # these two for the caption
+        check_window=LYAP["check_window"],
+    script:
+        "../scripts/lyapunov_md.py"

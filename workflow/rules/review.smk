@@ -118,7 +118,7 @@ rule claims:
         fig08=curve_files("fig08"),
         optima=rules.pso_optima.output.csv,
         fig09=rules.optimum_timeseries.output,
-        lyapunov=rules.lyapunov_check.output.csv,
+        lyapunov=rules.lyapunov_check.output[0],
         accuracy_optima=rules.accuracy_table.output.optima_csv,
         code=code("claims.py"),
     output:

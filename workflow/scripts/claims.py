@@ -16,7 +16,7 @@ def main(inputs, path_to_md, path_to_csv, *, lockin_A_LO_min, bounds, criteria, 
                          fig09={c: pd.read_parquet(f, columns=["tau", "nes_share"])
                                 for c, f in zip(criteria, inputs.fig09)},
                          tau_permanent=tau_permanent, share_level=share_level,
-                         lyapunov=pd.read_csv(inputs.lyapunov), lyapunov_min=lyapunov_min,
+                         lyapunov=pd.read_parquet(inputs.lyapunov), lyapunov_min=lyapunov_min,
                          chaos_case=chaos_case, chaos_from=chaos_from,
                          accuracy_optima=pd.read_csv(inputs.accuracy_optima))
     write_csv(table, path_to_csv, float_format=None)

@@ -1,16 +1,16 @@
-"""results/lyapunov.md: the kernel's Lyapunov exponent against the tangent-linear
-estimate, finite-time exponents by window, and nearby starts of the chaotic example."""
+"""The Lyapunov review's numbers: the kernel's exponent against the tangent-linear
+estimate, finite-time exponents by window, and nearby starts of the chaotic example
+(results/lyapunov.md is written from them by lyapunov_md.py)."""
 import pandas as pd
 
 from vivnes import settings
 from vivnes.integrate import set_threads
-from vivnes.io import write_csv, write_text
+from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
-from vivnes.lyapunov import chaotic_sample, review_markdown, review_table, windows
+from vivnes.lyapunov import chaotic_sample, review_table, windows
 
 
-def main(paths_to_maps, path_to_csv, path_to_md, *, physics, run, classifier, cases, lyapunov,
-         map_names, log):
+def main(paths_to_maps, path_to_table, *, physics, run, cases, lyapunov, map_names, log):
     L = lyapunov
     log.info("settings %s", describe(**L))
 
@@ -28,12 +28,11 @@ def main(paths_to_maps, path_to_csv, path_to_md, *, physics, run, classifier, ca
                          check_members=int(L["check_members"]),
                          dop853_windows=bool(L["dop853_windows"]), rtol=float(L["rtol"]),
                          atol=float(L["atol"]), log=log, **settings.simulate_options(run))
-    write_csv(table, path_to_csv, float_format=None)
-    write_text(review_markdown(table, float(classifier["lyapunov_min"]), float(L["rel_tol"])), path_to_md)
+    write_parquet(table, path_to_table)
     log.info("%d rows", len(table))
 
 
 if __name__ == "__main__":
     set_threads(snakemake.threads)
-    main(snakemake.input.maps, snakemake.output.csv, snakemake.output.md,
+    main(snakemake.input.maps, snakemake.output[0],
          log=job_logger(snakemake.log[0]), **snakemake.params)

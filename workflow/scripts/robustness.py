@@ -3,7 +3,8 @@ import pandas as pd
 
 from vivnes.io import write_csv, write_text
 from vivnes.logs import job_logger
-from vivnes.robustness import optima_by_variant, robustness_markdown, robustness_table
+from vivnes.reports import robustness_markdown
+from vivnes.robustness import optima_by_variant, robustness_table
 
 
 def main(paths_to_claims, paths_to_optima, path_to_md, path_to_csv, *, names, overrides, log):

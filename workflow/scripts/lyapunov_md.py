@@ -1,0 +1,19 @@
+"""results/lyapunov.md and results/tables/lyapunov.csv from the Lyapunov review's numbers."""
+import pandas as pd
+
+from vivnes.io import write_csv, write_text
+from vivnes.logs import job_logger
+from vivnes.reports import lyapunov_markdown
+
+
+def main(path_to_table, path_to_csv, path_to_md, *, lyapunov_min, rel_tol, log):
+    table = pd.read_parquet(path_to_table)
+    write_csv(table, path_to_csv, float_format=None)
+    write_text(lyapunov_markdown(table, float(lyapunov_min), float(rel_tol)), path_to_md)
+    log.info("wrote %s (%d rows)", path_to_md, len(table))
+
+
+if __name__ == "__main__":
+    main(snakemake.input.table, snakemake.output.csv, snakemake.output.md,
+         lyapunov_min=snakemake.params.lyapunov_min, rel_tol=snakemake.params.rel_tol,
+         log=job_logger(snakemake.log[0]))
