@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # `snakemake --lint`, tolerating only its "conda environment or container" warning: the
 # environment is pip-pinned (environment-pip.txt) and no conda channel is reachable where
-# vivnes is tested, so no conda file is shipped untested (README, "Reproducibility").
+# vivnes is tested, so no conda file is shipped untested (README, "Set up and rebuild the paper").
 set -uo pipefail
 cd "$(dirname "$0")/.."
 out=$(snakemake --lint 2>&1)

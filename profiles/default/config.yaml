@@ -3,7 +3,7 @@ cores: 2
 rerun-incomplete: false
 printshellcmds: false
 # Snakemake's default (ilp) solves a linear programme in a CBC subprocess every time it
-# looks for a job to start, about 20 times a second through a run: on 2 cores that took
-# CPU from the jobs (README, "Speed").  Every job takes one thread, so there is no packing
+# looks for a job to start, about 20 times a second through a run: on 2 cores that takes
+# CPU from the jobs (docs/performance.md).  Every job takes one thread, so there is no packing
 # to optimise: greedy, which starts ready jobs by priority, keeps both cores as busy.
 scheduler: greedy

@@ -22,7 +22,8 @@ def _host() -> str:
 
 #: A temporary file of :func:`atomic_path`: ``.NAME.HOST.PID.RANDOM.tmp``.
 _TEMP = re.compile(r"^\.(?P<name>.+)\.(?P<host>[A-Za-z0-9-]+)\.(?P<pid>[0-9]+)\.[0-9a-f]{8}\.tmp$")
-#: Older versions wrote ``.NAME.RANDOM.tmp`` (no writer recorded).
+#: A temporary name that records no writer, ``.NAME.RANDOM.tmp`` (as older vivnes wrote
+#: them): whether its writer still runs cannot be told, so only its age decides.
 _LEGACY_TEMP = re.compile(r"^\..+\.[A-Za-z0-9_]{8}\.tmp$")
 
 
@@ -63,8 +64,8 @@ def remove_stale_temps(root: str | os.PathLike, legacy_age_s: float = 3600.0) ->
     """Remove the temporary files of :func:`atomic_path` under ``root`` whose writer
     is gone: written on this host by a process that no longer runs (a SIGKILL
     leaves them behind).  Temporary files of live writers and of other hosts (a
-    cluster's nodes) are left alone; files of the older naming, which does not
-    record the writer, are removed once older than ``legacy_age_s``.  Returns
+    cluster's nodes) are left alone; files named without their writer
+    (``.NAME.RANDOM.tmp``) are removed once older than ``legacy_age_s``.  Returns
     the removed paths."""
     root = Path(root)
     if not root.is_dir():

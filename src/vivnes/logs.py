@@ -43,10 +43,10 @@ def _spare_collector() -> None:
 
     A job is a short process: its imports are alive until it ends, yet each full
     collection walks all of them, and so does the collection Python runs as it shuts
-    down, about 0.2 s of each numba job's life (measured: README, "Speed").  Frozen
-    objects are never collected, which only means cyclic garbage left at exit is not
-    finalised: every output is written and closed before a job returns (atomic writes,
-    ``with`` blocks), and logging flushes its handlers at exit as before.
+    down, about 0.2 s of each numba job's life.  Frozen objects are never collected,
+    which only means cyclic garbage left at exit is not finalised: every output is
+    written and closed before a job returns (atomic writes, ``with`` blocks), and
+    logging still flushes its handlers at exit.
     """
     gc.freeze()
     atexit.unregister(gc.freeze)  # once, however often a job's logger is made

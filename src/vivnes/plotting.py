@@ -1,4 +1,6 @@
-"""Figures: regime time responses (Figs 2-6) and bifurcation diagrams (Figs 7, 8).
+"""Every figure: the regime time responses (Figs 2-6) and the optima's (Fig 9), the
+bifurcation diagrams (Figs 7, 8, 10), the PSO landscape and convergence, the regime maps,
+the hysteresis sweeps and the basins of attraction.
 
 Functions take tables (pandas) and plain values and return a matplotlib
 Figure; :func:`save_figure` writes it (PDF and PNG) atomically with deterministic bytes (no

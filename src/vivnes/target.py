@@ -3,10 +3,11 @@
 Every module of vivnes that compiles code takes ``njit`` from here, so that this
 module runs before numba builds its code generator.  What it changes: on a CPU with
 AVX-512, LLVM's tuning for that CPU prefers 256-bit vectors (a guard against the
-clock drop of early AVX-512 chips), so the RK4 lane loop ran 4 lanes per instruction
-where the CPU holds 8.  Turning that preference off (the LLVM feature
+clock drop of early AVX-512 chips), so the RK4 lane loop would run 4 lanes per
+instruction where the CPU holds 8.  Turning that preference off (the LLVM feature
 ``-prefer-256-bit``, passed to numba as ``NUMBA_CPU_FEATURES`` = the host's features
-plus that one) makes the kernel 1.2-1.3x faster on the project's 2-core Xeon
+plus that one) puts 8 lanes in each vector instruction; the kernel spends its time in
+those instructions, so it runs faster on CPUs whose 512-bit units keep their clock
 (compare ``python -m vivnes.bench`` with ``VIVNES_PREFER_256=1 python -m vivnes.bench``).
 
 Results do not change: the arithmetic is plain IEEE (no fast-math, no FMA
