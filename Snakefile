@@ -2,15 +2,10 @@
 #   snakemake -j2 all            everything
 #   snakemake results/fig07.pdf  one figure
 from snakemake.utils import min_version, validate
-from vivnes import settings
+from vivnes import checks
 from vivnes.io import remove_stale_temps
-from vivnes.settings import (
-    config_problems,
-    flow_grids_in_m_per_s,
-    precheck_problems,
-    raw_configs_problems,
-    variant_problems,
-)
+from vivnes.checks import config_problems, precheck_problems, raw_configs_problems, variant_problems
+from vivnes.settings import flow_grids_in_m_per_s
 
 min_version("9.0")
 
@@ -67,7 +62,7 @@ rule all:
 
 if VARIANT is None:
     # targets this configuration does not make, named by their config key, before any job
-    _problems = settings.target_problems(settings.command_line_targets(), declared_outputs(), config)
+    _problems = checks.target_problems(checks.command_line_targets(), declared_outputs(), config)
     if _problems:
         raise ValueError("\n".join(_problems))
 

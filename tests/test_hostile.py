@@ -20,7 +20,7 @@ import yaml
 from wfhelp import (REPO, copy_workflow, outputs, smk, smk_umask, snapshot, tiny_config,
                     write_config)
 
-from vivnes import ParameterError, Parameters, settings
+from vivnes import ParameterError, Parameters, checks, settings
 from vivnes.io import _host, atomic_path, read_metadata
 from vivnes.maps import basin_points, basin_shard, linspace_at, map_points, map_shard
 
@@ -99,7 +99,7 @@ NONFINITE = [
 
 @pytest.mark.parametrize("key, edit", NONFINITE, ids=[k for k, _ in NONFINITE])
 def test_nonfinite_value_named_by_key_path(key, edit):
-    assert f"{key}: must be a finite number" in "\n".join(settings.precheck_problems(edited(edit)))
+    assert f"{key}: must be a finite number" in "\n".join(checks.precheck_problems(edited(edit)))
 
 
 def test_nonfinite_values_refused_before_any_job(built):
@@ -135,11 +135,11 @@ def test_every_configured_case_is_built_up_front():
     # a sweep value valid for the schema but not with the others: tau_end / dt steps
     cfg = fixture_config()
     cfg["review"]["accuracy"]["dt_fine"] = 1e-9
-    msgs = settings.config_problems(cfg)
+    msgs = checks.config_problems(cfg)
     assert any("review.accuracy.dt_fine" in m and "RK4 steps" in m for m in msgs), msgs
     cfg = fixture_config()
     cfg["physics"]["D"] = 1e-320  # omega_f = 2 pi St U / D overflows
-    msgs = settings.config_problems(cfg)
+    msgs = checks.config_problems(cfg)
     assert len(msgs) == 1 and "derived omega_f" in msgs[0] and "physics.D = 1e-320" in msgs[0], msgs
 
 
@@ -280,7 +280,7 @@ SIZES = [
 def test_size_guards_give_the_estimate_and_the_key(edit, words):
     cfg = edited(edit)
     validate_schema(cfg)
-    out = "\n".join(settings.config_problems(cfg))
+    out = "\n".join(checks.config_problems(cfg))
     for w in words:
         assert w in out, (w, out)
 
@@ -434,7 +434,7 @@ def test_unsafe_flow_name_refused(built):
     assert "pso.flows: 'a/b' is not a safe name" in out
     for name in ("..", ".hidden", "-x", "a b"):
         cfg = edited(lambda c: c["pso"]["flows"].update({name: {"mode": "omega1"}}))
-        assert any(f"{name!r} is not a safe name" in m for m in settings.precheck_problems(cfg))
+        assert any(f"{name!r} is not a safe name" in m for m in checks.precheck_problems(cfg))
 
 
 # ---- 11. YTE templating is refused before it runs ---------------------------------------

@@ -23,7 +23,7 @@ from pathlib import Path
 from .cases import run_with_baseline, states_frame, summary_record
 from .io import write_parquet
 from .params import FIELDS, ParameterError, Parameters, check_fields
-from .settings import GIB, job_bytes, recorded_steps, size_text
+from .limits import GIB, job_bytes, recorded_steps, size_text
 
 #: Default of ``--max-memory-gib``: the estimated memory a run may take.
 MAX_MEMORY_GIB = 4.0

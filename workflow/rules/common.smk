@@ -1,56 +1,13 @@
 # Shared helpers: the code each rule runs (its inputs, so an edit reruns exactly the
 # jobs that run it), the output lists, and the configuration slices each job gets.
-import ast
-import functools
 import os
 import re
 
-from vivnes.settings import curve_name as settings_curve_name
+from vivnes.codeinputs import code_inputs
+from vivnes.limits import basin_shards, map_shards
+from vivnes.settings import curve_stems as settings_curve_stems
 from vivnes.settings import curve_value as settings_curve_value
-from vivnes.settings import curve_values, lyapunov_settings, swarm_settings, variant_configs
-
-SRC = os.path.join(workflow.basedir, "src", "vivnes")
-SCRIPTS = os.path.join(workflow.basedir, "workflow", "scripts")
-
-
-@functools.cache
-def _imports(path):
-    """The vivnes modules that the file ``path`` imports (anywhere in it), as file paths."""
-    tree = ast.parse(open(path).read(), filename=path)
-    in_package = os.path.dirname(path) == SRC
-    names = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            names.update(a.name for a in node.names if a.name.split(".")[0] == "vivnes")
-        elif isinstance(node, ast.ImportFrom):
-            if node.level == 1 and in_package:  # from .x import y / from . import x
-                mod = f"vivnes.{node.module}" if node.module else "vivnes"
-            elif node.level == 0 and (node.module or "").split(".")[0] == "vivnes":
-                mod = node.module
-            else:
-                continue
-            names.add(mod)
-            names.update(f"{mod}.{a.name}" for a in node.names)  # may name submodules
-    files = {os.path.join(SRC, "__init__.py")} if names else set()
-    # `from vivnes import simulate`: a name the package imports on first use (its _LAZY table)
-    names |= {f"vivnes.{mod}" for n, mod in _lazy_names().items() if f"vivnes.{n}" in names}
-    for name in names:
-        parts = name.split(".")[1:]
-        f = os.path.join(SRC, *parts) + ".py" if parts else os.path.join(SRC, "__init__.py")
-        if os.path.exists(f):
-            files.add(f)
-    return files
-
-
-@functools.cache
-def _lazy_names():
-    """The package's lazily imported names (``_LAZY = {name: module}`` in its __init__)."""
-    tree = ast.parse(open(os.path.join(SRC, "__init__.py")).read())
-    for node in tree.body:
-        if isinstance(node, ast.Assign) and any(getattr(t, "id", None) == "_LAZY" for t in node.targets):
-            return ast.literal_eval(node.value)
-    return {}
-
+from vivnes.settings import lyapunov_settings, map_names, regime_cases, swarm_settings, variant_configs
 
 # one cache for the main workflow and its variants (each module runs this file again)
 _CODE = workflow.__dict__.setdefault("vivnes_code_inputs", {})
@@ -58,16 +15,14 @@ _CODE = workflow.__dict__.setdefault("vivnes_code_inputs", {})
 
 def code(script):
     """A rule's code inputs: its script and the import closure of the library modules
-    it uses, computed once when the DAG is built (an edit reruns only what runs it)."""
+    it uses (vivnes.codeinputs), computed once when the DAG is built (an edit reruns
+    only what runs it); paths relative to the workflow directory, so that a finished
+    tree copied elsewhere is up to date."""
     if script not in _CODE:
-        todo = [os.path.join(SCRIPTS, script)]
-        seen = set(todo)
-        while todo:
-            for f in _imports(todo.pop()):
-                if f not in seen:
-                    seen.add(f)
-                    todo.append(f)
-        _CODE[script] = sorted(seen)
+        base = workflow.basedir
+        path = os.path.join(base, "workflow", "scripts", script)
+        files = code_inputs(path, os.path.join(base, "src", "vivnes"), base)
+        _CODE[script] = [os.path.normpath(os.path.join(os.path.relpath(base), f)) for f in files]
     return _CODE[script]
 
 
@@ -75,20 +30,13 @@ def code(script):
 MAIN_COMPILED = {
     k: [] if VARIANT is None else [local(f"results/logs/compile_{k}.done")] for k in ("kernels", "reference")
 }
-REGIME_CASES = [k for k in config["regimes"] if k.startswith("fig")]
+REGIME_CASES = regime_cases(config)
 SWEEP_FIGS = list(config["sweeps"])
 
 
-def curve_name(vary, value):
-    return settings_curve_name(vary, value)
-
-
 def curve_stems(fig):
-    """The curves of one bifurcation figure: one per swept value (its name may be rounded,
-    see curve_value), or per PSO criterion (fig10)."""
-    if fig == "fig10":
-        return list(config["pso"]["criteria"])
-    return list(curve_values(config["sweeps"][fig]))
+    """The curves of one bifurcation figure (vivnes.settings.curve_stems)."""
+    return settings_curve_stems(config, fig)
 
 
 def curve_value(w):
@@ -113,7 +61,7 @@ def alternatives(names):
 PSO = config["pso"]
 PSO_FLOWS = list(PSO["flows"])
 MAPS = config["maps"]
-MAP_NAMES = [k for k in MAPS if k != "points_per_job"]
+MAP_NAMES = map_names(config)
 BASINS = config["basins"]
 HYST = config["hysteresis"]
 REVIEW = config["review"]
@@ -171,16 +119,11 @@ def map_spec(name):
 
 
 def map_chunks(name):
-    m = MAPS[name]
-    n = m["values"]["n"] * m["U"]["n"]
-    k = -(-n // MAPS["points_per_job"])
-    return expand(rules.map_chunk.output[0], map=name, k=range(k))
+    return expand(rules.map_chunk.output[0], map=name, k=range(map_shards(config, name)))
 
 
 def basin_chunks(case):
-    n = BASINS["theta0_n"] * BASINS["theta_dot0"]["n"]
-    k = -(-n // BASINS["points_per_job"])
-    return expand(rules.basin_chunk.output[0], case=case, k=range(k))
+    return expand(rules.basin_chunk.output[0], case=case, k=range(basin_shards(config)))
 
 
 def basin_design(case):

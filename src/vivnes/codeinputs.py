@@ -1,0 +1,105 @@
+"""The code a script runs: the script and the modules of a package it imports,
+followed through the package's own imports (its import closure).
+
+A workflow lists them as a rule's inputs, so that an edit of a module reruns
+exactly the jobs whose scripts import it, directly or not.  Imports are read
+from the source (:mod:`ast`), nothing is imported; an import anywhere in a file
+counts (a function-level ``import`` too).  The paths are relative to a root
+directory (the workflow's), so that a finished tree copied elsewhere is up to
+date as it is.  Knows nothing of Snakemake.
+"""
+from __future__ import annotations
+
+import ast
+import functools
+import os
+
+
+def _module_file(package_dir: str, parts: list[str]) -> str | None:
+    """The file of the module ``package.<parts>`` (a module or a subpackage), or None."""
+    base = os.path.join(package_dir, *parts)
+    for f in (base + ".py", os.path.join(base, "__init__.py")):
+        if os.path.isfile(f):
+            return f
+    return None
+
+
+def _own_package(path: str, package_dir: str) -> list[str] | None:
+    """The package parts (below the package) of the file ``path``, or None if it is outside."""
+    rel = os.path.relpath(os.path.dirname(os.path.abspath(path)), os.path.abspath(package_dir))
+    if rel == os.curdir:
+        return []
+    if rel.startswith(os.pardir):
+        return None
+    return rel.split(os.sep)
+
+
+def _imported_names(tree: ast.AST, package: str, own: list[str] | None) -> set[tuple[str, ...]]:
+    """The package's modules that ``tree`` imports, as parts below the package: ``()``
+    is the package itself; ``from x import y`` adds ``x`` and ``x.y`` (``y`` may be a module)."""
+    names = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            for a in node.names:
+                parts = a.name.split(".")
+                if parts[0] == package:
+                    names.add(tuple(parts[1:]))
+            continue
+        if not isinstance(node, ast.ImportFrom):
+            continue
+        if node.level == 0:
+            parts = (node.module or "").split(".")
+            if parts[0] != package:
+                continue
+            mod = parts[1:]
+        elif own is not None and node.level - 1 <= len(own):  # from . import x / from ..x import y
+            mod = own[:len(own) - (node.level - 1)] + (node.module.split(".") if node.module else [])
+        else:
+            continue
+        names.add(tuple(mod))
+        names.update((*mod, a.name) for a in node.names)
+    return names
+
+
+@functools.cache
+def _lazy_names(package_dir: str) -> dict[str, str]:
+    """The package's lazily imported names (``_LAZY = {name: module}`` in its __init__)."""
+    init = os.path.join(package_dir, "__init__.py")
+    with open(init) as f:
+        tree = ast.parse(f.read(), filename=init)
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(getattr(t, "id", None) == "_LAZY" for t in node.targets):
+            return ast.literal_eval(node.value)
+    return {}
+
+
+@functools.cache
+def imports(path: str, package_dir: str) -> frozenset[str]:
+    """The files of the package at ``package_dir`` that the file ``path`` imports
+    (its ``__init__.py`` with any of them)."""
+    package = os.path.basename(os.path.normpath(package_dir))
+    with open(path) as f:
+        tree = ast.parse(f.read(), filename=path)
+    names = _imported_names(tree, package, _own_package(path, package_dir))
+    if not names:
+        return frozenset()
+    # `from vivnes import simulate`: a name the package imports on first use (its _LAZY table)
+    names |= {(mod,) for name, mod in _lazy_names(package_dir).items() if (name,) in names}
+    files = {os.path.join(package_dir, "__init__.py")}
+    files.update(f for f in (_module_file(package_dir, list(n)) for n in names) if f)
+    return frozenset(files)
+
+
+def code_inputs(script: str, package_dir: str, root: str) -> list[str]:
+    """``script`` and every file of the package at ``package_dir`` it runs (its
+    imports, and theirs), sorted, as paths relative to ``root``."""
+    todo = [os.path.abspath(script)]
+    seen = set(todo)
+    package_dir = os.path.abspath(package_dir)
+    while todo:
+        for f in imports(todo.pop(), package_dir):
+            f = os.path.abspath(f)
+            if f not in seen:
+                seen.add(f)
+                todo.append(f)
+    return sorted(os.path.relpath(f, root) for f in seen)
