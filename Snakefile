@@ -1,13 +1,23 @@
 # vivnes: rebuild the figures and tables of the rotational-NES VIV paper.
 #   snakemake -j2 all            everything
 #   snakemake results/fig07.pdf  one figure
+import os
+
 from snakemake.utils import min_version, validate
 from vivnes import checks
+from vivnes.canonical import canonical
 from vivnes.io import remove_stale_temps
-from vivnes.checks import config_problems, precheck_problems, raw_configs_problems, variant_problems
+from vivnes.checks import (
+    config_problems,
+    load_schema,
+    precheck_problems,
+    raw_configs_problems,
+    variant_problems,
+)
 from vivnes.settings import flow_grids_in_m_per_s
 
 min_version("9.0")
+SCHEMA = os.path.join(workflow.basedir, "workflow", "schemas", "config.schema.yaml")
 
 # the raw files first: binary, YAML syntax (with its line), YTE templating (code); before
 # `configfile:`, which would run a YTE template (--configfile ones are read before this file)
@@ -23,11 +33,13 @@ VARIANT = workflow.modifier.namespace  # None in the main workflow; a variant's 
 if VARIANT is None:  # a variant's config was checked here already, with its whole key path
     _problems = precheck_problems(config)  # NaN (JSON Schema lets it through), unsafe names
     if not _problems:
-        validate(config, "workflow/schemas/config.schema.yaml")
-        _problems = config_problems(config) + variant_problems(config, "workflow/schemas/config.schema.yaml")
+        validate(config, SCHEMA)
+        _problems = config_problems(config) + variant_problems(config, SCHEMA)
     if _problems:
         raise ValueError("invalid config.yaml:\n  " + "\n  ".join(_problems))
-config.update(flow_grids_in_m_per_s(config))  # grids in reduced velocity become m/s
+# grids in reduced velocity become m/s; then one canonical form (floats as floats, keys in the
+# schema's order, no per-criterion setting equal to the common one): equal values rerun nothing
+config.update(canonical(flow_grids_in_m_per_s(config), load_schema(SCHEMA)))
 
 
 include: "workflow/rules/common.smk"

@@ -225,13 +225,19 @@ def raw_configs_problems(paths) -> list[str]:
 # ---- the schema, and every variant ---------------------------------------------------
 
 
-def schema_problems(config: dict, schema_path: str) -> list[str]:
-    """JSON-schema violations of ``config``, one message per problem, each naming its key path."""
-    import jsonschema
+def load_schema(schema_path: str) -> dict:
+    """The JSON schema in the YAML file ``schema_path``."""
     import yaml
 
     with open(schema_path) as f:
-        schema = yaml.safe_load(f)
+        return yaml.safe_load(f)
+
+
+def schema_problems(config: dict, schema_path: str) -> list[str]:
+    """JSON-schema violations of ``config``, one message per problem, each naming its key path."""
+    import jsonschema
+
+    schema = load_schema(schema_path)
     validator = jsonschema.Draft202012Validator(schema)
     return [f"{'.'.join(map(str, e.absolute_path)) or '(top level)'}: {e.message}"
             for e in sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path)))]

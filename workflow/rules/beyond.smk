@@ -105,7 +105,8 @@ rule plot_regime_map:
         runtime=5,
     params:
         plot=config["plot"],
-        spec=lambda w: map_spec(w.map),
+        vary=lambda w: map_spec(w.map)["vary"],
+        fixed=lambda w: map_spec(w.map)["fixed"],
         lockin_A_LO_min=REVIEW["lockin_A_LO_min"],
     script:
         "../scripts/plot_regime_map.py"
@@ -159,7 +160,7 @@ rule plot_hysteresis:
         runtime=5,
     params:
         plot=config["plot"],
-        hysteresis=HYST,
+        band_tol=HYST["band_tol"],
     script:
         "../scripts/plot_hysteresis.py"
 
@@ -184,6 +185,6 @@ rule plot_basins:
         runtime=5,
     params:
         plot=config["plot"],
-        basins=BASINS,
+        cases=BASINS["cases"],
     script:
         "../scripts/plot_basins.py"

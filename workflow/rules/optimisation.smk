@@ -79,7 +79,6 @@ rule pso_optima:
         classifier=config["classifier"],
         zeta_theta=PSO["zeta_theta"],
         flows=PSO["flows"],
-        pso=PSO,
     script:
         "../scripts/pso_optima.py"
 
@@ -174,7 +173,6 @@ rule plot_fig09:
         runtime=5,
     params:
         plot=config["plot"],
-        pso=PSO,
     script:
         "../scripts/plot_fig09.py"
 
@@ -196,7 +194,7 @@ rule plot_fig10:
         runtime=5,
     params:
         plot=config["plot"],
-        pso=PSO,
+        zeta_theta=PSO["zeta_theta"],
     script:
         "../scripts/plot_fig10.py"
 
@@ -229,6 +227,5 @@ rule plot_pso_diagnostics:
         runtime=5,
     params:
         plot=config["plot"],
-        pso=PSO,
     script:
         "../scripts/plot_pso_diagnostics.py"

@@ -47,6 +47,5 @@ rule plot_regime:
         runtime=5,
     params:
         plot=config["plot"],
-        case=lambda w: config["regimes"][w.fig],
     script:
         "../scripts/plot_regime.py"

@@ -294,7 +294,7 @@ properties:
           ensemble: {type: integer, minimum: 0}
           ensemble_rel: {$ref: "#/$defs/pos"}
           dop853_windows: {type: boolean}
-  limits:  # optional: refuse a config whose jobs would exceed these (defaults in vivnes.settings.LIMITS)
+  limits:  # optional: refuse a config whose jobs would exceed these (defaults in vivnes.limits.LIMITS)
     type: object
     additionalProperties: false
     properties:

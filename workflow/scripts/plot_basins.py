@@ -5,8 +5,8 @@ from vivnes.logs import job_logger
 from vivnes.plotting import basins_figure, save_figure
 
 
-def main(paths_to_basins, path_to_pdf, path_to_png, *, plot, basins, log):
-    data = [(case, pd.read_parquet(p)) for case, p in zip(basins["cases"], paths_to_basins)]
+def main(paths_to_basins, path_to_pdf, path_to_png, *, plot, cases, log):
+    data = [(case, pd.read_parquet(p)) for case, p in zip(cases, paths_to_basins)]
     fig = basins_figure(data, width_in=2 * plot["width_in"], fontsize=plot["fontsize"])
     save_figure(fig, path_to_pdf, path_to_png)
     log.info("wrote %s", path_to_pdf)

@@ -6,7 +6,7 @@ from vivnes.logs import job_logger
 from vivnes.plotting import TIMESERIES_COLUMNS, optima_figure, save_figure
 
 
-def main(paths_to_series, path_to_pdf, path_to_png, *, plot, pso, log):
+def main(paths_to_series, path_to_pdf, path_to_png, *, plot, log):
     series = []
     for path in paths_to_series:
         info = read_metadata(path)

@@ -6,7 +6,7 @@ from vivnes.logs import job_logger
 from vivnes.plotting import convergence_figure, landscape_figure, save_figure
 
 
-def main(paths_to_runs, paths_to_landscapes, outputs, *, plot, pso, log):
+def main(paths_to_runs, paths_to_landscapes, outputs, *, plot, log):
     lands = {read_metadata(p)["flow"]: pd.read_parquet(p) for p in paths_to_landscapes}
     runs, panels = [], []
     for path in paths_to_runs:

@@ -6,7 +6,7 @@ from vivnes.logs import job_logger
 from vivnes.plotting import TIMESERIES_COLUMNS, regime_figure, save_figure
 
 
-def main(path_to_data, path_to_pdf, path_to_png, *, plot, case, log):
+def main(path_to_data, path_to_pdf, path_to_png, *, plot, log):
     ts = pd.read_parquet(path_to_data, columns=list(TIMESERIES_COLUMNS))
     fig = regime_figure(ts, read_metadata(path_to_data), width_in=plot["width_in"],
                         height_in=plot["regime_height_in"], fontsize=plot["fontsize"])

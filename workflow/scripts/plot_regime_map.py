@@ -5,8 +5,8 @@ from vivnes.logs import job_logger
 from vivnes.plotting import regime_map_figure, save_figure
 
 
-def main(path_to_data, path_to_pdf, path_to_png, *, plot, spec, lockin_A_LO_min, log):
-    fig = regime_map_figure(pd.read_parquet(path_to_data), spec["vary"], spec["fixed"],
+def main(path_to_data, path_to_pdf, path_to_png, *, plot, vary, fixed, lockin_A_LO_min, log):
+    fig = regime_map_figure(pd.read_parquet(path_to_data), vary, fixed,
                             lockin_A_LO_min, width_in=plot["width_in"],
                             height_in=plot["bifurcation_height_in"], fontsize=plot["fontsize"])
     save_figure(fig, path_to_pdf, path_to_png)

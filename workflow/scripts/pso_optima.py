@@ -9,7 +9,7 @@ from vivnes.optimize import Flow, optima_table
 
 
 def main(paths_to_runs, paths_to_landscapes, path_to_csv, path_to_check, *, physics, run,
-         classifier, zeta_theta, flows, pso, log):
+         classifier, zeta_theta, flows, log):
     runs = [read_metadata(p) for p in paths_to_runs]
     landscapes = {read_metadata(p)["flow"]: pd.read_parquet(p) for p in paths_to_landscapes}
     table, check = optima_table(runs, landscapes, settings.parameters(physics, run), zeta_theta,
