@@ -8,7 +8,7 @@ import pytest
 
 from vivnes.io import read_metadata
 
-from wfhelp import copy_workflow, planned, smk, tiny_config, write_config
+from wfhelp import copy_workflow, planned, planned_after, smk, tiny_config, write_config
 
 
 @pytest.fixture(scope="module")
@@ -89,17 +89,6 @@ def test_second_run_is_a_noop(work):
 
 PLOTS = {"all": 1, "plot_regime": 5, "plot_bifurcation": 2, "plot_fig09": 1, "plot_fig10": 1,
          "plot_pso_diagnostics": 1, "plot_regime_map": 2, "plot_hysteresis": 1, "plot_basins": 1}
-
-
-def planned_after(work, edit):
-    """The jobs a dry run plans after ``edit(cfg)`` of the tiny config (then restored)."""
-    cfg = tiny_config()
-    edit(cfg)
-    write_config(work, cfg)
-    try:
-        return planned(work)
-    finally:
-        write_config(work, tiny_config())
 
 
 def test_one_curve_value_reruns_that_curve_and_its_figure(work):

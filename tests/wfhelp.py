@@ -71,6 +71,17 @@ def planned(d, *args, target="all"):
     return jobs
 
 
+def planned_after(d, edit):
+    """The jobs a dry run plans in ``d`` after ``edit(cfg)`` of the tiny config (then restored)."""
+    cfg = tiny_config()
+    edit(cfg)
+    write_config(d, cfg)
+    try:
+        return planned(d)
+    finally:
+        write_config(d, tiny_config())
+
+
 def outputs(d: Path) -> dict[str, bytes]:
     """Every final output (Parquet, CSV, Markdown, PDF) under results/, by relative path."""
     res = d / "results"
