@@ -66,21 +66,24 @@ def test_an_equal_value_written_otherwise_reruns_nothing(work, edit):
 
 
 def _rules():
-    """{rule: (its params' names, its script)} from workflow/rules/*.smk."""
+    """{rule: (its params' names, its script, its report captions)} from workflow/rules/*.smk."""
     out = {}
     for smk_file in sorted((REPO / "workflow" / "rules").glob("*.smk")):
         for m in re.finditer(r"^rule (\w+):\n(.*?)(?=^rule |\Z)", smk_file.read_text(), re.S | re.M):
             script = re.search(r'script:\n\s+"\.\./scripts/(\w+\.py)"', m[2])
             params = re.search(r"^    params:\n((?:        .*\n)*)", m[2], re.M)
+            captions = re.findall(r'caption="\.\./report/([^"]+)"', m[2])
             if script:
-                out[m[1]] = (re.findall(r"^        (\w+)=", params[1], re.M) if params else [], script[1])
+                out[m[1]] = (re.findall(r"^        (\w+)=", params[1], re.M) if params else [], script[1],
+                             captions)
     return out
 
 
 def test_every_param_is_read_by_its_script():
+    # (or by the report caption of one of its outputs, a template of snakemake.params)
     rules = _rules()
     assert {"pso_optima", "plot_fig09", "plot_fig10", "sweep_curve"} <= set(rules)
-    for rule, (params, script) in rules.items():
+    for rule, (params, script, captions) in rules.items():
         text = (REPO / "workflow" / "scripts" / script).read_text()
         main = next((f for f in ast.parse(text).body if isinstance(f, ast.FunctionDef) and f.name == "main"),
                     None)
@@ -89,4 +92,7 @@ def test_every_param_is_read_by_its_script():
         else:  # keyword arguments of main, each used in it
             used = {n.id for n in ast.walk(main) if isinstance(n, ast.Name)}
             read = {a.arg for a in main.args.kwonlyargs if a.arg in used} - {"log"}
+        for caption in captions:
+            template = (REPO / "workflow" / "report" / caption).read_text()
+            read |= set(re.findall(r"snakemake\.params\.(\w+)", template))
         assert set(params) == read, f"rule {rule}: params {sorted(params)}, {script} reads {sorted(read)}"
