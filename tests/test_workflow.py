@@ -220,11 +220,11 @@ def test_every_job_that_runs_a_kernel_waits_for_its_compile_job(work):
     rules = rule_inputs(work)
     assert {"results/logs/compile_kernels.done", "results/logs/compile_reference.done",
             "results/tables/pso_optima.csv"} <= rules["accuracy_optima"]  # the parser reads inputs
-    assert any(p.endswith("/src/vivnes/dop853.py") for p in rules["regime_example"])
+    assert "src/vivnes/dop853.py" in rules["regime_example"]  # relative to the workflow directory
     for name, inputs in rules.items():
         if name.startswith("compile_"):
             continue
-        mods = {p.rsplit("/", 1)[-1] for p in inputs if "/src/vivnes/" in p}
+        mods = {p.rsplit("/", 1)[-1] for p in inputs if p.startswith("src/vivnes/")}
         done = {p for p in inputs if p.endswith(".done")}
         need = {"results/logs/compile_kernels.done"} if "integrate.py" in mods else set()
         if mods & {"dop853.py", "lyapunov.py"}:
