@@ -17,6 +17,7 @@ from .settings import bifurcation_figs, curve_stems, map_names, regime_cases
 
 #: Defaults of the optional ``limits`` section of the config.
 LIMITS = {"job_memory_gib": 4.0, "jobs": 10_000, "points": 10_000_000}
+
 #: Memory estimate of a batched integration: per design point (it and its locked
 #: baseline: arrays, the table and its lists of maxima), per kept maximum, and per
 #: recorded step of a full time series (states of both runs, the energies, the table).

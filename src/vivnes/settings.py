@@ -18,6 +18,7 @@ from .regimes import RegimeThresholds
 
 _SIM_KEYS = ("max_peaks", "blowup_bound", "lyap_d0", "lyap_renorm")
 
+
 def parameters(physics: dict, run: dict, **design: float) -> Parameters:
     """Parameters from the ``physics`` and ``run`` sections plus the design
     fields (m_r, r_r, zeta_theta, U, ...)."""
@@ -27,18 +28,22 @@ def parameters(physics: dict, run: dict, **design: float) -> Parameters:
     fields.update(design)
     return Parameters(**{k: float(v) for k, v in fields.items()})
 
+
 def simulate_options(run: dict) -> dict:
     """Keyword arguments of :func:`vivnes.integrate.simulate` from the ``run`` section."""
     return {k: run[k] for k in _SIM_KEYS if k in run}
 
+
 def thresholds(classifier: dict) -> RegimeThresholds:
     return RegimeThresholds(**{k: float(v) for k, v in classifier.items()})
+
 
 def grid(spec: dict) -> np.ndarray:
     """An evenly spaced grid {start, stop, n}, both ends included."""
     if spec["n"] > 1 and not spec["stop"] > spec["start"]:
         raise ValueError(f"grid: stop ({spec['stop']}) must be greater than start ({spec['start']})")
     return np.linspace(float(spec["start"]), float(spec["stop"]), int(spec["n"]))
+
 
 def swarm_settings(pso: dict, criterion: str) -> dict:
     """Keyword arguments of :func:`vivnes.optimize.run_pso` for one criterion
@@ -50,6 +55,7 @@ def swarm_settings(pso: dict, criterion: str) -> dict:
     out["bounds"] = {"m_r": tuple(b["m_r"]), "r_r": tuple(b["r_r"])}
     return out
 
+
 def sweep_inputs(physics: dict, run: dict, classifier: dict, design: dict, U_spec: dict):
     """The arguments of :func:`vivnes.cases.sweep` for ``design`` over the grid ``U_spec``,
     from config sections: ``(base, U, thresholds, options)``, to be called as
@@ -60,15 +66,19 @@ def sweep_inputs(physics: dict, run: dict, classifier: dict, design: dict, U_spe
     base = parameters(physics, run, **design, U=float(U[0]))
     return base, U, thresholds(classifier), simulate_options(run)
 
+
 def accuracy_options(accuracy: dict) -> dict:
     """Keyword arguments of :func:`vivnes.accuracy.compare` from ``review.accuracy``."""
     return {k: accuracy[k] for k in ("dt_fine", "rtol", "atol", "rel_tol")}
 
+
 # ---- curves of a sweep --------------------------------------------------------------
+
 
 def curve_name(vary: str, value: float) -> str:
     """The file name of a curve (without .parquet): the value to 6 significant figures."""
     return f"{vary}={float(value):g}"
+
 
 def curve_values(sweep_cfg: dict, path: str = "sweeps") -> dict[str, float]:
     """{curve name: configured value} of one ``sweeps.figNN`` section.  The name may
@@ -85,6 +95,7 @@ def curve_values(sweep_cfg: dict, path: str = "sweeps") -> dict[str, float]:
         out[name], where[name] = float(v), i
     return out
 
+
 def curve_value(config: dict, fig: str, vary: str, value: str) -> float:
     """The configured value of the curve named ``{vary}={value}`` of ``sweeps.{fig}``."""
     sw = config["sweeps"].get(fig)
@@ -95,6 +106,7 @@ def curve_value(config: dict, fig: str, vary: str, value: str) -> float:
     if name not in names:
         raise ValueError(f"no such curve {name} in sweeps.{fig}.values (configured: {', '.join(names)})")
     return names[name]
+
 
 # ---- the names the workflow's jobs are made of ---------------------------------------
 
@@ -121,7 +133,9 @@ def map_names(config: dict) -> list[str]:
     """The regime maps (every ``maps`` entry but ``points_per_job``)."""
     return [k for k in config["maps"] if k != "points_per_job"]
 
+
 # --- flow-speed grids in reduced velocity, and named variants of the configuration -------
+
 
 def flow_grid_paths(config: dict) -> list[tuple[str, ...]]:
     """The key paths of every flow-speed grid of the configuration."""
@@ -130,9 +144,11 @@ def flow_grid_paths(config: dict) -> list[tuple[str, ...]]:
     paths += [("maps", name, "U") for name, m in config.get("maps", {}).items() if isinstance(m, dict)]
     return paths
 
+
 def m_per_s_per_U_r(physics: dict) -> float:
     """Flow speed [m/s] of one unit of reduced velocity: f0 D = omega0 D / (2 pi)."""
     return float(physics["omega0"]) * float(physics["D"]) / (2.0 * np.pi)
+
 
 def flow_grids_in_m_per_s(config: dict) -> dict:
     """A copy of ``config`` whose flow-speed grids given in reduced velocity
@@ -154,6 +170,7 @@ def flow_grids_in_m_per_s(config: dict) -> dict:
             g["start"], g["stop"] = g["start"] * factor, g["stop"] * factor
     return out
 
+
 def deep_merge(base: dict, override: dict) -> dict:
     """``base`` with ``override``'s keys replacing its own, recursively for dicts."""
     out = dict(base)
@@ -161,11 +178,13 @@ def deep_merge(base: dict, override: dict) -> dict:
         out[k] = deep_merge(base[k], v) if isinstance(v, dict) and isinstance(base.get(k), dict) else v
     return out
 
+
 def variant_configs(config: dict) -> dict[str, dict]:
     """Every named variant (``variants.<name>``) as a whole configuration: the main
     one (without ``variants``) deep-merged with the variant's overrides."""
     base = {k: v for k, v in config.items() if k != "variants"}
     return {name: deep_merge(base, override or {}) for name, override in config.get("variants", {}).items()}
+
 
 def lyapunov_settings(lyapunov: dict, run: dict) -> dict:
     """``review.lyapunov`` with its null windows resolved from the ``run`` section:
