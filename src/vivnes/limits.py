@@ -118,7 +118,7 @@ def grid_sizes(config: dict) -> list[tuple[str, int, int, str]]:
 SINGLE_JOBS = ("all", "compile_kernels", "compile_reference", "accuracy_regimes", "pso_optima",
                "pso_optima_md", "optimum_timeseries", "optimum_curve", "plot_fig09", "plot_fig10",
                "plot_pso_diagnostics", "plot_basins", "hysteresis_curve", "plot_hysteresis",
-               "lyapunov_check", "accuracy_optima", "accuracy_table", "claims")
+               "lyapunov_check", "lyapunov_md", "accuracy_optima", "accuracy_table", "claims")
 
 
 def planned_jobs(config: dict) -> dict[str, int]:
