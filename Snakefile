@@ -3,18 +3,21 @@
 #   snakemake results/fig07.pdf  one figure
 import os
 
-from snakemake.utils import min_version, validate
+import copy
+
+from snakemake.utils import min_version
 from vivnes import checks
 from vivnes.canonical import canonical
 from vivnes.io import remove_stale_temps
+from vivnes.rawconfig import raw_configs_problems
 from vivnes.checks import (
     config_problems,
     load_schema,
     precheck_problems,
-    raw_configs_problems,
+    schema_problems,
     variant_problems,
 )
-from vivnes.settings import flow_grids_in_m_per_s
+from vivnes.settings import flow_speeds_in_m_per_s
 
 min_version("9.0")
 SCHEMA = os.path.join(workflow.basedir, "workflow", "schemas", "config.schema.yaml")
@@ -33,13 +36,16 @@ VARIANT = workflow.modifier.namespace  # None in the main workflow; a variant's 
 if VARIANT is None:  # a variant's config was checked here already, with its whole key path
     _problems = precheck_problems(config)  # NaN (JSON Schema lets it through), unsafe names
     if not _problems:
-        validate(config, SCHEMA)
+        _problems = schema_problems(config, SCHEMA)  # one line per key, not the schema
+    if not _problems:
         _problems = config_problems(config) + variant_problems(config, SCHEMA)
     if _problems:
         raise ValueError("invalid config.yaml:\n  " + "\n  ".join(_problems))
+    # as written (flow speeds in their own units): each variant converts its own, at its own D
+    CONFIG_AS_WRITTEN = copy.deepcopy(config)
 # grids in reduced velocity become m/s; then one canonical form (floats as floats, keys in the
 # schema's order, no per-criterion setting equal to the common one): equal values rerun nothing
-config.update(canonical(flow_grids_in_m_per_s(config), load_schema(SCHEMA)))
+config.update(canonical(flow_speeds_in_m_per_s(config), load_schema(SCHEMA)))
 
 
 include: "workflow/rules/common.smk"

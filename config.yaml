@@ -140,18 +140,26 @@ variants:            # named deep overrides of this file, each built into result
                      # by `snakemake -j2 robustness` (not part of `all`) and checked like it.
                      # Grids in reduced velocity U_r = U / (f0 D) (f0 = omega0 / 2 pi, about
                      # 10 Hz) cover the same part of lock-in whatever D; the main grids above
-                     # (0.9-2.1 m/s at D = 0.03 m) are about U_r 3.0-7.0.
+                     # (0.9-2.1 m/s at D = 0.03 m) are about U_r 3.0-7.0; the D variants give
+                     # the regime examples in U_r too (the main U / 0.29985 m/s, to 4 figures),
+                     # so each sits at the same Omega as in the main run, inside its lock-in.
   D_0.02:
     physics: {D: 0.02}
     review: &variant_review {lyapunov: {map_sample: 0}}  # the claims need no regime maps
-    regimes: {scan_U: &scan_U_r {start: 3.0, stop: 7.0, n: 241, unit: U_r}}
+    regimes: &regimes_U_r
+      scan_U: &scan_U_r {start: 3.0, stop: 7.0, n: 241, unit: U_r}
+      fig02: {U_r: 4.336}
+      fig03: {U_r: 4.669}
+      fig04: {U_r: 5.469}
+      fig05: {U_r: 3.802}
+      fig06: {U_r: 5.003}
     sweeps: &sweeps_U_r
       fig07: {U: {start: 3.0, stop: 6.7, n: 441, unit: U_r}}
       fig08: {U: {start: 3.0, stop: 6.7, n: 441, unit: U_r}}
   D_0.05:
     physics: {D: 0.05}
     review: *variant_review
-    regimes: {scan_U: *scan_U_r}
+    regimes: *regimes_U_r
     sweeps: *sweeps_U_r
   dt_0.025:          # RK4 at a quarter of the paper's step
     run: {dt: 0.025}

@@ -1,8 +1,9 @@
 """Check a configuration before any job runs.
 
-The checks, in the order the Snakefile runs them: :func:`raw_config_problem` (the
-file's bytes: UTF-8, no YTE templating, YAML syntax), :func:`precheck_problems`
-(every number finite, safe names), the JSON schema, :func:`config_problems`
+The checks, in the order the Snakefile runs them: :func:`vivnes.rawconfig.raw_config_problem`
+(the file's bytes and YAML nodes), :func:`precheck_problems` (every number finite, safe
+names, variant names, a regime example's one flow speed), the JSON schema
+(:func:`schema_problems`), :func:`config_problems`
 (everything else: ordered grids, distinct curves, the sizes of
 :mod:`vivnes.limits`, a valid and plausible case everywhere),
 :func:`variant_problems` (every variant, likewise) and :func:`target_problems`
@@ -18,7 +19,15 @@ import re
 
 from .limits import grid_sizes, size_problems
 from .params import FIELDS, ParameterError, Parameters, U_at_Omega, check_fields, is_number
-from .settings import curve_values, flow_grids_in_m_per_s, map_names, regime_cases, variant_configs
+from .robustness import TABLE_COLUMNS
+from .settings import (
+    curve_values,
+    flow_speeds_in_m_per_s,
+    map_names,
+    regime_cases,
+    variant_configs,
+    variant_module,
+)
 
 
 def _grid_problem(path: str, g: dict) -> list[str]:
@@ -107,7 +116,7 @@ def config_problems(config: dict) -> list[str]:
     problems = size_problems(config)
     if problems:  # the cases below would be as many as the points
         return problems
-    return case_problems(flow_grids_in_m_per_s(config))  # the cases in m/s
+    return case_problems(flow_speeds_in_m_per_s(config))  # the cases in m/s
 
 
 # ---- every number finite ----------------------------------------------------------
@@ -167,59 +176,62 @@ def name_problems(config) -> list[str]:
     return problems
 
 
+#: Names no variant may take: the robustness table's own columns and the main run's.
+RESERVED_VARIANT_NAMES = ("main", *TABLE_COLUMNS)
+
+
+def variant_name_problems(config) -> list[str]:
+    """Variant names (``variants.<name>``) that would collide or break a path: not a
+    string (YAML reads ``off:``, ``0.05:``, ``~:`` as other types), not folder-safe, a
+    reserved word of the robustness table, or one Snakemake module name for two
+    variants (``D-0.05`` and ``D_0.05``); and a ``variants:`` inside a variant (a
+    variant has no variants of its own)."""
+    variants = config.get("variants") if isinstance(config, dict) else None
+    if not isinstance(variants, dict):
+        return []
+    problems, modules = [], {}
+    for name, override in variants.items():
+        if not isinstance(name, str) or not SAFE_NAME.match(name):
+            problems.append(f"variants: {name!r} ({type(name).__name__}) is not a variant name; allowed: "
+                            f"a string of letters, digits and _ . - (not first: . -); quote it in the YAML")
+            continue
+        if name in RESERVED_VARIANT_NAMES:
+            problems.append(f"variants.{name}: {name!r} is reserved (a column of the robustness table); "
+                            f"reserved: {', '.join(RESERVED_VARIANT_NAMES)}")
+        module = variant_module(name)
+        if module in modules:
+            problems.append(f"variants.{name}: one module name ({module}) with variants.{modules[module]}; "
+                            f"names must differ in more than their punctuation")
+        modules.setdefault(module, name)
+        if isinstance(override, dict) and "variants" in override:
+            problems.append(f"variants.{name}.variants: a variant cannot have variants of its own; "
+                            f"name each as a variant of the main configuration")
+    return problems
+
+
+def regime_speed_problems(config) -> list[str]:
+    """A regime example (``regimes.figNN``) gives its flow speed once: ``U`` [m/s] or
+    ``U_r`` (reduced velocity, converted with the configuration's own D)."""
+    regimes = config.get("regimes") if isinstance(config, dict) else None
+    if not isinstance(regimes, dict):
+        return []
+    problems = []
+    for fig, case in regimes.items():
+        if not (isinstance(case, dict) and str(fig).startswith("fig")):
+            continue
+        given = [k for k in ("U", "U_r") if k in case]
+        if len(given) != 1:
+            problems.append(f"regimes.{fig}: give the flow speed as U (m/s) or as U_r (reduced velocity), "
+                            f"exactly one; got {' and '.join(given) or 'neither'}")
+    return problems
+
+
 def precheck_problems(config) -> list[str]:
     """What must be refused before the schema runs: :func:`finite_problems` (the
-    schema lets NaN through) and :func:`name_problems` (names become paths)."""
-    return finite_problems(config) + name_problems(config)
-
-
-# ---- the raw file: before Snakemake reads it ---------------------------------------
-
-
-#: The marker of Snakemake's YTE templating: a config with it runs Python code when loaded.
-YTE_MARKER = "__use_yte__"
-
-
-def raw_config_problem(path: str) -> str | None:
-    """What is wrong with the file ``path`` before it is parsed, as one message, or None
-    (also None when the file does not exist: Snakemake says so itself).
-
-    Refused: bytes that are not UTF-8 text, YTE templating (``__use_yte__``: the
-    config is data, and a YTE config runs code as it is loaded, even under
-    ``snakemake -n``), and YAML syntax errors (with their line)."""
-    import yaml
-
-    try:
-        with open(path, "rb") as f:
-            raw = f.read()
-    except FileNotFoundError:
-        return None
-    except OSError as exc:
-        return f"{path}: cannot be read: {exc.strerror or exc}"
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        line = raw[:exc.start].count(b"\n") + 1
-        return (f"{path}: not a UTF-8 text file (byte 0x{raw[exc.start]:02x} at line {line}, "
-                f"offset {exc.start}); the config must be YAML text")
-    if "\x00" in text:
-        return f"{path}: not a text file (it contains NUL bytes); the config must be YAML text"
-    if YTE_MARKER in text:
-        line = text[:text.index(YTE_MARKER)].count("\n") + 1
-        return (f"{path}: line {line}: {YTE_MARKER} (YTE templating, which runs Python code while "
-                f"the config is read) is refused: the vivnes config is plain data")
-    try:
-        yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "unknown line"
-        return f"{path}: YAML syntax error at {where}: {getattr(exc, 'problem', exc)}"
-    return None
-
-
-def raw_configs_problems(paths) -> list[str]:
-    """:func:`raw_config_problem` of several files (``--configfile`` ones, say)."""
-    return [m for m in (raw_config_problem(str(p)) for p in paths) if m]
+    schema lets NaN through), :func:`name_problems` (names become paths),
+    :func:`variant_name_problems` and :func:`regime_speed_problems`."""
+    return (finite_problems(config) + name_problems(config) + variant_name_problems(config)
+            + regime_speed_problems(config))
 
 
 # ---- the schema, and every variant ---------------------------------------------------
@@ -234,22 +246,35 @@ def load_schema(schema_path: str) -> dict:
 
 
 def schema_problems(config: dict, schema_path: str) -> list[str]:
-    """JSON-schema violations of ``config``, one message per problem, each naming its key path."""
+    """JSON-schema violations of ``config``, one line per problem: the key's dotted path
+    and what is allowed there (never the schema itself)."""
     import jsonschema
 
     schema = load_schema(schema_path)
     validator = jsonschema.Draft202012Validator(schema)
-    return [f"{'.'.join(map(str, e.absolute_path)) or '(top level)'}: {e.message}"
-            for e in sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path)))]
+    out = []
+    for e in sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path))):
+        msg = e.message if len(e.message) <= 300 else e.message[:297] + "..."
+        out.append(f"{key_path(e.absolute_path) or '(top level)'}: {msg}")
+    return out
+
+
+#: The configuration's sections: a key path in a message starts with one of them.
+_SECTION = re.compile(r"(?<![\w.\[])(physics|run|classifier|regimes|sweeps|pso|maps|basins|hysteresis|"
+                      r"review|plot)(?=[.\[ :]|$)")
 
 
 def variant_problems(config: dict, schema_path: str) -> list[str]:
     """Every variant checked like the main configuration (schema, then the checks a schema
-    cannot state); each message names the key as ``variants.<name>.<key>``."""
+    cannot state), built as the workflow builds it (:func:`vivnes.settings.variant_configs`
+    of the configuration as written); every key path in a message is named as
+    ``variants.<name>.<key>``."""
     problems = []
     for name, cfg in variant_configs(config).items():
         found = schema_problems(cfg, schema_path) or config_problems(cfg)
-        problems += [f"variants.{name}.{p}" for p in found]
+        for p in found:
+            named, n = _SECTION.subn(lambda m: f"variants.{name}.{m[1]}", p)
+            problems.append(named if n else f"variants.{name}: {p.removeprefix('(top level): ')}")
     return problems
 
 

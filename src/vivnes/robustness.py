@@ -11,6 +11,10 @@ from __future__ import annotations
 
 import pandas as pd
 
+#: The columns of :func:`robustness_table` that are not a variant's verdicts (so no variant
+#: may take one of these names, nor ``main``).
+TABLE_COLUMNS = ("claim", "where", "changes", "evidence")
+
 
 def flat_overrides(override: dict, prefix: str = "") -> list[str]:
     """A variant's overrides as ``key.path=value`` strings, in order."""
@@ -46,12 +50,12 @@ def robustness_table(claims: dict[str, pd.DataFrame]) -> pd.DataFrame:
         parts += [f"{n}: {e}" for n, e in evidence.items() if n != names[0] and e != first]
         row["evidence"] = " | ".join(parts)
         rows.append(row)
-    return pd.DataFrame(rows, columns=["claim", "where", *names, "changes", "evidence"])
+    return pd.DataFrame(rows, columns=[*TABLE_COLUMNS[:2], *names, *TABLE_COLUMNS[2:]])
 
 
 def variant_columns(table: pd.DataFrame) -> list[str]:
     """The verdict columns of a :func:`robustness_table`, main first."""
-    return [c for c in table.columns if c not in ("claim", "where", "changes", "evidence")]
+    return [c for c in table.columns if c not in TABLE_COLUMNS]
 
 
 def optima_by_variant(optima: dict[str, pd.DataFrame], flow: str = "band") -> pd.DataFrame:

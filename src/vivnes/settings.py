@@ -11,6 +11,8 @@ integrator's code.
 """
 from __future__ import annotations
 
+import re
+
 import numpy as np
 
 from .params import Parameters
@@ -150,12 +152,14 @@ def m_per_s_per_U_r(physics: dict) -> float:
     return float(physics["omega0"]) * float(physics["D"]) / (2.0 * np.pi)
 
 
-def flow_grids_in_m_per_s(config: dict) -> dict:
-    """A copy of ``config`` whose flow-speed grids given in reduced velocity
-    (``unit: U_r``) are converted to m/s with this configuration's omega0 and D.
+def flow_speeds_in_m_per_s(config: dict) -> dict:
+    """A copy of ``config`` whose flow speeds given in reduced velocity are in m/s,
+    converted with this configuration's omega0 and D: the grids with ``unit: U_r``, and
+    the regime examples given as ``U_r`` instead of ``U`` (``regimes.figNN.U_r``).
 
-    At fixed reduced velocity U scales with D, so a grid in U_r covers the same
-    part of the lock-in band whatever the diameter; grids in m/s are left as they are.
+    At fixed reduced velocity U scales with D, so a grid or an example in U_r sits at the
+    same place in the lock-in band whatever the diameter (a D variant inherits it so);
+    speeds in m/s are left as they are.
     """
     import copy
 
@@ -168,6 +172,10 @@ def flow_grids_in_m_per_s(config: dict) -> dict:
         g = parent[path[-1]]
         if g.pop("unit", "m/s") == "U_r":
             g["start"], g["stop"] = g["start"] * factor, g["stop"] * factor
+    for fig in regime_cases(out):
+        case = out["regimes"][fig]
+        if "U_r" in case:
+            case["U"] = case.pop("U_r") * factor
     return out
 
 
@@ -181,9 +189,22 @@ def deep_merge(base: dict, override: dict) -> dict:
 
 def variant_configs(config: dict) -> dict[str, dict]:
     """Every named variant (``variants.<name>``) as a whole configuration: the main
-    one (without ``variants``) deep-merged with the variant's overrides."""
+    one (without ``variants``) deep-merged with the variant's overrides.  Give it the
+    configuration as written (flow speeds in their own units): each variant converts its
+    reduced velocities with its own D, so what is checked is what is built.
+
+    A regime example's ``U`` and ``U_r`` are alternatives: a variant that gives one
+    replaces the other it inherits (a D variant gives its examples in U_r)."""
     base = {k: v for k, v in config.items() if k != "variants"}
-    return {name: deep_merge(base, override or {}) for name, override in config.get("variants", {}).items()}
+    out = {}
+    for name, override in config.get("variants", {}).items():
+        cfg = deep_merge(base, override or {})
+        for fig, case in ((override or {}).get("regimes") or {}).items():
+            for given, other in (("U", "U_r"), ("U_r", "U")):
+                if isinstance(case, dict) and given in case and other not in case:
+                    cfg["regimes"][fig].pop(other, None)
+        out[name] = cfg
+    return out
 
 
 def lyapunov_settings(lyapunov: dict, run: dict) -> dict:
@@ -198,3 +219,9 @@ def lyapunov_settings(lyapunov: dict, run: dict) -> dict:
     if out["windows"] is None:
         out["windows"] = {"start": start, "stop": start + 9 * width, "width": width}
     return out
+
+
+def variant_module(name: str) -> str:
+    """The Snakemake module (and rule-name prefix) of the variant ``name``: its name with
+    every character that is not a letter, digit or ``_`` replaced by ``_``."""
+    return "variant_" + re.sub(r"\W", "_", name) + "_"

@@ -2,7 +2,7 @@
 # results/variants/<name>/ as a Snakemake module with its own config, and the robustness table
 # that lines up their claims.  Only the main workflow includes this file (a variant has no
 # variants of its own).
-VARIANTS = variant_configs(config)
+VARIANTS = variant_configs(CONFIG_AS_WRITTEN)
 
 for _variant, _vconfig in VARIANTS.items():
     _vmodule = variant_module(_variant)

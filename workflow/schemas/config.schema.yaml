@@ -54,13 +54,14 @@ $defs:
   regime_case:
     type: object
     additionalProperties: false
-    required: [regime, m_r, r_r, zeta_theta, U]
+    required: [regime, m_r, r_r, zeta_theta]  # and one of U, U_r (vivnes.checks.regime_speed_problems)
     properties:
       regime: {enum: [locked, periodic, SMR, rotation, chaotic]}
       m_r: {$ref: "#/$defs/nonneg"}
       r_r: {$ref: "#/$defs/pos"}
       zeta_theta: {$ref: "#/$defs/nonneg"}
-      U: {$ref: "#/$defs/pos"}
+      U: {$ref: "#/$defs/pos"}    # m/s
+      U_r: {$ref: "#/$defs/pos"}  # reduced velocity U / (f0 D), converted with this config's D
   sweep:
     type: object
     additionalProperties: false
