@@ -54,6 +54,7 @@ rule all:
     default_target: True
     input:
         figures(*REGIME_CASES, *SWEEP_FIGS, "fig09", "fig10"),
+        figures("fig_phase"),
         figures("fig_pso_landscape", "fig_pso_convergence"),
         rules.pso_optima.output,
         rules.pso_optima_md.output,

@@ -95,8 +95,8 @@ hysteresis:          # up and down continuation sweeps of one PSO optimum and it
 
 basins:              # basins of attraction over (theta(0), theta'(0)); eta(0) etc. as in `run`
   points_per_job: 1600
-  theta0_n: 40           # theta(0) on [0, 2 pi), evenly
-  theta_dot0: {start: -2.0, stop: 2.0, n: 40}   # rad per unit tau
+  theta0_n: 40           # theta(0) on [0, 2 pi), evenly; a multiple of 4 holds the paper's pi/2
+  theta_dot0: {start: -2.0, stop: 2.0, n: 41}   # rad per unit tau; odd and symmetric: holds the paper's 0
   cases: [S_optimum, fig04]   # S_optimum: the band S optimum at Omega = 1; figNN: a regime example
 
 review:              # the reviewer's view: claims report and integrator accuracy (ASSUMED)
@@ -135,6 +135,9 @@ plot:                # figure layout only: changing these reruns plots, never si
   bifurcation_height_in: 3.2
   fontsize: 7.0
   marker_size: 0.8
+  phase_height_in: 2.4   # the phase portraits (results/fig_phase.pdf)
+  no_viv_A: 0.005    # A/D = sqrt(2) std(eta) below this is drawn "no VIV" in the regime maps
+                     # (ASSUMED; the figure only: the classifier's verdicts and tables keep theirs)
 
 variants:            # named deep overrides of this file, each built into results/variants/<name>/
                      # by `snakemake -j2 robustness` (not part of `all`) and checked like it.

@@ -23,7 +23,7 @@ def work(tmp_path_factory):
 def test_outputs_exist_and_follow_the_contract(work):
     for fig in ("fig02", "fig03", "fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "fig10",
                 "fig_pso_landscape", "fig_pso_convergence", "fig_regime_map_rr",
-                "fig_regime_map_mr", "fig_hysteresis", "fig_basins"):
+                "fig_regime_map_mr", "fig_hysteresis", "fig_basins", "fig_phase"):
         pdf = (work / "results" / f"{fig}.pdf").read_bytes()
         assert pdf.startswith(b"%PDF") and b"%%EOF" in pdf[-32:] and b"CreationDate" not in pdf
         png = (work / "results" / f"{fig}.png").read_bytes()
@@ -73,7 +73,7 @@ def test_outputs_exist_and_follow_the_contract(work):
     assert {"U", "Omega", "m_r", "r_r", "zeta_theta", "A", "A_LO", "S", "regime", "lyapunov",
             "blew_up"} <= set(rmap.columns)
     basin = pd.read_parquet(work / "results/data/basins/fig04.parquet")
-    assert len(basin) == 6 and basin.theta0.nunique() == 3
+    assert len(basin) == 12 and basin.theta0.nunique() == 4
 
 
 def test_snakemake_report(work):
@@ -88,7 +88,8 @@ def test_second_run_is_a_noop(work):
 
 
 PLOTS = {"all": 1, "plot_regime": 5, "plot_bifurcation": 2, "plot_fig09": 1, "plot_fig10": 1,
-         "plot_pso_diagnostics": 1, "plot_regime_map": 2, "plot_hysteresis": 1, "plot_basins": 1}
+         "plot_pso_diagnostics": 1, "plot_regime_map": 2, "plot_hysteresis": 1, "plot_basins": 1,
+         "plot_phase": 1}
 
 
 def planned_after(work, edit):

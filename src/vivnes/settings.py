@@ -103,6 +103,7 @@ def config_problems(config: dict) -> list[str]:
     td = config["basins"]["theta_dot0"]
     if td["n"] > 1 and not td["stop"] > td["start"]:
         problems.append(f"basins.theta_dot0: stop ({td['stop']}) must be greater than start ({td['start']})")
+    problems += basins_initial_problems(config["basins"], config["run"]["initial"])
     run = config["run"]
     if not run["tau_end"] > run["tau_permanent"]:
         problems.append(f"run.tau_end ({run['tau_end']}) must be greater than run.tau_permanent "
@@ -120,6 +121,23 @@ def config_problems(config: dict) -> list[str]:
     if problems:  # the cases below would be as many as the points
         return problems
     problems += case_problems(flow_grids_in_m_per_s(config))  # the cases in m/s
+    return problems
+
+
+def basins_initial_problems(basins: dict, initial: dict) -> list[str]:
+    """The basins grid must hold the paper's initial state (``run.initial``'s theta0 [rad]
+    and theta_dot0 [rad per unit tau]), so that one of its cells is the paper's run: one
+    message per grid that misses it."""
+    problems = []
+    td = basins["theta_dot0"]
+    if not np.isclose(grid(td), initial["theta_dot0"], rtol=0.0, atol=1e-9).any():
+        problems.append(f"basins.theta_dot0: the grid misses the paper's initial theta'(0) = "
+                        f"{initial['theta_dot0']:g} (run.initial.theta_dot0); take n odd and start = -stop")
+    n = basins["theta0_n"]
+    k = n * (initial["theta0"] % (2 * np.pi)) / (2 * np.pi)
+    if abs(k - round(k)) > 1e-9 * n:
+        problems.append(f"basins.theta0_n: {n} even steps of [0, 2 pi) miss the paper's initial theta(0) = "
+                        f"{initial['theta0']:.6g} (run.initial.theta0); pi/2 needs a multiple of 4")
     return problems
 
 

@@ -107,6 +107,8 @@ rule plot_regime_map:
         plot=config["plot"],
         spec=lambda w: map_spec(w.map),
         lockin_A_LO_min=REVIEW["lockin_A_LO_min"],
+        U_per_U_r=settings.m_per_s_per_U_r(config["physics"]),  # m/s per unit of U_r: f0 D
+        lyapunov_min=config["classifier"]["lyapunov_min"],
     script:
         "../scripts/plot_regime_map.py"
 
@@ -160,6 +162,7 @@ rule plot_hysteresis:
     params:
         plot=config["plot"],
         hysteresis=HYST,
+        U_per_U_r=settings.m_per_s_per_U_r(config["physics"]),  # m/s per unit of U_r: f0 D
     script:
         "../scripts/plot_hysteresis.py"
 
@@ -185,5 +188,7 @@ rule plot_basins:
     params:
         plot=config["plot"],
         basins=BASINS,
+        lyapunov_min=config["classifier"]["lyapunov_min"],
+        initial=config["run"]["initial"],  # the paper's initial state, starred
     script:
         "../scripts/plot_basins.py"

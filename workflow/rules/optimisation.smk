@@ -197,6 +197,7 @@ rule plot_fig10:
     params:
         plot=config["plot"],
         pso=PSO,
+        U_per_U_r=settings.m_per_s_per_U_r(config["physics"]),  # m/s per unit of U_r: f0 D
     script:
         "../scripts/plot_fig10.py"
 

@@ -50,3 +50,25 @@ rule plot_regime:
         case=lambda w: config["regimes"][w.fig],
     script:
         "../scripts/plot_regime.py"
+
+
+rule plot_phase:
+    """Phase portraits of the regime examples with their Poincaré sections."""
+    input:
+        examples=expand(rules.regime_example.output[0], fig=REGIME_CASES),
+        code=code("plot_phase.py"),
+    output:
+        pdf="results/fig_phase.pdf",
+        png=report("results/fig_phase.png", category="Figures", caption="../report/phase.rst"),
+    log:
+        "results/logs/plot_phase.log",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    params:
+        plot=config["plot"],
+        figs=REGIME_CASES,
+    script:
+        "../scripts/plot_phase.py"

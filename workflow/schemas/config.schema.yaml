@@ -304,10 +304,13 @@ properties:
   plot:
     type: object
     additionalProperties: false
-    required: [width_in, regime_height_in, bifurcation_height_in, fontsize, marker_size]
+    required: [width_in, regime_height_in, bifurcation_height_in, fontsize, marker_size, phase_height_in,
+               no_viv_A]
     properties:
       width_in: {$ref: "#/$defs/pos"}
       regime_height_in: {$ref: "#/$defs/pos"}
       bifurcation_height_in: {$ref: "#/$defs/pos"}
       fontsize: {$ref: "#/$defs/pos"}
       marker_size: {$ref: "#/$defs/pos"}
+      phase_height_in: {$ref: "#/$defs/pos"}
+      no_viv_A: {type: number, minimum: 0, maximum: 0.5}  # A/D [-]; 0: no point is masked

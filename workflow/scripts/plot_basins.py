@@ -5,9 +5,10 @@ from vivnes.logs import job_logger
 from vivnes.plotting import basins_figure, save_figure
 
 
-def main(paths_to_basins, path_to_pdf, path_to_png, *, plot, basins, log):
+def main(paths_to_basins, path_to_pdf, path_to_png, *, plot, basins, lyapunov_min, initial, log):
     data = [(case, pd.read_parquet(p)) for case, p in zip(basins["cases"], paths_to_basins)]
-    fig = basins_figure(data, width_in=2 * plot["width_in"], fontsize=plot["fontsize"])
+    fig = basins_figure(data, lyapunov_min, (initial["theta0"], initial["theta_dot0"]),
+                        width_in=2 * plot["width_in"], fontsize=plot["fontsize"])
     save_figure(fig, path_to_pdf, path_to_png)
     log.info("wrote %s", path_to_pdf)
 

@@ -2,17 +2,18 @@
 import pandas as pd
 
 from vivnes.logs import job_logger
-from vivnes.plotting import SYMBOLS, configured_bifurcation_figure, save_figure
+from vivnes.plotting import configured_bifurcation_figure, display_name, held_text, save_figure
 
 
-def main(paths_to_curves, path_to_accuracy, path_to_pdf, path_to_png, *, plot, vary, fixed, log):
+def main(paths_to_curves, path_to_accuracy, path_to_pdf, path_to_png, *, plot, vary, fixed, U_per_U_r,
+         log):
     curves = []
     for path in paths_to_curves:
         df = pd.read_parquet(path)
-        curves.append((f"{SYMBOLS[vary]} = {df[vary].iloc[0]:g}", df))
-    held = ", ".join(f"{SYMBOLS[k]} = {v:g}" for k, v in fixed.items())
+        curves.append((f"{display_name(vary)} = {df[vary].iloc[0]:g}", df))
     fig = configured_bifurcation_figure(curves, paths_to_curves, pd.read_parquet(path_to_accuracy),
-                                        f"bifurcation diagram over {SYMBOLS[vary]} ({held})", plot)
+                                        f"bifurcation diagram over {display_name(vary)} ({held_text(fixed)})",
+                                        plot, U_per_U_r)
     save_figure(fig, path_to_pdf, path_to_png)
     log.info("wrote %s", path_to_pdf)
 

@@ -3,7 +3,7 @@ import pandas as pd
 
 from vivnes.io import read_metadata
 from vivnes.logs import job_logger
-from vivnes.plotting import TIMESERIES_COLUMNS, optima_figure, save_figure
+from vivnes.plotting import TIMESERIES_COLUMNS, display_name, optima_figure, save_figure
 
 
 def main(paths_to_series, path_to_pdf, path_to_png, *, plot, pso, log):
@@ -11,7 +11,7 @@ def main(paths_to_series, path_to_pdf, path_to_png, *, plot, pso, log):
     for path in paths_to_series:
         info = read_metadata(path)
         ts = pd.read_parquet(path, columns=list(TIMESERIES_COLUMNS))
-        series.append((f"optimum of {info['criterion']} (band)", ts, info))
+        series.append((f"{display_name(info['criterion'] + '_optimum')} ({display_name('band')})", ts, info))
     fig = optima_figure(series, width_in=2 * plot["width_in"], height_in=plot["regime_height_in"],
                         fontsize=plot["fontsize"])
     save_figure(fig, path_to_pdf, path_to_png)

@@ -2,17 +2,18 @@
 import pandas as pd
 
 from vivnes.logs import job_logger
-from vivnes.plotting import configured_bifurcation_figure, save_figure
+from vivnes.plotting import configured_bifurcation_figure, display_name, save_figure
 
 
-def main(paths_to_curves, path_to_accuracy, path_to_pdf, path_to_png, *, plot, pso, log):
+def main(paths_to_curves, path_to_accuracy, path_to_pdf, path_to_png, *, plot, pso, U_per_U_r, log):
     curves = []
     for path in paths_to_curves:
         df = pd.read_parquet(path)
         r = df.iloc[0]
-        curves.append((f"{r.criterion}: $m_r$={r.m_r:.3g}, $r_r$={r.r_r:.3g}", df))
-    fig = configured_bifurcation_figure(curves, paths_to_curves, pd.read_parquet(path_to_accuracy),
-                                        rf"PSO optima (band), $\zeta_\theta$ = {pso['zeta_theta']:g}", plot)
+        curves.append((f"{display_name(r.criterion)}: $m_r$={r.m_r:.3g}, $r_r$={r.r_r:.3g}", df))
+    title = rf"PSO optima ({display_name('band')}), $\zeta_\theta$ = {pso['zeta_theta']:g}"
+    fig = configured_bifurcation_figure(curves, paths_to_curves, pd.read_parquet(path_to_accuracy), title,
+                                        plot, U_per_U_r, ordered=False)
     save_figure(fig, path_to_pdf, path_to_png)
     log.info("wrote %s", path_to_pdf)
 

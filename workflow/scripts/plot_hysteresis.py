@@ -5,12 +5,12 @@ from vivnes.logs import job_logger
 from vivnes.plotting import hysteresis_figure, save_figure
 
 
-def main(paths_to_curves, path_to_pdf, path_to_png, *, plot, hysteresis, log):
+def main(paths_to_curves, path_to_pdf, path_to_png, *, plot, hysteresis, U_per_U_r, log):
     curves = {}
     for path in paths_to_curves:
         d = pd.read_parquet(path)
         curves[(d.system.iloc[0], d.direction.iloc[0])] = d
-    fig = hysteresis_figure(curves, hysteresis["band_tol"], width_in=plot["width_in"],
+    fig = hysteresis_figure(curves, hysteresis["band_tol"], U_per_U_r, width_in=plot["width_in"],
                             fontsize=plot["fontsize"])
     save_figure(fig, path_to_pdf, path_to_png)
     log.info("wrote %s", path_to_pdf)

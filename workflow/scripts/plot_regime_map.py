@@ -5,10 +5,12 @@ from vivnes.logs import job_logger
 from vivnes.plotting import regime_map_figure, save_figure
 
 
-def main(path_to_data, path_to_pdf, path_to_png, *, plot, spec, lockin_A_LO_min, log):
+def main(path_to_data, path_to_pdf, path_to_png, *, plot, spec, lockin_A_LO_min, U_per_U_r, lyapunov_min,
+         log):
     fig = regime_map_figure(pd.read_parquet(path_to_data), spec["vary"], spec["fixed"],
-                            lockin_A_LO_min, width_in=plot["width_in"],
-                            height_in=plot["bifurcation_height_in"], fontsize=plot["fontsize"])
+                            lockin_A_LO_min, U_per_U_r, plot["no_viv_A"], lyapunov_min,
+                            width_in=plot["width_in"], height_in=plot["bifurcation_height_in"],
+                            fontsize=plot["fontsize"])
     save_figure(fig, path_to_pdf, path_to_png)
     log.info("wrote %s", path_to_pdf)
 
