@@ -127,10 +127,11 @@ def config_problems(config: dict) -> list[str]:
 def basins_initial_problems(basins: dict, initial: dict) -> list[str]:
     """The basins grid must hold the paper's initial state (``run.initial``'s theta0 [rad]
     and theta_dot0 [rad per unit tau]), so that one of its cells is the paper's run: one
-    message per grid that misses it."""
+    message per grid that misses it (an unordered theta_dot0 grid is another check's)."""
     problems = []
     td = basins["theta_dot0"]
-    if not np.isclose(grid(td), initial["theta_dot0"], rtol=0.0, atol=1e-9).any():
+    ordered = td["n"] == 1 or td["stop"] > td["start"]
+    if ordered and not np.isclose(grid(td), initial["theta_dot0"], rtol=0.0, atol=1e-9).any():
         problems.append(f"basins.theta_dot0: the grid misses the paper's initial theta'(0) = "
                         f"{initial['theta_dot0']:g} (run.initial.theta_dot0); take n odd and start = -stop")
     n = basins["theta0_n"]
