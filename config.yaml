@@ -135,7 +135,7 @@ plot:                # figure layout only: changing these reruns plots, never si
   bifurcation_height_in: 3.2
   fontsize: 7.0
   marker_size: 0.8
-  phase_height_in: 2.4   # the phase portraits (results/fig_phase.pdf)
+  phase_height_in: 4.0   # the phase portraits and sections (results/fig_phase.pdf)
   no_viv_A: 0.005    # A/D = sqrt(2) std(eta) below this is drawn "no VIV" in the regime maps
                      # (ASSUMED; the figure only: the classifier's verdicts and tables keep theirs)
 

@@ -194,29 +194,50 @@ def optima_figure(series: list[tuple[str, pd.DataFrame, dict]], width_in: float 
     return fig
 
 
+SECTION_ZOOM_MIN = 0.05  # the zoomed section spans at least this fraction of the orbit's extent
+
+
+def _section_window(x: np.ndarray, orbit: np.ndarray) -> tuple[float, float]:
+    """Limits around the section points ``x``, at least :data:`SECTION_ZOOM_MIN` of the
+    orbit's extent wide, so that a fixed point (spread only by the interpolation between
+    samples, about dt^2 / 8 of the amplitude) stays a point."""
+    half = max(0.55 * np.ptp(x), 0.5 * SECTION_ZOOM_MIN * np.ptp(orbit)) if len(x) else 1.0
+    mid = 0.5 * (x.min() + x.max()) if len(x) else 0.0
+    return mid - half, mid + half
+
+
 def phase_figure(examples: list[tuple[str, pd.DataFrame, dict]], width_in: float = 7.0,
-                 height_in: float = 2.4, fontsize: float = 7.0):
+                 height_in: float = 4.0, fontsize: float = 7.0):
     """Phase portraits of the regime examples, one column each (label, time series with
-    columns tau, eta, eta_dot and q, info with tau_permanent and regime): (eta, eta') over
-    the permanent regime, and on top the Poincaré section at the wake's zero up-crossings
-    (:func:`vivnes.sections.poincare_section`), in the colour of the classifier's regime."""
+    columns tau, eta, eta_dot and q, info with tau_permanent, regime and expected): (eta,
+    eta') over the permanent regime with the Poincaré section at the wake's zero
+    up-crossings on top (:func:`vivnes.sections.poincare_section`, in the colour of the
+    classifier's regime), and the section alone, zoomed, below it."""
     with plt.rc_context(_style(fontsize)):
-        fig, axes = plt.subplots(1, len(examples), figsize=(width_in, height_in),
+        fig, axes = plt.subplots(2, len(examples), figsize=(width_in, height_in),
                                  constrained_layout=True, squeeze=False)
         for k, (label, ts, info) in enumerate(examples):
-            ax = axes[0, k]
             p = ts[ts.tau >= info["tau_permanent"]]
-            ax.plot(p.eta, p.eta_dot, color="0.6", lw=0.3, rasterized=True)
             _, eta, eta_dot = poincare_section(p.tau, p.q, p.eta, p.eta_dot)
-            ax.plot(eta, eta_dot, "o", ms=2.0, mew=0.3, mec="k",
-                    mfc=REGIME_COLORS.get(info["regime"], "k"), ls="none")
+            dots = {"marker": "o", "mew": 0.3, "mec": "k", "ls": "none",
+                    "mfc": REGIME_COLORS.get(info["regime"], "k")}
+            ax = axes[0, k]
+            ax.plot(p.eta, p.eta_dot, color="0.6", lw=0.3, rasterized=True)
+            ax.plot(eta, eta_dot, ms=2.0, **dots)
             ax.set_title(f"({chr(97 + k)}) {label}\npaper: {info['expected']}\n"
                          f"classifier: {info['regime']}", fontsize=fontsize - 1)
+            ax = axes[1, k]
+            ax.plot(eta, eta_dot, ms=2.0, **dots)
+            ax.set_xlim(*_section_window(eta, p.eta.to_numpy()))
+            ax.set_ylim(*_section_window(eta_dot, p.eta_dot.to_numpy()))
             ax.text(0.03, 0.03, f"{len(eta)} crossings", transform=ax.transAxes, fontsize=fontsize - 2,
                     ha="left", va="bottom")
-            ax.set_xlabel(r"$\eta$ [-]")
-            ax.tick_params(labelsize=fontsize - 2)
+            for a in axes[:, k]:
+                a.set_xlabel(r"$\eta$ [-]")
+                a.tick_params(labelsize=fontsize - 2)
+                a.locator_params(axis="x", nbins=3)
         axes[0, 0].set_ylabel(r"$\eta' = d\eta/d\tau$ [-]")
+        axes[1, 0].set_ylabel("section, zoomed:\n" + r"$\eta'$ [-]")
         tau_p = examples[0][2]["tau_permanent"]
         fig.legend(handles=[Line2D([], [], color="0.6", lw=0.6, label=f"orbit, $\\tau \\geq$ {tau_p:g}"),
                             Line2D([], [], marker="o", ms=3, mec="k", mfc="0.85", mew=0.3, ls="none",
