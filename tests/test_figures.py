@@ -1,17 +1,19 @@
-"""The figures as a reader sees them (vivnes.plotting): names, axes, legends, colours, masks."""
+"""The figures as a reader sees them (vivnes.plotting, vivnes.figstyle): names, axes, legends,
+colours, masks."""
 import re
 import struct
 from pathlib import Path
 
 import matplotlib.colors as mcolors
+import matplotlib.text
 import numpy as np
 import pandas as pd
 import pytest
 import yaml
 
-from vivnes import plotting, settings
-from vivnes.plotting import (NO_VIV, REGIME_COLORS, basins_figure, bifurcation_figure, display_name,
-                             phase_figure, regime_map_figure, save_figure)
+from vivnes import figstyle, settings
+from vivnes.figstyle import NO_VIV, REGIME_COLORS, display_name, plt, save_figure
+from vivnes.plotting import basins_figure, bifurcation_figure, phase_figure, regime_map_figure
 
 CONFIG = yaml.safe_load((Path(__file__).resolve().parents[1] / "config.yaml").read_text())
 U_PER_U_R = settings.m_per_s_per_U_r(CONFIG["physics"])  # about 0.3 m/s
@@ -20,7 +22,7 @@ IDENTIFIERS = re.compile(r"total_energy|nes_share|zeta_theta|_optimum|\bfig0\d|\
 
 def texts(fig) -> list[str]:
     """Every string the figure draws: titles, labels, tick labels, legend entries, annotations."""
-    return [t.get_text() for t in fig.findobj(plotting.matplotlib.text.Text) if t.get_text()]
+    return [t.get_text() for t in fig.findobj(matplotlib.text.Text) if t.get_text()]
 
 
 def curve(value: float, shift: float = 0.0) -> pd.DataFrame:
@@ -41,7 +43,7 @@ def fig07():
     acc = [accuracy(d, [False, True]) for _, d in curves]
     fig = bifurcation_figure(curves, "bifurcation diagram", U_PER_U_R, accuracy=acc)
     yield fig, curves
-    plotting.plt.close(fig)
+    plt.close(fig)
 
 
 def test_display_names_replace_identifiers():
@@ -50,7 +52,7 @@ def test_display_names_replace_identifiers():
     assert display_name("nes_share") == "NES energy share"
     assert display_name("S_optimum") == "optimum of $S$"
     assert display_name("fig04") == "Fig. 4 example"
-    assert plotting.held_text({"m_r": 0.3, "zeta_theta": 0.1}) == r"$m_r$ = 0.3, $\zeta_\theta$ = 0.1"
+    assert figstyle.held_text({"m_r": 0.3, "zeta_theta": 0.1}) == r"$m_r$ = 0.3, $\zeta_\theta$ = 0.1"
 
 
 def test_bifurcation_legend_lists_curves_then_every_mark_in_order(fig07):
@@ -69,7 +71,7 @@ def test_ordered_curves_take_a_sequential_map_without_its_light_end(fig07):
     colors = [ln.get_color() for ln in ax.get_lines() if ln.get_label() in {c[0] for c in curves}]
     lum = [np.dot(mcolors.to_rgb(c), [0.2126, 0.7152, 0.0722]) for c in colors]
     assert np.all(np.diff(lum) > 0)  # dark to light, in the order of the values
-    assert max(lum) < np.dot(mcolors.to_rgb(plotting.plt.get_cmap("viridis")(1.0)), [0.2126, 0.7152, 0.0722])
+    assert max(lum) < np.dot(mcolors.to_rgb(plt.get_cmap("viridis")(1.0)), [0.2126, 0.7152, 0.0722])
     tab10 = {mcolors.to_hex(f"C{k}") for k in range(10)}
     assert not {mcolors.to_hex(c) for c in colors} & tab10
 
@@ -115,7 +117,7 @@ def test_regime_map_masks_no_viv_and_hatches_chaos_whatever_the_label():
     pd.testing.assert_frame_equal(df, before)  # the verdicts are the classifier's still
     assert not any(IDENTIFIERS.search(t) for t in texts(fig)), texts(fig)
     assert "regime map, $m_r$ = 0.3" in fig.axes[0].get_title()
-    plotting.plt.close(fig)
+    plt.close(fig)
 
 
 def test_regime_palette_is_distinct_and_colour_blind_safe():
@@ -133,7 +135,7 @@ def test_basins_hatch_chaotic_smr_and_star_the_paper_state():
     assert labels[0] == "SMR (12)" and labels[1].endswith("any regime (4)")
     assert "paper's initial state" in labels[2]
     assert fig.axes[0].get_title().startswith("Fig. 4 example")
-    plotting.plt.close(fig)
+    plt.close(fig)
 
 
 def test_phase_figure_draws_the_section_points():
@@ -146,7 +148,7 @@ def test_phase_figure_draws_the_section_points():
     assert len(dots) == 1 and len(dots[0].get_xdata()) == 8  # 2 pi k in [50, 100): k = 8, ..., 15
     np.testing.assert_allclose(dots[0].get_xdata(), 1.0, atol=1e-3)
     assert "8 crossings" in texts(fig)
-    plotting.plt.close(fig)
+    plt.close(fig)
 
 
 def png_size(path) -> tuple[int, int]:
@@ -155,7 +157,7 @@ def png_size(path) -> tuple[int, int]:
 
 def test_saved_figure_keeps_a_title_wider_than_the_figure_and_is_deterministic(tmp_path):
     def make():
-        fig, ax = plotting.plt.subplots(figsize=(2.0, 1.5))
+        fig, ax = plt.subplots(figsize=(2.0, 1.5))
         ax.set_title("a title much wider than the two inches of this figure, cut off unless cropped")
         return fig
 
@@ -164,7 +166,7 @@ def test_saved_figure_keeps_a_title_wider_than_the_figure_and_is_deterministic(t
     assert (tmp_path / "a.pdf").read_bytes() == (tmp_path / "b.pdf").read_bytes()
     assert (tmp_path / "a.png").read_bytes() == (tmp_path / "b.png").read_bytes()
     width, _ = png_size(tmp_path / "a.png")
-    assert width > 2.0 * plotting.PNG_DPI * 1.5  # grown to the title, not cut at 2 inches
+    assert width > 2.0 * figstyle.PNG_DPI * 1.5  # grown to the title, not cut at 2 inches
 
 
 @pytest.mark.parametrize("edit, key", [

@@ -3,106 +3,29 @@ phase portraits with Poincaré sections, the bifurcation diagrams (Figs 7, 8, 10
 landscape and convergence, the regime maps, the hysteresis sweeps and the basins of
 attraction.
 
-Functions take tables (pandas) and plain values and return a matplotlib
-Figure; :func:`save_figure` writes it (PDF and PNG) atomically with deterministic bytes (no
-creation date in the PDF metadata), cropped to what is drawn.  Every name a figure prints
-comes from :func:`display_name` (identifiers and config keys as typeset); flow speeds are
-drawn in reduced velocity U_r = U / (f0 D) with U in m/s on a secondary axis.
+Functions take tables (pandas) and plain values and return a matplotlib Figure;
+:func:`save_figure` writes it.  Names, labels, palettes and sizes come from
+:mod:`vivnes.figstyle`; flow speeds are drawn in reduced velocity U_r = U / (f0 D) with U
+in m/s on a secondary axis.
 """
 from __future__ import annotations
 
-import os
-import re
+import numpy as np
+import pandas as pd
+from matplotlib.collections import PatchCollection
+from matplotlib.colors import ListedColormap
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch, Rectangle
 
-import matplotlib
+from .figstyle import (AMPLITUDE_LABEL, CHAOS_HATCH, COLUMN_WIDTH_IN, COST_LABEL, DISPLAY, NO_VIV,
+                       OKABE_ITO, REGIME_COLORS, categorical_colors, display_name, held_text,
+                       ordered_colors, reduced_velocity_axis, style)
+from .figstyle import plt  # pyplot on the Agg backend
+from .figstyle import save_figure  # noqa: F401  (the scripts save from here)
+from .sections import poincare_section
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-from matplotlib.collections import PatchCollection  # noqa: E402
-from matplotlib.colors import ListedColormap  # noqa: E402
-from matplotlib.lines import Line2D  # noqa: E402
-from matplotlib.patches import Patch, Rectangle  # noqa: E402
-
-from .io import atomic_path  # noqa: E402
-from .sections import poincare_section  # noqa: E402
-
-COLUMN_WIDTH_IN = 3.5  # a journal column
-DISPLAY = {  # identifiers and config keys, as a figure prints them
-    "r_r": "$r_r$", "m_r": "$m_r$", "zeta_theta": r"$\zeta_\theta$", "U": "$U$", "U_r": "$U_r$",
-    "Omega": r"$\Omega$", "eta": r"$\eta$", "theta": r"$\theta$", "theta_dot": r"$\theta'$",
-    "A": "$A/D$", "A_LO": "$A_{LO}/D$", "lyapunov": r"$\lambda$",
-    "total_energy": "total energy", "S": "$S$", "nes_share": "NES energy share",
-    "band": "band reading", "omega1": r"$\Omega = 1$ reading",
-    "lo": "locked NES (LO)", "nes": "NES",
-}
-SYMBOLS = {k: DISPLAY[k] for k in ("r_r", "m_r", "zeta_theta")}  # design fields, as typeset
 TIMESERIES_COLUMNS = ("tau", "eta", "theta_dot", "nes_share", "eta_LO")  # what a time-series figure reads
 PHASE_COLUMNS = ("tau", "eta", "eta_dot", "q")  # what a phase portrait reads
-COST_LABEL = {"total_energy": "cost: mean total energy [$k D^2$]", "S": "cost: $-S$ [-]",
-              "nes_share": "cost: $-$NES energy share [%]"}
-AMPLITUDE_LABEL = r"maxima of $\eta$; $A/D = \sqrt{2}\,\mathrm{std}(\eta)$ [-]"
-U_R_LABEL = r"reduced velocity $U_r = U/(f_0 D)$ [-]"
-OKABE_ITO = ("#0072B2", "#E69F00", "#009E73", "#CC79A7", "#56B4E9", "#D55E00", "#F0E442", "#000000")
-CHAOS_HATCH = "///"
-
-
-def display_name(key: str) -> str:
-    """How a figure prints the identifier ``key``: a symbol or words (:data:`DISPLAY`),
-    ``<criterion>_optimum`` as "optimum of <criterion>", ``figNN`` as "Fig. N example";
-    anything else as it is."""
-    if key in DISPLAY:
-        return DISPLAY[key]
-    if key.endswith("_optimum") and key[: -len("_optimum")] in DISPLAY:
-        return f"optimum of {DISPLAY[key[: -len('_optimum')]]}"
-    m = re.fullmatch(r"fig0*(\d+)", key)
-    return f"Fig. {m[1]} example" if m else key
-
-
-def held_text(fixed: dict) -> str:
-    """The fields held fixed, typeset: "$m_r$ = 0.3, $\\zeta_\\theta$ = 0.1"."""
-    return ", ".join(f"{display_name(k)} = {v:g}" for k, v in fixed.items())
-
-
-PNG_DPI = 200  # the PNG beside every PDF
-RASTER_DPI = 300  # dense dot clouds inside a PDF are drawn as an image at this resolution
-PAD_IN = 0.02  # margin kept around what is drawn [in]
-
-
-def save_figure(fig, pdf: str | os.PathLike, png: str | os.PathLike | None = None) -> None:
-    """Save ``fig`` as PDF (vector, dense dot clouds rasterised) and, if ``png`` is
-    given, as a PNG at :data:`PNG_DPI`; each cropped to what is drawn (nothing cut off at
-    an edge), written atomically, with deterministic bytes (no creation date; the same
-    software string)."""
-    crop = {"bbox_inches": "tight", "pad_inches": PAD_IN}
-    with atomic_path(pdf) as tmp:
-        fig.savefig(tmp, format="pdf", dpi=RASTER_DPI, **crop,
-                    metadata={"CreationDate": None, "ModDate": None, "Producer": "vivnes / matplotlib"})
-    if png is not None:
-        with atomic_path(png) as tmp:
-            fig.savefig(tmp, format="png", dpi=PNG_DPI, **crop, metadata={"Software": "vivnes / matplotlib"})
-    plt.close(fig)
-
-
-def ordered_colors(n: int) -> list:
-    """``n`` colours for an ordered parameter (r_r, m_r): viridis, dark to green,
-    without its light yellow end."""
-    return list(plt.get_cmap("viridis")(np.linspace(0.0, 0.8, n) if n > 1 else [0.0]))
-
-
-def categorical_colors(n: int) -> list:
-    """``n`` colour-blind-safe colours (Okabe-Ito) for unordered curves."""
-    return [OKABE_ITO[k % len(OKABE_ITO)] for k in range(n)]
-
-
-def reduced_velocity_axis(ax, U_per_U_r: float, top: bool = True) -> None:
-    """Label the x axis of ``ax`` (drawn in U_r) and, if ``top``, add U in m/s on a
-    secondary axis above it (``U_per_U_r``: m/s per unit of U_r, f0 D)."""
-    ax.set_xlabel(U_R_LABEL)
-    if top:
-        sec = ax.secondary_xaxis("top", functions=(lambda x: x * U_per_U_r, lambda u: u / U_per_U_r))
-        sec.set_xlabel("flow speed $U$ [m/s]")
 
 
 def _maxima_cloud(d: pd.DataFrame, column: str = "eta_maxima") -> tuple[np.ndarray, np.ndarray]:
@@ -113,11 +36,6 @@ def _maxima_cloud(d: pd.DataFrame, column: str = "eta_maxima") -> tuple[np.ndarr
         return np.empty(0), np.empty(0)
     return np.repeat(d.U.to_numpy(), counts), np.concatenate([np.asarray(m, float) for m in lists])
 
-
-def _style(fontsize: float) -> dict:
-    return {"font.size": fontsize, "axes.labelsize": fontsize, "legend.fontsize": fontsize - 1,
-            "xtick.labelsize": fontsize - 1, "ytick.labelsize": fontsize - 1,
-            "hatch.linewidth": 0.5, "svg.hashsalt": "vivnes"}
 
 
 def draw_timeseries(axes, ts: pd.DataFrame, info: dict, fontsize: float, legend: bool = True):
@@ -163,7 +81,7 @@ def regime_figure(ts: pd.DataFrame, info: dict, width_in: float = COLUMN_WIDTH_I
     case's parameters and results (m_r, r_r, zeta_theta, U, Omega, regime,
     expected, A, A_LO, S, tau_permanent, found_at, n_scan).
     """
-    with plt.rc_context(_style(fontsize)):
+    with plt.rc_context(style(fontsize)):
         fig, axes = plt.subplots(3, 1, figsize=(width_in, height_in), sharex=True,
                                  constrained_layout=True)
         draw_timeseries(axes, ts, info, fontsize)
@@ -184,7 +102,7 @@ def regime_figure(ts: pd.DataFrame, info: dict, width_in: float = COLUMN_WIDTH_I
 def optima_figure(series: list[tuple[str, pd.DataFrame, dict]], width_in: float = 7.0,
                   height_in: float = 4.2, fontsize: float = 7.0):
     """Fig 9: one column per optimum (label, time series, info), as in Figs 2-6."""
-    with plt.rc_context(_style(fontsize)):
+    with plt.rc_context(style(fontsize)):
         fig, axes = plt.subplots(3, len(series), figsize=(width_in, height_in), sharex=True,
                                  constrained_layout=True, squeeze=False)
         for k, (label, ts, info) in enumerate(series):
@@ -213,7 +131,7 @@ def phase_figure(examples: list[tuple[str, pd.DataFrame, dict]], width_in: float
     eta') over the permanent regime with the Poincaré section at the wake's zero
     up-crossings on top (:func:`vivnes.sections.poincare_section`, in the colour of the
     classifier's regime), and the section alone, zoomed, below it."""
-    with plt.rc_context(_style(fontsize)):
+    with plt.rc_context(style(fontsize)):
         fig, axes = plt.subplots(2, len(examples), figsize=(width_in, height_in),
                                  constrained_layout=True, squeeze=False)
         for k, (label, ts, info) in enumerate(examples):
@@ -257,7 +175,7 @@ def landscape_figure(panels: list[dict], width_in: float = 7.0, height_in: float
     """
     flows = list(dict.fromkeys(p["flow"] for p in panels))
     crits = list(dict.fromkeys(p["criterion"] for p in panels))
-    with plt.rc_context(_style(fontsize)):
+    with plt.rc_context(style(fontsize)):
         fig, axes = plt.subplots(len(flows), len(crits), figsize=(width_in, height_in),
                                  constrained_layout=True, squeeze=False)
         for p in panels:
@@ -289,7 +207,7 @@ def convergence_figure(runs: list[dict], width_in: float = 7.0, height_in: float
     crits = list(dict.fromkeys(r["criterion"] for r in runs))
     flows = list(dict.fromkeys(r["flow"] for r in runs))
     colors = dict(zip(flows, categorical_colors(len(flows))))
-    with plt.rc_context(_style(fontsize)):
+    with plt.rc_context(style(fontsize)):
         fig, axes = plt.subplots(1, len(crits), figsize=(width_in, height_in),
                                  constrained_layout=True, squeeze=False)
         for r in runs:
@@ -337,7 +255,7 @@ def bifurcation_figure(curves: list[tuple[str, pd.DataFrame]], title: str, U_per
     answer depends on the integrator.  The legend lists the curves, then every kind of
     mark."""
     colors = (ordered_colors if ordered else categorical_colors)(len(curves))
-    with plt.rc_context(_style(fontsize)):
+    with plt.rc_context(style(fontsize)):
         fig, ax = plt.subplots(figsize=(width_in, height_in), constrained_layout=True)
         keys = [tuple(np.round(df.A_LO.to_numpy(), 12)) for _, df in curves]
         baselines: list[tuple] = []  # curves that share a baseline (Fig 7) draw it once
@@ -388,10 +306,6 @@ def configured_bifurcation_figure(curves: list[tuple[str, pd.DataFrame]], source
                               marker_size=plot["marker_size"], ordered=ordered,
                               accuracy=[accuracy[accuracy.source == s] for s in sources])
 
-
-NO_VIV = "no VIV"  # drawn where A/D < plot.no_viv_A: the cylinder hardly moves
-REGIME_COLORS = {NO_VIV: "#E8E8E8", "locked": "#CC79A7", "periodic": "#56B4E9", "SMR": "#009E73",
-                 "rotation": "#E69F00", "chaotic": "#D55E00", "diverged": "#000000"}  # Okabe-Ito
 
 
 def _cell_edges(c) -> np.ndarray:
@@ -449,7 +363,7 @@ def regime_map_figure(df: pd.DataFrame, vary: str, fixed: dict, lockin_A_LO_min:
     U, V = np.unique(df.U), np.unique(df[vary])
     grid = lambda col: df.pivot(index=vary, columns="U", values=col).to_numpy()  # noqa: E731
     x = U / U_per_U_r
-    with plt.rc_context(_style(fontsize)):
+    with plt.rc_context(style(fontsize)):
         fig, ax = plt.subplots(figsize=(width_in, height_in), constrained_layout=True)
         A, regime = grid("A").astype(float), grid("regime")
         shown = np.where((A < no_viv_A) & (regime != "diverged"), NO_VIV, regime)
@@ -479,7 +393,7 @@ def hysteresis_figure(curves: dict[tuple[str, str], pd.DataFrame], band_tol: flo
     (bottom): A/D and the eta maxima against U_r (``U_per_U_r``: m/s per unit of U_r; U
     in m/s on the top axis); shaded where A_up and A_down differ by more than
     ``band_tol``."""
-    with plt.rc_context(_style(fontsize)):
+    with plt.rc_context(style(fontsize)):
         fig, axes = plt.subplots(2, 1, figsize=(width_in, height_in), sharex=True,
                                  constrained_layout=True)
         for ax, system in zip(axes, ("lo", "nes")):
@@ -515,7 +429,7 @@ def basins_figure(basins: list[tuple[str, pd.DataFrame]], lyapunov_min: float,
     """Per design: regime reached (top; hatched where the largest Lyapunov exponent exceeds
     ``lyapunov_min`` [1/tau], whatever the regime) and A/D (bottom) over (theta(0) [rad],
     theta'(0) [rad per unit tau]); a star at the paper's ``initial`` (theta(0), theta'(0))."""
-    with plt.rc_context(_style(fontsize)):
+    with plt.rc_context(style(fontsize)):
         fig, axes = plt.subplots(2, len(basins), figsize=(width_in, height_in),
                                  constrained_layout=True, squeeze=False)
         star = Line2D([], [], marker="*", color="w", mec="k", mew=0.4, ms=6, ls="none",

@@ -2,7 +2,8 @@
 import pandas as pd
 
 from vivnes.logs import job_logger
-from vivnes.plotting import configured_bifurcation_figure, display_name, held_text, save_figure
+from vivnes.figstyle import display_name, held_text
+from vivnes.plotting import configured_bifurcation_figure, save_figure
 
 
 def main(paths_to_curves, path_to_accuracy, path_to_pdf, path_to_png, *, plot, vary, fixed, U_per_U_r,

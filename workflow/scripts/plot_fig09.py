@@ -3,7 +3,8 @@ import pandas as pd
 
 from vivnes.io import read_metadata
 from vivnes.logs import job_logger
-from vivnes.plotting import TIMESERIES_COLUMNS, display_name, optima_figure, save_figure
+from vivnes.figstyle import display_name
+from vivnes.plotting import TIMESERIES_COLUMNS, optima_figure, save_figure
 
 
 def main(paths_to_series, path_to_pdf, path_to_png, *, plot, pso, log):
