@@ -17,11 +17,14 @@ import math
 import os
 import re
 
+import numpy as np
+
 from .limits import grid_sizes, size_problems
 from .params import FIELDS, ParameterError, Parameters, U_at_Omega, check_fields, is_number
 from .robustness import TABLE_COLUMNS
 from .settings import (
     curve_values,
+    grid,
     flow_speeds_in_m_per_s,
     map_names,
     regime_cases,
@@ -76,6 +79,25 @@ def _beyond_problems(config: dict) -> list[str]:
     td = config["basins"]["theta_dot0"]
     if td["n"] > 1:
         problems += _grid_problem("basins.theta_dot0", td)
+    problems += basins_initial_problems(config["basins"], config["run"]["initial"])
+    return problems
+
+
+def basins_initial_problems(basins: dict, initial: dict) -> list[str]:
+    """The basins grid must hold the paper's initial state (``run.initial``'s theta0 [rad]
+    and theta_dot0 [rad per unit tau]), so that one of its cells is the paper's run: one
+    message per grid that misses it (an unordered theta_dot0 grid is another check's)."""
+    problems = []
+    td = basins["theta_dot0"]
+    ordered = td["n"] == 1 or td["stop"] > td["start"]
+    if ordered and not np.isclose(grid(td), initial["theta_dot0"], rtol=0.0, atol=1e-9).any():
+        problems.append(f"basins.theta_dot0: the grid misses the paper's initial theta'(0) = "
+                        f"{initial['theta_dot0']:g} (run.initial.theta_dot0); take n odd and start = -stop")
+    n = basins["theta0_n"]
+    k = n * (initial["theta0"] % (2 * np.pi)) / (2 * np.pi)
+    if abs(k - round(k)) > 1e-9 * n:
+        problems.append(f"basins.theta0_n: {n} even steps of [0, 2 pi) miss the paper's initial theta(0) = "
+                        f"{initial['theta0']:.6g} (run.initial.theta0); pi/2 needs a multiple of 4")
     return problems
 
 

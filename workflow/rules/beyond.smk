@@ -108,6 +108,8 @@ rule plot_regime_map:
         vary=lambda w: map_spec(w.map)["vary"],
         fixed=lambda w: map_spec(w.map)["fixed"],
         lockin_A_LO_min=REVIEW["lockin_A_LO_min"],
+        U_per_U_r=settings.m_per_s_per_U_r(config["physics"]),  # m/s per unit of U_r: f0 D
+        lyapunov_min=config["classifier"]["lyapunov_min"],
     script:
         "../scripts/plot_regime_map.py"
 
@@ -161,6 +163,7 @@ rule plot_hysteresis:
     params:
         plot=config["plot"],
         band_tol=HYST["band_tol"],
+        U_per_U_r=settings.m_per_s_per_U_r(config["physics"]),  # m/s per unit of U_r: f0 D
     script:
         "../scripts/plot_hysteresis.py"
 
@@ -186,5 +189,7 @@ rule plot_basins:
     params:
         plot=config["plot"],
         cases=BASINS["cases"],
+        lyapunov_min=config["classifier"]["lyapunov_min"],
+        initial=config["run"]["initial"],  # the paper's initial state, starred
     script:
         "../scripts/plot_basins.py"
