@@ -32,15 +32,15 @@ def test_declared_targets_logs_and_variants_are_accepted():
 
 
 def test_shard_counts_follow_the_points_per_job():
-    cfg = tiny_config()  # 3 x 4 map points in shards of 5, 3 x 2 basin points in shards of 4
-    assert (map_shards(cfg, "rr"), basin_shards(cfg)) == (3, 2)
+    cfg = tiny_config()  # 3 x 4 map points in shards of 5, 4 x 3 basin points in shards of 4
+    assert (map_shards(cfg, "rr"), basin_shards(cfg)) == (3, 3)
     cfg["maps"]["points_per_job"] = 12
     cfg["basins"]["points_per_job"] = 1
-    assert (map_shards(cfg, "rr"), basin_shards(cfg)) == (1, 6)
-    assert [g[2] for g in grid_sizes(cfg)] == [1, 1, 6, 6]
+    assert (map_shards(cfg, "rr"), basin_shards(cfg)) == (1, 12)
+    assert [g[2] for g in grid_sizes(cfg)] == [1, 1, 12, 12]
     jobs = planned_jobs(cfg)
-    assert (jobs["map_chunk"], jobs["basin_chunk"]) == (2, 12)
-    assert n_jobs(cfg) == n_jobs(tiny_config()) - 4 + 8
+    assert (jobs["map_chunk"], jobs["basin_chunk"]) == (2, 24)
+    assert n_jobs(cfg) == n_jobs(tiny_config()) - (6 - 2) + (24 - 6)  # two maps, two basin cases
 
 
 def test_the_job_count_grows_with_the_configured_names():

@@ -117,7 +117,7 @@ def grid_sizes(config: dict) -> list[tuple[str, int, int, str]]:
 #: The rules that run once whatever the configuration.
 SINGLE_JOBS = ("all", "compile_kernels", "compile_reference", "accuracy_regimes", "pso_optima",
                "pso_optima_md", "optimum_timeseries", "optimum_curve", "plot_fig09", "plot_fig10",
-               "plot_pso_diagnostics", "plot_basins", "hysteresis_curve", "plot_hysteresis",
+               "plot_pso_diagnostics", "plot_basins", "plot_phase", "hysteresis_curve", "plot_hysteresis",
                "lyapunov_check", "lyapunov_md", "accuracy_optima", "accuracy_table", "claims")
 
 

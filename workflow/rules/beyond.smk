@@ -108,7 +108,7 @@ rule plot_regime_map:
         vary=lambda w: map_spec(w.map)["vary"],
         fixed=lambda w: map_spec(w.map)["fixed"],
         lockin_A_LO_min=REVIEW["lockin_A_LO_min"],
-        U_per_U_r=settings.m_per_s_per_U_r(config["physics"]),  # m/s per unit of U_r: f0 D
+        U_per_U_r=U_PER_U_R,
         lyapunov_min=config["classifier"]["lyapunov_min"],
     script:
         "../scripts/plot_regime_map.py"
@@ -163,7 +163,7 @@ rule plot_hysteresis:
     params:
         plot=config["plot"],
         band_tol=HYST["band_tol"],
-        U_per_U_r=settings.m_per_s_per_U_r(config["physics"]),  # m/s per unit of U_r: f0 D
+        U_per_U_r=U_PER_U_R,
     script:
         "../scripts/plot_hysteresis.py"
 

@@ -7,7 +7,14 @@ from vivnes.codeinputs import code_inputs
 from vivnes.limits import basin_shards, map_shards
 from vivnes.settings import curve_stems as settings_curve_stems
 from vivnes.settings import curve_value as settings_curve_value
-from vivnes.settings import lyapunov_settings, map_names, regime_cases, swarm_settings, variant_configs
+from vivnes.settings import (
+    lyapunov_settings,
+    m_per_s_per_U_r,
+    map_names,
+    regime_cases,
+    swarm_settings,
+    variant_configs,
+)
 
 # one cache for the main workflow and its variants (each module runs this file again)
 _CODE = workflow.__dict__.setdefault("vivnes_code_inputs", {})
@@ -65,6 +72,7 @@ MAP_NAMES = map_names(config)
 BASINS = config["basins"]
 HYST = config["hysteresis"]
 REVIEW = config["review"]
+U_PER_U_R = m_per_s_per_U_r(config["physics"])  # m/s per unit of reduced velocity: f0 D
 
 
 def declared_outputs():

@@ -195,7 +195,7 @@ rule plot_fig10:
     params:
         plot=config["plot"],
         zeta_theta=PSO["zeta_theta"],
-        U_per_U_r=settings.m_per_s_per_U_r(config["physics"]),  # m/s per unit of U_r: f0 D
+        U_per_U_r=U_PER_U_R,
     script:
         "../scripts/plot_fig10.py"
 

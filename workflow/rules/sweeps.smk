@@ -50,6 +50,6 @@ rule plot_bifurcation:
         plot=config["plot"],
         vary=lambda w: config["sweeps"][w.fig]["vary"],
         fixed=lambda w: config["sweeps"][w.fig]["fixed"],
-        U_per_U_r=settings.m_per_s_per_U_r(config["physics"]),  # m/s per unit of U_r: f0 D
+        U_per_U_r=U_PER_U_R,
     script:
         "../scripts/plot_bifurcation.py"
