@@ -1,9 +1,24 @@
 # vivnes: rebuild the figures and tables of the rotational-NES VIV paper.
 #   snakemake -j2 all            everything
 #   snakemake results/fig07.pdf  one figure
+import os
+import sys
+
+# this checkout's library, here and in every job, whatever else is installed (an editable
+# install of another clone): the code inputs of the rules are its files (common.smk)
+_LIBRARY = os.path.join(workflow.basedir, "src")
+if _LIBRARY not in sys.path:
+    sys.path.insert(0, _LIBRARY)
+from vivnes.logs import library_problem, pin_library
+
+_problem = library_problem(os.path.join(_LIBRARY, "vivnes"))  # imported before this file ran
+if _problem:
+    raise ValueError(_problem)
+pin_library()  # the jobs' PYTHONPATH, and the library each job checks it runs
+
 from snakemake.utils import min_version, validate
 from vivnes import settings
-from vivnes.io import remove_stale_temps
+from vivnes.io import corrupt_parquet_files, remove_stale_temps
 from vivnes.settings import (
     config_problems,
     flow_grids_in_m_per_s,
@@ -61,7 +76,7 @@ rule all:
         rules.accuracy_table.output,
         rules.lyapunov_check.output,
         figures(*(f"fig_regime_map_{m}" for m in MAP_NAMES), "fig_hysteresis", "fig_basins"),
-        data_outputs(),  # every intermediate too: a missing one is rebuilt
+        data=data_outputs(),  # every intermediate too: a missing one is rebuilt
     localrule: True
 
 
@@ -70,6 +85,11 @@ if VARIANT is None:
     _problems = settings.target_problems(settings.command_line_targets(), declared_outputs(), config)
     if _problems:
         raise ValueError("\n".join(_problems))
+    # a Parquet file that fails its digest, before any job (a job's outputs are deleted
+    # when it starts): Snakemake would take it as up to date and its consumers read it
+    _problems = corrupt_parquet_files("results")
+    if _problems:
+        raise ValueError("\n".join(f"{p}; delete it and run again to rebuild it" for p in _problems))
 
     onstart:
         remove_stale_temps("results")  # temporary files of killed writers (never outputs)

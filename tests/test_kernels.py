@@ -3,6 +3,8 @@ import os
 import subprocess
 import sys
 
+import pytest
+
 
 def run(code, env):
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
@@ -74,3 +76,54 @@ def test_two_groups_refresh_side_by_side(tmp_path):
     assert run(rk4, env) == "0" and run(ref, env) == "0"  # both current: nothing removed
     (pkg / "model.py").write_text((pkg / "model.py").read_text() + "\n# an edit\n")
     assert run(rk4, env) == "2" and run(ref, env) == "2"  # an edit: each group clears once
+
+
+FAKE_KERNEL = '''
+import numba
+
+
+@numba.njit(cache=True)
+def twice(x):
+    return 2.0 * x
+'''
+CALL = "import vivnes.fakemod as m; print(m.twice(1.5))"
+HEAL = ("import logging, sys; import vivnes.fakemod as m, vivnes.kernels as k; "
+        "logging.basicConfig(stream=sys.stdout, format='%(message)s'); "
+        "k.compile_healing(lambda: print(m.twice(1.5)), logging.getLogger('t'), ['fakemod'])")
+
+
+def test_a_corrupt_cache_is_cleared_and_compiled_again(tmp_path):
+    import shutil
+
+    from vivnes import kernels
+
+    pkg = tmp_path / "vivnes"
+    shutil.copytree(kernels.PACKAGE, pkg, ignore=shutil.ignore_patterns("__pycache__"))
+    (pkg / "fakemod.py").write_text(FAKE_KERNEL)
+    env = {"PYTHONPATH": str(tmp_path), "NUMBA_CACHE_DIR": ""}
+    assert run(CALL, env) == "3.0"  # compiled, and cached
+    (index,) = (pkg / "__pycache__").glob("fakemod.twice-*.nbi")
+    index.write_bytes(b"\x80\x04garbage, not a pickle" * 4)
+    r = subprocess.run([sys.executable, "-c", CALL], capture_output=True, text=True,
+                       env={**os.environ, **env})
+    assert r.returncode != 0 and "UnpicklingError" in r.stderr  # what every job did
+    out = run(HEAL, env).splitlines()
+    assert out[-1] == "3.0"
+    assert "kernel cache could not be loaded (UnpicklingError" in out[0] and "compiling again" in out[0]
+    assert run(CALL, env) == "3.0"  # the new cache loads
+
+
+def test_an_error_of_the_kernel_itself_is_not_taken_for_the_cache(tmp_path):
+    import logging
+
+    from vivnes.kernels import compile_healing
+
+    calls = []
+
+    def broken():
+        calls.append(1)
+        raise ZeroDivisionError("a bug")
+
+    with pytest.raises(ZeroDivisionError):
+        compile_healing(broken, logging.getLogger("t"), ["no_such_module"])
+    assert calls == [1]

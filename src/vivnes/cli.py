@@ -20,6 +20,7 @@ import stat
 import sys
 from pathlib import Path
 
+from . import __version__
 from .cases import run_with_baseline, states_frame, summary_record
 from .io import write_parquet
 from .params import FIELDS, ParameterError, Parameters, check_fields
@@ -29,20 +30,20 @@ from .settings import GIB, job_bytes, recorded_steps, size_text
 MAX_MEMORY_GIB = 4.0
 
 
-def version() -> str:
-    """vivnes' version from the installed package's metadata ("unknown" if not installed)."""
-    try:
-        from importlib.metadata import PackageNotFoundError, version as _version
-
-        return _version("vivnes")
-    except (ImportError, PackageNotFoundError):
-        return "unknown (not installed)"
-    except Exception:  # broken metadata: never a traceback for --version
-        return "unknown"
-
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, no usage dump
         self.exit(2, f"vivnes: error: {message}\n")
+
+
+def _number(text: str) -> float:
+    """A flag's number: what ``float`` reads, but for digit-group underscores (``1_3`` is
+    not 13)."""
+    if "_" in text:
+        raise argparse.ArgumentTypeError(f"invalid number: {text!r}")
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid number: {text!r}") from None
 
 
 def _flag(name: str) -> str:
@@ -51,14 +52,14 @@ def _flag(name: str) -> str:
 
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="python -m vivnes", description=__doc__.split("\n\n")[1])
-    parser.add_argument("--version", action="version", version=f"vivnes {version()}")
+    parser.add_argument("--version", action="version", version=f"vivnes {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     sim = sub.add_parser("simulate", help="integrate one design and its locked baseline",
                          description="Integrate one design (and its locked baseline) with RK4.")
     defaults = Parameters()
     for f in dataclasses.fields(Parameters):
         spec = FIELDS[f.name]
-        sim.add_argument(_flag(f.name), dest=f.name, type=float, default=getattr(defaults, f.name),
+        sim.add_argument(_flag(f.name), dest=f.name, type=_number, default=getattr(defaults, f.name),
                          metavar=spec.unit if spec.unit != "-" else "X",
                          help=f"{spec.help}; unit {spec.unit}; allowed {spec.range_text()} "
                               f"(default %(default)s)")
@@ -66,7 +67,7 @@ def build_parser() -> argparse.ArgumentParser:
                      help="write the locked-NES baseline (theta frozen) instead of the NES run")
     sim.add_argument("--out", required=True,
                      help="Parquet file for the time series: a new path or a regular file (replaced)")
-    sim.add_argument("--max-memory-gib", dest="max_memory_gib", type=float, default=MAX_MEMORY_GIB,
+    sim.add_argument("--max-memory-gib", dest="max_memory_gib", type=_number, default=MAX_MEMORY_GIB,
                      metavar="GiB", help="refuse a run whose estimated memory exceeds this "
                                          "(default %(default)s)")
     return parser
@@ -78,6 +79,10 @@ _KINDS = ((stat.S_ISDIR, "a directory"), (stat.S_ISCHR, "a character device"),
 
 def _check_out(out: str) -> None:
     """``--out`` is a new path or a regular file, in a writable directory."""
+    if not out:
+        raise ParameterError("--out is empty; give a file name")
+    if os.path.basename(out) in ("", ".", ".."):  # newname/ names a directory, not a file
+        raise ParameterError(f"--out {out}: names a directory; give a file name")
     path = Path(out)
     try:
         st = os.lstat(path)

@@ -13,13 +13,18 @@ two small RK4-module helpers it calls; if the RK4 job clears those, they are com
 again on first use, nothing stale is ever loaded).  Code that loads kernels
 outside the workflow after such an edit should call it too, or delete
 ``src/vivnes/__pycache__``.
+
+A cache that cannot be loaded (a damaged index or data file: numba raises
+``UnpicklingError`` or the like while reading it) heals in the compile jobs:
+:func:`compile_healing` clears the cache and compiles again, and says so in the log.
 """
 from __future__ import annotations
 
 import glob
 import hashlib
+import logging
 import os
-from typing import Sequence
+from typing import Callable, Sequence
 
 PACKAGE = os.path.dirname(os.path.abspath(__file__))
 STAMP = "vivnes-sources.sha256"  # the digest the cache was built from, beside the cache
@@ -86,3 +91,32 @@ def refresh_cache(modules: Sequence[str] | None = None, exclude: Sequence[str] =
     with open(stamp, "w") as f:
         f.write(digest + "\n")
     return removed
+
+
+def _from_cache(exc: BaseException) -> bool:
+    """Whether ``exc`` was raised while numba read its cache (numba.core.caching)."""
+    tb = exc.__traceback__
+    while tb is not None:
+        if tb.tb_frame.f_code.co_filename.endswith(os.path.join("numba", "core", "caching.py")):
+            return True
+        tb = tb.tb_next
+    return False
+
+
+def compile_healing(compile: Callable[[], object], log: logging.Logger,
+                    modules: Sequence[str] | None = None, exclude: Sequence[str] = ()) -> None:
+    """Call ``compile`` (calls that load or compile kernels); if numba fails to read its
+    cache, clear the cache of ``modules`` (all if None) but ``exclude``, log it, and call
+    it again; if the cache fails again (a damaged file of a module outside the group),
+    clear every module's cache and call it a last time.  Any other error propagates."""
+    for clear in ((modules, exclude), (None, ())):
+        try:
+            compile()
+            return
+        except Exception as exc:
+            if not _from_cache(exc):
+                raise
+            removed = clear_cache(*clear)
+            log.warning("kernel cache could not be loaded (%s: %s): %d cached files removed, "
+                        "compiling again", type(exc).__name__, exc, removed)
+    compile()

@@ -3,7 +3,10 @@
 :func:`job_logger` also routes an uncaught exception, with its traceback, into the
 job's log file before the process exits non-zero, so a failed job's log says why, and
 spares the job's short-lived process the garbage collector's passes over the objects
-its imports made (:func:`_spare_collector`).
+its imports made (:func:`_spare_collector`).  A job refuses to start when the library it
+imported is not the one its workflow named in ``VIVNES_LIBRARY`` (:func:`library_problem`):
+the workflow lists that checkout's files as the job's code inputs, so that checkout's
+code must be the code that runs.
 """
 from __future__ import annotations
 
@@ -11,7 +14,38 @@ import atexit
 import gc
 import json
 import logging
+import os
 import sys
+
+#: The environment variable naming the library a job must run (the workflow sets it).
+LIBRARY_VARIABLE = "VIVNES_LIBRARY"
+PACKAGE = os.path.dirname(os.path.abspath(__file__))
+
+
+class JobError(Exception):
+    """An error whose message says it all (it names the file): a job that raises it fails
+    with that one line in its log and on stderr, no traceback."""
+
+
+def library_problem(expected: str | None = None) -> str | None:
+    """None if this process runs the library ``expected`` (default: the directory in
+    ``$VIVNES_LIBRARY``; nothing to check if unset), else one line naming both paths."""
+    expected = os.environ.get(LIBRARY_VARIABLE) if expected is None else expected
+    if not expected or os.path.realpath(expected) == os.path.realpath(PACKAGE):
+        return None
+    return (f"vivnes is imported from {PACKAGE}, but the workflow's code inputs are in "
+            f"{expected}; run with PYTHONPATH={os.path.dirname(expected)} (the Snakefile sets "
+            f"it for its jobs), or uninstall the other checkout")
+
+
+def pin_library(package: str = PACKAGE) -> None:
+    """Make every process this one starts import vivnes from ``package`` (default: the
+    one imported here): its parent directory goes first on ``PYTHONPATH``, ahead of any
+    installed copy, and ``$VIVNES_LIBRARY`` names it for :func:`library_problem`."""
+    parent = os.path.dirname(os.path.abspath(package))
+    path = [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p and p != parent]
+    os.environ["PYTHONPATH"] = os.pathsep.join([parent, *path])
+    os.environ[LIBRARY_VARIABLE] = os.path.abspath(package)
 
 
 def job_logger(path: str | None, name: str = "vivnes") -> logging.Logger:
@@ -20,7 +54,9 @@ def job_logger(path: str | None, name: str = "vivnes") -> logging.Logger:
 
     With a ``path``, from here on an uncaught exception is logged (traceback included)
     before Python's own handler runs, so the job still fails with a non-zero exit
-    status, and the heap is frozen (:func:`_spare_collector`).
+    status, and the heap is frozen (:func:`_spare_collector`); and a job that imported
+    another checkout's library than its workflow's (:func:`library_problem`) stops here,
+    before any work, with that one line in its log and on stderr (exit status 1).
     """
     log = logging.getLogger(name)
     log.setLevel(logging.INFO)
@@ -31,6 +67,10 @@ def job_logger(path: str | None, name: str = "vivnes") -> logging.Logger:
         h.setFormatter(fmt)
         log.addHandler(h)
     if path:
+        problem = library_problem()
+        if problem:
+            log.error(problem)
+            raise SystemExit(1)
         sys.excepthook = _logging_excepthook(log, sys.__excepthook__)
         _spare_collector()
     return log
@@ -55,6 +95,9 @@ def _spare_collector() -> None:
 
 def _logging_excepthook(log: logging.Logger, previous):
     def hook(kind, value, tb):
+        if issubclass(kind, JobError):  # one line; the process still exits with status 1
+            log.error("job failed: %s", value)
+            return
         if not issubclass(kind, KeyboardInterrupt):
             # to the file handlers only: Python's own handler prints it to stderr next
             for h in log.handlers:

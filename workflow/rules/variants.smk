@@ -46,7 +46,13 @@ rule robustness_table:
 
 
 rule robustness:
-    """Every variant's claims and optima, and the robustness table (not part of `all`)."""
+    """Every variant's claims and optima, and the robustness table (not part of `all`).
+    Like `all`, it also requests every intermediate of every variant (what the variant's
+    `all` lists as its data) and the tables the robustness table reads, so that a missing
+    one is rebuilt (Snakemake does not rebuild a missing input of an up-to-date output)."""
     input:
         rules.robustness_table.output,
+        rules.robustness_table.input.claims,
+        rules.robustness_table.input.optima,
+        [variant_rule(v, "all").input.data for v in VARIANTS],
     localrule: True

@@ -5,14 +5,14 @@ import pandas as pd
 from vivnes import settings
 from vivnes.accuracy import compare, lockin_sample
 from vivnes.integrate import set_threads
-from vivnes.io import write_parquet
+from vivnes.io import read_parquet, write_parquet
 from vivnes.logs import describe, job_logger
 
 
 def main(paths_to_curves, path_to_output, *, physics, run, classifier, accuracy, lockin_A_LO_min, log):
     samples = []
     for path in paths_to_curves:
-        rows = lockin_sample(pd.read_parquet(path), lockin_A_LO_min, accuracy["points_in_lockin"],
+        rows = lockin_sample(read_parquet(path), lockin_A_LO_min, accuracy["points_in_lockin"],
                              accuracy["points_per_curve"])
         samples.append(rows.assign(source=path))
     rows = pd.concat(samples, ignore_index=True)

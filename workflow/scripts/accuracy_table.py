@@ -2,19 +2,19 @@
 import pandas as pd
 
 from vivnes.survival import optima_survival
-from vivnes.io import write_csv, write_parquet, write_text
+from vivnes.io import read_parquet, write_csv, write_parquet, write_text
 from vivnes.logs import job_logger
 from vivnes.reports import accuracy_markdown
 
 
 def main(paths_to_tables, path_to_optima, path_to_parquet, path_to_csv, path_to_optima_csv,
          path_to_md, *, accuracy, lockin_A_LO_min, log):
-    optima = pd.read_parquet(path_to_optima)
+    optima = read_parquet(path_to_optima)
     survival = optima_survival(optima, accuracy["S_tol"])
     band = survival[["criterion", "flow", "S_rk4", "S_rk4_fine", "S_dop853", "S_holds"]].rename(
         columns=lambda c: c if c in ("criterion", "flow") else f"band_{c}")
     optima = optima.merge(band, on=["criterion", "flow"], how="left", sort=False)
-    table = pd.concat([*(pd.read_parquet(p) for p in paths_to_tables), optima], ignore_index=True)
+    table = pd.concat([*(read_parquet(p) for p in paths_to_tables), optima], ignore_index=True)
     write_parquet(table, path_to_parquet)
     write_csv(table, path_to_csv)
     write_csv(survival, path_to_optima_csv)

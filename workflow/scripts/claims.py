@@ -2,7 +2,7 @@
 import pandas as pd
 
 from vivnes.claims import claims_table
-from vivnes.io import read_metadata, write_csv, write_text
+from vivnes.io import read_metadata, read_parquet, write_csv, write_text
 from vivnes.logs import job_logger
 from vivnes.reports import claims_markdown
 
@@ -10,10 +10,10 @@ from vivnes.reports import claims_markdown
 def main(inputs, path_to_md, path_to_csv, *, lockin_A_LO_min, bounds, criteria, tau_permanent,
          chaos_from, lyapunov_min, share_level, chaos_case, log):
     table = claims_table([read_metadata(p) for p in inputs.regimes],
-                         [pd.read_parquet(p) for p in inputs.fig07],
-                         [pd.read_parquet(p) for p in inputs.fig08],
+                         [read_parquet(p) for p in inputs.fig07],
+                         [read_parquet(p) for p in inputs.fig08],
                          pd.read_csv(inputs.optima), bounds, lockin_A_LO_min,
-                         fig09={c: pd.read_parquet(f, columns=["tau", "nes_share"])
+                         fig09={c: read_parquet(f, columns=["tau", "nes_share"])
                                 for c, f in zip(criteria, inputs.fig09)},
                          tau_permanent=tau_permanent, share_level=share_level,
                          lyapunov=pd.read_csv(inputs.lyapunov), lyapunov_min=lyapunov_min,

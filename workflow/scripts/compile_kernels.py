@@ -3,7 +3,7 @@ import time
 
 from vivnes.cases import run_with_baseline
 from vivnes.integrate import set_threads
-from vivnes.kernels import REFERENCE_MODULES, refresh_cache
+from vivnes.kernels import REFERENCE_MODULES, compile_healing, refresh_cache
 from vivnes.logs import job_logger
 from vivnes.params import Parameters
 
@@ -14,9 +14,13 @@ def main(clear_cache, log):
         log.info("cache refreshed: %d stale kernel files removed",
                  refresh_cache(exclude=REFERENCE_MODULES))
     p = Parameters(tau_end=2.0, tau_permanent=1.0)
-    run_with_baseline([p], record=True)
-    run_with_baseline([p])
-    run_with_baseline([p], lyapunov=False)
+
+    def compile_all():
+        run_with_baseline([p], record=True)
+        run_with_baseline([p])
+        run_with_baseline([p], lyapunov=False)
+
+    compile_healing(compile_all, log, exclude=REFERENCE_MODULES)
     log.info("RK4 kernels ready in %.1f s", time.perf_counter() - t0)
 
 

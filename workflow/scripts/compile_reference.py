@@ -3,7 +3,7 @@ import time
 
 from vivnes.dop853 import simulate_dop853
 from vivnes.integrate import set_threads
-from vivnes.kernels import REFERENCE_MODULES, refresh_cache
+from vivnes.kernels import REFERENCE_MODULES, compile_healing, refresh_cache
 from vivnes.logs import job_logger
 from vivnes.lyapunov import tangent_lyapunov
 from vivnes.params import Parameters
@@ -14,10 +14,14 @@ def main(clear_cache, log):
     if clear_cache:
         log.info("cache refreshed: %d stale kernel files removed", refresh_cache(REFERENCE_MODULES))
     p = Parameters(tau_end=2.0, tau_permanent=1.0)
-    simulate_dop853(p)
-    simulate_dop853(p, locked=True)
-    tangent_lyapunov(p)
-    tangent_lyapunov(p, trajectory="rk4")
+
+    def compile_all():
+        simulate_dop853(p)
+        simulate_dop853(p, locked=True)
+        tangent_lyapunov(p)
+        tangent_lyapunov(p, trajectory="rk4")
+
+    compile_healing(compile_all, log, REFERENCE_MODULES)
     log.info("reference kernels ready in %.1f s", time.perf_counter() - t0)
 
 

@@ -1,12 +1,12 @@
 """Gather shards, in order, into one table."""
 import pandas as pd
 
-from vivnes.io import write_parquet
+from vivnes.io import read_parquet, write_parquet
 from vivnes.logs import job_logger
 
 
 def main(paths_to_chunks, path_to_output, log):
-    table = pd.concat([pd.read_parquet(p) for p in paths_to_chunks], ignore_index=True)
+    table = pd.concat([read_parquet(p) for p in paths_to_chunks], ignore_index=True)
     write_parquet(table, path_to_output)
     log.info("%d shards, %d points", len(paths_to_chunks), len(table))
 

@@ -1,10 +1,9 @@
 """results/lyapunov.md: the kernel's Lyapunov exponent against the tangent-linear
 estimate, finite-time exponents by window, and nearby starts of the chaotic example."""
-import pandas as pd
 
 from vivnes import settings
 from vivnes.integrate import set_threads
-from vivnes.io import write_csv, write_text
+from vivnes.io import read_parquet, write_csv, write_text
 from vivnes.logs import describe, job_logger
 from vivnes.lyapunov import chaotic_sample, review_markdown, review_table, windows
 
@@ -19,7 +18,7 @@ def main(paths_to_maps, path_to_csv, path_to_md, *, physics, run, classifier, ca
                                    zeta_theta=float(row["zeta_theta"]), U=float(row["U"]))
 
     checked = {name: (c["regime"], design(c)) for name, c in cases.items()}
-    maps = {name: pd.read_parquet(path) for name, path in zip(map_names, paths_to_maps)}
+    maps = {name: read_parquet(path) for name, path in zip(map_names, paths_to_maps)}
     picked = chaotic_sample(maps, int(L["map_sample"]))
     sample = {f"{r['map']}:{r['row']}": (r["regime"], design(r)) for _, r in picked.iterrows()}
     log.info("%d chaotic map points sampled", len(sample))

@@ -1,12 +1,12 @@
 """Basins of attraction over (theta(0), theta'(0))."""
-import pandas as pd
 
+from vivnes.io import read_parquet
 from vivnes.logs import job_logger
 from vivnes.plotting import basins_figure, save_figure
 
 
 def main(paths_to_basins, path_to_pdf, path_to_png, *, plot, basins, log):
-    data = [(case, pd.read_parquet(p)) for case, p in zip(basins["cases"], paths_to_basins)]
+    data = [(case, read_parquet(p)) for case, p in zip(basins["cases"], paths_to_basins)]
     fig = basins_figure(data, width_in=2 * plot["width_in"], fontsize=plot["fontsize"])
     save_figure(fig, path_to_pdf, path_to_png)
     log.info("wrote %s", path_to_pdf)

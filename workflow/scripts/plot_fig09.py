@@ -1,7 +1,6 @@
 """Fig 9: time responses of the three band optima at Omega = 1."""
-import pandas as pd
 
-from vivnes.io import read_metadata
+from vivnes.io import read_metadata, read_parquet
 from vivnes.logs import job_logger
 from vivnes.plotting import TIMESERIES_COLUMNS, optima_figure, save_figure
 
@@ -10,7 +9,7 @@ def main(paths_to_series, path_to_pdf, path_to_png, *, plot, pso, log):
     series = []
     for path in paths_to_series:
         info = read_metadata(path)
-        ts = pd.read_parquet(path, columns=list(TIMESERIES_COLUMNS))
+        ts = read_parquet(path, columns=list(TIMESERIES_COLUMNS))
         series.append((f"optimum of {info['criterion']} (band)", ts, info))
     fig = optima_figure(series, width_in=2 * plot["width_in"], height_in=plot["regime_height_in"],
                         fontsize=plot["fontsize"])

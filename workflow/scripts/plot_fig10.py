@@ -1,6 +1,6 @@
 """Fig 10: bifurcation diagrams of the three band optima against the locked baseline."""
-import pandas as pd
 
+from vivnes.io import read_parquet
 from vivnes.logs import job_logger
 from vivnes.plotting import configured_bifurcation_figure, save_figure
 
@@ -8,10 +8,10 @@ from vivnes.plotting import configured_bifurcation_figure, save_figure
 def main(paths_to_curves, path_to_accuracy, path_to_pdf, path_to_png, *, plot, pso, log):
     curves = []
     for path in paths_to_curves:
-        df = pd.read_parquet(path)
+        df = read_parquet(path)
         r = df.iloc[0]
         curves.append((f"{r.criterion}: $m_r$={r.m_r:.3g}, $r_r$={r.r_r:.3g}", df))
-    fig = configured_bifurcation_figure(curves, paths_to_curves, pd.read_parquet(path_to_accuracy),
+    fig = configured_bifurcation_figure(curves, paths_to_curves, read_parquet(path_to_accuracy),
                                         rf"PSO optima (band), $\zeta_\theta$ = {pso['zeta_theta']:g}", plot)
     save_figure(fig, path_to_pdf, path_to_png)
     log.info("wrote %s", path_to_pdf)

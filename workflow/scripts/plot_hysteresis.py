@@ -1,6 +1,6 @@
 """Hysteresis: up and down continuation sweeps of the baseline and of the optimum."""
-import pandas as pd
 
+from vivnes.io import read_parquet
 from vivnes.logs import job_logger
 from vivnes.plotting import hysteresis_figure, save_figure
 
@@ -8,7 +8,7 @@ from vivnes.plotting import hysteresis_figure, save_figure
 def main(paths_to_curves, path_to_pdf, path_to_png, *, plot, hysteresis, log):
     curves = {}
     for path in paths_to_curves:
-        d = pd.read_parquet(path)
+        d = read_parquet(path)
         curves[(d.system.iloc[0], d.direction.iloc[0])] = d
     fig = hysteresis_figure(curves, hysteresis["band_tol"], width_in=plot["width_in"],
                             fontsize=plot["fontsize"])

@@ -1,17 +1,16 @@
 """The PSO landscape check and the convergence plot."""
-import pandas as pd
 
-from vivnes.io import read_metadata
+from vivnes.io import read_metadata, read_parquet
 from vivnes.logs import job_logger
 from vivnes.plotting import convergence_figure, landscape_figure, save_figure
 
 
 def main(paths_to_runs, paths_to_landscapes, outputs, *, plot, pso, log):
-    lands = {read_metadata(p)["flow"]: pd.read_parquet(p) for p in paths_to_landscapes}
+    lands = {read_metadata(p)["flow"]: read_parquet(p) for p in paths_to_landscapes}
     runs, panels = [], []
     for path in paths_to_runs:
         meta = read_metadata(path)
-        hist = pd.read_parquet(path)
+        hist = read_parquet(path)
         runs.append({"criterion": meta["criterion"], "flow": meta["flow"], "history": hist})
         g = lands[meta["flow"]]
         panels.append({"flow": meta["flow"], "criterion": meta["criterion"],

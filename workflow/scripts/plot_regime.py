@@ -1,13 +1,12 @@
 """Figs 2-6: time responses of one regime example."""
-import pandas as pd
 
-from vivnes.io import read_metadata
+from vivnes.io import read_metadata, read_parquet
 from vivnes.logs import job_logger
 from vivnes.plotting import TIMESERIES_COLUMNS, regime_figure, save_figure
 
 
 def main(path_to_data, path_to_pdf, path_to_png, *, plot, case, log):
-    ts = pd.read_parquet(path_to_data, columns=list(TIMESERIES_COLUMNS))
+    ts = read_parquet(path_to_data, columns=list(TIMESERIES_COLUMNS))
     fig = regime_figure(ts, read_metadata(path_to_data), width_in=plot["width_in"],
                         height_in=plot["regime_height_in"], fontsize=plot["fontsize"])
     save_figure(fig, path_to_pdf, path_to_png)

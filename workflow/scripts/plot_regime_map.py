@@ -1,12 +1,12 @@
 """Regime map over (U, r_r) or (U, m_r)."""
-import pandas as pd
 
+from vivnes.io import read_parquet
 from vivnes.logs import job_logger
 from vivnes.plotting import regime_map_figure, save_figure
 
 
 def main(path_to_data, path_to_pdf, path_to_png, *, plot, spec, lockin_A_LO_min, log):
-    fig = regime_map_figure(pd.read_parquet(path_to_data), spec["vary"], spec["fixed"],
+    fig = regime_map_figure(read_parquet(path_to_data), spec["vary"], spec["fixed"],
                             lockin_A_LO_min, width_in=plot["width_in"],
                             height_in=plot["bifurcation_height_in"], fontsize=plot["fontsize"])
     save_figure(fig, path_to_pdf, path_to_png)

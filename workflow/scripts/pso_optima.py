@@ -1,9 +1,8 @@
 """The optima table and the swarm-versus-grid check (CSV): one row per criterion and flow."""
-import pandas as pd
 
 from vivnes import settings
 from vivnes.integrate import set_threads
-from vivnes.io import read_metadata, write_csv
+from vivnes.io import read_metadata, read_parquet, write_csv
 from vivnes.logs import job_logger
 from vivnes.optimize import Flow, optima_table
 
@@ -11,7 +10,7 @@ from vivnes.optimize import Flow, optima_table
 def main(paths_to_runs, paths_to_landscapes, path_to_csv, path_to_check, *, physics, run,
          classifier, zeta_theta, flows, pso, log):
     runs = [read_metadata(p) for p in paths_to_runs]
-    landscapes = {read_metadata(p)["flow"]: pd.read_parquet(p) for p in paths_to_landscapes}
+    landscapes = {read_metadata(p)["flow"]: read_parquet(p) for p in paths_to_landscapes}
     table, check = optima_table(runs, landscapes, settings.parameters(physics, run), zeta_theta,
                                 {name: Flow(**spec) for name, spec in flows.items()},
                                 settings.thresholds(classifier), settings.simulate_options(run))
