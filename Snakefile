@@ -89,7 +89,12 @@ if VARIANT is None:
     # when it starts): Snakemake would take it as up to date and its consumers read it
     _problems = corrupt_parquet_files("results")
     if _problems:
-        raise ValueError("\n".join(f"{p}; delete it and run again to rebuild it" for p in _problems))
+        raise ValueError(
+            "\n".join(
+                f"{p}; delete it, and `snakemake all` (a variant's: `robustness`) rebuilds it"
+                for p in _problems
+            )
+        )
 
     onstart:
         remove_stale_temps("results")  # temporary files of killed writers (never outputs)

@@ -20,7 +20,6 @@ import stat
 import sys
 from pathlib import Path
 
-from . import __version__
 from .cases import run_with_baseline, states_frame, summary_record
 from .io import write_parquet
 from .params import FIELDS, ParameterError, Parameters, check_fields
@@ -51,6 +50,8 @@ def _flag(name: str) -> str:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from . import __version__  # the package's one version (importlib.metadata, looked up here)
+
     parser = _Parser(prog="python -m vivnes", description=__doc__.split("\n\n")[1])
     parser.add_argument("--version", action="version", version=f"vivnes {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)

@@ -525,7 +525,16 @@ def simulate(params: Parameters | Sequence[Parameters], *, locked: bool | Sequen
     initial_states : (N, 6) starting states overriding the parameters' own
         (used by continuation sweeps)
     """
-    plist = [params] if isinstance(params, Parameters) else list(params)
+    if isinstance(params, Parameters):
+        plist = [params]
+    elif isinstance(params, (str, bytes, dict)) or not hasattr(params, "__iter__"):
+        raise TypeError(f"simulate: params must be a Parameters or a sequence of Parameters, "
+                        f"not {type(params).__name__}")
+    else:
+        plist = list(params)
+    for i, p in enumerate(plist):
+        if not isinstance(p, Parameters):
+            raise TypeError(f"simulate: params[{i}] is a {type(p).__name__}, not a Parameters")
     n = len(plist)
     if n == 0:
         raise ValueError("simulate: no parameter sets given")

@@ -1,0 +1,55 @@
+"""A job runs the library of the checkout whose code inputs it lists, whatever else is on
+the path (an editable install of another clone), or refuses to start naming both."""
+import os
+import subprocess
+import sys
+
+from wfhelp import copy_workflow, smk_cmd
+
+from vivnes import logs
+
+
+def test_a_second_clone_runs_its_own_library(tmp_path):
+    a, b = tmp_path / "A", tmp_path / "B"
+    for clone in (a, b):
+        clone.mkdir()
+        copy_workflow(clone)
+    # clone A's library, first on the path as an editable install of A would put it
+    init = a / "src" / "vivnes" / "__init__.py"
+    init.write_text('raise ImportError("clone A\'s library was imported")\n' + init.read_text())
+    env = {**os.environ, "PYTHONPATH": str(a / "src")}
+    r = subprocess.run(smk_cmd(b, "results/logs/compile_kernels.done"), capture_output=True,
+                       text=True, env=env)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "clone A" not in r.stdout + r.stderr
+    assert "RK4 kernels ready" in (b / "results/logs/compile_kernels.log").read_text()
+    assert list((b / "src" / "vivnes" / "__pycache__").glob("*.nbi"))  # B's cache, not A's
+    assert not (a / "src" / "vivnes" / "__pycache__").exists()
+
+
+def test_a_job_importing_another_checkout_refuses_to_start(tmp_path):
+    log = tmp_path / "job.log"
+    other = tmp_path / "B" / "src" / "vivnes"
+    code = f"from vivnes.logs import job_logger; job_logger({str(log)!r}); print('ran')"
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       env={**os.environ, logs.LIBRARY_VARIABLE: str(other)})
+    assert r.returncode == 1 and "ran" not in r.stdout
+    assert r.stderr.count("\n") == 1 and "Traceback" not in r.stderr, r.stderr
+    line = log.read_text()
+    assert logs.PACKAGE in line and str(other) in line
+
+
+def test_a_job_of_its_own_checkout_starts(tmp_path):
+    code = f"from vivnes.logs import job_logger; job_logger({str(tmp_path / 'job.log')!r}); print('ran')"
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       env={**os.environ, logs.LIBRARY_VARIABLE: logs.PACKAGE})
+    assert r.returncode == 0 and r.stdout.strip() == "ran", r.stderr
+
+
+def test_pin_library_puts_the_checkout_first_once(monkeypatch):
+    monkeypatch.setenv("PYTHONPATH", os.pathsep.join(["/elsewhere/src", os.path.dirname(logs.PACKAGE)]))
+    logs.pin_library()
+    logs.pin_library()
+    assert os.environ["PYTHONPATH"].split(os.pathsep) == [os.path.dirname(logs.PACKAGE), "/elsewhere/src"]
+    assert os.environ[logs.LIBRARY_VARIABLE] == logs.PACKAGE
+    assert logs.library_problem() is None
