@@ -88,13 +88,9 @@ if VARIANT is None:
     # a Parquet file that fails its digest, before any job (a job's outputs are deleted
     # when it starts): Snakemake would take it as up to date and its consumers read it
     _problems = corrupt_parquet_files("results")
+    _rebuild = "delete it, and `snakemake all` (a variant's: `robustness`) rebuilds it"
     if _problems:
-        raise ValueError(
-            "\n".join(
-                f"{p}; delete it, and `snakemake all` (a variant's: `robustness`) rebuilds it"
-                for p in _problems
-            )
-        )
+        raise ValueError("\n".join(f"{p}; {_rebuild}" for p in _problems))
 
     onstart:
         remove_stale_temps("results")  # temporary files of killed writers (never outputs)

@@ -82,3 +82,30 @@ def test_a_broken_variant_is_refused_before_any_job(tmp_path, override, words):
     for w in words:
         assert w in text, (w, text[-1500:])
     assert not (d / "results").exists()
+
+
+def test_robustness_requests_every_intermediate_of_a_variant(tmp_path):
+    """What a variant's `all` builds but figures, robustness builds too (its basins and
+    hysteresis, which its claims do not read, included)."""
+    d = copy_workflow(tmp_path, variant_config({"D_0.05": VARIANTS["D_0.05"]}))
+    prefix = "variant_D_0_05_"
+    everything = planned(d, target=f"{prefix}all")
+    robustness = planned(d, target="robustness")
+    data = {k: n for k, n in everything.items() if k.startswith(prefix)
+            and not k[len(prefix):].startswith(("plot_", "pso_optima_md", "all"))}
+    assert {f"{prefix}basin_chunk", f"{prefix}hysteresis_curve"} <= set(data)
+    assert {k: robustness.get(k) for k in data} == data
+
+
+def test_robustness_rebuilds_a_deleted_variant(work, tmp_path):
+    d, _ = work
+    variant = d / "results" / "variants" / "D_0.05"
+    aside = tmp_path / "D_0.05"
+    assert planned(d, target="robustness") == {"robustness": 1}  # built: nothing but the target
+    variant.rename(aside)
+    try:
+        jobs = planned(d, target="robustness")
+    finally:
+        aside.rename(variant)
+    assert jobs.get("variant_D_0_05_sweep_curve") == 4 and jobs.get("variant_D_0_05_claims") == 1, jobs
+    assert not [k for k in jobs if k.startswith("variant_dt_0_05_")], jobs
