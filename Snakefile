@@ -86,8 +86,10 @@ if VARIANT is None:
     if _problems:
         raise ValueError("\n".join(_problems))
     # a Parquet file that fails its digest, before any job (a job's outputs are deleted
-    # when it starts): Snakemake would take it as up to date and its consumers read it
-    _problems = corrupt_parquet_files("results")
+    # when it starts): Snakemake would take it as up to date and its consumers read it.
+    # Once per run: not again in each job of a cluster run (each job checks what it reads)
+    # (a file of an older vivnes, with no digest, passes: its writer has changed, so it is rewritten)
+    _problems = corrupt_parquet_files("results", undigested_ok=True) if workflow.is_main_process else []
     _rebuild = "delete it, and `snakemake all` (a variant's: `robustness`) rebuilds it"
     if _problems:
         raise ValueError("\n".join(f"{p}; {_rebuild}" for p in _problems))

@@ -192,3 +192,19 @@ def test_deleting_the_corrupt_file_as_told_rebuilds_it(built):
     assert r.returncode == 0, r.stdout + r.stderr
     assert target.read_bytes() == good and check_parquet(target) is None
     assert (built / "results/fig04.pdf").read_bytes() == pdf
+
+
+def test_an_older_file_passes_the_start_check_but_not_a_read(tmp_path):
+    """A file an older vivnes wrote (intact footer, no digest): its writer has changed, so
+    the workflow rewrites it before anything reads it; only a damaged one is refused."""
+    old, damaged = tmp_path / "old.parquet", tmp_path / "damaged.parquet"
+    curve_table().to_parquet(old, index=False)
+    write_parquet(curve_table(), damaged)
+    data = damaged.read_bytes()
+    at = data.rindex(DIGEST_KEY.encode())
+    damaged.write_bytes(data[:at - 40] + b"\xff" * 60 + data[at + 20:])  # the footer, and the key
+    assert corrupt_parquet_files(tmp_path, undigested_ok=True) == [
+        f"{damaged}: carries no vivnes digest (its footer is damaged, or vivnes did not write it)"]
+    assert len(corrupt_parquet_files(tmp_path)) == 2
+    with pytest.raises(CorruptFileError):
+        read_parquet(old)

@@ -132,6 +132,11 @@ class CorruptFileError(JobError, ValueError):
         super().__init__(f"{path}: {reason}")
 
 
+class UndigestedFileError(CorruptFileError):
+    """A Parquet file without a vivnes digest: its footer is damaged, or an older vivnes
+    wrote it."""
+
+
 def _digest_offset(data: bytes) -> int | None:
     """Where in ``data`` (a whole Parquet file) the digest's 64 bytes start; None if the
     file has no complete footer or no digest in it."""
@@ -167,17 +172,29 @@ def verified_bytes(path: str | os.PathLike) -> bytes:
     if at is None:
         if len(data) < 12 or data[:4] != _MAGIC or data[-4:] != _MAGIC:
             raise CorruptFileError(path, "not a complete Parquet file (cut short or overwritten)")
-        raise CorruptFileError(path, "carries no vivnes digest (its footer is damaged, "
-                                     "or vivnes did not write it)")
+        raise UndigestedFileError(path, "carries no vivnes digest (its footer is damaged, "
+                                        "or vivnes did not write it)")
     if _file_digest(data, at) != data[at:at + 64].decode("ascii", "replace"):
         raise CorruptFileError(path, "content does not match its digest (the file is corrupt)")
     return data
 
 
-def check_parquet(path: str | os.PathLike) -> str | None:
-    """None if the Parquet file ``path`` matches its digest, else one line naming it."""
+def check_parquet(path: str | os.PathLike, undigested_ok: bool = False) -> str | None:
+    """None if the Parquet file ``path`` matches its digest, else one line naming it.
+
+    With ``undigested_ok``, a file with an intact Parquet footer but no digest (written
+    by an older vivnes) passes too: the workflow's check at start uses it, because each
+    such file's writer has changed since (it now writes digests), so the workflow
+    rewrites the file before any job reads it; a read still refuses it."""
     try:
         verified_bytes(path)
+    except UndigestedFileError as exc:
+        if not undigested_ok:
+            return str(exc)
+        try:
+            pq.read_metadata(path)
+        except Exception:  # noqa: BLE001  (any failure to parse the footer: damaged)
+            return str(exc)
     except CorruptFileError as exc:
         return str(exc)
     except OSError as exc:
@@ -185,13 +202,14 @@ def check_parquet(path: str | os.PathLike) -> str | None:
     return None
 
 
-def corrupt_parquet_files(root: str | os.PathLike) -> list[str]:
+def corrupt_parquet_files(root: str | os.PathLike, undigested_ok: bool = False) -> list[str]:
     """One line for every Parquet file under ``root`` (temporary files aside) that fails
-    :func:`check_parquet`, in path order."""
+    :func:`check_parquet` (with ``undigested_ok``), in path order."""
     root = Path(root)
     if not root.is_dir():
         return []
-    found = (check_parquet(p) for p in sorted(root.rglob("*.parquet")) if not p.name.startswith("."))
+    found = (check_parquet(p, undigested_ok) for p in sorted(root.rglob("*.parquet"))
+             if not p.name.startswith("."))
     return [line for line in found if line]
 
 
