@@ -101,7 +101,7 @@ def test_robustness_rebuilds_a_deleted_variant(work, tmp_path):
     d, _ = work
     variant = d / "results" / "variants" / "D_0.05"
     aside = tmp_path / "D_0.05"
-    assert planned(d, target="robustness") == {"robustness": 1}  # built: nothing but the target
+    assert planned(d, target="robustness") == {}  # built: nothing to be done
     variant.rename(aside)
     try:
         jobs = planned(d, target="robustness")
