@@ -7,8 +7,7 @@ import sys
 # this checkout's library, here and in every job, whatever else is installed (an editable
 # install of another clone): the code inputs of the rules are its files (common.smk)
 _LIBRARY = os.path.join(workflow.basedir, "src")
-if _LIBRARY not in sys.path:
-    sys.path.insert(0, _LIBRARY)
+sys.path[:] = [_LIBRARY, *(p for p in sys.path if p != _LIBRARY)]
 from vivnes.logs import library_problem, pin_library
 
 _problem = library_problem(os.path.join(_LIBRARY, "vivnes"))  # imported before this file ran

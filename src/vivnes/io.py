@@ -193,7 +193,7 @@ def check_parquet(path: str | os.PathLike, undigested_ok: bool = False) -> str |
             return str(exc)
         try:
             pq.read_metadata(path)
-        except Exception:  # noqa: BLE001  (any failure to parse the footer: damaged)
+        except Exception:  # any failure to parse the footer: damaged
             return str(exc)
     except CorruptFileError as exc:
         return str(exc)
