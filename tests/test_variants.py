@@ -84,17 +84,24 @@ def test_a_broken_variant_is_refused_before_any_job(tmp_path, override, words):
     assert not (d / "results").exists()
 
 
-def test_robustness_requests_every_intermediate_of_a_variant(tmp_path):
-    """What a variant's `all` builds but figures, robustness builds too (its basins and
-    hysteresis, which its claims do not read, included)."""
-    d = copy_workflow(tmp_path, variant_config({"D_0.05": VARIANTS["D_0.05"]}))
+@pytest.mark.parametrize("map_sample", [10, 0])
+def test_robustness_requests_the_intermediates_of_a_variants_claims(tmp_path, map_sample):
+    """What a variant's `all` builds but figures, robustness builds too, but for the data
+    no claim reads: basins, hysteresis, and the regime maps unless the Lyapunov check
+    samples them (the configured variants' map_sample: 0)."""
+    variant = {**VARIANTS["D_0.05"], "review": {"lyapunov": {"map_sample": map_sample}}}
+    d = copy_workflow(tmp_path, variant_config({"D_0.05": variant}))
     prefix = "variant_D_0_05_"
     everything = planned(d, target=f"{prefix}all")
     robustness = planned(d, target="robustness")
+    unread = {"basin_chunk", "gather_basin", "hysteresis_curve"} | (
+        set() if map_sample else {"map_chunk", "gather_map"})
     data = {k: n for k, n in everything.items() if k.startswith(prefix)
-            and not k[len(prefix):].startswith(("plot_", "pso_optima_md", "all"))}
-    assert {f"{prefix}basin_chunk", f"{prefix}hysteresis_curve"} <= set(data)
+            and not k[len(prefix):].startswith(("plot_", "pso_optima_md", "all"))
+            and k[len(prefix):] not in unread}
     assert {k: robustness.get(k) for k in data} == data
+    assert not {f"{prefix}{r}" for r in unread} & set(robustness), robustness
+    assert (f"{prefix}map_chunk" in data) == bool(map_sample)
 
 
 def test_robustness_rebuilds_a_deleted_variant(work, tmp_path):
