@@ -204,3 +204,15 @@ def variant_module(name):
 def variant_rule(name, rule):
     """The rule ``rule`` of the variant ``name`` (its paths under results/variants/<name>/)."""
     return getattr(rules, f"{variant_module(name)}{rule}")
+
+
+def variant_intermediates(name):
+    """The intermediates of the variant ``name`` that its claims and optima are built from:
+    what its `all` lists as data but the basins and the hysteresis loop (no claim reads
+    them) and, unless its Lyapunov check samples them, the regime maps (a variant's
+    figures alone do not justify their cost)."""
+    unread = ["basin_chunk", "gather_basin", "hysteresis_curve"]
+    if not variant_rule(name, "lyapunov_check").input.maps:
+        unread += ["map_chunk", "gather_map"]
+    skip = [variant_rule(name, r).rule for r in unread]
+    return [f for f in variant_rule(name, "all").input.data if not any(r.is_producer(f) for r in skip)]

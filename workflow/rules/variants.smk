@@ -45,18 +45,6 @@ rule robustness_table:
         "../scripts/robustness.py"
 
 
-def variant_intermediates(name):
-    """The intermediates of the variant ``name`` that its claims and optima are built from:
-    what its `all` lists as data but the basins and the hysteresis loop (no claim reads
-    them) and, unless its Lyapunov check samples them, the regime maps (a variant's
-    figures alone do not justify their cost)."""
-    unread = ["basin_chunk", "gather_basin", "hysteresis_curve"]
-    if not variant_rule(name, "lyapunov_check").input.maps:
-        unread += ["map_chunk", "gather_map"]
-    skip = [variant_rule(name, r).rule for r in unread]
-    return [f for f in variant_rule(name, "all").input.data if not any(r.is_producer(f) for r in skip)]
-
-
 rule robustness:
     """Every variant's claims and optima, and the robustness table (not part of `all`).
     Like `all`, it also requests the intermediates they are built from (every variant's)
