@@ -1,14 +1,25 @@
 # vivnes: rebuild the figures and tables of the rotational-NES VIV paper.
 #   snakemake -j2 all            everything
 #   snakemake results/fig07.pdf  one figure
-import os
-
 import copy
+import os
+import sys
+
+# this checkout's library, here and in every job, whatever else is installed (an editable
+# install of another clone): the code inputs of the rules are its files (common.smk)
+_LIBRARY = os.path.join(workflow.basedir, "src")
+sys.path[:] = [_LIBRARY, *(p for p in sys.path if p != _LIBRARY)]
+from vivnes.logs import library_problem, pin_library
+
+_problem = library_problem(os.path.join(_LIBRARY, "vivnes"))  # imported before this file ran
+if _problem:
+    raise ValueError(_problem)
+pin_library()  # the jobs' PYTHONPATH, and the library each job checks it runs
 
 from snakemake.utils import min_version
 from vivnes import checks
 from vivnes.canonical import canonical
-from vivnes.io import remove_stale_temps
+from vivnes.io import corrupt_parquet_files, remove_stale_temps
 from vivnes.rawconfig import raw_configs_problems
 from vivnes.checks import (
     config_problems,
@@ -75,7 +86,7 @@ rule all:
         rules.accuracy_table.output,
         rules.lyapunov_md.output,
         figures(*(f"fig_regime_map_{m}" for m in MAP_NAMES), "fig_hysteresis", "fig_basins"),
-        data_outputs(),  # every intermediate too: a missing one is rebuilt
+        data=data_outputs(),  # every intermediate too: a missing one is rebuilt
     localrule: True
 
 
@@ -84,6 +95,14 @@ if VARIANT is None:
     _problems = checks.target_problems(checks.command_line_targets(), declared_outputs(), config)
     if _problems:
         raise ValueError("\n".join(_problems))
+    # a Parquet file that fails its digest, before any job (a job's outputs are deleted
+    # when it starts): Snakemake would take it as up to date and its consumers read it.
+    # Once per run: not again in each job of a cluster run (each job checks what it reads)
+    # (a file of an older vivnes, with no digest, passes: its writer has changed, so it is rewritten)
+    _problems = corrupt_parquet_files("results", undigested_ok=True) if workflow.is_main_process else []
+    _rebuild = "delete it, and `snakemake all` (a variant's: `robustness`) rebuilds it"
+    if _problems:
+        raise ValueError("\n".join(f"{p}; {_rebuild}" for p in _problems))
 
     onstart:
         remove_stale_temps("results")  # temporary files of killed writers (never outputs)

@@ -82,3 +82,37 @@ def test_a_broken_variant_is_refused_before_any_job(tmp_path, override, words):
     for w in words:
         assert w in text, (w, text[-1500:])
     assert not (d / "results").exists()
+
+
+@pytest.mark.parametrize("map_sample", [10, 0])
+def test_robustness_requests_the_intermediates_of_a_variants_claims(tmp_path, map_sample):
+    """What a variant's `all` builds but figures, robustness builds too, but for the data
+    no claim reads: basins, hysteresis, and the regime maps unless the Lyapunov check
+    samples them (the configured variants' map_sample: 0)."""
+    variant = {**VARIANTS["D_0.05"], "review": {"lyapunov": {"map_sample": map_sample}}}
+    d = copy_workflow(tmp_path, variant_config({"D_0.05": variant}))
+    prefix = "variant_D_0_05_"
+    everything = planned(d, target=f"{prefix}all")
+    robustness = planned(d, target="robustness")
+    unread = {"basin_chunk", "gather_basin", "hysteresis_curve"} | (
+        set() if map_sample else {"map_chunk", "gather_map"})
+    data = {k: n for k, n in everything.items() if k.startswith(prefix)
+            and not k[len(prefix):].startswith(("plot_", "pso_optima_md", "all"))
+            and k[len(prefix):] not in unread}
+    assert {k: robustness.get(k) for k in data} == data
+    assert not {f"{prefix}{r}" for r in unread} & set(robustness), robustness
+    assert (f"{prefix}map_chunk" in data) == bool(map_sample)
+
+
+def test_robustness_rebuilds_a_deleted_variant(work, tmp_path):
+    d, _ = work
+    variant = d / "results" / "variants" / "D_0.05"
+    aside = tmp_path / "D_0.05"
+    assert planned(d, target="robustness") == {}  # built: nothing to be done
+    variant.rename(aside)
+    try:
+        jobs = planned(d, target="robustness")
+    finally:
+        aside.rename(variant)
+    assert jobs.get("variant_D_0_05_sweep_curve") == 4 and jobs.get("variant_D_0_05_claims") == 1, jobs
+    assert not [k for k in jobs if k.startswith("variant_dt_0_05_")], jobs

@@ -1,11 +1,10 @@
 """The Lyapunov review's numbers: the kernel's exponent against the tangent-linear
 estimate, finite-time exponents by window, and nearby starts of the chaotic example
 (results/lyapunov.md is written from them by lyapunov_md.py)."""
-import pandas as pd
 
 from vivnes import settings
 from vivnes.integrate import set_threads
-from vivnes.io import write_parquet
+from vivnes.io import read_parquet, write_parquet
 from vivnes.logs import describe, job_logger
 from vivnes.lyapunov import chaotic_sample, review_table, windows
 
@@ -19,7 +18,7 @@ def main(paths_to_maps, path_to_table, *, physics, run, cases, lyapunov, map_nam
                                    zeta_theta=float(row["zeta_theta"]), U=float(row["U"]))
 
     checked = {name: (c["regime"], design(c)) for name, c in cases.items()}
-    maps = {name: pd.read_parquet(path) for name, path in zip(map_names, paths_to_maps)}
+    maps = {name: read_parquet(path) for name, path in zip(map_names, paths_to_maps)}
     picked = chaotic_sample(maps, int(L["map_sample"]))
     sample = {f"{r['map']}:{r['row']}": (r["regime"], design(r)) for _, r in picked.iterrows()}
     log.info("%d chaotic map points sampled", len(sample))

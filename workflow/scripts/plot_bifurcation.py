@@ -1,6 +1,6 @@
 """Figs 7-8: bifurcation diagrams, one curve per file."""
-import pandas as pd
 
+from vivnes.io import read_parquet
 from vivnes.logs import job_logger
 from vivnes.figstyle import display_name, held_text
 from vivnes.plotting import configured_bifurcation_figure, save_figure
@@ -10,9 +10,9 @@ def main(paths_to_curves, path_to_accuracy, path_to_pdf, path_to_png, *, plot, v
          log):
     curves = []
     for path in paths_to_curves:
-        df = pd.read_parquet(path)
+        df = read_parquet(path)
         curves.append((f"{display_name(vary)} = {df[vary].iloc[0]:g}", df))
-    fig = configured_bifurcation_figure(curves, paths_to_curves, pd.read_parquet(path_to_accuracy),
+    fig = configured_bifurcation_figure(curves, paths_to_curves, read_parquet(path_to_accuracy),
                                         f"bifurcation diagram over {display_name(vary)} ({held_text(fixed)})",
                                         plot, U_per_U_r)
     save_figure(fig, path_to_pdf, path_to_png)

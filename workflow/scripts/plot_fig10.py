@@ -1,6 +1,6 @@
 """Fig 10: bifurcation diagrams of the three band optima against the locked baseline."""
-import pandas as pd
 
+from vivnes.io import read_parquet
 from vivnes.logs import job_logger
 from vivnes.figstyle import display_name
 from vivnes.plotting import configured_bifurcation_figure, save_figure
@@ -9,11 +9,11 @@ from vivnes.plotting import configured_bifurcation_figure, save_figure
 def main(paths_to_curves, path_to_accuracy, path_to_pdf, path_to_png, *, plot, zeta_theta, U_per_U_r, log):
     curves = []
     for path in paths_to_curves:
-        df = pd.read_parquet(path)
+        df = read_parquet(path)
         r = df.iloc[0]
         curves.append((f"{display_name(r.criterion)}: $m_r$={r.m_r:.3g}, $r_r$={r.r_r:.3g}", df))
     title = rf"PSO optima ({display_name('band')}), $\zeta_\theta$ = {zeta_theta:g}"
-    fig = configured_bifurcation_figure(curves, paths_to_curves, pd.read_parquet(path_to_accuracy), title,
+    fig = configured_bifurcation_figure(curves, paths_to_curves, read_parquet(path_to_accuracy), title,
                                         plot, U_per_U_r, ordered=False)
     save_figure(fig, path_to_pdf, path_to_png)
     log.info("wrote %s", path_to_pdf)

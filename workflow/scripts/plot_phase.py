@@ -1,14 +1,13 @@
 """Phase portraits (eta, eta') of the regime examples with their Poincaré sections."""
-import pandas as pd
 
-from vivnes.io import read_metadata
+from vivnes.io import read_metadata, read_parquet
 from vivnes.logs import job_logger
 from vivnes.figstyle import display_name
 from vivnes.plotting import PHASE_COLUMNS, phase_figure, save_figure
 
 
 def main(paths_to_examples, path_to_pdf, path_to_png, *, plot, figs, log):
-    examples = [(display_name(fig), pd.read_parquet(path, columns=list(PHASE_COLUMNS)), read_metadata(path))
+    examples = [(display_name(fig), read_parquet(path, columns=list(PHASE_COLUMNS)), read_metadata(path))
                 for fig, path in zip(figs, paths_to_examples)]
     fig = phase_figure(examples, width_in=2 * plot["width_in"], height_in=plot["phase_height_in"],
                        fontsize=plot["fontsize"])
