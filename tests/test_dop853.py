@@ -5,7 +5,7 @@ from scipy.integrate import DOP853
 from scipy.integrate._ivp.common import select_initial_step
 
 from vivnes import Parameters, simulate
-from vivnes.dop853 import _N_STAGES, _f, _initial_step, _step, simulate_dop853
+from vivnes.dop853 import N_STAGES, _f, _initial_step, _step, simulate_dop853
 from vivnes.integrate import coefficients
 from vivnes.metrics import summarize
 from vivnes.reference import solve_reference
@@ -97,7 +97,7 @@ def test_step_is_scipys_dop853_step(locked):
     ref = DOP853(fun, 0.0, np.array(p.initial_state, dtype=float), t_bound, rtol=rtol, atol=atol)
     ref.h_abs = 3.0
     y = np.array(p.initial_state, dtype=float)
-    K = np.empty((_N_STAGES + 1, 6))
+    K = np.empty((N_STAGES + 1, 6))
     K[0] = fun(0.0, y)
     y_new, ytmp = np.empty(6), np.empty(6)
     t, h_abs, n_tried, nfev0 = 0.0, 3.0, 0, ref.nfev
@@ -109,7 +109,7 @@ def test_step_is_scipys_dop853_step(locked):
         assert t == pytest.approx(ref.t, rel=1e-8)
         np.testing.assert_allclose(y_new, ref.y, rtol=1e-7, atol=1e-9)
         y[:] = y_new
-        K[0] = K[_N_STAGES]
+        K[0] = K[N_STAGES]
     assert ref.status == "finished" and t == t_bound and n_tried > 10
 
 

@@ -13,13 +13,13 @@ lockstep; :func:`vivnes.integrate.run_threaded`).
 Sampling: the step sequence is chosen by the error control alone; the
 Delta-tau grid tau_k = k dt of the RK4 kernel is sampled with DOP853's 7th-order
 dense output, as ``solve_ivp(t_eval=...)`` does.  Every sample goes through the
-RK4 kernel's own accumulation and peak detection (:mod:`vivnes.integrate`), so
+RK4 kernel's own accumulation and peak detection (:mod:`vivnes.summary`), so
 both paths produce the same summary quantities from the same samples, and
-:func:`simulate_dop853` returns the same :class:`~vivnes.integrate.BatchResult`.
+:func:`simulate_dop853` returns the same :class:`~vivnes.summary.BatchResult`.
 ``tests/test_dop853.py`` holds it against scipy itself.
 
 The step itself (stages, error estimate, step-size control) and the initial
-step are made for any right-hand side by :func:`_make_dop853`;
+step are made for any right-hand side by :func:`make_dop853`;
 :mod:`vivnes.lyapunov` integrates the state with its tangent vector by the same.
 """
 from __future__ import annotations
@@ -31,11 +31,12 @@ from typing import Sequence
 
 import numpy as np
 
-from .integrate import (_C_A, _C_A0, _C_CD, _C_CL, _C_LAM, _C_OM, _C_RR, _C_ZETA, _C_ZT, _N, _NACC,
-                        _NPK, _TAU_BLOWUP, LANES, BatchResult, _acc_sample, _add_peak, _init_acc,
-                        _is_peak, _result, coefficients, initial_state_array, run_threaded, steps)
-from .model import eom_locked, eom_nes
+from .integrate import initial_state_array, run_threaded, steps
+from .model import energies, eom_locked, eom_nes
 from .params import Parameters
+from .summary import (C_A, C_A0, C_CD, C_CL, C_LAM, C_OM, C_RR, C_ZETA, C_ZT, LANES, N_PEAKS,
+                      N_SAMPLES, NACC, TAU_BLOWUP, BatchResult, add_peak, add_sample, batch_result,
+                      coefficients, init_acc, is_peak)
 from .target import njit
 from .trig import REDUCE_MAX, sincos
 
@@ -61,7 +62,7 @@ ERROR_ORDER = 7     # order of the error estimator: error ~ h^(ERROR_ORDER + 1)
 MAX_STEPS = 10_000_000  # accepted + rejected steps per trajectory before giving up
 _RK4_ONLY = frozenset({"lyap_d0", "lyap_renorm"})  # options of simulate() without meaning here
 
-_N_STAGES = _dc.N_STAGES                  # 12 stages per step
+N_STAGES = _dc.N_STAGES                  # 12 stages per step
 _A = np.ascontiguousarray(_dc.A, dtype=np.float64)  # (16, 16): 12 stages + 1 + 3 dense-output stages
 _B = np.ascontiguousarray(_dc.B, dtype=np.float64)
 _E3 = np.ascontiguousarray(_dc.E3, dtype=np.float64)
@@ -79,13 +80,13 @@ def _f(y, args, out):
     and whether the NES is locked."""
     cf, locked = args
     if locked:
-        eta_dd, q_dd = eom_locked(y[0], y[1], y[4], y[5], cf[_C_ZETA], cf[_C_CD], cf[_C_CL],
-                                  cf[_C_LAM], cf[_C_OM], cf[_C_A0])
+        eta_dd, q_dd = eom_locked(y[0], y[1], y[4], y[5], cf[C_ZETA], cf[C_CD], cf[C_CL],
+                                  cf[C_LAM], cf[C_OM], cf[C_A0])
         out[0], out[1], out[2], out[3], out[4], out[5] = y[1], eta_dd, 0.0, 0.0, y[5], q_dd
     else:
-        eta_dd, theta_dd, q_dd = eom_nes(y[0], y[1], y[2], y[3], y[4], y[5], cf[_C_A], cf[_C_RR],
-                                         cf[_C_ZETA], cf[_C_CD], cf[_C_CL], cf[_C_ZT], cf[_C_LAM],
-                                         cf[_C_OM], cf[_C_A0])
+        eta_dd, theta_dd, q_dd = eom_nes(y[0], y[1], y[2], y[3], y[4], y[5], cf[C_A], cf[C_RR],
+                                         cf[C_ZETA], cf[C_CD], cf[C_CL], cf[C_ZT], cf[C_LAM],
+                                         cf[C_OM], cf[C_A0])
         out[0], out[1], out[2], out[3], out[4], out[5] = y[1], eta_dd, y[3], theta_dd, y[5], q_dd
 
 
@@ -99,44 +100,65 @@ def _rms(x, scale):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _take(y, y_new, K):
+def accept_step(y, y_new, K):
     """Accept a step: y = y_new, and its last stage f(y_new) becomes the next step's first
-    (K[0] = K[_N_STAGES]).  Element by element: a slice assignment compiles numba's
+    (K[0] = K[N_STAGES]).  Element by element: a slice assignment compiles numba's
     shape-mismatch error path with it, about 3 s of compile time for the two kernels."""
     for i in range(y.shape[0]):
         y[i] = y_new[i]
-        K[0, i] = K[_N_STAGES, i]
+        K[0, i] = K[N_STAGES, i]
 
 
-def _make_dop853(f, reset_h_abs: bool):
-    """DOP853 for the right-hand side ``f``, compiled: ``(initial_step, step, stages)``.
+@njit(cache=True, inline="always", error_model="numpy")
+def _combine(y, h, K, y_new):
+    """The 8th-order solution y_new = y + h sum_m B[m] K[m] of a step of size h."""
+    for i in range(y.shape[0]):
+        acc = 0.0
+        for m in range(N_STAGES):
+            acc += _B[m] * K[m, i]
+        y_new[i] = y[i] + h * acc
 
-    ``f(y, args, out)`` writes dy/dtau at the state ``y`` into ``out`` (the system
-    is autonomous: no tau argument); ``args``, any value numba can pass, goes to
-    it untouched.  One set is made per right-hand side, ``f`` a compile-time
-    constant in each function (the way :func:`vivnes.integrate._make_step` makes
-    the RK4 stepper), so that the compiler can inline it into the stages.
 
-    * ``initial_step(y0, f0, args, t_span, rtol, atol)``: the first step size
-      (Hairer et al. Sec. II.4, scipy's ``select_initial_step`` for an error
-      estimator of order ``ERROR_ORDER``) from y0 with f0 = f(y0), at most t_span;
-    * ``step(y, t, h_abs, t_bound, args, rtol, atol, K, y_new, ytmp, n_tried)``:
-      DOP853 steps tried from (t, y) until one is accepted (see its docstring);
-    * ``stages(y, h, args, K, ytmp, first, stop)``: Runge-Kutta stages first ..
-      stop - 1 of the step of size h from y into the rows of K (rows 0 .. first - 1
-      given): 1 .. 11 for the step, 13 .. 15 for the dense output.
+@njit(cache=True, inline="always", error_model="numpy")
+def _error_norm(y, y_new, h, K, rtol, atol):
+    """scipy's error norm of a step of size h from y to y_new (stages K, with f(y_new)
+    in row N_STAGES): the 5th-order estimate corrected by the 3rd-order one [-]."""
+    n = y.shape[0]
+    e5 = 0.0
+    e3 = 0.0
+    for i in range(n):
+        scale = atol + max(abs(y[i]), abs(y_new[i])) * rtol
+        s5 = 0.0
+        s3 = 0.0
+        for m in range(N_STAGES + 1):
+            s5 += _E5[m] * K[m, i]
+            s3 += _E3[m] * K[m, i]
+        e5 += (s5 / scale) ** 2
+        e3 += (s3 / scale) ** 2
+    if e5 == 0.0 and e3 == 0.0:
+        return 0.0
+    return abs(h) * e5 / math.sqrt((e5 + 0.01 * e3) * n)
 
-    ``reset_h_abs``: after computing t_new = min(t + h_abs, t_bound), set h_abs
-    to |t_new - t| before the step-size factor multiplies it, as scipy does
-    (True); or multiply the h_abs that was tried (False, :func:`simulate_dop853`'s
-    convention).  The two differ by the rounding of t + h_abs, and after a step
-    cut short by t_bound; on a chaotic orbit that is enough to part the
-    trajectories, so each caller keeps the convention its results were made with.
 
-    numba's cache key of a closure holds a pickle of ``f`` with a per-process
-    id, so these never load from numba's cache themselves: call them from
-    module-level ``cache=True`` functions, whose cached code contains theirs.
-    """
+@njit(cache=True, inline="always", error_model="numpy")
+def _growth(err, rejected):
+    """The factor on the step size after an accepted step of error norm err < 1 (at
+    most 1 if a rejection came before it in the same step)."""
+    factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR, SAFETY * err ** (-1.0 / (ERROR_ORDER + 1)))
+    return min(1.0, factor) if rejected else factor
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _shrink(err):
+    """The factor on the step size after a rejected step of error norm err >= 1 (a
+    non-finite error estimate counts as the largest rejection)."""
+    if err < math.inf:
+        return max(MIN_FACTOR, SAFETY * err ** (-1.0 / (ERROR_ORDER + 1)))
+    return MIN_FACTOR
+
+
+def _make_stages(f):
+    """The compiled Runge-Kutta stages of DOP853 for ``f`` (see :func:`make_dop853`)."""
 
     @njit(cache=True, error_model="numpy")
     def stages(y, h, args, K, ytmp, first, stop):
@@ -148,6 +170,12 @@ def _make_dop853(f, reset_h_abs: bool):
                     acc += _A[s, m] * K[m, i]
                 ytmp[i] = y[i] + h * acc
             f(ytmp, args, K[s])
+
+    return stages
+
+
+def _make_initial_step(f):
+    """The compiled first-step selection for ``f`` (see :func:`make_dop853`)."""
 
     @njit(cache=True, error_model="numpy")
     def initial_step(y0, f0, args, t_span, rtol, atol):
@@ -173,13 +201,20 @@ def _make_dop853(f, reset_h_abs: bool):
             h1 = (0.01 / max(d1, d2)) ** (1.0 / (ERROR_ORDER + 1))
         return min(100.0 * h0, h1, t_span)
 
+    return initial_step
+
+
+def _make_step(f, stages, reset_h_abs: bool):
+    """The compiled DOP853 step with error control for ``f`` and its ``stages`` (see
+    :func:`make_dop853`)."""
+
     @njit(cache=True, error_model="numpy")
     def step(y, t, h_abs, t_bound, args, rtol, atol, K, y_new, ytmp, n_tried):
         """DOP853 steps from (t, y) of size h_abs, shrunk after each rejection, until
         one is accepted: scipy's tableau, error norm and step-size control.
 
         A step never passes t_bound: it is min(t + h_abs, t_bound) - t.  ``K``
-        (at least ``_N_STAGES + 1`` = 13 rows of y's length) holds f(y) in row 0
+        (at least ``N_STAGES + 1`` = 13 rows of y's length) holds f(y) in row 0
         on entry, which is not written; after an accepted step rows 1 .. 11 hold
         its stages and row 12 f(y_new) (with row 0: what the dense output needs).
         ``y_new`` receives the new state; ``ytmp`` is scratch.  ``n_tried``
@@ -196,8 +231,6 @@ def _make_dop853(f, reset_h_abs: bool):
             (t_new = t) if the step size fell below 10 ulp of t or the count
             passed ``MAX_STEPS``.
         """
-        n = y.shape[0]
-        expo = -1.0 / (ERROR_ORDER + 1)
         min_step = 10.0 * (np.nextafter(t, math.inf) - t)
         h_abs = max(h_abs, min_step)
         rejected = False
@@ -209,41 +242,118 @@ def _make_dop853(f, reset_h_abs: bool):
             h = t_new - t
             if reset_h_abs:
                 h_abs = abs(h)
-            stages(y, h, args, K, ytmp, 1, _N_STAGES)
-            for i in range(n):
-                acc = 0.0
-                for m in range(_N_STAGES):
-                    acc += _B[m] * K[m, i]
-                y_new[i] = y[i] + h * acc
-            f(y_new, args, K[_N_STAGES])
-            e5 = 0.0
-            e3 = 0.0
-            for i in range(n):
-                scale = atol + max(abs(y[i]), abs(y_new[i])) * rtol
-                s5 = 0.0
-                s3 = 0.0
-                for m in range(_N_STAGES + 1):
-                    s5 += _E5[m] * K[m, i]
-                    s3 += _E3[m] * K[m, i]
-                e5 += (s5 / scale) ** 2
-                e3 += (s3 / scale) ** 2
-            if e5 == 0.0 and e3 == 0.0:
-                err = 0.0
-            else:
-                err = abs(h) * e5 / math.sqrt((e5 + 0.01 * e3) * n)
+            stages(y, h, args, K, ytmp, 1, N_STAGES)
+            _combine(y, h, K, y_new)
+            f(y_new, args, K[N_STAGES])
+            err = _error_norm(y, y_new, h, K, rtol, atol)
             if err < 1.0:
-                factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR, SAFETY * err ** expo)
-                if rejected:
-                    factor = min(1.0, factor)
-                return t_new, h, h_abs * factor, n_tried, True
-            # rejected (a non-finite error estimate counts as the largest rejection)
-            h_abs *= max(MIN_FACTOR, SAFETY * err ** expo) if err < math.inf else MIN_FACTOR
+                return t_new, h, h_abs * _growth(err, rejected), n_tried, True
+            h_abs *= _shrink(err)
             rejected = True
 
-    return initial_step, step, stages
+    return step
 
 
-_initial_step, _step, _stages = _make_dop853(_f, reset_h_abs=False)
+def make_dop853(f, reset_h_abs: bool):
+    """DOP853 for the right-hand side ``f``, compiled: ``(initial_step, step, stages)``.
+
+    ``f(y, args, out)`` writes dy/dtau at the state ``y`` into ``out`` (the system
+    is autonomous: no tau argument); ``args``, any value numba can pass, goes to
+    it untouched.  One set is made per right-hand side, ``f`` a compile-time
+    constant in each function (the way :func:`vivnes.integrate._make_step` makes
+    the RK4 stepper), so that the compiler can inline it into the stages.
+
+    * ``initial_step(y0, f0, args, t_span, rtol, atol)``: the first step size
+      (Hairer et al. Sec. II.4, scipy's ``select_initial_step`` for an error
+      estimator of order ``ERROR_ORDER``) from y0 with f0 = f(y0), at most t_span;
+    * ``step(y, t, h_abs, t_bound, args, rtol, atol, K, y_new, ytmp, n_tried)``:
+      DOP853 steps tried from (t, y) until one is accepted (see its docstring);
+      :func:`accept_step` then moves the state on;
+    * ``stages(y, h, args, K, ytmp, first, stop)``: Runge-Kutta stages first ..
+      stop - 1 of the step of size h from y into the rows of K (rows 0 .. first - 1
+      given): 1 .. 11 for the step, 13 .. 15 for the dense output.
+
+    ``reset_h_abs``: after computing t_new = min(t + h_abs, t_bound), set h_abs
+    to |t_new - t| before the step-size factor multiplies it, as scipy does
+    (True); or multiply the h_abs that was tried (False, :func:`simulate_dop853`'s
+    convention).  The two differ by the rounding of t + h_abs, and after a step
+    cut short by t_bound; on a chaotic orbit that is enough to part the
+    trajectories, so each caller keeps the convention its results were made with.
+
+    numba's cache key of a closure holds a pickle of ``f`` with a per-process
+    id, so these never load from numba's cache themselves: call them from
+    module-level ``cache=True`` functions, whose cached code contains theirs.
+    """
+    stages = _make_stages(f)
+    return _make_initial_step(f), _make_step(f, stages, reset_h_abs), stages
+
+
+_initial_step, _step, _stages = make_dop853(_f, reset_h_abs=False)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _add_sample_row(A, z, cf, inv_n, first):
+    """Add the sample z (a 6-state) to the sums of lane 0 of A
+    (:func:`vivnes.summary.add_sample`), its energies those of the NES model."""
+    sn, cs = sincos(z[2])
+    e_lo, e_nes = energies(z[0], z[1], sn, cs, z[3], cf[C_A], cf[C_RR])
+    add_sample(A, 0, z[0], z[2], z[3], e_lo, e_nes, inv_n, first)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _dense_coefficients(y, y_new, h, K, F):
+    """The rows of F, the 7th-order dense output of the accepted step of size h from y
+    to y_new, from its 16 stages K (scipy's ``Dop853DenseOutput``)."""
+    for i in range(y.shape[0]):
+        dy = y_new[i] - y[i]
+        F[0, i] = dy
+        F[1, i] = h * K[0, i] - dy
+        F[2, i] = 2.0 * dy - h * (K[N_STAGES, i] + K[0, i])
+        for p in range(4):
+            acc = 0.0
+            for m in range(_N_EXT):
+                acc += _D[p, m] * K[m, i]
+            F[3 + p, i] = h * acc
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _dense_state(F, y, x, z):
+    """The dense output at the fraction x of the step (0: y) into z."""
+    for i in range(y.shape[0]):
+        v = 0.0
+        for p in range(_N_INTERP - 1, -1, -1):
+            v += F[p, i]
+            v *= x if (_N_INTERP - 1 - p) % 2 == 0 else 1.0 - x
+        z[i] = v + y[i]
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _grid_samples(k, n_steps, dt, t, t_new, h, y, F, z, i_perm, cf, A, peaks, r, n_acc, npk,
+                  eta_m2, eta_m1):
+    """Sample the grid points k dt, k + 1, ... (up to n_steps) inside the accepted step
+    [t, t_new] of size h by dense output: each permanent one into the sums A, each
+    permanent maximum of eta into peaks[r].  Returns the updated (k, n_acc, npk,
+    eta_m2, eta_m1): the next grid point, the counts and the eta history."""
+    while k <= n_steps and k * dt <= t_new:
+        _dense_state(F, y, (k * dt - t) / h, z)
+        if k >= i_perm:
+            n_acc += 1.0
+            _add_sample_row(A, z, cf, 1.0 / n_acc, n_acc == 1.0)
+        # sample k - 1 is a maximum if it and both its neighbours are permanent
+        if k - 2 >= i_perm and is_peak(eta_m2, eta_m1, z[0]):
+            npk = add_peak(A, 0, peaks, r, npk, eta_m1)
+        eta_m2, eta_m1 = eta_m1, z[0]
+        k += 1
+    return k, n_acc, npk, eta_m2, eta_m1
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _out_of_range(y, bound):
+    """Has the state left the trusted range (theta: where sincos is valid)?"""
+    bad = not (abs(y[2]) <= REDUCE_MAX)
+    for i in (0, 1, 3, 4, 5):
+        bad = bad or not (abs(y[i]) < bound)
+    return bad
 
 
 @njit(cache=True, error_model="numpy")
@@ -261,13 +371,10 @@ def _trajectory(r, cf, y_init, dt, n_steps, i_perm, locked, rtol, atol, bound, A
     t_end = n_steps * dt
     _f(y, args, K[0])
     h_abs = _initial_step(y, K[0], args, t_end, rtol, atol)
-    a, r_r = cf[_C_A], cf[_C_RR]
-    # sample 0: the initial state
     n_acc = 0.0
-    if i_perm == 0:
+    if i_perm == 0:  # sample 0: the initial state
         n_acc += 1.0
-        sn, cs = sincos(y[2])
-        _acc_sample(A, 0, y[0], y[1], y[2], y[3], sn, cs, a, r_r, 1.0, True)
+        _add_sample_row(A, y, cf, 1.0, True)
     eta_m1, eta_m2 = y[0], math.nan
     npk = 0
     k = 1  # next grid sample
@@ -280,51 +387,22 @@ def _trajectory(r, cf, y_init, dt, n_steps, i_perm, locked, rtol, atol, bound, A
         if not ok:
             failed = True
             break
-        # dense output on the accepted step [t, t_new]: three more stages
-        if k * dt <= t_new:
-            _stages(y, h, args, K, ytmp, _N_STAGES + 1, _N_EXT)
-            for i in range(n):
-                dy = y_new[i] - y[i]
-                F[0, i] = dy
-                F[1, i] = h * K[0, i] - dy
-                F[2, i] = 2.0 * dy - h * (K[_N_STAGES, i] + K[0, i])
-                for p in range(4):
-                    acc = 0.0
-                    for m in range(_N_EXT):
-                        acc += _D[p, m] * K[m, i]
-                    F[3 + p, i] = h * acc
-            while k <= n_steps and k * dt <= t_new:
-                x = (k * dt - t) / h
-                for i in range(n):
-                    v = 0.0
-                    for p in range(_N_INTERP - 1, -1, -1):
-                        v += F[p, i]
-                        v *= x if (_N_INTERP - 1 - p) % 2 == 0 else 1.0 - x
-                    z[i] = v + y[i]
-                if k >= i_perm:
-                    n_acc += 1.0
-                    sn, cs = sincos(z[2])
-                    _acc_sample(A, 0, z[0], z[1], z[2], z[3], sn, cs, a, r_r, 1.0 / n_acc,
-                                n_acc == 1.0)
-                # sample k - 1 is a maximum if it and both its neighbours are permanent
-                if k - 2 >= i_perm and _is_peak(eta_m2, eta_m1, z[0]):
-                    npk = _add_peak(A, 0, peaks, r, npk, eta_m1)
-                eta_m2, eta_m1 = eta_m1, z[0]
-                k += 1
+        if k * dt <= t_new:  # dense output on the accepted step [t, t_new]: three more stages
+            _stages(y, h, args, K, ytmp, N_STAGES + 1, _N_EXT)
+            _dense_coefficients(y, y_new, h, K, F)
+            k, n_acc, npk, eta_m2, eta_m1 = _grid_samples(k, n_steps, dt, t, t_new, h, y, F, z, i_perm,
+                                                          cf, A, peaks, r, n_acc, npk, eta_m2, eta_m1)
         t = t_new
-        _take(y, y_new, K)
-        bad = not (abs(y[2]) <= REDUCE_MAX)
-        for i in (0, 1, 3, 4, 5):
-            bad = bad or not (abs(y[i]) < bound)
-        if bad:
+        accept_step(y, y_new, K)
+        if _out_of_range(y, bound):
             failed = True
             break
     if failed:
-        A[_TAU_BLOWUP * LANES] = t
+        A[TAU_BLOWUP * LANES] = t
     for i in range(n):
         final[r, i] = y[i]
-    A[_N * LANES] = n_acc
-    A[_NPK * LANES] = npk
+    A[N_SAMPLES * LANES] = n_acc
+    A[N_PEAKS * LANES] = npk
     return n_taken
 
 
@@ -333,11 +411,11 @@ def _integrate(coef, y_init, dt, n_steps, i_perm, locked, rtol, atol, bound, acc
                n_taken, first, stride):
     """Rows first, first + stride, ... (one thread's share, see :func:`vivnes.integrate.run_threaded`)."""
     for r in range(first, coef.shape[0], stride):
-        A = np.empty(_NACC * LANES)
-        _init_acc(A)
+        A = np.empty(NACC * LANES)
+        init_acc(A)
         n_taken[r] = _trajectory(r, coef[r], y_init[r], dt[r], n_steps[r], i_perm[r], locked[r],
                                  rtol, atol, bound, A, peaks, final)
-        for c in range(_NACC):
+        for c in range(NACC):
             acc[r, c] = A[c * LANES]
 
 
@@ -380,15 +458,16 @@ def simulate_dop853(params: Parameters | Sequence[Parameters], *,
     grid = np.array([steps(p) for p in plist], dtype=np.int64).reshape(n, 2)
     dt = np.array([p.dt for p in plist], dtype=np.float64)
     y_init = initial_state_array(plist, initial_states, "simulate_dop853")
-    acc = np.empty((n, _NACC))
+    acc = np.empty((n, NACC))
     peaks = np.full((n, max_peaks), np.nan)
     final = np.empty((n, 6))
     n_taken = np.zeros(n, dtype=np.int64)
     run_threaded(_integrate, n, coef, y_init, dt, grid[:, 0].copy(), grid[:, 1].copy(), lk, float(rtol),
                  float(atol), float(blowup_bound), acc, peaks, final, n_taken)
-    res = _result(acc, peaks, final, lk, plist, None, False)
+    res = batch_result(acc, peaks, final, lk, False)
     res.n_steps = n_taken
     return res
 
 
-__all__ = ["simulate_dop853", "SAFETY", "MIN_FACTOR", "MAX_FACTOR", "MAX_STEPS"]
+__all__ = ["simulate_dop853", "make_dop853", "accept_step", "N_STAGES", "SAFETY", "MIN_FACTOR", "MAX_FACTOR",
+           "MAX_STEPS"]

@@ -3,9 +3,9 @@
 One call, :func:`simulate`, integrates N parameter sets in parallel over the
 available cores; each trajectory runs entirely in compiled code, with no
 Python work per step.  It always returns the *summary* of every trajectory
-(the running sums the metrics need, accumulated over the permanent regime
-tau >= tau_permanent) and, with ``record=True``, also the full states on the
-Delta-tau grid.  A 10,000-point sweep in summary mode holds only O(N) numbers
+(:mod:`vivnes.summary`: the running sums the metrics need, accumulated over the
+permanent regime tau >= tau_permanent) and, with ``record=True``, also the full
+states on the Delta-tau grid.  A 10,000-point sweep in summary mode holds only O(N) numbers
 plus at most ``max_peaks`` eta maxima per trajectory.
 
 A trajectory whose state becomes non-finite, or exceeds ``blowup_bound`` in
@@ -32,7 +32,6 @@ trajectory's result does not depend on the batch it runs in, bit for bit.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
@@ -40,27 +39,17 @@ import numpy as np
 from .grid import sample_index
 from .model import energies, eom_locked, eom_nes
 from .params import STATE_NAMES, Parameters
+from .summary import (C_A, C_A0, C_CD, C_CL, C_LAM, C_OM, C_RR, C_ZETA, C_ZT, LANES, LYAP, LYAP_T,
+                      N_PEAKS, N_SAMPLES, NACC, NCOEF, TAU_BLOWUP, BatchResult, add_peak,
+                      add_sample, batch_result, coefficients, concat, init_acc, is_peak)
 from .target import njit, numba  # numba as vivnes.target configured it
 from .trig import REDUCE_MAX, sincos
 
-# Rows of the per-lane coefficient array inside the kernel (columns of `coef`).
-_C_A, _C_RR, _C_ZETA, _C_CD, _C_CL, _C_ZT, _C_LAM, _C_OM, _C_A0 = range(9)
-_NCOEF = 9
-
-# Columns of the accumulator array filled by the kernels (this one and vivnes.dop853).
-# _ETA_MEAN is the running mean of Welford's update for _ETA_M2 (it is not reported).
-(_N, _ETA_MEAN, _ETA_M2, _E_LO, _E_NES, _E_TOT, _SHARE, _SHARE_MAX,
- _TD_MEAN, _TD_M2, _TD_ABS, _TD_ABS_MAX,
- _TH_START, _TH_END, _TH_MIN, _TH_MAX, _PK_MIN, _PK_MAX, _NPK,
- _LYAP, _LYAP_T, _TAU_BLOWUP) = range(22)
-_NACC = 22
-
-
-LANES = 64  # most trajectories one thread advances in lockstep (a block)
-# Inside the kernel a block's per-lane arrays are flat, row r of lane j at r * LANES + j:
-# with that compile-time row stride LLVM sees one array per pointer group and
-# vectorises the lane loop (with 2-D arrays, whose row stride is a run-time value, it
-# gave up on the accumulating step: too many groups to check for aliasing).
+# A block's per-lane arrays are flat, row r of lane j at r * LANES + j (the layout of
+# vivnes.summary's accumulators): with that compile-time row stride LLVM sees one array
+# per pointer group and vectorises the lane loop (with 2-D arrays, whose row stride is a
+# run-time value, it gave up on the accumulating step: too many groups to check for
+# aliasing).
 LANE_QUANTUM = 16  # a block's width is a multiple of this (the SIMD loop's unrolled width)
 
 
@@ -100,97 +89,21 @@ def run_threaded(kernel, n_items: int, *args) -> None:
 @njit(cache=True, inline="always", error_model="numpy")
 def _f_nes(y0, y1, y2, y3, y4, y5, cf, j):
     """d/dtau of the 6-state of lane j with the NES free: Eq. (2)."""
-    eta_dd, theta_dd, q_dd = eom_nes(y0, y1, y2, y3, y4, y5, cf[_C_A * LANES + j],
-                                     cf[_C_RR * LANES + j], cf[_C_ZETA * LANES + j],
-                                     cf[_C_CD * LANES + j], cf[_C_CL * LANES + j],
-                                     cf[_C_ZT * LANES + j], cf[_C_LAM * LANES + j],
-                                     cf[_C_OM * LANES + j], cf[_C_A0 * LANES + j])
+    eta_dd, theta_dd, q_dd = eom_nes(y0, y1, y2, y3, y4, y5, cf[C_A * LANES + j],
+                                     cf[C_RR * LANES + j], cf[C_ZETA * LANES + j],
+                                     cf[C_CD * LANES + j], cf[C_CL * LANES + j],
+                                     cf[C_ZT * LANES + j], cf[C_LAM * LANES + j],
+                                     cf[C_OM * LANES + j], cf[C_A0 * LANES + j])
     return y1, eta_dd, y3, theta_dd, y5, q_dd
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _f_locked(y0, y1, y2, y3, y4, y5, cf, j):
     """d/dtau of the 6-state of lane j with the NES locked (theta frozen)."""
-    eta_dd, q_dd = eom_locked(y0, y1, y4, y5, cf[_C_ZETA * LANES + j], cf[_C_CD * LANES + j],
-                              cf[_C_CL * LANES + j], cf[_C_LAM * LANES + j],
-                              cf[_C_OM * LANES + j], cf[_C_A0 * LANES + j])
+    eta_dd, q_dd = eom_locked(y0, y1, y4, y5, cf[C_ZETA * LANES + j], cf[C_CD * LANES + j],
+                              cf[C_CL * LANES + j], cf[C_LAM * LANES + j],
+                              cf[C_OM * LANES + j], cf[C_A0 * LANES + j])
     return y1, eta_dd, 0.0, 0.0, y5, q_dd
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _max(a, b):
-    """max(a, b) as numba's builtin computes it (b if b > a else a), written out:
-    the builtin kept LLVM from vectorising the lane loop (numba 0.68)."""
-    return b if b > a else a
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _min(a, b):
-    """min(a, b) as numba's builtin computes it (b if b < a else a); see :func:`_max`."""
-    return b if b < a else a
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _acc_sample(A, j, y0, y1, y2, y3, sn, cs, a, r_r, inv_n, first):
-    """Add one sample (eta, eta', theta, theta') of column j, with sn, cs = sin, cos of
-    theta, to the permanent-regime sums of lane j of A; inv_n = 1 / (the sample's count),
-    ``first`` for the first.  Branch-free, so a loop over lanes vectorises."""
-    d = y0 - A[_ETA_MEAN * LANES + j]
-    A[_ETA_MEAN * LANES + j] += d * inv_n
-    A[_ETA_M2 * LANES + j] += d * (y0 - A[_ETA_MEAN * LANES + j])
-    e_lo, e_nes = energies(y0, y1, sn, cs, y3, a, r_r)
-    e = e_lo + e_nes
-    share = 100.0 * e_nes / e if e > 0.0 else 0.0
-    A[_E_LO * LANES + j] += e_lo
-    A[_E_NES * LANES + j] += e_nes
-    A[_E_TOT * LANES + j] += e
-    A[_SHARE * LANES + j] += share
-    A[_SHARE_MAX * LANES + j] = _max(A[_SHARE_MAX * LANES + j], share)
-    d = y3 - A[_TD_MEAN * LANES + j]
-    A[_TD_MEAN * LANES + j] += d * inv_n
-    A[_TD_M2 * LANES + j] += d * (y3 - A[_TD_MEAN * LANES + j])
-    A[_TD_ABS * LANES + j] += abs(y3)
-    A[_TD_ABS_MAX * LANES + j] = _max(A[_TD_ABS_MAX * LANES + j], abs(y3))
-    A[_TH_START * LANES + j] = y2 if first else A[_TH_START * LANES + j]
-    A[_TH_END * LANES + j] = y2
-    A[_TH_MIN * LANES + j] = _min(A[_TH_MIN * LANES + j], y2)
-    A[_TH_MAX * LANES + j] = _max(A[_TH_MAX * LANES + j], y2)
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _is_peak(eta_m2, eta_m1, eta):
-    """Is the middle of three consecutive eta samples a local maximum: above the
-    earlier, not below the later (the rule of :func:`vivnes.metrics.local_maxima`)?"""
-    return eta_m1 > eta_m2 and eta_m1 >= eta
-
-
-@njit(cache=True, error_model="numpy")
-def _add_peak(A, j, peaks, row, npk, eta_max):
-    """Record the npk-th local maximum eta_max of lane j: stored in peaks[row] while
-    there is room, always counted in A's extrema.  Returns the new count.  (Not
-    inlined: it runs once per oscillation, and the per-lane loop that tests for
-    maxima stays free of array arguments, whose reference counting cost more
-    than the test.)"""
-    if npk < peaks.shape[1]:
-        peaks[row, npk] = eta_max
-    A[_PK_MIN * LANES + j] = _min(A[_PK_MIN * LANES + j], eta_max)
-    A[_PK_MAX * LANES + j] = _max(A[_PK_MAX * LANES + j], eta_max)
-    return npk + 1
-
-
-@njit(cache=True, error_model="numpy")
-def _init_acc(A):
-    """The accumulators' starting values (identities of their sums, minima and maxima)
-    in every lane of the flat (_NACC * LANES) array A."""
-    A[:] = 0.0
-    for j in range(LANES):
-        A[_SHARE_MAX * LANES + j] = -math.inf
-        A[_TD_ABS_MAX * LANES + j] = -math.inf
-        A[_TH_MIN * LANES + j] = math.inf
-        A[_TH_MAX * LANES + j] = -math.inf
-        A[_PK_MIN * LANES + j] = math.inf
-        A[_PK_MAX * LANES + j] = -math.inf
-        A[_TAU_BLOWUP * LANES + j] = math.nan
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -200,6 +113,15 @@ def _bad(y0, y1, y2, y3, y4, y5, bound):
     in the per-lane loop)."""
     return (not (abs(y0) < bound)) | (not (abs(y1) < bound)) | (not (abs(y2) <= REDUCE_MAX)) \
         | (not (abs(y3) < bound)) | (not (abs(y4) < bound)) | (not (abs(y5) < bound))
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _add_sample_nes(A, j, y0, y1, y2, y3, sn, cs, cf, inv_n, first):
+    """Add the sample (eta, eta', theta, theta') of lane j, with sn, cs = sin, cos of
+    theta, to the sums A (:func:`vivnes.summary.add_sample`), its energies those of
+    the NES model (:func:`vivnes.model.energies`)."""
+    e_lo, e_nes = energies(y0, y1, sn, cs, y3, cf[C_A * LANES + j], cf[C_RR * LANES + j])
+    add_sample(A, j, y0, y2, y3, e_lo, e_nes, inv_n, first)
 
 
 def _make_step(f, accumulate: bool, frozen_theta: bool):
@@ -230,8 +152,7 @@ def _make_step(f, accumulate: bool, frozen_theta: bool):
                     sn, cs = SN[j], CS[j]
                 else:
                     sn, cs = sincos(y2)
-                _acc_sample(A, j, y0, y1, y2, y3, sn, cs, cf[_C_A * LANES + j], cf[_C_RR * LANES + j],
-                            inv_n, first)
+                _add_sample_nes(A, j, y0, y1, y2, y3, sn, cs, cf, inv_n, first)
             a0, a1, a2, a3, a4, a5 = f(y0, y1, y2, y3, y4, y5, cf, j)
             b0, b1, b2, b3, b4, b5 = f(y0 + hh * a0, y1 + hh * a1, y2 + hh * a2, y3 + hh * a3,
                                        y4 + hh * a4, y5 + hh * a5, cf, j)
@@ -265,8 +186,127 @@ def _accumulate(A, Y, cf, inv_n, first, L):
     which no step follows; every other sample is added by the stepper)."""
     for j in range(L):
         sn, cs = sincos(Y[2 * LANES + j])
-        _acc_sample(A, j, Y[j], Y[1 * LANES + j], Y[2 * LANES + j], Y[3 * LANES + j],
-                    sn, cs, cf[_C_A * LANES + j], cf[_C_RR * LANES + j], inv_n, first)
+        _add_sample_nes(A, j, Y[j], Y[1 * LANES + j], Y[2 * LANES + j], Y[3 * LANES + j],
+                        sn, cs, cf, inv_n, first)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _load_block(rows, coef, y_init, shadow, d0):
+    """The flat per-lane arrays of a block: coefficients cf, states Y, shadow states Ys
+    (displaced d0 along (1, ..., 1) / sqrt(6); empty without ``shadow``) and SN, CS,
+    sin and cos of the initial theta (the locked model's theta for good)."""
+    L = rows.shape[0]
+    cf = np.zeros(NCOEF * LANES)
+    Y = np.zeros(6 * LANES)
+    Ys = np.zeros(6 * LANES if shadow else 0)
+    e = d0 / math.sqrt(6.0)
+    for j in range(L):
+        r = rows[j]
+        for i in range(NCOEF):
+            cf[i * LANES + j] = coef[r, i]
+        for i in range(6):
+            Y[i * LANES + j] = y_init[r, i]
+            if shadow:
+                Ys[i * LANES + j] = y_init[r, i] + e
+    SN = np.empty(LANES)
+    CS = np.empty(LANES)
+    for j in range(L):
+        SN[j], CS[j] = sincos(Y[2 * LANES + j])
+    return cf, Y, Ys, SN, CS
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _advance(k, i_perm, locked, Y, cf, h, L, A, n_acc, SN, CS, bound):
+    """Step k (from sample k - 1 to k) of the block's lanes with the model's stepper,
+    which adds sample k - 1 to the sums if it is permanent.  Returns (the number of
+    lanes out of range, the updated count of samples added)."""
+    if k - 1 < i_perm:
+        if locked:
+            return _rk4_step_locked(Y, cf, h, L, A, 0.0, False, SN, CS, bound), n_acc
+        return _rk4_step_nes(Y, cf, h, L, A, 0.0, False, SN, CS, bound), n_acc
+    n_acc += 1.0
+    inv_n = 1.0 / n_acc
+    if locked:
+        return _rk4_step_locked_acc(Y, cf, h, L, A, inv_n, n_acc == 1.0, SN, CS, bound), n_acc
+    return _rk4_step_nes_acc(Y, cf, h, L, A, inv_n, n_acc == 1.0, SN, CS, bound), n_acc
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _stop_blown(Y, Ys, shadow, alive, A, final, rows, tau, L, bound):
+    """Stop the live lanes whose state left the trusted range at tau: flag them, keep
+    their last state in ``final`` and zero them (a dead lane's arithmetic stays finite,
+    and it is never counted again)."""
+    for j in range(L):
+        if alive[j] and _bad(Y[j], Y[LANES + j], Y[2 * LANES + j], Y[3 * LANES + j],
+                             Y[4 * LANES + j], Y[5 * LANES + j], bound):
+            alive[j] = False
+            A[TAU_BLOWUP * LANES + j] = tau
+            for i in range(6):
+                final[rows[j], i] = Y[i * LANES + j]
+                Y[i * LANES + j] = 0.0
+                if shadow:
+                    Ys[i * LANES + j] = 0.0
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _find_peaks(Y, alive, eta_m2, eta_m1, A, peaks, rows, npk, L):
+    """Record eta_m1 (the previous sample) of each live lane if it is a local maximum."""
+    for j in range(L):
+        if alive[j] and is_peak(eta_m2[j], eta_m1[j], Y[j]):
+            npk[j] = add_peak(A, j, peaks, rows[j], npk[j], eta_m1[j])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _shift_eta(Y, eta_m2, eta_m1, L):
+    """Move the eta history one sample on: eta two back, one back = one back, now."""
+    for j in range(L):
+        eta_m2[j] = eta_m1[j]
+        eta_m1[j] = Y[j]
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _record(rec, rows, k, Y, alive, L):
+    """Store sample k of the live lanes in rec."""
+    for j in range(L):
+        if alive[j]:
+            for i in range(6):
+                rec[rows[j], k, i] = Y[i * LANES + j]
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _renormalise(Y, Ys, A, L, d0, span, count):
+    """Bring each shadow back to distance d0 from its trajectory along their separation,
+    adding log(separation / d0) over ``span`` [tau] to the Lyapunov sums if ``count``.
+    A degenerate separation (zero or not finite) restarts the shadow and counts no growth."""
+    for j in range(L):
+        dist = 0.0
+        for i in range(6):
+            dist += (Ys[i * LANES + j] - Y[i * LANES + j]) ** 2
+        dist = math.sqrt(dist)
+        if not (dist > 0.0 and dist < math.inf):
+            dist = d0
+        if count:
+            A[LYAP * LANES + j] += math.log(dist / d0)
+            A[LYAP_T * LANES + j] += span
+        f = d0 / dist
+        for i in range(6):
+            Ys[i * LANES + j] = Y[i * LANES + j] + f * (Ys[i * LANES + j] - Y[i * LANES + j])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _store_block(rows, A, Y, alive, npk, n_acc, acc, final, L):
+    """Write the block's counts, sums and live final states to the rows of acc, final
+    (lanes that repeat a row, the padding, write the same values again: harmless)."""
+    for j in range(L):
+        r = rows[j]
+        A[N_SAMPLES * LANES + j] = n_acc
+        A[N_PEAKS * LANES + j] = npk[j]
+        if alive[j]:
+            for i in range(6):
+                final[r, i] = Y[i * LANES + j]
+    for j in range(L):
+        for c in range(NACC):
+            acc[rows[j], c] = A[c * LANES + j]
 
 
 @njit(cache=True, error_model="numpy")
@@ -282,98 +322,33 @@ def _run_block(rows, coef, y_init, h, n_steps, i_perm, locked, bound, lyap_on, d
     """
     L = rows.shape[0]
     shadow = lyap_on and not locked
-    cf = np.zeros(_NCOEF * LANES)
-    Y = np.zeros(6 * LANES)
-    Ys = np.zeros(6 * LANES if shadow else 0)
-    e = d0 / math.sqrt(6.0)  # shadow displaced along (1, ..., 1) / sqrt(6)
-    for j in range(L):
-        r = rows[j]
-        for i in range(_NCOEF):
-            cf[i * LANES + j] = coef[r, i]
-        for i in range(6):
-            Y[i * LANES + j] = y_init[r, i]
-            if shadow:
-                Ys[i * LANES + j] = y_init[r, i] + e
-    SN = np.empty(LANES)  # sin, cos of the initial theta: the locked model's theta for good
-    CS = np.empty(LANES)
-    for j in range(L):
-        SN[j], CS[j] = sincos(Y[2 * LANES + j])
-    A = np.empty(_NACC * LANES)
-    _init_acc(A)
+    cf, Y, Ys, SN, CS = _load_block(rows, coef, y_init, shadow, d0)
+    A = np.empty(NACC * LANES)
+    init_acc(A)
     alive = np.ones(L, dtype=np.bool_)
     eta_m1 = Y[:L].copy()  # eta one sample back
     eta_m2 = np.full(L, math.nan)  # eta two samples back
     npk = np.zeros(L, dtype=np.int64)
     n_acc = 0.0
     if record:
-        for j in range(L):
-            for i in range(6):
-                rec[rows[j], 0, i] = Y[i * LANES + j]
+        _record(rec, rows, 0, Y, alive, L)
     for k in range(1, n_steps + 1):
-        if k - 1 >= i_perm:  # the step adds sample k - 1
-            n_acc += 1.0
-            inv_n = 1.0 / n_acc
-            if locked:
-                n_bad = _rk4_step_locked_acc(Y, cf, h, L, A, inv_n, n_acc == 1.0, SN, CS, bound)
-            else:
-                n_bad = _rk4_step_nes_acc(Y, cf, h, L, A, inv_n, n_acc == 1.0, SN, CS, bound)
-        elif locked:
-            n_bad = _rk4_step_locked(Y, cf, h, L, A, 0.0, False, SN, CS, bound)
-        else:
-            n_bad = _rk4_step_nes(Y, cf, h, L, A, 0.0, False, SN, CS, bound)
+        n_bad, n_acc = _advance(k, i_perm, locked, Y, cf, h, L, A, n_acc, SN, CS, bound)
         if shadow:
             _rk4_step_nes(Ys, cf, h, L, A, 0.0, False, SN, CS, bound)
-        if n_bad > 0:  # a lane blew up (dead lanes are zero and stay so: never counted again)
-            for j in range(L):
-                if alive[j] and _bad(Y[j], Y[LANES + j], Y[2 * LANES + j], Y[3 * LANES + j],
-                                     Y[4 * LANES + j], Y[5 * LANES + j], bound):
-                    alive[j] = False
-                    A[_TAU_BLOWUP * LANES + j] = k * h
-                    for i in range(6):
-                        final[rows[j], i] = Y[i * LANES + j]
-                        Y[i * LANES + j] = 0.0  # keep the dead lane's arithmetic finite
-                        if shadow:
-                            Ys[i * LANES + j] = 0.0
+        if n_bad > 0:
+            _stop_blown(Y, Ys, shadow, alive, A, final, rows, k * h, L, bound)
         if k - 2 >= i_perm:  # sample k - 1 and both its neighbours are permanent
-            for j in range(L):
-                if alive[j] and _is_peak(eta_m2[j], eta_m1[j], Y[j]):
-                    npk[j] = _add_peak(A, j, peaks, rows[j], npk[j], eta_m1[j])
-        for j in range(L):
-            eta_m2[j] = eta_m1[j]
-            eta_m1[j] = Y[j]
+            _find_peaks(Y, alive, eta_m2, eta_m1, A, peaks, rows, npk, L)
+        _shift_eta(Y, eta_m2, eta_m1, L)
         if record:
-            for j in range(L):
-                if alive[j]:
-                    for i in range(6):
-                        rec[rows[j], k, i] = Y[i * LANES + j]
+            _record(rec, rows, k, Y, alive, L)
         if shadow and k % renorm == 0:
-            for j in range(L):
-                dist = 0.0
-                for i in range(6):
-                    dist += (Ys[i * LANES + j] - Y[i * LANES + j]) ** 2
-                dist = math.sqrt(dist)
-                if not (dist > 0.0 and dist < math.inf):
-                    dist = d0  # degenerate: restart the shadow, count no growth
-                if k >= i_perm + renorm:
-                    A[_LYAP * LANES + j] += math.log(dist / d0)
-                    A[_LYAP_T * LANES + j] += renorm * h
-                f = d0 / dist
-                for i in range(6):
-                    Ys[i * LANES + j] = Y[i * LANES + j] + f * (Ys[i * LANES + j] - Y[i * LANES + j])
+            _renormalise(Y, Ys, A, L, d0, renorm * h, k >= i_perm + renorm)
     if n_steps >= i_perm:  # the last sample
         n_acc += 1.0
         _accumulate(A, Y, cf, 1.0 / n_acc, n_acc == 1.0, L)
-    for j in range(L):
-        r = rows[j]
-        A[_N * LANES + j] = n_acc
-        A[_NPK * LANES + j] = npk[j]
-        if alive[j]:
-            for i in range(6):
-                final[r, i] = Y[i * LANES + j]
-    # lanes that repeat a row (padding) write the same values again: harmless
-    for j in range(L):
-        for c in range(_NACC):
-            acc[rows[j], c] = A[c * LANES + j]
+    _store_block(rows, A, Y, alive, npk, n_acc, acc, final, L)
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -424,86 +399,6 @@ def steps(p: Parameters) -> tuple[int, int]:
     return sample_index(p.tau_end, p.dt), sample_index(p.tau_permanent, p.dt)
 
 
-def coefficients(p: Parameters) -> np.ndarray:
-    """The kernel's coefficient row for one parameter set."""
-    row = np.empty(_NCOEF)
-    row[_C_A], row[_C_RR], row[_C_ZETA], row[_C_CD] = p.a, p.r_r, p.zeta, p.c_d
-    row[_C_CL], row[_C_ZT], row[_C_LAM], row[_C_OM] = p.c_l, p.zeta_theta, p.lam, p.Omega
-    row[_C_A0] = p.A0
-    return row
-
-
-@dataclass
-class BatchResult:
-    """Summary (and optionally full states) of N trajectories, in input order.
-
-    All per-trajectory arrays have length N; quantities are over the
-    permanent regime tau >= tau_permanent and dimensionless (energies by k D^2).
-
-    Attributes
-    ----------
-    A : sqrt(2) std(eta), the characteristic amplitude [-] (paper Sec. 3)
-    E_LO, E_NES, E : mean energies [-]
-    nes_share : mean of the instantaneous NES share 100 E_NES / E [%]
-    nes_share_max : its maximum [%]
-    theta_dot_mean, theta_dot_std, theta_dot_abs_mean, theta_dot_abs_max :
-        statistics of theta' [rad per unit tau]
-    theta_min, theta_max : range of theta [rad]; revolutions : net turns (theta_end - theta_start) / 2 pi
-    n_peaks : number of local maxima of eta; peaks : (N, max_peaks) their values, NaN-padded
-        (``peaks_truncated`` marks rows where more maxima existed than were kept)
-    peak_min, peak_max : smallest and largest maximum (over all, kept or not)
-    lyapunov : largest Lyapunov exponent [1/tau] (NaN unless ``lyapunov=True``, and
-        always NaN on locked-baseline rows, which carry no shadow trajectory)
-    blew_up, tau_blowup : blow-up flag and the tau where it happened (NaN if none)
-    final_state : (N, 6) state at the last step reached
-    locked : whether each row is the locked-NES baseline
-    tau, states : the grid and the (N, n_steps+1, 6) states, only with ``record=True``
-    """
-
-    A: np.ndarray
-    E_LO: np.ndarray
-    E_NES: np.ndarray
-    E: np.ndarray
-    nes_share: np.ndarray
-    nes_share_max: np.ndarray
-    theta_dot_mean: np.ndarray
-    theta_dot_std: np.ndarray
-    theta_dot_abs_mean: np.ndarray
-    theta_dot_abs_max: np.ndarray
-    theta_min: np.ndarray
-    theta_max: np.ndarray
-    revolutions: np.ndarray
-    n_peaks: np.ndarray
-    peaks: np.ndarray
-    peaks_truncated: np.ndarray
-    peak_min: np.ndarray
-    peak_max: np.ndarray
-    lyapunov: np.ndarray
-    blew_up: np.ndarray
-    tau_blowup: np.ndarray
-    final_state: np.ndarray
-    locked: np.ndarray
-    tau: np.ndarray | None = None
-    states: np.ndarray | None = None
-
-    def __len__(self) -> int:
-        return len(self.A)
-
-    def peaks_of(self, i: int) -> np.ndarray:
-        """The kept eta maxima of trajectory i (bifurcation-diagram points)."""
-        return self.peaks[i, : min(int(self.n_peaks[i]), self.peaks.shape[1])]
-
-    def take(self, idx) -> "BatchResult":
-        """The rows ``idx`` (an index array or slice) as a new result."""
-        out = {}
-        for name, val in self.__dict__.items():
-            if name == "tau" or val is None:
-                out[name] = val
-            else:
-                out[name] = val[idx]
-        return BatchResult(**out)
-
-
 def simulate(params: Parameters | Sequence[Parameters], *, locked: bool | Sequence[bool] = False,
              record: bool = False, lyapunov: bool = False, max_peaks: int = 512,
              blowup_bound: float = 1e6, lyap_d0: float = 1e-8, lyap_renorm: int = 10,
@@ -548,65 +443,15 @@ def simulate(params: Parameters | Sequence[Parameters], *, locked: bool | Sequen
         rec = np.full((n, int(n_steps[0]) + 1, 6), np.nan)
     else:
         rec = np.empty((1, 1, 6))
-    acc = np.empty((n, _NACC))
+    acc = np.empty((n, NACC))
     peaks = np.full((n, max_peaks), np.nan)
     final = np.empty((n, 6))
     run_threaded(_integrate_blocks, blocks.shape[0], blocks, widths, coef, y_init, h, n_steps, i_perm,
                  blk_locked, float(blowup_bound), bool(lyapunov), float(lyap_d0), int(lyap_renorm), acc,
                  peaks, final, rec, bool(record))
-    return _result(acc, peaks, final, lk.copy(), plist, rec if record else None, lyapunov)
-
-
-def _result(acc, peaks, final, locked, plist, rec, lyapunov) -> BatchResult:
-    blew = np.isfinite(acc[:, _TAU_BLOWUP])
-    nan_if = lambda x: np.where(blew, np.nan, x)  # noqa: E731
-    nperm = acc[:, _N]
-    npk = acc[:, _NPK].astype(np.int64)
-    peaks = peaks.copy()
-    peaks[blew] = np.nan
-    tau = None
-    if rec is not None:
-        tau = np.arange(rec.shape[1]) * plist[0].dt
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return BatchResult(
-            A=nan_if(np.sqrt(2.0 * acc[:, _ETA_M2] / nperm)),
-            E_LO=nan_if(acc[:, _E_LO] / nperm),
-            E_NES=nan_if(acc[:, _E_NES] / nperm),
-            E=nan_if(acc[:, _E_TOT] / nperm),
-            nes_share=nan_if(acc[:, _SHARE] / nperm),
-            nes_share_max=nan_if(acc[:, _SHARE_MAX]),
-            theta_dot_mean=nan_if(acc[:, _TD_MEAN]),
-            theta_dot_std=nan_if(np.sqrt(acc[:, _TD_M2] / nperm)),
-            theta_dot_abs_mean=nan_if(acc[:, _TD_ABS] / nperm),
-            theta_dot_abs_max=nan_if(acc[:, _TD_ABS_MAX]),
-            theta_min=nan_if(acc[:, _TH_MIN]),
-            theta_max=nan_if(acc[:, _TH_MAX]),
-            revolutions=nan_if((acc[:, _TH_END] - acc[:, _TH_START]) / (2.0 * np.pi)),
-            n_peaks=np.where(blew, 0, npk),
-            peaks=peaks,
-            peaks_truncated=(npk > peaks.shape[1]) & ~blew,
-            peak_min=nan_if(np.where(npk > 0, acc[:, _PK_MIN], np.nan)),
-            peak_max=nan_if(np.where(npk > 0, acc[:, _PK_MAX], np.nan)),
-            lyapunov=(np.where(blew | locked, np.nan, acc[:, _LYAP] / acc[:, _LYAP_T]) if lyapunov
-                      else np.full(len(acc), np.nan)),
-            blew_up=blew,
-            tau_blowup=acc[:, _TAU_BLOWUP].copy(),
-            final_state=final,
-            locked=locked,
-            tau=tau,
-            states=rec,
-        )
-
-
-def concat(results: Sequence[BatchResult]) -> BatchResult:
-    """Rows of several results (with the same ``max_peaks``), in order; no states."""
-    out = {}
-    for name in BatchResult.__dataclass_fields__:
-        if name in ("tau", "states"):
-            out[name] = None
-        else:
-            out[name] = np.concatenate([getattr(r, name) for r in results])
-    return BatchResult(**out)
+    if not record:
+        return batch_result(acc, peaks, final, lk.copy(), lyapunov)
+    return batch_result(acc, peaks, final, lk.copy(), lyapunov, rec, plist[0].dt)
 
 
 __all__ = ["BatchResult", "simulate", "concat", "steps", "coefficients", "set_threads", "STATE_NAMES"]

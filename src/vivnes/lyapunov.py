@@ -38,7 +38,7 @@ from typing import Sequence
 import numpy as np
 import pandas as pd
 
-from .dop853 import _N_STAGES, _make_dop853, _take
+from .dop853 import N_STAGES, accept_step, make_dop853
 from .integrate import simulate
 from .model import eom_nes
 from .params import Parameters
@@ -193,7 +193,7 @@ def _rk4_tangent(x, v, c, h, edges, renorm):
     return total
 
 
-_initial_step, _step, _ = _make_dop853(_aug_rhs, reset_h_abs=True)  # as scipy.integrate.DOP853
+_initial_step, _step, _ = make_dop853(_aug_rhs, reset_h_abs=True)  # as scipy.integrate.DOP853
 
 
 @njit(cache=True, error_model="numpy")
@@ -209,7 +209,7 @@ def _dop853_tangent(y, c, t, edges, rtol, atol):
     y = y.copy()
     y_new = np.empty(n)
     ytmp = np.empty(n)
-    K = np.empty((_N_STAGES + 1, n))
+    K = np.empty((N_STAGES + 1, n))
     _aug_rhs(y, c, K[0])
     h_abs = _initial_step(y, K[0], c, edges[-1] - t, rtol, atol)
     seg = -1 if t < edges[0] else 0
@@ -221,7 +221,7 @@ def _dop853_tangent(y, c, t, edges, rtol, atol):
             for i in range(nseg):
                 out[i] = np.nan
             return out
-        _take(y, y_new, K)
+        accept_step(y, y_new, K)
         # v' = J(x) v is linear in v: scaling v and the v-part of f changes nothing else
         nv2 = 0.0
         for i in range(6, n):
@@ -319,6 +319,13 @@ def tangent_window_exponents(p: Parameters, windows: Sequence[tuple[float, float
         return dop853_tangent(y, c, 0.0, np.array(edges), float(rtol), float(atol))
     if trajectory != "scipy":
         raise ValueError(f"trajectory {trajectory!r}: expected 'dop853', 'scipy' or 'rk4'")
+    return _scipy_window_exponents(aug_rhs, c, y, edges, rtol, atol)
+
+
+def _scipy_window_exponents(aug_rhs, c, y, edges: list[float], rtol: float, atol: float) -> np.ndarray:
+    """``trajectory="scipy"`` of :func:`tangent_window_exponents`: the augmented state y
+    (state and unit tangent at tau = 0) through ``scipy.integrate.DOP853``, the tangent
+    renormalised after every step; the mean log-growth rate over each [edges[i], edges[i + 1]]."""
     from scipy.integrate import DOP853
 
     def fun(t, y):
