@@ -4,9 +4,9 @@ import pandas as pd
 import pytest
 
 from vivnes import Parameters
-from vivnes.accuracy import (compare, compare_optima, confirmed_speeds, lockin_sample, optimum_points,
-                             reference_regimes)
-from vivnes.optimize import Flow
+from vivnes.accuracy import (compare, compare_optima, confirmed_at_U, confirmed_speeds, lockin_sample,
+                             optimum_points, reference_regimes)
+from vivnes.objective import Flow
 from vivnes.params import U_at_Omega
 from vivnes.reports import accuracy_markdown
 from vivnes.survival import INTEGRATORS, band_suppression, optima_survival
@@ -117,6 +117,17 @@ def test_confirmed_speeds_keep_only_where_both_agree():
     assert confirmed_speeds([1.4, 1.3, 1.2], ref, "SMR") == [1.2, 1.4]
     assert confirmed_speeds([1.3], ref, "SMR") == []
     assert confirmed_speeds([1.2 + 1e-15], ref, "SMR") == [1.2 + 1e-15]  # the scan's rounding of U
+
+
+def test_confirmed_at_U_needs_both_integrators_and_the_scan_point_at_U():
+    scan = [1.2, 1.3, 1.4]
+    assert confirmed_at_U(1.3, "SMR", "SMR", "SMR", scan, [1.2, 1.3 + 1e-12])
+    assert not confirmed_at_U(1.3, "SMR", "SMR", "periodic", scan, [1.3])  # the reference disagrees
+    assert not confirmed_at_U(1.3, "SMR", "chaotic", "SMR", scan, [1.3])  # RK4 disagrees
+    # the scan point at U (the same U up to rounding) was not confirmed: not robust
+    assert not confirmed_at_U(1.3, "SMR", "SMR", "SMR", scan, [1.2, 1.4])
+    # U off the scan grid: the two integrators at U decide alone
+    assert confirmed_at_U(1.35, "SMR", "SMR", "SMR", scan, [])
 
 
 def test_reference_regimes_of_the_locked_and_periodic_examples():

@@ -167,8 +167,8 @@ def test_report_code_change_reruns_the_reports_only(work):
 
 def test_optimisation_code_change_leaves_the_sweeps_alone(work):
     # settings.py, which nearly every script imports, no longer imports the integrator's
-    # users (optimize, cases) inside its functions: they were in every job's code inputs
-    with edited_source(work, "src/vivnes/optimize.py"):
+    # users (objective, swarm, cases) inside its functions: they were in every job's code inputs
+    with edited_source(work, "src/vivnes/objective.py"):
         plan = planned(work)
     assert {"pso_run", "pso_landscape", "pso_optima", "optimum_curve"} <= set(plan)
     untouched = {"compile_kernels", "compile_reference", "sweep_curve", "regime_example",

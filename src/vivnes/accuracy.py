@@ -158,13 +158,13 @@ def optimum_points(optima: pd.DataFrame, base: Parameters, zeta_theta: float,
         r_r and the band S it reports)
     base : the physics and run settings (its m_r, r_r, zeta_theta, U are replaced)
     zeta_theta : the NES damping ratio of every optimum (``pso.zeta_theta``) [-]
-    flows : the flow readings by name, :class:`vivnes.optimize.Flow`
+    flows : the flow readings by name, :class:`vivnes.objective.Flow`
 
     Returns
     -------
     pandas.DataFrame
         One row per optimum and flow point: criterion, flow, point (0..n_flow-1), m_r,
-        r_r, zeta_theta, U [m/s] (from :meth:`vivnes.optimize.Flow.speeds`, as the swarm
+        r_r, zeta_theta, U [m/s] (from :meth:`vivnes.objective.Flow.speeds`, as the swarm
         judged it) and S_table (the optima table's band S).
     """
     rows = []
@@ -195,7 +195,7 @@ def compare_optima(points: pd.DataFrame, base: Parameters, *, dt_fine: float = 0
         integrator, ``A_LO_rk4``, ``A_LO_rk4_fine``, ``A_LO_dop853`` (and ``A_LO_dop853_fine``,
         sampled on the dt_fine grid) [-], and their relative differences against DOP853 on
         the same grid, ``dA_LO_rk4``, ``dA_LO_rk4_fine``.  A baseline depends
-        on (m_r, U) only and, as in :class:`vivnes.optimize.Objective`, is
+        on (m_r, U) only and, as in :class:`vivnes.objective.Objective`, is
         ``base.replace(m_r=m_r, U=U)`` integrated with the NES locked; each distinct one is
         integrated once.
     """
@@ -266,3 +266,20 @@ def confirmed_speeds(U_found, reference: pd.DataFrame, expected: str) -> list[fl
     at which the reference (:func:`reference_regimes`) finds it too, in increasing order."""
     ref = dict(zip(np.round(reference.U.to_numpy(float), 12), reference.regime_ref))
     return sorted(float(u) for u in U_found if ref.get(round(float(u), 12)) == expected)
+
+
+def confirmed_at_U(U: float, expected: str, regime: str, regime_ref: str, scan_U,
+                   confirmed: list[float]) -> bool:
+    """Is the regime ``expected`` confirmed at the configured flow speed U [m/s]?
+
+    Both integrators must name it there: ``regime`` (RK4 at the run's step) and
+    ``regime_ref`` (the reference, :func:`reference_regimes`).  If the scan grid
+    ``scan_U`` [m/s] has a point at U (within 1e-9 m/s), that scan point must also be
+    among the ``confirmed`` speeds (:func:`confirmed_speeds`): a regime that flips
+    between the two, a rounding error of U apart, is not robust.
+    """
+    here = regime == expected and regime_ref == expected
+    if np.isclose(np.asarray(scan_U, float), U, rtol=0.0, atol=1e-9).any():
+        here = here and bool(np.isclose(np.asarray(confirmed, float), U, rtol=0.0, atol=1e-9).any())
+    return bool(here)
+

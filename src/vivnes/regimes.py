@@ -36,7 +36,6 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-REGIMES = ("locked", "periodic", "SMR", "rotation", "chaotic")
 DIVERGED = "diverged"
 
 

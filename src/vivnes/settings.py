@@ -49,7 +49,7 @@ def grid(spec: dict) -> np.ndarray:
 
 
 def swarm_settings(pso: dict, criterion: str) -> dict:
-    """Keyword arguments of :func:`vivnes.optimize.run_pso` for one criterion
+    """Keyword arguments of :func:`vivnes.swarm.run_pso` for one criterion
     (the common settings, then that criterion's ``per_criterion`` overrides)."""
     keys = ("n_particles", "iterations", "c1", "c2", "w", "seed", "bh_strategy")
     out = {k: pso[k] for k in keys}

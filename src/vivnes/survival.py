@@ -17,7 +17,7 @@ REFERENCE = {"rk4": "dop853", "rk4_fine": "dop853_fine"}
 
 def band_suppression(A: np.ndarray, A_LO: np.ndarray) -> float:
     """A design's band suppression S = 1 - mean A / mean A_LO [-] over its flow points
-    (the quantity the PSO criterion ``S`` maximises, :func:`vivnes.optimize.cost_S`)."""
+    (the quantity the PSO criterion ``S`` maximises, :func:`vivnes.objective.cost_S`)."""
     return float(suppression(np.mean(np.asarray(A, float)), np.mean(np.asarray(A_LO, float))))
 
 

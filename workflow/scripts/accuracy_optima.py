@@ -7,7 +7,7 @@ from vivnes.accuracy import compare_optima, optimum_points
 from vivnes.integrate import set_threads
 from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
-from vivnes.optimize import Flow
+from vivnes.objective import Flow
 
 
 def main(path_to_optima, path_to_output, *, physics, run, classifier, accuracy, zeta_theta,

@@ -4,7 +4,7 @@ from vivnes.integrate import set_threads
 from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
 from vivnes.maps import basin_shard, evaluate_part
-from vivnes.optimize import optimum_design
+from vivnes.swarm import optimum_design
 
 
 def main(path_to_optima, path_to_output, k, *, physics, run, classifier, theta0_n, theta_dot0,

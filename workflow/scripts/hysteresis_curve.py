@@ -7,7 +7,7 @@ from vivnes.cases import baseline_key, continuations
 from vivnes.integrate import set_threads
 from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
-from vivnes.optimize import optimum_design
+from vivnes.swarm import optimum_design
 
 CHAINS = [("nes", "up"), ("nes", "down"), ("lo", "up"), ("lo", "down")]  # (system, direction)
 

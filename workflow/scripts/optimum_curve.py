@@ -4,7 +4,7 @@ from vivnes.cases import sweep
 from vivnes.integrate import set_threads
 from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
-from vivnes.optimize import optimum_design
+from vivnes.swarm import optimum_design
 
 
 def main(path_to_optima, paths_to_outputs, *, criteria, physics, run, classifier, zeta_theta, U,

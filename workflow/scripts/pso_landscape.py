@@ -7,7 +7,7 @@ from vivnes import settings
 from vivnes.integrate import set_threads
 from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
-from vivnes.optimize import Flow, Objective, landscape
+from vivnes.objective import Flow, Objective, landscape
 
 
 def main(path_to_output, flow_name, *, physics, run, zeta_theta, flow, bounds, landscape_grid, log):

@@ -5,7 +5,8 @@ from vivnes import settings
 from vivnes.integrate import set_threads
 from vivnes.io import read_metadata, write_csv
 from vivnes.logs import job_logger
-from vivnes.optimize import Flow, optima_table
+from vivnes.objective import Flow
+from vivnes.swarm import optima_table
 
 
 def main(paths_to_runs, paths_to_landscapes, path_to_csv, path_to_check, *, physics, run,

@@ -5,7 +5,8 @@ from vivnes import settings
 from vivnes.integrate import set_threads
 from vivnes.io import write_parquet
 from vivnes.logs import describe, job_logger
-from vivnes.optimize import Flow, Objective, run_pso
+from vivnes.objective import Flow, Objective
+from vivnes.swarm import run_pso
 
 
 def main(path_to_output, flow_name, criterion, *, physics, run, zeta_theta, flow, swarm, log):

@@ -5,7 +5,7 @@ import math
 import numpy as np
 
 from vivnes import settings
-from vivnes.accuracy import confirmed_speeds, reference_regimes
+from vivnes.accuracy import confirmed_at_U, confirmed_speeds, reference_regimes
 from vivnes.cases import example, run_with_baseline
 from vivnes.integrate import set_threads
 from vivnes.io import write_parquet
@@ -36,13 +36,7 @@ def main(path_to_output, fig, *, physics, run, classifier, case, scan_U, accurac
                             atol=accuracy["atol"], **opts)
     confirmed = confirmed_speeds(nearest_found, ref.iloc[1:], expected)
     nearest = min(confirmed, key=lambda u: (abs(u - p.U), u)) if confirmed else None
-    # confirmed at the configured U: both integrators name the regime there, and on the scan
-    # point at that U if the grid has one (a regime that flips between the two, a rounding
-    # error of U apart, is not robust)
-    on_grid = np.isclose(U, p.U, rtol=0.0, atol=1e-9)
-    here = info["regime"] == expected and ref.regime_ref.iloc[0] == expected
-    if on_grid.any():
-        here = here and any(np.isclose(confirmed, p.U, rtol=0.0, atol=1e-9))
+    here = confirmed_at_U(p.U, expected, info["regime"], ref.regime_ref.iloc[0], U, confirmed)
     info.update(expected=expected, found_at=found, n_scan=len(U),
                 scan_regimes={str(k): int(v) for k, v in zip(names, counts)},
                 scan_U=[float(u) for u in U], scan_regime=[str(x) for x in scan.regime],
