@@ -51,7 +51,7 @@ def integrate_three(params: list[Parameters], *, locked: bool = False, dt_fine: 
     -------
     dict
         ``{"rk4": ..., "rk4_fine": ..., "dop853": ..., "dop853_fine": ...}`` of
-        :class:`vivnes.integrate.BatchResult`: ``dop853`` is the reference sampled on the
+        :class:`vivnes.summary.BatchResult`: ``dop853`` is the reference sampled on the
         Delta-tau grid, ``dop853_fine`` the same reference sampled on the ``dt_fine`` grid
         (each RK4 run is measured against the reference on its own sampling grid, so that
         a difference is the integrator's error, not a sampling one); the coarse RK4

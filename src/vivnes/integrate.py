@@ -191,10 +191,11 @@ def _accumulate(A, Y, cf, inv_n, first, L):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _load_block(rows, coef, y_init, shadow, d0):
+def _load_block(rows, coef, y_init, shadow, d0, rec, record):
     """The flat per-lane arrays of a block: coefficients cf, states Y, shadow states Ys
     (displaced d0 along (1, ..., 1) / sqrt(6); empty without ``shadow``) and SN, CS,
-    sin and cos of the initial theta (the locked model's theta for good)."""
+    sin and cos of the initial theta (the locked model's theta for good).  With
+    ``record``, the initial states are sample 0 of rec."""
     L = rows.shape[0]
     cf = np.zeros(NCOEF * LANES)
     Y = np.zeros(6 * LANES)
@@ -212,23 +213,10 @@ def _load_block(rows, coef, y_init, shadow, d0):
     CS = np.empty(LANES)
     for j in range(L):
         SN[j], CS[j] = sincos(Y[2 * LANES + j])
+        if record:
+            for i in range(6):
+                rec[rows[j], 0, i] = Y[i * LANES + j]
     return cf, Y, Ys, SN, CS
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _advance(k, i_perm, locked, Y, cf, h, L, A, n_acc, SN, CS, bound):
-    """Step k (from sample k - 1 to k) of the block's lanes with the model's stepper,
-    which adds sample k - 1 to the sums if it is permanent.  Returns (the number of
-    lanes out of range, the updated count of samples added)."""
-    if k - 1 < i_perm:
-        if locked:
-            return _rk4_step_locked(Y, cf, h, L, A, 0.0, False, SN, CS, bound), n_acc
-        return _rk4_step_nes(Y, cf, h, L, A, 0.0, False, SN, CS, bound), n_acc
-    n_acc += 1.0
-    inv_n = 1.0 / n_acc
-    if locked:
-        return _rk4_step_locked_acc(Y, cf, h, L, A, inv_n, n_acc == 1.0, SN, CS, bound), n_acc
-    return _rk4_step_nes_acc(Y, cf, h, L, A, inv_n, n_acc == 1.0, SN, CS, bound), n_acc
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -246,22 +234,6 @@ def _stop_blown(Y, Ys, shadow, alive, A, final, rows, tau, L, bound):
                 Y[i * LANES + j] = 0.0
                 if shadow:
                     Ys[i * LANES + j] = 0.0
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _find_peaks(Y, alive, eta_m2, eta_m1, A, peaks, rows, npk, L):
-    """Record eta_m1 (the previous sample) of each live lane if it is a local maximum."""
-    for j in range(L):
-        if alive[j] and is_peak(eta_m2[j], eta_m1[j], Y[j]):
-            npk[j] = add_peak(A, j, peaks, rows[j], npk[j], eta_m1[j])
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _shift_eta(Y, eta_m2, eta_m1, L):
-    """Move the eta history one sample on: eta two back, one back = one back, now."""
-    for j in range(L):
-        eta_m2[j] = eta_m1[j]
-        eta_m1[j] = Y[j]
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -294,9 +266,13 @@ def _renormalise(Y, Ys, A, L, d0, span, count):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _store_block(rows, A, Y, alive, npk, n_acc, acc, final, L):
-    """Write the block's counts, sums and live final states to the rows of acc, final
-    (lanes that repeat a row, the padding, write the same values again: harmless)."""
+def _store_block(rows, A, Y, cf, alive, npk, n_acc, last_permanent, acc, final, L):
+    """Add the last sample to the sums if ``last_permanent`` (no step follows it to add
+    it), and write the block's counts, sums and live final states to the rows of acc,
+    final (lanes that repeat a row, the padding, write the same values again: harmless)."""
+    if last_permanent:
+        n_acc += 1.0
+        _accumulate(A, Y, cf, 1.0 / n_acc, n_acc == 1.0, L)
     for j in range(L):
         r = rows[j]
         A[N_SAMPLES * LANES + j] = n_acc
@@ -322,7 +298,7 @@ def _run_block(rows, coef, y_init, h, n_steps, i_perm, locked, bound, lyap_on, d
     """
     L = rows.shape[0]
     shadow = lyap_on and not locked
-    cf, Y, Ys, SN, CS = _load_block(rows, coef, y_init, shadow, d0)
+    cf, Y, Ys, SN, CS = _load_block(rows, coef, y_init, shadow, d0, rec, record)
     A = np.empty(NACC * LANES)
     init_acc(A)
     alive = np.ones(L, dtype=np.bool_)
@@ -330,25 +306,35 @@ def _run_block(rows, coef, y_init, h, n_steps, i_perm, locked, bound, lyap_on, d
     eta_m2 = np.full(L, math.nan)  # eta two samples back
     npk = np.zeros(L, dtype=np.int64)
     n_acc = 0.0
-    if record:
-        _record(rec, rows, 0, Y, alive, L)
+    # the per-step code is written out here, not in helpers: an inlined helper's array
+    # arguments cost reference counting on every step (about 2 % of the kernel's time)
     for k in range(1, n_steps + 1):
-        n_bad, n_acc = _advance(k, i_perm, locked, Y, cf, h, L, A, n_acc, SN, CS, bound)
+        if k - 1 >= i_perm:  # the step adds sample k - 1
+            n_acc += 1.0
+            inv_n = 1.0 / n_acc
+            if locked:
+                n_bad = _rk4_step_locked_acc(Y, cf, h, L, A, inv_n, n_acc == 1.0, SN, CS, bound)
+            else:
+                n_bad = _rk4_step_nes_acc(Y, cf, h, L, A, inv_n, n_acc == 1.0, SN, CS, bound)
+        elif locked:
+            n_bad = _rk4_step_locked(Y, cf, h, L, A, 0.0, False, SN, CS, bound)
+        else:
+            n_bad = _rk4_step_nes(Y, cf, h, L, A, 0.0, False, SN, CS, bound)
         if shadow:
             _rk4_step_nes(Ys, cf, h, L, A, 0.0, False, SN, CS, bound)
         if n_bad > 0:
             _stop_blown(Y, Ys, shadow, alive, A, final, rows, k * h, L, bound)
-        if k - 2 >= i_perm:  # sample k - 1 and both its neighbours are permanent
-            _find_peaks(Y, alive, eta_m2, eta_m1, A, peaks, rows, npk, L)
-        _shift_eta(Y, eta_m2, eta_m1, L)
+        for j in range(L):  # sample k - 1 is a maximum if it and both its neighbours are permanent
+            if k - 2 >= i_perm and alive[j] and is_peak(eta_m2[j], eta_m1[j], Y[j]):
+                npk[j] = add_peak(A, j, peaks, rows[j], npk[j], eta_m1[j])
+        for j in range(L):
+            eta_m2[j] = eta_m1[j]
+            eta_m1[j] = Y[j]
         if record:
             _record(rec, rows, k, Y, alive, L)
         if shadow and k % renorm == 0:
             _renormalise(Y, Ys, A, L, d0, renorm * h, k >= i_perm + renorm)
-    if n_steps >= i_perm:  # the last sample
-        n_acc += 1.0
-        _accumulate(A, Y, cf, 1.0 / n_acc, n_acc == 1.0, L)
-    _store_block(rows, A, Y, alive, npk, n_acc, acc, final, L)
+    _store_block(rows, A, Y, cf, alive, npk, n_acc, n_steps >= i_perm, acc, final, L)
 
 
 @njit(cache=True, nogil=True, error_model="numpy")

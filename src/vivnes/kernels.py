@@ -9,8 +9,8 @@ compiling (they rerun whenever a source they import changes).  Each job refreshe
 its own modules (the RK4 kernels: every module but :data:`REFERENCE_MODULES`; the
 reference kernels: those), with a digest stamp of its own, so that the two compile side
 by side: neither clears the other's modules (the reference job also writes the cache of
-two small RK4-module helpers it calls; if the RK4 job clears those, they are compiled
-again on first use, nothing stale is ever loaded).  Code that loads kernels
+the two small :mod:`vivnes.summary` helpers it shares with the RK4 kernels; if the RK4 job
+clears those, they are compiled again on first use, nothing stale is ever loaded).  Code that loads kernels
 outside the workflow after such an edit should call it too, or delete
 ``src/vivnes/__pycache__``.
 """

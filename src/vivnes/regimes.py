@@ -67,7 +67,7 @@ def modulation(peak_min, peak_max):
 def classify(r, thr: RegimeThresholds = RegimeThresholds()) -> np.ndarray:
     """Regime of every row of ``r`` (an array of str, see the module docstring).
 
-    ``r`` is a :class:`~vivnes.integrate.BatchResult` from
+    ``r`` is a :class:`~vivnes.summary.BatchResult` from
     ``simulate(..., lyapunov=True)``, or any object or mapping with its
     fields ``lyapunov, theta_min, theta_max, theta_dot_mean, theta_dot_std,
     revolutions, peak_min, peak_max, blew_up, locked`` as arrays (for
