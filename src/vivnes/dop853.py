@@ -109,54 +109,6 @@ def accept_step(y, y_new, K):
         K[0, i] = K[N_STAGES, i]
 
 
-@njit(cache=True, inline="always", error_model="numpy")
-def _combine(y, h, K, y_new):
-    """The 8th-order solution y_new = y + h sum_m B[m] K[m] of a step of size h."""
-    for i in range(y.shape[0]):
-        acc = 0.0
-        for m in range(N_STAGES):
-            acc += _B[m] * K[m, i]
-        y_new[i] = y[i] + h * acc
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _error_norm(y, y_new, h, K, rtol, atol):
-    """scipy's error norm of a step of size h from y to y_new (stages K, with f(y_new)
-    in row N_STAGES): the 5th-order estimate corrected by the 3rd-order one [-]."""
-    n = y.shape[0]
-    e5 = 0.0
-    e3 = 0.0
-    for i in range(n):
-        scale = atol + max(abs(y[i]), abs(y_new[i])) * rtol
-        s5 = 0.0
-        s3 = 0.0
-        for m in range(N_STAGES + 1):
-            s5 += _E5[m] * K[m, i]
-            s3 += _E3[m] * K[m, i]
-        e5 += (s5 / scale) ** 2
-        e3 += (s3 / scale) ** 2
-    if e5 == 0.0 and e3 == 0.0:
-        return 0.0
-    return abs(h) * e5 / math.sqrt((e5 + 0.01 * e3) * n)
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _growth(err, rejected):
-    """The factor on the step size after an accepted step of error norm err < 1 (at
-    most 1 if a rejection came before it in the same step)."""
-    factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR, SAFETY * err ** (-1.0 / (ERROR_ORDER + 1)))
-    return min(1.0, factor) if rejected else factor
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _shrink(err):
-    """The factor on the step size after a rejected step of error norm err >= 1 (a
-    non-finite error estimate counts as the largest rejection)."""
-    if err < math.inf:
-        return max(MIN_FACTOR, SAFETY * err ** (-1.0 / (ERROR_ORDER + 1)))
-    return MIN_FACTOR
-
-
 def _make_stages(f):
     """The compiled Runge-Kutta stages of DOP853 for ``f`` (see :func:`make_dop853`)."""
 
@@ -231,6 +183,8 @@ def _make_step(f, stages, reset_h_abs: bool):
             (t_new = t) if the step size fell below 10 ulp of t or the count
             passed ``MAX_STEPS``.
         """
+        n = y.shape[0]
+        expo = -1.0 / (ERROR_ORDER + 1)
         min_step = 10.0 * (np.nextafter(t, math.inf) - t)
         h_abs = max(h_abs, min_step)
         rejected = False
@@ -243,12 +197,34 @@ def _make_step(f, stages, reset_h_abs: bool):
             if reset_h_abs:
                 h_abs = abs(h)
             stages(y, h, args, K, ytmp, 1, N_STAGES)
-            _combine(y, h, K, y_new)
+            for i in range(n):
+                acc = 0.0
+                for m in range(N_STAGES):
+                    acc += _B[m] * K[m, i]
+                y_new[i] = y[i] + h * acc
             f(y_new, args, K[N_STAGES])
-            err = _error_norm(y, y_new, h, K, rtol, atol)
+            e5 = 0.0
+            e3 = 0.0
+            for i in range(n):
+                scale = atol + max(abs(y[i]), abs(y_new[i])) * rtol
+                s5 = 0.0
+                s3 = 0.0
+                for m in range(N_STAGES + 1):
+                    s5 += _E5[m] * K[m, i]
+                    s3 += _E3[m] * K[m, i]
+                e5 += (s5 / scale) ** 2
+                e3 += (s3 / scale) ** 2
+            if e5 == 0.0 and e3 == 0.0:
+                err = 0.0
+            else:
+                err = abs(h) * e5 / math.sqrt((e5 + 0.01 * e3) * n)
             if err < 1.0:
-                return t_new, h, h_abs * _growth(err, rejected), n_tried, True
-            h_abs *= _shrink(err)
+                factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR, SAFETY * err ** expo)
+                if rejected:
+                    factor = min(1.0, factor)
+                return t_new, h, h_abs * factor, n_tried, True
+            # rejected (a non-finite error estimate counts as the largest rejection)
+            h_abs *= max(MIN_FACTOR, SAFETY * err ** expo) if err < math.inf else MIN_FACTOR
             rejected = True
 
     return step
@@ -292,15 +268,6 @@ _initial_step, _step, _stages = make_dop853(_f, reset_h_abs=False)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _add_sample_row(A, z, cf, inv_n, first):
-    """Add the sample z (a 6-state) to the sums of lane 0 of A
-    (:func:`vivnes.summary.add_sample`), its energies those of the NES model."""
-    sn, cs = sincos(z[2])
-    e_lo, e_nes = energies(z[0], z[1], sn, cs, z[3], cf[C_A], cf[C_RR])
-    add_sample(A, 0, z[0], z[2], z[3], e_lo, e_nes, inv_n, first)
-
-
-@njit(cache=True, inline="always", error_model="numpy")
 def _dense_coefficients(y, y_new, h, K, F):
     """The rows of F, the 7th-order dense output of the accepted step of size h from y
     to y_new, from its 16 stages K (scipy's ``Dop853DenseOutput``)."""
@@ -328,26 +295,6 @@ def _dense_state(F, y, x, z):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _grid_samples(k, n_steps, dt, t, t_new, h, y, F, z, i_perm, cf, A, peaks, r, n_acc, npk,
-                  eta_m2, eta_m1):
-    """Sample the grid points k dt, k + 1, ... (up to n_steps) inside the accepted step
-    [t, t_new] of size h by dense output: each permanent one into the sums A, each
-    permanent maximum of eta into peaks[r].  Returns the updated (k, n_acc, npk,
-    eta_m2, eta_m1): the next grid point, the counts and the eta history."""
-    while k <= n_steps and k * dt <= t_new:
-        _dense_state(F, y, (k * dt - t) / h, z)
-        if k >= i_perm:
-            n_acc += 1.0
-            _add_sample_row(A, z, cf, 1.0 / n_acc, n_acc == 1.0)
-        # sample k - 1 is a maximum if it and both its neighbours are permanent
-        if k - 2 >= i_perm and is_peak(eta_m2, eta_m1, z[0]):
-            npk = add_peak(A, 0, peaks, r, npk, eta_m1)
-        eta_m2, eta_m1 = eta_m1, z[0]
-        k += 1
-    return k, n_acc, npk, eta_m2, eta_m1
-
-
-@njit(cache=True, inline="always", error_model="numpy")
 def _out_of_range(y, bound):
     """Has the state left the trusted range (theta: where sincos is valid)?"""
     bad = not (abs(y[2]) <= REDUCE_MAX)
@@ -371,10 +318,13 @@ def _trajectory(r, cf, y_init, dt, n_steps, i_perm, locked, rtol, atol, bound, A
     t_end = n_steps * dt
     _f(y, args, K[0])
     h_abs = _initial_step(y, K[0], args, t_end, rtol, atol)
+    a, r_r = cf[C_A], cf[C_RR]
     n_acc = 0.0
     if i_perm == 0:  # sample 0: the initial state
         n_acc += 1.0
-        _add_sample_row(A, y, cf, 1.0, True)
+        sn, cs = sincos(y[2])
+        e_lo, e_nes = energies(y[0], y[1], sn, cs, y[3], a, r_r)
+        add_sample(A, 0, y[0], y[2], y[3], e_lo, e_nes, 1.0, True)
     eta_m1, eta_m2 = y[0], math.nan
     npk = 0
     k = 1  # next grid sample
@@ -390,8 +340,18 @@ def _trajectory(r, cf, y_init, dt, n_steps, i_perm, locked, rtol, atol, bound, A
         if k * dt <= t_new:  # dense output on the accepted step [t, t_new]: three more stages
             _stages(y, h, args, K, ytmp, N_STAGES + 1, _N_EXT)
             _dense_coefficients(y, y_new, h, K, F)
-            k, n_acc, npk, eta_m2, eta_m1 = _grid_samples(k, n_steps, dt, t, t_new, h, y, F, z, i_perm,
-                                                          cf, A, peaks, r, n_acc, npk, eta_m2, eta_m1)
+            while k <= n_steps and k * dt <= t_new:
+                _dense_state(F, y, (k * dt - t) / h, z)
+                if k >= i_perm:
+                    n_acc += 1.0
+                    sn, cs = sincos(z[2])
+                    e_lo, e_nes = energies(z[0], z[1], sn, cs, z[3], a, r_r)
+                    add_sample(A, 0, z[0], z[2], z[3], e_lo, e_nes, 1.0 / n_acc, n_acc == 1.0)
+                # sample k - 1 is a maximum if it and both its neighbours are permanent
+                if k - 2 >= i_perm and is_peak(eta_m2, eta_m1, z[0]):
+                    npk = add_peak(A, 0, peaks, r, npk, eta_m1)
+                eta_m2, eta_m1 = eta_m1, z[0]
+                k += 1
         t = t_new
         accept_step(y, y_new, K)
         if _out_of_range(y, bound):

@@ -115,15 +115,6 @@ def _bad(y0, y1, y2, y3, y4, y5, bound):
         | (not (abs(y3) < bound)) | (not (abs(y4) < bound)) | (not (abs(y5) < bound))
 
 
-@njit(cache=True, inline="always", error_model="numpy")
-def _add_sample_nes(A, j, y0, y1, y2, y3, sn, cs, cf, inv_n, first):
-    """Add the sample (eta, eta', theta, theta') of lane j, with sn, cs = sin, cos of
-    theta, to the sums A (:func:`vivnes.summary.add_sample`), its energies those of
-    the NES model (:func:`vivnes.model.energies`)."""
-    e_lo, e_nes = energies(y0, y1, sn, cs, y3, cf[C_A * LANES + j], cf[C_RR * LANES + j])
-    add_sample(A, j, y0, y2, y3, e_lo, e_nes, inv_n, first)
-
-
 def _make_step(f, accumulate: bool, frozen_theta: bool):
     """A compiled RK4 stepper for the derivative ``f`` (one per model and mode, so the
     lane loop has no branch and LLVM vectorises it across lanes).
@@ -152,7 +143,8 @@ def _make_step(f, accumulate: bool, frozen_theta: bool):
                     sn, cs = SN[j], CS[j]
                 else:
                     sn, cs = sincos(y2)
-                _add_sample_nes(A, j, y0, y1, y2, y3, sn, cs, cf, inv_n, first)
+                e_lo, e_nes = energies(y0, y1, sn, cs, y3, cf[C_A * LANES + j], cf[C_RR * LANES + j])
+                add_sample(A, j, y0, y2, y3, e_lo, e_nes, inv_n, first)
             a0, a1, a2, a3, a4, a5 = f(y0, y1, y2, y3, y4, y5, cf, j)
             b0, b1, b2, b3, b4, b5 = f(y0 + hh * a0, y1 + hh * a1, y2 + hh * a2, y3 + hh * a3,
                                        y4 + hh * a4, y5 + hh * a5, cf, j)
@@ -185,9 +177,10 @@ def _accumulate(A, Y, cf, inv_n, first, L):
     """Add the current state of lanes 0..L-1 to the sums A (the last sample of a run,
     which no step follows; every other sample is added by the stepper)."""
     for j in range(L):
-        sn, cs = sincos(Y[2 * LANES + j])
-        _add_sample_nes(A, j, Y[j], Y[1 * LANES + j], Y[2 * LANES + j], Y[3 * LANES + j],
-                        sn, cs, cf, inv_n, first)
+        y0, y2, y3 = Y[j], Y[2 * LANES + j], Y[3 * LANES + j]
+        sn, cs = sincos(y2)
+        e_lo, e_nes = energies(y0, Y[1 * LANES + j], sn, cs, y3, cf[C_A * LANES + j], cf[C_RR * LANES + j])
+        add_sample(A, j, y0, y2, y3, e_lo, e_nes, inv_n, first)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
