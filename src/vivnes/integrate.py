@@ -317,8 +317,9 @@ def _run_block(rows, coef, y_init, h, n_steps, i_perm, locked, bound, lyap_on, d
             _rk4_step_nes(Ys, cf, h, L, A, 0.0, False, SN, CS, bound)
         if n_bad > 0:
             _stop_blown(Y, Ys, shadow, alive, A, final, rows, k * h, L, bound)
-        for j in range(L):  # sample k - 1 is a maximum if it and both its neighbours are permanent
-            if k - 2 >= i_perm and alive[j] and is_peak(eta_m2[j], eta_m1[j], Y[j]):
+        # sample k - 1 can be a maximum once it and both its neighbours are permanent
+        for j in range(L if k - 2 >= i_perm else 0):
+            if alive[j] and is_peak(eta_m2[j], eta_m1[j], Y[j]):
                 npk[j] = add_peak(A, j, peaks, rows[j], npk[j], eta_m1[j])
         for j in range(L):
             eta_m2[j] = eta_m1[j]
