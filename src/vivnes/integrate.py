@@ -299,8 +299,9 @@ def _run_block(rows, coef, y_init, h, n_steps, i_perm, locked, bound, lyap_on, d
     eta_m2 = np.full(L, math.nan)  # eta two samples back
     npk = np.zeros(L, dtype=np.int64)
     n_acc = 0.0
-    # the per-step code is written out here, not in helpers: an inlined helper's array
-    # arguments cost reference counting on every step (about 2 % of the kernel's time)
+    # the per-step code is written out here; only rare paths are helpers: an inlined helper
+    # with array arguments called on every step cost about 2 % of the kernel's time
+    # (measured; numba's reference counting of those arguments, presumably)
     for k in range(1, n_steps + 1):
         if k - 1 >= i_perm:  # the step adds sample k - 1
             n_acc += 1.0
