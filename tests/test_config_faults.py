@@ -143,7 +143,6 @@ def test_regime_example_with_both_U_and_U_r_is_refused(tmp_path):
     assert "regimes.fig04" in out and "U_r" in out, out[-1500:]
 
 
-
 def test_tiny_config_is_still_accepted(tmp_path):
     d = copy_workflow(tmp_path, with_variants({"dt_0.05": {"run": {"dt": 0.05}}}))
     r = smk(d, "-n", "robustness")

@@ -37,7 +37,6 @@ def _maxima_cloud(d: pd.DataFrame, column: str = "eta_maxima") -> tuple[np.ndarr
     return np.repeat(d.U.to_numpy(), counts), np.concatenate([np.asarray(m, float) for m in lists])
 
 
-
 def draw_timeseries(axes, ts: pd.DataFrame, info: dict, fontsize: float, legend: bool = True):
     """Into three stacked axes: eta (baseline behind), theta', NES energy share;
     the permanent regime shaded."""
@@ -305,7 +304,6 @@ def configured_bifurcation_figure(curves: list[tuple[str, pd.DataFrame]], source
                               height_in=plot["bifurcation_height_in"], fontsize=plot["fontsize"],
                               marker_size=plot["marker_size"], ordered=ordered,
                               accuracy=[accuracy[accuracy.source == s] for s in sources])
-
 
 
 def _cell_edges(c) -> np.ndarray:
