@@ -4,7 +4,9 @@ import subprocess
 
 import pandas as pd
 import pytest
+import yaml
 
+from vivnes.checks import precheck_problems
 from wfhelp import copy_workflow, smk, smk_cmd, tiny_config
 
 F0D_PER_M = 62.8 / (2 * 3.141592653589793)  # m/s per unit U_r per metre of D (omega0 = 62.8 rad/s)
@@ -28,19 +30,30 @@ def with_variants(variants):
 
 
 @pytest.mark.parametrize("name", ["main", "evidence", "claim", "where", "changes"])
-def test_variant_named_after_a_table_column_is_refused(tmp_path, name):
-    d = copy_workflow(tmp_path, with_variants({name: {"physics": {"D": 0.05}}}))
+def test_variant_named_after_a_table_column_is_reserved(name):
+    problems = precheck_problems(with_variants({name: {"physics": {"D": 0.05}}}))
+    assert len(problems) == 1 and problems[0].startswith(f"variants.{name}:") and "reserved" in problems[0]
+
+
+def test_variant_named_main_is_refused_before_any_job(tmp_path):
+    d = copy_workflow(tmp_path, with_variants({"main": {"physics": {"D": 0.05}}}))
     text = refused(d, "robustness")
-    assert f"variants.{name}" in text and "reserved" in text, text[-1500:]
+    assert "variants.main" in text and "reserved" in text, text[-1500:]
 
 
 @pytest.mark.parametrize("raw_key", ["off", "0.05", "123", "~"])
-def test_variant_name_that_is_not_a_string_is_refused(tmp_path, raw_key):
+def test_variant_name_that_is_not_a_string_is_named(raw_key):
+    cfg = yaml.safe_load(f"variants:\n  {raw_key}:\n    run: {{dt: 0.05}}\n")
+    problems = precheck_problems(cfg)
+    assert len(problems) == 1 and problems[0].startswith("variants:") and "quote it" in problems[0], problems
+
+
+def test_variant_name_that_is_not_a_string_is_refused_before_any_job(tmp_path):
     d = copy_workflow(tmp_path)
-    text = (d / "config.yaml").read_text() + f"variants:\n  {raw_key}:\n    run: {{dt: 0.05}}\n"
+    text = (d / "config.yaml").read_text() + "variants:\n  off:\n    run: {dt: 0.05}\n"
     (d / "config.yaml").write_text(text)
     out = refused(d, "robustness")
-    assert "variants" in out and "name" in out, out[-1500:]
+    assert "variants" in out and "not a variant name" in out, out[-1500:]
 
 
 def test_two_variant_names_for_one_module_are_refused(tmp_path):
@@ -106,31 +119,25 @@ def test_colliding_values_in_a_variant_name_both_keys_with_the_prefix(tmp_path):
     assert line.count("variants.v.sweeps.fig07.values") == 2, line
 
 
-def test_variant_inherits_a_reduced_velocity_grid_at_its_own_D(tmp_path):
+def test_reduced_velocities_are_built_at_each_variants_own_D(tmp_path):
+    """A grid in U_r that a D variant inherits, and a regime example given in U_r, run at the
+    variant's D (one build for both: it compiles the kernels)."""
+    from vivnes.io import read_metadata
+
     cfg = tiny_config()
     cfg["sweeps"]["fig07"]["U"] = {"start": 4.0, "stop": 5.3, "n": 6, "unit": "U_r"}
+    ex = cfg["regimes"]["fig04"]
+    ex.pop("U")
+    ex["U_r"] = 5.4
     cfg["variants"] = {"Dinh": {"physics": {"D": 0.05}}}
     d = copy_workflow(tmp_path, cfg)
     curve = "results/variants/Dinh/data/sweeps/fig07/r_r=0.05.parquet"
-    r = smk(d, curve)
+    main, variant = "results/data/regimes/fig04.parquet", "results/variants/Dinh/data/regimes/fig04.parquet"
+    r = smk(d, curve, main, variant)
     assert r.returncode == 0, r.stdout + r.stderr
     U = pd.read_parquet(d / curve).U
     assert U.min() == pytest.approx(4.0 * F0D_PER_M * 0.05)
     assert U.max() == pytest.approx(5.3 * F0D_PER_M * 0.05)
-
-
-def test_regime_example_given_in_reduced_velocity_scales_with_D(tmp_path):
-    from vivnes.io import read_metadata
-
-    cfg = tiny_config()
-    ex = cfg["regimes"]["fig04"]
-    ex.pop("U")
-    ex["U_r"] = 5.4
-    cfg["variants"] = {"D_0.05": {"physics": {"D": 0.05}}}
-    d = copy_workflow(tmp_path, cfg)
-    main, variant = "results/data/regimes/fig04.parquet", "results/variants/D_0.05/data/regimes/fig04.parquet"
-    r = smk(d, main, variant)
-    assert r.returncode == 0, r.stdout + r.stderr
     assert read_metadata(d / main)["U"] == pytest.approx(5.4 * F0D_PER_M * 0.03)
     assert read_metadata(d / variant)["U"] == pytest.approx(5.4 * F0D_PER_M * 0.05)
 
