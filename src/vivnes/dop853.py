@@ -4,8 +4,8 @@ The accuracy table checks the RK4 kernel against a method independent of it:
 the explicit 8th-order Dormand-Prince pair with its 5th- and 3rd-order error
 estimators and step-size control (Hairer, Norsett & Wanner, *Solving ODEs I*,
 Sec. II.10), the algorithm of ``scipy.integrate.solve_ivp(method="DOP853")``,
-whose Butcher tables it takes from scipy's ``integrate/_ivp/dop853_coefficients.py``
-(read from that file alone: importing ``scipy.integrate`` costs each job 0.2-0.3 s).
+with the Butcher tables scipy uses (:mod:`vivnes.dop853_coefficients`, copied from
+scipy: importing ``scipy.integrate`` would cost each job 0.2-0.3 s).
 Written for numba, it integrates many parameter sets in one call, trajectories
 shared out over threads (adaptive steps differ per trajectory, so there is no
 lockstep; :func:`vivnes.integrate.run_threaded`).
@@ -24,13 +24,12 @@ step are made for any right-hand side by :func:`make_dop853`;
 """
 from __future__ import annotations
 
-import importlib.util
 import math
-import os
 from typing import Sequence
 
 import numpy as np
 
+from . import dop853_coefficients as _dc
 from .integrate import initial_state_array, run_threaded, steps
 from .model import energies, eom_locked, eom_nes
 from .params import Parameters
@@ -39,20 +38,6 @@ from .summary import (C_A, C_A0, C_CD, C_CL, C_LAM, C_OM, C_RR, C_ZETA, C_ZT, LA
                       coefficients, init_acc, is_peak)
 from .target import njit
 from .trig import REDUCE_MAX, sincos
-
-
-def scipy_tableau():
-    """scipy's module of DOP853 coefficients (``scipy/integrate/_ivp/dop853_coefficients.py``,
-    which needs only numpy), executed from its file without importing ``scipy.integrate``."""
-    root = os.path.dirname(importlib.util.find_spec("scipy").origin)  # finds scipy, imports nothing
-    path = os.path.join(root, "integrate", "_ivp", "dop853_coefficients.py")
-    spec = importlib.util.spec_from_file_location("vivnes._scipy_dop853_coefficients", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-_dc = scipy_tableau()
 
 # Step-size control (Hairer et al.; the values solve_ivp uses)
 SAFETY = 0.9        # factor on the optimal step
