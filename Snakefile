@@ -43,6 +43,9 @@ if _problems:
 configfile: "config.yaml"
 
 
+report: "workflow/report/workflow.rst"
+
+
 VARIANT = workflow.modifier.namespace  # None in the main workflow; a variant's module name
 if VARIANT is None:  # a variant's config was checked here already, with its whole key path
     _problems = precheck_problems(config)  # NaN (JSON Schema lets it through), unsafe names

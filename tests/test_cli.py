@@ -5,7 +5,7 @@ import sys
 import pandas as pd
 import pytest
 
-from vivnes.io import read_parquet
+from vivnes.io import read_metadata, read_parquet
 
 
 def run(*args):
@@ -113,3 +113,99 @@ def test_simulate_names_what_is_not_parameters(params, words):
         simulate(eval(params))
     for w in words:
         assert w in str(err.value), str(err.value)
+
+
+def plot(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "vivnes", "plot", *args], capture_output=True,
+                          text=True, cwd=cwd)
+
+
+@pytest.fixture(scope="module")
+def short_run(tmp_path_factory):
+    """A short `simulate` output and its JSON (chaotic design, tau 0-40)."""
+    out = tmp_path_factory.mktemp("run") / "run.parquet"
+    r = run("--m-r", "0.1", "--r-r", "0.05", "--zeta-theta", "0.05", "--tau-end", "40",
+            "--tau-permanent", "20", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    return out, json.loads(r.stdout)
+
+
+def test_simulate_records_the_baseline_the_figure_needs(short_run):
+    out, res = short_run
+    df = read_parquet(out)
+    assert "eta_LO" in df.columns and not (df.eta_LO == df.eta).all()
+    assert df.eta_LO.iloc[0] == df.eta.iloc[0]  # the same start, then the NES makes them differ
+    # A_LO is the baseline's amplitude: sqrt(2) std of eta_LO over the permanent regime
+    perm = df.eta_LO[df.tau >= res["tau_permanent"]]
+    assert res["A_LO"] == pytest.approx(2 ** 0.5 * perm.std(ddof=0), rel=1e-3)
+    meta = read_metadata(out)
+    assert meta == res  # the file's metadata is the printed JSON
+
+
+def test_plot_writes_a_valid_pdf_and_png(short_run, tmp_path):
+    out, _ = short_run
+    pdf = tmp_path / "fig.pdf"
+    r = plot(str(out), "-o", str(pdf))
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.split() == [str(pdf), str(tmp_path / "fig.png")]
+    data = pdf.read_bytes()
+    assert data.startswith(b"%PDF") and b"%%EOF" in data[-32:]
+    png = (tmp_path / "fig.png").read_bytes()
+    assert png.startswith(b"\x89PNG\r\n\x1a\n") and len(png) > 20_000  # three panels drawn
+
+
+def test_plot_without_o_writes_beside_the_run(short_run, tmp_path):
+    out, _ = short_run
+    run_copy = tmp_path / "mine.parquet"
+    run_copy.write_bytes(out.read_bytes())
+    r = plot(str(run_copy))
+    assert r.returncode == 0, r.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["mine.parquet", "mine.pdf", "mine.png"]
+
+
+def test_plot_of_a_file_without_the_baseline_is_one_line(short_run, tmp_path):
+    """A time series without eta_LO (a vivnes Parquet file, but not a simulate output)."""
+    from vivnes.io import write_parquet
+
+    out, res = short_run
+    old = tmp_path / "old.parquet"
+    write_parquet(read_parquet(out).drop(columns="eta_LO"), old, metadata=res)
+    r = plot(str(old), "-o", str(tmp_path / "x.pdf"))
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "Traceback" not in r.stderr
+    assert "eta_LO" in r.stderr and str(old) in r.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["old.parquet"]
+
+
+@pytest.mark.parametrize("content, word", [(b"not parquet at all\n", "Parquet"), (None, "No such file")])
+def test_plot_of_what_is_no_run_is_one_line(tmp_path, content, word):
+    bad = tmp_path / "bad.parquet"
+    if content is not None:
+        bad.write_bytes(content)
+    r = plot(str(bad))
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and word in r.stderr, r.stderr
+    assert "Traceback" not in r.stderr
+
+
+def test_plot_refuses_an_output_that_is_not_pdf(short_run, tmp_path):
+    out, _ = short_run
+    r = plot(str(out), "-o", str(tmp_path / "fig.svg"))
+    assert r.returncode == 2 and ".pdf" in r.stderr and r.stderr.count("\n") == 1
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_every_number_in_the_json_has_its_unit(short_run):
+    _, res = short_run
+    units = res["units"]
+    numbers = {k for k, v in res.items() if isinstance(v, (int, float)) and not isinstance(v, bool)}
+    assert numbers <= set(units)
+    assert units["nes_share"] == "%" and units["U"] == "m/s" and units["D"] == "m"
+    assert units["omega0"] == units["omega"] == "rad/s" and units["lyapunov"] == "1/tau"
+    assert units["A"] == units["S"] == units["m_r"] == "-"
+    assert 0 <= res["nes_share"] <= 100  # a percentage, as its unit says
+
+
+def test_units_refuse_a_number_they_do_not_know():
+    from vivnes.design import units
+
+    with pytest.raises(KeyError):
+        units({"A": 0.1, "not_a_quantity": 1.0})

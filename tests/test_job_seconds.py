@@ -1,77 +1,61 @@
-"""tools/job_seconds.py: job-seconds per rule, to the hundredth of a second where
-Snakemake's metadata has this run's record, else to the second from the log."""
-import base64
-import json
-import os
+"""tools/job_seconds.py: time, CPU time and memory per rule from the jobs' benchmark files."""
+import subprocess
 import sys
-from datetime import datetime
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tools"))
-from job_seconds import job_seconds  # noqa: E402
+import pytest
 
-LOG = """\
-[Tue Dec 15 02:00:01 2026]
-localrule sweep_curve:
-    input: results/logs/compile_kernels.done
-    output: results/data/sweeps/fig07/r_r_0.05.parquet
-    log: results/logs/sweeps/fig07/r_r_0.05.log
-    jobid: 7
-    reason: Missing output files
-[Tue Dec 15 02:00:02 2026]
-localrule claims:
-    output: results/claims.md, results/tables/claims.csv
-    jobid: 3
-[Tue Dec 15 02:00:04 2026]
-Finished jobid: 7 (Rule: sweep_curve)
-[Tue Dec 15 02:00:05 2026]
-Finished jobid: 3 (Rule: claims)
-"""
+TOOLS = Path(__file__).resolve().parents[1] / "tools"
+sys.path.insert(0, str(TOOLS))
+from job_seconds import per_rule, read_benchmark, table  # noqa: E402
+
+HEADER = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
 
 
-def stamp(text):
-    return datetime.strptime(text, "%Y-%m-%d %H:%M:%S").timestamp()
-
-
-def record(metadata, output, start, end):
-    """A record where Snakemake 9 writes it: the output's URL-safe base64 name (cut into
-    ``@`` directories of NAME_MAX - 1 characters where longer)."""
-    name = base64.urlsafe_b64encode(output.encode()).decode()
-    n = os.pathconf(metadata.parent, "PC_NAME_MAX") - 1
-    parts = [name[i:i + n] for i in range(0, len(name), n)]
-    path = metadata.joinpath(*["@" + p for p in parts[:-1]], parts[-1])
+def bench(path: Path, s: float, rss: float, cpu: float, rows: int = 1) -> None:
+    """A benchmark file as Snakemake 9 writes it (``rows`` rows: a repeated benchmark)."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps({"rule": "x", "starttime": start, "endtime": end}))
+    row = f"{s}\t0:00:{int(s):02d}\t{rss}\t1600.0\t110.0\t140.0\t0.00\t0.02\t20.0\t{cpu}\n"
+    path.write_text(HEADER + row * rows)
 
 
-def test_recorded_times_where_they_are_this_runs(tmp_path):
-    md = tmp_path / "metadata"
-    record(md, "results/data/sweeps/fig07/r_r_0.05.parquet",
-           stamp("2026-12-15 02:00:01") + 0.25, stamp("2026-12-15 02:00:03") + 0.75)
-    # claims: a record from an earlier run (ends an hour before this run's Finished)
-    record(md, "results/claims.md", stamp("2026-12-15 01:00:00"), stamp("2026-12-15 01:00:09"))
-    out = job_seconds(LOG.splitlines(), md)
-    assert out["sweep_curve"] == [2.5]  # the record, to the hundredth
-    assert out["claims"] == [3.0]  # the log's stamps: the record is another run's
+@pytest.fixture
+def results(tmp_path):
+    r = tmp_path / "results"
+    bench(r / "benchmarks/sweep_curve/fig07/r_r=0.05.tsv", 3.5, 300.5, 1.25)
+    bench(r / "benchmarks/sweep_curve/fig08/m_r=0.01.tsv", 2.5, 410.0, 0.75)
+    bench(r / "benchmarks/pso_optima/pso_optima.tsv", 4.0, 280.0, 2.0)
+    bench(r / "variants/dt_0.05/benchmarks/pso_optima/pso_optima.tsv", 2.0, 900.0, 1.0)
+    (r / "logs/sweep_curve").mkdir(parents=True)
+    (r / "logs/sweep_curve/x.tsv").write_text(HEADER)  # not a benchmark: not under benchmarks/
+    return r
 
 
-def test_without_metadata_the_log_stamps(tmp_path):
-    out = job_seconds(LOG.splitlines(), tmp_path / "absent")
-    assert out == {"sweep_curve": [3.0], "claims": [3.0]}
+def test_every_job_counted_under_its_rule_variants_included(results):
+    rules = per_rule(results)
+    assert sorted(rules) == ["pso_optima", "sweep_curve"]
+    assert sorted(r["s"] for r in rules["sweep_curve"]) == [2.5, 3.5]
+    assert sorted(r["max_rss"] for r in rules["pso_optima"]) == [280.0, 900.0]
 
 
-def test_names_plain_base64_would_miss(tmp_path):
-    """'~' and '?' encode differently in URL-safe base64, and a long path's record is
-    split into directories: both found."""
-    md = tmp_path / "metadata"
-    md.mkdir()
-    odd = "results/data/a~b?c.parquet"
-    assert base64.b64encode(odd.encode()) != base64.urlsafe_b64encode(odd.encode())
-    long = "results/data/" + "x" * 300 + ".parquet"
-    log = LOG.replace("results/data/sweeps/fig07/r_r_0.05.parquet", odd).replace(
-        "results/claims.md", long)
-    record(md, odd, stamp("2026-12-15 02:00:01") + 0.5, stamp("2026-12-15 02:00:04"))
-    record(md, long, stamp("2026-12-15 02:00:02") + 0.25, stamp("2026-12-15 02:00:05"))
-    assert any(p.name.startswith("@") for p in md.iterdir())  # the long one was split
-    out = job_seconds(log.splitlines(), md)
-    assert out == {"sweep_curve": [2.5], "claims": [2.75]}
+def test_table_sums_time_and_cpu_and_takes_the_largest_rss(results):
+    lines = table(per_rule(results)).splitlines()
+    assert lines[0] == "| rule | jobs | job-seconds | share | CPU seconds | max RSS [MB] |"
+    assert lines[2] == "| pso_optima | 2 | 6.0 | 50 % | 3.0 | 900 |"  # largest first
+    assert lines[3] == "| sweep_curve | 2 | 6.0 | 50 % | 2.0 | 410 |"
+    assert lines[4] == "| **all** | 4 | 12.0 | 100 % | 5.0 | 900 |"
+
+
+def test_a_repeated_benchmark_counts_its_last_row_and_na_reads_as_zero(tmp_path):
+    f = tmp_path / "b.tsv"
+    bench(f, 5.0, 100.0, 1.0, rows=3)
+    assert read_benchmark(f)["s"] == 5.0
+    f.write_text(HEADER + "1.5\t0:00:01\t-\t-\t-\t-\t-\t-\t-\tNA\n")
+    row = read_benchmark(f)
+    assert row["s"] == 1.5 and row["max_rss"] == 0.0 and row["cpu_time"] == 0.0
+
+
+def test_without_benchmarks_one_line_and_failure(tmp_path):
+    r = subprocess.run([sys.executable, str(TOOLS / "job_seconds.py"), str(tmp_path)],
+                       capture_output=True, text=True)
+    assert r.returncode == 1 and r.stderr.count("\n") == 1 and "benchmark" in r.stderr

@@ -13,7 +13,10 @@ default-resources:
   mem_mb: 1000
   runtime: 20             # minutes
   cpus_per_task: 1
-# per-rule overrides (each rule also declares its own threads, mem_mb and runtime)
+# per-rule overrides (each rule also declares its own threads, mem_mb and runtime).
+# Set a rule's mem_mb from the max RSS its jobs reached (`python tools/job_seconds.py`,
+# from results/benchmarks/<rule>/: MB as Snakemake writes them) on the full config,
+# with headroom (about 1.5x); runtime likewise from its job-seconds.
 set-resources:
   pso_landscape:
     mem_mb: 2000

@@ -1,10 +1,14 @@
-"""Command line: ``python -m vivnes simulate ...``.
+"""Command line: ``python -m vivnes simulate ...`` and ``python -m vivnes plot ...``.
 
 ``simulate`` integrates one design and its locked baseline, writes the full
-time series of the design (or of the baseline, with ``--baseline``) to one
-Parquet table and prints one JSON object with the results and every
-parameter used, derived ones included.  Bad input exits with status 2 and one
-line on stderr, before any work and without touching ``--out``.
+time series of the design (or of the baseline, with ``--baseline``), with the
+baseline's eta as ``eta_LO``, to one Parquet table (``--out``, required: no file
+is written where none was named) and prints one JSON object with the results
+and every parameter used, derived ones included, and their units (``units``:
+key -> unit, "-" for dimensionless; the same object is the file's metadata).
+Bad input exits with status 2 and one line on stderr, before any work and
+without touching ``--out``.  ``plot`` draws a ``simulate`` output as Figs 2-6
+are drawn (PDF and PNG, :func:`vivnes.design.plot_run`).
 
 ``--out`` must be a new path or an existing regular file (never a symlink, a
 directory, a device or a fifo).  The run's memory is estimated before anything
@@ -20,8 +24,7 @@ import stat
 import sys
 from pathlib import Path
 
-from .cases import run_with_baseline, states_frame, summary_record
-from .io import write_parquet
+from .design import RunFileError, plot_run, units
 from .params import FIELDS, ParameterError, Parameters, check_fields
 from .limits import GIB, job_bytes, recorded_steps, size_text
 
@@ -71,6 +74,12 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--max-memory-gib", dest="max_memory_gib", type=_number, default=MAX_MEMORY_GIB,
                      metavar="GiB", help="refuse a run whose estimated memory exceeds this "
                                          "(default %(default)s)")
+    plot = sub.add_parser("plot", help="draw a simulate output as Figs 2-6 (PDF and PNG)",
+                          description="Draw the regime figure (eta over its locked baseline, "
+                                      "theta', NES energy share) of a `simulate` output.")
+    plot.add_argument("run", help="Parquet file written by `simulate`")
+    plot.add_argument("-o", "--out", dest="figure", default=None,
+                      help="PDF to write, its PNG beside it (default: RUN with .pdf and .png)")
     return parser
 
 
@@ -116,6 +125,9 @@ def _check_memory(p: Parameters, limit_gib: float) -> None:
 
 
 def simulate_command(args: argparse.Namespace) -> dict:
+    from .cases import run_with_baseline, states_frame, summary_record  # numba: not for `plot`
+    from .io import write_parquet
+
     values = {f.name: getattr(args, f.name) for f in dataclasses.fields(Parameters)}
     p = Parameters(**check_fields(values, label=_flag))  # messages name the flags
     _check_memory(p, args.max_memory_gib)
@@ -131,16 +143,29 @@ def simulate_command(args: argparse.Namespace) -> dict:
                       **{k: float(getattr(lo, k)[0]) for k in ("E_LO", "E_NES", "E", "nes_share")})
     else:
         df = states_frame(cr.nes.tau, cr.nes.states[0], p.a, p.r_r)
+    df["eta_LO"] = cr.lo.states[0][:, 0]
     result["baseline"] = bool(args.baseline)
+    result["units"] = units(result)
     write_parquet(df, args.out, metadata=result)
     return result
+
+
+def plot_command(args: argparse.Namespace) -> None:
+    figure = args.figure or str(Path(args.run).with_suffix(".pdf"))
+    if os.path.abspath(figure) == os.path.abspath(args.run):
+        raise RunFileError(f"-o {figure}: is the run file itself")
+    for path in plot_run(args.run, figure):
+        print(path)
 
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
+        if args.command == "plot":
+            plot_command(args)
+            return 0
         result = simulate_command(args)
-    except (ParameterError, OSError) as exc:
+    except (ParameterError, RunFileError, OSError) as exc:
         print(f"vivnes: error: {exc}", file=sys.stderr)
         return 2
     except MemoryError:

@@ -10,6 +10,8 @@ rule map_chunk:
         "results/data/maps/{map}/chunk{k}.parquet",
     log:
         "results/logs/map_chunk/{map}/chunk{k}.log",
+    benchmark:
+        "results/benchmarks/map_chunk/{map}/chunk{k}.tsv"
     threads: 1
     resources:
         mem_mb=1500,
@@ -34,6 +36,8 @@ rule basin_chunk:
         "results/data/basins/{case}/chunk{k}.parquet",
     log:
         "results/logs/basin_chunk/{case}/chunk{k}.log",
+    benchmark:
+        "results/benchmarks/basin_chunk/{case}/chunk{k}.tsv"
     threads: 1
     resources:
         mem_mb=1500,
@@ -128,6 +132,8 @@ rule hysteresis_curve:
         lo_down="results/data/hysteresis/lo_down.parquet",
     log:
         "results/logs/hysteresis_curve.log",
+    benchmark:
+        "results/benchmarks/hysteresis_curve/hysteresis_curve.tsv"
     threads: 1
     resources:
         mem_mb=1500,

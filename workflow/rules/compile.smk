@@ -16,6 +16,8 @@ rule compile_kernels:
         done=touch("results/logs/compile_kernels.done"),
     log:
         "results/logs/compile_kernels.log",
+    benchmark:
+        "results/benchmarks/compile_kernels/compile_kernels.tsv"
     localrule: True
     threads: 1
     resources:
@@ -36,6 +38,8 @@ rule compile_reference:
         done=touch("results/logs/compile_reference.done"),
     log:
         "results/logs/compile_reference.log",
+    benchmark:
+        "results/benchmarks/compile_reference/compile_reference.tsv"
     localrule: True
     threads: 1
     resources:

@@ -18,6 +18,8 @@ rule lyapunov_check:
         "results/data/lyapunov/review.parquet",
     log:
         "results/logs/lyapunov_check.log",
+    benchmark:
+        "results/benchmarks/lyapunov_check/lyapunov_check.tsv"
     threads: 1
     resources:
         mem_mb=1000,
@@ -41,6 +43,7 @@ rule lyapunov_md:
     output:
         csv=report("results/tables/lyapunov.csv", category="Tables", caption="../report/lyapunov.rst"),
         md="results/lyapunov.md",
+        html=report("results/report/lyapunov.html", category="Reviews", caption="../report/lyapunov.rst"),
     log:
         "results/logs/lyapunov_md.log",
     localrule: True

@@ -11,6 +11,8 @@ rule pso_run:
         "results/data/pso/{flow}/{criterion}.parquet",
     log:
         "results/logs/pso_run/{flow}/{criterion}.log",
+    benchmark:
+        "results/benchmarks/pso_run/{flow}/{criterion}.tsv"
     priority: 10  # the longest chain of the run starts first
     threads: 1
     resources:
@@ -35,6 +37,8 @@ rule pso_landscape:
         "results/data/pso/{flow}/landscape.parquet",
     log:
         "results/logs/pso_landscape/{flow}.log",
+    benchmark:
+        "results/benchmarks/pso_landscape/{flow}.tsv"
     priority: 10  # the longest chain of the run starts first
     threads: 1
     resources:
@@ -68,6 +72,8 @@ rule pso_optima:
         check="results/tables/pso_check.csv",
     log:
         "results/logs/pso_optima.log",
+    benchmark:
+        "results/benchmarks/pso_optima/pso_optima.tsv"
     priority: 10  # the longest chain of the run starts first
     threads: 1
     resources:
@@ -113,6 +119,8 @@ rule optimum_timeseries:
         expand("results/data/pso/band/{criterion}_timeseries.parquet", criterion=PSO["criteria"]),
     log:
         "results/logs/optimum_timeseries.log",
+    benchmark:
+        "results/benchmarks/optimum_timeseries/optimum_timeseries.tsv"
     priority: 10  # the longest chain of the run starts first
     threads: 1
     resources:
@@ -139,6 +147,8 @@ rule optimum_curve:
         curve_files("fig10"),
     log:
         "results/logs/optimum_curve.log",
+    benchmark:
+        "results/benchmarks/optimum_curve/optimum_curve.tsv"
     priority: 10  # the longest chain of the run starts first
     threads: 1
     resources:

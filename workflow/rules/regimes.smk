@@ -12,6 +12,8 @@ rule regime_example:
         "results/data/regimes/{fig}.parquet",
     log:
         "results/logs/regime_example/{fig}.log",
+    benchmark:
+        "results/benchmarks/regime_example/{fig}.tsv"
     wildcard_constraints:
         fig=alternatives(REGIME_CASES),
     threads: 1

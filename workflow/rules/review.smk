@@ -14,6 +14,8 @@ rule accuracy_figure:
         "results/data/accuracy/{fig}.parquet",
     log:
         "results/logs/accuracy_figure/{fig}.log",
+    benchmark:
+        "results/benchmarks/accuracy_figure/{fig}.tsv"
     wildcard_constraints:
         fig=alternatives([*SWEEP_FIGS, "fig10"]),
     threads: 1
@@ -43,6 +45,8 @@ rule accuracy_regimes:
         "results/data/accuracy/regimes.parquet",
     log:
         "results/logs/accuracy_regimes.log",
+    benchmark:
+        "results/benchmarks/accuracy_regimes/accuracy_regimes.tsv"
     threads: 1
     resources:
         mem_mb=1500,
@@ -69,6 +73,8 @@ rule accuracy_optima:
         "results/data/accuracy/optima.parquet",
     log:
         "results/logs/accuracy_optima.log",
+    benchmark:
+        "results/benchmarks/accuracy_optima/accuracy_optima.tsv"
     threads: 1
     resources:
         mem_mb=1500,
@@ -96,6 +102,7 @@ rule accuracy_table:
         csv=report("results/tables/accuracy.csv", category="Tables", caption="../report/accuracy.rst"),
         optima_csv="results/tables/accuracy_optima.csv",
         md="results/accuracy.md",
+        html=report("results/report/accuracy.html", category="Reviews", caption="../report/accuracy.rst"),
     log:
         "results/logs/accuracy_table.log",
     localrule: True
@@ -123,6 +130,7 @@ rule claims:
         code=code("claims.py"),
     output:
         md="results/claims.md",
+        html=report("results/report/claims.html", category="Reviews", caption="../report/claims.rst"),
         csv=report("results/tables/claims.csv", category="Tables", caption="../report/claims.rst"),
     log:
         "results/logs/claims.log",

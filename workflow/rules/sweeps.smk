@@ -10,6 +10,8 @@ rule sweep_curve:
         "results/data/sweeps/{fig}/{vary}={value}.parquet",
     log:
         "results/logs/sweep_curve/{fig}/{vary}={value}.log",
+    benchmark:
+        "results/benchmarks/sweep_curve/{fig}/{vary}={value}.tsv"
     wildcard_constraints:
         fig=alternatives(SWEEP_FIGS),
     threads: 1

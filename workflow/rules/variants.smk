@@ -30,6 +30,7 @@ rule robustness_table:
         code=code("robustness.py"),
     output:
         md="results/robustness.md",
+        html=report("results/report/robustness.html", category="Reviews", caption="../report/robustness.rst"),
         csv=report("results/tables/robustness.csv", category="Tables", caption="../report/robustness.rst"),
     log:
         "results/logs/robustness.log",

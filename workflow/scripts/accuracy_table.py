@@ -2,13 +2,14 @@
 import pandas as pd
 
 from vivnes.survival import optima_survival
-from vivnes.io import read_parquet, write_csv, write_parquet, write_text
+from vivnes.io import read_parquet, write_csv, write_parquet
 from vivnes.logs import job_logger
+from vivnes.mdhtml import write_markdown
 from vivnes.reports import accuracy_markdown
 
 
 def main(paths_to_tables, path_to_optima, path_to_parquet, path_to_csv, path_to_optima_csv,
-         path_to_md, *, accuracy, lockin_A_LO_min, log):
+         path_to_md, path_to_html, *, accuracy, lockin_A_LO_min, log):
     optima = read_parquet(path_to_optima)
     survival = optima_survival(optima, accuracy["S_tol"])
     band = survival[["criterion", "flow", "S_rk4", "S_rk4_fine", "S_dop853", "S_holds"]].rename(
@@ -18,7 +19,7 @@ def main(paths_to_tables, path_to_optima, path_to_parquet, path_to_csv, path_to_
     write_parquet(table, path_to_parquet)
     write_csv(table, path_to_csv)
     write_csv(survival, path_to_optima_csv)
-    write_text(accuracy_markdown(table, accuracy, survival, lockin_A_LO_min), path_to_md)
+    write_markdown(accuracy_markdown(table, accuracy, survival, lockin_A_LO_min), path_to_md, path_to_html)
     log.info("wrote %s; %d of %d optima hold their band S", path_to_md, int(survival.S_holds.sum()),
              len(survival))
 
@@ -26,4 +27,4 @@ def main(paths_to_tables, path_to_optima, path_to_parquet, path_to_csv, path_to_
 if __name__ == "__main__":
     main([snakemake.input.regimes, *snakemake.input.curves], snakemake.input.optima,
          snakemake.output.parquet, snakemake.output.csv, snakemake.output.optima_csv,
-         snakemake.output.md, log=job_logger(snakemake.log[0]), **snakemake.params)
+         snakemake.output.md, snakemake.output.html, log=job_logger(snakemake.log[0]), **snakemake.params)

@@ -2,12 +2,13 @@
 import pandas as pd
 
 from vivnes.claims import claims_table
-from vivnes.io import read_metadata, read_parquet, write_csv, write_text
+from vivnes.io import read_metadata, read_parquet, write_csv
 from vivnes.logs import job_logger
+from vivnes.mdhtml import write_markdown
 from vivnes.reports import claims_markdown
 
 
-def main(inputs, path_to_md, path_to_csv, *, lockin_A_LO_min, bounds, criteria, tau_permanent,
+def main(inputs, path_to_md, path_to_html, path_to_csv, *, lockin_A_LO_min, bounds, criteria, tau_permanent,
          chaos_from, lyapunov_min, share_level, chaos_case, log):
     table = claims_table([read_metadata(p) for p in inputs.regimes],
                          [read_parquet(p) for p in inputs.fig07],
@@ -20,10 +21,10 @@ def main(inputs, path_to_md, path_to_csv, *, lockin_A_LO_min, bounds, criteria, 
                          chaos_case=chaos_case, chaos_from=chaos_from,
                          accuracy_optima=pd.read_csv(inputs.accuracy_optima))
     write_csv(table, path_to_csv, float_format=None)
-    write_text(claims_markdown(table, lockin_A_LO_min), path_to_md)
+    write_markdown(claims_markdown(table, lockin_A_LO_min), path_to_md, path_to_html)
     log.info("\n%s", table[["claim", "verdict"]].to_string())
 
 
 if __name__ == "__main__":
-    main(snakemake.input, snakemake.output.md, snakemake.output.csv, log=job_logger(snakemake.log[0]),
-         **snakemake.params)
+    main(snakemake.input, snakemake.output.md, snakemake.output.html, snakemake.output.csv,
+         log=job_logger(snakemake.log[0]), **snakemake.params)

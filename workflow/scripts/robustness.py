@@ -1,20 +1,22 @@
 """results/robustness.md: the claims' verdicts per variant of the configuration."""
 import pandas as pd
 
-from vivnes.io import write_csv, write_text
+from vivnes.io import write_csv
 from vivnes.logs import job_logger
+from vivnes.mdhtml import write_markdown
 from vivnes.reports import robustness_markdown
 from vivnes.robustness import optima_by_variant, robustness_table
 
 
-def main(paths_to_claims, paths_to_optima, path_to_md, path_to_csv, *, names, overrides, log):
+def main(paths_to_claims, paths_to_optima, path_to_md, path_to_html, path_to_csv, *, names, overrides, log):
     table = robustness_table({n: pd.read_csv(p) for n, p in zip(names, paths_to_claims)})
     optima = optima_by_variant({n: pd.read_csv(p) for n, p in zip(names, paths_to_optima)})
     write_csv(table, path_to_csv, float_format=None)
-    write_text(robustness_markdown(table, optima, overrides), path_to_md)
+    write_markdown(robustness_markdown(table, optima, overrides), path_to_md, path_to_html)
     log.info("\n%s", table[["claim", *names]].to_string())
 
 
 if __name__ == "__main__":
-    main(snakemake.input.claims, snakemake.input.optima, snakemake.output.md, snakemake.output.csv,
+    main(snakemake.input.claims, snakemake.input.optima, snakemake.output.md, snakemake.output.html,
+         snakemake.output.csv,
          log=job_logger(snakemake.log[0]), **snakemake.params)
