@@ -4,11 +4,14 @@ import os
 import subprocess
 import sys
 
+import pytest
+
 from wfhelp import copy_workflow, smk_cmd
 
 from vivnes import logs
 
 
+@pytest.mark.slow
 def test_a_second_clone_runs_its_own_library(tmp_path):
     a, b = tmp_path / "A", tmp_path / "B"
     for clone in (a, b):

@@ -115,9 +115,14 @@ def test_simulate_names_what_is_not_parameters(params, words):
         assert w in str(err.value), str(err.value)
 
 
-def plot(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "vivnes", "plot", *args], capture_output=True,
-                          text=True, cwd=cwd)
+def plot(capsys, *args):
+    """`vivnes plot ARGS` in this process (matplotlib imported once for all these tests):
+    (exit status, stdout, stderr)."""
+    from vivnes.cli import main
+
+    status = main(["plot", *args])
+    out, err = capsys.readouterr()
+    return subprocess.CompletedProcess(args, status, out, err)
 
 
 @pytest.fixture(scope="module")
@@ -142,10 +147,10 @@ def test_simulate_records_the_baseline_the_figure_needs(short_run):
     assert meta == res  # the file's metadata is the printed JSON
 
 
-def test_plot_writes_a_valid_pdf_and_png(short_run, tmp_path):
+def test_plot_writes_a_valid_pdf_and_png(short_run, tmp_path, capsys):
     out, _ = short_run
     pdf = tmp_path / "fig.pdf"
-    r = plot(str(out), "-o", str(pdf))
+    r = plot(capsys, str(out), "-o", str(pdf))
     assert r.returncode == 0, r.stderr
     assert r.stdout.split() == [str(pdf), str(tmp_path / "fig.png")]
     data = pdf.read_bytes()
@@ -154,41 +159,41 @@ def test_plot_writes_a_valid_pdf_and_png(short_run, tmp_path):
     assert png.startswith(b"\x89PNG\r\n\x1a\n") and len(png) > 20_000  # three panels drawn
 
 
-def test_plot_without_o_writes_beside_the_run(short_run, tmp_path):
+def test_plot_without_o_writes_beside_the_run(short_run, tmp_path, capsys):
     out, _ = short_run
     run_copy = tmp_path / "mine.parquet"
     run_copy.write_bytes(out.read_bytes())
-    r = plot(str(run_copy))
+    r = plot(capsys, str(run_copy))
     assert r.returncode == 0, r.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["mine.parquet", "mine.pdf", "mine.png"]
 
 
-def test_plot_of_a_file_without_the_baseline_is_one_line(short_run, tmp_path):
+def test_plot_of_a_file_without_the_baseline_is_one_line(short_run, tmp_path, capsys):
     """A time series without eta_LO (a vivnes Parquet file, but not a simulate output)."""
     from vivnes.io import write_parquet
 
     out, res = short_run
     old = tmp_path / "old.parquet"
     write_parquet(read_parquet(out).drop(columns="eta_LO"), old, metadata=res)
-    r = plot(str(old), "-o", str(tmp_path / "x.pdf"))
+    r = plot(capsys, str(old), "-o", str(tmp_path / "x.pdf"))
     assert r.returncode == 2 and r.stderr.count("\n") == 1 and "Traceback" not in r.stderr
     assert "eta_LO" in r.stderr and str(old) in r.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["old.parquet"]
 
 
 @pytest.mark.parametrize("content, word", [(b"not parquet at all\n", "Parquet"), (None, "No such file")])
-def test_plot_of_what_is_no_run_is_one_line(tmp_path, content, word):
+def test_plot_of_what_is_no_run_is_one_line(tmp_path, content, word, capsys):
     bad = tmp_path / "bad.parquet"
     if content is not None:
         bad.write_bytes(content)
-    r = plot(str(bad))
+    r = plot(capsys, str(bad))
     assert r.returncode == 2 and r.stderr.count("\n") == 1 and word in r.stderr, r.stderr
     assert "Traceback" not in r.stderr
 
 
-def test_plot_refuses_an_output_that_is_not_pdf(short_run, tmp_path):
+def test_plot_refuses_an_output_that_is_not_pdf(short_run, tmp_path, capsys):
     out, _ = short_run
-    r = plot(str(out), "-o", str(tmp_path / "fig.svg"))
+    r = plot(capsys, str(out), "-o", str(tmp_path / "fig.svg"))
     assert r.returncode == 2 and ".pdf" in r.stderr and r.stderr.count("\n") == 1
     assert list(tmp_path.iterdir()) == []
 

@@ -27,6 +27,7 @@ def with_variants(variants):
     return cfg
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["main", "evidence", "claim", "where", "changes"])
 def test_variant_named_after_a_table_column_is_refused(tmp_path, name):
     d = copy_workflow(tmp_path, with_variants({name: {"physics": {"D": 0.05}}}))
@@ -34,6 +35,7 @@ def test_variant_named_after_a_table_column_is_refused(tmp_path, name):
     assert f"variants.{name}" in text and "reserved" in text, text[-1500:]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("raw_key", ["off", "0.05", "123", "~"])
 def test_variant_name_that_is_not_a_string_is_refused(tmp_path, raw_key):
     d = copy_workflow(tmp_path)
@@ -43,6 +45,7 @@ def test_variant_name_that_is_not_a_string_is_refused(tmp_path, raw_key):
     assert "variants" in out and "name" in out, out[-1500:]
 
 
+@pytest.mark.slow
 def test_two_variant_names_for_one_module_are_refused(tmp_path):
     d = copy_workflow(tmp_path, with_variants({"D_0.05": {"physics": {"D": 0.05}},
                                                "D-0.05": {"physics": {"D": 0.05}}}))
@@ -50,12 +53,14 @@ def test_two_variant_names_for_one_module_are_refused(tmp_path):
     assert "variants.D-0.05" in text and "D_0.05" in text, text[-1500:]
 
 
+@pytest.mark.slow
 def test_nested_variants_are_refused(tmp_path):
     d = copy_workflow(tmp_path, with_variants({"a": {"variants": {"b": {"run": {"dt": 0.05}}}}}))
     text = refused(d, "robustness")
     assert "variants.a.variants" in text, text[-1500:]
 
 
+@pytest.mark.slow
 def test_recursive_alias_is_refused(tmp_path):
     d = copy_workflow(tmp_path)
     text = (d / "config.yaml").read_text() + "variants:\n  loop: &loop\n    run: *loop\n"
@@ -64,6 +69,7 @@ def test_recursive_alias_is_refused(tmp_path):
     assert "recursive" in out and "line" in out, out[-1500:]
 
 
+@pytest.mark.slow
 def test_alias_bomb_is_refused_at_once(tmp_path):
     d = copy_workflow(tmp_path)
     lines = ["lol0: &a0 [" + ", ".join(["1.5"] * 9) + "]"]
@@ -73,6 +79,7 @@ def test_alias_bomb_is_refused_at_once(tmp_path):
     assert "lol" in out, out[-1500:]
 
 
+@pytest.mark.slow
 def test_duplicate_anchor_names_the_anchor(tmp_path):
     d = copy_workflow(tmp_path)
     (d / "config.yaml").write_text((d / "config.yaml").read_text()
@@ -81,6 +88,7 @@ def test_duplicate_anchor_names_the_anchor(tmp_path):
     assert "duplicate anchor" in out and "'dup'" in out, out[-1500:]
 
 
+@pytest.mark.slow
 def test_duplicate_key_is_refused_with_its_line(tmp_path):
     d = copy_workflow(tmp_path)
     text = (d / "config.yaml").read_text()
@@ -90,6 +98,7 @@ def test_duplicate_key_is_refused_with_its_line(tmp_path):
     assert "duplicate key 'plot'" in out and f"line {n + 1}" in out, out[-1500:]
 
 
+@pytest.mark.slow
 def test_schema_error_is_one_line_with_the_dotted_key(tmp_path):
     cfg = tiny_config()
     cfg["classifier"]["lyapunov_min"] = -1.0
@@ -99,6 +108,7 @@ def test_schema_error_is_one_line_with_the_dotted_key(tmp_path):
     assert "properties" not in out  # the schema itself is not printed
 
 
+@pytest.mark.slow
 def test_colliding_values_in_a_variant_name_both_keys_with_the_prefix(tmp_path):
     d = copy_workflow(tmp_path, with_variants({"v": {"sweeps": {"fig07": {"values": [0.1, 0.1000000001]}}}}))
     out = refused(d, "robustness")
@@ -106,6 +116,7 @@ def test_colliding_values_in_a_variant_name_both_keys_with_the_prefix(tmp_path):
     assert line.count("variants.v.sweeps.fig07.values") == 2, line
 
 
+@pytest.mark.slow
 def test_variant_inherits_a_reduced_velocity_grid_at_its_own_D(tmp_path):
     cfg = tiny_config()
     cfg["sweeps"]["fig07"]["U"] = {"start": 4.0, "stop": 5.3, "n": 6, "unit": "U_r"}
@@ -119,6 +130,7 @@ def test_variant_inherits_a_reduced_velocity_grid_at_its_own_D(tmp_path):
     assert U.max() == pytest.approx(5.3 * F0D_PER_M * 0.05)
 
 
+@pytest.mark.slow
 def test_regime_example_given_in_reduced_velocity_scales_with_D(tmp_path):
     from vivnes.io import read_metadata
 
@@ -135,6 +147,7 @@ def test_regime_example_given_in_reduced_velocity_scales_with_D(tmp_path):
     assert read_metadata(d / variant)["U"] == pytest.approx(5.4 * F0D_PER_M * 0.05)
 
 
+@pytest.mark.slow
 def test_regime_example_with_both_U_and_U_r_is_refused(tmp_path):
     cfg = tiny_config()
     cfg["regimes"]["fig04"]["U_r"] = 5.4
@@ -143,6 +156,7 @@ def test_regime_example_with_both_U_and_U_r_is_refused(tmp_path):
     assert "regimes.fig04" in out and "U_r" in out, out[-1500:]
 
 
+@pytest.mark.slow
 def test_tiny_config_is_still_accepted(tmp_path):
     d = copy_workflow(tmp_path, with_variants({"dt_0.05": {"run": {"dt": 0.05}}}))
     r = smk(d, "-n", "robustness")

@@ -102,6 +102,7 @@ def test_nonfinite_value_named_by_key_path(key, edit):
     assert f"{key}: must be a finite number" in "\n".join(checks.precheck_problems(edited(edit)))
 
 
+@pytest.mark.slow
 def test_nonfinite_values_refused_before_any_job(built):
     cfg = fixture_config()
     for _, edit in NONFINITE:
@@ -111,6 +112,7 @@ def test_nonfinite_values_refused_before_any_job(built):
         assert f"{key}: must be a finite number" in out, (key, out[-3000:])
 
 
+@pytest.mark.slow
 def test_nan_from_yaml_text_refused_even_on_a_real_run(built):
     # the repro: `.nan` typed into the file, then a real (not dry) run
     text = (built / "config.yaml").read_text().replace("  m: 0.044", "  m: .nan", 1)
@@ -120,12 +122,14 @@ def test_nan_from_yaml_text_refused_even_on_a_real_run(built):
     assert (built / "results/fig02.pdf").exists()
 
 
+@pytest.mark.slow
 def test_binary_config_is_one_clear_line(built):
     out = refused(built, raw=b"\x89PNG\r\n\x1a\n\x00\x00\xff\xfe junk")
     assert "config.yaml: not a UTF-8 text file" in out
     assert "UnicodeDecodeError" not in out
 
 
+@pytest.mark.slow
 def test_derived_quantities_refused_by_key_path(built):
     out = refused(built, edited(lambda c: c["physics"].update(omega0=1e-300)))
     assert "derived c_l" in out and "physics.omega0 = 1e-300" in out and "finite positive" in out
@@ -146,6 +150,7 @@ def test_every_configured_case_is_built_up_front():
 # ---- 2. `all` rebuilds a missing intermediate; stale temporary files -----------------
 
 
+@pytest.mark.slow
 def test_all_rebuilds_a_missing_intermediate(built, tmp_path):
     curve = built / "results/data/sweeps/fig07/r_r=0.05.parquet"
     assert "Nothing to be done" in smk(built, "-n", "results/fig07.pdf").stdout
@@ -159,6 +164,7 @@ def test_all_rebuilds_a_missing_intermediate(built, tmp_path):
     assert "output: results/data/sweeps/fig07/r_r=0.05.parquet\n" in r.stdout
 
 
+@pytest.mark.slow
 def test_all_lists_every_declared_data_file(built):
     r = smk(built, "-n", "all")
     for f in ("results/data/maps/rr/chunk2.parquet", "results/data/basins/fig04/chunk1.parquet",
@@ -167,6 +173,7 @@ def test_all_lists_every_declared_data_file(built):
         assert f in r.stdout, f
 
 
+@pytest.mark.slow
 def test_stale_temp_files_removed_at_the_next_run(built):
     dead = subprocess.Popen([sys.executable, "-c", "pass"])
     dead.wait()
@@ -252,6 +259,7 @@ def test_shard_builds_only_its_own_points():
     assert len(part) == 2000 and part.U.iloc[-1] == 2.0 and time.perf_counter() - t < 1.0
 
 
+@pytest.mark.slow
 def test_dry_run_of_a_large_map_takes_seconds(built, tmp_path):
     d = copy_workflow(tmp_path, edited(lambda c: (
         c["maps"].update(points_per_job=2000),
@@ -285,6 +293,7 @@ def test_size_guards_give_the_estimate_and_the_key(edit, words):
         assert w in out, (w, out)
 
 
+@pytest.mark.slow
 def test_size_guard_refuses_before_any_job(built):
     out = refused(built, edited(SIZES[1][0]), dry=False)
     assert "run.max_peaks = 1,000,000,000" in out and "limits.job_memory_gib" in out
@@ -305,6 +314,7 @@ def test_cli_refuses_a_run_too_big(tmp_path, args, words):
 # ---- 5. outputs follow the umask ----------------------------------------------------
 
 
+@pytest.mark.slow
 def test_outputs_follow_the_umask(built, tmp_path):
     for rel in ("fig02.pdf", "data/regimes/fig02.parquet", "data/sweeps/fig07/r_r=0.05.parquet"):
         assert stat.S_IMODE((built / "results" / rel).stat().st_mode) == 0o644, rel
@@ -321,11 +331,13 @@ def test_outputs_follow_the_umask(built, tmp_path):
 # ---- 6. a regime example far outside the physical range; one that blows up -----------
 
 
+@pytest.mark.slow
 def test_implausible_flow_speed_is_refused(built):
     out = refused(built, edited(lambda c: c["regimes"]["fig02"].update(U=1000.0)), "results/fig02.pdf")
     assert "regimes.fig02.U = 1000.0 m/s is implausible" in out and "allowed: U <=" in out
 
 
+@pytest.mark.slow
 def test_blown_up_example_is_data_and_plotted(built):
     meta = read_metadata(built / "results/data/regimes/fig03.parquet")
     assert meta["blew_up"] is True and meta["tau_blowup"] > 0 and meta["regime"] == "diverged"
@@ -365,12 +377,14 @@ def test_version():
 # ---- 8. sweep values: the configured value is simulated; no two values per name ------
 
 
+@pytest.mark.slow
 def test_curve_runs_at_the_configured_value(built):
     p = built / "results/data/sweeps/fig08/m_r=0.123457.parquet"
     assert read_metadata(p)["design"]["m_r"] == 0.123456789
     assert (pd.read_parquet(p).m_r == 0.123456789).all()
 
 
+@pytest.mark.slow
 def test_two_values_one_name_refused(built):
     out = refused(built, edited(lambda c: c["sweeps"]["fig07"].update(values=[0.1, 0.1000001])))
     assert "sweeps.fig07.values[0]" in out and "sweeps.fig07.values[1]" in out and "one curve" in out
@@ -396,6 +410,7 @@ def test_classifier_thresholds_bounded(key, value, word):
         validate_schema(edited(lambda c: c["classifier"].update({key: value})))
 
 
+@pytest.mark.slow
 def test_classifier_threshold_refused_before_any_job(built):
     out = refused(built, edited(lambda c: c["classifier"].update(lyapunov_min=-1)))
     assert "lyapunov_min" in out and "minimum of 0" in out and "classifier" in out, out[-2000:]
@@ -418,6 +433,7 @@ ODD_TARGETS = [
 ]
 
 
+@pytest.mark.slow
 def test_odd_targets_named_by_their_config_key(built):
     before = snapshot(built)
     r = smk(built, *[t for t, _ in ODD_TARGETS], "results/fig02.pdf")
@@ -429,6 +445,7 @@ def test_odd_targets_named_by_their_config_key(built):
     assert snapshot(built) == before
 
 
+@pytest.mark.slow
 def test_unsafe_flow_name_refused(built):
     out = refused(built, edited(lambda c: c["pso"]["flows"].update({"a/b": {"mode": "omega1"}})))
     assert "pso.flows: 'a/b' is not a safe name" in out
@@ -440,6 +457,7 @@ def test_unsafe_flow_name_refused(built):
 # ---- 11. YTE templating is refused before it runs ---------------------------------------
 
 
+@pytest.mark.slow
 def test_yte_config_refused_before_any_code_runs(built):
     marker = built / "PWNED"
     text = ("__use_yte__: true\n" + yaml_text(fixture_config())
@@ -449,6 +467,7 @@ def test_yte_config_refused_before_any_code_runs(built):
     assert not marker.exists()
 
 
+@pytest.mark.slow
 def test_yte_configfile_on_the_command_line_refused(built, tmp_path):
     # Snakemake reads --configfile files before the Snakefile runs: the run is refused, but
     # a template there has already been evaluated (documented; not preventable from the workflow)

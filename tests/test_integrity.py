@@ -158,6 +158,7 @@ CORRUPTIONS = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", [REGIME, CURVE])
 @pytest.mark.parametrize("how", list(CORRUPTIONS))
 def test_corrupt_intermediate_stops_the_run_and_keeps_earlier_outputs(built, name, how):
@@ -179,6 +180,7 @@ def test_corrupt_intermediate_stops_the_run_and_keeps_earlier_outputs(built, nam
         target.write_bytes(good)
 
 
+@pytest.mark.slow
 def test_deleting_the_corrupt_file_as_told_rebuilds_it(built):
     target = built / REGIME
     pdf = (built / "results/fig04.pdf").read_bytes()

@@ -129,6 +129,7 @@ def test_an_error_of_the_kernel_itself_is_not_taken_for_the_cache(tmp_path):
     assert calls == [1]
 
 
+@pytest.mark.slow
 def test_compile_job_heals_a_corrupt_cache(tmp_path):
     """Garbage in every cached index: --forcerun compile_kernels clears it, says so, and
     compiles again (it failed with UnpicklingError, as every job did)."""

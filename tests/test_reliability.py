@@ -31,6 +31,7 @@ BAD_CONFIGS = [
 ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name, cfg, words", BAD_CONFIGS, ids=[b[0] for b in BAD_CONFIGS])
 def test_bad_config_is_refused_with_the_key_named(tmp_path, name, cfg, words):
     d = copy_workflow(tmp_path, cfg)
@@ -42,6 +43,7 @@ def test_bad_config_is_refused_with_the_key_named(tmp_path, name, cfg, words):
     assert not (d / "results").exists()
 
 
+@pytest.mark.slow
 def test_yaml_syntax_error_names_the_line(tmp_path):
     d = copy_workflow(tmp_path)
     lines = (d / "config.yaml").read_text().splitlines()
@@ -52,6 +54,7 @@ def test_yaml_syntax_error_names_the_line(tmp_path):
     assert not (d / "results").exists()
 
 
+@pytest.mark.slow
 def test_bad_config_leaves_earlier_results_alone(tmp_path):
     d = copy_workflow(tmp_path)
     assert smk(d, "results/fig02.pdf").returncode == 0
@@ -61,6 +64,7 @@ def test_bad_config_leaves_earlier_results_alone(tmp_path):
     assert outputs(d) == before
 
 
+@pytest.mark.slow
 def test_interrupted_run_resumes_to_identical_bytes(tmp_path):
     (tmp_path / "ref").mkdir()
     (tmp_path / "cut").mkdir()
@@ -89,6 +93,7 @@ def test_interrupted_run_resumes_to_identical_bytes(tmp_path):
     assert not list((cut / "results").rglob(".*.tmp"))
 
 
+@pytest.mark.slow
 def test_two_clean_runs_are_byte_identical(tmp_path):
     (tmp_path / "a").mkdir()
     (tmp_path / "b").mkdir()
@@ -98,6 +103,7 @@ def test_two_clean_runs_are_byte_identical(tmp_path):
     assert outputs(a) == outputs(b) and len(outputs(a)) >= 5
 
 
+@pytest.mark.slow
 def test_divergent_point_is_flagged_and_left_off(tmp_path):
     # RK4 at dtau = 0.1 is unstable once Omega dtau exceeds ~2.8: U = 50 m/s is such a point
     cfg = edited(lambda c: c["sweeps"]["fig07"].update(values=[0.05], U={"start": 1.2, "stop": 50.0, "n": 4}))
@@ -112,6 +118,7 @@ def test_divergent_point_is_flagged_and_left_off(tmp_path):
     assert (d / "results/fig07.pdf").read_bytes().startswith(b"%PDF")
 
 
+@pytest.mark.slow
 def test_curve_whose_points_all_fail_exits_non_zero(tmp_path):
     cfg = edited(lambda c: c["sweeps"]["fig07"].update(values=[0.05],
                                                        U={"start": 45.0, "stop": 50.0, "n": 2}))

@@ -22,6 +22,7 @@ def work(tmp_path_factory):
     return d
 
 
+@pytest.mark.slow
 def test_the_job_count_is_the_dags(tmp_path):
     cfg = tiny_config()
     dag = planned(copy_workflow(tmp_path, cfg))
@@ -29,6 +30,7 @@ def test_the_job_count_is_the_dags(tmp_path):
     assert n_jobs(cfg) == sum(dag.values())
 
 
+@pytest.mark.slow
 def test_fig10_grid_reruns_the_fig10_chain_only(work):
     jobs = planned_after(work, lambda c: c["pso"]["fig10_U"].update(n=5))
     # its curves, their accuracy sample, the figure, and the reports that read the accuracy
@@ -36,6 +38,7 @@ def test_fig10_grid_reruns_the_fig10_chain_only(work):
                     "accuracy_table": 1, "claims": 1}
 
 
+@pytest.mark.slow
 def test_a_copied_tree_is_up_to_date(work, tmp_path):
     dst = tmp_path / "copy"
     subprocess.run(["cp", "-a", str(work), str(dst)], check=True)
@@ -56,6 +59,7 @@ def _default_per_criterion(cfg):
     cfg["pso"]["per_criterion"] = {"S": {"n_particles": cfg["pso"]["n_particles"]}}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("edit", [_reordered, _as_integers, _default_per_criterion],
                          ids=["reordered keys", "integers for floats", "per_criterion default"])
 def test_an_equal_value_written_otherwise_reruns_nothing(work, edit):

@@ -13,6 +13,8 @@ import pytest
 from local_slurm import LocalSlurm, available
 from wfhelp import REPO, copy_workflow, outputs, smk, smk_cmd
 
+pytestmark = pytest.mark.slow  # runs Snakemake (README, "Conventions and CI")
+
 TARGETS = ["results/fig07.pdf", "results/fig_regime_map_rr.pdf"]
 
 if not available():

@@ -4,6 +4,8 @@ import pytest
 
 from wfhelp import copy_workflow, outputs, planned, smk, tiny_config, write_config
 
+pytestmark = pytest.mark.slow  # runs Snakemake (README, "Conventions and CI")
+
 VARIANTS = {
     "D_0.05": {"physics": {"D": 0.05},
                "regimes": {"scan_U": {"start": 4.0, "stop": 5.3, "n": 4, "unit": "U_r"}},

@@ -1,4 +1,5 @@
 """The Snakemake workflow end to end on a tiny configuration, in a temporary directory."""
+import base64
 import contextlib
 import re
 import struct
@@ -7,8 +8,11 @@ import pandas as pd
 import pytest
 
 from vivnes.io import read_metadata
+from vivnes.mdhtml import markdown_html
 
 from wfhelp import copy_workflow, planned, planned_after, smk, tiny_config, write_config
+
+pytestmark = pytest.mark.slow  # runs Snakemake (README, "Conventions and CI")
 
 
 @pytest.fixture(scope="module")
@@ -81,6 +85,17 @@ def test_snakemake_report(work):
     assert r.returncode == 0, r.stdout + r.stderr
     html = (work / "results/report.html").read_text(errors="replace")
     assert len(html) > 10_000 and "fig07" in html
+    # the front page (workflow/report/workflow.rst), rendered
+    assert "vivnes: passive control of vortex-induced vibrations" in html
+    assert "Where each claim is judged" in html
+    # the reviews, each an HTML page of its Markdown, embedded in the report's Reviews category
+    embedded = r"data:text/html;charset=utf8;filename=(\w+)\.html;base64,([A-Za-z0-9+/=]+)"
+    pages = dict(re.findall(embedded, html))
+    assert {"claims", "accuracy", "lyapunov"} <= set(pages) and '"Reviews"' in html
+    claims = base64.b64decode(pages["claims"]).decode()
+    assert claims == markdown_html((work / "results/claims.md").read_text())
+    assert "<h1>Which of the paper&#x27;s claims reproduce</h1>" in claims
+    assert claims.count("<tr>") >= 18 and ("<td>reproduced</td>" in claims or "<td>partly</td>" in claims)
 
 
 def test_second_run_is_a_noop(work):

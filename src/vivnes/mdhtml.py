@@ -3,8 +3,8 @@
 Snakemake's report shows HTML, images and PDF in the page but offers a Markdown file only as
 a download, so each review's Markdown is also written as a small self-contained HTML page.
 The converter knows only what the reviews use: ``#`` headings, paragraphs, ``- `` lists,
-pipe tables (a header row, a ``|---|`` row, body rows), inline ``code`` and ``**bold**``.
-Everything else is escaped text.
+pipe tables (a header row, a ``|---|`` row, body rows; ``\\|`` is a pipe inside a cell),
+inline ``code`` and ``**bold**``.  Everything else is escaped text.
 """
 from __future__ import annotations
 
@@ -17,6 +17,7 @@ _HEADING = re.compile(r"^(#{1,6}) (.*)$")
 _RULE_ROW = re.compile(r"^\|(\s*:?-+:?\s*\|)+$")
 _CODE = re.compile(r"`([^`]+)`")
 _BOLD = re.compile(r"\*\*(.+?)\*\*")
+_PIPE = re.compile(r"(?<!\\)\|")
 
 STYLE = ("body{font-family:sans-serif;max-width:75em;margin:1em auto;padding:0 1em;line-height:1.4}"
          "table{border-collapse:collapse;font-size:0.9em}td,th{border:1px solid #bbb;padding:2px 6px;"
@@ -31,7 +32,9 @@ def inline(text: str) -> str:
 
 
 def _cells(row: str) -> list[str]:
-    return [c.strip() for c in row.strip().strip("|").split("|")]
+    """A table row's cells: split at the pipes that are not escaped (``\\|`` is a pipe in a cell)."""
+    inner = row.strip().removeprefix("|").removesuffix("|")
+    return [c.strip().replace("\\|", "|") for c in _PIPE.split(inner)]
 
 
 def _table(rows: list[str]) -> str:
