@@ -214,3 +214,12 @@ def test_units_refuse_a_number_they_do_not_know():
 
     with pytest.raises(KeyError):
         units({"A": 0.1, "not_a_quantity": 1.0})
+
+
+def test_plot_never_overwrites_the_run_file(short_run, tmp_path, capsys):
+    out, _ = short_run
+    named_png = tmp_path / "run.png"  # a run file named as the figure's PNG would be
+    named_png.write_bytes(out.read_bytes())
+    r = plot(capsys, str(named_png), "-o", str(tmp_path / "run.pdf"))
+    assert r.returncode == 2 and "overwrite" in r.stderr and r.stderr.count("\n") == 1
+    assert named_png.read_bytes() == out.read_bytes() and not (tmp_path / "run.pdf").exists()

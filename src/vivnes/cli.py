@@ -152,8 +152,6 @@ def simulate_command(args: argparse.Namespace) -> dict:
 
 def plot_command(args: argparse.Namespace) -> None:
     figure = args.figure or str(Path(args.run).with_suffix(".pdf"))
-    if os.path.abspath(figure) == os.path.abspath(args.run):
-        raise RunFileError(f"-o {figure}: is the run file itself")
     for path in plot_run(args.run, figure):
         print(path)
 

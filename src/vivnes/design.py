@@ -43,20 +43,17 @@ def _figure_inputs(path: str | os.PathLike):
     from .plotting import TIMESERIES_COLUMNS
 
     try:
-        info = read_metadata(path)
-        columns = set(read_parquet(path).columns)
-    except CorruptFileError as exc:
+        ts, info = read_parquet(path), read_metadata(path)
+    except CorruptFileError as exc:  # a text file, say: not a complete Parquet file
         raise RunFileError(f"{path}: {exc.reason}") from None
     except OSError as exc:
         raise RunFileError(f"{path}: {exc.strerror or exc}") from None
-    except Exception as exc:  # not Parquet at all: pyarrow's own error
-        raise RunFileError(f"{path}: not a Parquet file ({type(exc).__name__})") from None
-    missing = [c for c in TIMESERIES_COLUMNS if c not in columns]
+    missing = [c for c in TIMESERIES_COLUMNS if c not in ts.columns]
     missing += [f"metadata {k}" for k in FIGURE_KEYS if k not in info]
     if missing:
         raise RunFileError(f"{path}: not a `vivnes simulate` output (no {', '.join(missing)}); "
                            "write one with `python -m vivnes simulate --out FILE`")
-    return read_parquet(path, columns=list(TIMESERIES_COLUMNS)), info
+    return ts[list(TIMESERIES_COLUMNS)], info
 
 
 def plot_run(path: str | os.PathLike, pdf: str | os.PathLike, **style) -> tuple[str, str]:
@@ -68,12 +65,14 @@ def plot_run(path: str | os.PathLike, pdf: str | os.PathLike, **style) -> tuple[
     regime only.  Raises :class:`RunFileError` for a file without what the figure needs."""
     if Path(pdf).suffix.lower() != ".pdf":
         raise RunFileError(f"-o {pdf}: give a name ending in .pdf (its .png is written beside it)")
+    png = str(Path(pdf).with_suffix(".png"))
+    if os.path.abspath(path) in (os.path.abspath(pdf), os.path.abspath(png)):
+        raise RunFileError(f"-o {pdf}: would overwrite the run file {path}")
     ts, info = _figure_inputs(path)
     from .plotting import regime_figure, save_figure
 
     info = {**info, "expected": info["regime"]}
     for k in ("A", "A_LO", "S"):  # JSON null (a blow-up): NaN, which the figure formats
         info[k] = math.nan if info[k] is None else info[k]
-    png = str(Path(pdf).with_suffix(".png"))
     save_figure(regime_figure(ts, info, **style), pdf, png)
     return str(pdf), png
