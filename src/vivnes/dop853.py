@@ -4,8 +4,8 @@ The accuracy table checks the RK4 kernel against a method independent of it:
 the explicit 8th-order Dormand-Prince pair with its 5th- and 3rd-order error
 estimators and step-size control (Hairer, Norsett & Wanner, *Solving ODEs I*,
 Sec. II.10), the algorithm of ``scipy.integrate.solve_ivp(method="DOP853")``,
-with the Butcher tables scipy uses (:mod:`vivnes.dop853_coefficients`, copied from
-scipy: importing ``scipy.integrate`` would cost each job 0.2-0.3 s).
+with scipy's Butcher tables, copied into :mod:`vivnes.dop853_coefficients` (scipy is not
+imported at run time: importing ``scipy.integrate`` costs each job 0.2-0.3 s).
 Written for numba, it integrates many parameter sets in one call, trajectories
 shared out over threads (adaptive steps differ per trajectory, so there is no
 lockstep; :func:`vivnes.integrate.run_threaded`).
