@@ -35,6 +35,7 @@ def test_variant_named_after_a_table_column_is_reserved(name):
     assert len(problems) == 1 and problems[0].startswith(f"variants.{name}:") and "reserved" in problems[0]
 
 
+@pytest.mark.slow
 def test_variant_named_main_is_refused_before_any_job(tmp_path):
     d = copy_workflow(tmp_path, with_variants({"main": {"physics": {"D": 0.05}}}))
     text = refused(d, "robustness")
@@ -48,6 +49,7 @@ def test_variant_name_that_is_not_a_string_is_named(raw_key):
     assert len(problems) == 1 and problems[0].startswith("variants:") and "quote it" in problems[0], problems
 
 
+@pytest.mark.slow
 def test_variant_name_that_is_not_a_string_is_refused_before_any_job(tmp_path):
     d = copy_workflow(tmp_path)
     text = (d / "config.yaml").read_text() + "variants:\n  off:\n    run: {dt: 0.05}\n"
@@ -56,6 +58,7 @@ def test_variant_name_that_is_not_a_string_is_refused_before_any_job(tmp_path):
     assert "variants" in out and "not a variant name" in out, out[-1500:]
 
 
+@pytest.mark.slow
 def test_two_variant_names_for_one_module_are_refused(tmp_path):
     d = copy_workflow(tmp_path, with_variants({"D_0.05": {"physics": {"D": 0.05}},
                                                "D-0.05": {"physics": {"D": 0.05}}}))
@@ -63,12 +66,14 @@ def test_two_variant_names_for_one_module_are_refused(tmp_path):
     assert "variants.D-0.05" in text and "D_0.05" in text, text[-1500:]
 
 
+@pytest.mark.slow
 def test_nested_variants_are_refused(tmp_path):
     d = copy_workflow(tmp_path, with_variants({"a": {"variants": {"b": {"run": {"dt": 0.05}}}}}))
     text = refused(d, "robustness")
     assert "variants.a.variants" in text, text[-1500:]
 
 
+@pytest.mark.slow
 def test_recursive_alias_is_refused(tmp_path):
     d = copy_workflow(tmp_path)
     text = (d / "config.yaml").read_text() + "variants:\n  loop: &loop\n    run: *loop\n"
@@ -77,6 +82,7 @@ def test_recursive_alias_is_refused(tmp_path):
     assert "recursive" in out and "line" in out, out[-1500:]
 
 
+@pytest.mark.slow
 def test_alias_bomb_is_refused_at_once(tmp_path):
     d = copy_workflow(tmp_path)
     lines = ["lol0: &a0 [" + ", ".join(["1.5"] * 9) + "]"]
@@ -86,6 +92,7 @@ def test_alias_bomb_is_refused_at_once(tmp_path):
     assert "lol" in out, out[-1500:]
 
 
+@pytest.mark.slow
 def test_duplicate_anchor_names_the_anchor(tmp_path):
     d = copy_workflow(tmp_path)
     (d / "config.yaml").write_text((d / "config.yaml").read_text()
@@ -94,6 +101,7 @@ def test_duplicate_anchor_names_the_anchor(tmp_path):
     assert "duplicate anchor" in out and "'dup'" in out, out[-1500:]
 
 
+@pytest.mark.slow
 def test_duplicate_key_is_refused_with_its_line(tmp_path):
     d = copy_workflow(tmp_path)
     text = (d / "config.yaml").read_text()
@@ -103,6 +111,7 @@ def test_duplicate_key_is_refused_with_its_line(tmp_path):
     assert "duplicate key 'plot'" in out and f"line {n + 1}" in out, out[-1500:]
 
 
+@pytest.mark.slow
 def test_schema_error_is_one_line_with_the_dotted_key(tmp_path):
     cfg = tiny_config()
     cfg["classifier"]["lyapunov_min"] = -1.0
@@ -112,6 +121,7 @@ def test_schema_error_is_one_line_with_the_dotted_key(tmp_path):
     assert "properties" not in out  # the schema itself is not printed
 
 
+@pytest.mark.slow
 def test_colliding_values_in_a_variant_name_both_keys_with_the_prefix(tmp_path):
     d = copy_workflow(tmp_path, with_variants({"v": {"sweeps": {"fig07": {"values": [0.1, 0.1000000001]}}}}))
     out = refused(d, "robustness")
@@ -119,6 +129,7 @@ def test_colliding_values_in_a_variant_name_both_keys_with_the_prefix(tmp_path):
     assert line.count("variants.v.sweeps.fig07.values") == 2, line
 
 
+@pytest.mark.slow
 def test_reduced_velocities_are_built_at_each_variants_own_D(tmp_path):
     """A grid in U_r that a D variant inherits, and a regime example given in U_r, run at the
     variant's D (one build for both: it compiles the kernels)."""
@@ -142,6 +153,7 @@ def test_reduced_velocities_are_built_at_each_variants_own_D(tmp_path):
     assert read_metadata(d / variant)["U"] == pytest.approx(5.4 * F0D_PER_M * 0.05)
 
 
+@pytest.mark.slow
 def test_regime_example_with_both_U_and_U_r_is_refused(tmp_path):
     cfg = tiny_config()
     cfg["regimes"]["fig04"]["U_r"] = 5.4
@@ -150,6 +162,7 @@ def test_regime_example_with_both_U_and_U_r_is_refused(tmp_path):
     assert "regimes.fig04" in out and "U_r" in out, out[-1500:]
 
 
+@pytest.mark.slow
 def test_tiny_config_is_still_accepted(tmp_path):
     d = copy_workflow(tmp_path, with_variants({"dt_0.05": {"run": {"dt": 0.05}}}))
     r = smk(d, "-n", "robustness")
