@@ -78,3 +78,14 @@ def test_write_markdown_writes_both(tmp_path):
     md, page = tmp_path / "r.md", tmp_path / "r.html"
     write_markdown(REVIEW, md, page)
     assert md.read_text() == REVIEW and page.read_text() == markdown_html(REVIEW)
+
+
+def test_a_bar_inside_a_cell_stays_in_its_cell():
+    import pandas as pd
+
+    from vivnes.io import markdown_table
+
+    md = markdown_table(pd.DataFrame({"claim": ["x"], "rule": ["|S_DOP853 - S_RK4| < 0.05"]}))
+    assert md.splitlines()[2] == r"| x | \|S_DOP853 - S_RK4\| < 0.05 |"
+    html_text = markdown_html(md)
+    assert html_text.count("<td") == 2 and "|S_DOP853 - S_RK4|" in html_text, html_text

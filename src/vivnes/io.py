@@ -249,13 +249,13 @@ def read_metadata(path: str | os.PathLike) -> dict:
 
 
 def markdown_table(df: pd.DataFrame, floatfmt: str = ".4g") -> str:
-    """``df`` as a GitHub Markdown table (floats formatted with ``floatfmt``)."""
+    """``df`` as a GitHub Markdown table (floats formatted with ``floatfmt``; a ``|`` inside a
+    cell, as in ``|S_DOP853 - S_RK4|``, escaped as ``\\|`` so that it does not split the row)."""
     def cell(v):
-        if isinstance(v, float):
-            return format(v, floatfmt)
-        return str(v)
+        text = format(v, floatfmt) if isinstance(v, float) else str(v)
+        return text.replace("|", "\\|")
 
-    head = "| " + " | ".join(map(str, df.columns)) + " |"
+    head = "| " + " | ".join(cell(c) for c in df.columns) + " |"
     rule = "|" + "|".join("---" for _ in df.columns) + "|"
     body = ["| " + " | ".join(cell(v) for v in row) + " |" for row in df.itertuples(index=False)]
     return "\n".join([head, rule, *body])
