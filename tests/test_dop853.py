@@ -122,3 +122,18 @@ def test_tableau_is_scipys_own():
     assert _dc is not scipy_dc and _dc.N_STAGES == scipy_dc.N_STAGES == 12
     for name in ("A", "B", "C", "E3", "E5", "D"):
         np.testing.assert_array_equal(getattr(_dc, name), getattr(scipy_dc, name))
+
+
+@pytest.mark.parametrize("kw", [dict(absorber="tmd", f=0.95, zeta_a=0.17, U=1.3),
+                                dict(absorber="cubic", zeta_a=0.1, kappa=2.0, U=1.4)],
+                         ids=["tmd", "cubic"])
+def test_translational_absorbers_match_scipy_dop853(kw):
+    """The same right-hand side through the compiled DOP853 and solve_ivp (docs/model.md §17.5)."""
+    p = Parameters(m_r=0.1, **kw, **SHORT)
+    r = simulate_dop853(p)
+    tau, states = solve_reference(p, rtol=1e-10, atol=1e-12)
+    ref = summarize(tau, states, p)
+    for key in ("A", "E", "E_NES", "nes_share", "theta_min", "theta_max", "peak_max", "dissipated",
+                "fluid_work"):
+        assert r.__dict__[key][0] == pytest.approx(ref[key], rel=1e-7, abs=1e-12), key
+    np.testing.assert_allclose(r.final_state[0], states[-1], rtol=1e-6, atol=1e-9)

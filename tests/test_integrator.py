@@ -211,3 +211,17 @@ def test_bench_refuses_bad_counts_and_can_skip_solve_ivp(capsys):
     bench.main(["--n", "3", "--n-ref", "0", "--repeat", "1"])
     out = capsys.readouterr().out
     assert "batched / peer:" in out and "solve_ivp" not in out
+
+
+@pytest.mark.parametrize("kw", [dict(absorber="tmd", f=0.95, zeta_a=0.17),
+                                dict(absorber="cubic", zeta_a=0.1, kappa=2.0)], ids=["tmd", "cubic"])
+def test_summary_mode_matches_recorded_series_for_translational_absorbers(kw):
+    """x = xi: the same summary as the recorded series, with the absorber's own energies."""
+    ps = [Parameters(m_r=0.1, U=u, **kw, tau_end=400.0, tau_permanent=200.0) for u in (1.0, 1.35)]
+    r = simulate(ps, record=True)
+    for i, p in enumerate(ps):
+        s = summarize(r.tau, r.states[i], p)
+        for key in ("A", "E_LO", "E_NES", "E", "nes_share", "theta_dot_std", "theta_min", "theta_max",
+                    "peak_max", "dissipated", "fluid_work", "dissipated_share"):
+            assert getattr(r, key)[i] == pytest.approx(s[key], rel=1e-9, abs=1e-12), key
+        np.testing.assert_array_equal(r.peaks_of(i), s["peaks"])

@@ -7,6 +7,7 @@ on r_r or zeta_theta, so designs that share m_r and U share one baseline run.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -14,7 +15,7 @@ import numpy as np
 import pandas as pd
 
 from .integrate import BatchResult, concat, simulate
-from .metrics import energy_series, suppression
+from .metrics import energy_series, springs, suppression
 from .params import STATE_NAMES, Parameters
 from .regimes import RegimeThresholds, classify, modulation
 
@@ -23,8 +24,10 @@ UNCLASSIFIED = "unclassified"  # the regime of a row integrated without the chao
 
 
 def baseline_key(p: Parameters) -> Parameters:
-    """The parameters that define p's locked baseline (NES-only fields normalised)."""
-    return p.replace(r_r=1.0, zeta_theta=0.0, theta0=0.0, theta_dot0=0.0)
+    """The parameters that define p's locked baseline (absorber-only fields normalised: the
+    locked baseline is the same rigid mass m_r m for every absorber, docs/model.md §17.5)."""
+    return p.replace(absorber="rotational", r_r=1.0, zeta_theta=0.0, theta0=0.0, theta_dot0=0.0,
+                     f=math.nan, zeta_a=math.nan, kappa=math.nan, xi0=0.0, xi_dot0=0.0)
 
 
 @dataclass
@@ -45,8 +48,10 @@ class CaseResults:
     def S(self) -> np.ndarray:
         return suppression(self.nes.A, self.A_LO)
 
-    def table(self) -> pd.DataFrame:
-        """One row per design: inputs, derived Omega, and every summary quantity."""
+    def table(self, energy_flow: bool = False) -> pd.DataFrame:
+        """One row per design: inputs, derived Omega, and every summary quantity; with
+        ``energy_flow`` also the absorber, its parameters and the energy balance
+        (``dissipated``, ``fluid_work``, ``dissipated_share``, docs/model.md §17.4)."""
         r = self.nes
         df = pd.DataFrame({
             "m_r": [p.m_r for p in self.params], "r_r": [p.r_r for p in self.params],
@@ -63,6 +68,11 @@ class CaseResults:
         })
         df["eta_maxima"] = [r.peaks_of(i).tolist() for i in range(len(r))]
         df["lo_eta_maxima"] = [self.lo.peaks_of(int(j)).tolist() for j in self.lo_index]
+        if energy_flow:
+            for name in ("absorber", "f", "zeta_a", "kappa"):
+                df[name] = [getattr(p, name) for p in self.params]
+            df["dissipated"], df["fluid_work"] = r.dissipated, r.fluid_work
+            df["dissipated_share"] = r.dissipated_share
         return df
 
 
@@ -85,17 +95,19 @@ def run_with_baseline(params: Sequence[Parameters], *, thresholds: RegimeThresho
     nes = res.take(slice(0, len(params)))
     lo = res.take(slice(len(params), None))
     if lyapunov:
-        regime = classify(nes, thresholds or RegimeThresholds())
+        regime = classify(nes, thresholds or RegimeThresholds(), [p.absorber for p in params])
     else:
         regime = np.full(len(params), UNCLASSIFIED)
     return CaseResults(params, nes, lo, lo_index, regime)
 
 
-def states_frame(tau: np.ndarray, states: np.ndarray, a: float, r_r: float) -> pd.DataFrame:
-    """A recorded trajectory as a table: tau, the six states and the energies."""
+def states_frame(tau: np.ndarray, states: np.ndarray, a: float, r_r: float,
+                 spring: tuple[float, float] | None = None) -> pd.DataFrame:
+    """A recorded trajectory as a table: tau, the six states and the energies (of a
+    translational absorber with ``spring`` = (k_1, k_3), see :func:`vivnes.metrics.energy_series`)."""
     df = pd.DataFrame(states, columns=list(STATE_NAMES))
     df.insert(0, "tau", tau)
-    for k, v in energy_series(states, a, r_r).items():
+    for k, v in energy_series(states, a, r_r, spring).items():
         df[k] = v
     return df
 
@@ -109,7 +121,7 @@ def summary_record(cr: CaseResults, i: int = 0) -> dict:
            "E_LO": row.E_LO, "E_NES": row.E_NES, "E": row.E, "nes_share": row.nes_share,
            "lyapunov": row.lyapunov, "revolutions": row.revolutions,
            "blew_up": bool(row.blew_up), "tau_blowup": row.tau_blowup,
-           **p.asdict(), **p.derived()}
+           **p.record(), **p.derived()}
     clean = {}
     for k, v in out.items():
         if isinstance(v, (np.floating, float)):
@@ -123,7 +135,7 @@ def example(p: Parameters, thresholds: RegimeThresholds | None = None, **kw) -> 
     """One design's full time series (with the baseline's eta as ``eta_LO``) and
     its :func:`summary_record`."""
     cr = run_with_baseline([p], thresholds=thresholds, record=True, **kw)
-    df = states_frame(cr.nes.tau, cr.nes.states[0], p.a, p.r_r)
+    df = states_frame(cr.nes.tau, cr.nes.states[0], p.a, p.r_r, springs(p))
     df["eta_LO"] = cr.lo.states[0][:, 0]
     return df, summary_record(cr)
 
@@ -134,7 +146,8 @@ def continuations(chains: Sequence[tuple[Parameters, str, bool]], U: np.ndarray,
     ``(base, direction, locked)`` sweeps U upward (``up``) or downward (``down``), each
     point started from the final state of its neighbour (Facchinetti et al. 2004), the
     first from ``base``'s initial state.  theta is handed over modulo 2 pi (only sin and
-    cos of it enter the equations); a point that blows up hands over ``base``'s initial
+    cos of it enter the equations; a translational absorber's xi is handed over as it is);
+    a point that blows up hands over ``base``'s initial
     state instead.  Sequential along U by nature, so the chains advance in lockstep:
     step i integrates the i-th point of every chain in one batched call (each
     trajectory's numbers are those it has alone: the kernel's batch contract).
@@ -150,6 +163,7 @@ def continuations(chains: Sequence[tuple[Parameters, str, bool]], U: np.ndarray,
     orders = [up if direction == "up" else up[::-1] for _, direction, _ in chains]
     locked = [lk for _, _, lk in chains]
     starts = np.array([base.initial_state for base, _, _ in chains], float).reshape(len(chains), 6)
+    angle = np.array([base.absorber == "rotational" for base, _, _ in chains])  # x is theta
     state = starts.copy()
     parts, inits, params = [], [], []
     for step in range(len(U)):
@@ -159,7 +173,7 @@ def continuations(chains: Sequence[tuple[Parameters, str, bool]], U: np.ndarray,
         inits.append(state.copy())
         params.append(ps)
         state = np.where(r.blew_up[:, None], starts, r.final_state)
-        state[:, 2] = np.mod(state[:, 2], 2.0 * np.pi)
+        state[angle, 2] = np.mod(state[angle, 2], 2.0 * np.pi)
     out = []
     for c in range(len(chains)):
         chain = [ps[c] for ps in params]
@@ -193,7 +207,7 @@ def sweep(base: Parameters, U: np.ndarray, thresholds: RegimeThresholds | None =
     else:
         (params, nes, _), (_, lo, _) = continuations(
             [(base, start, False), (baseline_key(base), start, True)], U, lyapunov=lyapunov, **kw)
-        regime = (classify(nes, thresholds or RegimeThresholds()) if lyapunov
+        regime = (classify(nes, thresholds or RegimeThresholds(), base.absorber) if lyapunov
                   else np.full(len(params), UNCLASSIFIED))
         cr = CaseResults(params, nes, lo, np.arange(len(params)), regime)
     table = cr.table()

@@ -22,8 +22,9 @@ from pathlib import Path
 
 from .cases import run_with_baseline, states_frame, summary_record
 from .io import write_parquet
-from .params import FIELDS, ParameterError, Parameters, check_fields
+from .params import FIELDS, ChoiceSpec, ParameterError, Parameters, check_fields
 from .limits import GIB, job_bytes, recorded_steps, size_text
+from .metrics import springs
 
 #: Default of ``--max-memory-gib``: the estimated memory a run may take.
 MAX_MEMORY_GIB = 4.0
@@ -60,10 +61,14 @@ def build_parser() -> argparse.ArgumentParser:
     defaults = Parameters()
     for f in dataclasses.fields(Parameters):
         spec = FIELDS[f.name]
-        sim.add_argument(_flag(f.name), dest=f.name, type=_number, default=getattr(defaults, f.name),
-                         metavar=spec.unit if spec.unit != "-" else "X",
+        choice = isinstance(spec, ChoiceSpec)  # --absorber: a name, checked by Parameters
+        unset = not choice and spec.unset_ok  # an absorber's own parameter: no default
+        sim.add_argument(_flag(f.name), dest=f.name, type=str if choice else _number,
+                         default=getattr(defaults, f.name),
+                         metavar="NAME" if choice else spec.unit if spec.unit != "-" else "X",
                          help=f"{spec.help}; unit {spec.unit}; allowed {spec.range_text()} "
-                              f"(default %(default)s)")
+                              + ("(required by the absorbers that use it)" if unset
+                                 else "(default %(default)s)"))
     sim.add_argument("--baseline", action="store_true",
                      help="write the locked-NES baseline (theta frozen) instead of the NES run")
     sim.add_argument("--out", required=True,
@@ -130,7 +135,7 @@ def simulate_command(args: argparse.Namespace) -> dict:
                       tau_blowup=float(lo.tau_blowup[0]) if lo.blew_up[0] else None,
                       **{k: float(getattr(lo, k)[0]) for k in ("E_LO", "E_NES", "E", "nes_share")})
     else:
-        df = states_frame(cr.nes.tau, cr.nes.states[0], p.a, p.r_r)
+        df = states_frame(cr.nes.tau, cr.nes.states[0], p.a, p.r_r, springs(p))
     result["baseline"] = bool(args.baseline)
     write_parquet(df, args.out, metadata=result)
     return result

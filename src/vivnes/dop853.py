@@ -32,11 +32,13 @@ from typing import Sequence
 import numpy as np
 
 from .integrate import initial_state_array, run_threaded, steps
-from .model import energies, eom_locked, eom_nes
+from .model import (damper_power, energies, energies_translational, eom_locked, eom_nes,
+                    eom_translational, fluid_power)
 from .params import Parameters
-from .summary import (C_A, C_A0, C_CD, C_CL, C_LAM, C_OM, C_RR, C_ZETA, C_ZT, LANES, N_PEAKS,
-                      N_SAMPLES, NACC, TAU_BLOWUP, BatchResult, add_peak, add_sample, batch_result,
-                      coefficients, init_acc, is_peak)
+from .summary import (C_A, C_A0, C_CD, C_CL, C_DA, C_DAMP, C_K1, C_K3, C_LAM, C_OM, C_RR, C_ZETA,
+                      C_ZT, LANES, LOCKED, N_PEAKS, N_SAMPLES, NACC, TAU_BLOWUP,
+                      TRANSLATIONAL, BatchResult, add_peak, add_power, add_sample, batch_result,
+                      coefficients, init_acc, is_peak, model_of)
 from .target import njit
 from .trig import REDUCE_MAX, sincos
 
@@ -74,15 +76,21 @@ _N_INTERP = _dc.INTERPOLATOR_POWER        # 7
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _f(y, args, out):
-    """d/dtau of the 6-state y into out (Eq. (2), or the locked baseline).
+    """d/dtau of the 6-state y into out (Eq. (2), the locked baseline or a translational
+    absorber, docs/model.md §17).
 
-    ``args = (cf, locked)``: the row's coefficients (:func:`~vivnes.integrate.coefficients`)
-    and whether the NES is locked."""
-    cf, locked = args
-    if locked:
+    ``args = (cf, model)``: the row's coefficients (:func:`~vivnes.integrate.coefficients`)
+    and its model (``ROTATIONAL``, ``LOCKED``, ``TRANSLATIONAL`` of :mod:`vivnes.summary`)."""
+    cf, model = args
+    if model == LOCKED:
         eta_dd, q_dd = eom_locked(y[0], y[1], y[4], y[5], cf[C_ZETA], cf[C_CD], cf[C_CL],
                                   cf[C_LAM], cf[C_OM], cf[C_A0])
         out[0], out[1], out[2], out[3], out[4], out[5] = y[1], eta_dd, 0.0, 0.0, y[5], q_dd
+    elif model == TRANSLATIONAL:
+        eta_dd, xi_dd, q_dd = eom_translational(y[0], y[1], y[2], y[3], y[4], y[5], cf[C_A],
+                                                cf[C_ZETA], cf[C_CD], cf[C_CL], cf[C_DA], cf[C_K1],
+                                                cf[C_K3], cf[C_LAM], cf[C_OM], cf[C_A0])
+        out[0], out[1], out[2], out[3], out[4], out[5] = y[1], eta_dd, y[3], xi_dd, y[5], q_dd
     else:
         eta_dd, theta_dd, q_dd = eom_nes(y[0], y[1], y[2], y[3], y[4], y[5], cf[C_A], cf[C_RR],
                                          cf[C_ZETA], cf[C_CD], cf[C_CL], cf[C_ZT], cf[C_LAM],
@@ -303,12 +311,24 @@ def _out_of_range(y, bound):
     return bad
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _add(A, y, cf, model, inv_n, first):
+    """Add the sample y (a 6-state) of a row of ``model`` to the sums of lane 0 of A."""
+    if model == TRANSLATIONAL:
+        e_lo, e_abs = energies_translational(y[0], y[1], y[2], y[3], cf[C_A], cf[C_K1], cf[C_K3])
+    else:
+        sn, cs = sincos(y[2])
+        e_lo, e_abs = energies(y[0], y[1], sn, cs, y[3], cf[C_A], cf[C_RR])
+    add_sample(A, 0, y[0], y[2], y[3], e_lo, e_abs, inv_n, first)
+    add_power(A, 0, damper_power(y[3], cf[C_DAMP]), fluid_power(y[1], y[4], cf[C_CD], cf[C_CL]))
+
+
 @njit(cache=True, error_model="numpy")
-def _trajectory(r, cf, y_init, dt, n_steps, i_perm, locked, rtol, atol, bound, A, peaks, final):
+def _trajectory(r, cf, y_init, dt, n_steps, i_perm, model, rtol, atol, bound, A, peaks, final):
     """Integrate row r from tau = 0 to n_steps dt, sampling the grid k dt by dense
     output into the sums A (lane 0) and peaks[r].  Returns the number of steps taken."""
     n = 6
-    args = (cf, locked)
+    args = (cf, model)
     K = np.zeros((_N_EXT, n))
     y = y_init.copy()
     y_new = np.empty(n)
@@ -318,13 +338,10 @@ def _trajectory(r, cf, y_init, dt, n_steps, i_perm, locked, rtol, atol, bound, A
     t_end = n_steps * dt
     _f(y, args, K[0])
     h_abs = _initial_step(y, K[0], args, t_end, rtol, atol)
-    a, r_r = cf[C_A], cf[C_RR]
     n_acc = 0.0
     if i_perm == 0:  # sample 0: the initial state
         n_acc += 1.0
-        sn, cs = sincos(y[2])
-        e_lo, e_nes = energies(y[0], y[1], sn, cs, y[3], a, r_r)
-        add_sample(A, 0, y[0], y[2], y[3], e_lo, e_nes, 1.0, True)
+        _add(A, y, cf, model, 1.0, True)
     eta_m1, eta_m2 = y[0], math.nan
     npk = 0
     k = 1  # next grid sample
@@ -344,9 +361,7 @@ def _trajectory(r, cf, y_init, dt, n_steps, i_perm, locked, rtol, atol, bound, A
                 _dense_state(F, y, (k * dt - t) / h, z)
                 if k >= i_perm:
                     n_acc += 1.0
-                    sn, cs = sincos(z[2])
-                    e_lo, e_nes = energies(z[0], z[1], sn, cs, z[3], a, r_r)
-                    add_sample(A, 0, z[0], z[2], z[3], e_lo, e_nes, 1.0 / n_acc, n_acc == 1.0)
+                    _add(A, z, cf, model, 1.0 / n_acc, n_acc == 1.0)
                 # sample k - 1 is a maximum if it and both its neighbours are permanent
                 if k - 2 >= i_perm and is_peak(eta_m2, eta_m1, z[0]):
                     npk = add_peak(A, 0, peaks, r, npk, eta_m1)
@@ -367,13 +382,13 @@ def _trajectory(r, cf, y_init, dt, n_steps, i_perm, locked, rtol, atol, bound, A
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _integrate(coef, y_init, dt, n_steps, i_perm, locked, rtol, atol, bound, acc, peaks, final,
+def _integrate(coef, y_init, dt, n_steps, i_perm, model, rtol, atol, bound, acc, peaks, final,
                n_taken, first, stride):
     """Rows first, first + stride, ... (one thread's share, see :func:`vivnes.integrate.run_threaded`)."""
     for r in range(first, coef.shape[0], stride):
         A = np.empty(NACC * LANES)
         init_acc(A)
-        n_taken[r] = _trajectory(r, coef[r], y_init[r], dt[r], n_steps[r], i_perm[r], locked[r],
+        n_taken[r] = _trajectory(r, coef[r], y_init[r], dt[r], n_steps[r], i_perm[r], model[r],
                                  rtol, atol, bound, A, peaks, final)
         for c in range(NACC):
             acc[r, c] = A[c * LANES]
@@ -414,6 +429,7 @@ def simulate_dop853(params: Parameters | Sequence[Parameters], *,
     if not (rtol > 0 and atol > 0 and max_peaks >= 1 and blowup_bound > 0):
         raise ValueError("simulate_dop853: rtol, atol, blowup_bound must be > 0, max_peaks >= 1")
     lk = np.broadcast_to(np.asarray(locked, dtype=bool), (n,)).copy()
+    model = np.array([model_of(p, bool(k)) for p, k in zip(plist, lk)], dtype=np.int64)
     coef = np.stack([coefficients(p) for p in plist])
     grid = np.array([steps(p) for p in plist], dtype=np.int64).reshape(n, 2)
     dt = np.array([p.dt for p in plist], dtype=np.float64)
@@ -422,9 +438,9 @@ def simulate_dop853(params: Parameters | Sequence[Parameters], *,
     peaks = np.full((n, max_peaks), np.nan)
     final = np.empty((n, 6))
     n_taken = np.zeros(n, dtype=np.int64)
-    run_threaded(_integrate, n, coef, y_init, dt, grid[:, 0].copy(), grid[:, 1].copy(), lk, float(rtol),
+    run_threaded(_integrate, n, coef, y_init, dt, grid[:, 0].copy(), grid[:, 1].copy(), model, float(rtol),
                  float(atol), float(blowup_bound), acc, peaks, final, n_taken)
-    res = batch_result(acc, peaks, final, lk, False)
+    res = batch_result(acc, peaks, final, lk, False, row_dt=dt)
     res.n_steps = n_taken
     return res
 

@@ -37,11 +37,13 @@ from typing import Sequence
 import numpy as np
 
 from .grid import sample_index
-from .model import energies, eom_locked, eom_nes
+from .model import (damper_power, energies, energies_translational, eom_locked, eom_nes,
+                    eom_translational, fluid_power)
 from .params import STATE_NAMES, Parameters
-from .summary import (C_A, C_A0, C_CD, C_CL, C_LAM, C_OM, C_RR, C_ZETA, C_ZT, LANES, LYAP, LYAP_T,
-                      N_PEAKS, N_SAMPLES, NACC, NCOEF, TAU_BLOWUP, BatchResult, add_peak,
-                      add_sample, batch_result, coefficients, concat, init_acc, is_peak)
+from .summary import (C_A, C_A0, C_CD, C_CL, C_DA, C_DAMP, C_K1, C_K3, C_LAM, C_OM, C_RR, C_ZETA,
+                      C_ZT, LANES, LOCKED, LYAP, LYAP_T, N_PEAKS, N_SAMPLES, NACC, NCOEF, ROTATIONAL,
+                      TAU_BLOWUP, BatchResult, add_peak, add_power, add_sample,
+                      batch_result, coefficients, concat, init_acc, is_peak, model_of)
 from .target import njit, numba  # numba as vivnes.target configured it
 from .trig import REDUCE_MAX, sincos
 
@@ -99,11 +101,36 @@ def _f_nes(y0, y1, y2, y3, y4, y5, cf, j):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _f_locked(y0, y1, y2, y3, y4, y5, cf, j):
-    """d/dtau of the 6-state of lane j with the NES locked (theta frozen)."""
+    """d/dtau of the 6-state of lane j with the absorber locked (x frozen)."""
     eta_dd, q_dd = eom_locked(y0, y1, y4, y5, cf[C_ZETA * LANES + j], cf[C_CD * LANES + j],
                               cf[C_CL * LANES + j], cf[C_LAM * LANES + j],
                               cf[C_OM * LANES + j], cf[C_A0 * LANES + j])
     return y1, eta_dd, 0.0, 0.0, y5, q_dd
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _f_translational(y0, y1, y2, y3, y4, y5, cf, j):
+    """d/dtau of the 6-state of lane j with a translational absorber (TMD or cubic NES)."""
+    eta_dd, xi_dd, q_dd = eom_translational(y0, y1, y2, y3, y4, y5, cf[C_A * LANES + j],
+                                            cf[C_ZETA * LANES + j], cf[C_CD * LANES + j],
+                                            cf[C_CL * LANES + j], cf[C_DA * LANES + j],
+                                            cf[C_K1 * LANES + j], cf[C_K3 * LANES + j],
+                                            cf[C_LAM * LANES + j], cf[C_OM * LANES + j],
+                                            cf[C_A0 * LANES + j])
+    return y1, eta_dd, y3, xi_dd, y5, q_dd
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _e_nes(y0, y1, y2, y3, sn, cs, cf, j):
+    """(E_LO, E_NES) of lane j's state, sin and cos of theta given."""
+    return energies(y0, y1, sn, cs, y3, cf[C_A * LANES + j], cf[C_RR * LANES + j])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _e_translational(y0, y1, y2, y3, sn, cs, cf, j):
+    """(E_LO, E_abs) of lane j's state with a translational absorber (sn, cs unused)."""
+    return energies_translational(y0, y1, y2, y3, cf[C_A * LANES + j], cf[C_K1 * LANES + j],
+                                  cf[C_K3 * LANES + j])
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -115,18 +142,23 @@ def _bad(y0, y1, y2, y3, y4, y5, bound):
         | (not (abs(y3) < bound)) | (not (abs(y4) < bound)) | (not (abs(y5) < bound))
 
 
-def _make_step(f, accumulate: bool, frozen_theta: bool):
-    """A compiled RK4 stepper for the derivative ``f`` (one per model and mode, so the
-    lane loop has no branch and LLVM vectorises it across lanes).
+def _make_step(f, energy, accumulate: bool, theta: str):
+    """A compiled RK4 stepper for the derivative ``f`` and the energy function ``energy``
+    (one per model and mode, so the lane loop has no branch and LLVM vectorises it across
+    lanes).  ``theta`` says where the accumulation takes sin and cos of x from: ``"state"``
+    (the rotational NES), ``"frozen"`` (the locked baseline) or ``"none"`` (a translational
+    absorber, whose energies need none).
 
     With ``accumulate`` the same loop first adds each lane's current state (the
     sample before the step) to the sums A.  That state is also the step's first
     stage, so sin and cos of its theta, which the accumulation needs, are the ones
     stage one computes: both are the same pure arithmetic on the same value in one
     loop body, and LLVM keeps one copy (4 sincos per lane step, not 5).  With
-    ``frozen_theta`` (locked baseline: theta' = 0, so theta never changes) the
-    accumulation takes sin and cos of theta from the arrays SN, CS instead.
+    ``theta="frozen"`` (locked baseline: theta' = 0, so theta never changes) the
+    accumulation takes sin and cos of theta from the arrays SN, CS instead.  The sample's
+    powers (damper, fluid) go to the sums in the same loop.
     """
+    frozen, from_state = theta == "frozen", theta == "state"  # compile-time constants
 
     @njit(cache=True, error_model="numpy")
     def rk4_step(Y, cf, h, L, A, inv_n, first, SN, CS, bound):
@@ -139,12 +171,16 @@ def _make_step(f, accumulate: bool, frozen_theta: bool):
             y0, y1, y2 = Y[j], Y[1 * LANES + j], Y[2 * LANES + j]
             y3, y4, y5 = Y[3 * LANES + j], Y[4 * LANES + j], Y[5 * LANES + j]
             if accumulate:
-                if frozen_theta:
+                if frozen:
                     sn, cs = SN[j], CS[j]
-                else:
+                elif from_state:
                     sn, cs = sincos(y2)
-                e_lo, e_nes = energies(y0, y1, sn, cs, y3, cf[C_A * LANES + j], cf[C_RR * LANES + j])
-                add_sample(A, j, y0, y2, y3, e_lo, e_nes, inv_n, first)
+                else:
+                    sn, cs = 0.0, 1.0
+                e_lo, e_abs = energy(y0, y1, y2, y3, sn, cs, cf, j)
+                add_sample(A, j, y0, y2, y3, e_lo, e_abs, inv_n, first)
+                add_power(A, j, damper_power(y3, cf[C_DAMP * LANES + j]),
+                          fluid_power(y1, y4, cf[C_CD * LANES + j], cf[C_CL * LANES + j]))
             a0, a1, a2, a3, a4, a5 = f(y0, y1, y2, y3, y4, y5, cf, j)
             b0, b1, b2, b3, b4, b5 = f(y0 + hh * a0, y1 + hh * a1, y2 + hh * a2, y3 + hh * a3,
                                        y4 + hh * a4, y5 + hh * a5, cf, j)
@@ -166,21 +202,26 @@ def _make_step(f, accumulate: bool, frozen_theta: bool):
     return rk4_step
 
 
-_rk4_step_nes = _make_step(_f_nes, False, False)
-_rk4_step_nes_acc = _make_step(_f_nes, True, False)
-_rk4_step_locked = _make_step(_f_locked, False, True)
-_rk4_step_locked_acc = _make_step(_f_locked, True, True)
+def _make_accumulate(energy, from_state: bool):
+    """The compiled accumulation of the last sample of a run (which no step follows; every
+    other sample is added by the stepper) for the energy function ``energy``; with
+    ``from_state`` it takes sin and cos of x (theta) for it."""
 
+    @njit(cache=True, error_model="numpy")
+    def accumulate(A, Y, cf, inv_n, first, L):
+        """Add the current state of lanes 0..L-1 to the sums A."""
+        for j in range(L):
+            y0, y1, y2, y3 = Y[j], Y[1 * LANES + j], Y[2 * LANES + j], Y[3 * LANES + j]
+            if from_state:
+                sn, cs = sincos(y2)
+            else:
+                sn, cs = 0.0, 1.0
+            e_lo, e_abs = energy(y0, y1, y2, y3, sn, cs, cf, j)
+            add_sample(A, j, y0, y2, y3, e_lo, e_abs, inv_n, first)
+            add_power(A, j, damper_power(y3, cf[C_DAMP * LANES + j]),
+                      fluid_power(y1, Y[4 * LANES + j], cf[C_CD * LANES + j], cf[C_CL * LANES + j]))
 
-@njit(cache=True, error_model="numpy")
-def _accumulate(A, Y, cf, inv_n, first, L):
-    """Add the current state of lanes 0..L-1 to the sums A (the last sample of a run,
-    which no step follows; every other sample is added by the stepper)."""
-    for j in range(L):
-        y0, y2, y3 = Y[j], Y[2 * LANES + j], Y[3 * LANES + j]
-        sn, cs = sincos(y2)
-        e_lo, e_nes = energies(y0, Y[1 * LANES + j], sn, cs, y3, cf[C_A * LANES + j], cf[C_RR * LANES + j])
-        add_sample(A, j, y0, y2, y3, e_lo, e_nes, inv_n, first)
+    return accumulate
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -259,13 +300,9 @@ def _renormalise(Y, Ys, A, L, d0, span, count):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _store_block(rows, A, Y, cf, alive, npk, n_acc, last_permanent, acc, final, L):
-    """Add the last sample to the sums if ``last_permanent`` (no step follows it to add
-    it), and write the block's counts, sums and live final states to the rows of acc,
-    final (lanes that repeat a row, the padding, write the same values again: harmless)."""
-    if last_permanent:
-        n_acc += 1.0
-        _accumulate(A, Y, cf, 1.0 / n_acc, n_acc == 1.0, L)
+def _store_block(rows, A, Y, alive, npk, n_acc, acc, final, L):
+    """Write the block's counts, sums and live final states to the rows of acc, final
+    (lanes that repeat a row, the padding, write the same values again: harmless)."""
     for j in range(L):
         r = rows[j]
         A[N_SAMPLES * LANES + j] = n_acc
@@ -278,72 +315,97 @@ def _store_block(rows, A, Y, cf, alive, npk, n_acc, last_permanent, acc, final, 
             acc[rows[j], c] = A[c * LANES + j]
 
 
-@njit(cache=True, error_model="numpy")
-def _run_block(rows, coef, y_init, h, n_steps, i_perm, locked, bound, lyap_on, d0, renorm,
-               acc, peaks, final, rec, record):
-    """Integrate the trajectories ``rows`` (one block: they share h, n_steps,
-    i_perm and locked) in lockstep.  With ``lyap_on`` (and not ``locked``: a
-    locked baseline needs no chaos indicator), the lanes of ``Ys`` carry the
-    shadow trajectories of those of ``Y`` for the Lyapunov exponent.
+def _make_run_block(step, step_acc, accumulate, locked: bool):
+    """The compiled integration of one block for one model: its RK4 steppers without and
+    with accumulation (:func:`_make_step`), its last-sample accumulation
+    (:func:`_make_accumulate`) and whether it is the locked baseline (which carries no
+    Lyapunov shadow).  One per model (:data:`_RUN_BLOCK`), the model a compile-time
+    constant: no branch on it in the per-step loop."""
 
-    Sample k (the state at tau = k h) enters the sums when k >= i_perm; it is
-    added by step k + 1, whose first stage it is (the last sample after the loop).
-    """
-    L = rows.shape[0]
-    shadow = lyap_on and not locked
-    cf, Y, Ys, SN, CS = _load_block(rows, coef, y_init, shadow, d0, rec, record)
-    A = np.empty(NACC * LANES)
-    init_acc(A)
-    alive = np.ones(L, dtype=np.bool_)
-    eta_m1 = Y[:L].copy()  # eta one sample back
-    eta_m2 = np.full(L, math.nan)  # eta two samples back
-    npk = np.zeros(L, dtype=np.int64)
-    n_acc = 0.0
-    # the per-step code is written out here; only rare paths are helpers: an inlined helper
-    # with array arguments called on every step cost about 2 % of the kernel's time
-    # (measured; numba's reference counting of those arguments, presumably)
-    for k in range(1, n_steps + 1):
-        if k - 1 >= i_perm:  # the step adds sample k - 1
-            n_acc += 1.0
-            inv_n = 1.0 / n_acc
-            if locked:
-                n_bad = _rk4_step_locked_acc(Y, cf, h, L, A, inv_n, n_acc == 1.0, SN, CS, bound)
+    @njit(cache=True, error_model="numpy")
+    def run_block(rows, coef, y_init, h, n_steps, i_perm, bound, lyap_on, d0, renorm,
+                  acc, peaks, final, rec, record):
+        """Integrate the trajectories ``rows`` (one block: they share h, n_steps and
+        i_perm) in lockstep.  With ``lyap_on`` (and not ``locked``: a locked baseline
+        needs no chaos indicator), the lanes of ``Ys`` carry the shadow trajectories
+        of those of ``Y`` for the Lyapunov exponent.
+
+        Sample k (the state at tau = k h) enters the sums when k >= i_perm; it is
+        added by step k + 1, whose first stage it is (the last sample after the loop).
+        """
+        L = rows.shape[0]
+        shadow = lyap_on and not locked
+        cf, Y, Ys, SN, CS = _load_block(rows, coef, y_init, shadow, d0, rec, record)
+        A = np.empty(NACC * LANES)
+        init_acc(A)
+        alive = np.ones(L, dtype=np.bool_)
+        eta_m1 = Y[:L].copy()  # eta one sample back
+        eta_m2 = np.full(L, math.nan)  # eta two samples back
+        npk = np.zeros(L, dtype=np.int64)
+        n_acc = 0.0
+        # the per-step code is written out here; only rare paths are helpers: an inlined helper
+        # with array arguments called on every step cost about 2 % of the kernel's time
+        # (measured; numba's reference counting of those arguments, presumably)
+        for k in range(1, n_steps + 1):
+            if k - 1 >= i_perm:  # the step adds sample k - 1
+                n_acc += 1.0
+                inv_n = 1.0 / n_acc
+                n_bad = step_acc(Y, cf, h, L, A, inv_n, n_acc == 1.0, SN, CS, bound)
             else:
-                n_bad = _rk4_step_nes_acc(Y, cf, h, L, A, inv_n, n_acc == 1.0, SN, CS, bound)
-        elif locked:
-            n_bad = _rk4_step_locked(Y, cf, h, L, A, 0.0, False, SN, CS, bound)
-        else:
-            n_bad = _rk4_step_nes(Y, cf, h, L, A, 0.0, False, SN, CS, bound)
-        if shadow:
-            _rk4_step_nes(Ys, cf, h, L, A, 0.0, False, SN, CS, bound)
-        if n_bad > 0:
-            _stop_blown(Y, Ys, shadow, alive, A, final, rows, k * h, L, bound)
-        # sample k - 1 can be a maximum once it and both its neighbours are permanent
-        for j in range(L if k - 2 >= i_perm else 0):
-            if alive[j] and is_peak(eta_m2[j], eta_m1[j], Y[j]):
-                npk[j] = add_peak(A, j, peaks, rows[j], npk[j], eta_m1[j])
-        for j in range(L):
-            eta_m2[j] = eta_m1[j]
-            eta_m1[j] = Y[j]
-        if record:
-            _record(rec, rows, k, Y, alive, L)
-        if shadow and k % renorm == 0:
-            _renormalise(Y, Ys, A, L, d0, renorm * h, k >= i_perm + renorm)
-    _store_block(rows, A, Y, cf, alive, npk, n_acc, n_steps >= i_perm, acc, final, L)
+                n_bad = step(Y, cf, h, L, A, 0.0, False, SN, CS, bound)
+            if shadow:
+                step(Ys, cf, h, L, A, 0.0, False, SN, CS, bound)
+            if n_bad > 0:
+                _stop_blown(Y, Ys, shadow, alive, A, final, rows, k * h, L, bound)
+            # sample k - 1 can be a maximum once it and both its neighbours are permanent
+            for j in range(L if k - 2 >= i_perm else 0):
+                if alive[j] and is_peak(eta_m2[j], eta_m1[j], Y[j]):
+                    npk[j] = add_peak(A, j, peaks, rows[j], npk[j], eta_m1[j])
+            for j in range(L):
+                eta_m2[j] = eta_m1[j]
+                eta_m1[j] = Y[j]
+            if record:
+                _record(rec, rows, k, Y, alive, L)
+            if shadow and k % renorm == 0:
+                _renormalise(Y, Ys, A, L, d0, renorm * h, k >= i_perm + renorm)
+        if n_steps >= i_perm:  # the last sample: no step follows it to add it
+            n_acc += 1.0
+            accumulate(A, Y, cf, 1.0 / n_acc, n_acc == 1.0, L)
+        _store_block(rows, A, Y, alive, npk, n_acc, acc, final, L)
+
+    return run_block
+
+
+_RUN_BLOCK = (  # indexed by the model codes ROTATIONAL, LOCKED, TRANSLATIONAL
+    _make_run_block(_make_step(_f_nes, _e_nes, False, "state"), _make_step(_f_nes, _e_nes, True, "state"),
+                    _make_accumulate(_e_nes, True), False),
+    _make_run_block(_make_step(_f_locked, _e_nes, False, "frozen"),
+                    _make_step(_f_locked, _e_nes, True, "frozen"), _make_accumulate(_e_nes, True), True),
+    _make_run_block(_make_step(_f_translational, _e_translational, False, "none"),
+                    _make_step(_f_translational, _e_translational, True, "none"),
+                    _make_accumulate(_e_translational, False), False),
+)
+_run_rotational, _run_locked, _run_translational = _RUN_BLOCK
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _integrate_blocks(blocks, widths, coef, y_init, h, n_steps, i_perm, locked, bound, lyap_on,
+def _integrate_blocks(blocks, widths, coef, y_init, h, n_steps, i_perm, model, bound, lyap_on,
                       d0, renorm, acc, peaks, final, rec, record, first, stride):
     """Blocks first, first + stride, ... (one thread's share, see :func:`run_threaded`)."""
     for b in range(first, blocks.shape[0], stride):
-        _run_block(blocks[b, :widths[b]], coef, y_init, h[b], n_steps[b], i_perm[b], locked[b],
-                   bound, lyap_on, d0, renorm, acc, peaks, final, rec, record)
+        args = (blocks[b, :widths[b]], coef, y_init, h[b], n_steps[b], i_perm[b], bound, lyap_on, d0,
+                renorm, acc, peaks, final, rec, record)
+        if model[b] == ROTATIONAL:
+            _run_rotational(*args)
+        elif model[b] == LOCKED:
+            _run_locked(*args)
+        else:
+            _run_translational(*args)
 
 
 def _blocks(keys: list[tuple]) -> tuple[np.ndarray, np.ndarray]:
     """Group row indices by key (the rows of one block share h, n_steps, i_perm and
-    locked) into blocks of at most LANES rows; a block of LANE_QUANTUM rows or more
+    the model) into blocks of at most LANES rows; a block of LANE_QUANTUM rows or more
     is padded with its last row to a multiple of LANE_QUANTUM.  Returns (blocks, widths)."""
     groups: dict[tuple, list[int]] = {}
     for i, key in enumerate(keys):
@@ -390,7 +452,9 @@ def simulate(params: Parameters | Sequence[Parameters], *, locked: bool | Sequen
     ----------
     params : one :class:`Parameters` or a sequence of them (each row may
         differ in every field, Delta-tau and tau_end included)
-    locked : per row (or for all), integrate the locked-NES baseline instead
+    locked : per row (or for all), integrate the locked baseline instead (the same for
+        every absorber: rows of different absorbers run in blocks of their own, but
+        locked rows share one kernel)
     record : keep the full states on the Delta-tau grid (all rows must then
         share dt, tau_end); memory N * (n_steps + 1) * 6 * 8 bytes
     lyapunov : also estimate the largest Lyapunov exponent of the NES rows (about
@@ -419,13 +483,14 @@ def simulate(params: Parameters | Sequence[Parameters], *, locked: bool | Sequen
         raise ValueError("simulate: max_peaks, lyap_renorm must be >= 1; blowup_bound, lyap_d0 > 0")
     coef = np.stack([coefficients(p) for p in plist])
     grid = [steps(p) for p in plist]
-    keys = [(p.dt, g[0], g[1], bool(lock)) for p, g, lock in zip(plist, grid, lk)]
+    models = [model_of(p, bool(lock)) for p, lock in zip(plist, lk)]
+    keys = [(p.dt, g[0], g[1], m) for p, g, m in zip(plist, grid, models)]
     blocks, widths = _blocks(keys)
     first = blocks[:, 0]
     h = np.array([plist[i].dt for i in first], dtype=np.float64)
     n_steps = np.array([grid[i][0] for i in first], dtype=np.int64)
     i_perm = np.array([grid[i][1] for i in first], dtype=np.int64)
-    blk_locked = lk[first].copy()
+    blk_model = np.array(models, dtype=np.int64)[first]
     y_init = initial_state_array(plist, initial_states, "simulate")
     if record:
         if len(set(k[:2] for k in keys)) != 1:
@@ -437,11 +502,12 @@ def simulate(params: Parameters | Sequence[Parameters], *, locked: bool | Sequen
     peaks = np.full((n, max_peaks), np.nan)
     final = np.empty((n, 6))
     run_threaded(_integrate_blocks, blocks.shape[0], blocks, widths, coef, y_init, h, n_steps, i_perm,
-                 blk_locked, float(blowup_bound), bool(lyapunov), float(lyap_d0), int(lyap_renorm), acc,
+                 blk_model, float(blowup_bound), bool(lyapunov), float(lyap_d0), int(lyap_renorm), acc,
                  peaks, final, rec, bool(record))
+    row_dt = np.array([p.dt for p in plist], dtype=np.float64)
     if not record:
-        return batch_result(acc, peaks, final, lk.copy(), lyapunov)
-    return batch_result(acc, peaks, final, lk.copy(), lyapunov, rec, plist[0].dt)
+        return batch_result(acc, peaks, final, lk.copy(), lyapunov, row_dt=row_dt)
+    return batch_result(acc, peaks, final, lk.copy(), lyapunov, rec, plist[0].dt, row_dt=row_dt)
 
 
 __all__ = ["BatchResult", "simulate", "concat", "steps", "coefficients", "set_threads", "STATE_NAMES"]

@@ -10,8 +10,9 @@ from __future__ import annotations
 import numpy as np
 
 from .grid import sample_index
-from .model import energies
+from .model import damper_power, energies, energies_translational, fluid_power
 from .params import Parameters
+from .summary import C_DAMP, C_K1, C_K3, coefficients
 
 
 def permanent(tau: np.ndarray, tau_permanent: float, dt: float) -> np.ndarray:
@@ -33,15 +34,44 @@ def suppression(A_nes, A_lo):
     return 1.0 - np.asarray(A_nes) / np.asarray(A_lo)
 
 
-def energy_series(states: np.ndarray, a: float, r_r: float) -> dict[str, np.ndarray]:
-    """E_LO, E_NES, E and the NES share 100 E_NES / E [%] at every sample of
-    ``states`` (shape (n, 6), columns as :data:`vivnes.STATE_NAMES`)."""
-    th = states[:, 2]
-    e_lo, e_nes = energies(states[:, 0], states[:, 1], np.sin(th), np.cos(th), states[:, 3], a, r_r)
+def springs(p: Parameters) -> tuple[float, float] | None:
+    """``(k_1, k_3)``, the linear and cubic spring of p's translational absorber
+    (:func:`vivnes.model.eom_translational`), or None for the rotational NES."""
+    if p.absorber == "rotational":
+        return None
+    c = coefficients(p)
+    return float(c[C_K1]), float(c[C_K3])
+
+
+def energy_series(states: np.ndarray, a: float, r_r: float,
+                  spring: tuple[float, float] | None = None) -> dict[str, np.ndarray]:
+    """E_LO, E_NES, E and the absorber's share 100 E_NES / E [%] at every sample of
+    ``states`` (shape (n, 6), columns as :data:`vivnes.STATE_NAMES`): the rotational
+    NES's energies, or with ``spring = (k_1, k_3)`` (:func:`springs`) a translational
+    absorber's (E_NES is then the absorber's energy)."""
+    if spring is None:
+        th = states[:, 2]
+        e_lo, e_nes = energies(states[:, 0], states[:, 1], np.sin(th), np.cos(th), states[:, 3], a, r_r)
+    else:
+        e_lo, e_nes = energies_translational(states[:, 0], states[:, 1], states[:, 2], states[:, 3],
+                                             a, *spring)
     e = e_lo + e_nes
     with np.errstate(invalid="ignore", divide="ignore"):
         share = np.where(e > 0.0, 100.0 * e_nes / e, 0.0)
     return {"E_LO": e_lo, "E_NES": e_nes, "E": e, "nes_share": share}
+
+
+def energy_flow(states: np.ndarray, p: Parameters) -> dict[str, float]:
+    """The energy balance of recorded permanent-regime samples ``states`` (docs/model.md
+    §17.4), by k D^2: ``dissipated`` by the absorber's damper and ``fluid_work`` of the
+    fluid force on the cylinder, each dt times the sum of the samples' powers (the
+    integrators' rectangle rule), and ``dissipated_share`` = 100 dissipated / fluid_work [%]."""
+    c = coefficients(p)
+    w_damp = p.dt * float(np.sum(damper_power(states[:, 3], c[C_DAMP])))
+    w_fluid = p.dt * float(np.sum(fluid_power(states[:, 1], states[:, 4], p.c_d, p.c_l)))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        share = float(np.float64(100.0) * w_damp / w_fluid)
+    return {"dissipated": w_damp, "fluid_work": w_fluid, "dissipated_share": share}
 
 
 def local_maxima(eta: np.ndarray) -> np.ndarray:
@@ -61,7 +91,7 @@ def summarize(tau: np.ndarray, states: np.ndarray, p: Parameters,
     Lyapunov exponent, which needs the dynamics, is NaN)."""
     w = permanent(tau, p.tau_permanent, p.dt)
     s = states[w]
-    en = energy_series(s, p.a, p.r_r)
+    en = energy_series(s, p.a, p.r_r, None if locked else springs(p))
     td = s[:, 3]
     peaks = local_maxima(s[:, 0])
     return {
@@ -78,4 +108,5 @@ def summarize(tau: np.ndarray, states: np.ndarray, p: Parameters,
         "peak_min": float(peaks.min()) if len(peaks) else np.nan,
         "peak_max": float(peaks.max()) if len(peaks) else np.nan,
         "lyapunov": np.nan, "blew_up": not np.isfinite(states).all(), "locked": locked,
+        **energy_flow(s, p),
     }

@@ -1,12 +1,15 @@
-"""Equations of motion: the paper's Eq. (2) and the locked-NES baseline.
+"""Equations of motion: the paper's Eq. (2), the locked-NES baseline and the two
+translational absorbers (linear TMD, cubic NES; docs/model.md §17).
 
 State, in this order everywhere in vivnes::
 
-    (eta, eta', theta, theta', q, q')      ' = d/dtau,  tau = omega t
+    (eta, eta', x, x', q, q')      ' = d/dtau,  tau = omega t
 
-with eta = y/D, theta the NES angle [rad] and q = 2 C_L / C_L0 the wake variable.
+with eta = y/D, x the absorber's coordinate (theta, the NES angle [rad], for the
+rotational NES; xi = (y_a - y)/D for the TMD and the cubic NES) and
+q = 2 C_L / C_L0 the wake variable.
 
-The two functions below are the only place the equations are written.  They
+The functions below are the only place the equations are written.  They
 are compiled with numba and called by the batched integrator; they are also
 plain Python callables (scalar arguments), used by the reference solver and
 by the tests against the symbolic derivation.
@@ -84,3 +87,89 @@ def energies(eta, eta_d, sin_theta, cos_theta, theta_d, a, r_r):
     vy = r_r * theta_d * cos_theta
     e_nes = 0.5 * a * (vx * vx + vy * vy)
     return e_lo, e_nes
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def eom_translational(eta, eta_d, xi, xi_d, q, q_d, a, zeta, c_d, c_l, d_a, k_1, k_3, lam, Omega, A0):
+    """Accelerations of the cylinder + wake + a translational absorber (docs/model.md §17.1).
+
+    The absorber, mass m_a = m_r m, moves along y; xi = (y_a - y)/D.  Newton's law for
+    the cylinder and for the absorber, divided by (m + m_a) omega^2 D and m_a omega^2 D::
+
+        eta'' + a xi''  = F1 = -(2 zeta + c_d) eta' - eta + c_l q
+        eta'' + xi''    = F2 = -d_a xi' - k_1 xi - k_3 xi^3
+        q'' + lam Omega (q^2 - 1) q' + Omega^2 q = A0 eta''
+
+    so ``xi'' = (F2 - F1) / (1 - a)`` and ``eta'' = F1 - a xi''``.  The linear TMD is
+    ``d_a = 2 zeta_a f, k_1 = f^2, k_3 = 0`` (:func:`eom_tmd`), the cubic NES
+    ``d_a = 2 zeta_a, k_1 = 0, k_3 = kappa`` (:func:`eom_cubic`): one compiled
+    right-hand side serves both.  All arguments dimensionless.
+
+    Returns ``(eta'', xi'', q'')``.
+    """
+    f1 = -(2.0 * zeta + c_d) * eta_d - eta + c_l * q
+    f2 = -d_a * xi_d - k_1 * xi - k_3 * xi * xi * xi
+    xi_dd = (f2 - f1) / (1.0 - a)
+    eta_dd = f1 - a * xi_dd
+    q_dd = -lam * Omega * (q * q - 1.0) * q_d - Omega * Omega * q + A0 * eta_dd
+    return eta_dd, xi_dd, q_dd
+
+
+def translational_coefficients(absorber: str, f: float, zeta_a: float,
+                               kappa: float) -> tuple[float, float, float]:
+    """``(d_a, k_1, k_3)`` of :func:`eom_translational` for ``absorber`` "tmd" or "cubic"
+    (docs/model.md §17.2): the dashpot, linear and cubic spring coefficients [-]."""
+    if absorber == "tmd":
+        return 2.0 * zeta_a * f, f * f, 0.0
+    if absorber == "cubic":
+        return 2.0 * zeta_a, 0.0, kappa
+    raise ValueError(f"translational_coefficients: {absorber!r} is not a translational absorber")
+
+
+def eom_tmd(eta, eta_d, xi, xi_d, q, q_d, a, zeta, c_d, c_l, f, zeta_a, lam, Omega, A0):
+    """Linear tuned mass damper: F2 = -2 zeta_a f xi' - f^2 xi, f = omega_a / omega,
+    zeta_a = c_a / (2 m_a omega_a) (docs/model.md §17.2).  Returns ``(eta'', xi'', q'')``."""
+    d_a, k_1, k_3 = translational_coefficients("tmd", f, zeta_a, 0.0)
+    return eom_translational(eta, eta_d, xi, xi_d, q, q_d, a, zeta, c_d, c_l, d_a, k_1, k_3,
+                             lam, Omega, A0)
+
+
+def eom_cubic(eta, eta_d, xi, xi_d, q, q_d, a, zeta, c_d, c_l, zeta_a, kappa, lam, Omega, A0):
+    """Cubic translational NES: F2 = -2 zeta_a xi' - kappa xi^3, kappa = k3 D^2 / (m_a omega^2),
+    zeta_a = c_a / (2 m_a omega) (docs/model.md §17.2).  Returns ``(eta'', xi'', q'')``."""
+    d_a, k_1, k_3 = translational_coefficients("cubic", 0.0, zeta_a, kappa)
+    return eom_translational(eta, eta_d, xi, xi_d, q, q_d, a, zeta, c_d, c_l, d_a, k_1, k_3,
+                             lam, Omega, A0)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def energies_translational(eta, eta_d, xi, xi_d, a, k_1, k_3):
+    """Mechanical energies of a translational absorber by k D^2 (docs/model.md §17.3).
+
+    ``E_LO = (1 - a) eta'^2 / 2 + eta^2 / 2`` as for the NES, and the absorber's
+    kinetic plus spring energy ``E_abs = a (eta' + xi')^2 / 2 + a (k_1 xi^2 / 2 + k_3 xi^4 / 4)``
+    (TMD: a f^2 xi^2 / 2; cubic NES: a kappa xi^4 / 4).  Arithmetic only (scalars
+    or numpy arrays).
+
+    Returns ``(E_LO, E_abs)``.
+    """
+    e_lo = 0.5 * (1.0 - a) * eta_d * eta_d + 0.5 * eta * eta
+    v = eta_d + xi_d
+    x2 = xi * xi
+    e_abs = 0.5 * a * v * v + a * (0.5 * k_1 * x2 + 0.25 * k_3 * x2 * x2)
+    return e_lo, e_abs
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def fluid_power(eta_d, q, c_d, c_l):
+    """Power of the fluid force on the cylinder, by k D^2 omega (docs/model.md §17.4):
+    ``(c_l q - c_d eta') eta'``, the lift's work less the fluid (drag) damping's."""
+    return (c_l * q - c_d * eta_d) * eta_d
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def damper_power(x_d, d):
+    """Power dissipated by the absorber's damper, by k D^2 omega (docs/model.md §17.4):
+    ``d x'^2`` with ``d`` = 2 zeta_theta a r_r^2 (rotational NES, x = theta),
+    2 zeta_a f a (TMD) or 2 zeta_a a (cubic NES, x = xi)."""
+    return d * x_d * x_d

@@ -1,4 +1,4 @@
-"""Parameters of the cylinder + wake oscillator + rotational NES model.
+"""Parameters of the cylinder + wake oscillator + absorber model.
 
 One typed, immutable object, :class:`Parameters`, holds everything a single
 simulation needs: the structure, the flow, the wake oscillator, the NES and the
@@ -47,6 +47,7 @@ class FieldSpec:
     lo: float = -math.inf          # lower bound
     lo_open: bool = False          # True: value must be > lo; False: >= lo
     hi: float = math.inf
+    unset_ok: bool = False         # NaN means "not given" (an absorber's own parameter)
 
     def check(self, name: str, value: float) -> None:
         if type(value) is not float:  # the common case first
@@ -56,6 +57,8 @@ class FieldSpec:
                 value = float(value)
             except OverflowError:
                 value = math.inf if value > 0 else -math.inf
+        if self.unset_ok and math.isnan(value):
+            return
         if not math.isfinite(value):
             raise ParameterError(f"{name}: must be a finite number, got {value!r} "
                                  f"(allowed: {self.range_text()})")
@@ -70,6 +73,35 @@ class FieldSpec:
         if self.hi == math.inf:
             return left
         return f"{left} and <= {self.hi:g}"
+
+
+@dataclass(frozen=True)
+class ChoiceSpec:
+    """A field holding one name out of ``choices`` (the absorber)."""
+
+    unit: str
+    help: str
+    choices: tuple[str, ...]
+
+    def check(self, name: str, value) -> None:
+        if value not in self.choices:
+            raise ParameterError(f"{name} = {value!r} is not an absorber; allowed: {self.range_text()}")
+
+    def range_text(self) -> str:
+        return ", ".join(self.choices)
+
+
+#: The absorbers (docs/model.md §17): the paper's rotational NES, a linear tuned mass
+#: damper and a cubic (translational) NES of the same mass m_r m.
+ABSORBERS = ("rotational", "tmd", "cubic")
+
+#: The parameters each absorber needs besides m_r (given, not NaN, when it is chosen).
+ABSORBER_FIELDS = {"rotational": ("r_r", "zeta_theta"), "tmd": ("f", "zeta_a"),
+                   "cubic": ("zeta_a", "kappa")}
+#: Every field that belongs to one absorber (its parameters and its initial coordinate).
+ABSORBER_ONLY = {"rotational": ("r_r", "zeta_theta", "theta0", "theta_dot0"),
+                 "tmd": ("f", "zeta_a", "xi0", "xi_dot0"),
+                 "cubic": ("zeta_a", "kappa", "xi0", "xi_dot0")}
 
 
 def _pos(unit: str, help: str) -> FieldSpec:
@@ -103,6 +135,15 @@ FIELDS: dict[str, FieldSpec] = {
     "m_r": _nonneg("-", "NES mass ratio m_n/m"),
     "r_r": _pos("-", "NES radius ratio r_0/D"),
     "zeta_theta": _nonneg("-", "NES angular damping ratio c_theta/(2 m_n r_0^2 omega)"),
+    # the absorber (docs/model.md §17); m_r is its mass ratio whichever it is
+    "absorber": ChoiceSpec("-", "absorber: the paper's rotational NES, a linear tuned mass damper "
+                                "(tmd) or a cubic translational NES (cubic)", ABSORBERS),
+    "f": FieldSpec("-", "TMD tuning ratio omega_a/omega, omega_a = sqrt(k_a/m_a) (tmd only)",
+                   lo=0.0, lo_open=True, unset_ok=True),
+    "zeta_a": FieldSpec("-", "TMD: c_a/(2 m_a omega_a); cubic NES: c_a/(2 m_a omega) "
+                             "(tmd and cubic)", lo=0.0, unset_ok=True),
+    "kappa": FieldSpec("-", "cubic NES stiffness k_3 D^2/(m_a omega^2) (cubic only)",
+                       lo=0.0, unset_ok=True),
     # run (paper, Sec. 3)
     "tau_end": _pos("-", "dimensionless end time tau = omega t (paper: 2000)"),
     "dt": _pos("-", "RK4 time step in tau (paper: 0.1)"),
@@ -111,6 +152,8 @@ FIELDS: dict[str, FieldSpec] = {
     "eta_dot0": _any("-", "initial d(eta)/d(tau) (paper: 0)"),
     "theta0": _any("rad", "initial NES angle (paper: pi/2)"),
     "theta_dot0": _any("-", "initial d(theta)/d(tau) in rad per unit tau (paper: 0)"),
+    "xi0": _any("-", "initial xi = (y_a - y)/D of the tmd or cubic absorber"),
+    "xi_dot0": _any("-", "initial d(xi)/d(tau) of the tmd or cubic absorber"),
     "q0": _any("-", "initial wake variable q = 2 C_L/C_L0 (paper: 0)"),
     "q_dot0": _any("-", "initial d(q)/d(tau) (paper: 0)"),
 }
@@ -143,6 +186,10 @@ class Parameters:
     m_r: float = 0.1
     r_r: float = 0.05
     zeta_theta: float = 0.05
+    absorber: str = "rotational"
+    f: float = math.nan
+    zeta_a: float = math.nan
+    kappa: float = math.nan
     tau_end: float = 2000.0
     dt: float = 0.1
     tau_permanent: float = 1000.0
@@ -150,13 +197,15 @@ class Parameters:
     eta_dot0: float = 0.0
     theta0: float = math.pi / 2
     theta_dot0: float = 0.0
+    xi0: float = 0.0
+    xi_dot0: float = 0.0
     q0: float = 0.0
     q_dot0: float = 0.0
 
     def __post_init__(self) -> None:
         values = check_fields({f.name: getattr(self, f.name) for f in dataclasses.fields(self)})
         for name, value in values.items():  # numpy scalars and ints become Python floats
-            if type(getattr(self, name)) is not float:
+            if type(getattr(self, name)) is not type(value):
                 object.__setattr__(self, name, value)
 
     def replace(self, **changes: float) -> "Parameters":
@@ -176,8 +225,18 @@ class Parameters:
         new.__dict__.update(values)
         return new
 
-    def asdict(self) -> dict[str, float]:
+    def asdict(self) -> dict[str, float | str]:
         return dataclasses.asdict(self)
+
+    def record(self) -> dict[str, float | str]:
+        """The fields this absorber's run uses, by name (for reports and JSON output): all
+        but the other absorbers' own fields.  A rotational-NES record is the paper's
+        parameter set, without the absorber's name; a tmd or cubic record names it."""
+        skip = {name for kind, names in ABSORBER_ONLY.items() if kind != self.absorber
+                for name in names} - set(ABSORBER_ONLY[self.absorber])
+        if self.absorber == "rotational":
+            skip.add("absorber")
+        return {k: v for k, v in dataclasses.asdict(self).items() if k not in skip}
 
     # ---- derived quantities: the one place they are computed ----------------
     @property
@@ -226,8 +285,11 @@ class Parameters:
 
     @property
     def initial_state(self) -> tuple[float, float, float, float, float, float]:
-        """(eta, eta', theta, theta', q, q') at tau = 0."""
-        return (self.eta0, self.eta_dot0, self.theta0, self.theta_dot0, self.q0, self.q_dot0)
+        """(eta, eta', x, x', q, q') at tau = 0, x the absorber's coordinate: theta for
+        the rotational NES, xi for the tmd and cubic absorbers."""
+        if self.absorber == "rotational":
+            return (self.eta0, self.eta_dot0, self.theta0, self.theta_dot0, self.q0, self.q_dot0)
+        return (self.eta0, self.eta_dot0, self.xi0, self.xi_dot0, self.q0, self.q_dot0)
 
     def derived(self) -> dict[str, float]:
         """The derived quantities by name (for reports and JSON output)."""
@@ -260,11 +322,12 @@ def check_fields(values: dict, label: Callable[[str], str] = _identity) -> dict[
 
 
 def _check_each(values: dict, label: Callable[[str], str] = _identity) -> dict[str, float]:
-    """Each of ``values`` against its field's range, in their order; as Python floats."""
+    """Each of ``values`` against its field's range, in their order; as Python floats
+    (the absorber's name as it is)."""
     out = {}
     for name, value in values.items():
         FIELDS[name].check(label(name), value)
-        out[name] = float(value)
+        out[name] = value if name == "absorber" else float(value)
     return out
 
 
@@ -272,6 +335,10 @@ def _check_between(out: dict[str, float], label: Callable[[str], str]) -> None:
     """The rules between fields (the run's time grid) and the derived quantities, on
     checked float fields; raise :class:`ParameterError` on the first problem."""
     L = label
+    for name in ABSORBER_FIELDS[out["absorber"]]:
+        if math.isnan(out[name]):
+            raise ParameterError(f"{L(name)} is required with {L('absorber')} = {out['absorber']!r} "
+                                 f"(allowed: {FIELDS[name].range_text()})")
     te, tp, dt = out["tau_end"], out["tau_permanent"], out["dt"]
     if not te > tp:
         raise ParameterError(f"{L('tau_end')} = {te!r} must be greater than {L('tau_permanent')} = "

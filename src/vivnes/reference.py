@@ -12,12 +12,13 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .integrate import steps
-from .model import eom_locked, eom_nes
+from .model import eom_locked, eom_nes, eom_translational, translational_coefficients
 from .params import Parameters
 
 
 def rhs(p: Parameters, locked: bool = False):
-    """The right-hand side f(tau, y) of Eq. (2) (or the locked baseline) for solve_ivp."""
+    """The right-hand side f(tau, y) of Eq. (2), of a translational absorber (docs/model.md
+    §17) or of the locked baseline, for solve_ivp."""
     a, r_r, zeta, c_d, c_l = p.a, p.r_r, p.zeta, p.c_d, p.c_l
     zt, lam, Om, A0 = p.zeta_theta, p.lam, p.Omega, p.A0
 
@@ -30,7 +31,18 @@ def rhs(p: Parameters, locked: bool = False):
         eta_dd, q_dd = eom_locked(y[0], y[1], y[4], y[5], zeta, c_d, c_l, lam, Om, A0)
         return [y[1], eta_dd, 0.0, 0.0, y[5], q_dd]
 
-    return f_locked if locked else f_nes
+    if locked:
+        return f_locked
+    if p.absorber == "rotational":
+        return f_nes
+    d_a, k_1, k_3 = translational_coefficients(p.absorber, p.f, p.zeta_a, p.kappa)
+
+    def f_translational(tau, y):
+        eta_dd, xi_dd, q_dd = eom_translational(y[0], y[1], y[2], y[3], y[4], y[5], a, zeta, c_d,
+                                                c_l, d_a, k_1, k_3, lam, Om, A0)
+        return [y[1], eta_dd, y[3], xi_dd, y[5], q_dd]
+
+    return f_translational
 
 
 def solve_reference(p: Parameters, locked: bool = False, method: str = "DOP853",

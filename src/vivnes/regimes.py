@@ -29,6 +29,13 @@ The tests are applied in this order, the first that holds wins:
 
 A locked NES or a steady rotation with a positive exponent would be reported
 by 2 or 3; on the paper's parameter sets these rows have exponents near 0.
+
+The translational absorbers (the linear TMD and the cubic NES, docs/model.md §17.6)
+have no angle: tests 2 and 3 (theta's range, revolutions) apply to the rotational
+NES only, and SMR is the envelope test alone.  Their rows are ``diverged``,
+``locked`` (the locked baseline only), ``SMR`` (envelope modulation above
+``smr_modulation_min``), ``chaotic`` (exponent above ``lyapunov_min``) or
+``periodic``; never ``rotation``.
 """
 from __future__ import annotations
 
@@ -64,8 +71,11 @@ def modulation(peak_min, peak_max):
     return np.where(np.isfinite(pmin) & np.isfinite(pmax), np.clip(m, 0.0, 1.0), 0.0)
 
 
-def classify(r, thr: RegimeThresholds = RegimeThresholds()) -> np.ndarray:
+def classify(r, thr: RegimeThresholds = RegimeThresholds(), absorber=None) -> np.ndarray:
     """Regime of every row of ``r`` (an array of str, see the module docstring).
+
+    ``absorber``: each row's absorber name (or one for all; default ``"rotational"``):
+    the angle's tests apply to ``"rotational"`` rows only.
 
     ``r`` is a :class:`~vivnes.summary.BatchResult` from
     ``simulate(..., lyapunov=True)``, or any object or mapping with its
@@ -85,15 +95,18 @@ def classify(r, thr: RegimeThresholds = RegimeThresholds()) -> np.ndarray:
         cv = get("theta_dot_std") / np.abs(get("theta_dot_mean"))
     rev = get("revolutions")
     mod = modulation(get("peak_min"), get("peak_max"))
+    rot = np.broadcast_to(np.asarray("rotational" if absorber is None else absorber) == "rotational",
+                          lyap.shape)
     out = np.empty(len(lyap), dtype=object)
     for i in range(len(lyap)):
         if blew_up[i]:
             out[i] = DIVERGED
-        elif locked[i] or th_range[i] < thr.locked_theta_range_max:
+        elif locked[i] or (rot[i] and th_range[i] < thr.locked_theta_range_max):
             out[i] = "locked"
-        elif abs(rev[i]) >= thr.rotation_min_revolutions and cv[i] < thr.rotation_cv_max:
+        elif rot[i] and abs(rev[i]) >= thr.rotation_min_revolutions and cv[i] < thr.rotation_cv_max:
             out[i] = "rotation"
-        elif mod[i] > thr.smr_modulation_min and th_range[i] >= 2 * np.pi * thr.smr_min_revolutions:
+        elif mod[i] > thr.smr_modulation_min and (
+                not rot[i] or th_range[i] >= 2 * np.pi * thr.smr_min_revolutions):
             out[i] = "SMR"
         elif lyap[i] > thr.lyapunov_min:
             out[i] = "chaotic"

@@ -6,12 +6,15 @@ of the permanent regime tau >= tau_permanent to :func:`add_sample` and every loc
 maximum of eta to :func:`add_peak`, and builds its result with :func:`batch_result`:
 so both produce the same :class:`BatchResult` from the same samples.
 
-What the summary needs of a model is four numbers per sample besides the counts:
-eta, the absorber's coordinate x and velocity x' (theta, theta' for the NES), and
-the two energies (E_LO of the cylinder and wake, E_abs of the absorber, both by
-k D^2).  The energies are the model's to compute (:func:`vivnes.model.energies`
-for the NES); the summary is the same for any absorber, so another absorber model
-is a choice of right-hand side and energy function.
+What the summary needs of a model is six numbers per sample besides the counts:
+eta, the absorber's coordinate x and velocity x' (theta, theta' for the NES, xi, xi'
+for the TMD and the cubic NES), the two energies (E_LO of the cylinder and wake,
+E_abs of the absorber, both by k D^2; :func:`add_sample`) and two powers (the
+absorber damper's dissipation and the fluid force's work on the cylinder, by
+k D^2 omega; :func:`add_power`).  The energies are the model's to compute
+(:func:`vivnes.model.energies` for the NES, :func:`vivnes.model.energies_translational`
+for the others); the summary is the same for any absorber, so an absorber is a
+choice of right-hand side and energy function.
 
 Layouts (compile-time integer constants, for the compiled kernels):
 
@@ -29,20 +32,26 @@ from typing import Sequence
 
 import numpy as np
 
+from .model import translational_coefficients
 from .params import Parameters
 from .target import njit
 
-# Columns of a trajectory's coefficient row (:func:`coefficients`).
-C_A, C_RR, C_ZETA, C_CD, C_CL, C_ZT, C_LAM, C_OM, C_A0 = range(9)
-NCOEF = 9
+# Columns of a trajectory's coefficient row (:func:`coefficients`): Eq. (2)'s, then the
+# translational absorber's dashpot, linear and cubic spring (vivnes.model.eom_translational;
+# 0 for the rotational NES) and the damper's dissipation coefficient C_DAMP (docs/model.md §17.4).
+C_A, C_RR, C_ZETA, C_CD, C_CL, C_ZT, C_LAM, C_OM, C_A0, C_DA, C_K1, C_K3, C_DAMP = range(13)
+NCOEF = 13
+
+#: The models a block of lanes runs (a compile-time choice of the kernels, docs/model.md §17.5).
+ROTATIONAL, LOCKED, TRANSLATIONAL = range(3)
 
 # Columns of the accumulators.  ETA_MEAN is the running mean of Welford's update for
 # ETA_M2 (it is not reported); TD_* are theta' (the absorber's velocity), TH_* theta.
 (N_SAMPLES, ETA_MEAN, ETA_M2, E_LO, E_NES, E_TOT, SHARE, SHARE_MAX,
  TD_MEAN, TD_M2, TD_ABS, TD_ABS_MAX,
  TH_START, TH_END, TH_MIN, TH_MAX, PK_MIN, PK_MAX, N_PEAKS,
- LYAP, LYAP_T, TAU_BLOWUP) = range(22)
-NACC = 22
+ LYAP, LYAP_T, TAU_BLOWUP, W_DAMP, W_FLUID) = range(24)
+NACC = 24
 
 LANES = 64  # most lanes one accumulator array holds (the RK4 kernel's block width)
 
@@ -53,7 +62,21 @@ def coefficients(p: Parameters) -> np.ndarray:
     row[C_A], row[C_RR], row[C_ZETA], row[C_CD] = p.a, p.r_r, p.zeta, p.c_d
     row[C_CL], row[C_ZT], row[C_LAM], row[C_OM] = p.c_l, p.zeta_theta, p.lam, p.Omega
     row[C_A0] = p.A0
+    if p.absorber == "rotational":
+        row[C_DA], row[C_K1], row[C_K3] = 0.0, 0.0, 0.0
+        row[C_DAMP] = 2.0 * p.zeta_theta * p.a * p.r_r ** 2
+    else:
+        row[C_DA], row[C_K1], row[C_K3] = translational_coefficients(p.absorber, p.f, p.zeta_a, p.kappa)
+        row[C_DAMP] = p.a * row[C_DA]
     return row
+
+
+def model_of(p: Parameters, locked: bool) -> int:
+    """The model code (``ROTATIONAL``, ``LOCKED``, ``TRANSLATIONAL``) of one row: a locked
+    row runs the locked baseline whatever its absorber."""
+    if locked:
+        return LOCKED
+    return ROTATIONAL if p.absorber == "rotational" else TRANSLATIONAL
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -94,6 +117,15 @@ def add_sample(A, j, eta, x, x_d, e_lo, e_abs, inv_n, first):
     A[TH_END * LANES + j] = x
     A[TH_MIN * LANES + j] = _min(A[TH_MIN * LANES + j], x)
     A[TH_MAX * LANES + j] = _max(A[TH_MAX * LANES + j], x)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def add_power(A, j, p_damp, p_fluid):
+    """Add one permanent-regime sample's powers to lane j of A: the absorber damper's
+    dissipation p_damp and the fluid force's work rate p_fluid, both by k D^2 omega
+    (:func:`vivnes.model.damper_power`, :func:`vivnes.model.fluid_power`)."""
+    A[W_DAMP * LANES + j] += p_damp
+    A[W_FLUID * LANES + j] += p_fluid
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -142,8 +174,8 @@ class BatchResult:
     Attributes
     ----------
     A : sqrt(2) std(eta), the characteristic amplitude [-] (paper Sec. 3)
-    E_LO, E_NES, E : mean energies [-]
-    nes_share : mean of the instantaneous NES share 100 E_NES / E [%]
+    E_LO, E_NES, E : mean energies [-] (E_NES: the absorber's, whichever it is)
+    nes_share : mean of the instantaneous absorber share 100 E_NES / E [%]
     nes_share_max : its maximum [%]
     theta_dot_mean, theta_dot_std, theta_dot_abs_mean, theta_dot_abs_max :
         statistics of theta' [rad per unit tau]
@@ -156,6 +188,10 @@ class BatchResult:
     blew_up, tau_blowup : blow-up flag and the tau where it happened (NaN if none)
     final_state : (N, 6) state at the last step reached
     locked : whether each row is the locked-NES baseline
+    dissipated : energy dissipated by the absorber's damper over the permanent regime,
+        by k D^2 (rectangle rule: dt times the sum of the samples' powers; docs/model.md §17.4)
+    fluid_work : work of the fluid force on the cylinder over the same samples, by k D^2
+    dissipated_share : 100 dissipated / fluid_work [%]
     tau, states : the grid and the (N, n_steps+1, 6) states, only with ``record=True``
     """
 
@@ -182,6 +218,9 @@ class BatchResult:
     tau_blowup: np.ndarray
     final_state: np.ndarray
     locked: np.ndarray
+    dissipated: np.ndarray
+    fluid_work: np.ndarray
+    dissipated_share: np.ndarray
     tau: np.ndarray | None = None
     states: np.ndarray | None = None
 
@@ -205,14 +244,15 @@ class BatchResult:
 
 def batch_result(acc: np.ndarray, peaks: np.ndarray, final: np.ndarray, locked: np.ndarray,
                  lyapunov: bool, states: np.ndarray | None = None,
-                 dt: float | None = None) -> BatchResult:
+                 dt: float | None = None, row_dt: np.ndarray | None = None) -> BatchResult:
     """The :class:`BatchResult` of N trajectories from their accumulators.
 
     ``acc``: (N, NACC) rows of the accumulator columns; ``peaks``: (N, max_peaks) the
     kept maxima (NaN-padded); ``final``: (N, 6) the last states; ``locked``: (N,)
     baseline flags; ``lyapunov``: whether LYAP, LYAP_T hold an estimate; ``states``:
-    the recorded (N, n_steps + 1, 6) states on the grid of step ``dt`` [tau], if any.
-    A row whose TAU_BLOWUP is finite blew up: its metrics are NaN.
+    the recorded (N, n_steps + 1, 6) states on the grid of step ``dt`` [tau], if any;
+    ``row_dt``: (N,) each row's step [tau], which turns the power sums into energies
+    (without it they are NaN).  A row whose TAU_BLOWUP is finite blew up: its metrics are NaN.
     """
     blew = np.isfinite(acc[:, TAU_BLOWUP])
     nan_if = lambda x: np.where(blew, np.nan, x)  # noqa: E731
@@ -221,6 +261,8 @@ def batch_result(acc: np.ndarray, peaks: np.ndarray, final: np.ndarray, locked: 
     peaks = peaks.copy()
     peaks[blew] = np.nan
     tau = None if states is None else np.arange(states.shape[1]) * dt
+    step = np.full(len(acc), np.nan) if row_dt is None else np.asarray(row_dt, dtype=np.float64)
+    w_damp, w_fluid = nan_if(acc[:, W_DAMP] * step), nan_if(acc[:, W_FLUID] * step)
     with np.errstate(invalid="ignore", divide="ignore"):
         return BatchResult(
             A=nan_if(np.sqrt(2.0 * acc[:, ETA_M2] / nperm)),
@@ -247,6 +289,9 @@ def batch_result(acc: np.ndarray, peaks: np.ndarray, final: np.ndarray, locked: 
             tau_blowup=acc[:, TAU_BLOWUP].copy(),
             final_state=final,
             locked=locked,
+            dissipated=w_damp,
+            fluid_work=w_fluid,
+            dissipated_share=100.0 * w_damp / w_fluid,
             tau=tau,
             states=states,
         )
@@ -263,5 +308,5 @@ def concat(results: Sequence[BatchResult]) -> BatchResult:
     return BatchResult(**out)
 
 
-__all__ = ["BatchResult", "batch_result", "concat", "coefficients", "add_sample", "is_peak",
-           "add_peak", "init_acc", "LANES", "NCOEF", "NACC"]
+__all__ = ["BatchResult", "batch_result", "concat", "coefficients", "model_of", "add_sample",
+           "add_power", "is_peak", "add_peak", "init_acc", "LANES", "NCOEF", "NACC"]
