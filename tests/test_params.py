@@ -35,7 +35,7 @@ def test_replace_checks_as_construction_does():
     for changes in ({"m_r": 0.3}, {"U": np.float64(1.25), "r_r": np.int64(1)}, {"dt": 0.05, "tau_end": 3000}):
         q, ref = p.replace(**changes), Parameters(**{**p.asdict(), **changes})
         assert q == ref and hash(q) == hash(ref) and q.__dict__ == ref.__dict__
-        assert all(type(v) is float for v in q.__dict__.values())
+        assert all(type(v) is float for k, v in q.__dict__.items() if k != "absorber")
         assert q == dataclasses.replace(p, **changes)
     for bad in ({"m_r": -0.1}, {"U": float("nan")}, {"tau_permanent": 5000.0}, {"dt": True},
                 {"D": 1e-320}, {"zeta_theta": -1.0, "m_r": -1.0}):

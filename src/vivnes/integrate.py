@@ -41,8 +41,8 @@ from .model import (damper_power, energies, energies_translational, eom_locked, 
                     eom_translational, fluid_power)
 from .params import STATE_NAMES, Parameters
 from .summary import (C_A, C_A0, C_CD, C_CL, C_DA, C_DAMP, C_K1, C_K3, C_LAM, C_OM, C_RR, C_ZETA,
-                      C_ZT, LANES, LOCKED, LYAP, LYAP_T, N_PEAKS, N_SAMPLES, NACC, NCOEF, ROTATIONAL,
-                      TAU_BLOWUP, BatchResult, add_peak, add_power, add_sample,
+                      C_ZT, LANES, LYAP, LYAP_T, N_PEAKS, N_SAMPLES, NACC, NCOEF, ROTATIONAL,
+                      TAU_BLOWUP, TRANSLATIONAL, BatchResult, add_peak, add_power, add_sample,
                       batch_result, coefficients, concat, init_acc, is_peak, model_of)
 from .target import njit, numba  # numba as vivnes.target configured it
 from .trig import REDUCE_MAX, sincos
@@ -391,16 +391,26 @@ _run_rotational, _run_locked, _run_translational = _RUN_BLOCK
 @njit(cache=True, nogil=True, error_model="numpy")
 def _integrate_blocks(blocks, widths, coef, y_init, h, n_steps, i_perm, model, bound, lyap_on,
                       d0, renorm, acc, peaks, final, rec, record, first, stride):
-    """Blocks first, first + stride, ... (one thread's share, see :func:`run_threaded`)."""
+    """Blocks first, first + stride, ... of the paper's models, rotational NES and locked
+    baseline (one thread's share, see :func:`run_threaded`)."""
     for b in range(first, blocks.shape[0], stride):
         args = (blocks[b, :widths[b]], coef, y_init, h[b], n_steps[b], i_perm[b], bound, lyap_on, d0,
                 renorm, acc, peaks, final, rec, record)
         if model[b] == ROTATIONAL:
             _run_rotational(*args)
-        elif model[b] == LOCKED:
-            _run_locked(*args)
         else:
-            _run_translational(*args)
+            _run_locked(*args)
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _integrate_translational_blocks(blocks, widths, coef, y_init, h, n_steps, i_perm, model, bound,
+                                    lyap_on, d0, renorm, acc, peaks, final, rec, record, first, stride):
+    """Blocks first, first + stride, ... of the translational absorbers (TMD, cubic NES): a
+    kernel of its own, compiled only by a run that has such rows, so that the paper's
+    runs do not pay its compile time (``model`` is there for the common signature)."""
+    for b in range(first, blocks.shape[0], stride):
+        _run_translational(blocks[b, :widths[b]], coef, y_init, h[b], n_steps[b], i_perm[b], bound,
+                           lyap_on, d0, renorm, acc, peaks, final, rec, record)
 
 
 def _blocks(keys: list[tuple]) -> tuple[np.ndarray, np.ndarray]:
@@ -501,9 +511,12 @@ def simulate(params: Parameters | Sequence[Parameters], *, locked: bool | Sequen
     acc = np.empty((n, NACC))
     peaks = np.full((n, max_peaks), np.nan)
     final = np.empty((n, 6))
-    run_threaded(_integrate_blocks, blocks.shape[0], blocks, widths, coef, y_init, h, n_steps, i_perm,
-                 blk_model, float(blowup_bound), bool(lyapunov), float(lyap_d0), int(lyap_renorm), acc,
-                 peaks, final, rec, bool(record))
+    tr = blk_model == TRANSLATIONAL
+    for kernel, sel in ((_integrate_blocks, ~tr), (_integrate_translational_blocks, tr)):
+        if sel.any():
+            run_threaded(kernel, int(sel.sum()), blocks[sel], widths[sel], coef, y_init, h[sel],
+                         n_steps[sel], i_perm[sel], blk_model[sel], float(blowup_bound), bool(lyapunov),
+                         float(lyap_d0), int(lyap_renorm), acc, peaks, final, rec, bool(record))
     row_dt = np.array([p.dt for p in plist], dtype=np.float64)
     if not record:
         return batch_result(acc, peaks, final, lk.copy(), lyapunov, row_dt=row_dt)
