@@ -142,3 +142,28 @@ def test_an_absorber_needs_its_own_parameters():
     p = Parameters(**TMD)
     assert p.initial_state[2:4] == (0.0, 0.0)  # xi0, xi_dot0, not theta0
     assert p.replace(absorber="rotational").initial_state[2] == Parameters().theta0
+
+
+def test_case_table_carries_the_energy_flow_on_request():
+    base = Parameters(m_r=0.1, U=1.3, tau_end=40.0, tau_permanent=20.0)
+    cr = run_with_baseline([base, base.replace(**TMD)], lyapunov=False)
+    assert "dissipated_share" not in cr.table().columns  # the paper's tables as they were
+    t = cr.table(energy_flow=True)
+    assert list(t.absorber) == ["rotational", "tmd"] and t.f[1] == 0.95
+    np.testing.assert_array_equal(t.dissipated_share, cr.nes.dissipated_share)
+
+
+def test_cli_simulates_a_tmd_and_names_the_flag_it_misses(tmp_path, capsys):
+    import json
+
+    from vivnes.cli import main
+    out = tmp_path / "tmd.parquet"
+    args = ["simulate", "--absorber", "tmd", "--m-r", "0.1", "--f", "0.95", "--zeta-a", "0.17",
+            "--U", "1.3", "--tau-end", "40", "--tau-permanent", "20", "--out", str(out)]
+    assert main(args) == 0
+    rec = json.loads(capsys.readouterr().out)
+    assert rec["absorber"] == "tmd" and rec["f"] == 0.95 and "r_r" not in rec and out.exists()
+    assert main(args[:5] + args[7:]) == 2  # no --f
+    assert "--f is required" in capsys.readouterr().err
+    assert main(["simulate", "--absorber", "pendulum", "--out", str(out)]) == 2
+    assert "--absorber = 'pendulum'" in capsys.readouterr().err

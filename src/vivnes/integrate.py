@@ -20,6 +20,13 @@ trajectory started ``lyap_d0`` away; the separation is renormalised every
 accumulated over the permanent regime gives the largest Lyapunov exponent
 [1 / unit tau].  Locked baselines carry no shadow (their exponent is NaN).
 
+Absorbers (docs/model.md §17): the rotational NES of the paper, the linear TMD and the
+cubic NES, in one call.  The kernel is written once and built per model (rotational NES,
+locked baseline, translational absorber: :func:`_make_step`, :func:`_make_run_block`), the
+model a compile-time constant of each build; the translational absorbers' build is a
+kernel of its own (:func:`_integrate_translational_blocks`), compiled only when a run has
+such rows.
+
 How it is fast: trajectories that share dt, the grid and the model run in
 blocks of up to ``LANES`` lanes, advanced in lockstep by one thread (blocks in
 parallel), so the lane loop of a step is a SIMD loop (AVX2 on x86: 4 lanes per
