@@ -25,7 +25,7 @@ import sys
 from pathlib import Path
 
 from .design import RunFileError, plot_run, units
-from .params import FIELDS, ParameterError, Parameters, check_fields
+from .params import FIELDS, ChoiceSpec, ParameterError, Parameters, check_fields
 from .limits import GIB, job_bytes, recorded_steps, size_text
 
 #: Default of ``--max-memory-gib``: the estimated memory a run may take.
@@ -63,10 +63,14 @@ def build_parser() -> argparse.ArgumentParser:
     defaults = Parameters()
     for f in dataclasses.fields(Parameters):
         spec = FIELDS[f.name]
-        sim.add_argument(_flag(f.name), dest=f.name, type=_number, default=getattr(defaults, f.name),
-                         metavar=spec.unit if spec.unit != "-" else "X",
+        choice = isinstance(spec, ChoiceSpec)  # --absorber: a name, checked by Parameters
+        unset = not choice and spec.unset_ok  # an absorber's own parameter: no default
+        sim.add_argument(_flag(f.name), dest=f.name, type=str if choice else _number,
+                         default=getattr(defaults, f.name),
+                         metavar="NAME" if choice else spec.unit if spec.unit != "-" else "X",
                          help=f"{spec.help}; unit {spec.unit}; allowed {spec.range_text()} "
-                              f"(default %(default)s)")
+                              + ("(required by the absorbers that use it)" if unset
+                                 else "(default %(default)s)"))
     sim.add_argument("--baseline", action="store_true",
                      help="write the locked-NES baseline (theta frozen) instead of the NES run")
     sim.add_argument("--out", required=True,
@@ -127,6 +131,7 @@ def _check_memory(p: Parameters, limit_gib: float) -> None:
 def simulate_command(args: argparse.Namespace) -> dict:
     from .cases import run_with_baseline, states_frame, summary_record  # numba: not for `plot`
     from .io import write_parquet
+    from .metrics import springs
 
     values = {f.name: getattr(args, f.name) for f in dataclasses.fields(Parameters)}
     p = Parameters(**check_fields(values, label=_flag))  # messages name the flags
@@ -142,7 +147,7 @@ def simulate_command(args: argparse.Namespace) -> dict:
                       tau_blowup=float(lo.tau_blowup[0]) if lo.blew_up[0] else None,
                       **{k: float(getattr(lo, k)[0]) for k in ("E_LO", "E_NES", "E", "nes_share")})
     else:
-        df = states_frame(cr.nes.tau, cr.nes.states[0], p.a, p.r_r)
+        df = states_frame(cr.nes.tau, cr.nes.states[0], p.a, p.r_r, springs(p))
     df["eta_LO"] = cr.lo.states[0][:, 0]
     result["baseline"] = bool(args.baseline)
     result["units"] = units(result)
