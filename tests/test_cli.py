@@ -223,3 +223,14 @@ def test_plot_never_overwrites_the_run_file(short_run, tmp_path, capsys):
     r = plot(capsys, str(named_png), "-o", str(tmp_path / "run.pdf"))
     assert r.returncode == 2 and "overwrite" in r.stderr and r.stderr.count("\n") == 1
     assert named_png.read_bytes() == out.read_bytes() and not (tmp_path / "run.pdf").exists()
+
+
+def test_plot_of_a_translational_absorber_run_is_one_line(tmp_path, capsys):
+    out = tmp_path / "tmd.parquet"
+    r = run("--absorber", "tmd", "--m-r", "0.1", "--f", "0.95", "--zeta-a", "0.17", "--U", "1.3",
+            "--tau-end", "40", "--tau-permanent", "20", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    r = plot(capsys, str(out), "-o", str(tmp_path / "tmd.pdf"))
+    assert r.returncode == 2 and "'tmd' absorber" in r.stderr, r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1, r.stderr
+    assert not (tmp_path / "tmd.pdf").exists()

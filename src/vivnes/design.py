@@ -48,6 +48,10 @@ def _figure_inputs(path: str | os.PathLike):
         raise RunFileError(f"{path}: {exc.reason}") from None
     except OSError as exc:
         raise RunFileError(f"{path}: {exc.strerror or exc}") from None
+    absorber = info.get("absorber", "rotational")
+    if absorber != "rotational":  # the figure's second panel is the pendulum's theta'
+        raise RunFileError(f"{path}: a run of the {absorber!r} absorber; `vivnes plot` draws rotational-NES "
+                           f"runs only (Figs 2-6 show theta')")
     missing = [c for c in TIMESERIES_COLUMNS if c not in ts.columns]
     missing += [f"metadata {k}" for k in FIGURE_KEYS if k not in info]
     if missing:
