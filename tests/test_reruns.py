@@ -10,16 +10,13 @@ import yaml
 
 from vivnes.limits import n_jobs, planned_jobs
 
-from wfhelp import REPO, copy_workflow, planned, planned_after, smk, tiny_config
+from wfhelp import built_tiny, REPO, copy_workflow, planned, planned_after, tiny_config
 
 
 @pytest.fixture(scope="module")
 def work(tmp_path_factory):
     """A copy of the workflow and a tiny config, run once."""
-    d = copy_workflow(tmp_path_factory.mktemp("reruns"))
-    r = smk(d, "all")
-    assert r.returncode == 0, r.stdout + r.stderr
-    return d
+    return built_tiny(tmp_path_factory, "reruns")
 
 
 @pytest.mark.slow

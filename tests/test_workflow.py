@@ -10,7 +10,7 @@ import pytest
 from vivnes.io import read_metadata
 from vivnes.mdhtml import markdown_html
 
-from wfhelp import copy_workflow, planned, planned_after, smk, tiny_config, write_config
+from wfhelp import built_tiny, copy_workflow, planned, planned_after, smk, tiny_config, write_config
 
 pytestmark = pytest.mark.slow  # runs Snakemake (README, "Conventions and CI")
 
@@ -18,10 +18,7 @@ pytestmark = pytest.mark.slow  # runs Snakemake (README, "Conventions and CI")
 @pytest.fixture(scope="module")
 def work(tmp_path_factory):
     """A copy of the workflow and a tiny config, run once."""
-    d = copy_workflow(tmp_path_factory.mktemp("wf"))
-    r = smk(d, "all")
-    assert r.returncode == 0, r.stdout + r.stderr
-    return d
+    return built_tiny(tmp_path_factory, "wf")
 
 
 def test_outputs_exist_and_follow_the_contract(work):

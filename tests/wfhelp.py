@@ -42,6 +42,14 @@ def copy_workflow(d: Path, cfg: dict | None = None) -> Path:
     return d
 
 
+def built_tiny(tmp_path_factory, name: str) -> Path:
+    """A copy of the workflow with the tiny config, ``snakemake all`` run once in it."""
+    d = copy_workflow(tmp_path_factory.mktemp(name))
+    r = smk(d, "all")
+    assert r.returncode == 0, r.stdout + r.stderr
+    return d
+
+
 def write_config(d, cfg):
     (d / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
 
