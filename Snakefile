@@ -89,6 +89,7 @@ rule all:
         rules.accuracy_table.output,
         rules.lyapunov_md.output,
         figures(*(f"fig_regime_map_{m}" for m in MAP_NAMES), "fig_hysteresis", "fig_basins"),
+        figures("fig_frequency"),
         data=data_outputs(),  # every intermediate too: a missing one is rebuilt
     localrule: True
 

@@ -93,6 +93,13 @@ hysteresis:          # up and down continuation sweeps of one PSO optimum and it
   U: {start: 0.9, stop: 2.0, n: 221}
   band_tol: 0.02         # |A_up - A_down| above this shades the hysteresis band
 
+frequency:           # the lock-in frequency figure: f/f_n of eta and q against U (docs/model.md §13.1)
+  baseline_of: S         # the locked baseline drawn: that of this criterion's band optimum
+  U: {start: 0.9, stop: 2.0, n: 89}   # m/s; every band optimum and the baseline, recorded
+  welch: {window: hann, nperseg: 4096}  # scipy.signal.welch over tau >= run.tau_permanent
+                         # (ASSUMED: 4096 samples of dtau 0.1 resolve 1/410 cycles per unit tau,
+                         # about 1.5 % of f_n, before the peak's parabolic refinement)
+
 basins:              # basins of attraction over (theta(0), theta'(0)); eta(0) etc. as in `run`
   points_per_job: 1600
   theta0_n: 40           # theta(0) on [0, 2 pi), evenly; a multiple of 4 holds the paper's pi/2

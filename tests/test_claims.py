@@ -153,8 +153,9 @@ def test_optional_rows_fig09_share_and_lasting_chaos():
                     scan_regime=["chaotic"], scan_A_LO=[0.3])]
     fig07 = [curve(r, "r_r", [0.01, a, 0.01], [0.01, 0.4, 0.01]) for r, a in ((0.05, 0.02), (0.5, 0.2))]
     fig08 = [curve(m, "m_r", [0.01, a, 0.01], [0.01, 0.4, 0.01]) for m, a in ((0.01, 0.3), (0.3, 0.02))]
-    optima = pd.DataFrame({"criterion": ["S"], "flow": "band", "m_r": [0.2], "r_r": [0.05],
-                           "S": [0.9], "regime": ["SMR"]})
+    optima = pd.DataFrame({"criterion": ["total_energy", "S"], "flow": "band", "m_r": [0.3, 0.2],
+                           "r_r": [0.05, 0.05], "S": [0.85, 0.9], "regime": ["SMR", "SMR"],
+                           "dissipated_share": [12.5, 33.0]})
     args = (regimes, fig07, fig08, optima, {"m_r": [0.01, 0.3], "r_r": [0.05, 0.5]})
     base = claims_table(*args)
     tau = np.arange(0.0, 2000.1, 500.0)
@@ -167,6 +168,8 @@ def test_optional_rows_fig09_share_and_lasting_chaos():
     ev = dict(zip(t.claim, t.evidence))
     share = "the NES energy share comes close to 100 % (band optima)"
     assert v[share] == PARTLY and "total_energy: 95.0 %" in ev[share] and "S: 80.0 %" in ev[share]
+    dissipated = ev[share].split("; ")[1]  # each optimum's dissipated share, from the optima table
+    assert "fluid force's work" in dissipated and "total_energy: 12.5 %, S: 33.0 %" in dissipated
     chaos = "the fig06 chaos persists beyond tau 2000"
     assert v[chaos] == PARTLY  # chaotic from 2000 to 4000, then periodic: a transient
     assert "2000-3000: 0.27" in ev[chaos] and "1 of 3" in ev[chaos]

@@ -28,6 +28,7 @@ def tiny_config():
         cfg["maps"][m]["U"] = {"start": 1.2, "stop": 1.6, "n": 4}
     cfg["basins"].update(points_per_job=4, theta0_n=4, theta_dot0={"start": -1.0, "stop": 1.0, "n": 3})
     cfg["hysteresis"]["U"] = {"start": 1.2, "stop": 1.6, "n": 4}
+    cfg["frequency"].update(U={"start": 1.2, "stop": 1.6, "n": 4}, welch={"window": "hann", "nperseg": 128})
     return cfg
 
 

@@ -76,6 +76,10 @@ def _beyond_problems(config: dict) -> list[str]:
         problems += _grid_problem(f"maps.{name}.U", config["maps"][name]["U"])
         problems += _grid_problem(f"maps.{name}.values", config["maps"][name]["values"])
     problems += _grid_problem("hysteresis.U", config["hysteresis"]["U"])
+    problems += _grid_problem("frequency.U", config["frequency"]["U"])
+    if config["frequency"]["baseline_of"] not in config["pso"]["criteria"]:
+        problems.append(f"frequency.baseline_of: {config['frequency']['baseline_of']} is not one of "
+                        f"pso.criteria ({', '.join(config['pso']['criteria'])})")
     td = config["basins"]["theta_dot0"]
     if td["n"] > 1:
         problems += _grid_problem("basins.theta_dot0", td)
@@ -283,7 +287,7 @@ def schema_problems(config: dict, schema_path: str) -> list[str]:
 
 #: The configuration's sections: a key path in a message starts with one of them.
 _SECTION = re.compile(r"(?<![\w.\[])(physics|run|classifier|regimes|sweeps|pso|maps|basins|hysteresis|"
-                      r"review|plot)(?=[.\[ :]|$)")
+                      r"frequency|review|plot)(?=[.\[ :]|$)")
 
 
 def variant_problems(config: dict, schema_path: str) -> list[str]:
@@ -395,7 +399,8 @@ def _flow_speeds(config: dict, name: str, f: dict, m_r: float) -> list[tuple[flo
 
 def _pso_cases(config: dict) -> list[dict]:
     pso, cases = config["pso"], []
-    grids = ((pso["fig10_U"], "pso.fig10_U"), (config["hysteresis"]["U"], "hysteresis.U"))
+    grids = ((pso["fig10_U"], "pso.fig10_U"), (config["hysteresis"]["U"], "hysteresis.U"),
+             (config["frequency"]["U"], "frequency.U"))
     for corner in _corners(pso):
         for name, f in pso["flows"].items():
             cases += [{**corner, "U": u} for u in _flow_speeds(config, name, f, corner["m_r"][0])]

@@ -144,7 +144,8 @@ def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.
 
     Optional rows: ``fig09``, criterion -> the band optimum's time series at
     Omega = 1 (columns tau, nes_share [%]), gives "the NES share comes close to
-    100 %" (peak share over tau >= ``tau_permanent`` against ``share_level`` [%]);
+    100 %" (peak share over tau >= ``tau_permanent`` against ``share_level`` [%];
+    its evidence also gives each of those optima's ``dissipated_share`` from ``optima``);
     ``lyapunov``, the table of :func:`vivnes.lyapunov.review_table`, gives
     whether ``chaos_case``'s chaos persists beyond tau ``chaos_from`` (kernel
     exponents by window against ``lyapunov_min`` [1/tau]); ``accuracy_optima``, the table of
@@ -213,9 +214,12 @@ def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.
                                                     energy.m_r, energy.S, tol=S_SIMILAR_TOL)))
     if fig09:
         peaks = {c: peak_share(df, tau_permanent) for c, df in fig09.items()}
+        dissipated = optima[optima.flow == "band"].set_index("criterion").dissipated_share
         rows.append(_row("the NES energy share comes close to 100 % (band optima)", "Sec. 4.3, Fig 9",
                          f"largest instantaneous NES share over tau >= {tau_permanent:g}: "
-                         + ", ".join(f"{c}: {v:.1f} %" for c, v in peaks.items()),
+                         + ", ".join(f"{c}: {v:.1f} %" for c, v in peaks.items())
+                         + "; energy the NES dissipates there at Omega = 1, in % of the fluid force's "
+                         "work on the cylinder: " + ", ".join(f"{c}: {dissipated[c]:.1f} %" for c in peaks),
                          f"reproduced if every optimum reaches {share_level:g} %; partly if some",
                          share_near_full(list(peaks.values()), share_level)))
     if lyapunov is not None:

@@ -118,6 +118,7 @@ def grid_sizes(config: dict) -> list[tuple[str, int, int, str]]:
 SINGLE_JOBS = ("all", "compile_kernels", "compile_reference", "accuracy_regimes", "pso_optima",
                "pso_optima_md", "optimum_timeseries", "optimum_curve", "plot_fig09", "plot_fig10",
                "plot_pso_diagnostics", "plot_basins", "plot_phase", "hysteresis_curve", "plot_hysteresis",
+               "frequency_curve", "plot_frequency",
                "lyapunov_check", "lyapunov_md", "accuracy_optima", "accuracy_table", "claims")
 
 

@@ -119,7 +119,9 @@ def optima_markdown(table: pd.DataFrame, check: pd.DataFrame) -> str:
     text = [
         "# PSO optima", "",
         "One row per criterion and flow reading; `A`, `A_LO`, `S`, `nes_share` are band means for "
-        "`band` (a fresh evaluation of the optimum), `regime` and `U` at Omega = 1.", "",
+        "`band` (a fresh evaluation of the optimum), `dissipated_share`, `regime` and `U` at Omega = 1. "
+        "`dissipated_share`: the energy the NES damper dissipates over tau >= tau_permanent, in % of "
+        "the work the fluid force does on the cylinder there.", "",
         markdown_table(table), "",
         "## Did the swarm find the optimum?", "",
         "PSO's best cost beside the best cost on the dense grid (same cost function); `dm_r`, `dr_r` "

@@ -141,7 +141,7 @@ def map_names(config: dict) -> list[str]:
 
 def flow_grid_paths(config: dict) -> list[tuple[str, ...]]:
     """The key paths of every flow-speed grid of the configuration."""
-    paths = [("regimes", "scan_U"), ("pso", "fig10_U"), ("hysteresis", "U")]
+    paths = [("regimes", "scan_U"), ("pso", "fig10_U"), ("hysteresis", "U"), ("frequency", "U")]
     paths += [("sweeps", fig, "U") for fig in config.get("sweeps", {})]
     paths += [("maps", name, "U") for name, m in config.get("maps", {}).items() if isinstance(m, dict)]
     return paths

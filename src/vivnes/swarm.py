@@ -117,7 +117,7 @@ def optimum_design(optima_csv, criterion: str, base: Parameters, zeta_theta: flo
 
 
 OPTIMA_COLUMNS = ("criterion", "flow", "Omega_lo", "Omega_hi", "n_flow", "m_r", "r_r", "cost",
-                  "A", "A_LO", "S", "nes_share", "regime", "U")
+                  "A", "A_LO", "S", "nes_share", "dissipated_share", "regime", "U")
 
 
 def optima_table(runs: list[dict], landscapes: dict[str, pd.DataFrame], base: Parameters,
@@ -128,7 +128,9 @@ def optima_table(runs: list[dict], landscapes: dict[str, pd.DataFrame], base: Pa
     ``runs`` are the metadata of :func:`run_pso` outputs (criterion, flow,
     best_m_r, best_r_r, best_cost); ``landscapes`` the :func:`~vivnes.objective.landscape` tables
     by flow name.  Each optimum is evaluated afresh (its ``cost`` column) and
-    classified at Omega = 1.
+    classified at Omega = 1, where its ``dissipated_share`` is also taken: the share [%]
+    of the fluid force's work on the cylinder that the NES damper dissipates over the
+    permanent regime (docs/model.md §17.4), from the same run.
     """
     from .cases import run_with_baseline
 
@@ -144,7 +146,8 @@ def optima_table(runs: list[dict], landscapes: dict[str, pd.DataFrame], base: Pa
                      "Omega_hi": float(om[-1]), "n_flow": flow.n_flow, "m_r": r["best_m_r"],
                      "r_r": r["best_r_r"], "cost": float(ev[f"cost_{r['criterion']}"]),
                      "A": float(ev.A), "A_LO": float(ev.A_LO), "S": float(ev.S),
-                     "nes_share": float(ev.nes_share), "regime": str(at1.regime[i]),
+                     "nes_share": float(ev.nes_share),
+                     "dissipated_share": float(at1.nes.dissipated_share[i]), "regime": str(at1.regime[i]),
                      "U": designs[i].U})
         land = landscapes[r["flow"]]
         k = int(np.argmin(land[f"cost_{r['criterion']}"].to_numpy()))

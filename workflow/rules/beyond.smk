@@ -1,4 +1,5 @@
-# Beyond the paper: regime maps (sharded), continuation sweeps (hysteresis), basins of attraction.
+# Beyond the paper: regime maps (sharded), continuation sweeps (hysteresis), basins of attraction,
+# the lock-in frequencies.
 
 
 rule map_chunk:
@@ -199,3 +200,62 @@ rule plot_basins:
         initial=config["run"]["initial"],  # the paper's initial state, starred
     script:
         "../scripts/plot_basins.py"
+
+
+FREQ = config["frequency"]
+
+
+rule frequency_curve:
+    """The lock-in frequency data: the locked baseline and every band optimum over one U
+    grid, recorded, the dominant frequencies of eta and q (Welch) per point, one job."""
+    input:
+        optima=rules.pso_optima.output.csv,
+        code=code("frequency_curve.py"),
+        kernels=rules.compile_kernels.output.done,
+    output:
+        expand("results/data/frequency/{system}.parquet", system=["lo", *PSO["criteria"]]),
+    log:
+        "results/logs/frequency_curve.log",
+    benchmark:
+        "results/benchmarks/frequency_curve/frequency_curve.tsv"
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=30,
+    params:
+        physics=config["physics"],
+        run=config["run"],
+        criteria=PSO["criteria"],
+        zeta_theta=PSO["zeta_theta"],
+        baseline_of=FREQ["baseline_of"],
+        U=FREQ["U"],
+        welch=FREQ["welch"],
+        U_per_U_r=U_PER_U_R,
+    script:
+        "../scripts/frequency_curve.py"
+
+
+rule plot_frequency:
+    input:
+        curves=rules.frequency_curve.output,
+        code=code("plot_frequency.py"),
+    output:
+        pdf="results/fig_frequency.pdf",
+        png=report(
+            "results/fig_frequency.png",
+            category="Beyond the paper",
+            caption="../report/fig_frequency.rst",
+        ),
+    log:
+        "results/logs/plot_frequency.log",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    params:
+        plot=config["plot"],
+        U_per_U_r=U_PER_U_R,
+        baseline_of=FREQ["baseline_of"],
+    script:
+        "../scripts/plot_frequency.py"

@@ -101,6 +101,7 @@ def data_outputs():
     for case in BASINS["cases"]:
         out += basin_chunks(case) + expand(rules.gather_basin.output[0], case=case)
     out += list(rules.hysteresis_curve.output)
+    out += list(rules.frequency_curve.output)
     out += list(rules.lyapunov_check.output)
     return out
 
@@ -160,10 +161,10 @@ def variant_rule(name, rule):
 
 def variant_intermediates(name):
     """The intermediates of the variant ``name`` that its claims and optima are built from:
-    what its `all` lists as data but the basins and the hysteresis loop (no claim reads
-    them) and, unless its Lyapunov check samples them, the regime maps (a variant's
-    figures alone do not justify their cost)."""
-    unread = ["basin_chunk", "gather_basin", "hysteresis_curve"]
+    what its `all` lists as data but the basins, the hysteresis loop and the lock-in
+    frequencies (no claim reads them) and, unless its Lyapunov check samples them, the
+    regime maps (a variant's figures alone do not justify their cost)."""
+    unread = ["basin_chunk", "gather_basin", "hysteresis_curve", "frequency_curve"]
     if not variant_rule(name, "lyapunov_check").input.maps:
         unread += ["map_chunk", "gather_map"]
     skip = [variant_rule(name, r).rule for r in unread]

@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: vivnes config.yaml (checked before any job runs)
 type: object
 additionalProperties: false
-required: [physics, run, classifier, regimes, sweeps, pso, maps, hysteresis, basins, review, plot]
+required: [physics, run, classifier, regimes, sweeps, pso, maps, hysteresis, frequency, basins, review, plot]
 $defs:
   pos: {type: number, exclusiveMinimum: 0}
   nonneg: {type: number, minimum: 0}
@@ -233,6 +233,20 @@ properties:
       criterion: {enum: [total_energy, S, nes_share]}
       U: {$ref: "#/$defs/flow_grid"}
       band_tol: {$ref: "#/$defs/pos"}
+  frequency:
+    type: object
+    additionalProperties: false
+    required: [baseline_of, U, welch]
+    properties:
+      baseline_of: {enum: [total_energy, S, nes_share]}
+      U: {$ref: "#/$defs/flow_grid"}
+      welch:
+        type: object
+        additionalProperties: false
+        required: [window, nperseg]
+        properties:
+          window: {enum: [hann, hamming, blackman]}
+          nperseg: {type: integer, minimum: 16}
   basins:
     type: object
     additionalProperties: false
