@@ -24,7 +24,7 @@ def work(tmp_path_factory):
 def test_outputs_exist_and_follow_the_contract(work):
     for fig in ("fig02", "fig03", "fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "fig10",
                 "fig_pso_landscape", "fig_pso_convergence", "fig_regime_map_rr",
-                "fig_regime_map_mr", "fig_hysteresis", "fig_basins", "fig_phase"):
+                "fig_regime_map_mr", "fig_hysteresis", "fig_basins", "fig_phase", "fig_frequency"):
         pdf = (work / "results" / f"{fig}.pdf").read_bytes()
         assert pdf.startswith(b"%PDF") and b"%%EOF" in pdf[-32:] and b"CreationDate" not in pdf
         png = (work / "results" / f"{fig}.png").read_bytes()
@@ -44,7 +44,9 @@ def test_outputs_exist_and_follow_the_contract(work):
         assert any((work / "results" / "logs" / name).rglob("*.log"))
     optima = pd.read_csv(work / "results/tables/pso_optima.csv")
     assert list(optima.columns) == ["criterion", "flow", "Omega_lo", "Omega_hi", "n_flow", "m_r",
-                                    "r_r", "cost", "A", "A_LO", "S", "nes_share", "regime", "U"]
+                                    "r_r", "cost", "A", "A_LO", "S", "nes_share", "dissipated_share",
+                                    "regime", "U"]
+    assert optima.dissipated_share.between(0, 100).all()  # of the fluid's work, at Omega = 1
     assert len(optima) == 6 and set(optima.flow) == {"band", "omega1"}
     assert optima.m_r.between(0.01, 0.3).all() and optima.r_r.between(0.05, 0.5).all()
     hist = pd.read_parquet(work / "results/data/pso/band/S.parquet")
@@ -77,6 +79,21 @@ def test_outputs_exist_and_follow_the_contract(work):
     assert len(basin) == 12 and basin.theta0.nunique() == 4
 
 
+def test_frequency_data_of_the_baseline_and_every_band_optimum(work):
+    """The lock-in frequency figure's data (docs/model.md §13.1), built by `all`."""
+    optima = pd.read_csv(work / "results/tables/pso_optima.csv").set_index(["criterion", "flow"])
+    for system in ("lo", "total_energy", "S", "nes_share"):
+        d = pd.read_parquet(work / f"results/data/frequency/{system}.parquet")
+        assert list(d.columns) == ["system", "m_r", "r_r", "zeta_theta", "U", "U_r", "Omega",
+                                   "f_eta_over_f_n", "f_q_over_f_n", "A", "blew_up"]
+        assert len(d) == 4 and (d.system == system).all() and d.U.is_monotonic_increasing
+        m_r = optima.loc[("S" if system == "lo" else system, "band"), "m_r"]
+        assert (d.m_r == m_r).all()  # the band optimum (the baseline: the S optimum's mass)
+        ok = ~d.blew_up
+        assert d.f_eta_over_f_n[ok].between(0.3, 3.0).all() and d.f_q_over_f_n[ok].between(0.3, 3.0).all()
+        assert d.U_r.to_numpy() == pytest.approx(d.U.to_numpy() * 2 * 3.141592653589793 / (62.8 * 0.03))
+
+
 def test_snakemake_report(work):
     r = smk(work, "--report", "results/report.html")
     assert r.returncode == 0, r.stdout + r.stderr
@@ -101,7 +118,7 @@ def test_second_run_is_a_noop(work):
 
 PLOTS = {"all": 1, "plot_regime": 5, "plot_bifurcation": 2, "plot_fig09": 1, "plot_fig10": 1,
          "plot_pso_diagnostics": 1, "plot_regime_map": 2, "plot_hysteresis": 1, "plot_basins": 1,
-         "plot_phase": 1}
+         "plot_phase": 1, "plot_frequency": 1}
 
 
 def test_one_curve_value_reruns_that_curve_and_its_figure(work):

@@ -54,8 +54,7 @@ def frequency_figure(curves: list[tuple[str, pd.DataFrame]], baseline_of: str, U
         for ax, (_, ylabel, title) in zip(axes, PANELS):
             ax.axhline(1.0, color="0.4", lw=0.6, ls=":", zorder=0)
             ax.set_ylabel(ylabel)
-            ax.set_ylim(bottom=0)
-            ax.set_title(title, fontsize=fontsize, loc="left")
+            ax.text(0.02, 0.96, title, transform=ax.transAxes, va="top", ha="left")
         reduced_velocity_axis(axes[0], U_per_U_r)
         axes[0].set_xlabel("")
         reduced_velocity_axis(axes[-1], U_per_U_r, top=False)
