@@ -5,11 +5,16 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from vivnes import frequency
+from vivnes.checks import config_problems
 from vivnes.frequency import dominant_frequency, f_over_f_n, frequency_sweep
+from vivnes.frequency_figure import frequency_figure
 from vivnes.params import Parameters
+
+from wfhelp import tiny_config
 
 DT = 0.1
 TAU = np.arange(10001) * DT  # the paper's permanent regime: tau 1000-2000 at dtau = 0.1
@@ -95,3 +100,34 @@ def test_the_plot_job_imports_neither_numba_nor_scipy():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                          cwd=Path(__file__).resolve().parents[1])
     assert out.stdout.strip() == "[]"
+
+
+def _curve(system, m_r, blown=()):
+    U_r = np.linspace(3.0, 6.0, 7)
+    Omega = 0.2 * np.sqrt(1 + m_r) * U_r
+    return pd.DataFrame({"system": system, "m_r": m_r, "r_r": 0.05, "zeta_theta": 0.1, "U": 0.3 * U_r,
+                         "U_r": U_r, "Omega": Omega, "f_eta_over_f_n": np.clip(Omega, 1.0, 1.05),
+                         "f_q_over_f_n": Omega, "A": 0.1, "blew_up": np.isin(np.arange(7), blown)})
+
+
+def test_the_figure_draws_each_system_its_strouhal_line_and_no_blown_up_point():
+    fig = frequency_figure([("lo", _curve("lo", 0.2)), ("S", _curve("S", 0.2, blown=[3])),
+                            ("total_energy", _curve("total_energy", 0.3))], "S", 0.3)
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert labels[0].startswith("locked baseline (LO) of the $S$ optimum")
+    assert labels[1].startswith("optimum of $S$") and labels[2].startswith("optimum of total energy")
+    assert labels[3].startswith("Strouhal") and labels[4] == "$f = f_n$"
+    top, bottom = fig.axes[:2]
+    points = [ln for ln in bottom.lines if ln.get_marker() not in ("None", None, "")]
+    assert [len(ln.get_xdata()) for ln in points] == [7, 6, 7]  # the blown-up point left out
+    dashed = [ln for ln in bottom.lines if ln.get_linestyle() == "--"]
+    np.testing.assert_allclose(dashed[2].get_ydata(), _curve("x", 0.3).Omega)  # Strouhal: Omega
+    assert [ln.get_ydata()[0] for ln in top.lines if ln.get_linestyle() == ":"] == [1.0]
+
+
+def test_a_baseline_of_no_configured_criterion_is_refused():
+    cfg = tiny_config()
+    cfg["pso"]["criteria"] = ["total_energy", "nes_share"]
+    cfg["hysteresis"]["criterion"] = "total_energy"
+    assert ("frequency.baseline_of: S is not one of pso.criteria (total_energy, nes_share)"
+            in config_problems(cfg))
