@@ -13,6 +13,7 @@ from vivnes.checks import config_problems
 from vivnes.frequency import dominant_frequency, f_over_f_n, frequency_sweep
 from vivnes.frequency_figure import frequency_figure
 from vivnes.params import Parameters
+from vivnes.settings import flow_speeds_in_m_per_s, m_per_s_per_U_r
 
 from wfhelp import tiny_config
 
@@ -131,3 +132,11 @@ def test_a_baseline_of_no_configured_criterion_is_refused():
     cfg["hysteresis"]["criterion"] = "total_energy"
     assert ("frequency.baseline_of: S is not one of pso.criteria (total_energy, nes_share)"
             in config_problems(cfg))
+
+
+def test_a_frequency_grid_in_reduced_velocity_becomes_m_per_s():
+    cfg = tiny_config()
+    cfg["frequency"]["U"] = {"start": 4.0, "stop": 6.0, "n": 5, "unit": "U_r"}
+    U = flow_speeds_in_m_per_s(cfg)["frequency"]["U"]
+    f0D = m_per_s_per_U_r(cfg["physics"])  # 62.8 x 0.03 / (2 pi) m/s
+    assert U == {"start": pytest.approx(4.0 * f0D), "stop": pytest.approx(6.0 * f0D), "n": 5}
