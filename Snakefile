@@ -70,6 +70,7 @@ include: "workflow/rules/optimisation.smk"
 include: "workflow/rules/beyond.smk"
 include: "workflow/rules/lyapunov.smk"
 include: "workflow/rules/review.smk"
+include: "workflow/rules/absorbers.smk"
 
 
 if VARIANT is None:

@@ -139,6 +139,20 @@ plot:                # figure layout only: changing these reruns plots, never si
   no_viv_A: 0.005    # A/D = sqrt(2) std(eta) below this is drawn "no VIV" in the regime maps
                      # (ASSUMED; the figure only: the classifier's verdicts and tables keep theirs)
 
+absorbers:           # beyond the paper: the absorbers compared at equal mass, `snakemake -j2 absorbers`
+                     # (not part of `all`; docs/model.md §18). Each row's free parameters are optimised
+                     # for band S (pso.flows.band, the swarm settings of pso: for S) at each m_r
+  m_r: [0.02, 0.05, 0.1, 0.2, 0.3]
+  bounds:            # the free parameters' bounds (ASSUMED, docs/model.md §18.2)
+    rotational_nes: {r_r: [0.05, 0.5], zeta_theta: [0.0, 0.5]}   # r_r: the paper's bounds
+    rotational_nes_paper: {r_r: [0.05, 0.5]}                     # zeta_theta = pso.zeta_theta
+    tmd: {f: [0.5, 1.5], zeta_a: [0.0, 0.5]}
+    cubic_nes: {log10_kappa: [-2.0, 4.0], zeta_a: [0.0, 0.5]}    # kappa from 0.01 to 1e4, in log10
+  landscape_n: 25    # the landscape check: 25 points per free parameter (25 x 25; 25 for the paper's row)
+  detune: [-0.2, -0.1, 0.1, 0.2]   # the structure's natural frequency off by this fraction, omega (1 + d)
+  wide: {mode: band, Omega_lo: 0.5, Omega_hi: 2.0, n: 31}        # S_wide: beyond both lock-ins
+  figure_m_r: 0.1    # the m_r of the figure's mistuning panel
+
 variants:            # named deep overrides of this file, each built into results/variants/<name>/
                      # by `snakemake -j2 robustness` (not part of `all`) and checked like it.
                      # Grids in reduced velocity U_r = U / (f0 D) (f0 = omega0 / 2 pi, about

@@ -28,6 +28,8 @@ def tiny_config():
         cfg["maps"][m]["U"] = {"start": 1.2, "stop": 1.6, "n": 4}
     cfg["basins"].update(points_per_job=4, theta0_n=4, theta_dot0={"start": -1.0, "stop": 1.0, "n": 3})
     cfg["hysteresis"]["U"] = {"start": 1.2, "stop": 1.6, "n": 4}
+    cfg["absorbers"].update(m_r=[0.05, 0.2], detune=[-0.1, 0.2], landscape_n=3, figure_m_r=0.2,
+                            wide={"mode": "band", "Omega_lo": 0.6, "Omega_hi": 1.6, "n": 5})
     return cfg
 
 

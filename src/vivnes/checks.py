@@ -19,6 +19,7 @@ import re
 
 import numpy as np
 
+from .absorbers import ROWS
 from .limits import grid_sizes, size_problems
 from .params import FIELDS, ParameterError, Parameters, U_at_Omega, check_fields, is_number
 from .robustness import TABLE_COLUMNS
@@ -83,6 +84,55 @@ def _beyond_problems(config: dict) -> list[str]:
     return problems
 
 
+def absorber_problems(config: dict) -> list[str]:
+    """The absorber study (``absorbers``, docs/model.md §18): ordered bounds, distinct mass
+    ratios, a wide range that holds the band, the figure's m_r among the study's."""
+    ab, band = config["absorbers"], config["pso"]["flows"]["band"]
+    problems = [f"absorbers.bounds.{row}.{name}: low ({lo}) must be below high ({hi})"
+                for row, b in ab["bounds"].items() for name, (lo, hi) in b.items() if not lo < hi]
+    names = {}
+    for i, m in enumerate(ab["m_r"]):
+        if f"{float(m):g}" in names:
+            problems.append(f"absorbers.m_r[{names[f'{float(m):g}']}] and absorbers.m_r[{i}] are one "
+                            f"mass ratio ({float(m):g}); allowed: values distinct to 6 significant figures")
+        names.setdefault(f"{float(m):g}", i)
+    w = ab["wide"]
+    if not w["Omega_lo"] < w["Omega_hi"]:
+        problems.append(f"absorbers.wide: Omega_lo ({w['Omega_lo']}) must be below "
+                        f"Omega_hi ({w['Omega_hi']})")
+    elif band["mode"] == "band" and not (w["Omega_lo"] <= band["Omega_lo"]
+                                         and w["Omega_hi"] >= band["Omega_hi"]):
+        problems.append(f"absorbers.wide = Omega {w['Omega_lo']}-{w['Omega_hi']} must hold the band "
+                        f"pso.flows.band = Omega {band['Omega_lo']}-{band['Omega_hi']}")
+    if band["mode"] != "band":
+        problems.append(f"pso.flows.band.mode = {band['mode']!r}: the absorber study judges over a band "
+                        f"(mode band)")
+    if not any(math.isclose(float(m), float(ab["figure_m_r"]), rel_tol=1e-9) for m in ab["m_r"]):
+        problems.append(f"absorbers.figure_m_r = {ab['figure_m_r']!r} is not one of absorbers.m_r "
+                        f"{list(ab['m_r'])}")
+    return problems
+
+
+def _absorber_cases(config: dict) -> list[dict]:
+    """Each absorber's bounds (``log10_kappa``: kappa) at each of the study's m_r, at the
+    ends of the wide range."""
+    ab, cases = config["absorbers"], []
+    for i, m in enumerate(ab["m_r"]):
+        ends = _flow_speeds(config, "band", {**ab["wide"], "mode": "band"}, float(m))
+        ends = [(u, path.replace("pso.flows.band", "absorbers.wide")) for u, path in ends]
+        for row, b in ab["bounds"].items():
+            for j in (0, 1):
+                d = {"m_r": (m, f"absorbers.m_r[{i}]"),
+                     "absorber": (ROWS[row].absorber, f"absorbers.bounds.{row}")}
+                for name, pair in b.items():
+                    v = 10.0 ** pair[j] if name.startswith("log10_") else pair[j]
+                    d[name.removeprefix("log10_")] = (v, f"absorbers.bounds.{row}.{name}[{j}]")
+                if row == "rotational_nes_paper":
+                    d["zeta_theta"] = (config["pso"]["zeta_theta"], "pso.zeta_theta")
+                cases += [{**d, "U": u} for u in ends]
+    return cases
+
+
 def basins_initial_problems(basins: dict, initial: dict) -> list[str]:
     """The basins grid must hold the paper's initial state (``run.initial``'s theta0 [rad]
     and theta_dot0 [rad per unit tau]), so that one of its cells is the paper's run: one
@@ -132,7 +182,7 @@ def config_problems(config: dict) -> list[str]:
     Returns one message per problem, each naming the key's path in the YAML.
     """
     problems = (_sweep_problems(config) + _pso_problems(config["pso"]) + _beyond_problems(config)
-                + _run_problems(config["run"]) + _curve_problems(config))
+                + _run_problems(config["run"]) + _curve_problems(config) + absorber_problems(config))
     if problems:  # the checks below assume ordered grids and distinct curves
         return problems
     problems = size_problems(config)
@@ -283,7 +333,7 @@ def schema_problems(config: dict, schema_path: str) -> list[str]:
 
 #: The configuration's sections: a key path in a message starts with one of them.
 _SECTION = re.compile(r"(?<![\w.\[])(physics|run|classifier|regimes|sweeps|pso|maps|basins|hysteresis|"
-                      r"review|plot)(?=[.\[ :]|$)")
+                      r"review|plot|absorbers)(?=[.\[ :]|$)")
 
 
 def variant_problems(config: dict, schema_path: str) -> list[str]:
@@ -434,7 +484,7 @@ def configured_cases(config: dict) -> list[dict[str, tuple[float, str]]]:
     regime example, sweep curve, PSO bound, flow, map and basin grid, at the ends of
     its U grid, as {field: (value, key path)}."""
     return (_regime_cases(config) + _sweep_cases(config) + _pso_cases(config) + _map_cases(config)
-            + _basin_cases(config) + _accuracy_cases(config))
+            + _basin_cases(config) + _accuracy_cases(config) + _absorber_cases(config))
 
 
 def _physics_only(config: dict) -> Parameters:

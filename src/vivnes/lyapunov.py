@@ -302,6 +302,10 @@ def tangent_window_exponents(p: Parameters, windows: Sequence[tuple[float, float
     numpy.ndarray
         the finite-time exponent of each window [1/tau]
     """
+    if p.absorber != "rotational":
+        raise ValueError(f"tangent_lyapunov: the variational equations here are the rotational NES's; "
+                         f"absorber = {p.absorber!r} has none (its exponent is the RK4 kernel's shadow "
+                         f"trajectory: simulate(..., lyapunov=True))")
     edges = [float(windows[0][0])] + [float(b) for _, b in windows]
     if any(float(a) != e for (a, _), e in zip(windows, edges[:-1])) or not 0.0 <= edges[0]:
         raise ValueError("tangent_window_exponents: windows must be consecutive and start at tau >= 0")

@@ -1,4 +1,5 @@
-"""The costs of the NES design (m_r, r_r) a particle swarm minimises, paper Sec. 4.3.
+"""The costs of the NES design (m_r, r_r) a particle swarm minimises, paper Sec. 4.3, and of
+any two (or one) design fields at a fixed m_r (the absorber study, docs/model.md §18).
 
 Three criteria (docs/model.md §11.1), each turned into a cost to minimise:
 
@@ -14,7 +15,7 @@ averaged over the band; or the single point Omega = 1; or fixed flow speeds.
 :class:`Objective` evaluates a whole swarm (or a grid, :func:`landscape`) in one
 batched call of the integrator, with the locked baselines only where the
 criterion needs them (S).  Nothing is integrated twice: a design's trajectories
-depend on (m_r, r_r) only and a baseline's on (m_r, U) only, and both are cached
+depend on its free fields only and a baseline's on (m_r, U) only, and both are cached
 (a swarm revisits designs: particles held at a bound by ``bh_strategy: nearest``
 sit on the same point iteration after iteration).  The swarm itself is
 :mod:`vivnes.swarm`.
@@ -100,13 +101,31 @@ class Flow:
 NEEDS_BASELINE = frozenset({"S"})
 
 
+#: a free design field named ``log10_<field>`` is searched in log10 of the field
+LOG10 = "log10_"
+
+
+def field_name(name: str) -> str:
+    """The :class:`~vivnes.params.Parameters` field a free design field sets."""
+    return name[len(LOG10):] if name.startswith(LOG10) else name
+
+
+def design_fields(names, values) -> dict[str, float]:
+    """The :class:`~vivnes.params.Parameters` fields of one candidate: ``values`` of the
+    free design fields ``names`` (``log10_<field>`` gives ``<field> = 10 ** value``)."""
+    return {field_name(name): 10.0 ** float(v) if name.startswith(LOG10) else float(v)
+            for name, v in zip(names, values)}
+
+
 @dataclass
 class Objective:
-    """Costs of designs (m_r, r_r) at fixed zeta_theta, judged over ``flow``.
+    """Costs of designs judged over ``flow``: by default the paper's (m_r, r_r) at fixed
+    zeta_theta; ``names`` are any free design fields (``log10_`` prefix: searched in
+    log10) and ``fixed`` the other design fields held (the absorber, m_r, ...).
 
     Only the criteria that need them (``S``) integrate locked baselines: a swarm
     for ``total_energy`` or ``nes_share`` integrates the designs alone.  Each
-    distinct design (m_r, r_r) is integrated once per :class:`Objective`, at every
+    distinct design is integrated once per :class:`Objective`, at every
     flow point, and each distinct baseline (m_r, U) once; both are cached, and since
     a trajectory's numbers do not depend on the batch it runs in, a cached cost is
     the one a new integration would give, bit for bit.  ``n_integrated`` counts
@@ -117,16 +136,30 @@ class Objective:
     zeta_theta: float
     flow: Flow
     sim_options: dict = field(default_factory=dict)
-    # (m_r, r_r) -> per flow point, and (m_r, U) -> (A, blew_up); valid for the fields
+    names: tuple[str, ...] = ("m_r", "r_r")
+    fixed: dict = field(default_factory=dict)
+    # design values -> per flow point, and (m_r, U) -> (A, blew_up); valid for the fields
     # above, so never passed on (dataclasses.replace makes a new, empty cache)
     _nes_cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
     _lo_cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
     n_integrated: int = field(default=0, init=False, compare=False)
 
+    def __post_init__(self):
+        self.names = tuple(self.names)
+        clash = {field_name(n) for n in self.names} & set(self.fixed)
+        if clash:
+            raise ValueError(f"Objective: {sorted(clash)} both free and fixed")
+
     def evaluate(self, m_r, r_r, criteria=CRITERIA) -> pd.DataFrame:
+        """:meth:`evaluate_points` of two free fields given as two arrays (the paper's m_r, r_r)."""
+        return self.evaluate_points(np.column_stack([np.atleast_1d(np.asarray(m_r, float)),
+                                                     np.atleast_1d(np.asarray(r_r, float))]), criteria)
+
+    def evaluate_points(self, X, criteria=CRITERIA) -> pd.DataFrame:
         """Band quantities and the costs of ``criteria`` for each design, one integrator call.
 
-        Columns: m_r, r_r, A, A_LO (band means), S, E, nes_share (band means),
+        ``X`` is (n, len(names)): one row of free-field values per design.  Columns: the
+        free fields (``names``), A, A_LO (band means), S, E, nes_share (band means),
         blew_up, and cost_<criterion> for each of ``criteria`` (inf if any point
         blew up: a design's, or for S also a baseline's).  Without S among
         ``criteria`` no baseline is integrated and A_LO, S are NaN.
@@ -136,15 +169,16 @@ class Objective:
         if unknown:
             raise ValueError(f"criteria {unknown}: expected some of {CRITERIA}")
         with_lo = any(c in NEEDS_BASELINE for c in criteria)
-        m_r = np.atleast_1d(np.asarray(m_r, float))
-        r_r = np.atleast_1d(np.asarray(r_r, float))
-        n, nf = len(m_r), self.flow.n_flow
-        speeds = {m: self.flow.speeds(self.base, m) for m in dict.fromkeys(map(float, m_r))}
-        designs = [(float(m), float(r)) for m, r in zip(m_r, r_r)]
+        X = np.asarray(X, float).reshape(-1, len(self.names))
+        n, nf = len(X), self.flow.n_flow
+        designs = [tuple(float(v) for v in row) for row in X]
+        fields = {d: {"zeta_theta": self.zeta_theta, **self.fixed, **design_fields(self.names, d)}
+                  for d in dict.fromkeys(designs)}
+        mass = {d: f.get("m_r", self.base.m_r) for d, f in fields.items()}
+        speeds = {m: self.flow.speeds(self.base, m) for m in dict.fromkeys(mass.values())}
         new = list(dict.fromkeys(d for d in designs if d not in self._nes_cache))
-        nes = [self.base.replace(m_r=m, r_r=r, zeta_theta=self.zeta_theta, U=float(u))
-               for m, r in new for u in speeds[m]]
-        lo_keys = [(m, float(u)) for m, _ in designs for u in speeds[m]]
+        nes = [self.base.replace(**fields[d], U=float(u)) for d in new for u in speeds[mass[d]]]
+        lo_keys = [(mass[d], float(u)) for d in designs for u in speeds[mass[d]]]
         missing = list(dict.fromkeys(k for k in lo_keys if k not in self._lo_cache)) if with_lo else []
         lo = [self.base.replace(m_r=m, U=u) for m, u in missing]
         if nes or lo:
@@ -169,7 +203,8 @@ class Objective:
             blew_lo = np.zeros(n, bool)
         costs = {"total_energy": cost_total_energy(E), "S": cost_S(A, A_LO),
                  "nes_share": cost_nes_share(share)}
-        df = pd.DataFrame({"m_r": m_r, "r_r": r_r, "A": A.mean(1), "A_LO": A_LO.mean(1),
+        df = pd.DataFrame({**{name: X[:, k] for k, name in enumerate(self.names)},
+                           "A": A.mean(1), "A_LO": A_LO.mean(1),
                            "S": -costs["S"], "E": E.mean(1), "nes_share": share.mean(1),
                            "blew_up": blew_nes | blew_lo})
         for c in criteria:
@@ -178,14 +213,17 @@ class Objective:
         return df
 
     def cost(self, criterion: str, X: np.ndarray) -> np.ndarray:
-        """pyswarms objective: X is (n_particles, 2) with columns (m_r, r_r); returns
-        the (n_particles,) costs of ``criterion`` (only what it needs is integrated)."""
+        """pyswarms objective: X is (n_particles, len(names)), one column per free field;
+        returns the (n_particles,) costs of ``criterion`` (only what it needs is integrated)."""
         if criterion not in CRITERIA:
             raise ValueError(f"criterion {criterion!r}: expected one of {CRITERIA}")
-        return self.evaluate(X[:, 0], X[:, 1], (criterion,))[f"cost_{criterion}"].to_numpy()
+        return self.evaluate_points(X, (criterion,))[f"cost_{criterion}"].to_numpy()
 
 
-def landscape(objective: Objective, m_r: np.ndarray, r_r: np.ndarray) -> pd.DataFrame:
-    """Every cost on the grid m_r x r_r, in one batched call (rows: m_r-major)."""
-    M, R = np.meshgrid(np.asarray(m_r, float), np.asarray(r_r, float), indexing="ij")
-    return objective.evaluate(M.ravel(), R.ravel())
+def landscape(objective: Objective, *axes: np.ndarray) -> pd.DataFrame:
+    """Every cost on the grid of ``axes`` (one per free field of ``objective``, the
+    paper's m_r x r_r), in one batched call (rows: the first axis major)."""
+    if len(axes) != len(objective.names):
+        raise ValueError(f"landscape: {len(axes)} axes for the free fields {objective.names}")
+    grids = np.meshgrid(*(np.asarray(a, float) for a in axes), indexing="ij")
+    return objective.evaluate_points(np.column_stack([g.ravel() for g in grids]))

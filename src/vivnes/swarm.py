@@ -45,10 +45,17 @@ class SwarmResult:
     """The optimum and the full history (every particle, every iteration)."""
 
     criterion: str
-    best_m_r: float
-    best_r_r: float
+    best: dict[str, float]  # the optimum's free fields, by name (the paper's m_r, r_r)
     best_cost: float
-    history: pd.DataFrame  # iteration, particle, m_r, r_r, cost, best_cost, best_m_r, best_r_r
+    history: pd.DataFrame  # iteration, particle, <field>..., cost, best_cost, best_<field>...
+
+    @property
+    def best_m_r(self) -> float:
+        return self.best["m_r"]
+
+    @property
+    def best_r_r(self) -> float:
+        return self.best["r_r"]
 
 
 def run_pso(objective: Objective, criterion: str, *, n_particles: int, iterations: int,
@@ -62,10 +69,14 @@ def run_pso(objective: Objective, criterion: str, *, n_particles: int, iteration
     ``bh_strategy`` is pyswarms' boundary handling; "nearest" (clip) lets particles
     sit on a bound, where the paper's optima are (r_r = 0.05), which pyswarms'
     default "periodic" (wrap around) does not.  ``progress(i, best_cost)`` is
-    called after every iteration if given.
+    called after every iteration if given.  ``bounds`` names the objective's free fields
+    (``objective.names``, in its order: the paper's m_r, r_r), one dimension each.
     """
-    lo = np.array([bounds["m_r"][0], bounds["r_r"][0]], float)
-    hi = np.array([bounds["m_r"][1], bounds["r_r"][1]], float)
+    names = tuple(bounds)
+    if names != objective.names:
+        raise ValueError(f"bounds {names} are not the objective's free fields {objective.names}")
+    lo = np.array([bounds[n][0] for n in names], float)
+    hi = np.array([bounds[n][1] for n in names], float)
     if not np.all(lo < hi):
         raise ValueError(f"bounds must be ordered (low < high): {bounds}")
     rows = []
@@ -82,24 +93,25 @@ def run_pso(objective: Objective, criterion: str, *, n_particles: int, iteration
         with _quiet_pyswarms():  # pyswarms writes report.log on import, unless told not to
             import pyswarms
 
-            opt = pyswarms.single.GlobalBestPSO(n_particles=n_particles, dimensions=2,
+            opt = pyswarms.single.GlobalBestPSO(n_particles=n_particles, dimensions=len(names),
                                                 options={"c1": c1, "c2": c2, "w": w},
                                                 bounds=(lo, hi), bh_strategy=bh_strategy)
         best_cost, best_pos = opt.optimize(f, iters=iterations, verbose=False)
     finally:
         np.random.set_state(state)
     frames = []
-    running, run_pos = np.inf, (np.nan, np.nan)
+    running, run_pos = np.inf, (np.nan,) * len(names)
     for it, (X, c) in enumerate(rows):
         k = int(np.argmin(c))
         if c[k] < running:
-            running, run_pos = float(c[k]), (float(X[k, 0]), float(X[k, 1]))
+            running, run_pos = float(c[k]), tuple(float(x) for x in X[k])
         frames.append(pd.DataFrame({"iteration": it, "particle": np.arange(len(c)),
-                                    "m_r": X[:, 0], "r_r": X[:, 1], "cost": c,
-                                    "best_cost": running, "best_m_r": run_pos[0],
-                                    "best_r_r": run_pos[1]}))
+                                    **{n: X[:, j] for j, n in enumerate(names)}, "cost": c,
+                                    "best_cost": running,
+                                    **{f"best_{n}": run_pos[j] for j, n in enumerate(names)}}))
     history = pd.concat(frames, ignore_index=True)
-    return SwarmResult(criterion, float(best_pos[0]), float(best_pos[1]), float(best_cost), history)
+    best = {n: float(best_pos[j]) for j, n in enumerate(names)}
+    return SwarmResult(criterion, best, float(best_cost), history)
 
 
 def design_at_omega1(base: Parameters, m_r: float, r_r: float, zeta_theta: float) -> Parameters:

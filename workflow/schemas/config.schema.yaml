@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: vivnes config.yaml (checked before any job runs)
 type: object
 additionalProperties: false
-required: [physics, run, classifier, regimes, sweeps, pso, maps, hysteresis, basins, review, plot]
+required: [physics, run, classifier, regimes, sweeps, pso, maps, hysteresis, basins, review, plot, absorbers]
 $defs:
   pos: {type: number, exclusiveMinimum: 0}
   nonneg: {type: number, minimum: 0}
@@ -315,3 +315,64 @@ properties:
       marker_size: {$ref: "#/$defs/pos"}
       phase_height_in: {$ref: "#/$defs/pos"}
       no_viv_A: {type: number, minimum: 0, maximum: 0.5}  # A/D [-]; 0: no point is masked
+  absorbers:  # the absorber comparison, `snakemake -j2 absorbers` (docs/model.md §18)
+    type: object
+    additionalProperties: false
+    required: [m_r, bounds, landscape_n, detune, wide, figure_m_r]
+    properties:
+      m_r:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0, maximum: 1}
+      bounds:  # each absorber's free fields; log10_kappa: kappa searched in log10
+        type: object
+        additionalProperties: false
+        required: [rotational_nes, rotational_nes_paper, tmd, cubic_nes]
+        properties:
+          rotational_nes:
+            type: object
+            additionalProperties: false
+            required: [r_r, zeta_theta]
+            properties:
+              r_r: {$ref: "#/$defs/bound_pair_pos"}
+              zeta_theta: {$ref: "#/$defs/bound_pair_nonneg"}
+          rotational_nes_paper:
+            type: object
+            additionalProperties: false
+            required: [r_r]
+            properties:
+              r_r: {$ref: "#/$defs/bound_pair_pos"}
+          tmd:
+            type: object
+            additionalProperties: false
+            required: [f, zeta_a]
+            properties:
+              f: {$ref: "#/$defs/bound_pair_pos"}
+              zeta_a: {$ref: "#/$defs/bound_pair_nonneg"}
+          cubic_nes:
+            type: object
+            additionalProperties: false
+            required: [log10_kappa, zeta_a]
+            properties:
+              log10_kappa:
+                type: array
+                minItems: 2
+                maxItems: 2
+                items: {type: number, minimum: -12, maximum: 12}
+              zeta_a: {$ref: "#/$defs/bound_pair_nonneg"}
+      landscape_n: {type: integer, minimum: 2}
+      detune:  # the structure's natural frequency off by this fraction: omega (1 + d)
+        type: array
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: -1, maximum: 1}
+      wide:
+        type: object
+        additionalProperties: false
+        required: [mode, Omega_lo, Omega_hi, n]
+        properties:
+          mode: {enum: [band]}
+          Omega_lo: {$ref: "#/$defs/pos"}
+          Omega_hi: {$ref: "#/$defs/pos"}
+          n: {type: integer, minimum: 2}
+      figure_m_r: {$ref: "#/$defs/pos"}

@@ -1,0 +1,293 @@
+"""The absorber comparison (docs/model.md §18): for the same added mass m_r m, which
+absorber suppresses VIV best, whether by dissipation or by moving the lock-in, and does the
+ranking survive a mistuned structure?
+
+Five rows (:data:`ROWS`), each an absorber with its own free design fields, optimised at
+each mass ratio for the band suppression S (the criterion ``S`` of
+:mod:`vivnes.objective`, judged over the ``band`` reading of ``pso.flows``) by the paper's
+swarm (:func:`optimise`), with a landscape grid as the check:
+
+- ``rotational_nes``: the paper's NES, r_r and zeta_theta both free;
+- ``rotational_nes_paper``: r_r free, zeta_theta held (the paper's PSO);
+- ``tmd``: a linear tuned mass damper, f and zeta_a free;
+- ``tmd_den_hartog``: the TMD at Den Hartog's classical tuning (:func:`den_hartog`), no optimiser;
+- ``cubic_nes``: a cubic translational NES, kappa (searched in log10) and zeta_a free.
+
+Every design is then judged again (:func:`evaluation_cases`, :func:`evaluate`) at its
+nominal structure and on a structure whose natural frequency is off by ``detune``
+(:func:`mistuned`: the absorber's physical parameters kept, its dimensionless ones scaled
+by :data:`MISTUNING`), over the band (S), over a wide Omega range (S_wide), at Omega = 1
+(regime, peak energy share) and by DOP853 (:func:`dop853_band`, S_dop853).
+:func:`study_table` joins them.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from .objective import LOG10, Flow, Objective, design_fields, landscape
+from .params import Parameters, U_at_Omega
+from .survival import band_suppression
+from .swarm import run_pso
+
+
+@dataclass(frozen=True)
+class Row:
+    """One row of the study: an absorber (``Parameters.absorber``) and the design fields
+    the swarm searches (``log10_<field>``: that field in log10; none: not optimised)."""
+
+    name: str
+    absorber: str
+    free: tuple[str, ...]
+
+
+#: The rows, in the order of the table, the figure's legend and the report.
+ROWS = {r.name: r for r in (
+    Row("rotational_nes", "rotational", ("r_r", "zeta_theta")),
+    Row("rotational_nes_paper", "rotational", ("r_r",)),
+    Row("tmd", "tmd", ("f", "zeta_a")),
+    Row("tmd_den_hartog", "tmd", ()),
+    Row("cubic_nes", "cubic", (f"{LOG10}kappa", "zeta_a")),
+)}
+#: The rows the swarm optimises (one job per row and m_r).
+OPTIMISED = tuple(name for name, r in ROWS.items() if r.free)
+#: Every absorber design field, in the table's order (NaN where a row has none).
+DESIGN_FIELDS = ("r_r", "zeta_theta", "f", "zeta_a", "kappa")
+#: The fields each absorber uses (Parameters.ABSORBER_FIELDS, in DESIGN_FIELDS' order).
+USES = {"rotational": ("r_r", "zeta_theta"), "tmd": ("f", "zeta_a"), "cubic": ("zeta_a", "kappa")}
+
+#: How each dimensionless absorber parameter scales when the structure's natural frequency
+#: is omega (1 + d) instead of the omega it was designed for, the absorber's physical
+#: parameters (m_a, k_a, c_a, k_3, c_theta, r_0) kept: the field is multiplied by
+#: (1 + d) ** exponent (docs/model.md §18.3; tests/test_absorber_study.py derives it with sympy).
+MISTUNING = {
+    "rotational": {"r_r": 0, "zeta_theta": -1},  # r_0 / D; c_theta / (2 m_n r_0^2 omega)
+    "tmd": {"f": -1, "zeta_a": 0},                # omega_a / omega; c_a / (2 m_a omega_a)
+    "cubic": {"kappa": -2, "zeta_a": -1},         # k_3 D^2 / (m_a omega^2); c_a / (2 m_a omega)
+}
+
+
+def den_hartog(m_r: float) -> dict[str, float]:
+    """Den Hartog's tuning of a TMD of mass ratio mu = m_r, in this model's groups [-].
+
+    Den Hartog: omega_a = omega_p / (1 + mu), omega_p = sqrt(k / m) the primary without the
+    absorber, and zeta_a = sqrt(3 mu / (8 (1 + mu)^3)).  This model's f is omega_a / omega,
+    omega = omega_p / sqrt(1 + mu) (docs/model.md §6.2), so f = 1 / sqrt(1 + mu); zeta_a is
+    defined on omega_a as Den Hartog's is (docs/model.md §17.2).
+    """
+    mu = float(m_r)
+    return {"f": 1.0 / math.sqrt(1.0 + mu), "zeta_a": math.sqrt(3.0 * mu / (8.0 * (1.0 + mu) ** 3))}
+
+
+def mistuned(design: dict[str, float], absorber: str, detune: float) -> dict[str, float]:
+    """The dimensionless fields of ``design`` (an ``absorber``'s, by name) on a structure
+    whose natural frequency is omega (1 + ``detune``), the absorber's physical parameters
+    kept (:data:`MISTUNING`)."""
+    scale = MISTUNING[absorber]
+    s = 1.0 + float(detune)
+    if not s > 0:
+        raise ValueError(f"detune = {detune!r}: the structure's frequency omega (1 + detune) must be > 0")
+    return {k: float(v) * s ** scale[k] for k, v in design.items()}
+
+
+def row_bounds(row: str, bounds: dict) -> dict[str, tuple[float, float]]:
+    """The swarm's bounds of ``row``'s free fields (``absorbers.bounds.<row>``), in its order."""
+    return {name: tuple(float(x) for x in bounds[row][name]) for name in ROWS[row].free}
+
+
+def objective(row: str, m_r: float, base: Parameters, flow: Flow, zeta_theta: float,
+              sim_options: dict | None = None) -> Objective:
+    """The band-S objective of ``row`` at mass ratio ``m_r``: its free fields searched, its
+    absorber and m_r held (``zeta_theta`` held where it is not free: the paper's row)."""
+    return Objective(base, float(zeta_theta), flow, dict(sim_options or {}), names=ROWS[row].free,
+                     fixed={"absorber": ROWS[row].absorber, "m_r": float(m_r)})
+
+
+def optimise(row: str, m_r: float, base: Parameters, flow: Flow, zeta_theta: float, swarm: dict,
+             bounds: dict, n_grid: int, sim_options: dict | None = None,
+             progress=None) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
+    """The swarm and its landscape check for ``row`` at ``m_r``, criterion S.
+
+    ``swarm``: the keyword arguments of :func:`vivnes.swarm.run_pso` but ``bounds``
+    (n_particles, iterations, c1, c2, w, seed, bh_strategy); ``bounds``: ``absorbers.bounds``;
+    ``n_grid``: landscape points per free field (evenly spaced, both bounds included).
+    Both share one :class:`~vivnes.objective.Objective` (a design the swarm visited is not
+    integrated again).  The optimum is the better of the swarm's and the grid's best
+    (``optimum_from``: "swarm" when the swarm is at least as good).
+
+    Returns ``(history, grid, meta)``: the swarm's history, the landscape table, and the
+    optimum: its free fields by name, ``S`` (= -cost), ``optimum_from``, the swarm's and
+    the grid's best cost, and the trajectories integrated.
+    """
+    b = row_bounds(row, bounds)
+    obj = objective(row, m_r, base, flow, zeta_theta, sim_options)
+    res = run_pso(obj, "S", **swarm, bounds=b, progress=progress)
+    grid = landscape(obj, *(np.linspace(lo, hi, int(n_grid)) for lo, hi in b.values()))
+    k = int(np.argmin(grid.cost_S.to_numpy()))
+    grid_cost = float(grid.cost_S.iloc[k])
+    from_swarm = res.best_cost <= grid_cost
+    best = res.best if from_swarm else {n: float(grid[n].iloc[k]) for n in b}
+    cost = res.best_cost if from_swarm else grid_cost
+    meta = {"row": row, "absorber": ROWS[row].absorber, "m_r": float(m_r), "best": best,
+            "S": -cost, "optimum_from": "swarm" if from_swarm else "grid",
+            "swarm_cost": res.best_cost, "grid_cost": grid_cost, "n_integrated": obj.n_integrated}
+    return res.history, grid, meta
+
+
+def nominal_design(row: str, m_r: float, zeta_theta: float, best: dict | None = None) -> dict[str, float]:
+    """The design fields of ``row`` at ``m_r`` (``DESIGN_FIELDS`` it uses): from the optimum's
+    free fields ``best`` (:func:`optimise`'s meta), Den Hartog's formula, and ``zeta_theta``
+    where the paper's row holds it."""
+    r = ROWS[row]
+    if row == "tmd_den_hartog":
+        fields = den_hartog(m_r)
+    else:
+        fields = design_fields(tuple(best), tuple(best.values()))
+        missing = [f for f in USES[r.absorber] if f not in fields]
+        if missing != (["zeta_theta"] if row == "rotational_nes_paper" else []):
+            raise ValueError(f"{row}: the optimum lacks {missing}")
+        if missing:
+            fields["zeta_theta"] = float(zeta_theta)
+    return {f: float(fields[f]) for f in DESIGN_FIELDS if f in fields}
+
+
+CASE_COLUMNS = ("absorber", "m_r", "detune", "kind", *DESIGN_FIELDS)
+
+
+def evaluation_cases(optima: list[dict], masses, detunes, zeta_theta: float) -> pd.DataFrame:
+    """One row per (absorber row, m_r, detune): the dimensionless design fields integrated.
+
+    ``optima``: :func:`optimise`'s meta of every optimised row and m_r; ``masses`` the
+    study's m_r; ``detunes`` the mistunings (0.0, the nominal structure, is added first).
+    Rows in :data:`ROWS` order, then m_r, then detune; a field a row's absorber does not use
+    is NaN.  ``kind`` is ``Parameters.absorber``.
+    """
+    best = {(o["row"], float(o["m_r"])): o["best"] for o in optima}
+    ds = [0.0, *(float(d) for d in detunes if float(d) != 0.0)]
+    out = []
+    for row, r in ROWS.items():
+        for m in masses:
+            m = float(m)
+            if r.free and (row, m) not in best:
+                raise ValueError(f"no optimum of {row} at m_r = {m:g}")
+            nominal = nominal_design(row, m, zeta_theta, best.get((row, m)))
+            for d in ds:
+                fields = mistuned(nominal, r.absorber, d)
+                out.append({"absorber": row, "m_r": m, "detune": d, "kind": r.absorber,
+                            **{f: fields.get(f, math.nan) for f in DESIGN_FIELDS}})
+    return pd.DataFrame(out, columns=list(CASE_COLUMNS))
+
+
+def case_parameters(case, base: Parameters, U: float) -> Parameters:
+    """The :class:`Parameters` of one :func:`evaluation_cases` row at flow speed ``U`` [m/s]."""
+    fields = {f: float(getattr(case, f)) for f in USES[case.kind]}
+    return base.replace(absorber=case.kind, m_r=float(case.m_r), U=float(U), **fields)
+
+
+def _flow_rows(cases: pd.DataFrame, base: Parameters, flow: Flow) -> tuple[list, list, list]:
+    """(designs, baselines, speeds) of every case at every speed of ``flow``: the designs
+    case-major, the distinct locked baselines (m_r, U), and each case's speeds."""
+    designs, speeds, lo = [], [], {}
+    for c in cases.itertuples():
+        U = flow.speeds(base, float(c.m_r))
+        speeds.append(U)
+        designs += [case_parameters(c, base, u) for u in U]
+        for u in U:
+            lo.setdefault((float(c.m_r), float(u)), base.replace(m_r=float(c.m_r), U=float(u)))
+    return designs, lo, speeds
+
+
+def evaluate(cases: pd.DataFrame, base: Parameters, band: Flow, wide: Flow, thresholds=None,
+             lockin_A_LO_min: float = 0.05, sim_options: dict | None = None) -> pd.DataFrame:
+    """Every case by RK4 at the run's step: over the band, over the wide range, at Omega = 1.
+
+    Columns: ``cases``' and
+    ``A``, ``A_LO`` (band means) [-], ``S`` (band suppression, the swarm's criterion) [-],
+    ``S_wide`` (the same over ``wide``) [-], ``wide_holds_lockin`` (both ends of the wide
+    range outside the lock-in of the design and of its baseline: A and A_LO below
+    ``lockin_A_LO_min``), ``dissipated_share`` (100 x the absorber damper's dissipated
+    energy / the fluid's work on the cylinder, each summed over the band's points,
+    tau >= tau_permanent) [%], ``blew_up`` (any band or wide point of the design or a
+    baseline), and at Omega = 1 ``regime`` and ``peak_share`` (the largest instantaneous
+    absorber energy share over tau >= tau_permanent) [%].
+    """
+    from .cases import run_with_baseline
+    from .integrate import simulate
+
+    opts = dict(sim_options or {})
+    cases = cases.reset_index(drop=True)
+    out = cases.copy()
+    for name, flow in (("band", band), ("wide", wide)):
+        designs, lo, _ = _flow_rows(cases, base, flow)
+        keys = list(lo)
+        res = simulate(designs + list(lo.values()), locked=[False] * len(designs) + [True] * len(lo), **opts)
+        nf = flow.n_flow
+        A = res.A[:len(designs)].reshape(len(cases), nf)
+        where = {k: len(designs) + j for j, k in enumerate(keys)}
+        idx = np.array([[where[(float(m), float(u))] for u in flow.speeds(base, float(m))]
+                        for m in cases.m_r])
+        A_LO = res.A[idx]
+        blew = res.blew_up[:len(designs)].reshape(len(cases), nf).any(1) | res.blew_up[idx].any(1)
+        S = np.array([band_suppression(a, b) for a, b in zip(A, A_LO)])
+        if name == "band":
+            out["A"], out["A_LO"], out["S"] = A.mean(1), A_LO.mean(1), S
+            dis = res.dissipated[:len(designs)].reshape(len(cases), nf).sum(1)
+            work = res.fluid_work[:len(designs)].reshape(len(cases), nf).sum(1)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                out["dissipated_share"] = 100.0 * dis / work
+            out["blew_up"] = blew
+        else:
+            out["S_wide"] = S
+            ends = np.maximum(A[:, [0, -1]], A_LO[:, [0, -1]]).max(1)
+            out["wide_holds_lockin"] = ends < lockin_A_LO_min
+            out["blew_up"] = out["blew_up"].to_numpy(bool) | blew
+    at1 = run_with_baseline([case_parameters(c, base, U_at_Omega(1.0, base, m_r=float(c.m_r)))
+                             for c in cases.itertuples()], thresholds=thresholds, **opts)
+    out["regime"] = [str(r) for r in at1.regime]
+    out["peak_share"] = at1.nes.nes_share_max
+    return out
+
+
+def dop853_band(cases: pd.DataFrame, base: Parameters, band: Flow, rtol: float = 1e-10,
+                atol: float = 1e-12, sim_options: dict | None = None) -> pd.DataFrame:
+    """Every case's band S by the DOP853 reference (designs and locked baselines, sampled
+    on the run's Delta-tau grid): ``cases``' identifying columns and ``S_dop853`` [-] (NaN
+    where DOP853 failed on a design or a baseline: blow-up, step-size underflow)."""
+    from .dop853 import simulate_dop853
+
+    opts = {k: v for k, v in (sim_options or {}).items() if k in ("max_peaks", "blowup_bound")}
+    cases = cases.reset_index(drop=True)
+    designs, lo, _ = _flow_rows(cases, base, band)
+    keys = list(lo)
+    des = simulate_dop853(designs, rtol=rtol, atol=atol, **opts)
+    ref = simulate_dop853(list(lo.values()), locked=True, rtol=rtol, atol=atol, **opts)
+    nf = band.n_flow
+    A = des.A.reshape(len(cases), nf)
+    where = {k: j for j, k in enumerate(keys)}
+    idx = np.array([[where[(float(m), float(u))] for u in band.speeds(base, float(m))] for m in cases.m_r])
+    failed = des.blew_up.reshape(len(cases), nf).any(1) | ref.blew_up[idx].any(1)
+    S = np.array([band_suppression(a, b) for a, b in zip(A, ref.A[idx])])
+    out = cases[["absorber", "m_r", "detune"]].copy()
+    out["S_dop853"] = np.where(failed, np.nan, S)
+    return out
+
+
+#: The columns of ``results/tables/absorbers.csv``, in order.
+TABLE_COLUMNS = ("absorber", "m_r", "detune", *DESIGN_FIELDS, "S", "S_dop853", "S_wide",
+                 "dissipated_share", "regime", "peak_share", "residual", "integrator_dependent",
+                 "wide_holds_lockin", "A", "A_LO", "blew_up")
+
+
+def study_table(evaluation: pd.DataFrame, dop853: pd.DataFrame, S_tol: float) -> pd.DataFrame:
+    """The study's table: :func:`evaluate` joined with :func:`dop853_band`; ``residual`` =
+    1 - S (the band's residual amplitude, mean A / mean A_LO) and ``integrator_dependent``
+    (|S_dop853 - S| > ``S_tol``, or DOP853 failed)."""
+    key = ["absorber", "m_r", "detune"]
+    t = evaluation.merge(dop853, on=key, how="left", validate="one_to_one")
+    t["residual"] = 1.0 - t.S
+    dS = (t.S_dop853 - t.S).abs()
+    t["integrator_dependent"] = ~(dS <= S_tol)
+    return t[list(TABLE_COLUMNS)].reset_index(drop=True)

@@ -1,0 +1,17 @@
+"""The absorber table (CSV) and its report (Markdown)."""
+from vivnes.absorbers import study_table
+from vivnes.io import read_parquet, write_csv, write_text
+from vivnes.logs import job_logger
+from vivnes.reports import absorbers_markdown
+
+
+def main(path_to_evaluation, path_to_dop853, path_to_csv, path_to_md, *, S_tol, study, log):
+    table = study_table(read_parquet(path_to_evaluation), read_parquet(path_to_dop853), S_tol)
+    write_csv(table, path_to_csv)
+    write_text(absorbers_markdown(table, S_tol, study), path_to_md)
+    log.info("wrote %s (%d rows) and %s", path_to_csv, len(table), path_to_md)
+
+
+if __name__ == "__main__":
+    main(snakemake.input.evaluation, snakemake.input.dop853, snakemake.output.csv, snakemake.output.md,
+         log=job_logger(snakemake.log[0]), **snakemake.params)
