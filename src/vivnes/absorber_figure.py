@@ -8,13 +8,14 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 from matplotlib.lines import Line2D
+from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
 from .absorbers import ROWS
 from .figstyle import COLUMN_WIDTH_IN, categorical_colors, plt, style
 
 MARKERS = ("o", "s", "^", "v", "D")
 LINESTYLES = {"tmd_den_hartog": "--"}
-RESIDUAL_LABEL = r"residual $1 - S$ = mean $A$ / mean $A_{LO}$ [-]"
+RESIDUAL_LABEL = r"residual amplitude $1 - S$ [-]"  # = mean A / mean A_LO over the band
 DETUNE_LABEL = r"structure's frequency error $d$, $\omega_{\mathrm{true}} = \omega\,(1 + d)$ [%]"
 
 
@@ -31,10 +32,18 @@ def row_label(row: str, table: pd.DataFrame) -> str:
 
 
 def _draw(ax, x, y, dependent, color, marker, ls, label=None):
-    ax.plot(x, y, ls=ls, color=color, lw=0.9, label=label)
+    """One absorber's line with filled markers, hollow where S depends on the integrator."""
+    ax.plot(x, y, ls=ls, marker=marker, color=color, lw=0.9, ms=3.2, label=label)
     dep = np.asarray(dependent, bool)
-    ax.plot(x[~dep], y[~dep], marker, color=color, ms=3.2, ls="none")
     ax.plot(x[dep], y[dep], marker, mfc="white", mec=color, ms=3.2, mew=0.8, ls="none")
+
+
+def _log_axis(ax) -> None:
+    """A log y axis labelled 0.2, 0.5, 1, ... (plain numbers, no minor labels)."""
+    ax.set_yscale("log")
+    ax.yaxis.set_major_locator(LogLocator(base=10.0, subs=(1.0, 2.0, 3.0, 5.0, 7.0)))
+    ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    ax.yaxis.set_minor_formatter(NullFormatter())
 
 
 def absorbers_figure(table: pd.DataFrame, figure_m_r: float, plot: dict):
@@ -56,7 +65,7 @@ def absorbers_figure(table: pd.DataFrame, figure_m_r: float, plot: dict):
             _draw(b, 100.0 * at.detune.to_numpy(float), at.residual.to_numpy(float), at.integrator_dependent,
                   colors[row], MARKERS[k % len(MARKERS)], LINESTYLES.get(row, "-"))
         for ax in (a, b):
-            ax.set_yscale("log")
+            _log_axis(ax)
             ax.set_ylabel(RESIDUAL_LABEL)
             ax.grid(True, which="major", color="0.9", lw=0.5)
         a.set_xlabel("mass ratio $m_r$ [-]")

@@ -6,6 +6,8 @@ from vivnes.absorbers import OPTIMISED as ABSORBER_OPTIMISED
 
 ABSORBERS = config["absorbers"]
 ABSORBER_MASSES = {f"{float(m):g}": float(m) for m in ABSORBERS["m_r"]}  # file name: value
+# the absorber jobs' numba caches, one per integrator (vivnes.kernel_cache)
+ABSORBER_CACHE = {i: f"results/.numba_absorbers/{i}" for i in ("rk4", "dop853")}
 
 
 # the swarm settings of the criterion S (pso: and its per_criterion.S), without the paper's
@@ -13,19 +15,19 @@ ABSORBER_MASSES = {f"{float(m):g}": float(m) for m in ABSORBERS["m_r"]}  # file 
 ABSORBER_SWARM = {k: v for k, v in settings_for("S").items() if k != "bounds"}
 
 
-rule compile_translational:
-    """The translational absorbers' kernels (RK4 or DOP853): only the absorber jobs wait for
-    these, so the paper's runs never compile them."""
+rule compile_absorber_kernels:
+    """Every model's kernels of one integrator (RK4 or DOP853), the translational absorbers'
+    with the paper's, in one process, into the absorber jobs' own numba cache
+    (vivnes.kernel_cache): only the absorber jobs wait for these, so the paper's runs never
+    compile them, and the paper's cache is never touched."""
     input:
         code=code("absorbers_compile.py"),
-        kernels=rules.compile_kernels.output.done,
-        reference=rules.compile_reference.output.done,
     output:
-        done=touch("results/logs/compile_translational_{integrator}.done"),
+        done=touch("results/logs/compile_absorber_kernels_{integrator}.done"),
     log:
-        "results/logs/compile_translational_{integrator}.log",
+        "results/logs/compile_absorber_kernels_{integrator}.log",
     benchmark:
-        "results/benchmarks/compile_translational/{integrator}.tsv"
+        "results/benchmarks/compile_absorber_kernels/{integrator}.tsv"
     wildcard_constraints:
         integrator="rk4|dop853",
     localrule: True
@@ -35,6 +37,7 @@ rule compile_translational:
         runtime=10,
     params:
         integrator=lambda w: w.integrator,
+        cache=lambda w: ABSORBER_CACHE[w.integrator],
     script:
         "../scripts/absorbers_compile.py"
 
@@ -43,8 +46,7 @@ rule absorbers_optimise:
     """One absorber row at one mass ratio: the swarm for band S and its landscape check."""
     input:
         code=code("absorbers_optimise.py"),
-        kernels=rules.compile_kernels.output.done,
-        translational=expand(rules.compile_translational.output.done, integrator="rk4"),
+        translational=expand(rules.compile_absorber_kernels.output.done, integrator="rk4"),
     output:
         swarm="results/data/absorbers/{row}/m_r_{m}.parquet",
         landscape="results/data/absorbers/{row}/m_r_{m}_landscape.parquet",
@@ -68,6 +70,7 @@ rule absorbers_optimise:
         swarm=ABSORBER_SWARM,
         bounds=ABSORBERS["bounds"],
         n_grid=ABSORBERS["landscape_n"],
+        cache=ABSORBER_CACHE["rk4"],
     script:
         "../scripts/absorbers_optimise.py"
 
@@ -81,8 +84,7 @@ rule absorbers_evaluate:
     input:
         optima=ABSORBER_OPTIMA,
         code=code("absorbers_evaluate.py"),
-        kernels=rules.compile_kernels.output.done,
-        translational=expand(rules.compile_translational.output.done, integrator="rk4"),
+        translational=expand(rules.compile_absorber_kernels.output.done, integrator="rk4"),
     output:
         "results/data/absorbers/evaluation.parquet",
     log:
@@ -103,6 +105,7 @@ rule absorbers_evaluate:
         masses=ABSORBERS["m_r"],
         detunes=ABSORBERS["detune"],
         lockin_A_LO_min=REVIEW["lockin_A_LO_min"],
+        cache=ABSORBER_CACHE["rk4"],
     script:
         "../scripts/absorbers_evaluate.py"
 
@@ -112,8 +115,7 @@ rule absorbers_dop853:
     input:
         optima=ABSORBER_OPTIMA,
         code=code("absorbers_dop853.py"),
-        reference=rules.compile_reference.output.done,
-        translational=expand(rules.compile_translational.output.done, integrator="dop853"),
+        translational=expand(rules.compile_absorber_kernels.output.done, integrator="dop853"),
     output:
         "results/data/absorbers/dop853.parquet",
     log:
@@ -133,6 +135,7 @@ rule absorbers_dop853:
         detunes=ABSORBERS["detune"],
         rtol=REVIEW["accuracy"]["rtol"],
         atol=REVIEW["accuracy"]["atol"],
+        cache=ABSORBER_CACHE["dop853"],
     script:
         "../scripts/absorbers_dop853.py"
 

@@ -1,12 +1,17 @@
 """Every absorber design's band S, nominal and mistuned, by the DOP853 reference."""
+
 import time
 
-from vivnes import settings
-from vivnes.absorbers import dop853_band, evaluation_cases
-from vivnes.integrate import set_threads
-from vivnes.io import read_metadata, write_parquet
-from vivnes.logs import describe, job_logger
-from vivnes.objective import Flow
+from vivnes.kernel_cache import use_cache_dir
+
+use_cache_dir(snakemake.params.cache)  # the absorber jobs' own kernels (vivnes.kernel_cache)
+
+from vivnes import settings  # noqa: E402
+from vivnes.absorbers import dop853_band, evaluation_cases  # noqa: E402
+from vivnes.integrate import set_threads  # noqa: E402
+from vivnes.io import read_metadata, write_parquet  # noqa: E402
+from vivnes.logs import describe, job_logger  # noqa: E402
+from vivnes.objective import Flow  # noqa: E402
 
 
 def main(paths_to_optima, path_to_output, *, physics, run, zeta_theta, band, masses, detunes, rtol, atol,
@@ -22,4 +27,5 @@ def main(paths_to_optima, path_to_output, *, physics, run, zeta_theta, band, mas
 
 if __name__ == "__main__":
     set_threads(snakemake.threads)
-    main(snakemake.input.optima, snakemake.output[0], log=job_logger(snakemake.log[0]), **snakemake.params)
+    main(snakemake.input.optima, snakemake.output[0], log=job_logger(snakemake.log[0]),
+         **{k: v for k, v in snakemake.params.items() if k != "cache"})

@@ -1,13 +1,18 @@
 """Every absorber design, nominal and mistuned, by RK4: band S, S_wide, the dissipated share,
 and the regime and peak energy share at Omega = 1."""
+
 import time
 
-from vivnes import settings
-from vivnes.absorbers import evaluate, evaluation_cases
-from vivnes.integrate import set_threads
-from vivnes.io import read_metadata, write_parquet
-from vivnes.logs import describe, job_logger
-from vivnes.objective import Flow
+from vivnes.kernel_cache import use_cache_dir
+
+use_cache_dir(snakemake.params.cache)  # the absorber jobs' own kernels (vivnes.kernel_cache)
+
+from vivnes import settings  # noqa: E402
+from vivnes.absorbers import evaluate, evaluation_cases  # noqa: E402
+from vivnes.integrate import set_threads  # noqa: E402
+from vivnes.io import read_metadata, write_parquet  # noqa: E402
+from vivnes.logs import describe, job_logger  # noqa: E402
+from vivnes.objective import Flow  # noqa: E402
 
 
 def main(paths_to_optima, path_to_output, *, physics, run, classifier, zeta_theta, band, wide, masses,
@@ -23,4 +28,5 @@ def main(paths_to_optima, path_to_output, *, physics, run, classifier, zeta_thet
 
 if __name__ == "__main__":
     set_threads(snakemake.threads)
-    main(snakemake.input.optima, snakemake.output[0], log=job_logger(snakemake.log[0]), **snakemake.params)
+    main(snakemake.input.optima, snakemake.output[0], log=job_logger(snakemake.log[0]),
+         **{k: v for k, v in snakemake.params.items() if k != "cache"})

@@ -1,12 +1,17 @@
 """One absorber row at one mass ratio: the swarm for band S and its landscape check."""
+
 import time
 
-from vivnes import settings
-from vivnes.absorbers import optimise
-from vivnes.integrate import set_threads
-from vivnes.io import write_parquet
-from vivnes.logs import describe, job_logger
-from vivnes.objective import Flow
+from vivnes.kernel_cache import use_cache_dir
+
+use_cache_dir(snakemake.params.cache)  # the absorber jobs' own kernels (vivnes.kernel_cache)
+
+from vivnes import settings  # noqa: E402
+from vivnes.absorbers import optimise  # noqa: E402
+from vivnes.integrate import set_threads  # noqa: E402
+from vivnes.io import write_parquet  # noqa: E402
+from vivnes.logs import describe, job_logger  # noqa: E402
+from vivnes.objective import Flow  # noqa: E402
 
 
 def main(path_to_swarm, path_to_landscape, row, *, physics, run, m_r, zeta_theta, flow, swarm, bounds,
@@ -29,4 +34,4 @@ def main(path_to_swarm, path_to_landscape, row, *, physics, run, m_r, zeta_theta
 if __name__ == "__main__":
     set_threads(snakemake.threads)
     main(snakemake.output.swarm, snakemake.output.landscape, snakemake.wildcards.row,
-         log=job_logger(snakemake.log[0]), **snakemake.params)
+         log=job_logger(snakemake.log[0]), **{k: v for k, v in snakemake.params.items() if k != "cache"})
