@@ -15,9 +15,10 @@ from vivnes.objective import Flow  # noqa: E402
 
 
 def main(paths_to_optima, path_to_output, *, physics, run, zeta_theta, band, masses, detunes, rtol, atol,
-         log):
+         cache, log):
     log.info("absorber DOP853 check: %s", describe(band=band, rtol=rtol, atol=atol))
     cases = evaluation_cases([read_metadata(p) for p in paths_to_optima], masses, detunes, zeta_theta)
+    log.info("kernels from the absorber jobs' numba cache %s", cache)
     t0 = time.perf_counter()
     table = dop853_band(cases, settings.parameters(physics, run), Flow(**band), rtol, atol,
                         settings.simulate_options(run))
@@ -27,5 +28,4 @@ def main(paths_to_optima, path_to_output, *, physics, run, zeta_theta, band, mas
 
 if __name__ == "__main__":
     set_threads(snakemake.threads)
-    main(snakemake.input.optima, snakemake.output[0], log=job_logger(snakemake.log[0]),
-         **{k: v for k, v in snakemake.params.items() if k != "cache"})
+    main(snakemake.input.optima, snakemake.output[0], log=job_logger(snakemake.log[0]), **snakemake.params)

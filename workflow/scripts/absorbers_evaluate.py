@@ -16,9 +16,10 @@ from vivnes.objective import Flow  # noqa: E402
 
 
 def main(paths_to_optima, path_to_output, *, physics, run, classifier, zeta_theta, band, wide, masses,
-         detunes, lockin_A_LO_min, log):
+         detunes, lockin_A_LO_min, cache, log):
     log.info("absorber evaluation: %s", describe(masses=masses, detunes=detunes, band=band, wide=wide))
     cases = evaluation_cases([read_metadata(p) for p in paths_to_optima], masses, detunes, zeta_theta)
+    log.info("kernels from the absorber jobs' numba cache %s", cache)
     t0 = time.perf_counter()
     table = evaluate(cases, settings.parameters(physics, run), Flow(**band), Flow(**wide),
                      settings.thresholds(classifier), lockin_A_LO_min, settings.simulate_options(run))
@@ -28,5 +29,4 @@ def main(paths_to_optima, path_to_output, *, physics, run, classifier, zeta_thet
 
 if __name__ == "__main__":
     set_threads(snakemake.threads)
-    main(snakemake.input.optima, snakemake.output[0], log=job_logger(snakemake.log[0]),
-         **{k: v for k, v in snakemake.params.items() if k != "cache"})
+    main(snakemake.input.optima, snakemake.output[0], log=job_logger(snakemake.log[0]), **snakemake.params)

@@ -15,9 +15,10 @@ from vivnes.objective import Flow  # noqa: E402
 
 
 def main(path_to_swarm, path_to_landscape, row, *, physics, run, m_r, zeta_theta, flow, swarm, bounds,
-         n_grid, log):
+         n_grid, cache, log):
     log.info("absorber %s at m_r = %g: %s", row, m_r, describe(swarm=swarm, flow=flow, bounds=bounds[row],
                                                                 n_grid=n_grid))
+    log.info("kernels from the absorber jobs' numba cache %s", cache)
     t0 = time.perf_counter()
     history, grid, meta = optimise(row, m_r, settings.parameters(physics, run), Flow(**flow), zeta_theta,
                                    swarm, bounds, n_grid, settings.simulate_options(run),
@@ -34,4 +35,4 @@ def main(path_to_swarm, path_to_landscape, row, *, physics, run, m_r, zeta_theta
 if __name__ == "__main__":
     set_threads(snakemake.threads)
     main(snakemake.output.swarm, snakemake.output.landscape, snakemake.wildcards.row,
-         log=job_logger(snakemake.log[0]), **{k: v for k, v in snakemake.params.items() if k != "cache"})
+         log=job_logger(snakemake.log[0]), **snakemake.params)
