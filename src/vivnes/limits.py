@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 
+from .absorbers import ROWS
 from .maps import n_shards
 from .settings import bifurcation_figs, curve_stems, map_names, regime_cases
 
@@ -81,6 +82,14 @@ def job_sizes(config: dict) -> list[tuple[str, int, int, str]]:
     nb = basins["theta0_n"] * basins["theta_dot0"]["n"]
     out.append(("basin_chunk", min(basins["points_per_job"], nb), 0, "basins.points_per_job"))
     out.append(("hysteresis_curve", config["hysteresis"]["U"]["n"], 0, "hysteresis.U.n"))
+    ab = config.get("absorbers")
+    if ab:  # the absorber study (`snakemake absorbers`): its grid check and its evaluation
+        band = _flow_points(pso["flows"]["band"])
+        out.append(("absorbers_optimise (landscape)", ab["landscape_n"] ** 2 * band, 0,
+                    "absorbers.landscape_n^2 x pso.flows.band.n"))
+        cases = len(ROWS) * len(ab["m_r"]) * (1 + len(ab["detune"]))
+        out.append(("absorbers_evaluate", cases * max(band, ab["wide"]["n"]), 0,
+                    "absorbers.m_r, absorbers.detune and absorbers.wide.n"))
     return out
 
 
