@@ -11,8 +11,8 @@ import yaml
 
 from vivnes import Parameters
 from vivnes.absorber_verdicts import mechanism, verdicts, winners
-from vivnes.absorbers import (DESIGN_FIELDS, MISTUNING, ROWS, den_hartog, evaluate, evaluation_cases,
-                              mistuned, nominal_design, objective, study_table)
+from vivnes.absorbers import (DESIGN_FIELDS, MISTUNING, ROWS, at_bound, den_hartog, evaluate,
+                              evaluation_cases, mistuned, nominal_design, objective, study_table)
 from vivnes.checks import absorber_problems, config_problems, schema_problems
 from vivnes.integrate import simulate
 from vivnes.io import read_metadata
@@ -151,7 +151,8 @@ def _table(residuals, detunes=(0.0,), S_wide=None):
             rows.append({"absorber": row, "m_r": m, "detune": dd, "S": S, "S_dop853": S,
                          "S_wide": S if S_wide is None else S_wide.get(row, S), "dissipated_share": 50.0,
                          "regime": "periodic", "peak_share": 10.0, "wide_holds_lockin": True,
-                         **{f: np.nan for f in DESIGN_FIELDS}, "A": res, "A_LO": 1.0, "blew_up": False})
+                         **{f: np.nan for f in DESIGN_FIELDS}, "A": res, "A_LO": 1.0, "blew_up": False,
+                         "at_bound": "f = 1.5 (upper)" if (row, m) == ("tmd", 0.2) else ""})
     return study_table(pd.DataFrame(rows).drop(columns=["S_dop853"]),
                        pd.DataFrame(rows)[["absorber", "m_r", "detune", "S_dop853"]], 0.02)
 
@@ -170,10 +171,18 @@ def test_winners_and_verdicts_follow_their_rules():
     assert v["freeing zeta_theta improves on the paper's held zeta_theta (band S)"] == "holds"
     assert v["tmd's suppression comes from dissipation, not from moving the lock-in"] == "does not hold"
     assert v["every optimum's band S holds under a converged integrator (DOP853)"] == "holds"
+    assert v["no optimum sits on a bound of its search (the bounds are wide enough)"] == "partly"
     md = absorbers_markdown(t, 0.02, {"band": {"Omega_lo": 0.85, "Omega_hi": 1.3, "n": 10},
                                       "wide": {"Omega_lo": 0.5, "Omega_hi": 2.0, "n": 31}, "zeta_theta": 0.1,
                                       "bounds": {"tmd": {"f": [0.5, 1.5]}}, "figure_m_r": 0.1})
     assert "at m_r = 0.1, **tmd** (residual 0.3)" in md and "## Verdicts" in md
+
+
+def test_at_bound_names_the_field_and_the_side():
+    b = {"f": (0.5, 1.5), "zeta_a": (0.0, 0.5)}
+    assert at_bound({"f": 1.5, "zeta_a": 0.2}, b) == "f = 1.5 (upper)"
+    assert at_bound({"f": 0.9, "zeta_a": 0.0}, b) == "zeta_a = 0 (lower)"
+    assert at_bound({"f": 0.9, "zeta_a": 0.2}, b) == ""
 
 
 def test_mechanism_rule():

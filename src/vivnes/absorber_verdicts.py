@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .absorbers import ROWS
+from .absorbers import OPTIMISED, ROWS
 
 HOLDS, PARTLY, FAILS = "holds", "partly", "does not hold"
 #: the suppression counts as dissipative when S_wide >= this x S (docs/model.md §18.4)
@@ -116,6 +116,14 @@ def verdicts(table: pd.DataFrame, S_tol: float) -> pd.DataFrame:
                  "rule": f"holds if every nominal optimum's |S_dop853 - S| <= review.accuracy.S_tol "
                          f"= {S_tol:g}; partly if some",
                  "verdict": count_verdict(int(ok.sum()), len(nom))})
+    opt = nom[nom.absorber.isin(OPTIMISED)]
+    pinned = opt[opt.at_bound.fillna("").astype(str) != ""]
+    on_bound = "; ".join(f"{r.absorber} m_r {r.m_r:g}: {r.at_bound}" for r in pinned.itertuples())
+    rows.append({"claim": "no optimum sits on a bound of its search (the bounds are wide enough)",
+                 "evidence": on_bound or "none on a bound",
+                 "rule": "holds if no optimised row's optimum has a free parameter on a bound; "
+                         "partly if some",
+                 "verdict": count_verdict(len(opt) - len(pinned), len(opt))})
     mech = mechanisms(table).set_index("absorber")
     for row in mech.index:
         g = nom[nom.absorber == row]

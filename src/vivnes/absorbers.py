@@ -98,6 +98,17 @@ def row_bounds(row: str, bounds: dict) -> dict[str, tuple[float, float]]:
     return {name: tuple(float(x) for x in bounds[row][name]) for name in ROWS[row].free}
 
 
+def at_bound(best: dict[str, float], bounds: dict[str, tuple[float, float]], rel: float = 1e-6) -> str:
+    """The free fields of an optimum that sit on a bound of the search, as "f = 1.5 (upper)"
+    (joined by "; "; empty if none): there the optimum may lie beyond the bounds."""
+    out = []
+    for name, (lo, hi) in bounds.items():
+        x, tol = best[name], rel * (hi - lo)
+        if abs(x - lo) <= tol or abs(x - hi) <= tol:
+            out.append(f"{name} = {x:g} ({'lower' if abs(x - lo) <= tol else 'upper'})")
+    return "; ".join(out)
+
+
 def objective(row: str, m_r: float, base: Parameters, flow: Flow, zeta_theta: float,
               sim_options: dict | None = None) -> Objective:
     """The band-S objective of ``row`` at mass ratio ``m_r``: its free fields searched, its
@@ -119,8 +130,8 @@ def optimise(row: str, m_r: float, base: Parameters, flow: Flow, zeta_theta: flo
     (``optimum_from``: "swarm" when the swarm is at least as good).
 
     Returns ``(history, grid, meta)``: the swarm's history, the landscape table, and the
-    optimum: its free fields by name, ``S`` (= -cost), ``optimum_from``, the swarm's and
-    the grid's best cost, and the trajectories integrated.
+    optimum: its free fields by name, ``S`` (= -cost), ``at_bound`` (:func:`at_bound`),
+    ``optimum_from``, the swarm's and the grid's best cost, and the trajectories integrated.
     """
     b = row_bounds(row, bounds)
     obj = objective(row, m_r, base, flow, zeta_theta, sim_options)
@@ -132,7 +143,7 @@ def optimise(row: str, m_r: float, base: Parameters, flow: Flow, zeta_theta: flo
     best = res.best if from_swarm else {n: float(grid[n].iloc[k]) for n in b}
     cost = res.best_cost if from_swarm else grid_cost
     meta = {"row": row, "absorber": ROWS[row].absorber, "m_r": float(m_r), "best": best,
-            "S": -cost, "optimum_from": "swarm" if from_swarm else "grid",
+            "S": -cost, "at_bound": at_bound(best, b), "optimum_from": "swarm" if from_swarm else "grid",
             "swarm_cost": res.best_cost, "grid_cost": grid_cost, "n_integrated": obj.n_integrated}
     return res.history, grid, meta
 
@@ -154,7 +165,7 @@ def nominal_design(row: str, m_r: float, zeta_theta: float, best: dict | None = 
     return {f: float(fields[f]) for f in DESIGN_FIELDS if f in fields}
 
 
-CASE_COLUMNS = ("absorber", "m_r", "detune", "kind", *DESIGN_FIELDS)
+CASE_COLUMNS = ("absorber", "m_r", "detune", "kind", *DESIGN_FIELDS, "at_bound")
 
 
 def evaluation_cases(optima: list[dict], masses, detunes, zeta_theta: float) -> pd.DataFrame:
@@ -163,9 +174,11 @@ def evaluation_cases(optima: list[dict], masses, detunes, zeta_theta: float) -> 
     ``optima``: :func:`optimise`'s meta of every optimised row and m_r; ``masses`` the
     study's m_r; ``detunes`` the mistunings (0.0, the nominal structure, is added first).
     Rows in :data:`ROWS` order, then m_r, then detune; a field a row's absorber does not use
-    is NaN.  ``kind`` is ``Parameters.absorber``.
+    is NaN.  ``kind`` is ``Parameters.absorber``; ``at_bound`` the optimum's free fields on a
+    bound of the search (:func:`at_bound`; empty if none, and for Den Hartog's row).
     """
     best = {(o["row"], float(o["m_r"])): o["best"] for o in optima}
+    bound = {(o["row"], float(o["m_r"])): o.get("at_bound", "") for o in optima}
     ds = [0.0, *(float(d) for d in detunes if float(d) != 0.0)]
     out = []
     for row, r in ROWS.items():
@@ -177,7 +190,8 @@ def evaluation_cases(optima: list[dict], masses, detunes, zeta_theta: float) -> 
             for d in ds:
                 fields = mistuned(nominal, r.absorber, d)
                 out.append({"absorber": row, "m_r": m, "detune": d, "kind": r.absorber,
-                            **{f: fields.get(f, math.nan) for f in DESIGN_FIELDS}})
+                            **{f: fields.get(f, math.nan) for f in DESIGN_FIELDS},
+                            "at_bound": bound.get((row, m), "")})
     return pd.DataFrame(out, columns=list(CASE_COLUMNS))
 
 
@@ -278,7 +292,7 @@ def dop853_band(cases: pd.DataFrame, base: Parameters, band: Flow, rtol: float =
 #: The columns of ``results/tables/absorbers.csv``, in order.
 TABLE_COLUMNS = ("absorber", "m_r", "detune", *DESIGN_FIELDS, "S", "S_dop853", "S_wide",
                  "dissipated_share", "regime", "peak_share", "residual", "integrator_dependent",
-                 "wide_holds_lockin", "A", "A_LO", "blew_up")
+                 "wide_holds_lockin", "at_bound", "A", "A_LO", "blew_up")
 
 
 def study_table(evaluation: pd.DataFrame, dop853: pd.DataFrame, S_tol: float) -> pd.DataFrame:

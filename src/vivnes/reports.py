@@ -292,13 +292,15 @@ def robustness_markdown(table: pd.DataFrame, optima: pd.DataFrame, overrides: di
 
 #: The columns of the absorber report's table of optima.
 ABSORBER_OPTIMA_COLUMNS = ("absorber", "m_r", "r_r", "zeta_theta", "f", "zeta_a", "kappa", "S", "S_dop853",
-                           "S_wide", "dissipated_share", "regime", "peak_share", "integrator_dependent")
+                           "S_wide", "dissipated_share", "regime", "peak_share", "integrator_dependent",
+                           "at_bound")
 
 
 def absorbers_markdown(table: pd.DataFrame, S_tol: float, study: dict) -> str:
     """``results/absorbers.md``: the absorber comparison (docs/model.md §18) from its table
     (:func:`vivnes.absorbers.study_table`): verdicts, the winner at each m_r nominal and
-    mistuned, the mechanism of each absorber's suppression, and the optima.
+    mistuned, the mechanism of each absorber's suppression, and the optima (a parameter an
+    absorber does not have left empty).
 
     ``study``: ``band`` (pso.flows.band), ``wide`` (absorbers.wide), ``zeta_theta``
     (pso.zeta_theta), ``bounds`` (absorbers.bounds), ``figure_m_r``.
@@ -343,7 +345,7 @@ def absorbers_markdown(table: pd.DataFrame, S_tol: float, study: dict) -> str:
         "## Dissipation or a moved lock-in?", "",
         markdown_table(mechanisms(table)), "",
         "## The optima (nominal structure)", "",
-        markdown_table(nom[list(ABSORBER_OPTIMA_COLUMNS)]), "",
+        markdown_table(nom[list(ABSORBER_OPTIMA_COLUMNS)].astype(object).where(nom.notna(), "")), "",
         f"The figure `results/fig_absorbers.pdf` draws the residual against m_r and, at m_r = "
         f"{study['figure_m_r']:g}, against d.", ""]
     return "\n".join(text)
