@@ -144,10 +144,10 @@ absorbers:           # beyond the paper: the absorbers compared at equal mass, `
                      # for band S (pso.flows.band, the swarm settings of pso: for S) at each m_r
   m_r: [0.02, 0.05, 0.1, 0.2, 0.3]
   bounds:            # the free parameters' bounds (ASSUMED, docs/model.md §18.2)
-    rotational_nes: {r_r: [0.05, 0.5], zeta_theta: [0.0, 0.5]}   # r_r: the paper's bounds
+    rotational_nes: {r_r: [0.05, 0.5], zeta_theta: [0.0, 2.0]}   # r_r: the paper's bounds
     rotational_nes_paper: {r_r: [0.05, 0.5]}                     # zeta_theta = pso.zeta_theta
     tmd: {f: [0.5, 1.5], zeta_a: [0.0, 0.5]}
-    cubic_nes: {log10_kappa: [-2.0, 4.0], zeta_a: [0.0, 0.5]}    # kappa from 0.01 to 1e4, in log10
+    cubic_nes: {log10_kappa: [-2.0, 6.0], zeta_a: [0.0, 0.5]}    # kappa from 0.01 to 1e6, in log10
   landscape_n: 25    # the landscape check: 25 points per free parameter (25 x 25; 25 for the paper's row)
   detune: [-0.2, -0.1, 0.1, 0.2]   # the structure's natural frequency off by this fraction, omega (1 + d)
   wide: {mode: band, Omega_lo: 0.5, Omega_hi: 2.0, n: 31}        # S_wide: beyond both lock-ins

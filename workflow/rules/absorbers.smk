@@ -68,7 +68,7 @@ rule absorbers_optimise:
         zeta_theta=PSO["zeta_theta"],
         flow=PSO["flows"]["band"],
         swarm=ABSORBER_SWARM,
-        bounds=ABSORBERS["bounds"],
+        bounds=lambda w: {w.row: ABSORBERS["bounds"][w.row]},  # only this row's: an edit reruns its jobs
         n_grid=ABSORBERS["landscape_n"],
         cache=ABSORBER_CACHE["rk4"],
     script:
