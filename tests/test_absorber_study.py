@@ -10,7 +10,7 @@ import sympy as sp
 import yaml
 
 from vivnes import Parameters
-from vivnes.absorber_verdicts import mechanism, verdicts, winners
+from vivnes.absorber_verdicts import mechanism, mechanisms, verdicts, winners
 from vivnes.absorbers import (DESIGN_FIELDS, MISTUNING, ROWS, at_bound, den_hartog, evaluate,
                               evaluation_cases, mistuned, nominal_design, objective, study_table)
 from vivnes.checks import absorber_problems, config_problems, schema_problems
@@ -172,9 +172,10 @@ def test_winners_and_verdicts_follow_their_rules():
     assert v["tmd's suppression comes from dissipation, not from moving the lock-in"] == "does not hold"
     assert v["every optimum's band S holds under a converged integrator (DOP853)"] == "holds"
     assert v["no optimum sits on a bound of its search (the bounds are wide enough)"] == "partly"
-    md = absorbers_markdown(t, 0.02, {"band": {"Omega_lo": 0.85, "Omega_hi": 1.3, "n": 10},
-                                      "wide": {"Omega_lo": 0.5, "Omega_hi": 2.0, "n": 31}, "zeta_theta": 0.1,
-                                      "bounds": {"tmd": {"f": [0.5, 1.5]}}, "figure_m_r": 0.1})
+    study = {"band": {"Omega_lo": 0.85, "Omega_hi": 1.3, "n": 10}, "zeta_theta": 0.1,
+             "wide": {"Omega_lo": 0.5, "Omega_hi": 2.0, "n": 31}, "bounds": {"tmd": {"f": [0.5, 1.5]}},
+             "figure_m_r": 0.1, "wide_fraction": 0.5}
+    md = absorbers_markdown(t, verdicts(t, 0.02), w, mechanisms(t), 0.02, study)
     assert "at m_r = 0.1, **tmd** (residual 0.3)" in md and "## Verdicts" in md
 
 

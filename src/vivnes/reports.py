@@ -14,7 +14,6 @@ import math
 import numpy as np
 import pandas as pd
 
-from .absorber_verdicts import WIDE_FRACTION, mechanisms, verdicts, winners
 from .io import markdown_table
 from .lyapunov_review import (check_verdicts, ensemble_chaos_ends, ensemble_summary, kernel_rows,
                               map_sample_counts, window_wide)
@@ -296,17 +295,20 @@ ABSORBER_OPTIMA_COLUMNS = ("absorber", "m_r", "r_r", "zeta_theta", "f", "zeta_a"
                            "at_bound")
 
 
-def absorbers_markdown(table: pd.DataFrame, S_tol: float, study: dict) -> str:
+def absorbers_markdown(table: pd.DataFrame, verdicts: pd.DataFrame, winners: pd.DataFrame,
+                       mechanisms: pd.DataFrame, S_tol: float, study: dict) -> str:
     """``results/absorbers.md``: the absorber comparison (docs/model.md §18) from its table
-    (:func:`vivnes.absorbers.study_table`): verdicts, the winner at each m_r nominal and
-    mistuned, the mechanism of each absorber's suppression, and the optima (a parameter an
-    absorber does not have left empty).
+    (:func:`vivnes.absorbers.study_table`) and what :mod:`vivnes.absorber_verdicts` computed
+    from it (``verdicts``, ``winners``, ``mechanisms``): verdicts, the winner at each m_r
+    nominal and mistuned, the mechanism of each absorber's suppression, and the optima (a
+    parameter an absorber does not have left empty).
 
     ``study``: ``band`` (pso.flows.band), ``wide`` (absorbers.wide), ``zeta_theta``
-    (pso.zeta_theta), ``bounds`` (absorbers.bounds), ``figure_m_r``.
+    (pso.zeta_theta), ``bounds`` (absorbers.bounds), ``figure_m_r``, ``wide_fraction``
+    (:data:`vivnes.absorber_verdicts.WIDE_FRACTION`).
     """
     band, wide = study["band"], study["wide"]
-    w = winners(table)
+    w = winners
     nominal = w[w.detune == 0.0]
     lines = [f"at m_r = {r.m_r:g}, **{r.winner}** (residual {r.residual:.3g}); the runner-up "
              f"{r.runner_up} leaves {r.ratio:.3g} times as much ({r.runner_up_residual:.3g})"
@@ -328,22 +330,23 @@ def absorbers_markdown(table: pd.DataFrame, S_tol: float, study: dict) -> str:
         "`S_wide` is the same suppression over Omega "
         f"{wide['Omega_lo']:g} to {wide['Omega_hi']:g} ({wide['n']} points), which holds the lock-in of "
         "the design and of its baseline (`wide_holds_lockin`): band S rewards a design that moves the "
-        f"lock-in out of the band; S_wide does not.  A suppression counts as dissipative when S_wide >= "
-        f"{WIDE_FRACTION:g} S.  `dissipated_share`: the absorber damper's dissipated energy over the "
-        "fluid's work on the cylinder, summed over the band's points (tau >= tau_permanent) [%].  "
+        "lock-in out of the band; S_wide does not.  A suppression counts as dissipative when "
+        f"S_wide >= {study['wide_fraction']:g} S.  `dissipated_share`: the absorber damper's dissipated "
+        "energy over the fluid's work on the cylinder, summed over the band's points "
+        "(tau >= tau_permanent) [%].  "
         "`regime` and `peak_share` (the largest instantaneous absorber energy share [%]) at Omega = 1.  "
         "`S_dop853`: the band S by the DOP853 reference; `integrator_dependent` where "
         f"|S_dop853 - S| > {S_tol:g} (review.accuracy.S_tol).  A mistuned structure has its natural "
         "frequency omega (1 + d), the absorber's physical parameters as designed; every row of "
         "`results/tables/absorbers.csv` is one (absorber, m_r, d).", "",
         "## Verdicts", "",
-        markdown_table(verdicts(table, S_tol)), "",
+        markdown_table(verdicts), "",
         "## The winner at each m_r (nominal structure)", "",
         *[f"- {line}" for line in lines], "",
         "## The winner on a mistuned structure", "",
         markdown_table(mis) if len(mis) else "No mistuning configured (absorbers.detune is empty).", "",
         "## Dissipation or a moved lock-in?", "",
-        markdown_table(mechanisms(table)), "",
+        markdown_table(mechanisms), "",
         "## The optima (nominal structure)", "",
         markdown_table(nom[list(ABSORBER_OPTIMA_COLUMNS)].astype(object).where(nom.notna(), "")), "",
         f"The figure `results/fig_absorbers.pdf` draws the residual against m_r and, at m_r = "

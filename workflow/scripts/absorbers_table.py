@@ -1,4 +1,5 @@
 """The absorber table (CSV) and its report (Markdown)."""
+from vivnes.absorber_verdicts import WIDE_FRACTION, mechanisms, verdicts, winners
 from vivnes.absorbers import study_table
 from vivnes.io import read_parquet, write_csv, write_text
 from vivnes.logs import job_logger
@@ -8,7 +9,9 @@ from vivnes.reports import absorbers_markdown
 def main(path_to_evaluation, path_to_dop853, path_to_csv, path_to_md, *, S_tol, study, log):
     table = study_table(read_parquet(path_to_evaluation), read_parquet(path_to_dop853), S_tol)
     write_csv(table, path_to_csv)
-    write_text(absorbers_markdown(table, S_tol, study), path_to_md)
+    md = absorbers_markdown(table, verdicts(table, S_tol), winners(table), mechanisms(table), S_tol,
+                            {**study, "wide_fraction": WIDE_FRACTION})
+    write_text(md, path_to_md)
     log.info("wrote %s (%d rows) and %s", path_to_csv, len(table), path_to_md)
 
 
