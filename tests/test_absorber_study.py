@@ -118,9 +118,11 @@ def test_a_log10_field_is_searched_in_log10_and_one_free_field_works():
 
 
 def test_evaluation_repeats_the_optimisers_S_and_scales_the_mistuned_design():
-    opt = [{"row": r, "m_r": 0.1, "best": {n: 0.3 if n != "f" else 0.95 for n in ROWS[r].free}}
+    opt = [{"row": r, "m_r": 0.1, "best": {n: 0.3 if n != "f" else 0.95 for n in ROWS[r].free},
+            "S": 0.5, "optimum_from": "swarm", "bounds": {n: [0.05, 0.5] for n in ROWS[r].free}}
            for r in ROWS if ROWS[r].free]
     cases = evaluation_cases(opt, [0.1], [-0.1], 0.1)
+    assert set(cases.optimum_from) == {"swarm", "den_hartog"}
     assert len(cases) == len(ROWS) * 2 and list(cases.absorber.unique()) == list(ROWS)
     tmd = cases[cases.absorber == "tmd"].set_index("detune")
     assert tmd.loc[-0.1, "f"] == pytest.approx(0.95 / 0.9) and tmd.loc[-0.1, "zeta_a"] == 0.3
@@ -152,7 +154,9 @@ def _table(residuals, detunes=(0.0,), S_wide=None):
                          "S_wide": S if S_wide is None else S_wide.get(row, S), "dissipated_share": 50.0,
                          "regime": "periodic", "peak_share": 10.0, "wide_holds_lockin": True,
                          **{f: np.nan for f in DESIGN_FIELDS}, "A": res, "A_LO": 1.0, "blew_up": False,
-                         "at_bound": "f = 1.5 (upper)" if (row, m) == ("tmd", 0.2) else ""})
+                         "at_bound": "f = 1.5 (upper)" if (row, m) == ("tmd", 0.2) else "",
+                         "optimum_from": "rotational_nes_paper" if (row, m) == ("rotational_nes", 0.2)
+                         else "swarm"})
     return study_table(pd.DataFrame(rows).drop(columns=["S_dop853"]),
                        pd.DataFrame(rows)[["absorber", "m_r", "detune", "S_dop853"]], 0.02)
 
@@ -168,7 +172,9 @@ def test_winners_and_verdicts_follow_their_rules():
     v = verdicts(t, 0.02).set_index("claim").verdict
     assert v["the rotational NES suppresses more than a TMD of equal mass (band S)"] == "partly"
     assert v["the rotational NES suppresses more than a cubic NES of equal mass (band S)"] == "holds"
-    assert v["freeing zeta_theta improves on the paper's held zeta_theta (band S)"] == "holds"
+    claim = ("the swarm of rotational_nes finds at least the optimum of rotational_nes_paper, a design "
+             "inside its bounds (band S)")
+    assert v[claim] == "partly"  # missed at m_r 0.2
     assert v["tmd's suppression comes from dissipation, not from moving the lock-in"] == "does not hold"
     assert v["every optimum's band S holds under a converged integrator (DOP853)"] == "holds"
     assert v["no optimum sits on a bound of its search (the bounds are wide enough)"] == "partly"
@@ -177,6 +183,20 @@ def test_winners_and_verdicts_follow_their_rules():
              "figure_m_r": 0.1, "wide_fraction": 0.5}
     md = absorbers_markdown(t, verdicts(t, 0.02), w, mechanisms(t), 0.02, study)
     assert "at m_r = 0.1, **tmd** (residual 0.3)" in md and "## Verdicts" in md
+
+
+def test_a_better_nested_optimum_inside_the_bounds_is_the_rows():
+    opt = [{"row": r, "m_r": 0.1, "best": {n: 0.2 for n in ROWS[r].free}, "S": 0.5, "optimum_from": "swarm",
+            "bounds": {n: [0.05, 0.5] for n in ROWS[r].free}, "at_bound": ""} for r in ROWS if ROWS[r].free]
+    paper = next(o for o in opt if o["row"] == "rotational_nes_paper")
+    paper.update(S=0.6, best={"r_r": 0.05})
+    c = evaluation_cases(opt, [0.1], [], 0.1).set_index("absorber")
+    assert c.loc["rotational_nes", "optimum_from"] == "rotational_nes_paper"
+    assert (c.loc["rotational_nes", "r_r"], c.loc["rotational_nes", "zeta_theta"]) == (0.05, 0.1)
+    assert c.loc["rotational_nes", "at_bound"] == "r_r = 0.05 (lower)"
+    next(o for o in opt if o["row"] == "rotational_nes")["bounds"]["zeta_theta"] = [0.2, 0.5]
+    c = evaluation_cases(opt, [0.1], [], 0.1).set_index("absorber")  # 0.1 outside: not its design
+    assert c.loc["rotational_nes", "optimum_from"] == "swarm" and c.loc["rotational_nes", "r_r"] == 0.2
 
 
 def test_at_bound_names_the_field_and_the_side():

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .absorbers import OPTIMISED, ROWS
+from .absorbers import NESTED, OPTIMISED, ROWS
 
 HOLDS, PARTLY, FAILS = "holds", "partly", "does not hold"
 #: the suppression counts as dissipative when S_wide >= this x S (docs/model.md §18.4)
@@ -90,12 +90,16 @@ def verdicts(table: pd.DataFrame, S_tol: float) -> pd.DataFrame:
          "cubic_nes")
     beat("the cubic NES suppresses more than a TMD of equal mass (band S)", "cubic_nes", "tmd")
     beat("the optimised TMD suppresses more than Den Hartog's tuning (band S)", "tmd", "tmd_den_hartog")
-    n, k, ev = _beats(table, "rotational_nes_paper", "rotational_nes")
-    rows.append({"claim": "freeing zeta_theta improves on the paper's held zeta_theta (band S)",
-                 "evidence": f"residual 1 - S, rotational_nes vs rotational_nes_paper: {ev}",
-                 "rule": "holds if rotational_nes's residual is at most rotational_nes_paper's at every m_r "
-                         "(a superset of its designs); partly if at some",
-                 "verdict": count_verdict(k - n, k)})
+    nom = table[table.detune == 0.0]
+    for row, nested in NESTED.items():
+        g = nom[nom.absorber == row]
+        missed = g[g.optimum_from == nested]
+        rows.append({"claim": f"the swarm of {row} finds at least the optimum of {nested}, a design "
+                              "inside its bounds (band S)",
+                     "evidence": "; ".join(f"m_r {r.m_r:g}" for r in missed.itertuples()) or "none missed",
+                     "rule": f"holds if at no m_r {nested}'s optimum has the larger S (it is then "
+                             f"{row}'s, optimum_from = {nested}); partly if at some",
+                     "verdict": count_verdict(len(g) - len(missed), len(g))})
     w = winners(table)
     nominal = w[w.detune == 0.0].set_index("m_r").winner
     mis = w[w.detune != 0.0]
@@ -107,7 +111,6 @@ def verdicts(table: pd.DataFrame, S_tol: float) -> pd.DataFrame:
                              f"changed under mistuning: {changed}",
                  "rule": "holds if every (m_r, detune) has its nominal winner; partly if some",
                  "verdict": count_verdict(len(same), len(mis))})
-    nom = table[table.detune == 0.0]
     ok = ~nom.integrator_dependent.astype(bool)
     bad = "; ".join(f"{r.absorber} m_r {r.m_r:g}: {r.S:.3g} vs {r.S_dop853:.3g}"
                     for r in nom[~ok].itertuples()) or "none"

@@ -165,33 +165,60 @@ def nominal_design(row: str, m_r: float, zeta_theta: float, best: dict | None = 
     return {f: float(fields[f]) for f in DESIGN_FIELDS if f in fields}
 
 
-CASE_COLUMNS = ("absorber", "m_r", "detune", "kind", *DESIGN_FIELDS, "at_bound")
+CASE_COLUMNS = ("absorber", "m_r", "detune", "kind", *DESIGN_FIELDS, "at_bound", "optimum_from")
+
+
+#: rows whose search space holds another row's designs: row -> the nested row (the paper's
+#: zeta_theta lies inside rotational_nes's bounds); the better of the two optima is the row's
+NESTED = {"rotational_nes": "rotational_nes_paper"}
+
+
+def _inside(fields: dict, bounds: dict) -> bool:
+    """Whether the design ``fields`` lies inside a row's search ``bounds`` (``log10_`` names)."""
+    for name, (lo, hi) in bounds.items():
+        x = fields[name[len(LOG10):]] if name.startswith(LOG10) else fields[name]
+        x = math.log10(x) if name.startswith(LOG10) else x
+        if not lo <= x <= hi:
+            return False
+    return True
 
 
 def evaluation_cases(optima: list[dict], masses, detunes, zeta_theta: float) -> pd.DataFrame:
     """One row per (absorber row, m_r, detune): the dimensionless design fields integrated.
 
-    ``optima``: :func:`optimise`'s meta of every optimised row and m_r; ``masses`` the
-    study's m_r; ``detunes`` the mistunings (0.0, the nominal structure, is added first).
-    Rows in :data:`ROWS` order, then m_r, then detune; a field a row's absorber does not use
-    is NaN.  ``kind`` is ``Parameters.absorber``; ``at_bound`` the optimum's free fields on a
-    bound of the search (:func:`at_bound`; empty if none, and for Den Hartog's row).
+    ``optima``: :func:`optimise`'s meta of every optimised row and m_r (with its row's
+    ``bounds``); ``masses`` the study's m_r; ``detunes`` the mistunings (0.0, the nominal
+    structure, is added first).  Rows in :data:`ROWS` order, then m_r, then detune; a field
+    a row's absorber does not use is NaN.  ``kind`` is ``Parameters.absorber``; ``at_bound``
+    the optimum's free fields on a bound of the search (:func:`at_bound`; empty if none, and
+    for Den Hartog's row); ``optimum_from`` where the design comes from: ``swarm`` or
+    ``grid`` (:func:`optimise`), ``den_hartog``, or the :data:`NESTED` row whose optimum,
+    inside this row's bounds, has the larger band S (the swarm and its grid missed it).
     """
-    best = {(o["row"], float(o["m_r"])): o["best"] for o in optima}
-    bound = {(o["row"], float(o["m_r"])): o.get("at_bound", "") for o in optima}
+    meta = {(o["row"], float(o["m_r"])): o for o in optima}
     ds = [0.0, *(float(d) for d in detunes if float(d) != 0.0)]
     out = []
     for row, r in ROWS.items():
         for m in masses:
             m = float(m)
-            if r.free and (row, m) not in best:
+            if r.free and (row, m) not in meta:
                 raise ValueError(f"no optimum of {row} at m_r = {m:g}")
-            nominal = nominal_design(row, m, zeta_theta, best.get((row, m)))
+            own = meta.get((row, m), {})
+            nominal = nominal_design(row, m, zeta_theta, own.get("best"))
+            source, bound = own.get("optimum_from", "den_hartog"), own.get("at_bound", "")
+            other = meta.get((NESTED.get(row), m))
+            if other is not None and other["S"] > own["S"]:
+                design = nominal_design(other["row"], m, zeta_theta, other["best"])
+                if _inside(design, own["bounds"]):
+                    nominal, source = design, other["row"]
+                    bound = at_bound({n: (math.log10(design[n[len(LOG10):]]) if n.startswith(LOG10)
+                                          else design[n]) for n in own["bounds"]},
+                                     {n: tuple(b) for n, b in own["bounds"].items()})
             for d in ds:
                 fields = mistuned(nominal, r.absorber, d)
                 out.append({"absorber": row, "m_r": m, "detune": d, "kind": r.absorber,
                             **{f: fields.get(f, math.nan) for f in DESIGN_FIELDS},
-                            "at_bound": bound.get((row, m), "")})
+                            "at_bound": bound, "optimum_from": source})
     return pd.DataFrame(out, columns=list(CASE_COLUMNS))
 
 
@@ -292,7 +319,7 @@ def dop853_band(cases: pd.DataFrame, base: Parameters, band: Flow, rtol: float =
 #: The columns of ``results/tables/absorbers.csv``, in order.
 TABLE_COLUMNS = ("absorber", "m_r", "detune", *DESIGN_FIELDS, "S", "S_dop853", "S_wide",
                  "dissipated_share", "regime", "peak_share", "residual", "integrator_dependent",
-                 "wide_holds_lockin", "at_bound", "A", "A_LO", "blew_up")
+                 "wide_holds_lockin", "at_bound", "optimum_from", "A", "A_LO", "blew_up")
 
 
 def study_table(evaluation: pd.DataFrame, dop853: pd.DataFrame, S_tol: float) -> pd.DataFrame:

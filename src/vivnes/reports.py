@@ -292,7 +292,7 @@ def robustness_markdown(table: pd.DataFrame, optima: pd.DataFrame, overrides: di
 #: The columns of the absorber report's table of optima.
 ABSORBER_OPTIMA_COLUMNS = ("absorber", "m_r", "r_r", "zeta_theta", "f", "zeta_a", "kappa", "S", "S_dop853",
                            "S_wide", "dissipated_share", "regime", "peak_share", "integrator_dependent",
-                           "at_bound")
+                           "at_bound", "optimum_from")
 
 
 def absorbers_markdown(table: pd.DataFrame, verdicts: pd.DataFrame, winners: pd.DataFrame,
