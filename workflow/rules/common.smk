@@ -76,9 +76,10 @@ U_PER_U_R = m_per_s_per_U_r(config["physics"])  # m/s per unit of reduced veloci
 
 
 def declared_outputs():
-    """Every file this configuration makes: what `all` requests, and the outputs of the
-    rules without wildcards (robustness, ...).  Targets outside it are refused."""
+    """Every file this configuration makes: what `all` and `absorbers` request, and the
+    outputs of the rules without wildcards (robustness, ...).  Targets outside it are refused."""
     out = [str(f) for f in rules.all.input]
+    out += [str(f) for f in rules.absorbers.input]  # the absorber study's files (not in `all`)
     for r in workflow.rules:
         if not r.has_wildcards():
             out += [str(f) for f in r.output]
