@@ -14,7 +14,10 @@ from .absorbers import ROWS
 from .figstyle import COLUMN_WIDTH_IN, categorical_colors, plt, style
 
 MARKERS = ("o", "s", "^", "v", "D")
-LINESTYLES = {"tmd_den_hartog": "--"}
+LINESTYLES = {"tmd_den_hartog": "--", "rotational_nes_paper": ":"}
+#: the paper's row drawn beneath, larger: where it shares its design with rotational_nes
+#: (optimum_from), both stay visible
+UNDER = {"rotational_nes_paper": {"zorder": 1.5, "ms": 4.6, "lw": 1.4}}
 RESIDUAL_LABEL = r"residual amplitude $1 - S$ [-]"  # = mean A / mean A_LO over the band
 DETUNE_LABEL = r"structure's frequency error $d$, $\omega_{\mathrm{true}} = \omega\,(1 + d)$ [%]"
 
@@ -31,11 +34,11 @@ def row_label(row: str, table: pd.DataFrame) -> str:
     return names.get(row, row)
 
 
-def _draw(ax, x, y, dependent, color, marker, ls, label=None):
+def _draw(ax, x, y, dependent, color, marker, ls, label=None, zorder=2.0, ms=3.2, lw=0.9):
     """One absorber's line with filled markers, hollow where S depends on the integrator."""
-    ax.plot(x, y, ls=ls, marker=marker, color=color, lw=0.9, ms=3.2, label=label)
+    ax.plot(x, y, ls=ls, marker=marker, color=color, lw=lw, ms=ms, label=label, zorder=zorder)
     dep = np.asarray(dependent, bool)
-    ax.plot(x[dep], y[dep], marker, mfc="white", mec=color, ms=3.2, mew=0.8, ls="none")
+    ax.plot(x[dep], y[dep], marker, mfc="white", mec=color, ms=ms, mew=0.8, ls="none", zorder=zorder)
 
 
 def _log_axis(ax) -> None:
@@ -60,10 +63,11 @@ def absorbers_figure(table: pd.DataFrame, figure_m_r: float, plot: dict):
             t = table[table.absorber == row]
             nom = t[t.detune == 0.0].sort_values("m_r")
             _draw(a, nom.m_r.to_numpy(float), nom.residual.to_numpy(float), nom.integrator_dependent,
-                  colors[row], MARKERS[k % len(MARKERS)], LINESTYLES.get(row, "-"), row_label(row, table))
+                  colors[row], MARKERS[k % len(MARKERS)], LINESTYLES.get(row, "-"), row_label(row, table),
+                  **UNDER.get(row, {}))
             at = t[np.isclose(t.m_r, figure_m_r)].sort_values("detune")
             _draw(b, 100.0 * at.detune.to_numpy(float), at.residual.to_numpy(float), at.integrator_dependent,
-                  colors[row], MARKERS[k % len(MARKERS)], LINESTYLES.get(row, "-"))
+                  colors[row], MARKERS[k % len(MARKERS)], LINESTYLES.get(row, "-"), **UNDER.get(row, {}))
         for ax in (a, b):
             _log_axis(ax)
             ax.set_ylabel(RESIDUAL_LABEL)
