@@ -313,7 +313,7 @@ def absorbers_markdown(table: pd.DataFrame, verdicts: pd.DataFrame, winners: pd.
     w = winners
     nominal = w[w.detune == 0.0]
     lines = [f"at m_r = {r.m_r:g}, **{r.winner}** (residual {r.residual:.3g}); the runner-up "
-             f"{r.runner_up} leaves {r.ratio:.3g} times as much ({r.runner_up_residual:.3g})"
+             f"{r.runner_up} leaves {r.ratio:.2f} times as much ({r.runner_up_residual:.3g})"
              for r in nominal.itertuples()]
     mis = w[w.detune != 0.0][["m_r", "detune", "winner", "residual", "runner_up", "ratio"]]
     nom = table[table.detune == 0.0]
