@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .efficiency import suppression as suppression  # here too for its callers (vivnes.cases, ...)
 from .grid import sample_index
 from .model import damper_power, energies, energies_translational, fluid_power
 from .params import Parameters
@@ -27,11 +28,6 @@ def permanent(tau: np.ndarray, tau_permanent: float, dt: float) -> np.ndarray:
 def amplitude(eta: np.ndarray) -> float:
     """Characteristic amplitude A = sqrt(2) std(eta) (paper Sec. 3), population std."""
     return float(np.sqrt(2.0) * np.std(eta))
-
-
-def suppression(A_nes, A_lo):
-    """Suppression efficiency S = 1 - A_NES / A_LO (paper Eq. 3)."""
-    return 1.0 - np.asarray(A_nes) / np.asarray(A_lo)
 
 
 def springs(p: Parameters) -> tuple[float, float] | None:

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .metrics import suppression
+from .efficiency import suppression
 
 #: the three integrators, in the order of the table's columns
 INTEGRATORS = ("rk4", "rk4_fine", "dop853")
