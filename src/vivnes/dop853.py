@@ -35,9 +35,9 @@ from .model import (damper_power, energies, energies_translational, eom_locked, 
                     eom_translational, fluid_power)
 from .params import Parameters
 from .summary import (C_A, C_A0, C_CD, C_CL, C_DA, C_DAMP, C_K1, C_K3, C_LAM, C_OM, C_RR, C_ZETA,
-                      C_ZT, LANES, N_PEAKS, N_SAMPLES, NACC, TAU_BLOWUP,
-                      TRANSLATIONAL, BatchResult, add_peak, add_power, add_sample, batch_result,
-                      coefficients, init_acc, is_peak, model_of)
+                      C_ZT, LANES, LOCKED, N_PEAKS, N_SAMPLES, NACC, TAU_BLOWUP, TRANSLATIONAL,
+                      BatchResult, add_peak, add_power, add_sample, batch_result, coefficients,
+                      init_acc, is_peak, model_of)
 from .target import njit
 from .trig import REDUCE_MAX, sincos
 
@@ -59,34 +59,31 @@ _N_EXT = _dc.N_STAGES_EXTENDED            # 16
 _N_INTERP = _dc.INTERPOLATOR_POWER        # 7
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _f(y, args, out):
-    """d/dtau of the 6-state y into out (Eq. (2), or the locked baseline).
+    """d/dtau of the 6-state y into out: Eq. (2), the locked baseline, or a translational
+    absorber (TMD, cubic NES; docs/model.md §17.1).
 
-    ``args = (cf, locked)``: the row's coefficients (:func:`~vivnes.integrate.coefficients`)
-    and whether the absorber is locked."""
-    cf, locked = args
-    if locked:
+    ``args = (cf, model)``: the row's coefficients (:func:`~vivnes.summary.coefficients`)
+    and its model code (:func:`~vivnes.summary.model_of`: a locked row of any absorber
+    runs the locked baseline).  One function for the three models, a branch on the code,
+    compiled once (not inlined at numba's level): one kernel for every row, whatever its
+    model, about half the compile time of a kernel specialised to each."""
+    cf, model = args
+    if model == LOCKED:
         eta_dd, q_dd = eom_locked(y[0], y[1], y[4], y[5], cf[C_ZETA], cf[C_CD], cf[C_CL],
                                   cf[C_LAM], cf[C_OM], cf[C_A0])
         out[0], out[1], out[2], out[3], out[4], out[5] = y[1], eta_dd, 0.0, 0.0, y[5], q_dd
+    elif model == TRANSLATIONAL:
+        eta_dd, xi_dd, q_dd = eom_translational(y[0], y[1], y[2], y[3], y[4], y[5], cf[C_A],
+                                                cf[C_ZETA], cf[C_CD], cf[C_CL], cf[C_DA], cf[C_K1],
+                                                cf[C_K3], cf[C_LAM], cf[C_OM], cf[C_A0])
+        out[0], out[1], out[2], out[3], out[4], out[5] = y[1], eta_dd, y[3], xi_dd, y[5], q_dd
     else:
         eta_dd, theta_dd, q_dd = eom_nes(y[0], y[1], y[2], y[3], y[4], y[5], cf[C_A], cf[C_RR],
                                          cf[C_ZETA], cf[C_CD], cf[C_CL], cf[C_ZT], cf[C_LAM],
                                          cf[C_OM], cf[C_A0])
         out[0], out[1], out[2], out[3], out[4], out[5] = y[1], eta_dd, y[3], theta_dd, y[5], q_dd
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _f_translational(y, args, out):
-    """d/dtau of the 6-state y of a translational absorber (TMD, cubic NES; docs/model.md
-    §17.1) into out; ``args = (cf, locked)`` as for :func:`_f` (never locked: a locked
-    row of any absorber runs :func:`_f`)."""
-    cf = args[0]
-    eta_dd, xi_dd, q_dd = eom_translational(y[0], y[1], y[2], y[3], y[4], y[5], cf[C_A], cf[C_ZETA],
-                                            cf[C_CD], cf[C_CL], cf[C_DA], cf[C_K1], cf[C_K3],
-                                            cf[C_LAM], cf[C_OM], cf[C_A0])
-    out[0], out[1], out[2], out[3], out[4], out[5] = y[1], eta_dd, y[3], xi_dd, y[5], q_dd
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -302,121 +299,95 @@ def _out_of_range(y, bound):
     return bad
 
 
-@njit(cache=True, inline="always", error_model="numpy")
-def _add_nes(A, y, cf, inv_n, first):
-    """Add the sample y (a 6-state) of a rotational-NES or locked row to the sums of lane 0 of A."""
-    sn, cs = sincos(y[2])
-    e_lo, e_abs = energies(y[0], y[1], sn, cs, y[3], cf[C_A], cf[C_RR])
+@njit(cache=True, error_model="numpy")
+def _add(A, y, args, inv_n, first):
+    """Add the sample y (a 6-state) of a row to the sums of lane 0 of A; ``args = (cf, model)``
+    as for :func:`_f` (the energies of a translational absorber's, or of the rotational NES's
+    coordinates, a locked row's included)."""
+    cf, model = args
+    if model == TRANSLATIONAL:
+        e_lo, e_abs = energies_translational(y[0], y[1], y[2], y[3], cf[C_A], cf[C_K1], cf[C_K3])
+    else:
+        sn, cs = sincos(y[2])
+        e_lo, e_abs = energies(y[0], y[1], sn, cs, y[3], cf[C_A], cf[C_RR])
     add_sample(A, 0, y[0], y[2], y[3], e_lo, e_abs, inv_n, first)
     add_power(A, 0, damper_power(y[3], cf[C_DAMP]), fluid_power(y[1], y[4], cf[C_CD], cf[C_CL]))
 
 
-@njit(cache=True, inline="always", error_model="numpy")
-def _add_translational(A, y, cf, inv_n, first):
-    """Add the sample y of a translational-absorber row to the sums of lane 0 of A."""
-    e_lo, e_abs = energies_translational(y[0], y[1], y[2], y[3], cf[C_A], cf[C_K1], cf[C_K3])
-    add_sample(A, 0, y[0], y[2], y[3], e_lo, e_abs, inv_n, first)
-    add_power(A, 0, damper_power(y[3], cf[C_DAMP]), fluid_power(y[1], y[4], cf[C_CD], cf[C_CL]))
+@njit(cache=True, error_model="numpy")
+def _trajectory(r, cf, y_init, dt, n_steps, i_perm, model, rtol, atol, bound, A, peaks, final):
+    """Integrate row r (of the model code ``model``) from tau = 0 to n_steps dt, sampling the
+    grid k dt by dense output into the sums A (lane 0) and peaks[r].  Returns the number of
+    steps tried.
 
-
-def _make_trajectory(f, add, dop853):
-    """The compiled integration of one row for the right-hand side ``f``, its DOP853
-    functions ``dop853 = (initial_step, step, stages)`` (:func:`make_dop853`) and the
-    sample accumulation ``add``: one for the paper's models (rotational NES, locked
-    baseline), one for the translational absorbers."""
-    _initial_step, _step, _stages = dop853
-
-    @njit(cache=True, error_model="numpy")
-    def trajectory(r, cf, y_init, dt, n_steps, i_perm, locked, rtol, atol, bound, A, peaks, final):
-        """Integrate row r from tau = 0 to n_steps dt, sampling the grid k dt by dense
-        output into the sums A (lane 0) and peaks[r].  Returns the number of steps taken."""
-        n = 6
-        args = (cf, locked)
-        K = np.zeros((_N_EXT, n))
-        y = y_init.copy()
-        y_new = np.empty(n)
-        z = np.empty(n)
-        ytmp = np.empty(n)
-        F = np.empty((_N_INTERP, n))
-        t_end = n_steps * dt
-        f(y, args, K[0])
-        h_abs = _initial_step(y, K[0], args, t_end, rtol, atol)
-        n_acc = 0.0
-        if i_perm == 0:  # sample 0: the initial state
-            n_acc += 1.0
-            add(A, y, cf, 1.0, True)
-        eta_m1, eta_m2 = y[0], math.nan
-        npk = 0
-        k = 1  # next grid sample
-        t = 0.0
-        n_taken = 0
-        failed = False
-        while k <= n_steps:
-            t_new, h, h_abs, n_taken, ok = _step(y, t, h_abs, t_end, args, rtol, atol, K, y_new, ytmp,
-                                                 n_taken)
-            if not ok:
-                failed = True
-                break
-            if k * dt <= t_new:  # dense output on the accepted step [t, t_new]: three more stages
-                _stages(y, h, args, K, ytmp, N_STAGES + 1, _N_EXT)
-                _dense_coefficients(y, y_new, h, K, F)
-                while k <= n_steps and k * dt <= t_new:
-                    _dense_state(F, y, (k * dt - t) / h, z)
-                    if k >= i_perm:
-                        n_acc += 1.0
-                        add(A, z, cf, 1.0 / n_acc, n_acc == 1.0)
-                    # sample k - 1 is a maximum if it and both its neighbours are permanent
-                    if k - 2 >= i_perm and is_peak(eta_m2, eta_m1, z[0]):
-                        npk = add_peak(A, 0, peaks, r, npk, eta_m1)
-                    eta_m2, eta_m1 = eta_m1, z[0]
-                    k += 1
-            t = t_new
-            accept_step(y, y_new, K)
-            if _out_of_range(y, bound):
-                failed = True
-                break
-        if failed:
-            A[TAU_BLOWUP * LANES] = t
-        for i in range(n):
-            final[r, i] = y[i]
-        A[N_SAMPLES * LANES] = n_acc
-        A[N_PEAKS * LANES] = npk
-        return n_taken
-
-    return trajectory
-
-
-_trajectory = _make_trajectory(_f, _add_nes, (_initial_step, _step, _stages))  # rotational NES, locked
-_trajectory_translational = _make_trajectory(_f_translational, _add_translational,
-                                             make_dop853(_f_translational, reset_h_abs=False))
+    The counts start as ``np.int64(0)``, not the literal 0: numba would compile their callee
+    once for the literal and again for the int64 it unifies to (about 2 s for the step).  The stage
+    ranges stay literals: the stages unrolled over their constant bounds run faster."""
+    n = 6
+    args = (cf, model)
+    K = np.zeros((_N_EXT, n))
+    y = y_init.copy()
+    y_new = np.empty(n)
+    z = np.empty(n)
+    ytmp = np.empty(n)
+    F = np.empty((_N_INTERP, n))
+    t_end = n_steps * dt
+    _f(y, args, K[0])
+    h_abs = _initial_step(y, K[0], args, t_end, rtol, atol)
+    n_acc = 0.0
+    if i_perm == 0:  # sample 0: the initial state
+        n_acc += 1.0
+        _add(A, y, args, 1.0 / n_acc, n_acc == 1.0)  # as below: one signature, one compile
+    eta_m1, eta_m2 = y[0], math.nan
+    npk = np.int64(0)
+    k = 1  # next grid sample
+    t = 0.0
+    n_taken = np.int64(0)
+    failed = False
+    while k <= n_steps:
+        t_new, h, h_abs, n_taken, ok = _step(y, t, h_abs, t_end, args, rtol, atol, K, y_new, ytmp,
+                                             n_taken)
+        if not ok:
+            failed = True
+            break
+        if k * dt <= t_new:  # dense output on the accepted step [t, t_new]: three more stages
+            _stages(y, h, args, K, ytmp, N_STAGES + 1, _N_EXT)
+            _dense_coefficients(y, y_new, h, K, F)
+            while k <= n_steps and k * dt <= t_new:
+                _dense_state(F, y, (k * dt - t) / h, z)
+                if k >= i_perm:
+                    n_acc += 1.0
+                    _add(A, z, args, 1.0 / n_acc, n_acc == 1.0)
+                # sample k - 1 is a maximum if it and both its neighbours are permanent
+                if k - 2 >= i_perm and is_peak(eta_m2, eta_m1, z[0]):
+                    npk = add_peak(A, 0, peaks, r, npk, eta_m1)
+                eta_m2, eta_m1 = eta_m1, z[0]
+                k += 1
+        t = t_new
+        accept_step(y, y_new, K)
+        if _out_of_range(y, bound):
+            failed = True
+            break
+    if failed:
+        A[TAU_BLOWUP * LANES] = t
+    for i in range(n):
+        final[r, i] = y[i]
+    A[N_SAMPLES * LANES] = n_acc
+    A[N_PEAKS * LANES] = npk
+    return n_taken
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _integrate(rows, coef, y_init, dt, n_steps, i_perm, locked, rtol, atol, bound, acc, peaks, final,
+def _integrate(coef, y_init, dt, n_steps, i_perm, model, rtol, atol, bound, acc, peaks, final,
                n_taken, first, stride):
-    """Rows ``rows[first], rows[first + stride], ...`` of the paper's models, rotational NES
-    and locked baseline (one thread's share, see :func:`vivnes.integrate.run_threaded`)."""
-    for i in range(first, rows.shape[0], stride):
-        r = rows[i]
+    """Rows ``first, first + stride, ...``, each of its own model (``model``: the codes of
+    :func:`~vivnes.summary.model_of`): one thread's share, see
+    :func:`vivnes.integrate.run_threaded`."""
+    for r in range(first, coef.shape[0], stride):
         A = np.empty(NACC * LANES)
         init_acc(A)
-        n_taken[r] = _trajectory(r, coef[r], y_init[r], dt[r], n_steps[r], i_perm[r], locked[r],
+        n_taken[r] = _trajectory(r, coef[r], y_init[r], dt[r], n_steps[r], i_perm[r], model[r],
                                  rtol, atol, bound, A, peaks, final)
-        for c in range(NACC):
-            acc[r, c] = A[c * LANES]
-
-
-@njit(cache=True, nogil=True, error_model="numpy")
-def _integrate_translational(rows, coef, y_init, dt, n_steps, i_perm, locked, rtol, atol, bound, acc,
-                             peaks, final, n_taken, first, stride):
-    """As :func:`_integrate`, for rows of a translational absorber: a kernel of its own,
-    compiled only by a run that has such rows."""
-    for i in range(first, rows.shape[0], stride):
-        r = rows[i]
-        A = np.empty(NACC * LANES)
-        init_acc(A)
-        n_taken[r] = _trajectory_translational(r, coef[r], y_init[r], dt[r], n_steps[r], i_perm[r],
-                                               locked[r], rtol, atol, bound, A, peaks, final)
         for c in range(NACC):
             acc[r, c] = A[c * LANES]
 
@@ -456,7 +427,7 @@ def simulate_dop853(params: Parameters | Sequence[Parameters], *,
     if not (rtol > 0 and atol > 0 and max_peaks >= 1 and blowup_bound > 0):
         raise ValueError("simulate_dop853: rtol, atol, blowup_bound must be > 0, max_peaks >= 1")
     lk = np.broadcast_to(np.asarray(locked, dtype=bool), (n,)).copy()
-    tr = np.array([model_of(p, bool(k)) == TRANSLATIONAL for p, k in zip(plist, lk)], dtype=bool)
+    model = np.array([model_of(p, bool(k)) for p, k in zip(plist, lk)], dtype=np.int64)
     coef = np.stack([coefficients(p) for p in plist])
     grid = np.array([steps(p) for p in plist], dtype=np.int64).reshape(n, 2)
     dt = np.array([p.dt for p in plist], dtype=np.float64)
@@ -465,11 +436,8 @@ def simulate_dop853(params: Parameters | Sequence[Parameters], *,
     peaks = np.full((n, max_peaks), np.nan)
     final = np.empty((n, 6))
     n_taken = np.zeros(n, dtype=np.int64)
-    for kernel, sel in ((_integrate, ~tr), (_integrate_translational, tr)):
-        rows = np.flatnonzero(sel)
-        if len(rows):
-            run_threaded(kernel, len(rows), rows, coef, y_init, dt, grid[:, 0].copy(), grid[:, 1].copy(), lk,
-                         float(rtol), float(atol), float(blowup_bound), acc, peaks, final, n_taken)
+    run_threaded(_integrate, n, coef, y_init, dt, grid[:, 0].copy(), grid[:, 1].copy(), model,
+                 float(rtol), float(atol), float(blowup_bound), acc, peaks, final, n_taken)
     res = batch_result(acc, peaks, final, lk, False, row_dt=dt)
     res.n_steps = n_taken
     return res

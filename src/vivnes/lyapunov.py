@@ -216,7 +216,7 @@ def _dop853_tangent(y, c, t, edges, rtol, atol):
     h_abs = _initial_step(y, K[0], c, edges[-1] - t, rtol, atol)
     seg = -1 if t < edges[0] else 0
     bound = edges[0] if seg < 0 else edges[1]
-    n_tried = 0
+    n_tried = np.int64(0)
     while True:
         t, _, h_abs, n_tried, ok = _step(y, t, h_abs, bound, c, rtol, atol, K, y_new, ytmp, n_tried)
         if not ok:
