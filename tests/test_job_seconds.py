@@ -7,7 +7,7 @@ import pytest
 
 TOOLS = Path(__file__).resolve().parents[1] / "tools"
 sys.path.insert(0, str(TOOLS))
-from job_seconds import per_rule, read_benchmark, table  # noqa: E402
+from job_seconds import per_rule, per_variant, read_benchmark, table  # noqa: E402
 
 HEADER = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
 
@@ -44,6 +44,20 @@ def test_table_sums_time_and_cpu_and_takes_the_largest_rss(results):
     assert lines[2] == "| pso_optima | 2 | 6.0 | 50 % | 3.0 | 900 |"  # largest first
     assert lines[3] == "| sweep_curve | 2 | 6.0 | 50 % | 2.0 | 410 |"
     assert lines[4] == "| **all** | 4 | 12.0 | 100 % | 5.0 | 900 |"
+
+
+def test_by_variant_the_main_run_apart_from_each_variant(results):
+    runs = per_variant(results)
+    assert sorted(runs) == ["dt_0.05", "main"]
+    assert sorted(r["s"] for r in runs["main"]) == [2.5, 3.5, 4.0]
+    lines = table(runs, "variant").splitlines()
+    assert lines[0].startswith("| variant | jobs |")
+    assert lines[2:] == ["| main | 3 | 10.0 | 83 % | 4.0 | 410 |",
+                         "| dt_0.05 | 1 | 2.0 | 17 % | 1.0 | 900 |",
+                         "| **all** | 4 | 12.0 | 100 % | 5.0 | 900 |"]
+    out = subprocess.run([sys.executable, str(TOOLS / "job_seconds.py"), "--by-variant", str(results)],
+                         capture_output=True, text=True, check=True).stdout
+    assert out.splitlines() == lines
 
 
 def test_a_repeated_benchmark_counts_its_last_row_and_na_reads_as_zero(tmp_path):

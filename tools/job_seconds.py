@@ -1,6 +1,6 @@
 """Where a build's time and memory go, per rule, from the `benchmark:` files of its jobs.
 
-    python tools/job_seconds.py [RESULTS_DIR]      (default: results)
+    python tools/job_seconds.py [--by-variant] [RESULTS_DIR]      (default: results)
 
 Every computing rule writes a Snakemake benchmark file per job,
 ``results/benchmarks/<rule>/<wildcards>.tsv`` (a variant's under
@@ -10,7 +10,8 @@ A file holds its job's last run, so the table is the cost of the results as they
 Prints a Markdown table, largest first: jobs, job-seconds, share, CPU seconds, and the
 largest max RSS of the rule's jobs (what a cluster's ``mem_mb`` is set from;
 ``profiles/slurm/config.yaml``).  The local one-second rules (plots, Markdown) have no
-benchmark file.
+benchmark file.  ``--by-variant``: the same columns per variant instead (``main``: the
+main run's jobs; what `snakemake robustness` adds, variant by variant).
 """
 import csv
 import sys
@@ -34,21 +35,39 @@ def read_benchmark(path: Path) -> dict[str, float]:
     return {k: number(v) for k, v in rows[-1].items()}
 
 
+def _benchmarks(results: Path):
+    """(variant, rule, benchmark row) of every ``benchmarks/<rule>/**.tsv`` under ``results``
+    (variant ``main`` for the main run's, else its name: ``variants/<name>/benchmarks/``)."""
+    for path in sorted(results.rglob("benchmarks/*/**/*.tsv")):
+        parts = path.relative_to(results).parts
+        i = parts.index("benchmarks")
+        variant = parts[i - 1] if i >= 2 and parts[i - 2] == "variants" else "main"
+        yield variant, parts[i + 1], read_benchmark(path)
+
+
 def per_rule(results: Path) -> dict[str, list[dict[str, float]]]:
     """{rule: [one benchmark row per job]} from every ``benchmarks/<rule>/**.tsv`` under
     ``results`` (the main run's and every variant's)."""
     out = defaultdict(list)
-    for path in sorted(results.rglob("benchmarks/*/**/*.tsv")):
-        parts = path.relative_to(results).parts
-        rule = parts[parts.index("benchmarks") + 1]
-        out[rule].append(read_benchmark(path))
+    for _, rule, row in _benchmarks(results):
+        out[rule].append(row)
     return dict(out)
 
 
-def table(rules: dict[str, list[dict[str, float]]]) -> str:
-    """The Markdown table of :func:`per_rule`'s rows."""
+def per_variant(results: Path) -> dict[str, list[dict[str, float]]]:
+    """{variant: [one benchmark row per job]}, as :func:`per_rule` by variant (``main``
+    for the main run's jobs)."""
+    out = defaultdict(list)
+    for variant, _, row in _benchmarks(results):
+        out[variant].append(row)
+    return dict(out)
+
+
+def table(rules: dict[str, list[dict[str, float]]], what: str = "rule") -> str:
+    """The Markdown table of :func:`per_rule`'s rows (or :func:`per_variant`'s: ``what`` names
+    the first column)."""
     total = sum(r["s"] for rows in rules.values() for r in rows) or 1.0
-    lines = ["| rule | jobs | job-seconds | share | CPU seconds | max RSS [MB] |",
+    lines = [f"| {what} | jobs | job-seconds | share | CPU seconds | max RSS [MB] |",
              "|---|---|---|---|---|---|"]
     for rule, rows in sorted(rules.items(), key=lambda kv: -sum(r["s"] for r in kv[1])):
         secs = sum(r["s"] for r in rows)
@@ -62,11 +81,13 @@ def table(rules: dict[str, list[dict[str, float]]]) -> str:
 
 
 def main(argv):
-    results = Path(argv[1] if len(argv) > 1 else "results")
-    rules = per_rule(results)
+    by_variant = "--by-variant" in argv[1:]
+    args = [a for a in argv[1:] if a != "--by-variant"]
+    results = Path(args[0] if args else "results")
+    rules = per_variant(results) if by_variant else per_rule(results)
     if not rules:
         sys.exit(f"no benchmark file under {results}/benchmarks/ (build something first)")
-    print(table(rules))
+    print(table(rules, "variant" if by_variant else "rule"))
 
 
 if __name__ == "__main__":
