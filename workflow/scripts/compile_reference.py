@@ -1,4 +1,7 @@
-"""Compile the DOP853 reference and the tangent-linear kernels (their cache refreshed first)."""
+"""Compile the DOP853 reference and the tangent-linear kernels (their cache refreshed first).
+
+One DOP853 kernel serves every model (rotational NES, locked baseline, translational
+absorbers: :mod:`vivnes.dop853`), so one call compiles it for all rows."""
 import time
 
 from vivnes.dop853 import simulate_dop853
@@ -10,19 +13,19 @@ from vivnes.params import Parameters
 
 
 def main(clear_cache, log):
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     if clear_cache:
         log.info("cache refreshed: %d stale kernel files removed", refresh_cache(REFERENCE_MODULES))
     p = Parameters(tau_end=2.0, tau_permanent=1.0)
 
     def compile_all():
         simulate_dop853(p)
-        simulate_dop853(p, locked=True)
         tangent_lyapunov(p)
         tangent_lyapunov(p, trajectory="rk4")
 
     compile_healing(compile_all, log, REFERENCE_MODULES)
-    log.info("reference kernels ready in %.1f s", time.perf_counter() - t0)
+    log.info("reference kernels ready in %.1f s (%.1f s of CPU)", time.perf_counter() - t0,
+             time.process_time() - c0)
 
 
 if __name__ == "__main__":
