@@ -67,8 +67,10 @@ def _f(y, args, out):
     ``args = (cf, model)``: the row's coefficients (:func:`~vivnes.summary.coefficients`)
     and its model code (:func:`~vivnes.summary.model_of`: a locked row of any absorber
     runs the locked baseline).  One function for the three models, a branch on the code,
-    compiled once (not inlined at numba's level): one kernel for every row, whatever its
-    model, about half the compile time of a kernel specialised to each."""
+    compiled once and called, not inlined: one kernel for every row, whatever its model,
+    in about 5 s of CPU where a kernel for the paper's models (f inlined) took 9 s and one
+    for the translational absorbers 5 s more.  The price: a DOP853 run takes 10-20 % longer
+    (the stages call f; inlining this f instead is slower still)."""
     cf, model = args
     if model == LOCKED:
         eta_dd, q_dd = eom_locked(y[0], y[1], y[4], y[5], cf[C_ZETA], cf[C_CD], cf[C_CL],
@@ -233,7 +235,7 @@ def make_dop853(f, reset_h_abs: bool):
     is autonomous: no tau argument); ``args``, any value numba can pass, goes to
     it untouched.  One set is made per right-hand side, ``f`` a compile-time
     constant in each function (the way :func:`vivnes.integrate._make_step` makes
-    the RK4 stepper), so that the compiler can inline it into the stages.
+    the RK4 stepper), which the compiler inlines if ``f`` is ``inline="always"``.
 
     * ``initial_step(y0, f0, args, t_span, rtol, atol)``: the first step size
       (Hairer et al. Sec. II.4, scipy's ``select_initial_step`` for an error
