@@ -38,7 +38,7 @@ from .summary import (C_A, C_A0, C_CD, C_CL, C_DA, C_DAMP, C_K1, C_K3, C_LAM, C_
                       C_ZT, LANES, LOCKED, N_PEAKS, N_SAMPLES, NACC, TAU_BLOWUP, TRANSLATIONAL,
                       BatchResult, add_peak, add_power, add_sample, batch_result, coefficients,
                       init_acc, is_peak, model_of)
-from .target import njit
+from .target import njit, njit_as
 from .trig import REDUCE_MAX, sincos
 
 # Step-size control (Hairer et al.; the values solve_ivp uses)
@@ -110,7 +110,7 @@ def accept_step(y, y_new, K):
 def _make_stages(f):
     """The compiled Runge-Kutta stages of DOP853 for ``f`` (see :func:`make_dop853`)."""
 
-    @njit(cache=True, error_model="numpy")
+    @njit_as(f"stages_{f.__name__}", cache=True, error_model="numpy")
     def stages(y, h, args, K, ytmp, first, stop):
         """Stages first .. stop - 1 from y, step h, into K (tableau rows of ``_A``)."""
         for s in range(first, stop):
@@ -127,7 +127,7 @@ def _make_stages(f):
 def _make_initial_step(f):
     """The compiled first-step selection for ``f`` (see :func:`make_dop853`)."""
 
-    @njit(cache=True, error_model="numpy")
+    @njit_as(f"initial_step_{f.__name__}", cache=True, error_model="numpy")
     def initial_step(y0, f0, args, t_span, rtol, atol):
         """First step size [tau] from y0, f0 = f(y0), for an integration over t_span."""
         n = y0.shape[0]
@@ -158,7 +158,7 @@ def _make_step(f, stages, reset_h_abs: bool):
     """The compiled DOP853 step with error control for ``f`` and its ``stages`` (see
     :func:`make_dop853`)."""
 
-    @njit(cache=True, error_model="numpy")
+    @njit_as(f"step_{f.__name__}", cache=True, error_model="numpy")
     def step(y, t, h_abs, t_bound, args, rtol, atol, K, y_new, ytmp, n_tried):
         """DOP853 steps from (t, y) of size h_abs, shrunk after each rejection, until
         one is accepted: scipy's tableau, error norm and step-size control.

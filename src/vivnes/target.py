@@ -58,4 +58,25 @@ from numba import njit, prange  # noqa: E402, F401
 if FEATURES is not None and numba.config.CPU_FEATURES is None:  # numba was imported before us
     numba.config.CPU_FEATURES = FEATURES
 
-__all__ = ["FEATURES", "njit", "prange", "wide_vector_features"]
+
+def njit_as(name: str, **options):
+    """``njit(**options)`` under the qualified name ``name``: for the kernels a factory
+    makes (one per model or right-hand side), which would otherwise all carry the
+    factory's ``<locals>`` name.
+
+    numba names a function's machine code after its qualified name plus a counter that
+    restarts in every process, and a cached kernel holds the code of the functions it
+    calls.  Two kernels of one factory compiled in different processes (the paper's by
+    the compile job, a TMD's by a later run) can thus hold functions of the same symbol;
+    a process that loads both from the cache links one model's stepper into the other's
+    kernel and integrates the wrong equations, silently.  A name per kernel rules that
+    out (``tests/test_kernel_names.py``)."""
+
+    def compile_as(fn):
+        fn.__name__ = fn.__qualname__ = name
+        return njit(**options)(fn)
+
+    return compile_as
+
+
+__all__ = ["FEATURES", "njit", "njit_as", "prange", "wide_vector_features"]
