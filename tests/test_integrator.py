@@ -52,6 +52,47 @@ def test_batched_equals_one_at_a_time_bit_for_bit():
             np.testing.assert_array_equal(getattr(batch, name)[i], val[0], err_msg=name)
 
 
+def _mixed_batch(n):
+    """n rows over every kernel: rotational NES (chaotic points among them), its locked
+    baseline, TMD and cubic NES, with a blow-up among them once n > 40."""
+    kinds = [{}, dict(absorber="tmd", f=0.95, zeta_a=0.05), dict(absorber="cubic", zeta_a=0.05, kappa=1.0)]
+    ps = [Parameters(m_r=0.1, r_r=0.1, zeta_theta=0.0, U=1.2 + 0.5 * i / max(n - 1, 1), tau_end=120.0,
+                     tau_permanent=60.0, **kinds[i % 3]) for i in range(n)]
+    if n > 40:
+        ps[40] = ps[40].replace(dt=20.0, tau_end=2000.0, tau_permanent=500.0)
+    return ps, [i % 4 == 1 for i in range(n)]
+
+
+@pytest.mark.parametrize("n", [1, 7, 63, 65])
+def test_batched_equals_one_at_a_time_at_any_thread_count(n):
+    """Odd batches (a padded last block; 65 rows: a full block of 64 and one of 1), every
+    kernel, 1, 2 and 3 threads: each row as it is alone, bit for bit, recording or not."""
+    from vivnes.integrate import set_threads
+
+    ps, locked = _mixed_batch(n)
+    alone = [simulate(p, locked=lk, lyapunov=True) for p, lk in zip(ps, locked)]
+    same = [p.replace(tau_end=ps[0].tau_end, dt=ps[0].dt, tau_permanent=ps[0].tau_permanent) for p in ps]
+    recorded = [simulate(p, locked=lk, record=True) for p, lk in zip(same, locked)]
+    try:
+        for threads in (1, 2, 3):
+            set_threads(threads)
+            batch = simulate(ps, locked=locked, lyapunov=True)
+            rec = simulate(same, locked=locked, record=True)
+            for i in range(n):
+                for name, val in alone[i].__dict__.items():
+                    if val is not None and name != "tau":
+                        np.testing.assert_array_equal(getattr(batch, name)[i], val[0],
+                                                      err_msg=f"{threads} threads, row {i} {name}")
+                np.testing.assert_array_equal(rec.states[i], recorded[i].states[0])
+    finally:
+        import numba
+
+        set_threads(numba.config.NUMBA_NUM_THREADS)
+    if n > 40:
+        assert batch.blew_up[40] and not batch.blew_up[:40].any()
+    assert np.isfinite(batch.lyapunov[~np.array(locked) & ~batch.blew_up]).all()
+
+
 def test_deterministic_across_calls():
     ps = [Parameters(U=u, tau_end=300.0, tau_permanent=100.0) for u in np.linspace(1.2, 1.7, 20)]
     a, b = simulate(ps, lyapunov=True), simulate(ps, lyapunov=True)

@@ -8,8 +8,16 @@ two peers: a plain numba RK4 as a researcher fluent in numba would write it
 states as scalar locals, libm ``math.sin``/``math.cos``, only A computed), and
 a sample of ``n_ref`` with ``scipy.integrate.solve_ivp`` (RK45, rtol 1e-6) and
 a numpy right-hand side, the way a first script would.  Prints trajectories
-per second (median of ``repeat`` timings) and the ratios.  Compile time
-(first call) is reported apart.
+per second (median of ``repeat`` timings) and the ratios.
+
+Then the kernel table: RK4 steps per second per thread (lane steps of the
+trajectories, the Lyapunov shadow's not counted, over the CPU seconds of the call, so
+a thread waiting for a core is not charged) for each kernel (rotational NES, locked
+baseline, TMD, cubic NES) and mode (summary, with the Lyapunov shadow, recording every
+state), medians of ``repeat``; the recording mode on at most 64 designs (its states
+take 8 bytes x 6 x 20,001 per design).  The first call of each kernel and mode (numba
+compiles it, or loads it from the cache) is timed apart, in CPU seconds: run with an
+empty ``NUMBA_CACHE_DIR`` to measure compiling.
 """
 from __future__ import annotations
 
@@ -126,6 +134,57 @@ def designs(n: int, seed: int) -> list[Parameters]:
             for m, r in zip(m_r, r_r)]
 
 
+KERNELS = ("rotational", "locked", "tmd", "cubic")
+MODES = ("summary", "lyapunov", "record")
+N_RECORD = 64  # designs of the recording mode (memory: 8 x 6 x (n_steps + 1) bytes each)
+
+
+def kernel_designs(ps: list[Parameters], kernel: str) -> tuple[list[Parameters], dict]:
+    """The designs ``ps`` as rows of ``kernel`` (the TMD tuned to the cylinder, a cubic NES
+    of moderate stiffness), and the keywords of :func:`simulate` that select it."""
+    if kernel == "locked":
+        return ps, {"locked": True}
+    if kernel == "tmd":
+        return [p.replace(absorber="tmd", f=1.0, zeta_a=0.05) for p in ps], {}
+    if kernel == "cubic":
+        return [p.replace(absorber="cubic", zeta_a=0.05, kappa=1.0) for p in ps], {}
+    return ps, {}
+
+
+def _cpu_time(f) -> float:
+    t0 = time.process_time()
+    f()
+    return time.process_time() - t0
+
+
+def kernel_table(ps: list[Parameters], repeat: int) -> tuple[dict, dict]:
+    """({(kernel, mode): steps per second per thread}, {(kernel, mode): first call [CPU s]})
+    for :data:`KERNELS` x :data:`MODES` (the locked baseline carries no shadow: its
+    Lyapunov mode is its summary mode)."""
+    rate, first = {}, {}
+    for kernel in KERNELS:
+        rows, kw = kernel_designs(ps, kernel)
+        for mode in MODES:
+            sel = rows[:N_RECORD] if mode == "record" else rows
+            opts = {**kw, "lyapunov": mode == "lyapunov", "record": mode == "record"}
+            first[kernel, mode] = _cpu_time(lambda: simulate(sel[:1], **opts))
+            n_steps = sum(sample_index(p.tau_end, p.dt) for p in sel)
+            rate[kernel, mode] = n_steps / float(np.median([_cpu_time(lambda: simulate(sel, **opts))
+                                                            for _ in range(repeat)]))
+    return rate, first
+
+
+def print_kernel_table(rate: dict, first: dict, repeat: int) -> None:
+    print(f"RK4 kernels: million steps per second per thread (CPU time, median of {repeat}); "
+          f"first call [CPU s]")
+    print(f"  {'kernel':<11}" + "".join(f"{m:>10}" for m in MODES) + "   first call: "
+          + " ".join(f"{m:>8}" for m in MODES))
+    for kernel in KERNELS:
+        print(f"  {kernel:<11}" + "".join(f"{rate[kernel, m] / 1e6:10.1f}" for m in MODES) + "   "
+              + " " * 12 + " ".join(f"{first[kernel, m]:8.2f}" for m in MODES))
+    print(f"  first calls in all: {sum(first.values()):.2f} CPU s")
+
+
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(prog="python -m vivnes.bench", description=__doc__.split("\n\n")[0])
     ap.add_argument("--n", type=int, default=1000, help="designs for the batched integrator")
@@ -138,6 +197,7 @@ def main(argv: list[str] | None = None) -> None:
             ap.error(f"--{name.replace('_', '-')} = {getattr(args, name)}: allowed >= {low}")
     args.n_ref = min(args.n_ref, args.n)
     ps = designs(args.n, args.seed)
+    table = kernel_table(ps, args.repeat)  # first: it times each kernel's first call
     t0 = time.perf_counter()
     simulate(ps[:1])
     simulate(ps[:1], lyapunov=True)
@@ -159,7 +219,7 @@ def main(argv: list[str] | None = None) -> None:
         solve_ivp(numpy_rhs(p), (0.0, p.tau_end), p.initial_state, method="RK45", rtol=1e-6)
     t_ref = (time.perf_counter() - t0) / args.n_ref if args.n_ref else None
     rate, rate_peer = args.n / tb, args.n / tp
-    print(f"first call (compile or load from cache): {t_first:.2f} s")
+    print(f"first calls (the peer compiled or loaded; the batched kernels': see the table): {t_first:.2f} s")
     print(f"batched RK4, summary mode: {args.n} trajectories in {tb:.3f} s "
           f"= {rate:.0f} trajectories/s (median of {args.repeat})")
     print(f"  with the Lyapunov shadow (classifier on): {args.n / tl:.0f} trajectories/s")
@@ -171,6 +231,7 @@ def main(argv: list[str] | None = None) -> None:
         print(f"solve_ivp RK45 rtol 1e-6, numpy rhs: {t_ref:.2f} s per trajectory "
               f"= {1 / t_ref:.3f} trajectories/s (mean of {args.n_ref})")
         print(f"speed-up over solve_ivp: {rate * t_ref:.0f}x")
+    print_kernel_table(*table, args.repeat)
 
 
 if __name__ == "__main__":

@@ -30,11 +30,11 @@ such rows.
 How it is fast: trajectories that share dt, the grid and the model run in
 blocks of up to ``LANES`` lanes, advanced in lockstep by one thread (blocks in
 parallel), so the lane loop of a step is a SIMD loop (AVX2 on x86: 4 lanes per
-instruction; 8 with AVX-512, see :mod:`vivnes.target`).  Each state's sin and
-cos of theta are computed once: the sums of sample k are added inside the loop
-of step k + 1, whose first stage evaluates the same sincos (4 per lane step,
-not 5).  Arithmetic is plain IEEE (no fastmath, no contraction into FMA), so a
-trajectory's result does not depend on the batch it runs in, bit for bit.
+instruction; 8 with AVX-512, see :mod:`vivnes.target`), and so is the loop that adds a
+sample to the sums and tests it for a maximum of eta (:func:`_make_accumulate`).  One
+stepper per model serves the transient, the permanent regime and the Lyapunov shadow,
+which keeps the compile short.  Arithmetic is plain IEEE (no fastmath, no contraction
+into FMA), so a trajectory's result does not depend on the batch it runs in, bit for bit.
 """
 from __future__ import annotations
 
@@ -149,26 +149,63 @@ def _bad(y0, y1, y2, y3, y4, y5, bound):
         | (not (abs(y3) < bound)) | (not (abs(y4) < bound)) | (not (abs(y5) < bound))
 
 
-def _make_step(f, energy, accumulate: bool, theta: str):
-    """A compiled RK4 stepper for the derivative ``f`` and the energy function ``energy``
-    (one per model and mode, so the lane loop has no branch and LLVM vectorises it across
-    lanes).  ``theta`` says where the accumulation takes sin and cos of x from: ``"state"``
-    (the rotational NES), ``"frozen"`` (the locked baseline) or ``"none"`` (a translational
-    absorber, whose energies need none).
+# Rows of a block's coefficient array cf beyond vivnes.summary's: sin and cos of the
+# initial theta (the locked model's theta for good).  Rows of its scratch array S (flat
+# like Y): eta one and two samples back, and whether the sample before the last was a
+# maximum (1.0) or not (0.0).  Few arrays: every pair of arrays that a vector loop writes
+# and reads costs a run-time overlap check, and LLVM gives up beyond 8.
+C_SIN, C_COS = NCOEF, NCOEF + 1
+NCF = NCOEF + 2
+S_ETA1, S_ETA2, S_MAX = range(3)
+NSCRATCH = 3
 
-    With ``accumulate`` the same loop first adds each lane's current state (the
-    sample before the step) to the sums A.  That state is also the step's first
-    stage, so sin and cos of its theta, which the accumulation needs, are the ones
-    stage one computes: both are the same pure arithmetic on the same value in one
-    loop body, and LLVM keeps one copy (4 sincos per lane step, not 5).  With
-    ``theta="frozen"`` (locked baseline: theta' = 0, so theta never changes) the
-    accumulation takes sin and cos of theta from the arrays SN, CS instead.  The sample's
-    powers (damper, fluid) go to the sums in the same loop.
-    """
+
+def _make_accumulate(energy, theta: str):
+    """The compiled accumulation of a sample for the energy function ``energy``: each
+    lane's state is added to the sums A, and tested for the maximum of eta it closes.
+    ``theta`` says where sin and cos of x come from: ``"state"`` (the rotational NES:
+    sincos of x), ``"frozen"`` (the locked baseline: theta never changes, rows C_SIN,
+    C_COS of cf hold them) or ``"none"`` (a translational absorber, whose energies need
+    none)."""
     frozen, from_state = theta == "frozen", theta == "state"  # compile-time constants
 
     @njit(cache=True, error_model="numpy")
-    def rk4_step(Y, cf, h, L, A, inv_n, first, SN, CS, bound):
+    def accumulate(A, Y, cf, S, inv_n, first, L):
+        """Add the current states (sample m) of lanes 0..L-1 to the sums A; mark in S's row
+        S_MAX the lanes whose previous sample (m - 1, in row S_ETA1; m - 2 in S_ETA2) was
+        a maximum of eta (:func:`vivnes.summary.is_peak`) and move those rows on.  Returns
+        how many lanes are marked.  Branch-free: one SIMD loop."""
+        n_max = 0
+        for j in range(L):
+            y0, y1, y2, y3 = Y[j], Y[1 * LANES + j], Y[2 * LANES + j], Y[3 * LANES + j]
+            if frozen:
+                sn, cs = cf[C_SIN * LANES + j], cf[C_COS * LANES + j]
+            elif from_state:
+                sn, cs = sincos(y2)
+            else:
+                sn, cs = 0.0, 1.0
+            e_lo, e_abs = energy(y0, y1, y2, y3, sn, cs, cf, j)
+            add_sample(A, j, y0, y2, y3, e_lo, e_abs, inv_n, first)
+            add_power(A, j, damper_power(y3, cf[C_DAMP * LANES + j]),
+                      fluid_power(y1, Y[4 * LANES + j], cf[C_CD * LANES + j], cf[C_CL * LANES + j]))
+            eta_1, eta_2 = S[S_ETA1 * LANES + j], S[S_ETA2 * LANES + j]
+            pk = is_peak(eta_2, eta_1, y0)
+            S[S_MAX * LANES + j] = 1.0 if pk else 0.0
+            n_max += 1 if pk else 0
+            S[S_ETA2 * LANES + j] = eta_1
+            S[S_ETA1 * LANES + j] = y0
+        return n_max
+
+    return accumulate
+
+
+def _make_step(f):
+    """A compiled RK4 stepper for the derivative ``f`` (one per model, so the lane loop has
+    no branch and LLVM vectorises it across lanes).  Every lane does the textbook step
+    ``y + h/6 (k1 + 2 (k2 + k3) + k4)`` in plain IEEE arithmetic, whatever the batch."""
+
+    @njit(cache=True, error_model="numpy")
+    def rk4_step(Y, cf, h, L, bound):
         """One classical 4th-order Runge-Kutta step of size h for lanes 0..L-1 of Y, in
         place.  Returns how many lanes left the trusted range (:func:`_bad`) with it."""
         hh = 0.5 * h
@@ -177,17 +214,6 @@ def _make_step(f, energy, accumulate: bool, theta: str):
         for j in range(L):
             y0, y1, y2 = Y[j], Y[1 * LANES + j], Y[2 * LANES + j]
             y3, y4, y5 = Y[3 * LANES + j], Y[4 * LANES + j], Y[5 * LANES + j]
-            if accumulate:
-                if frozen:
-                    sn, cs = SN[j], CS[j]
-                elif from_state:
-                    sn, cs = sincos(y2)
-                else:
-                    sn, cs = 0.0, 1.0
-                e_lo, e_abs = energy(y0, y1, y2, y3, sn, cs, cf, j)
-                add_sample(A, j, y0, y2, y3, e_lo, e_abs, inv_n, first)
-                add_power(A, j, damper_power(y3, cf[C_DAMP * LANES + j]),
-                          fluid_power(y1, y4, cf[C_CD * LANES + j], cf[C_CL * LANES + j]))
             a0, a1, a2, a3, a4, a5 = f(y0, y1, y2, y3, y4, y5, cf, j)
             b0, b1, b2, b3, b4, b5 = f(y0 + hh * a0, y1 + hh * a1, y2 + hh * a2, y3 + hh * a3,
                                        y4 + hh * a4, y5 + hh * a5, cf, j)
@@ -209,36 +235,14 @@ def _make_step(f, energy, accumulate: bool, theta: str):
     return rk4_step
 
 
-def _make_accumulate(energy, from_state: bool):
-    """The compiled accumulation of the last sample of a run (which no step follows; every
-    other sample is added by the stepper) for the energy function ``energy``; with
-    ``from_state`` it takes sin and cos of x (theta) for it."""
-
-    @njit(cache=True, error_model="numpy")
-    def accumulate(A, Y, cf, inv_n, first, L):
-        """Add the current state of lanes 0..L-1 to the sums A."""
-        for j in range(L):
-            y0, y1, y2, y3 = Y[j], Y[1 * LANES + j], Y[2 * LANES + j], Y[3 * LANES + j]
-            if from_state:
-                sn, cs = sincos(y2)
-            else:
-                sn, cs = 0.0, 1.0
-            e_lo, e_abs = energy(y0, y1, y2, y3, sn, cs, cf, j)
-            add_sample(A, j, y0, y2, y3, e_lo, e_abs, inv_n, first)
-            add_power(A, j, damper_power(y3, cf[C_DAMP * LANES + j]),
-                      fluid_power(y1, Y[4 * LANES + j], cf[C_CD * LANES + j], cf[C_CL * LANES + j]))
-
-    return accumulate
-
-
 @njit(cache=True, inline="always", error_model="numpy")
 def _load_block(rows, coef, y_init, shadow, d0, rec, record):
     """The flat per-lane arrays of a block: coefficients cf, states Y, shadow states Ys
-    (displaced d0 along (1, ..., 1) / sqrt(6); empty without ``shadow``) and SN, CS,
-    sin and cos of the initial theta (the locked model's theta for good).  With
-    ``record``, the initial states are sample 0 of rec."""
+    (displaced d0 along (1, ..., 1) / sqrt(6); empty without ``shadow``), cf's rows
+    C_SIN, C_COS set to sin and cos of the initial theta.  With ``record``, the initial
+    states are sample 0 of rec."""
     L = rows.shape[0]
-    cf = np.zeros(NCOEF * LANES)
+    cf = np.zeros(NCF * LANES)
     Y = np.zeros(6 * LANES)
     Ys = np.zeros(6 * LANES if shadow else 0)
     e = d0 / math.sqrt(6.0)
@@ -250,14 +254,12 @@ def _load_block(rows, coef, y_init, shadow, d0, rec, record):
             Y[i * LANES + j] = y_init[r, i]
             if shadow:
                 Ys[i * LANES + j] = y_init[r, i] + e
-    SN = np.empty(LANES)
-    CS = np.empty(LANES)
     for j in range(L):
-        SN[j], CS[j] = sincos(Y[2 * LANES + j])
+        cf[C_SIN * LANES + j], cf[C_COS * LANES + j] = sincos(Y[2 * LANES + j])
         if record:
             for i in range(6):
                 rec[rows[j], 0, i] = Y[i * LANES + j]
-    return cf, Y, Ys, SN, CS
+    return cf, Y, Ys
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -322,12 +324,12 @@ def _store_block(rows, A, Y, alive, npk, n_acc, acc, final, L):
             acc[rows[j], c] = A[c * LANES + j]
 
 
-def _make_run_block(step, step_acc, accumulate, locked: bool):
-    """The compiled integration of one block for one model: its RK4 steppers without and
-    with accumulation (:func:`_make_step`), its last-sample accumulation
-    (:func:`_make_accumulate`) and whether it is the locked baseline (which carries no
-    Lyapunov shadow).  One per model (:data:`_RUN_BLOCK`), the model a compile-time
-    constant: no branch on it in the per-step loop."""
+def _make_run_block(step, accumulate, locked: bool):
+    """The compiled integration of one block for one model: its RK4 stepper
+    (:func:`_make_step`), its accumulation (:func:`_make_accumulate`) and whether it is
+    the locked baseline (which carries no Lyapunov shadow).  One per model
+    (:data:`_RUN_BLOCK`), the model a compile-time constant: no branch on it in the
+    per-step loop."""
 
     @njit(cache=True, error_model="numpy")
     def run_block(rows, coef, y_init, h, n_steps, i_perm, bound, lyap_on, d0, renorm,
@@ -337,60 +339,49 @@ def _make_run_block(step, step_acc, accumulate, locked: bool):
         needs no chaos indicator), the lanes of ``Ys`` carry the shadow trajectories
         of those of ``Y`` for the Lyapunov exponent.
 
-        Sample k (the state at tau = k h) enters the sums when k >= i_perm; it is
-        added by step k + 1, whose first stage it is (the last sample after the loop).
+        Sample k (the state at tau = k h) enters the sums when k >= i_perm, before the
+        step that leaves it; sample k - 1 is a maximum of eta once it and both its
+        neighbours are permanent.
         """
         L = rows.shape[0]
         shadow = lyap_on and not locked
-        cf, Y, Ys, SN, CS = _load_block(rows, coef, y_init, shadow, d0, rec, record)
+        cf, Y, Ys = _load_block(rows, coef, y_init, shadow, d0, rec, record)
         A = np.empty(NACC * LANES)
         init_acc(A)
+        S = np.full(NSCRATCH * LANES, math.nan)  # no samples back yet
         alive = np.ones(L, dtype=np.bool_)
-        eta_m1 = Y[:L].copy()  # eta one sample back
-        eta_m2 = np.full(L, math.nan)  # eta two samples back
         npk = np.zeros(L, dtype=np.int64)
         n_acc = 0.0
         # the per-step code is written out here; only rare paths are helpers: an inlined helper
         # with array arguments called on every step cost about 2 % of the kernel's time
         # (measured; numba's reference counting of those arguments, presumably)
-        for k in range(1, n_steps + 1):
-            if k - 1 >= i_perm:  # the step adds sample k - 1
+        for k in range(n_steps + 1):
+            if k >= i_perm:  # sample k is permanent
                 n_acc += 1.0
-                inv_n = 1.0 / n_acc
-                n_bad = step_acc(Y, cf, h, L, A, inv_n, n_acc == 1.0, SN, CS, bound)
-            else:
-                n_bad = step(Y, cf, h, L, A, 0.0, False, SN, CS, bound)
+                n_max = accumulate(A, Y, cf, S, 1.0 / n_acc, n_acc == 1.0, L)
+                for j in range(L if n_max > 0 and k - 2 >= i_perm else 0):
+                    if S[S_MAX * LANES + j] != 0.0 and alive[j]:
+                        npk[j] = add_peak(A, j, peaks, rows[j], npk[j], S[S_ETA2 * LANES + j])
+            if k == n_steps:
+                break
+            n_bad = step(Y, cf, h, L, bound)
             if shadow:
-                step(Ys, cf, h, L, A, 0.0, False, SN, CS, bound)
+                step(Ys, cf, h, L, bound)
             if n_bad > 0:
-                _stop_blown(Y, Ys, shadow, alive, A, final, rows, k * h, L, bound)
-            # sample k - 1 can be a maximum once it and both its neighbours are permanent
-            for j in range(L if k - 2 >= i_perm else 0):
-                if alive[j] and is_peak(eta_m2[j], eta_m1[j], Y[j]):
-                    npk[j] = add_peak(A, j, peaks, rows[j], npk[j], eta_m1[j])
-            for j in range(L):
-                eta_m2[j] = eta_m1[j]
-                eta_m1[j] = Y[j]
+                _stop_blown(Y, Ys, shadow, alive, A, final, rows, (k + 1) * h, L, bound)
             if record:
-                _record(rec, rows, k, Y, alive, L)
-            if shadow and k % renorm == 0:
-                _renormalise(Y, Ys, A, L, d0, renorm * h, k >= i_perm + renorm)
-        if n_steps >= i_perm:  # the last sample: no step follows it to add it
-            n_acc += 1.0
-            accumulate(A, Y, cf, 1.0 / n_acc, n_acc == 1.0, L)
+                _record(rec, rows, k + 1, Y, alive, L)
+            if shadow and (k + 1) % renorm == 0:
+                _renormalise(Y, Ys, A, L, d0, renorm * h, k + 1 >= i_perm + renorm)
         _store_block(rows, A, Y, alive, npk, n_acc, acc, final, L)
 
     return run_block
 
 
 _RUN_BLOCK = (  # indexed by the model codes ROTATIONAL, LOCKED, TRANSLATIONAL
-    _make_run_block(_make_step(_f_nes, _e_nes, False, "state"), _make_step(_f_nes, _e_nes, True, "state"),
-                    _make_accumulate(_e_nes, True), False),
-    _make_run_block(_make_step(_f_locked, _e_nes, False, "frozen"),
-                    _make_step(_f_locked, _e_nes, True, "frozen"), _make_accumulate(_e_nes, True), True),
-    _make_run_block(_make_step(_f_translational, _e_translational, False, "none"),
-                    _make_step(_f_translational, _e_translational, True, "none"),
-                    _make_accumulate(_e_translational, False), False),
+    _make_run_block(_make_step(_f_nes), _make_accumulate(_e_nes, "state"), False),
+    _make_run_block(_make_step(_f_locked), _make_accumulate(_e_nes, "frozen"), True),
+    _make_run_block(_make_step(_f_translational), _make_accumulate(_e_translational, "none"), False),
 )
 _run_rotational, _run_locked, _run_translational = _RUN_BLOCK
 

@@ -131,8 +131,9 @@ def add_power(A, j, p_damp, p_fluid):
 @njit(cache=True, inline="always", error_model="numpy")
 def is_peak(eta_m2, eta_m1, eta):
     """Is the middle of three consecutive eta samples a local maximum: above the
-    earlier, not below the later (the rule of :func:`vivnes.metrics.local_maxima`)?"""
-    return eta_m1 > eta_m2 and eta_m1 >= eta
+    earlier, not below the later (the rule of :func:`vivnes.metrics.local_maxima`)?
+    Branch-free (``&``, not ``and``), so a loop over lanes vectorises."""
+    return (eta_m1 > eta_m2) & (eta_m1 >= eta)
 
 
 @njit(cache=True, error_model="numpy")

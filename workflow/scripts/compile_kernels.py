@@ -9,7 +9,7 @@ from vivnes.params import Parameters
 
 
 def main(clear_cache, log):
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     if clear_cache:
         log.info("cache refreshed: %d stale kernel files removed",
                  refresh_cache(exclude=REFERENCE_MODULES))
@@ -21,7 +21,7 @@ def main(clear_cache, log):
         run_with_baseline([p], lyapunov=False)
 
     compile_healing(compile_all, log, exclude=REFERENCE_MODULES)
-    log.info("RK4 kernels ready in %.1f s", time.perf_counter() - t0)
+    log.info("RK4 kernels ready in %.1f s (%.1f s CPU)", time.perf_counter() - t0, time.process_time() - c0)
 
 
 if __name__ == "__main__":
