@@ -160,60 +160,86 @@ S_ETA1, S_ETA2, S_MAX = range(3)
 NSCRATCH = 3
 
 
-def _make_accumulate(energy, theta: str):
-    """The compiled accumulation of a sample for the energy function ``energy``: each
-    lane's state is added to the sums A, and tested for the maximum of eta it closes.
-    ``theta`` says where sin and cos of x come from: ``"state"`` (the rotational NES:
-    sincos of x), ``"frozen"`` (the locked baseline: theta never changes, rows C_SIN,
-    C_COS of cf hold them) or ``"none"`` (a translational absorber, whose energies need
-    none)."""
+def _make_add_lane(energy, theta: str):
+    """The compiled addition of one lane's sample for the energy function ``energy``
+    (inlined where it is called): the state goes to the sums A and is tested for the
+    maximum of eta it closes.  ``theta`` says where sin and cos of x come from:
+    ``"state"`` (the rotational NES: sincos of x), ``"frozen"`` (the locked baseline: theta
+    never changes, rows C_SIN, C_COS of cf hold them) or ``"none"`` (a translational
+    absorber, whose energies need none)."""
     frozen, from_state = theta == "frozen", theta == "state"  # compile-time constants
+
+    @njit(cache=True, inline="always", error_model="numpy")
+    def add_lane(A, cf, S, j, y0, y1, y2, y3, y4, inv_n, first):
+        """Add lane j's state (sample m; q' is not needed) to the sums A; mark in S's row
+        S_MAX whether the lane's previous sample (m - 1, in row S_ETA1; m - 2 in S_ETA2)
+        was a maximum of eta (:func:`vivnes.summary.is_peak`) and move those rows on.
+        Returns 1 if it was, else 0.  Branch-free, so that a loop over lanes vectorises."""
+        if frozen:
+            sn, cs = cf[C_SIN * LANES + j], cf[C_COS * LANES + j]
+        elif from_state:
+            sn, cs = sincos(y2)
+        else:
+            sn, cs = 0.0, 1.0
+        e_lo, e_abs = energy(y0, y1, y2, y3, sn, cs, cf, j)
+        add_sample(A, j, y0, y2, y3, e_lo, e_abs, inv_n, first)
+        add_power(A, j, damper_power(y3, cf[C_DAMP * LANES + j]),
+                  fluid_power(y1, y4, cf[C_CD * LANES + j], cf[C_CL * LANES + j]))
+        eta_1, eta_2 = S[S_ETA1 * LANES + j], S[S_ETA2 * LANES + j]
+        pk = is_peak(eta_2, eta_1, y0)
+        S[S_MAX * LANES + j] = 1.0 if pk else 0.0
+        S[S_ETA2 * LANES + j] = eta_1
+        S[S_ETA1 * LANES + j] = y0
+        return 1 if pk else 0
+
+    return add_lane
+
+
+def _make_accumulate(add_lane):
+    """The compiled accumulation of a sample, ``add_lane`` (:func:`_make_add_lane`) in one
+    SIMD loop over a block's lanes."""
 
     @njit(cache=True, error_model="numpy")
     def accumulate(A, Y, cf, S, inv_n, first, L):
-        """Add the current states (sample m) of lanes 0..L-1 to the sums A; mark in S's row
-        S_MAX the lanes whose previous sample (m - 1, in row S_ETA1; m - 2 in S_ETA2) was
-        a maximum of eta (:func:`vivnes.summary.is_peak`) and move those rows on.  Returns
-        how many lanes are marked.  Branch-free: one SIMD loop."""
+        """Add the current states of lanes 0..L-1 (:func:`_make_add_lane`); returns how
+        many lanes' previous samples were maxima of eta."""
         n_max = 0
         for j in range(L):
-            y0, y1, y2, y3 = Y[j], Y[1 * LANES + j], Y[2 * LANES + j], Y[3 * LANES + j]
-            if frozen:
-                sn, cs = cf[C_SIN * LANES + j], cf[C_COS * LANES + j]
-            elif from_state:
-                sn, cs = sincos(y2)
-            else:
-                sn, cs = 0.0, 1.0
-            e_lo, e_abs = energy(y0, y1, y2, y3, sn, cs, cf, j)
-            add_sample(A, j, y0, y2, y3, e_lo, e_abs, inv_n, first)
-            add_power(A, j, damper_power(y3, cf[C_DAMP * LANES + j]),
-                      fluid_power(y1, Y[4 * LANES + j], cf[C_CD * LANES + j], cf[C_CL * LANES + j]))
-            eta_1, eta_2 = S[S_ETA1 * LANES + j], S[S_ETA2 * LANES + j]
-            pk = is_peak(eta_2, eta_1, y0)
-            S[S_MAX * LANES + j] = 1.0 if pk else 0.0
-            n_max += 1 if pk else 0
-            S[S_ETA2 * LANES + j] = eta_1
-            S[S_ETA1 * LANES + j] = y0
+            n_max += add_lane(A, cf, S, j, Y[j], Y[1 * LANES + j], Y[2 * LANES + j], Y[3 * LANES + j],
+                              Y[4 * LANES + j], inv_n, first)
         return n_max
 
     return accumulate
 
 
-def _make_step(f):
-    """A compiled RK4 stepper for the derivative ``f`` (one per model, so the lane loop has
-    no branch and LLVM vectorises it across lanes).  Every lane does the textbook step
-    ``y + h/6 (k1 + 2 (k2 + k3) + k4)`` in plain IEEE arithmetic, whatever the batch."""
+def _make_step(f, add_lane, fused: bool):
+    """A compiled RK4 stepper for the derivative ``f`` (one per model and mode, so the lane
+    loop has no branch and LLVM vectorises it across lanes).  Every lane does the textbook
+    step ``y + h/6 (k1 + 2 (k2 + k3) + k4)`` in plain IEEE arithmetic, whatever the batch.
+
+    ``fused`` (the rotational NES's permanent regime): the same loop first adds each lane's
+    current state, the sample before the step, with ``add_lane`` (:func:`_make_add_lane`).
+    That state is also the step's first stage, so sin and cos of its theta, which the sums
+    need, are the ones stage one computes: the same pure arithmetic on the same value in one
+    loop body, and LLVM keeps one copy (4 sincos per lane step, not 5).  The other models
+    need no sincos for their sums, and add them in a loop of their own (one stepper fewer
+    to compile).
+    """
 
     @njit(cache=True, error_model="numpy")
-    def rk4_step(Y, cf, h, L, bound):
+    def rk4_step(Y, cf, h, L, bound, A, S, inv_n, first):
         """One classical 4th-order Runge-Kutta step of size h for lanes 0..L-1 of Y, in
-        place.  Returns how many lanes left the trusted range (:func:`_bad`) with it."""
+        place.  Returns how many lanes left the trusted range (:func:`_bad`) with it and
+        (``fused``) how many lanes' previous samples were maxima of eta."""
         hh = 0.5 * h
         s = h / 6.0
         n_bad = 0
+        n_max = 0
         for j in range(L):
             y0, y1, y2 = Y[j], Y[1 * LANES + j], Y[2 * LANES + j]
             y3, y4, y5 = Y[3 * LANES + j], Y[4 * LANES + j], Y[5 * LANES + j]
+            if fused:
+                n_max += add_lane(A, cf, S, j, y0, y1, y2, y3, y4, inv_n, first)
             a0, a1, a2, a3, a4, a5 = f(y0, y1, y2, y3, y4, y5, cf, j)
             b0, b1, b2, b3, b4, b5 = f(y0 + hh * a0, y1 + hh * a1, y2 + hh * a2, y3 + hh * a3,
                                        y4 + hh * a4, y5 + hh * a5, cf, j)
@@ -230,7 +256,7 @@ def _make_step(f):
             Y[j], Y[1 * LANES + j], Y[2 * LANES + j] = z0, z1, z2
             Y[3 * LANES + j], Y[4 * LANES + j], Y[5 * LANES + j] = z3, z4, z5
             n_bad += 1 if _bad(z0, z1, z2, z3, z4, z5, bound) else 0
-        return n_bad
+        return n_bad, n_max
 
     return rk4_step
 
@@ -309,6 +335,15 @@ def _renormalise(Y, Ys, A, L, d0, span, count):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def _add_peaks(A, peaks, rows, S, alive, npk, L):
+    """Record the maxima of eta that the last accumulation marked (S's rows S_MAX, S_ETA2)
+    in the live lanes."""
+    for j in range(L):
+        if S[S_MAX * LANES + j] != 0.0 and alive[j]:
+            npk[j] = add_peak(A, j, peaks, rows[j], npk[j], S[S_ETA2 * LANES + j])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def _store_block(rows, A, Y, alive, npk, n_acc, acc, final, L):
     """Write the block's counts, sums and live final states to the rows of acc, final
     (lanes that repeat a row, the padding, write the same values again: harmless)."""
@@ -324,10 +359,11 @@ def _store_block(rows, A, Y, alive, npk, n_acc, acc, final, L):
             acc[rows[j], c] = A[c * LANES + j]
 
 
-def _make_run_block(step, accumulate, locked: bool):
+def _make_run_block(step, step_fused, accumulate, locked: bool, fused: bool):
     """The compiled integration of one block for one model: its RK4 stepper
-    (:func:`_make_step`), its accumulation (:func:`_make_accumulate`) and whether it is
-    the locked baseline (which carries no Lyapunov shadow).  One per model
+    (:func:`_make_step`), with ``fused`` its stepper that also adds the samples, its
+    accumulation (:func:`_make_accumulate`; with ``fused`` only for the last sample) and
+    whether it is the locked baseline (which carries no Lyapunov shadow).  One per model
     (:data:`_RUN_BLOCK`), the model a compile-time constant: no branch on it in the
     per-step loop."""
 
@@ -339,9 +375,9 @@ def _make_run_block(step, accumulate, locked: bool):
         needs no chaos indicator), the lanes of ``Ys`` carry the shadow trajectories
         of those of ``Y`` for the Lyapunov exponent.
 
-        Sample k (the state at tau = k h) enters the sums when k >= i_perm, before the
-        step that leaves it; sample k - 1 is a maximum of eta once it and both its
-        neighbours are permanent.
+        Sample k (the state at tau = k h) enters the sums when k >= i_perm, before (or,
+        ``fused``, with) the step that leaves it; sample k - 1 is a maximum of eta once it
+        and both its neighbours are permanent.
         """
         L = rows.shape[0]
         shadow = lyap_on and not locked
@@ -356,17 +392,22 @@ def _make_run_block(step, accumulate, locked: bool):
         # with array arguments called on every step cost about 2 % of the kernel's time
         # (measured; numba's reference counting of those arguments, presumably)
         for k in range(n_steps + 1):
-            if k >= i_perm:  # sample k is permanent
-                n_acc += 1.0
-                n_max = accumulate(A, Y, cf, S, 1.0 / n_acc, n_acc == 1.0, L)
-                for j in range(L if n_max > 0 and k - 2 >= i_perm else 0):
-                    if S[S_MAX * LANES + j] != 0.0 and alive[j]:
-                        npk[j] = add_peak(A, j, peaks, rows[j], npk[j], S[S_ETA2 * LANES + j])
-            if k == n_steps:
+            permanent, last = k >= i_perm, k == n_steps
+            n_bad, n_max = 0, 0
+            n_acc += 1.0 if permanent else 0.0
+            if fused and permanent and not last:
+                n_bad, n_max = step_fused(Y, cf, h, L, bound, A, S, 1.0 / n_acc, n_acc == 1.0)
+            else:
+                if permanent:
+                    n_max = accumulate(A, Y, cf, S, 1.0 / n_acc, n_acc == 1.0, L)
+                if not last:
+                    n_bad, _ = step(Y, cf, h, L, bound, A, S, 0.0, False)
+            if n_max > 0 and k - 2 >= i_perm:  # (the lanes stopped before this step are not alive)
+                _add_peaks(A, peaks, rows, S, alive, npk, L)
+            if last:
                 break
-            n_bad = step(Y, cf, h, L, bound)
             if shadow:
-                step(Ys, cf, h, L, bound)
+                step(Ys, cf, h, L, bound, A, S, 0.0, False)
             if n_bad > 0:
                 _stop_blown(Y, Ys, shadow, alive, A, final, rows, (k + 1) * h, L, bound)
             if record:
@@ -378,10 +419,18 @@ def _make_run_block(step, accumulate, locked: bool):
     return run_block
 
 
+def _build(f, energy, theta: str, locked: bool, fused: bool):
+    """The compiled block integration of one model (:func:`_make_run_block`)."""
+    add_lane = _make_add_lane(energy, theta)
+    step = _make_step(f, add_lane, False)
+    return _make_run_block(step, _make_step(f, add_lane, True) if fused else step,
+                           _make_accumulate(add_lane), locked, fused)
+
+
 _RUN_BLOCK = (  # indexed by the model codes ROTATIONAL, LOCKED, TRANSLATIONAL
-    _make_run_block(_make_step(_f_nes), _make_accumulate(_e_nes, "state"), False),
-    _make_run_block(_make_step(_f_locked), _make_accumulate(_e_nes, "frozen"), True),
-    _make_run_block(_make_step(_f_translational), _make_accumulate(_e_translational, "none"), False),
+    _build(_f_nes, _e_nes, "state", False, True),
+    _build(_f_locked, _e_nes, "frozen", True, False),
+    _build(_f_translational, _e_translational, "none", False, False),
 )
 _run_rotational, _run_locked, _run_translational = _RUN_BLOCK
 
