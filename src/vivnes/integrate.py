@@ -51,7 +51,7 @@ from .summary import (C_A, C_A0, C_CD, C_CL, C_DA, C_DAMP, C_K1, C_K3, C_LAM, C_
                       C_ZT, LANES, LYAP, LYAP_T, N_PEAKS, N_SAMPLES, NACC, NCOEF, ROTATIONAL,
                       TAU_BLOWUP, TRANSLATIONAL, BatchResult, add_peak, add_power, add_sample,
                       batch_result, coefficients, concat, init_acc, is_peak, model_of)
-from .target import njit, numba  # numba as vivnes.target configured it
+from .target import njit, njit_as, numba  # numba as vivnes.target configured it
 from .trig import REDUCE_MAX, sincos
 
 # A block's per-lane arrays are flat, row r of lane j at r * LANES + j (the layout of
@@ -160,7 +160,7 @@ S_ETA1, S_ETA2, S_MAX = range(3)
 NSCRATCH = 3
 
 
-def _make_add_lane(energy, theta: str):
+def _make_add_lane(model: str, energy, theta: str):
     """The compiled addition of one lane's sample for the energy function ``energy``
     (inlined where it is called): the state goes to the sums A and is tested for the
     maximum of eta it closes.  ``theta`` says where sin and cos of x come from:
@@ -169,7 +169,7 @@ def _make_add_lane(energy, theta: str):
     absorber, whose energies need none)."""
     frozen, from_state = theta == "frozen", theta == "state"  # compile-time constants
 
-    @njit(cache=True, inline="always", error_model="numpy")
+    @njit_as(f"add_lane_{model}", cache=True, inline="always", error_model="numpy")
     def add_lane(A, cf, S, j, y0, y1, y2, y3, y4, inv_n, first):
         """Add lane j's state (sample m; q' is not needed) to the sums A; mark in S's row
         S_MAX whether the lane's previous sample (m - 1, in row S_ETA1; m - 2 in S_ETA2)
@@ -195,11 +195,11 @@ def _make_add_lane(energy, theta: str):
     return add_lane
 
 
-def _make_accumulate(add_lane):
+def _make_accumulate(model: str, add_lane):
     """The compiled accumulation of a sample, ``add_lane`` (:func:`_make_add_lane`) in one
     SIMD loop over a block's lanes."""
 
-    @njit(cache=True, error_model="numpy")
+    @njit_as(f"accumulate_{model}", cache=True, error_model="numpy")
     def accumulate(A, Y, cf, S, inv_n, first, L):
         """Add the current states of lanes 0..L-1 (:func:`_make_add_lane`); returns how
         many lanes' previous samples were maxima of eta."""
@@ -212,7 +212,7 @@ def _make_accumulate(add_lane):
     return accumulate
 
 
-def _make_step(f, add_lane, fused: bool):
+def _make_step(model: str, f, add_lane, fused: bool):
     """A compiled RK4 stepper for the derivative ``f`` (one per model and mode, so the lane
     loop has no branch and LLVM vectorises it across lanes).  Every lane does the textbook
     step ``y + h/6 (k1 + 2 (k2 + k3) + k4)`` in plain IEEE arithmetic, whatever the batch.
@@ -226,7 +226,7 @@ def _make_step(f, add_lane, fused: bool):
     to compile).
     """
 
-    @njit(cache=True, error_model="numpy")
+    @njit_as(f"rk4_step_{model}" + ("_fused" if fused else ""), cache=True, error_model="numpy")
     def rk4_step(Y, cf, h, L, bound, A, S, inv_n, first):
         """One classical 4th-order Runge-Kutta step of size h for lanes 0..L-1 of Y, in
         place.  Returns how many lanes left the trusted range (:func:`_bad`) with it and
@@ -359,7 +359,7 @@ def _store_block(rows, A, Y, alive, npk, n_acc, acc, final, L):
             acc[rows[j], c] = A[c * LANES + j]
 
 
-def _make_run_block(step, step_fused, accumulate, locked: bool, fused: bool):
+def _make_run_block(model: str, step, step_fused, accumulate, locked: bool, fused: bool):
     """The compiled integration of one block for one model: its RK4 stepper
     (:func:`_make_step`), with ``fused`` its stepper that also adds the samples, its
     accumulation (:func:`_make_accumulate`; with ``fused`` only for the last sample) and
@@ -367,7 +367,7 @@ def _make_run_block(step, step_fused, accumulate, locked: bool, fused: bool):
     (:data:`_RUN_BLOCK`), the model a compile-time constant: no branch on it in the
     per-step loop."""
 
-    @njit(cache=True, error_model="numpy")
+    @njit_as(f"run_block_{model}", cache=True, error_model="numpy")
     def run_block(rows, coef, y_init, h, n_steps, i_perm, bound, lyap_on, d0, renorm,
                   acc, peaks, final, rec, record):
         """Integrate the trajectories ``rows`` (one block: they share h, n_steps and
@@ -419,18 +419,20 @@ def _make_run_block(step, step_fused, accumulate, locked: bool, fused: bool):
     return run_block
 
 
-def _build(f, energy, theta: str, locked: bool, fused: bool):
-    """The compiled block integration of one model (:func:`_make_run_block`)."""
-    add_lane = _make_add_lane(energy, theta)
-    step = _make_step(f, add_lane, False)
-    return _make_run_block(step, _make_step(f, add_lane, True) if fused else step,
-                           _make_accumulate(add_lane), locked, fused)
+def _build(model: str, f, energy, theta: str, locked: bool, fused: bool):
+    """The compiled block integration of one model (:func:`_make_run_block`); ``model``
+    names its kernels (:func:`vivnes.target.njit_as`: a name per model, never one shared
+    by another model's kernel in numba's cache)."""
+    add_lane = _make_add_lane(model, energy, theta)
+    step = _make_step(model, f, add_lane, False)
+    return _make_run_block(model, step, _make_step(model, f, add_lane, True) if fused else step,
+                           _make_accumulate(model, add_lane), locked, fused)
 
 
 _RUN_BLOCK = (  # indexed by the model codes ROTATIONAL, LOCKED, TRANSLATIONAL
-    _build(_f_nes, _e_nes, "state", False, True),
-    _build(_f_locked, _e_nes, "frozen", True, False),
-    _build(_f_translational, _e_translational, "none", False, False),
+    _build("rotational", _f_nes, _e_nes, "state", False, True),
+    _build("locked", _f_locked, _e_nes, "frozen", True, False),
+    _build("translational", _f_translational, _e_translational, "none", False, False),
 )
 _run_rotational, _run_locked, _run_translational = _RUN_BLOCK
 
