@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import importlib
 
-import pytest
 from numba.core.registry import CPUDispatcher
 
 MODULES = ("integrate", "dop853", "lyapunov", "summary", "trig", "model", "bench")

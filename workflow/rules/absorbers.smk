@@ -6,8 +6,6 @@ from vivnes.absorbers import OPTIMISED as ABSORBER_OPTIMISED
 
 ABSORBERS = config["absorbers"]
 ABSORBER_MASSES = {f"{float(m):g}": float(m) for m in ABSORBERS["m_r"]}  # file name: value
-# the absorber jobs' numba caches, one per integrator (vivnes.kernel_cache)
-ABSORBER_CACHE = {i: f"results/.numba_absorbers/{i}" for i in ("rk4", "dop853")}
 
 
 # the swarm settings of the criterion S (pso: and its per_criterion.S), without the paper's
@@ -16,28 +14,23 @@ ABSORBER_SWARM = {k: v for k, v in settings_for("S").items() if k != "bounds"}
 
 
 rule compile_absorber_kernels:
-    """Every model's kernels of one integrator (RK4 or DOP853), the translational absorbers'
-    with the paper's, in one process, into the absorber jobs' own numba cache
-    (vivnes.kernel_cache): only the absorber jobs wait for these, so the paper's runs never
-    compile them, and the paper's cache is never touched."""
+    """The translational absorbers' RK4 kernel (TMD and cubic NES), into the cache the paper's
+    compile job filled: only the absorber jobs wait for it, so the paper's runs never compile
+    it (DOP853 has one kernel for every model: compile_reference compiles it)."""
     input:
         code=code("absorbers_compile.py"),
+        kernels=rules.compile_kernels.output.done,
     output:
-        done=touch("results/logs/compile_absorber_kernels_{integrator}.done"),
+        done=touch("results/logs/compile_absorber_kernels.done"),
     log:
-        "results/logs/compile_absorber_kernels_{integrator}.log",
+        "results/logs/compile_absorber_kernels.log",
     benchmark:
-        "results/benchmarks/compile_absorber_kernels/{integrator}.tsv"
-    wildcard_constraints:
-        integrator="rk4|dop853",
+        "results/benchmarks/compile_absorber_kernels/compile_absorber_kernels.tsv"
     localrule: True
     threads: 1
     resources:
         mem_mb=1000,
         runtime=10,
-    params:
-        integrator=lambda w: w.integrator,
-        cache=lambda w: ABSORBER_CACHE[w.integrator],
     script:
         "../scripts/absorbers_compile.py"
 
@@ -46,7 +39,7 @@ rule absorbers_optimise:
     """One absorber row at one mass ratio: the swarm for band S and its landscape check."""
     input:
         code=code("absorbers_optimise.py"),
-        translational=expand(rules.compile_absorber_kernels.output.done, integrator="rk4"),
+        kernels=rules.compile_absorber_kernels.output.done,
     output:
         swarm="results/data/absorbers/{row}/m_r_{m}.parquet",
         landscape="results/data/absorbers/{row}/m_r_{m}_landscape.parquet",
@@ -70,7 +63,6 @@ rule absorbers_optimise:
         swarm=ABSORBER_SWARM,
         bounds=lambda w: {w.row: ABSORBERS["bounds"][w.row]},  # only this row's: an edit reruns its jobs
         n_grid=ABSORBERS["landscape_n"],
-        cache=ABSORBER_CACHE["rk4"],
     script:
         "../scripts/absorbers_optimise.py"
 
@@ -84,7 +76,7 @@ rule absorbers_evaluate:
     input:
         optima=ABSORBER_OPTIMA,
         code=code("absorbers_evaluate.py"),
-        translational=expand(rules.compile_absorber_kernels.output.done, integrator="rk4"),
+        kernels=rules.compile_absorber_kernels.output.done,
     output:
         "results/data/absorbers/evaluation.parquet",
     log:
@@ -105,7 +97,6 @@ rule absorbers_evaluate:
         masses=ABSORBERS["m_r"],
         detunes=ABSORBERS["detune"],
         lockin_A_LO_min=REVIEW["lockin_A_LO_min"],
-        cache=ABSORBER_CACHE["rk4"],
     script:
         "../scripts/absorbers_evaluate.py"
 
@@ -115,7 +106,7 @@ rule absorbers_dop853:
     input:
         optima=ABSORBER_OPTIMA,
         code=code("absorbers_dop853.py"),
-        translational=expand(rules.compile_absorber_kernels.output.done, integrator="dop853"),
+        kernels=rules.compile_reference.output.done,
     output:
         "results/data/absorbers/dop853.parquet",
     log:
@@ -135,7 +126,6 @@ rule absorbers_dop853:
         detunes=ABSORBERS["detune"],
         rtol=REVIEW["accuracy"]["rtol"],
         atol=REVIEW["accuracy"]["atol"],
-        cache=ABSORBER_CACHE["dop853"],
     script:
         "../scripts/absorbers_dop853.py"
 

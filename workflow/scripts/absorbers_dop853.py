@@ -2,23 +2,18 @@
 
 import time
 
-from vivnes.kernel_cache import use_cache_dir
-
-use_cache_dir(snakemake.params.cache)  # the absorber jobs' own kernels (vivnes.kernel_cache)
-
-from vivnes import settings  # noqa: E402
-from vivnes.absorbers import dop853_band, evaluation_cases  # noqa: E402
-from vivnes.integrate import set_threads  # noqa: E402
-from vivnes.io import read_metadata, write_parquet  # noqa: E402
-from vivnes.logs import describe, job_logger  # noqa: E402
-from vivnes.objective import Flow  # noqa: E402
+from vivnes import settings
+from vivnes.absorbers import dop853_band, evaluation_cases
+from vivnes.integrate import set_threads
+from vivnes.io import read_metadata, write_parquet
+from vivnes.logs import describe, job_logger
+from vivnes.objective import Flow
 
 
 def main(paths_to_optima, path_to_output, *, physics, run, zeta_theta, band, masses, detunes, rtol, atol,
-         cache, log):
+         log):
     log.info("absorber DOP853 check: %s", describe(band=band, rtol=rtol, atol=atol))
     cases = evaluation_cases([read_metadata(p) for p in paths_to_optima], masses, detunes, zeta_theta)
-    log.info("kernels from the absorber jobs' numba cache %s", cache)
     t0 = time.perf_counter()
     table = dop853_band(cases, settings.parameters(physics, run), Flow(**band), rtol, atol,
                         settings.simulate_options(run))

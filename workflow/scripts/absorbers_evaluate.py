@@ -3,23 +3,18 @@ and the regime and peak energy share at Omega = 1."""
 
 import time
 
-from vivnes.kernel_cache import use_cache_dir
-
-use_cache_dir(snakemake.params.cache)  # the absorber jobs' own kernels (vivnes.kernel_cache)
-
-from vivnes import settings  # noqa: E402
-from vivnes.absorbers import evaluate, evaluation_cases  # noqa: E402
-from vivnes.integrate import set_threads  # noqa: E402
-from vivnes.io import read_metadata, write_parquet  # noqa: E402
-from vivnes.logs import describe, job_logger  # noqa: E402
-from vivnes.objective import Flow  # noqa: E402
+from vivnes import settings
+from vivnes.absorbers import evaluate, evaluation_cases
+from vivnes.integrate import set_threads
+from vivnes.io import read_metadata, write_parquet
+from vivnes.logs import describe, job_logger
+from vivnes.objective import Flow
 
 
 def main(paths_to_optima, path_to_output, *, physics, run, classifier, zeta_theta, band, wide, masses,
-         detunes, lockin_A_LO_min, cache, log):
+         detunes, lockin_A_LO_min, log):
     log.info("absorber evaluation: %s", describe(masses=masses, detunes=detunes, band=band, wide=wide))
     cases = evaluation_cases([read_metadata(p) for p in paths_to_optima], masses, detunes, zeta_theta)
-    log.info("kernels from the absorber jobs' numba cache %s", cache)
     t0 = time.perf_counter()
     table = evaluate(cases, settings.parameters(physics, run), Flow(**band), Flow(**wide),
                      settings.thresholds(classifier), lockin_A_LO_min, settings.simulate_options(run))

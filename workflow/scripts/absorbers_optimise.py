@@ -2,23 +2,18 @@
 
 import time
 
-from vivnes.kernel_cache import use_cache_dir
-
-use_cache_dir(snakemake.params.cache)  # the absorber jobs' own kernels (vivnes.kernel_cache)
-
-from vivnes import settings  # noqa: E402
-from vivnes.absorbers import optimise  # noqa: E402
-from vivnes.integrate import set_threads  # noqa: E402
-from vivnes.io import write_parquet  # noqa: E402
-from vivnes.logs import describe, job_logger  # noqa: E402
-from vivnes.objective import Flow  # noqa: E402
+from vivnes import settings
+from vivnes.absorbers import optimise
+from vivnes.integrate import set_threads
+from vivnes.io import write_parquet
+from vivnes.logs import describe, job_logger
+from vivnes.objective import Flow
 
 
 def main(path_to_swarm, path_to_landscape, row, *, physics, run, m_r, zeta_theta, flow, swarm, bounds,
-         n_grid, cache, log):
+         n_grid, log):
     log.info("absorber %s at m_r = %g: %s", row, m_r, describe(swarm=swarm, flow=flow, bounds=bounds[row],
                                                                 n_grid=n_grid))
-    log.info("kernels from the absorber jobs' numba cache %s", cache)
     t0 = time.perf_counter()
     history, grid, meta = optimise(row, m_r, settings.parameters(physics, run), Flow(**flow), zeta_theta,
                                    swarm, bounds, n_grid, settings.simulate_options(run),
