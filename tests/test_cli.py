@@ -1,6 +1,4 @@
 import json
-import subprocess
-import sys
 
 import pandas as pd
 import pytest
@@ -8,15 +6,10 @@ import pytest
 from vivnes.io import read_metadata, read_parquet
 
 
-def run(*args):
-    return subprocess.run([sys.executable, "-m", "vivnes", "simulate", *args],
-                          capture_output=True, text=True)
-
-
-def test_simulate_writes_parquet_and_json(tmp_path):
+def test_simulate_writes_parquet_and_json(tmp_path, vivnes_cli):
     out = tmp_path / "run.parquet"
-    r = run("--m-r", "0.1", "--r-r", "0.05", "--zeta-theta", "0.05", "--U", "1.35",
-            "--tau-end", "300", "--tau-permanent", "150", "--out", str(out))
+    r = vivnes_cli("simulate", "--m-r", "0.1", "--r-r", "0.05", "--zeta-theta", "0.05", "--U", "1.35",
+                   "--tau-end", "300", "--tau-permanent", "150", "--out", str(out))
     assert r.returncode == 0, r.stderr
     res = json.loads(r.stdout)
     for key in ("A", "A_LO", "S", "regime", "E_LO", "E_NES", "E", "nes_share", "U", "Omega", "D",
@@ -29,9 +22,9 @@ def test_simulate_writes_parquet_and_json(tmp_path):
     assert len(df) == 3001 and df.tau.iloc[-1] == pytest.approx(300.0)
 
 
-def test_baseline_keeps_theta_frozen(tmp_path):
+def test_baseline_keeps_theta_frozen(tmp_path, vivnes_cli):
     out = tmp_path / "lo.parquet"
-    r = run("--baseline", "--tau-end", "300", "--tau-permanent", "150", "--out", str(out))
+    r = vivnes_cli("simulate", "--baseline", "--tau-end", "300", "--tau-permanent", "150", "--out", str(out))
     assert r.returncode == 0, r.stderr
     df = pd.read_parquet(out)
     assert (df.theta == df.theta.iloc[0]).all() and (df.theta_dot == 0).all()
@@ -43,23 +36,23 @@ def test_baseline_keeps_theta_frozen(tmp_path):
     (["--r-r", "0"], "--r-r"), (["--r-r", "-1"], "--r-r"), (["--m-r", "-0.1"], "--m-r"),
     (["--dt", "0"], "--dt"), (["--U", "nan"], "--U"), (["--dt", "abc"], "--dt"),
 ])
-def test_bad_input_one_line_no_output(tmp_path, args, word):
+def test_bad_input_one_line_no_output(tmp_path, vivnes_cli, args, word):
     out = tmp_path / "x.parquet"
-    r = run(*args, "--out", str(out))
+    r = vivnes_cli("simulate", *args, "--out", str(out))
     assert r.returncode == 2
     assert r.stderr.count("\n") == 1 and word in r.stderr and "Traceback" not in r.stderr
     assert not out.exists() and list(tmp_path.iterdir()) == []
 
 
-def test_unwritable_out(tmp_path):
-    r = run("--out", str(tmp_path / "missing" / "x.parquet"))
+def test_unwritable_out(tmp_path, vivnes_cli):
+    r = vivnes_cli("simulate", "--out", str(tmp_path / "missing" / "x.parquet"))
     assert r.returncode == 2 and "--out" in r.stderr and r.stderr.count("\n") == 1
 
 
-def test_a_255_character_out_name_is_written(tmp_path):
+def test_a_255_character_out_name_is_written(tmp_path, vivnes_cli):
     out = tmp_path / ("a" * 247 + ".parquet")
     assert len(out.name) == 255
-    r = run("--tau-end", "40", "--tau-permanent", "20", "--out", str(out))
+    r = vivnes_cli("simulate", "--tau-end", "40", "--tau-permanent", "20", "--out", str(out))
     assert r.returncode == 0, r.stderr
     assert read_parquet(out).tau.iloc[-1] == pytest.approx(40.0)
     assert [p.name for p in tmp_path.iterdir()] == [out.name]  # no temporary file left
@@ -67,19 +60,18 @@ def test_a_255_character_out_name_is_written(tmp_path):
 
 @pytest.mark.parametrize("out, word", [("", "empty"), ("newname/", "names a directory"),
                                        ("newname/.", "names a directory")])
-def test_out_naming_no_file_is_refused(tmp_path, out, word):
-    r = subprocess.run([sys.executable, "-m", "vivnes", "simulate", "--tau-end", "40",
-                        "--tau-permanent", "20", "--out", out], capture_output=True, text=True,
-                       cwd=tmp_path)
+def test_out_naming_no_file_is_refused(tmp_path, monkeypatch, vivnes_cli, out, word):
+    monkeypatch.chdir(tmp_path)
+    r = vivnes_cli("simulate", "--tau-end", "40", "--tau-permanent", "20", "--out", out)
     assert r.returncode == 2 and r.stderr.count("\n") == 1 and "--out" in r.stderr, r.stderr
     assert word in r.stderr and "is a directory" not in r.stderr
     assert list(tmp_path.iterdir()) == []
 
 
 @pytest.mark.parametrize("flag, text", [("--U", "1_3"), ("--m-r", "0_1"), ("--max-memory-gib", "1_0")])
-def test_numbers_with_underscores_are_refused(tmp_path, flag, text):
+def test_numbers_with_underscores_are_refused(tmp_path, vivnes_cli, flag, text):
     out = tmp_path / "x.parquet"
-    r = run(flag, text, "--out", str(out))
+    r = vivnes_cli("simulate", flag, text, "--out", str(out))
     assert r.returncode == 2 and flag in r.stderr and text in r.stderr, r.stderr
     assert r.stderr.count("\n") == 1 and not out.exists()
 
@@ -115,22 +107,12 @@ def test_simulate_names_what_is_not_parameters(params, words):
         assert w in str(err.value), str(err.value)
 
 
-def plot(capsys, *args):
-    """`vivnes plot ARGS` in this process (matplotlib imported once for all these tests):
-    (exit status, stdout, stderr)."""
-    from vivnes.cli import main
-
-    status = main(["plot", *args])
-    out, err = capsys.readouterr()
-    return subprocess.CompletedProcess(args, status, out, err)
-
-
 @pytest.fixture(scope="module")
-def short_run(tmp_path_factory):
+def short_run(tmp_path_factory, vivnes_cli):
     """A short `simulate` output and its JSON (chaotic design, tau 0-40)."""
     out = tmp_path_factory.mktemp("run") / "run.parquet"
-    r = run("--m-r", "0.1", "--r-r", "0.05", "--zeta-theta", "0.05", "--tau-end", "40",
-            "--tau-permanent", "20", "--out", str(out))
+    r = vivnes_cli("simulate", "--m-r", "0.1", "--r-r", "0.05", "--zeta-theta", "0.05", "--tau-end", "40",
+                   "--tau-permanent", "20", "--out", str(out))
     assert r.returncode == 0, r.stderr
     return out, json.loads(r.stdout)
 
@@ -147,10 +129,10 @@ def test_simulate_records_the_baseline_the_figure_needs(short_run):
     assert meta == res  # the file's metadata is the printed JSON
 
 
-def test_plot_writes_a_valid_pdf_and_png(short_run, tmp_path, capsys):
+def test_plot_writes_a_valid_pdf_and_png(short_run, tmp_path, vivnes_cli):
     out, _ = short_run
     pdf = tmp_path / "fig.pdf"
-    r = plot(capsys, str(out), "-o", str(pdf))
+    r = vivnes_cli("plot", str(out), "-o", str(pdf))
     assert r.returncode == 0, r.stderr
     assert r.stdout.split() == [str(pdf), str(tmp_path / "fig.png")]
     data = pdf.read_bytes()
@@ -159,41 +141,41 @@ def test_plot_writes_a_valid_pdf_and_png(short_run, tmp_path, capsys):
     assert png.startswith(b"\x89PNG\r\n\x1a\n") and len(png) > 20_000  # three panels drawn
 
 
-def test_plot_without_o_writes_beside_the_run(short_run, tmp_path, capsys):
+def test_plot_without_o_writes_beside_the_run(short_run, tmp_path, vivnes_cli):
     out, _ = short_run
     run_copy = tmp_path / "mine.parquet"
     run_copy.write_bytes(out.read_bytes())
-    r = plot(capsys, str(run_copy))
+    r = vivnes_cli("plot", str(run_copy))
     assert r.returncode == 0, r.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["mine.parquet", "mine.pdf", "mine.png"]
 
 
-def test_plot_of_a_file_without_the_baseline_is_one_line(short_run, tmp_path, capsys):
+def test_plot_of_a_file_without_the_baseline_is_one_line(short_run, tmp_path, vivnes_cli):
     """A time series without eta_LO (a vivnes Parquet file, but not a simulate output)."""
     from vivnes.io import write_parquet
 
     out, res = short_run
     old = tmp_path / "old.parquet"
     write_parquet(read_parquet(out).drop(columns="eta_LO"), old, metadata=res)
-    r = plot(capsys, str(old), "-o", str(tmp_path / "x.pdf"))
+    r = vivnes_cli("plot", str(old), "-o", str(tmp_path / "x.pdf"))
     assert r.returncode == 2 and r.stderr.count("\n") == 1 and "Traceback" not in r.stderr
     assert "eta_LO" in r.stderr and str(old) in r.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["old.parquet"]
 
 
 @pytest.mark.parametrize("content, word", [(b"not parquet at all\n", "Parquet"), (None, "No such file")])
-def test_plot_of_what_is_no_run_is_one_line(tmp_path, content, word, capsys):
+def test_plot_of_what_is_no_run_is_one_line(tmp_path, content, word, vivnes_cli):
     bad = tmp_path / "bad.parquet"
     if content is not None:
         bad.write_bytes(content)
-    r = plot(capsys, str(bad))
+    r = vivnes_cli("plot", str(bad))
     assert r.returncode == 2 and r.stderr.count("\n") == 1 and word in r.stderr, r.stderr
     assert "Traceback" not in r.stderr
 
 
-def test_plot_refuses_an_output_that_is_not_pdf(short_run, tmp_path, capsys):
+def test_plot_refuses_an_output_that_is_not_pdf(short_run, tmp_path, vivnes_cli):
     out, _ = short_run
-    r = plot(capsys, str(out), "-o", str(tmp_path / "fig.svg"))
+    r = vivnes_cli("plot", str(out), "-o", str(tmp_path / "fig.svg"))
     assert r.returncode == 2 and ".pdf" in r.stderr and r.stderr.count("\n") == 1
     assert list(tmp_path.iterdir()) == []
 
@@ -216,21 +198,21 @@ def test_units_refuse_a_number_they_do_not_know():
         units({"A": 0.1, "not_a_quantity": 1.0})
 
 
-def test_plot_never_overwrites_the_run_file(short_run, tmp_path, capsys):
+def test_plot_never_overwrites_the_run_file(short_run, tmp_path, vivnes_cli):
     out, _ = short_run
     named_png = tmp_path / "run.png"  # a run file named as the figure's PNG would be
     named_png.write_bytes(out.read_bytes())
-    r = plot(capsys, str(named_png), "-o", str(tmp_path / "run.pdf"))
+    r = vivnes_cli("plot", str(named_png), "-o", str(tmp_path / "run.pdf"))
     assert r.returncode == 2 and "overwrite" in r.stderr and r.stderr.count("\n") == 1
     assert named_png.read_bytes() == out.read_bytes() and not (tmp_path / "run.pdf").exists()
 
 
-def test_plot_of_a_translational_absorber_run_is_one_line(tmp_path, capsys):
+def test_plot_of_a_translational_absorber_run_is_one_line(tmp_path, vivnes_cli):
     out = tmp_path / "tmd.parquet"
-    r = run("--absorber", "tmd", "--m-r", "0.1", "--f", "0.95", "--zeta-a", "0.17", "--U", "1.3",
-            "--tau-end", "40", "--tau-permanent", "20", "--out", str(out))
+    r = vivnes_cli("simulate", "--absorber", "tmd", "--m-r", "0.1", "--f", "0.95", "--zeta-a", "0.17",
+                   "--U", "1.3", "--tau-end", "40", "--tau-permanent", "20", "--out", str(out))
     assert r.returncode == 0, r.stderr
-    r = plot(capsys, str(out), "-o", str(tmp_path / "tmd.pdf"))
+    r = vivnes_cli("plot", str(out), "-o", str(tmp_path / "tmd.pdf"))
     assert r.returncode == 2 and "'tmd' absorber" in r.stderr, r.stderr
     assert len(r.stderr.strip().splitlines()) == 1, r.stderr
     assert not (tmp_path / "tmd.pdf").exists()

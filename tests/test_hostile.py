@@ -200,15 +200,11 @@ def test_stale_temp_files_removed_at_the_next_run(built):
 # ---- 3. --out only to a regular file or a new path ---------------------------------
 
 
-def cli(*args):
-    return subprocess.run([sys.executable, "-m", "vivnes", *args], capture_output=True, text=True)
-
-
 QUICK = ["--tau-end", "40", "--tau-permanent", "20"]
 
 
 @pytest.mark.parametrize("kind", ["symlink", "directory", "fifo", "device", "dangling"])
-def test_out_refuses_anything_but_a_regular_file(tmp_path, kind):
+def test_out_refuses_anything_but_a_regular_file(tmp_path, vivnes_cli, kind):
     target = tmp_path / "precious.txt"
     target.write_text("keep me")
     out = tmp_path / "out.parquet"
@@ -222,7 +218,7 @@ def test_out_refuses_anything_but_a_regular_file(tmp_path, kind):
         os.mkfifo(out)
     else:
         out = "/dev/null"
-    r = cli("simulate", *QUICK, "--out", str(out))
+    r = vivnes_cli("simulate", *QUICK, "--out", str(out))
     assert r.returncode == 2 and r.stderr.count("\n") == 1 and "--out" in r.stderr, r.stderr
     assert "Traceback" not in r.stderr
     assert target.read_text() == "keep me"
@@ -232,10 +228,10 @@ def test_out_refuses_anything_but_a_regular_file(tmp_path, kind):
         assert os.path.lexists(out) and not (tmp_path / "nowhere").exists()
 
 
-def test_out_replaces_a_regular_file(tmp_path):
+def test_out_replaces_a_regular_file(tmp_path, vivnes_cli):
     out = tmp_path / "old.parquet"
     out.write_text("old")
-    r = cli("simulate", *QUICK, "--out", str(out))
+    r = vivnes_cli("simulate", *QUICK, "--out", str(out))
     assert r.returncode == 0, r.stderr
     assert pd.read_parquet(out).tau.iloc[-1] == pytest.approx(40.0)
 
@@ -303,9 +299,9 @@ def test_size_guard_refuses_before_any_job(built):
     (["--U", "1.35", "--tau-end", "1e7"], ["--tau-end", "GiB", "--max-memory-gib"]),
     (["--tau-end", "1e9"], ["--tau-end", "RK4 steps", "1e+09"]),
 ])
-def test_cli_refuses_a_run_too_big(tmp_path, args, words):
+def test_cli_refuses_a_run_too_big(tmp_path, vivnes_cli, args, words):
     out = tmp_path / "x.parquet"
-    r = cli("simulate", *args, "--out", str(out))
+    r = vivnes_cli("simulate", *args, "--out", str(out))
     assert r.returncode == 2 and r.stderr.count("\n") == 1, r.stderr
     assert all(w in r.stderr for w in words), r.stderr
     assert not out.exists()
@@ -355,15 +351,17 @@ def test_blown_up_example_is_data_and_plotted(built):
     (["--tau-end", "100", "--tau-permanent", "200"], "--tau-permanent"),
     (["--U", "inf"], "--U"), (["--D", "1e-320"], "--D"),
 ])
-def test_cli_extreme_values_one_line_naming_the_flag(tmp_path, args, flag):
+def test_cli_extreme_values_one_line_naming_the_flag(tmp_path, vivnes_cli, args, flag):
     out = tmp_path / "x.parquet"
-    r = cli("simulate", *args, "--out", str(out))
+    r = vivnes_cli("simulate", *args, "--out", str(out))
     assert r.returncode == 2, r.stderr
     assert r.stderr.count("\n") == 1 and "Traceback" not in r.stderr and flag in r.stderr, r.stderr
     assert "tau_end" not in r.stderr and not out.exists()
 
 
 def test_version():
+    """The one test of `python -m vivnes` (and the installed script) as a process; the other
+    tests of the command line call its entry point in the test process (conftest.vivnes_cli)."""
     from importlib.metadata import version
 
     script = os.path.join(os.path.dirname(sys.executable), "vivnes")

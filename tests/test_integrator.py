@@ -169,6 +169,7 @@ print(json.dumps({"features": cpu_target.target_context.codegen().magic_tuple()[
 """
 
 
+@pytest.mark.slow  # compiles the kernels afresh in another process (about 11 s of CPU)
 def test_vector_width_never_changes_the_numbers(tmp_path):
     """The kernel compiled with LLVM's 256-bit preference (VIVNES_PREFER_256=1, in a fresh
     numba cache) gives the same numbers, bit for bit, as this process's kernel (512-bit

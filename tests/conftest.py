@@ -1,0 +1,25 @@
+"""Fixtures shared by several test modules."""
+import contextlib
+import io
+import subprocess
+
+import pytest
+
+
+@pytest.fixture(scope="session")
+def vivnes_cli():
+    """``python -m vivnes ARGS`` in this process (no interpreter start; numba's kernels and
+    matplotlib are loaded once): a callable returning a CompletedProcess with the exit
+    status the process would have (argparse's refusals included), its stdout and stderr."""
+    from vivnes.cli import main
+
+    def run(*args):
+        out, err = io.StringIO(), io.StringIO()
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            try:
+                status = main(list(args))
+            except SystemExit as exc:  # argparse: --version, and refused flags (status 2)
+                status = exc.code
+        return subprocess.CompletedProcess(args, status, out.getvalue(), err.getvalue())
+
+    return run
