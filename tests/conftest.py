@@ -23,3 +23,15 @@ def vivnes_cli():
         return subprocess.CompletedProcess(args, status, out.getvalue(), err.getvalue())
 
     return run
+
+
+@pytest.fixture(scope="session")
+def tiny_build(tmp_path_factory):
+    """The tiny config's ``snakemake all``, run once per session from a clean copy (its
+    compile jobs compile from an empty numba cache, as in a fresh clone).  Shared: a test
+    only reads it; one that edits, reruns or deletes works on a copy (wfhelp.copy_run),
+    and a fresh copy of the workflow takes its compiled kernels (wfhelp.copy_workflow's
+    ``kernels``)."""
+    from wfhelp import built_tiny
+
+    return built_tiny(tmp_path_factory, "tiny")

@@ -130,9 +130,9 @@ def test_colliding_values_in_a_variant_name_both_keys_with_the_prefix(tmp_path):
 
 
 @pytest.mark.slow
-def test_reduced_velocities_are_built_at_each_variants_own_D(tmp_path):
+def test_reduced_velocities_are_built_at_each_variants_own_D(tmp_path, tiny_build):
     """A grid in U_r that a D variant inherits, and a regime example given in U_r, run at the
-    variant's D (one build for both: it compiles the kernels)."""
+    variant's D (one build for both)."""
     from vivnes.io import read_metadata
 
     cfg = tiny_config()
@@ -141,7 +141,7 @@ def test_reduced_velocities_are_built_at_each_variants_own_D(tmp_path):
     ex.pop("U")
     ex["U_r"] = 5.4
     cfg["variants"] = {"Dinh": {"physics": {"D": 0.05}}}
-    d = copy_workflow(tmp_path, cfg)
+    d = copy_workflow(tmp_path, cfg, kernels=tiny_build)
     curve = "results/variants/Dinh/data/sweeps/fig07/r_r=0.05.parquet"
     main, variant = "results/data/regimes/fig04.parquet", "results/variants/Dinh/data/regimes/fig04.parquet"
     r = smk(d, curve, main, variant)

@@ -36,8 +36,8 @@ def fixture_config():
 
 
 @pytest.fixture(scope="module")
-def built(tmp_path_factory):
-    d = copy_workflow(tmp_path_factory.mktemp("hostile"), fixture_config())
+def built(tmp_path_factory, tiny_build):
+    d = copy_workflow(tmp_path_factory.mktemp("hostile"), fixture_config(), kernels=tiny_build)
     r = smk_umask(d, 0o022, *TARGETS)
     assert r.returncode == 0, r.stderr[-3000:]
     return d

@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 import pyarrow.parquet as pq
 import pytest
-from wfhelp import REPO, copy_workflow, smk
+from wfhelp import REPO, copy_run, smk
 
 from vivnes.io import (
     DIGEST_KEY,
@@ -139,12 +139,10 @@ CURVE = "results/data/sweeps/fig07/r_r=0.05.parquet"
 
 
 @pytest.fixture(scope="module")
-def built(tmp_path_factory):
-    """The tiny config's Fig 4 (its time series and its plot) and one Fig 7 curve."""
-    d = copy_workflow(tmp_path_factory.mktemp("integrity"))
-    r = smk(d, "results/fig04.pdf", CURVE)
-    assert r.returncode == 0, r.stdout + r.stderr
-    return d
+def built(tmp_path_factory, tiny_build):
+    """The tiny config built (a copy of the session's build: these tests corrupt its files);
+    they use Fig 4 (its time series and its plot) and one Fig 7 curve."""
+    return copy_run(tiny_build, tmp_path_factory.mktemp("integrity") / "work")
 
 
 def stat_of(p: Path):

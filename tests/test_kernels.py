@@ -130,12 +130,12 @@ def test_an_error_of_the_kernel_itself_is_not_taken_for_the_cache(tmp_path):
 
 
 @pytest.mark.slow
-def test_compile_job_heals_a_corrupt_cache(tmp_path):
+def test_compile_job_heals_a_corrupt_cache(tmp_path, tiny_build):
     """Garbage in every cached index: --forcerun compile_kernels clears it, says so, and
     compiles again (it failed with UnpicklingError, as every job did)."""
     from wfhelp import copy_workflow, smk
 
-    d = copy_workflow(tmp_path)
+    d = copy_workflow(tmp_path, kernels=tiny_build)  # the compiled cache, then damaged
     r = smk(d, "results/logs/compile_kernels.done")
     assert r.returncode == 0, r.stdout + r.stderr
     indexes = list((d / "src" / "vivnes" / "__pycache__").glob("*.nbi"))

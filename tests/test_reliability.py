@@ -8,7 +8,7 @@ import time
 import pandas as pd
 import pyarrow.parquet as pq
 import pytest
-from wfhelp import copy_workflow, outputs, smk, smk_cmd, tiny_config, write_config
+from wfhelp import copy_run, copy_workflow, outputs, smk, smk_cmd, tiny_config, write_config
 
 
 def edited(edit):
@@ -55,9 +55,8 @@ def test_yaml_syntax_error_names_the_line(tmp_path):
 
 
 @pytest.mark.slow
-def test_bad_config_leaves_earlier_results_alone(tmp_path):
-    d = copy_workflow(tmp_path)
-    assert smk(d, "results/fig02.pdf").returncode == 0
+def test_bad_config_leaves_earlier_results_alone(tmp_path, tiny_build):
+    d = copy_run(tiny_build, tmp_path / "work")
     before = outputs(d)
     write_config(d, BAD_CONFIGS[0][1])
     assert smk(d, "all").returncode != 0
@@ -65,12 +64,9 @@ def test_bad_config_leaves_earlier_results_alone(tmp_path):
 
 
 @pytest.mark.slow
-def test_interrupted_run_resumes_to_identical_bytes(tmp_path):
-    (tmp_path / "ref").mkdir()
-    (tmp_path / "cut").mkdir()
-    ref, cut = copy_workflow(tmp_path / "ref"), copy_workflow(tmp_path / "cut")
-    r = smk(ref, "all")
-    assert r.returncode == 0, r.stderr
+def test_interrupted_run_resumes_to_identical_bytes(tmp_path, tiny_build):
+    """Killed mid-run, then finished: the same bytes as the session's uninterrupted run."""
+    cut = copy_workflow(tmp_path, kernels=tiny_build)
     proc = subprocess.Popen(smk_cmd(cut, "all"), stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, start_new_session=True)
     deadline = time.time() + 120
@@ -88,26 +84,26 @@ def test_interrupted_run_resumes_to_identical_bytes(tmp_path):
     assert smk(cut, "--unlock").returncode == 0
     r = smk(cut, "all", "--rerun-incomplete")
     assert r.returncode == 0, r.stderr
-    assert outputs(cut) == outputs(ref)
+    assert outputs(cut) == outputs(tiny_build)
     # temporary files of the killed writers are gone (removed as the next run starts)
     assert not list((cut / "results").rglob(".*.tmp"))
 
 
 @pytest.mark.slow
-def test_two_clean_runs_are_byte_identical(tmp_path):
-    (tmp_path / "a").mkdir()
-    (tmp_path / "b").mkdir()
-    a, b = copy_workflow(tmp_path / "a"), copy_workflow(tmp_path / "b")
-    targets = ["results/fig07.pdf", "results/fig02.pdf"]
-    assert smk(a, *targets).returncode == 0 and smk(b, *targets).returncode == 0
-    assert outputs(a) == outputs(b) and len(outputs(a)) >= 5
+def test_two_clean_runs_are_byte_identical(tmp_path, tiny_build):
+    """Two figures built in a clean copy: every file byte for byte as the session's clean
+    run of ``all`` wrote it (kernels compiled there, loaded from numba's cache here)."""
+    b = copy_workflow(tmp_path, kernels=tiny_build)
+    assert smk(b, "results/fig07.pdf", "results/fig02.pdf").returncode == 0
+    built, ref = outputs(b), outputs(tiny_build)
+    assert len(built) >= 5 and {k: ref.get(k) for k in built} == built
 
 
 @pytest.mark.slow
-def test_divergent_point_is_flagged_and_left_off(tmp_path):
+def test_divergent_point_is_flagged_and_left_off(tmp_path, tiny_build):
     # RK4 at dtau = 0.1 is unstable once Omega dtau exceeds ~2.8: U = 50 m/s is such a point
     cfg = edited(lambda c: c["sweeps"]["fig07"].update(values=[0.05], U={"start": 1.2, "stop": 50.0, "n": 4}))
-    d = copy_workflow(tmp_path, cfg)
+    d = copy_workflow(tmp_path, cfg, kernels=tiny_build)
     r = smk(d, "results/fig07.pdf")
     assert r.returncode == 0, r.stderr
     curve = pd.read_parquet(d / "results/data/sweeps/fig07/r_r=0.05.parquet")
@@ -119,10 +115,10 @@ def test_divergent_point_is_flagged_and_left_off(tmp_path):
 
 
 @pytest.mark.slow
-def test_curve_whose_points_all_fail_exits_non_zero(tmp_path):
+def test_curve_whose_points_all_fail_exits_non_zero(tmp_path, tiny_build):
     cfg = edited(lambda c: c["sweeps"]["fig07"].update(values=[0.05],
                                                        U={"start": 45.0, "stop": 50.0, "n": 2}))
-    d = copy_workflow(tmp_path, cfg)
+    d = copy_workflow(tmp_path, cfg, kernels=tiny_build)
     r = smk(d, "results/fig07.pdf")
     assert r.returncode != 0
     log = (d / "results/logs/sweep_curve/fig07/r_r=0.05.log").read_text()

@@ -10,13 +10,14 @@ import yaml
 
 from vivnes.limits import n_jobs, planned_jobs
 
-from wfhelp import built_tiny, REPO, copy_workflow, planned, planned_after, tiny_config
+from wfhelp import REPO, copy_run, copy_workflow, planned, planned_after, tiny_config
 
 
 @pytest.fixture(scope="module")
-def work(tmp_path_factory):
-    """A copy of the workflow and a tiny config, run once."""
-    return built_tiny(tmp_path_factory, "reruns")
+def work(tmp_path_factory, tiny_build):
+    """A copy of the workflow and a tiny config, run once (the session's build, copied:
+    these tests edit it)."""
+    return copy_run(tiny_build, tmp_path_factory.mktemp("reruns") / "work")
 
 
 @pytest.mark.slow

@@ -11,7 +11,7 @@ import time
 import pytest
 
 from local_slurm import LocalSlurm, available
-from wfhelp import REPO, copy_workflow, outputs, smk, smk_cmd
+from wfhelp import REPO, copy_workflow, outputs, smk_cmd
 
 pytestmark = pytest.mark.slow  # runs Snakemake (README, "Conventions and CI")
 
@@ -23,14 +23,10 @@ if not available():
     pytest.skip("SLURM (slurmctld, slurmd, munge) is not installed", allow_module_level=True)
 
 
-def test_workflow_through_slurm_matches_a_local_run(tmp_path):
-    (tmp_path / "local").mkdir()
+def test_workflow_through_slurm_matches_a_local_run(tmp_path, tiny_build):
+    """Two figures through SLURM, every file byte for byte as the session's local run wrote it."""
     (tmp_path / "slurm").mkdir()
-    local, cluster = copy_workflow(tmp_path / "local"), copy_workflow(tmp_path / "slurm")
-    t0 = time.perf_counter()
-    r = smk(local, *TARGETS)
-    t_local = time.perf_counter() - t0
-    assert r.returncode == 0, r.stderr
+    cluster = copy_workflow(tmp_path / "slurm", kernels=tiny_build)
     with LocalSlurm(tmp_path / "cluster") as slurm:
         cmd = smk_cmd(cluster, *TARGETS)
         cmd[cmd.index("-j2")] = "-j8"
@@ -47,7 +43,8 @@ def test_workflow_through_slurm_matches_a_local_run(tmp_path):
         states = subprocess.run(["squeue", "-h", "-t", "all", "-o", "%i %T"], capture_output=True,
                                 text=True, env=slurm.env).stdout.split("\n")
     known = dict(line.split() for line in states if line.strip())
-    print(f"\nlocal run {t_local:.1f} s; through SLURM {t_slurm:.1f} s; {len(ids)} jobs submitted")
+    print(f"\nthrough SLURM {t_slurm:.1f} s; {len(ids)} jobs submitted")
     assert len(ids) >= 5, text[-3000:]
     assert all(known.get(i) == "COMPLETED" for i in ids), (ids, known)
-    assert outputs(cluster) == outputs(local)
+    built, local = outputs(cluster), outputs(tiny_build)
+    assert len(built) >= 4 and {k: local.get(k) for k in built} == built

@@ -2,7 +2,7 @@
 import pandas as pd
 import pytest
 
-from wfhelp import copy_workflow, outputs, planned, smk, tiny_config, write_config
+from wfhelp import copy_run, copy_workflow, outputs, planned, smk, tiny_config, write_config
 
 pytestmark = pytest.mark.slow  # runs Snakemake (README, "Conventions and CI")
 
@@ -22,11 +22,11 @@ def variant_config(variants=VARIANTS):
 
 
 @pytest.fixture(scope="module")
-def work(tmp_path_factory):
-    """The main claims built first, then the robustness table with two variants."""
-    d = copy_workflow(tmp_path_factory.mktemp("variants"), variant_config())
-    r = smk(d, "results/claims.md")
-    assert r.returncode == 0, r.stdout + r.stderr
+def work(tmp_path_factory, tiny_build):
+    """The main results built first (a copy of the session's build), then two variants
+    configured and the robustness table built."""
+    d = copy_run(tiny_build, tmp_path_factory.mktemp("variants") / "work")
+    write_config(d, variant_config())
     before = outputs(d)
     r = smk(d, "robustness")
     assert r.returncode == 0, r.stdout + r.stderr

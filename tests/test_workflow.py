@@ -10,15 +10,16 @@ import pytest
 from vivnes.io import read_metadata
 from vivnes.mdhtml import markdown_html
 
-from wfhelp import built_tiny, copy_workflow, planned, planned_after, smk, tiny_config, write_config
+from wfhelp import copy_run, copy_workflow, planned, planned_after, smk, tiny_config, write_config
 
 pytestmark = pytest.mark.slow  # runs Snakemake (README, "Conventions and CI")
 
 
 @pytest.fixture(scope="module")
-def work(tmp_path_factory):
-    """A copy of the workflow and a tiny config, run once."""
-    return built_tiny(tmp_path_factory, "wf")
+def work(tmp_path_factory, tiny_build):
+    """A copy of the workflow and a tiny config, run once (the session's build, copied:
+    these tests edit and rerun it)."""
+    return copy_run(tiny_build, tmp_path_factory.mktemp("wf") / "work")
 
 
 def test_outputs_exist_and_follow_the_contract(work):

@@ -31,15 +31,33 @@ def tiny_config():
     return cfg
 
 
-def copy_workflow(d: Path, cfg: dict | None = None) -> Path:
+def copy_workflow(d: Path, cfg: dict | None = None, kernels: Path | None = None) -> Path:
     """Snakefile, workflow/ and the library's source (the declared inputs) in ``d``,
-    with ``cfg`` (default: the tiny config) as its config.yaml."""
+    with ``cfg`` (default: the tiny config) as its config.yaml.  Without ``kernels`` the
+    copy has no numba cache (a clean clone: its compile jobs compile); with a built
+    workflow directory there, its cache is copied in and the compile jobs load it."""
     shutil.copy(REPO / "Snakefile", d)
     shutil.copytree(REPO / "workflow", d / "workflow")
     shutil.copytree(REPO / "src" / "vivnes", d / "src" / "vivnes",
                     ignore=shutil.ignore_patterns("__pycache__"))
     write_config(d, cfg or tiny_config())
+    if kernels is not None:
+        copy_kernel_cache(kernels, d)
     return d
+
+
+KERNEL_CACHE = ("*.nbi", "*.nbc", "vivnes-sources*.sha256")  # numba's files, vivnes.kernels' stamps
+
+
+def copy_kernel_cache(src: Path, dst: Path) -> None:
+    """The compiled kernels of the workflow directory ``src`` into ``dst``'s cache.  numba
+    keys a cached kernel by its source file's mtime and size, which the copies keep (the
+    sources are copied with their mtimes); vivnes.kernels' stamps, by the sources' digest."""
+    cache = dst / "src" / "vivnes" / "__pycache__"
+    cache.mkdir(parents=True, exist_ok=True)
+    for pattern in KERNEL_CACHE:
+        for f in (src / "src" / "vivnes" / "__pycache__").glob(pattern):
+            shutil.copy2(f, cache)
 
 
 def built_tiny(tmp_path_factory, name: str) -> Path:
