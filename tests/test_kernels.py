@@ -130,20 +130,23 @@ def test_an_error_of_the_kernel_itself_is_not_taken_for_the_cache(tmp_path):
 
 
 @pytest.mark.slow
-def test_compile_job_heals_a_corrupt_cache(tmp_path, tiny_build):
+def test_compile_job_heals_a_corrupt_cache(tmp_path):
     """Garbage in every cached index: --forcerun compile_kernels clears it, says so, and
     compiles again (it failed with UnpicklingError, as every job did)."""
     from wfhelp import copy_workflow, smk
 
-    d = copy_workflow(tmp_path, kernels=tiny_build)  # the compiled cache, then damaged
+    d = copy_workflow(tmp_path)
     r = smk(d, "results/logs/compile_kernels.done")
     assert r.returncode == 0, r.stdout + r.stderr
     indexes = list((d / "src" / "vivnes" / "__pycache__").glob("*.nbi"))
     assert indexes
     for f in indexes:
         f.write_bytes(b"\x00garbage, not a pickle" * 3)
-    r = smk(d, "--forcerun", "compile_kernels", "results/logs/compile_kernels.done")
+    # the target first: --forcerun takes every name after it as a rule (a target there
+    # is no target, and Snakemake builds `all`)
+    r = smk(d, "results/logs/compile_kernels.done", "--forcerun", "compile_kernels")
     assert r.returncode == 0, r.stdout + r.stderr
+    assert not (d / "results" / "data").exists()  # the compile job alone
     log = (d / "results/logs/compile_kernels.log").read_text()
     assert "kernel cache could not be loaded (UnpicklingError" in log and "RK4 kernels ready" in log
     for f in indexes:  # rebuilt, loadable
