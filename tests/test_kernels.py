@@ -142,8 +142,11 @@ def test_compile_job_heals_a_corrupt_cache(tmp_path):
     assert indexes
     for f in indexes:
         f.write_bytes(b"\x00garbage, not a pickle" * 3)
-    r = smk(d, "--forcerun", "compile_kernels", "results/logs/compile_kernels.done")
+    # the target first: --forcerun takes every name after it as a rule (a target there
+    # is no target, and Snakemake builds `all`)
+    r = smk(d, "results/logs/compile_kernels.done", "--forcerun", "compile_kernels")
     assert r.returncode == 0, r.stdout + r.stderr
+    assert not (d / "results" / "data").exists()  # the compile job alone
     log = (d / "results/logs/compile_kernels.log").read_text()
     assert "kernel cache could not be loaded (UnpicklingError" in log and "RK4 kernels ready" in log
     for f in indexes:  # rebuilt, loadable
