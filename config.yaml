@@ -159,6 +159,9 @@ absorbers:           # beyond the paper: the absorbers compared at equal mass, `
   detune: [-0.2, -0.1, 0.1, 0.2]   # the structure's natural frequency off by this fraction, omega (1 + d)
   wide: {mode: band, Omega_lo: 0.5, Omega_hi: 2.0, n: 31}        # S_wide: beyond both lock-ins
   figure_m_r: 0.1    # the m_r of the figure's mistuning panel
+  variants: [D_0.02, D_0.05]   # variants (of `variants:` below) whose absorber study's verdicts
+                     # join the robustness table of `snakemake -j2 robustness` ([]: none; each
+                     # costs about the main study again)
 
 variants:            # named deep overrides of this file, each built into results/variants/<name>/
                      # by `snakemake -j2 robustness` (not part of `all`) and checked like it.

@@ -13,7 +13,7 @@ from vivnes import Parameters
 from vivnes.absorber_verdicts import mechanism, mechanisms, verdicts, winners
 from vivnes.absorbers import (DESIGN_FIELDS, MISTUNING, ROWS, at_bound, den_hartog, evaluate,
                               evaluation_cases, mistuned, nominal_design, objective, study_table)
-from vivnes.checks import absorber_problems, config_problems, schema_problems
+from vivnes.checks import absorber_problems, config_problems, schema_problems, variant_problems
 from vivnes.integrate import simulate
 from vivnes.io import read_metadata
 from vivnes.lyapunov import tangent_lyapunov
@@ -227,6 +227,19 @@ def test_absorber_checks_name_the_key(edit, key):
     edit(cfg["absorbers"])
     problems = config_problems(cfg)
     assert problems and all(key in p for p in problems), problems
+
+
+def test_absorbers_variants_must_name_configured_variants():
+    cfg = tiny_config()
+    cfg["variants"] = {"D_0.05": {"physics": {"D": 0.05}}}
+    cfg["absorbers"]["variants"] = ["D_0.05"]
+    assert variant_problems(cfg, SCHEMA) == []
+    cfg["absorbers"]["variants"] = ["D_0.05", "D_0.5"]
+    problems = variant_problems(cfg, SCHEMA)
+    assert len(problems) == 1 and problems[0].startswith("absorbers.variants[1] = 'D_0.5'"), problems
+    assert "D_0.05" in problems[0]  # the allowed names
+    cfg["absorbers"]["variants"] = [1]
+    assert schema_problems(cfg, SCHEMA)[0].startswith("absorbers.variants[0]")
 
 
 @pytest.mark.parametrize("edit, key", [

@@ -15,9 +15,10 @@ VARIANTS = {
 }
 
 
-def variant_config(variants=VARIANTS):
+def variant_config(variants=VARIANTS, absorber_variants=("D_0.05",)):
     cfg = tiny_config()
     cfg["variants"] = variants
+    cfg["absorbers"]["variants"] = [v for v in absorber_variants if v in variants]
     return cfg
 
 
@@ -40,7 +41,10 @@ def test_variants_build_into_their_own_folders_and_main_results_are_untouched(wo
     for name in VARIANTS:
         claims = pd.read_csv(d / "results" / "variants" / name / "tables" / "claims.csv")
         assert len(claims) >= 17
-    assert not [k for k in after if k not in before and not k.startswith("variants/")
+    # new in the main folder: the robustness table, and the main absorber study its absorber
+    # rows need (absorbers.variants), which `all` does not build
+    study = ("absorbers.md", "fig_absorbers", "data/absorbers/", "tables/absorbers")
+    assert not [k for k in after if k not in before and not k.startswith(("variants/", *study))
                 and k not in ("robustness.md", "tables/robustness.csv")]
 
 
@@ -48,7 +52,15 @@ def test_robustness_table_has_one_verdict_column_per_variant(work):
     d, _ = work
     t = pd.read_csv(d / "results" / "tables" / "robustness.csv")
     assert list(t.columns) == ["claim", "where", "main", *VARIANTS, "changes", "evidence"]
-    assert set(t[["main", *VARIANTS]].to_numpy().ravel()) <= {"reproduced", "partly", "not reproduced"}
+    paper = t[~t["where"].str.startswith("absorber study")]
+    assert set(paper[["main", *VARIANTS]].to_numpy().ravel()) <= {"reproduced", "partly", "not reproduced"}
+    # the absorber study's verdicts, for main and the variant of absorbers.variants only
+    absorbers = t[t["where"].str.startswith("absorber study")]
+    assert "the rotational NES suppresses more than a TMD of equal mass (band S)" in set(absorbers.claim)
+    assert set(absorbers[["main", "D_0.05"]].to_numpy().ravel()) <= {"holds", "partly", "does not hold"}
+    assert absorbers["dt_0.05"].isna().all()  # "n/a" in the file, which pandas reads as NaN
+    assert "| the rotational NES suppresses more than a TMD of equal mass (band S) |" in (
+        d / "results" / "robustness.md").read_text()
     assert (d / "results" / "robustness.md").read_text().startswith("# Robustness")
 
 

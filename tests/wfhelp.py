@@ -30,7 +30,7 @@ def tiny_config():
     cfg["hysteresis"]["U"] = {"start": 1.2, "stop": 1.6, "n": 4}
     cfg["frequency"].update(U={"start": 1.2, "stop": 1.6, "n": 4}, welch={"window": "hann", "nperseg": 128})
     cfg["absorbers"].update(m_r=[0.05, 0.2], detune=[-0.1, 0.2], landscape_n=3, figure_m_r=0.2,
-                            wide={"mode": "band", "Omega_lo": 0.6, "Omega_hi": 1.6, "n": 5})
+                            variants=[], wide={"mode": "band", "Omega_lo": 0.6, "Omega_hi": 1.6, "n": 5})
     return cfg
 
 

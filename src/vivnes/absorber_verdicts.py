@@ -138,3 +138,14 @@ def verdicts(table: pd.DataFrame, S_tol: float) -> pd.DataFrame:
                              "holding both lock-ins; partly if at some",
                      "verdict": count_verdict(int(sum(diss)), len(diss))})
     return pd.DataFrame(rows, columns=["claim", "evidence", "rule", "verdict"])
+
+
+#: Where the absorber study's claims are judged (the ``where`` column of a claims table).
+WHERE = "absorber study (results/absorbers.md)"
+
+
+def claims_like(rows: pd.DataFrame) -> pd.DataFrame:
+    """The verdict rows (:func:`verdicts`) in the columns of a claims table (``claim``,
+    ``where``, ``evidence``, ``rule``, ``verdict``), so that the robustness table lines
+    them up per variant beside the paper's claims."""
+    return rows.assign(where=WHERE)[["claim", "where", "evidence", "rule", "verdict"]]

@@ -345,7 +345,10 @@ def variant_problems(config: dict, schema_path: str) -> list[str]:
     cannot state), built as the workflow builds it (:func:`vivnes.settings.variant_configs`
     of the configuration as written); every key path in a message is named as
     ``variants.<name>.<key>``."""
-    problems = []
+    configured = config.get("variants") or {}
+    problems = [f"absorbers.variants[{i}] = {v!r} is not a configured variant; allowed: "
+                f"{sorted(configured) or 'none (no variants: configured)'}"
+                for i, v in enumerate(config["absorbers"].get("variants", [])) if v not in configured]
     for name, cfg in variant_configs(config).items():
         found = schema_problems(cfg, schema_path) or config_problems(cfg)
         for p in found:

@@ -143,6 +143,7 @@ rule absorbers_table:
             caption="../report/absorbers.rst",
         ),
         md="results/absorbers.md",
+        verdicts="results/tables/absorbers_verdicts.csv",  # claims.csv's columns: robustness
     log:
         "results/logs/absorbers_table.log",
     localrule: True

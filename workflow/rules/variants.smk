@@ -3,6 +3,10 @@
 # that lines up their claims.  Only the main workflow includes this file (a variant has no
 # variants of its own).
 VARIANTS = variant_configs(CONFIG_AS_WRITTEN)
+# the runs whose absorber study joins the robustness table: main and absorbers.variants
+ABSORBER_RUNS = (
+    ["main", *config["absorbers"].get("variants", [])] if config["absorbers"].get("variants") else []
+)
 
 for _variant, _vconfig in VARIANTS.items():
     _vmodule = variant_module(_variant)
@@ -27,6 +31,14 @@ rule robustness_table:
             rules.pso_optima.output.csv,
             *(variant_rule(v, "pso_optima").output.csv for v in VARIANTS),
         ],
+        absorbers=[
+            (
+                rules.absorbers_table.output.verdicts
+                if v == "main"
+                else variant_rule(v, "absorbers_table").output.verdicts
+            )
+            for v in ABSORBER_RUNS
+        ],
         code=code("robustness.py"),
     output:
         md="results/robustness.md",
@@ -41,6 +53,7 @@ rule robustness_table:
         runtime=5,
     params:
         names=["main", *VARIANTS],
+        absorber_runs=ABSORBER_RUNS,
         overrides=config.get("variants", {}),
     script:
         "../scripts/robustness.py"

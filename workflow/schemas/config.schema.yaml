@@ -339,6 +339,10 @@ properties:
         minItems: 1
         uniqueItems: true
         items: {type: number, exclusiveMinimum: 0, maximum: 1}
+      variants:  # names of `variants:` whose absorber verdicts join the robustness table
+        type: array
+        uniqueItems: true
+        items: {type: string}
       bounds:  # each absorber's free fields; log10_kappa: kappa searched in log10
         type: object
         additionalProperties: false

@@ -8,8 +8,12 @@ from vivnes.reports import robustness_markdown
 from vivnes.robustness import optima_by_variant, robustness_table
 
 
-def main(paths_to_claims, paths_to_optima, path_to_md, path_to_html, path_to_csv, *, names, overrides, log):
-    table = robustness_table({n: pd.read_csv(p) for n, p in zip(names, paths_to_claims)})
+def main(paths_to_claims, paths_to_optima, paths_to_absorbers, path_to_md, path_to_html, path_to_csv, *,
+         names, absorber_runs, overrides, log):
+    claims = {n: pd.read_csv(p) for n, p in zip(names, paths_to_claims)}
+    for n, p in zip(absorber_runs, paths_to_absorbers):  # the absorber study's verdicts, as claims
+        claims[n] = pd.concat([claims[n], pd.read_csv(p)], ignore_index=True)
+    table = robustness_table(claims)
     optima = optima_by_variant({n: pd.read_csv(p) for n, p in zip(names, paths_to_optima)})
     write_csv(table, path_to_csv, float_format=None)
     write_markdown(robustness_markdown(table, optima, overrides), path_to_md, path_to_html)
@@ -17,6 +21,6 @@ def main(paths_to_claims, paths_to_optima, path_to_md, path_to_html, path_to_csv
 
 
 if __name__ == "__main__":
-    main(snakemake.input.claims, snakemake.input.optima, snakemake.output.md, snakemake.output.html,
-         snakemake.output.csv,
+    main(snakemake.input.claims, snakemake.input.optima, snakemake.input.absorbers, snakemake.output.md,
+         snakemake.output.html, snakemake.output.csv,
          log=job_logger(snakemake.log[0]), **snakemake.params)
