@@ -236,8 +236,11 @@ def test_chunk_size_changes_nothing_in_the_gathered_map(work):
 def test_failing_job_logs_its_traceback(work, tmp_path):
     d = copy_workflow(tmp_path)
     script = d / "workflow" / "scripts" / "compile_kernels.py"
-    script.write_text(script.read_text().replace("    t0 = time.perf_counter()",
-                                                 "    raise RuntimeError('an injected fault')", 1))
+    text = script.read_text()
+    faulty = text.replace("def main(clear_cache, log):\n",
+                          "def main(clear_cache, log):\n    raise RuntimeError('an injected fault')\n", 1)
+    assert faulty != text  # the fault is in (an edit of the script must not make this test pass)
+    script.write_text(faulty)
     r = smk(d, "results/logs/compile_kernels.done")
     assert r.returncode != 0
     text = (d / "results" / "logs" / "compile_kernels.log").read_text()
