@@ -27,8 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from .integrate import simulate
-from .metrics import suppression
+from .efficiency import suppression
 from .params import Parameters, U_at_Omega
 
 CRITERIA = ("total_energy", "S", "nes_share")
@@ -182,6 +181,8 @@ class Objective:
         missing = list(dict.fromkeys(k for k in lo_keys if k not in self._lo_cache)) if with_lo else []
         lo = [self.base.replace(m_r=m, U=u) for m, u in missing]
         if nes or lo:
+            from .integrate import simulate  # here: the absorber study's tables import this module
+
             res = simulate(nes + lo, locked=[False] * len(nes) + [True] * len(lo), **self.sim_options)
             self.n_integrated += len(nes) + len(lo)
             for i, key in enumerate(new):
