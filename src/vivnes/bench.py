@@ -17,7 +17,14 @@ baseline, TMD, cubic NES) and mode (summary, with the Lyapunov shadow, recording
 state), medians of ``repeat``; the recording mode on at most 64 designs (its states
 take 8 bytes x 6 x 20,001 per design).  The first call of each kernel and mode (numba
 compiles it, or loads it from the cache) is timed apart, in CPU seconds: run with an
-empty ``NUMBA_CACHE_DIR`` to measure compiling.
+empty ``NUMBA_CACHE_DIR`` to measure compiling; so is that of the reference kernels
+(DOP853 and the tangent-linear ones, :func:`reference_first_calls`).
+
+Last, the machine's ceiling (:func:`machine_peak`): additions and multiplications per
+second on one core, in a loop of independent 512-bit (AVX-512) or 256-bit operations,
+and divisions per second likewise; with the rotational NES kernel's count of operations
+per lane step (:data:`ROTATIONAL_OPS`), the steps per second the arithmetic alone would
+allow, and the fraction of it the kernel reaches.
 """
 from __future__ import annotations
 
@@ -108,6 +115,76 @@ def peer_amplitudes(coef, y_init, h, n_steps, i_perm):
     return out
 
 
+#: Operations per lane step of the rotational NES kernel, (additions, subtractions and
+#: multiplications; divisions), outside (``plain``) and inside (``fused``, the step that also
+#: adds the sample to the sums) the permanent regime: the vector instructions of the
+#: compiled loop, 8 lanes each, counted with numba's ``inspect_asm`` (docs/performance.md).
+#: Besides these, about 60 conversions, comparisons and logic operations compete for the
+#: same execution ports.
+ROTATIONAL_OPS = {"plain": (406, 8), "fused": (449, 9)}
+
+
+@njit(cache=True)
+def _add_mul_probe(x, out, reps):
+    """20 additions and multiplications per element, elements independent [-]."""
+    for _ in range(reps):
+        for i in range(x.shape[0]):
+            v = x[i]
+            p = v * 1.0001 + 0.5
+            p = p * v + 0.25
+            p = p * v + 0.125
+            p = p * v + 0.0625
+            p = p * v + 0.25
+            p = p * v + 0.125
+            p = p * v + 0.0625
+            p = p * v + 0.25
+            p = p * v + 0.125
+            p = p * v + 0.0625
+            out[i] = p
+
+
+@njit(cache=True)
+def _div_probe(x, out, reps):
+    """One division per element, elements independent [-]."""
+    for _ in range(reps):
+        for i in range(x.shape[0]):
+            out[i] = 1.5 / x[i]
+
+
+def machine_peak(repeat: int = 3) -> tuple[float, float]:
+    """(additions and multiplications per second, divisions per second) on one core:
+    independent operations on 512 doubles (they stay in the L1 cache), median of
+    ``repeat`` timings of about 0.2 s each [1/s]."""
+    x = np.linspace(0.05, 0.1, 512)
+    out = np.empty_like(x)
+    rates = []
+    for probe, ops, reps in ((_add_mul_probe, 20, 40_000), (_div_probe, 1, 40_000)):
+        probe(x, out, 1)
+        times = []
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            probe(x, out, reps)
+            times.append(time.perf_counter() - t0)
+        rates.append(ops * x.shape[0] * reps / float(np.median(times)))
+    return rates[0], rates[1]
+
+
+def print_peak(rate: dict, ps: list[Parameters], repeat: int) -> None:
+    """The machine's ceiling and the rotational kernel's fraction of it (summary mode)."""
+    add_mul, div = machine_peak(repeat)
+    p = ps[0]
+    fused = 1.0 - sample_index(p.tau_permanent, p.dt) / sample_index(p.tau_end, p.dt)
+    ops = [(1.0 - fused) * plain + fused * fu for plain, fu in zip(ROTATIONAL_OPS["plain"],
+                                                                   ROTATIONAL_OPS["fused"])]
+    ceiling = min(add_mul / ops[0], div / ops[1])
+    print(f"machine, one core: {add_mul / 1e9:.1f} G additions and multiplications per s, "
+          f"{div / 1e9:.2f} G divisions per s (independent operations, median of {repeat})")
+    print(f"  rotational NES lane step: {ops[0]:.0f} additions and multiplications, {ops[1]:.1f} "
+          f"divisions (summary mode, {fused:.0%} of the steps fused); ceiling "
+          f"{ceiling / 1e6:.1f} M steps/s per thread; the kernel reaches "
+          f"{rate['rotational', 'summary'] / ceiling:.0%} of it")
+
+
 def run_peer(ps: list[Parameters]) -> np.ndarray:
     """:func:`peer_amplitudes` of parameter sets sharing dt, tau_end, tau_permanent."""
     p = ps[0]
@@ -174,6 +251,19 @@ def kernel_table(ps: list[Parameters], repeat: int) -> tuple[dict, dict]:
     return rate, first
 
 
+def reference_first_calls() -> dict:
+    """{kernel: CPU seconds of its first call} for the reference kernels: the adaptive
+    DOP853 (one kernel for every model) and the tangent-linear Lyapunov kernels along a
+    DOP853 and an RK4 trajectory (compiled or loaded from the cache)."""
+    from .dop853 import simulate_dop853
+    from .lyapunov import tangent_lyapunov
+
+    p = Parameters(tau_end=2.0, tau_permanent=1.0)
+    return {"DOP853": _cpu_time(lambda: simulate_dop853(p)),
+            "tangent-linear (DOP853)": _cpu_time(lambda: tangent_lyapunov(p)),
+            "tangent-linear (RK4)": _cpu_time(lambda: tangent_lyapunov(p, trajectory="rk4"))}
+
+
 def print_kernel_table(rate: dict, first: dict, repeat: int) -> None:
     print(f"RK4 kernels: million steps per second per thread (CPU time, median of {repeat}); "
           f"first call [CPU s]")
@@ -183,6 +273,10 @@ def print_kernel_table(rate: dict, first: dict, repeat: int) -> None:
         print(f"  {kernel:<11}" + "".join(f"{rate[kernel, m] / 1e6:10.1f}" for m in MODES) + "   "
               + " " * 12 + " ".join(f"{first[kernel, m]:8.2f}" for m in MODES))
     print(f"  first calls in all: {sum(first.values()):.2f} CPU s")
+    ref = reference_first_calls()
+    print("reference kernels, first call [CPU s]: "
+          + ", ".join(f"{k} {v:.2f}" for k, v in ref.items())
+          + f"; with the RK4 kernels' {sum(first.values()) + sum(ref.values()):.2f}")
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -232,6 +326,7 @@ def main(argv: list[str] | None = None) -> None:
               f"= {1 / t_ref:.3f} trajectories/s (mean of {args.n_ref})")
         print(f"speed-up over solve_ivp: {rate * t_ref:.0f}x")
     print_kernel_table(*table, args.repeat)
+    print_peak(table[0], ps, args.repeat)
 
 
 if __name__ == "__main__":

@@ -51,7 +51,7 @@ from .summary import (C_A, C_A0, C_CD, C_CL, C_DA, C_DAMP, C_K1, C_K3, C_LAM, C_
                       C_ZT, LANES, LYAP, LYAP_T, N_PEAKS, N_SAMPLES, NACC, NCOEF, ROTATIONAL,
                       TAU_BLOWUP, TRANSLATIONAL, BatchResult, add_peak, add_power, add_sample,
                       batch_result, coefficients, concat, init_acc, is_peak, model_of)
-from .target import njit, njit_as, numba  # numba as vivnes.target configured it
+from .target import njit, njit_as, numba, two_vectors_per_op  # numba as vivnes.target configured it
 from .trig import REDUCE_MAX, sincos
 
 # A block's per-lane arrays are flat, row r of lane j at r * LANES + j (the layout of
@@ -462,6 +462,15 @@ def _integrate_translational_blocks(blocks, widths, coef, y_init, h, n_steps, i_
                            lyap_on, d0, renorm, acc, peaks, final, rec, record)
 
 
+def compiled(kernel, args: tuple) -> None:
+    """Compile ``kernel`` for ``args`` (or load it from numba's cache) two vectors per
+    operation (:func:`vivnes.target.two_vectors_per_op`), running nothing: its blocks
+    from the first after the last; a no-op once this process has it."""
+    if not kernel.signatures:
+        with two_vectors_per_op():
+            kernel(*args, len(args[0]), 1)
+
+
 def _blocks(keys: list[tuple]) -> tuple[np.ndarray, np.ndarray]:
     """Group row indices by key (the rows of one block share h, n_steps, i_perm and
     the model) into blocks of at most LANES rows; a block of LANE_QUANTUM rows or more
@@ -563,9 +572,11 @@ def simulate(params: Parameters | Sequence[Parameters], *, locked: bool | Sequen
     tr = blk_model == TRANSLATIONAL
     for kernel, sel in ((_integrate_blocks, ~tr), (_integrate_translational_blocks, tr)):
         if sel.any():
-            run_threaded(kernel, int(sel.sum()), blocks[sel], widths[sel], coef, y_init, h[sel],
-                         n_steps[sel], i_perm[sel], blk_model[sel], float(blowup_bound), bool(lyapunov),
-                         float(lyap_d0), int(lyap_renorm), acc, peaks, final, rec, bool(record))
+            args = (blocks[sel], widths[sel], coef, y_init, h[sel], n_steps[sel], i_perm[sel],
+                    blk_model[sel], float(blowup_bound), bool(lyapunov), float(lyap_d0),
+                    int(lyap_renorm), acc, peaks, final, rec, bool(record))
+            compiled(kernel, args)
+            run_threaded(kernel, int(sel.sum()), *args)
     row_dt = np.array([p.dt for p in plist], dtype=np.float64)
     if not record:
         return batch_result(acc, peaks, final, lk.copy(), lyapunov, row_dt=row_dt)

@@ -27,6 +27,9 @@ nothing (``tests/test_integrator.py`` checks what the code generator really uses
 from __future__ import annotations
 
 import os
+import sys
+import tempfile
+from contextlib import contextmanager
 
 _VAR = "NUMBA_CPU_FEATURES"
 
@@ -79,4 +82,55 @@ def njit_as(name: str, **options):
     return compile_as
 
 
-__all__ = ["FEATURES", "njit", "njit_as", "prange", "wide_vector_features"]
+#: The vector width (doubles) the RK4 kernels are compiled with: two of the CPU's 512-bit
+#: vectors per operation (:func:`two_vectors_per_op`); None: LLVM's own choice.
+FORCED_WIDTH = 16 if FEATURES is not None else None
+
+
+@contextmanager
+def two_vectors_per_op(width: int | None = None):
+    """Compile, inside this block, every vectorised loop ``width`` lanes wide
+    (:data:`FORCED_WIDTH` if None; nothing changes if that is None either).
+
+    Why: one lane step of the RK4 kernel is a chain of about 500 cycles of dependent
+    arithmetic; with one 8-lane vector per operation the CPU's scheduler fills with
+    operations waiting on their inputs, and the kernel runs at about half the machine's
+    arithmetic throughput (docs/performance.md).  At 16 lanes, LLVM writes each operation
+    as two independent 512-bit instructions side by side, and the CPU works on both chains
+    at once.  Each lane still does the same operations in the same order: results do not
+    change, bit for bit (tested).
+
+    How: LLVM's option ``-force-vector-width``, set for the block and reset to LLVM's
+    default (0: its own cost model) after it, so that no other code compiled in the process
+    is affected; numba's cache stores the machine code, so loading a cached kernel needs no
+    option.  With the width forced, LLVM writes a remark on the standard error for every loop
+    it cannot vectorise (``remark: ... loop not vectorized``); those lines are dropped, and
+    anything else written there meanwhile is passed on.
+    """
+    width = FORCED_WIDTH if width is None else width
+    if width is None:
+        yield
+        return
+    from llvmlite import binding
+
+    sys.stderr.flush()
+    saved = os.dup(2)
+    with tempfile.TemporaryFile() as err:
+        os.dup2(err.fileno(), 2)
+        binding.set_option("vivnes", f"-force-vector-width={int(width)}")
+        try:
+            yield
+        finally:
+            binding.set_option("vivnes", "-force-vector-width=0")
+            sys.stderr.flush()
+            os.dup2(saved, 2)
+            os.close(saved)
+            err.seek(0)
+            kept = [line for line in err.read().decode(errors="replace").splitlines(keepends=True)
+                    if not (line.startswith("remark: ") and "loop not vectorized" in line)]
+            if kept:
+                sys.stderr.write("".join(kept))
+
+
+__all__ = ["FEATURES", "FORCED_WIDTH", "njit", "njit_as", "prange", "two_vectors_per_op",
+           "wide_vector_features"]

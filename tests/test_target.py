@@ -1,0 +1,95 @@
+"""vivnes.target's scoped vector width: the RK4 kernels compiled two 512-bit vectors per
+operation, nothing else compiled in the process touched, LLVM's remarks kept off stderr."""
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import pytest
+
+from vivnes.target import FORCED_WIDTH, njit, two_vectors_per_op
+
+needs_avx512 = pytest.mark.skipif(FORCED_WIDTH is None, reason="no forced width on this host")
+
+
+def _scale():
+    """A fresh (uncompiled) vectorisable loop."""
+
+    def scale(x, out):
+        for i in range(x.shape[0]):
+            out[i] = 2.0 * x[i] + 1.0
+
+    return njit(scale)
+
+
+def _ir(fn) -> str:
+    x = np.arange(64.0)
+    fn(x, np.empty_like(x))
+    return "".join(fn.inspect_llvm().values())
+
+
+@needs_avx512
+def test_the_width_is_forced_inside_the_block_and_reset_after_it():
+    inside, before, after = _scale(), _scale(), _scale()
+    ir_before = _ir(before)
+    with two_vectors_per_op():
+        ir_inside = _ir(inside)
+    ir_after = _ir(after)
+    assert f"<{FORCED_WIDTH} x double>" in ir_inside
+    for ir in (ir_before, ir_after):  # LLVM's own choice: 8 doubles (one 512-bit vector)
+        assert f"<{FORCED_WIDTH} x double>" not in ir and "<8 x double>" in ir
+
+
+@needs_avx512
+def test_loops_compiled_at_the_forced_width_give_the_same_numbers():
+    x = np.random.default_rng(0).normal(size=1001)
+    wide, own = _scale(), _scale()
+    with two_vectors_per_op():
+        a = np.empty_like(x)
+        wide(x, a)
+    b = np.empty_like(x)
+    own(x, b)
+    np.testing.assert_array_equal(a, b)
+
+
+def test_llvm_remarks_are_dropped_and_other_output_is_kept(capfd):
+    def branchy(x):  # a loop LLVM cannot vectorise (an early exit): a remark at a forced width
+        s = 0.0
+        for i in range(x.shape[0]):
+            if x[i] > 5.0:
+                break
+            s += x[i]
+        return s
+
+    with two_vectors_per_op():
+        assert njit(branchy)(np.arange(10.0)) == 15.0
+        os.write(2, b"a line of our own\n")
+    err = capfd.readouterr().err
+    assert "loop not vectorized" not in err
+    assert "a line of our own" in err
+
+
+def test_an_error_inside_the_block_propagates_and_restores_stderr(capfd):
+    with pytest.raises(ZeroDivisionError):
+        with two_vectors_per_op():
+            1 / 0
+    os.write(2, b"after the block\n")
+    assert "after the block" in capfd.readouterr().err
+
+
+@needs_avx512
+def test_simulate_compiles_its_kernels_at_the_forced_width():
+    """vivnes.integrate.compiled, which simulate() calls before running a kernel, compiles
+    it inside the block (checked on a fresh kernel: a cached one keeps no IR to inspect)."""
+    from vivnes.integrate import compiled
+
+    def kernel(x, out, first, stride):
+        for i in range(x.shape[0]):
+            out[i] = 2.0 * x[i] + 1.0
+
+    k = njit(kernel)
+    x = np.arange(64.0)
+    compiled(k, (x, np.empty_like(x)))
+    assert f"<{FORCED_WIDTH} x double>" in "".join(k.inspect_llvm().values())
+    compiled(k, (x, np.empty_like(x)))  # compiled already: nothing to do
+    assert len(k.signatures) == 1
