@@ -52,6 +52,25 @@ def test_loops_compiled_at_the_forced_width_give_the_same_numbers():
     np.testing.assert_array_equal(a, b)
 
 
+@needs_avx512
+def test_a_sum_compiled_at_the_forced_width_keeps_its_order():
+    """A floating-point sum is not reordered (vectorised) at the forced width: the same
+    number as adding the terms one by one (with reordering allowed, this sum differs)."""
+
+    def total(x):
+        s = 0.0
+        for i in range(x.shape[0]):
+            s += x[i]
+        return s
+
+    x = np.random.default_rng(1).normal(size=1001)
+    in_order = 0.0
+    for v in x.tolist():
+        in_order += v
+    with two_vectors_per_op():
+        assert njit(total)(x) == in_order
+
+
 def test_llvm_remarks_are_dropped_and_other_output_is_kept(capfd):
     def branchy(x):  # a loop LLVM cannot vectorise (an early exit): a remark at a forced width
         s = 0.0

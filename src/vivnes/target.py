@@ -103,7 +103,9 @@ def two_vectors_per_op(width: int | None = None):
     How: LLVM's option ``-force-vector-width``, set for the block and reset to LLVM's
     default (0: its own cost model) after it, so that no other code compiled in the process
     is affected; numba's cache stores the machine code, so loading a cached kernel needs no
-    option.  With the width forced, LLVM writes a remark on the standard error for every loop
+    option.  A forced width would also let LLVM reorder a floating-point sum (a reduction
+    loop: a different result); ``-hints-allow-reordering=false``, set and reset with it,
+    keeps every sum in its written order.  With the width forced, LLVM writes a remark on the standard error for every loop
     it cannot vectorise (``remark: ... loop not vectorized``); those lines are dropped, and
     anything else written there meanwhile is passed on.
     """
@@ -118,10 +120,12 @@ def two_vectors_per_op(width: int | None = None):
     with tempfile.TemporaryFile() as err:
         os.dup2(err.fileno(), 2)
         binding.set_option("vivnes", f"-force-vector-width={int(width)}")
+        binding.set_option("vivnes", "-hints-allow-reordering=false")
         try:
             yield
         finally:
             binding.set_option("vivnes", "-force-vector-width=0")
+            binding.set_option("vivnes", "-hints-allow-reordering=true")
             sys.stderr.flush()
             os.dup2(saved, 2)
             os.close(saved)
