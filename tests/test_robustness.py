@@ -23,10 +23,20 @@ def test_one_verdict_column_per_variant_main_first_and_changes_named():
     assert t.evidence[0] == "main: e1"
 
 
-def test_a_claim_missing_in_a_variant_is_marked_not_dropped():
-    short = claims(["reproduced", "partly", "reproduced"]).iloc[:2]
+def test_a_claim_missing_in_a_variant_is_marked_not_dropped_and_not_counted_as_a_change():
+    short = claims(["reproduced", "not reproduced", "reproduced"]).iloc[:2]
     t = robustness_table({"main": claims(["reproduced", "partly", "reproduced"]), "v": short})
-    assert t.loc[2, "v"] == "n/a" and t.loc[2, "changes"] == "v"
+    assert t.loc[2, "v"] == "n/a" and t.loc[2, "changes"] == ""
+    assert t.loc[1, "changes"] == "v"  # a verdict evaluated in both and different: a change
+    text = robustness_summary(t, {"v": {"run": {"dt": 0.025}}})
+    assert "1 of the 2 verdicts evaluated in both change (1 claims are not evaluated in both, marked n/a)" in text
+    assert "2 of 3 claims have the same verdict in every variant that evaluates them" in text
+
+
+def test_a_claim_only_a_variant_evaluates_is_no_change_either():
+    short = claims(["reproduced", "partly", "reproduced"]).iloc[:2]
+    t = robustness_table({"main": short, "v": claims(["reproduced", "partly", "partly"])})
+    assert t.loc[2, "main"] == "n/a" and t.loc[2, "v"] == "partly" and t.loc[2, "changes"] == ""
 
 
 def test_summary_names_the_override_and_the_flipped_claims():
@@ -34,10 +44,10 @@ def test_summary_names_the_override_and_the_flipped_claims():
                           "D_0.05": claims(["reproduced", "not reproduced", "reproduced"]),
                           "dt": claims(["reproduced", "partly", "reproduced"])})
     text = robustness_summary(t, {"D_0.05": {"physics": {"D": 0.05}}, "dt": {"run": {"dt": 0.025}}})
-    assert "`D_0.05` (physics.D=0.05) 1 of 3 verdicts change" in text
+    assert "`D_0.05` (physics.D=0.05) 1 of the 3 verdicts evaluated in both change:" in text
     assert '"trend B": partly -> not reproduced' in text
-    assert "`dt` (run.dt=0.025) every verdict is the same" in text
-    assert "2 of 3 claims have the same verdict in every variant" in text
+    assert "`dt` (run.dt=0.025) every verdict evaluated in both is the same as in `main`." in text
+    assert "2 of 3 claims have the same verdict in every variant that evaluates them" in text
 
 
 def test_optima_per_variant_and_markdown():

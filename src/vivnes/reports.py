@@ -17,7 +17,7 @@ import pandas as pd
 from .io import markdown_table
 from .lyapunov_review import (check_verdicts, ensemble_chaos_ends, ensemble_summary, kernel_rows,
                               map_sample_counts, window_wide)
-from .robustness import flat_overrides, variant_columns
+from .robustness import NOT_EVALUATED, flat_overrides, variant_columns
 
 ACCURACY_COLUMNS = ("source", "m_r", "r_r", "zeta_theta", "U", "Omega", "in_lockin", "A_rk4",
                     "A_rk4_fine", "A_dop853", "dA_rk4", "dA_rk4_fine", "mean_max_rk4",
@@ -261,15 +261,20 @@ def robustness_summary(table: pd.DataFrame, overrides: dict[str, dict]) -> str:
     sentences = []
     for n in names[1:]:
         what = ", ".join(flat_overrides(overrides.get(n, {}))) or "no override"
-        moved = table[table[n] != table[ref]]
+        both = (table[n] != NOT_EVALUATED) & (table[ref] != NOT_EVALUATED)
+        moved = table[both & (table[n] != table[ref])]
+        unjudged = "" if both.all() else (f" ({int((~both).sum())} claims are not evaluated in both, "
+                                          f"marked {NOT_EVALUATED})")
         if moved.empty:
-            sentences.append(f"Under `{n}` ({what}) every verdict is the same as in `{ref}`.")
+            sentences.append(f"Under `{n}` ({what}) every verdict evaluated in both is the same as in "
+                             f"`{ref}`{unjudged}.")
         else:
             items = "; ".join(f"\"{r.claim}\": {r[ref]} -> {r[n]}" for _, r in moved.iterrows())
-            sentences.append(f"Under `{n}` ({what}) {len(moved)} of {len(table)} verdicts change: "
-                             f"{items}.")
+            sentences.append(f"Under `{n}` ({what}) {len(moved)} of the {int(both.sum())} verdicts "
+                             f"evaluated in both change{unjudged}: {items}.")
     stable = int((table["changes"] == "").sum())
-    sentences.append(f"{stable} of {len(table)} claims have the same verdict in every variant.")
+    sentences.append(f"{stable} of {len(table)} claims have the same verdict in every variant that "
+                     f"evaluates them.")
     return " ".join(sentences)
 
 

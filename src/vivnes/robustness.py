@@ -15,6 +15,10 @@ import pandas as pd
 #: may take one of these names, nor ``main``).
 TABLE_COLUMNS = ("claim", "where", "changes", "evidence")
 
+#: The verdict of a claim a variant does not evaluate (e.g. the absorber study's claims in
+#: a variant outside ``absorbers.variants``): shown, never counted as a change.
+NOT_EVALUATED = "n/a"
+
 
 def flat_overrides(override: dict, prefix: str = "") -> list[str]:
     """A variant's overrides as ``key.path=value`` strings, in order."""
@@ -29,9 +33,10 @@ def flat_overrides(override: dict, prefix: str = "") -> list[str]:
 
 def robustness_table(claims: dict[str, pd.DataFrame]) -> pd.DataFrame:
     """One row per claim (in the order of the first table): ``claim``, ``where``, a
-    verdict column per variant (``claims``' order, main first), ``changes`` (the
-    variants whose verdict differs from the first's) and ``evidence`` (the first
-    table's evidence, then each variant's where its evidence differs)."""
+    verdict column per variant (``claims``' order, main first; :data:`NOT_EVALUATED` where a
+    variant's table lacks the claim), ``changes`` (the variants that evaluate the claim, as
+    the first does, to another verdict) and ``evidence`` (the first table's evidence, then
+    each variant's where its evidence differs)."""
     names = list(claims)
     ref = claims[names[0]]
     order = list(dict.fromkeys(ref.claim))
@@ -41,9 +46,10 @@ def robustness_table(claims: dict[str, pd.DataFrame]) -> pd.DataFrame:
     rows = []
     for c in order:
         row = {"claim": c, "where": next(by[n].loc[c, "where"] for n in names if c in by[n].index)}
-        verdicts = {n: (by[n].loc[c, "verdict"] if c in by[n].index else "n/a") for n in names}
+        verdicts = {n: (by[n].loc[c, "verdict"] if c in by[n].index else NOT_EVALUATED) for n in names}
         row.update(verdicts)
-        row["changes"] = ", ".join(n for n in names[1:] if verdicts[n] != verdicts[names[0]])
+        row["changes"] = ", ".join(n for n in names[1:] if NOT_EVALUATED not in (verdicts[n], verdicts[names[0]])
+                                   and verdicts[n] != verdicts[names[0]])
         evidence = {n: by[n].loc[c, "evidence"] for n in names if c in by[n].index}
         first = evidence.get(names[0])
         parts = [f"{names[0]}: {first}"] if first is not None else []
