@@ -12,6 +12,26 @@ from vivnes.target import FORCED_WIDTH, njit, two_vectors_per_op
 needs_avx512 = pytest.mark.skipif(FORCED_WIDTH is None, reason="no forced width on this host")
 
 
+def test_a_job_that_inherits_the_features_compiles_at_the_forced_width_too():
+    """A Snakemake job inherits NUMBA_CPU_FEATURES from the Snakemake process (which set it
+    when it imported vivnes): the job's kernels are compiled at the same width as in a
+    process that set the features itself."""
+    import subprocess
+    import sys
+
+    from vivnes.target import FEATURES, forced_width
+
+    code = "from vivnes.target import FORCED_WIDTH; print(FORCED_WIDTH)"
+    env = {**os.environ}
+    if FEATURES is not None:
+        env["NUMBA_CPU_FEATURES"] = FEATURES
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    assert out.stdout.split() == [str(FORCED_WIDTH)]
+    assert forced_width("+avx512f,+avx2,-prefer-256-bit") == 16
+    assert forced_width("+avx512f,+avx2") is None and forced_width("+avx2,-prefer-256-bit") is None
+    assert forced_width(None) is None
+
+
 def _scale():
     """A fresh (uncompiled) vectorisable loop."""
 

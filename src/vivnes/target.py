@@ -82,9 +82,20 @@ def njit_as(name: str, **options):
     return compile_as
 
 
-#: The vector width (doubles) the RK4 kernels are compiled with: two of the CPU's 512-bit
-#: vectors per operation (:func:`two_vectors_per_op`); None: LLVM's own choice.
-FORCED_WIDTH = 16 if FEATURES is not None else None
+
+
+def forced_width(features: str | None) -> int | None:
+    """The vector width (doubles) the RK4 kernels are compiled with under numba's CPU
+    features ``features``: 16, two 512-bit vectors per operation (:func:`two_vectors_per_op`),
+    where they hold AVX-512 with the 256-bit preference off (set by this module, in this
+    process or in the parent it inherited ``NUMBA_CPU_FEATURES`` from, as a Snakemake job
+    does); otherwise None, LLVM's own choice."""
+    flags = (features or "").split(",")
+    return 16 if "+avx512f" in flags and "-prefer-256-bit" in flags else None
+
+
+#: :func:`forced_width` of the features numba compiles for in this process.
+FORCED_WIDTH = None if "NUMBA_CPU_NAME" in os.environ else forced_width(numba.config.CPU_FEATURES)
 
 
 @contextmanager
