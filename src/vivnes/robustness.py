@@ -48,8 +48,9 @@ def robustness_table(claims: dict[str, pd.DataFrame]) -> pd.DataFrame:
         row = {"claim": c, "where": next(by[n].loc[c, "where"] for n in names if c in by[n].index)}
         verdicts = {n: (by[n].loc[c, "verdict"] if c in by[n].index else NOT_EVALUATED) for n in names}
         row.update(verdicts)
-        row["changes"] = ", ".join(n for n in names[1:] if NOT_EVALUATED not in (verdicts[n], verdicts[names[0]])
-                                   and verdicts[n] != verdicts[names[0]])
+        first = verdicts[names[0]]
+        row["changes"] = ", ".join(n for n in names[1:]
+                                   if NOT_EVALUATED not in (verdicts[n], first) and verdicts[n] != first)
         evidence = {n: by[n].loc[c, "evidence"] for n in names if c in by[n].index}
         first = evidence.get(names[0])
         parts = [f"{names[0]}: {first}"] if first is not None else []

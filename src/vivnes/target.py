@@ -82,8 +82,6 @@ def njit_as(name: str, **options):
     return compile_as
 
 
-
-
 def forced_width(features: str | None) -> int | None:
     """The vector width (doubles) the RK4 kernels are compiled with under numba's CPU
     features ``features``: 16, two 512-bit vectors per operation (:func:`two_vectors_per_op`),
@@ -116,9 +114,10 @@ def two_vectors_per_op(width: int | None = None):
     is affected; numba's cache stores the machine code, so loading a cached kernel needs no
     option.  A forced width would also let LLVM reorder a floating-point sum (a reduction
     loop: a different result); ``-hints-allow-reordering=false``, set and reset with it,
-    keeps every sum in its written order.  With the width forced, LLVM writes a remark on the standard error for every loop
-    it cannot vectorise (``remark: ... loop not vectorized``); those lines are dropped, and
-    anything else written there meanwhile is passed on.
+    keeps every sum in its written order.  With the width forced, LLVM writes a remark on
+    the standard error for every loop it cannot vectorise (``remark: ... loop not
+    vectorized``); those lines are dropped, and anything else written there meanwhile is
+    passed on.
     """
     width = FORCED_WIDTH if width is None else width
     if width is None:
