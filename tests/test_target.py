@@ -132,3 +132,7 @@ def test_simulate_compiles_its_kernels_at_the_forced_width():
     assert f"<{FORCED_WIDTH} x double>" in "".join(k.inspect_llvm().values())
     compiled(k, (x, np.empty_like(x)))  # compiled already: nothing to do
     assert len(k.signatures) == 1
+    x32 = np.arange(64.0, dtype=np.float32)  # a new specialisation: compiled in the block too
+    compiled(k, (x32, np.empty_like(x32)))
+    assert len(k.signatures) == 2
+    assert f"<{FORCED_WIDTH} x float>" in k.inspect_llvm(k.signatures[1])

@@ -463,12 +463,14 @@ def _integrate_translational_blocks(blocks, widths, coef, y_init, h, n_steps, i_
 
 
 def compiled(kernel, args: tuple) -> None:
-    """Compile ``kernel`` for ``args`` (or load it from numba's cache) two vectors per
-    operation (:func:`vivnes.target.two_vectors_per_op`), running nothing: its blocks
-    from the first after the last; a no-op once this process has it."""
-    if not kernel.signatures:
+    """Compile ``kernel`` for the types of ``args`` (or load it from numba's cache) two
+    vectors per operation (:func:`vivnes.target.two_vectors_per_op`), running nothing: its
+    blocks from the first after the last; a no-op once this process has that
+    specialisation (so that no call compiles one outside the block)."""
+    call = (*args, len(args[0]), 1)
+    if tuple(numba.typeof(a) for a in call) not in kernel.signatures:
         with two_vectors_per_op():
-            kernel(*args, len(args[0]), 1)
+            kernel(*call)
 
 
 def _blocks(keys: list[tuple]) -> tuple[np.ndarray, np.ndarray]:
