@@ -23,6 +23,9 @@ variable set here is inherited by child processes, which then keep it (so a chil
 ``VIVNES_PREFER_256`` has no effect: set it before the parent starts).  If numba compiled
 anything before this module ran, its code generator is fixed already and this changes
 nothing (``tests/test_integrator.py`` checks what the code generator really uses).
+
+The RK4 kernels are then compiled 16 lanes wide, two 512-bit instructions per operation
+(:func:`two_vectors_per_op`, an LLVM option set only while they compile).
 """
 from __future__ import annotations
 
@@ -129,9 +132,9 @@ def two_vectors_per_op(width: int | None = None):
     saved = os.dup(2)
     with tempfile.TemporaryFile() as err:
         os.dup2(err.fileno(), 2)
-        binding.set_option("vivnes", f"-force-vector-width={int(width)}")
-        binding.set_option("vivnes", "-hints-allow-reordering=false")
         try:
+            binding.set_option("vivnes", f"-force-vector-width={int(width)}")
+            binding.set_option("vivnes", "-hints-allow-reordering=false")
             yield
         finally:
             binding.set_option("vivnes", "-force-vector-width=0")
