@@ -59,7 +59,8 @@ from .trig import REDUCE_MAX, sincos
 # per pointer group and vectorises the lane loop (with 2-D arrays, whose row stride is a
 # run-time value, it gave up on the accumulating step: too many groups to check for
 # aliasing).
-LANE_QUANTUM = 16  # a block's width is a multiple of this (the SIMD loop's unrolled width)
+LANE_QUANTUM = 16  # a block's width is a multiple of this (the SIMD loop's width)
+PAD_FROM = 3  # blocks of this many rows or more are padded to a multiple of LANE_QUANTUM
 
 
 _threads = max(1, int(numba.config.NUMBA_NUM_THREADS))  # threads of a simulate() call
@@ -475,8 +476,11 @@ def compiled(kernel, args: tuple) -> None:
 
 def _blocks(keys: list[tuple]) -> tuple[np.ndarray, np.ndarray]:
     """Group row indices by key (the rows of one block share h, n_steps, i_perm and
-    the model) into blocks of at most LANES rows; a block of LANE_QUANTUM rows or more
-    is padded with its last row to a multiple of LANE_QUANTUM.  Returns (blocks, widths)."""
+    the model) into blocks of at most LANES rows; a block of PAD_FROM rows or more is
+    padded with its last row to a multiple of LANE_QUANTUM, the width of the kernels'
+    vector loop (16 lanes on AVX-512, :data:`vivnes.target.FORCED_WIDTH`: a block of 3 to
+    15 rows would otherwise run lane by lane, and one 16-lane iteration costs about as
+    much as two or three lanes alone).  Returns (blocks, widths)."""
     groups: dict[tuple, list[int]] = {}
     for i, key in enumerate(keys):
         groups.setdefault(key, []).append(i)
@@ -484,9 +488,9 @@ def _blocks(keys: list[tuple]) -> tuple[np.ndarray, np.ndarray]:
     for idx in groups.values():
         for s in range(0, len(idx), LANES):
             blk = idx[s:s + LANES]
-            # small blocks run as they are (no padding work); larger ones are padded
-            # to a multiple of the SIMD loop's width
-            width = len(blk) if len(blk) < LANE_QUANTUM else -(-len(blk) // LANE_QUANTUM) * LANE_QUANTUM
+            # one or two rows run as they are (no padding work); more are padded to a
+            # multiple of the SIMD loop's width
+            width = len(blk) if len(blk) < PAD_FROM else -(-len(blk) // LANE_QUANTUM) * LANE_QUANTUM
             rows.append(blk + [blk[-1]] * (LANES - len(blk)))
             widths.append(width)
     return np.array(rows, dtype=np.int64), np.array(widths, dtype=np.int64)
