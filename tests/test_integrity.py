@@ -208,3 +208,20 @@ def test_an_older_file_passes_the_start_check_but_not_a_read(tmp_path):
     assert len(corrupt_parquet_files(tmp_path)) == 2
     with pytest.raises(CorruptFileError):
         read_parquet(old)
+
+
+def test_read_curves_keys_each_file_by_its_first_row(tmp_path):
+    import pandas as pd
+
+    from vivnes.io import read_curves
+
+    paths = []
+    for system, direction in (("lo", "up"), ("lo", "down"), ("S", "up")):
+        p = tmp_path / f"{system}_{direction}.parquet"
+        table = pd.DataFrame({"system": [system] * 2, "direction": [direction] * 2, "A": [0.1, 0.2]})
+        write_parquet(table, p)
+        paths.append(p)
+    by_both = read_curves(paths, "system", "direction")
+    assert list(by_both) == [("lo", "up"), ("lo", "down"), ("S", "up")]
+    assert by_both["lo", "down"].A.tolist() == [0.1, 0.2]
+    assert list(read_curves(paths[1:], "system")) == ["lo", "S"]

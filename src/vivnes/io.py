@@ -240,6 +240,18 @@ def read_parquet(path: str | os.PathLike, columns: list[str] | None = None) -> p
     return pd.read_parquet(io.BytesIO(verified_bytes(path)), columns=columns)
 
 
+def read_curves(paths, *by: str) -> dict:
+    """The tables of the Parquet files ``paths`` (one curve each, :func:`read_parquet`),
+    keyed by their first row's value of the column ``by`` (a tuple of them for several
+    columns), in the order of ``paths``."""
+    curves = {}
+    for path in paths:
+        d = read_parquet(path)
+        key = tuple(d[c].iloc[0] for c in by)
+        curves[key if len(by) > 1 else key[0]] = d
+    return curves
+
+
 def read_metadata(path: str | os.PathLike) -> dict:
     """The ``vivnes`` metadata written by :func:`write_parquet` (empty if none), once the
     file's bytes match their digest."""

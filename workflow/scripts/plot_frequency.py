@@ -1,15 +1,12 @@
 """The lock-in frequency figure: f/f_n of eta and q against U_r, baseline and band optima."""
 from vivnes.frequency_figure import frequency_figure
-from vivnes.io import read_parquet
+from vivnes.io import read_curves
 from vivnes.logs import job_logger
 from vivnes.figstyle import save_figure
 
 
 def main(paths_to_curves, path_to_pdf, path_to_png, *, plot, U_per_U_r, baseline_of, log):
-    curves = []
-    for path in paths_to_curves:
-        d = read_parquet(path)
-        curves.append((d.system.iloc[0], d))
+    curves = list(read_curves(paths_to_curves, "system").items())
     fig = frequency_figure(curves, baseline_of, U_per_U_r, width_in=plot["width_in"],
                            fontsize=plot["fontsize"])
     save_figure(fig, path_to_pdf, path_to_png)

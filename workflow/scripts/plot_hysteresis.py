@@ -1,15 +1,12 @@
 """Hysteresis: up and down continuation sweeps of the baseline and of the optimum."""
 
-from vivnes.io import read_parquet
+from vivnes.io import read_curves
 from vivnes.logs import job_logger
 from vivnes.plotting import hysteresis_figure, save_figure
 
 
 def main(paths_to_curves, path_to_pdf, path_to_png, *, plot, band_tol, U_per_U_r, log):
-    curves = {}
-    for path in paths_to_curves:
-        d = read_parquet(path)
-        curves[(d.system.iloc[0], d.direction.iloc[0])] = d
+    curves = read_curves(paths_to_curves, "system", "direction")
     fig = hysteresis_figure(curves, band_tol, U_per_U_r, width_in=plot["width_in"],
                             fontsize=plot["fontsize"])
     save_figure(fig, path_to_pdf, path_to_png)
