@@ -1,5 +1,6 @@
-"""vivnes.target's scoped vector width: the RK4 kernels compiled two 512-bit vectors per
-operation, nothing else compiled in the process touched, LLVM's remarks kept off stderr."""
+"""vivnes.target's scoped LLVM options for the RK4 kernels: their lane loops' calls inlined by
+LLVM, two 512-bit vectors per operation, nothing else compiled in the process touched,
+LLVM's remarks kept off stderr."""
 from __future__ import annotations
 
 import os
@@ -7,7 +8,7 @@ import os
 import numpy as np
 import pytest
 
-from vivnes.target import FORCED_WIDTH, njit, two_vectors_per_op
+from vivnes.target import FORCED_WIDTH, default_inline_threshold, njit, rk4_compile_options
 
 needs_avx512 = pytest.mark.skipif(FORCED_WIDTH is None, reason="no forced width on this host")
 
@@ -52,7 +53,7 @@ def _ir(fn) -> str:
 def test_the_width_is_forced_inside_the_block_and_reset_after_it():
     inside, before, after = _scale(), _scale(), _scale()
     ir_before = _ir(before)
-    with two_vectors_per_op():
+    with rk4_compile_options():
         ir_inside = _ir(inside)
     ir_after = _ir(after)
     assert f"<{FORCED_WIDTH} x double>" in ir_inside
@@ -64,7 +65,7 @@ def test_the_width_is_forced_inside_the_block_and_reset_after_it():
 def test_loops_compiled_at_the_forced_width_give_the_same_numbers():
     x = np.random.default_rng(0).normal(size=1001)
     wide, own = _scale(), _scale()
-    with two_vectors_per_op():
+    with rk4_compile_options():
         a = np.empty_like(x)
         wide(x, a)
     b = np.empty_like(x)
@@ -87,7 +88,7 @@ def test_a_sum_compiled_at_the_forced_width_keeps_its_order():
     in_order = 0.0
     for v in x.tolist():
         in_order += v
-    with two_vectors_per_op():
+    with rk4_compile_options():
         assert njit(total)(x) == in_order
 
 
@@ -100,7 +101,7 @@ def test_llvm_remarks_are_dropped_and_other_output_is_kept(capfd):
             s += x[i]
         return s
 
-    with two_vectors_per_op():
+    with rk4_compile_options():
         assert njit(branchy)(np.arange(10.0)) == 15.0
         os.write(2, b"a line of our own\n")
     err = capfd.readouterr().err
@@ -110,7 +111,7 @@ def test_llvm_remarks_are_dropped_and_other_output_is_kept(capfd):
 
 def test_an_error_inside_the_block_propagates_and_restores_stderr(capfd):
     with pytest.raises(ZeroDivisionError):
-        with two_vectors_per_op():
+        with rk4_compile_options():
             1 / 0
     os.write(2, b"after the block\n")
     assert "after the block" in capfd.readouterr().err
@@ -136,3 +137,77 @@ def test_simulate_compiles_its_kernels_at_the_forced_width():
     compiled(k, (x32, np.empty_like(x32)))
     assert len(k.signatures) == 2
     assert f"<{FORCED_WIDTH} x float>" in k.inspect_llvm(k.signatures[1])
+
+
+def _lane_loop():
+    """A fresh (uncompiled) loop over lanes that calls a pure function too large for LLVM's
+    default inlining threshold (a chain of 120 multiply-adds, as the equations of motion are
+    for the RK4 kernels), and that callee."""
+    terms = "\n".join(f"    x = x * {1.0 + 1e-3 * k!r} + {1e-4 * k!r}" for k in range(120))
+    scope = {}
+    exec(f"def big(x):\n{terms}\n    return x\n", scope)
+    big = njit(scope["big"])
+
+    def loop(x, out):
+        for i in range(x.shape[0]):
+            out[i] = big(x[i])
+
+    return njit(loop), big
+
+
+def _calls_of(fn, callee) -> int:
+    x = np.linspace(0.0, 1.0, 64)
+    fn(x, np.empty_like(x))
+    ir = "".join(fn.inspect_llvm().values())
+    name = callee.py_func.__name__
+    return sum(1 for line in ir.splitlines() if " call " in line and f"{len(name)}{name}B" in line)
+
+
+def test_the_lane_loop_calls_are_inlined_inside_the_block_only():
+    """Inside the block LLVM inlines a large callee of a lane loop (so the loop can vectorise);
+    before and after it, its default threshold leaves it a call: the option is reset."""
+    before, big_b = _lane_loop()
+    n_before = _calls_of(before, big_b)
+    inside, big_i = _lane_loop()
+    with rk4_compile_options():
+        n_inside = _calls_of(inside, big_i)
+    after, big_a = _lane_loop()
+    n_after = _calls_of(after, big_a)
+    assert n_inside == 0
+    assert n_before > 0 and n_after > 0
+    assert default_inline_threshold() in (225, 250)
+
+
+def test_inlining_changes_no_number():
+    x = np.random.default_rng(1).normal(size=999)
+    inlined, _ = _lane_loop()
+    called, _ = _lane_loop()
+    a, b = np.empty_like(x), np.empty_like(x)
+    with rk4_compile_options():
+        inlined(x, a)
+    called(x, b)
+    np.testing.assert_array_equal(a, b)
+
+
+def test_the_rk4_kernels_call_none_of_their_helpers():
+    """Compiled from an empty cache (in a child process: cached code cannot be inspected),
+    the translational absorbers' kernel holds every function its lane loops call inlined:
+    its LLVM IR calls no vivnes function but itself (its entry points)."""
+    import subprocess
+    import sys
+    import tempfile
+
+    code = """
+import re
+from vivnes.integrate import _integrate_translational_blocks as k, simulate
+from vivnes.params import Parameters
+p = Parameters(tau_end=2.0, tau_permanent=1.0)
+simulate([p.replace(absorber="tmd", f=1.0, zeta_a=0.1)])
+ir = "".join(k.inspect_llvm().values())
+called = set(re.findall(r" call [^@]*@(_ZN6vivnes\\w+)", ir))
+print(sorted(c for c in called if "_integrate_translational_blocks" not in c))
+"""
+    with tempfile.TemporaryDirectory() as cache:
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                             env={**os.environ, "NUMBA_CACHE_DIR": cache}, check=True)
+    assert out.stdout.split() == ["[]"]

@@ -33,8 +33,11 @@ parallel), so the lane loop of a step is a SIMD loop (AVX2 on x86: 4 lanes per
 instruction; 8 with AVX-512, see :mod:`vivnes.target`), and so is the loop that adds a
 sample to the sums and tests it for a maximum of eta (:func:`_make_accumulate`).  One
 stepper per model serves the transient, the permanent regime and the Lyapunov shadow,
-which keeps the compile short.  Arithmetic is plain IEEE (no fastmath, no contraction
-into FMA), so a trajectory's result does not depend on the batch it runs in, bit for bit.
+which keeps the compile short; so does leaving the inlining of the pure functions the lane
+loops call (the right-hand sides, the energies, the blow-up test) to LLVM
+(:func:`vivnes.target.rk4_compile_options`) rather than to numba.  Arithmetic is plain IEEE
+(no fastmath, no contraction into FMA), so a trajectory's result does not depend on the
+batch it runs in, bit for bit.
 """
 from __future__ import annotations
 
@@ -51,7 +54,7 @@ from .summary import (C_A, C_A0, C_CD, C_CL, C_DA, C_DAMP, C_K1, C_K3, C_LAM, C_
                       C_ZT, LANES, LYAP, LYAP_T, N_PEAKS, N_SAMPLES, NACC, NCOEF, ROTATIONAL,
                       TAU_BLOWUP, TRANSLATIONAL, BatchResult, add_peak, add_power, add_sample,
                       batch_result, coefficients, concat, init_acc, is_peak, model_of)
-from .target import njit, njit_as, numba, two_vectors_per_op  # numba as vivnes.target configured it
+from .target import njit, njit_as, numba, rk4_compile_options  # numba as vivnes.target configured it
 from .trig import REDUCE_MAX, sincos
 
 # A block's per-lane arrays are flat, row r of lane j at r * LANES + j (the layout of
@@ -96,7 +99,7 @@ def run_threaded(kernel, n_items: int, *args) -> None:
             f.result()
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _f_nes(y0, y1, y2, y3, y4, y5, cf, j):
     """d/dtau of the 6-state of lane j with the NES free: Eq. (2)."""
     eta_dd, theta_dd, q_dd = eom_nes(y0, y1, y2, y3, y4, y5, cf[C_A * LANES + j],
@@ -107,7 +110,7 @@ def _f_nes(y0, y1, y2, y3, y4, y5, cf, j):
     return y1, eta_dd, y3, theta_dd, y5, q_dd
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _f_locked(y0, y1, y2, y3, y4, y5, cf, j):
     """d/dtau of the 6-state of lane j with the absorber locked (x frozen)."""
     eta_dd, q_dd = eom_locked(y0, y1, y4, y5, cf[C_ZETA * LANES + j], cf[C_CD * LANES + j],
@@ -116,7 +119,7 @@ def _f_locked(y0, y1, y2, y3, y4, y5, cf, j):
     return y1, eta_dd, 0.0, 0.0, y5, q_dd
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _f_translational(y0, y1, y2, y3, y4, y5, cf, j):
     """d/dtau of the 6-state of lane j with a translational absorber (TMD or cubic NES)."""
     eta_dd, xi_dd, q_dd = eom_translational(y0, y1, y2, y3, y4, y5, cf[C_A * LANES + j],
@@ -128,20 +131,20 @@ def _f_translational(y0, y1, y2, y3, y4, y5, cf, j):
     return y1, eta_dd, y3, xi_dd, y5, q_dd
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _e_nes(y0, y1, y2, y3, sn, cs, cf, j):
     """(E_LO, E_NES) of lane j's state, sin and cos of theta given."""
     return energies(y0, y1, sn, cs, y3, cf[C_A * LANES + j], cf[C_RR * LANES + j])
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _e_translational(y0, y1, y2, y3, sn, cs, cf, j):
     """(E_LO, E_abs) of lane j's state with a translational absorber (sn, cs unused)."""
     return energies_translational(y0, y1, y2, y3, cf[C_A * LANES + j], cf[C_K1 * LANES + j],
                                   cf[C_K3 * LANES + j])
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _bad(y0, y1, y2, y3, y4, y5, bound):
     """Has a state left the trusted range?  "not (|x| < bound)" is also true for NaN;
     theta must stay where sincos is valid (scalars in: no array reference counting
@@ -464,13 +467,14 @@ def _integrate_translational_blocks(blocks, widths, coef, y_init, h, n_steps, i_
 
 
 def compiled(kernel, args: tuple) -> None:
-    """Compile ``kernel`` for the types of ``args`` (or load it from numba's cache) two
-    vectors per operation (:func:`vivnes.target.two_vectors_per_op`), running nothing: its
+    """Compile ``kernel`` for the types of ``args`` (or load it from numba's cache) with the
+    RK4 kernels' LLVM options (:func:`vivnes.target.rk4_compile_options`: the lane loops'
+    calls inlined, two vectors per operation), running nothing: its
     blocks from the first after the last; a no-op once this process has that
     specialisation (so that no call compiles one outside the block)."""
     call = (*args, len(args[0]), 1)
     if tuple(numba.typeof(a) for a in call) not in kernel.signatures:
-        with two_vectors_per_op():
+        with rk4_compile_options():
             kernel(*call)
 
 

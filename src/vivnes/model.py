@@ -70,7 +70,7 @@ def eom_locked(eta, eta_d, q, q_d, zeta, c_d, c_l, lam, Omega, A0):
     return eta_dd, q_dd
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def energies(eta, eta_d, sin_theta, cos_theta, theta_d, a, r_r):
     """Mechanical energies made dimensionless by k D^2 (docs/model.md §8.3).
 
@@ -142,7 +142,7 @@ def eom_cubic(eta, eta_d, xi, xi_d, q, q_d, a, zeta, c_d, c_l, zeta_a, kappa, la
                              lam, Omega, A0)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def energies_translational(eta, eta_d, xi, xi_d, a, k_1, k_3):
     """Mechanical energies of a translational absorber by k D^2 (docs/model.md §17.3).
 
@@ -160,14 +160,14 @@ def energies_translational(eta, eta_d, xi, xi_d, a, k_1, k_3):
     return e_lo, e_abs
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def fluid_power(eta_d, q, c_d, c_l):
     """Power of the fluid force on the cylinder, by k D^2 omega (docs/model.md §17.4):
     ``(c_l q - c_d eta') eta'``, the lift's work less the fluid (drag) damping's."""
     return (c_l * q - c_d * eta_d) * eta_d
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def damper_power(x_d, d):
     """Power dissipated by the absorber's damper, by k D^2 omega (docs/model.md §17.4):
     ``d x'^2`` with ``d`` = 2 zeta_theta a r_r^2 (rotational NES, x = theta),

@@ -79,14 +79,14 @@ def model_of(p: Parameters, locked: bool) -> int:
     return ROTATIONAL if p.absorber == "rotational" else TRANSLATIONAL
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _max(a, b):
     """max(a, b) as numba's builtin computes it (b if b > a else a), written out:
     the builtin kept LLVM from vectorising the lane loop (numba 0.68)."""
     return b if b > a else a
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _min(a, b):
     """min(a, b) as numba's builtin computes it (b if b < a else a); see :func:`_max`."""
     return b if b < a else a
@@ -128,7 +128,7 @@ def add_power(A, j, p_damp, p_fluid):
     A[W_FLUID * LANES + j] += p_fluid
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def is_peak(eta_m2, eta_m1, eta):
     """Is the middle of three consecutive eta samples a local maximum: above the
     earlier, not below the later (the rule of :func:`vivnes.metrics.local_maxima`)?

@@ -25,7 +25,8 @@ anything before this module ran, its code generator is fixed already and this ch
 nothing (``tests/test_integrator.py`` checks what the code generator really uses).
 
 The RK4 kernels are then compiled 16 lanes wide, two 512-bit instructions per operation
-(:func:`two_vectors_per_op`, an LLVM option set only while they compile).
+(:func:`rk4_compile_options`, LLVM options set only while they compile, which also let
+LLVM inline the calls of their lane loops).
 """
 from __future__ import annotations
 
@@ -87,7 +88,7 @@ def njit_as(name: str, **options):
 
 def forced_width(features: str | None) -> int | None:
     """The vector width (doubles) the RK4 kernels are compiled with under numba's CPU
-    features ``features``: 16, two 512-bit vectors per operation (:func:`two_vectors_per_op`),
+    features ``features``: 16, two 512-bit vectors per operation (:func:`rk4_compile_options`),
     where they hold AVX-512 with the 256-bit preference off (set by this module, in this
     process or in the parent it inherited ``NUMBA_CPU_FEATURES`` from, as a Snakemake job
     does); otherwise None, LLVM's own choice."""
@@ -99,41 +100,76 @@ def forced_width(features: str | None) -> int | None:
 FORCED_WIDTH = None if "NUMBA_CPU_NAME" in os.environ else forced_width(numba.config.CPU_FEATURES)
 
 
-@contextmanager
-def two_vectors_per_op(width: int | None = None):
-    """Compile, inside this block, every vectorised loop ``width`` lanes wide
-    (:data:`FORCED_WIDTH` if None; nothing changes if that is None either).
+#: LLVM's inlining threshold while the RK4 kernels compile (:func:`rk4_compile_options`).
+KERNEL_INLINE_THRESHOLD = 100_000
 
-    Why: one lane step of the RK4 kernel is a chain of about 500 cycles of dependent
+
+def default_inline_threshold() -> int:
+    """The threshold LLVM's inliner uses for numba's code when no option overrides it: 250
+    at numba's default optimisation level 3 (LLVM's ``-O3``), 225 below."""
+    return 250 if int(numba.config.OPT) > 2 else 225
+
+
+@contextmanager
+def rk4_compile_options(width: int | None = None):
+    """Compile, inside this block, with the LLVM options of the RK4 kernels: every call
+    their lane loops make inlined by LLVM, and (on AVX-512) every vectorised loop ``width``
+    lanes wide, two vectors per operation (:data:`FORCED_WIDTH` if None; no width is
+    forced if that is None too).  Each option is reset after the block, so that no other
+    code compiled in the process is affected; numba's cache stores the machine code, so
+    loading a cached kernel needs none of them.
+
+    **Inlining.**  The lane loop of an RK4 step calls the model's right-hand side four
+    times (``vivnes.integrate._f_nes``: Eq. (2) with :func:`vivnes.trig.sincos`, which
+    numba inlines into it once), and the sample's energies and powers; the loop vectorises
+    only if every call in it is inlined.  numba's own inlining (``inline="always"``)
+    copies and types the callee's IR again at every call site, which was half of the
+    kernels' compile time; LLVM's inliner does it in the compiled code, but its default
+    threshold (:func:`default_inline_threshold`) leaves the right-hand side a call, and
+    the loop runs lane by lane, about 8 times slower.  ``-inline-threshold`` =
+    :data:`KERNEL_INLINE_THRESHOLD` lets it inline them.  Inlining changes no arithmetic:
+    the numbers are the same, bit for bit (tested).  Helpers that write arrays
+    (:func:`vivnes.summary.add_sample`, the per-lane sample ``add_lane``) stay
+    numba-inlined: through a call LLVM sees more arrays that may overlap and vectorised
+    those loops worse (the locked baseline 0.6 times as fast, measured).
+
+    **Width.**  One lane step of the RK4 kernel is a chain of about 500 cycles of dependent
     arithmetic; with one 8-lane vector per operation the CPU's scheduler fills with
     operations waiting on their inputs, and the kernel runs at about half the machine's
     arithmetic throughput (docs/performance.md).  At 16 lanes, LLVM writes each operation
     as two independent 512-bit instructions side by side, and the CPU works on both chains
     at once.  Each lane still does the same operations in the same order: results do not
-    change, bit for bit (tested).
-
-    How: LLVM's option ``-force-vector-width``, set for the block and reset to LLVM's
-    default (0: its own cost model) after it, so that no other code compiled in the process
-    is affected; numba's cache stores the machine code, so loading a cached kernel needs no
-    option.  A forced width would also let LLVM reorder a floating-point sum (a reduction
-    loop: a different result); ``-hints-allow-reordering=false``, set and reset with it,
-    keeps every sum in its written order.  With the width forced, LLVM writes a remark on
-    the standard error for every loop it cannot vectorise (``remark: ... loop not
-    vectorized``); those lines are dropped, and anything else written there meanwhile is
-    passed on.
+    change, bit for bit (tested).  LLVM's option ``-force-vector-width``; a forced width
+    would also let LLVM reorder a floating-point sum (a reduction loop: a different
+    result), so ``-hints-allow-reordering=false`` is set and reset with it and keeps every
+    sum in its written order.  With the width forced, LLVM writes a remark on the standard
+    error for every loop it cannot vectorise (``remark: ... loop not vectorized``); those
+    lines are dropped, and anything else written there meanwhile is passed on.
     """
-    width = FORCED_WIDTH if width is None else width
-    if width is None:
-        yield
-        return
     from llvmlite import binding
 
+    width = FORCED_WIDTH if width is None else width
+    binding.set_option("vivnes", f"-inline-threshold={KERNEL_INLINE_THRESHOLD}")
+    try:
+        if width is None:
+            yield
+        else:
+            with _forced_width(binding, int(width)):
+                yield
+    finally:
+        binding.set_option("vivnes", f"-inline-threshold={default_inline_threshold()}")
+
+
+@contextmanager
+def _forced_width(binding, width: int):
+    """LLVM's ``-force-vector-width`` = ``width`` (with sums kept in order) for the block,
+    its remarks about loops it cannot vectorise kept off the standard error."""
     sys.stderr.flush()
     saved = os.dup(2)
     with tempfile.TemporaryFile() as err:
         os.dup2(err.fileno(), 2)
         try:
-            binding.set_option("vivnes", f"-force-vector-width={int(width)}")
+            binding.set_option("vivnes", f"-force-vector-width={width}")
             binding.set_option("vivnes", "-hints-allow-reordering=false")
             yield
         finally:
@@ -149,5 +185,5 @@ def two_vectors_per_op(width: int | None = None):
                 sys.stderr.write("".join(kept))
 
 
-__all__ = ["FEATURES", "FORCED_WIDTH", "njit", "njit_as", "prange", "two_vectors_per_op",
-           "wide_vector_features"]
+__all__ = ["FEATURES", "FORCED_WIDTH", "KERNEL_INLINE_THRESHOLD", "njit", "njit_as", "prange",
+           "rk4_compile_options", "wide_vector_features"]

@@ -1,4 +1,4 @@
-"""sin and cos of one angle with one shared range reduction, inlined by numba.
+"""sin and cos of one angle with one shared range reduction, inlined where it is called.
 
 The integrator needs sin(theta) and cos(theta) four times per RK4 step; as two
 separate libm calls they were over half of its run time.  This is the
