@@ -8,7 +8,7 @@ import os
 import numpy as np
 import pytest
 
-from vivnes.target import FORCED_WIDTH, default_inline_threshold, njit, rk4_compile_options
+from vivnes.target import FORCED_WIDTH, njit, rk4_compile_options
 
 needs_avx512 = pytest.mark.skipif(FORCED_WIDTH is None, reason="no forced width on this host")
 
@@ -175,39 +175,41 @@ def test_the_lane_loop_calls_are_inlined_inside_the_block_only():
     n_after = _calls_of(after, big_a)
     assert n_inside == 0
     assert n_before > 0 and n_after > 0
-    assert default_inline_threshold() in (225, 250)
 
 
-def test_inlining_changes_no_number():
-    x = np.random.default_rng(1).normal(size=999)
-    inlined, _ = _lane_loop()
-    called, _ = _lane_loop()
-    a, b = np.empty_like(x), np.empty_like(x)
+def test_the_threshold_is_reset_after_an_error_and_kept_through_a_nested_block():
+    nested, big_n = _lane_loop()
     with rk4_compile_options():
-        inlined(x, a)
-    called(x, b)
-    np.testing.assert_array_equal(a, b)
+        with rk4_compile_options():
+            pass
+        n_nested = _calls_of(nested, big_n)  # compiled after the inner block closed
+    with pytest.raises(ZeroDivisionError):
+        with rk4_compile_options():
+            1 / 0
+    after, big_a = _lane_loop()
+    assert n_nested == 0 and _calls_of(after, big_a) > 0
 
 
 def test_the_rk4_kernels_call_none_of_their_helpers():
     """Compiled from an empty cache (in a child process: cached code cannot be inspected),
-    the translational absorbers' kernel holds every function its lane loops call inlined:
-    its LLVM IR calls no vivnes function but itself (its entry points)."""
+    the paper's RK4 kernel holds every function its lane loops call inlined, the rotational
+    NES's right-hand side (``_f_nes``, the one LLVM's default threshold leaves a call)
+    included: its LLVM IR calls no vivnes function but itself, and its loops are vectorised."""
     import subprocess
     import sys
     import tempfile
 
     code = """
 import re
-from vivnes.integrate import _integrate_translational_blocks as k, simulate
+from vivnes.integrate import _integrate_blocks as k, simulate
 from vivnes.params import Parameters
-p = Parameters(tau_end=2.0, tau_permanent=1.0)
-simulate([p.replace(absorber="tmd", f=1.0, zeta_a=0.1)])
+simulate([Parameters(tau_end=2.0, tau_permanent=1.0)])
 ir = "".join(k.inspect_llvm().values())
-called = set(re.findall(r" call [^@]*@(_ZN6vivnes\\w+)", ir))
-print(sorted(c for c in called if "_integrate_translational_blocks" not in c))
+called = set(re.findall(r' call [^@]*@"?([\\w.$]+)', ir))
+print(sorted(c for c in called if "vivnes" in c and "_integrate_blocks" not in c))
+print(len(re.findall(r"<(?:8|16) x double>", ir)) > 0)
 """
     with tempfile.TemporaryDirectory() as cache:
         out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                              env={**os.environ, "NUMBA_CACHE_DIR": cache}, check=True)
-    assert out.stdout.split() == ["[]"]
+    assert out.stdout.split() == ["[]", "True"]

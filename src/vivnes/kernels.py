@@ -9,10 +9,10 @@ compiling (they rerun whenever a source they import changes).  Each job refreshe
 its own modules (the RK4 kernels: every module but :data:`REFERENCE_MODULES`; the
 reference kernels: those), with a digest stamp of its own, so that the two compile side
 by side: neither clears the other's modules (the reference job also writes the cache of
-the two small :mod:`vivnes.summary` helpers it shares with the RK4 kernels; if the RK4 job
-clears those, they are compiled again on first use, nothing stale is ever loaded).  Code that loads kernels
-outside the workflow after such an edit should call it too, or delete
-``src/vivnes/__pycache__``.
+the small :mod:`vivnes.model` and :mod:`vivnes.summary` functions it calls, which the RK4
+kernels call too; if the RK4 job clears those, they are compiled again on first use,
+nothing stale is ever loaded).  Code that loads kernels outside the workflow after such an
+edit should call it too, or delete ``src/vivnes/__pycache__``.
 
 A cache that cannot be loaded (a damaged index or data file: numba raises
 ``UnpicklingError`` or the like while reading it) heals in the compile jobs:

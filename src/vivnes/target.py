@@ -102,6 +102,7 @@ FORCED_WIDTH = None if "NUMBA_CPU_NAME" in os.environ else forced_width(numba.co
 
 #: LLVM's inlining threshold while the RK4 kernels compile (:func:`rk4_compile_options`).
 KERNEL_INLINE_THRESHOLD = 100_000
+_depth = 0  # blocks of rk4_compile_options open in this process (nested ones change nothing)
 
 
 def default_inline_threshold() -> int:
@@ -125,13 +126,19 @@ def rk4_compile_options(width: int | None = None):
     only if every call in it is inlined.  numba's own inlining (``inline="always"``)
     copies and types the callee's IR again at every call site, which was half of the
     kernels' compile time; LLVM's inliner does it in the compiled code, but its default
-    threshold (:func:`default_inline_threshold`) leaves the right-hand side a call, and
-    the loop runs lane by lane, about 8 times slower.  ``-inline-threshold`` =
-    :data:`KERNEL_INLINE_THRESHOLD` lets it inline them.  Inlining changes no arithmetic:
-    the numbers are the same, bit for bit (tested).  Helpers that write arrays
-    (:func:`vivnes.summary.add_sample`, the per-lane sample ``add_lane``) stay
-    numba-inlined: through a call LLVM sees more arrays that may overlap and vectorised
-    those loops worse (the locked baseline 0.6 times as fast, measured).
+    threshold (:func:`default_inline_threshold`) leaves the rotational NES's right-hand
+    side a call, and the loop runs lane by lane, about 8 times slower.
+    ``-inline-threshold`` = :data:`KERNEL_INLINE_THRESHOLD` lets it inline them, and with
+    them every function of the kernel (steppers, accumulation, block loop) into the one
+    compiled entry point.  Inlining changes no arithmetic: the numbers are the same, bit
+    for bit (tested against one-at-a-time runs and at the other width; the whole paper
+    was compared byte for byte when this came in, docs/performance.md).  Helpers that
+    write arrays (:func:`vivnes.summary.add_sample`, the per-lane sample ``add_lane``)
+    stay numba-inlined: through a call LLVM sees more arrays that may overlap and
+    vectorised those loops worse (the locked baseline 0.6 times as fast, measured).
+
+    One block at a time: the block holds numba's compiler lock, and a block opened inside
+    another keeps the outer block's options.
 
     **Width.**  One lane step of the RK4 kernel is a chain of about 500 cycles of dependent
     arithmetic; with one 8-lane vector per operation the CPU's scheduler fills with
@@ -146,18 +153,29 @@ def rk4_compile_options(width: int | None = None):
     error for every loop it cannot vectorise (``remark: ... loop not vectorized``); those
     lines are dropped, and anything else written there meanwhile is passed on.
     """
+    global _depth
     from llvmlite import binding
+    from numba.core.compiler_lock import global_compiler_lock
 
     width = FORCED_WIDTH if width is None else width
-    binding.set_option("vivnes", f"-inline-threshold={KERNEL_INLINE_THRESHOLD}")
-    try:
-        if width is None:
-            yield
-        else:
-            with _forced_width(binding, int(width)):
+    # LLVM's options hold for the whole process: numba's compiler lock (re-entrant) keeps any
+    # other thread's compile out of the block, and only the outermost block sets and resets
+    # them, so that no nested block resets them under a kernel compiling
+    with global_compiler_lock:
+        outermost = _depth == 0
+        _depth += 1
+        try:
+            if outermost:
+                binding.set_option("vivnes", f"-inline-threshold={KERNEL_INLINE_THRESHOLD}")
+            if width is None or not outermost:
                 yield
-    finally:
-        binding.set_option("vivnes", f"-inline-threshold={default_inline_threshold()}")
+            else:
+                with _forced_width(binding, int(width)):
+                    yield
+        finally:
+            _depth -= 1
+            if outermost:
+                binding.set_option("vivnes", f"-inline-threshold={default_inline_threshold()}")
 
 
 @contextmanager
@@ -185,5 +203,5 @@ def _forced_width(binding, width: int):
                 sys.stderr.write("".join(kept))
 
 
-__all__ = ["FEATURES", "FORCED_WIDTH", "KERNEL_INLINE_THRESHOLD", "njit", "njit_as", "prange",
-           "rk4_compile_options", "wide_vector_features"]
+__all__ = ["FEATURES", "FORCED_WIDTH", "KERNEL_INLINE_THRESHOLD", "default_inline_threshold", "njit",
+           "njit_as", "prange", "rk4_compile_options", "wide_vector_features"]
