@@ -124,7 +124,7 @@ def rk4_compile_options(width: int | None = None):
     times (``vivnes.integrate._f_nes``: Eq. (2) with :func:`vivnes.trig.sincos`, which
     numba inlines into it once), and the sample's energies and powers; the loop vectorises
     only if every call in it is inlined.  numba's own inlining (``inline="always"``)
-    copies and types the callee's IR again at every call site, which was half of the
+    copies and types the callee's IR again at every call site, about a third of the
     kernels' compile time; LLVM's inliner does it in the compiled code, but its default
     threshold (:func:`default_inline_threshold`) leaves the rotational NES's right-hand
     side a call, and the loop runs lane by lane, about 8 times slower.
