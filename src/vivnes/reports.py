@@ -17,7 +17,7 @@ import pandas as pd
 from .io import markdown_table
 from .lyapunov_review import (check_verdicts, ensemble_chaos_ends, ensemble_summary, kernel_rows,
                               map_sample_counts, window_wide)
-from .robustness import NOT_EVALUATED, flat_overrides, variant_columns
+from .robustness import NOT_EVALUATED, evaluated_in_both, flat_overrides, variant_columns, verdict_changed
 
 ACCURACY_COLUMNS = ("source", "m_r", "r_r", "zeta_theta", "U", "Omega", "in_lockin", "A_rk4",
                     "A_rk4_fine", "A_dop853", "dA_rk4", "dA_rk4_fine", "mean_max_rk4",
@@ -261,8 +261,8 @@ def robustness_summary(table: pd.DataFrame, overrides: dict[str, dict]) -> str:
     sentences = []
     for n in names[1:]:
         what = ", ".join(flat_overrides(overrides.get(n, {}))) or "no override"
-        both = (table[n] != NOT_EVALUATED) & (table[ref] != NOT_EVALUATED)
-        moved = table[both & (table[n] != table[ref])]
+        both = evaluated_in_both(table[n], table[ref])
+        moved = table[verdict_changed(table[n], table[ref])]
         unjudged = "" if both.all() else (f" ({int((~both).sum())} claims are not evaluated in both, "
                                           f"marked {NOT_EVALUATED})")
         if moved.empty:

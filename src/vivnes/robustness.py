@@ -20,6 +20,18 @@ TABLE_COLUMNS = ("claim", "where", "changes", "evidence")
 NOT_EVALUATED = "n/a"
 
 
+def evaluated_in_both(verdict, reference) -> bool:
+    """Do both verdicts judge the claim (neither is :data:`NOT_EVALUATED`)?  Works on
+    strings and, element by element, on pandas columns."""
+    return (verdict != NOT_EVALUATED) & (reference != NOT_EVALUATED)
+
+
+def verdict_changed(verdict, reference) -> bool:
+    """Is ``verdict`` a change from ``reference``: both evaluated, and different?  Works on
+    strings and, element by element, on pandas columns."""
+    return evaluated_in_both(verdict, reference) & (verdict != reference)
+
+
 def flat_overrides(override: dict, prefix: str = "") -> list[str]:
     """A variant's overrides as ``key.path=value`` strings, in order."""
     out = []
@@ -48,9 +60,7 @@ def robustness_table(claims: dict[str, pd.DataFrame]) -> pd.DataFrame:
         row = {"claim": c, "where": next(by[n].loc[c, "where"] for n in names if c in by[n].index)}
         verdicts = {n: (by[n].loc[c, "verdict"] if c in by[n].index else NOT_EVALUATED) for n in names}
         row.update(verdicts)
-        first = verdicts[names[0]]
-        row["changes"] = ", ".join(n for n in names[1:]
-                                   if NOT_EVALUATED not in (verdicts[n], first) and verdicts[n] != first)
+        row["changes"] = ", ".join(n for n in names[1:] if verdict_changed(verdicts[n], verdicts[names[0]]))
         evidence = {n: by[n].loc[c, "evidence"] for n in names if c in by[n].index}
         first = evidence.get(names[0])
         parts = [f"{names[0]}: {first}"] if first is not None else []
