@@ -156,11 +156,9 @@ def _lane_loop():
 
 
 def _calls_of(fn, callee) -> int:
-    x = np.linspace(0.0, 1.0, 64)
-    fn(x, np.empty_like(x))
-    ir = "".join(fn.inspect_llvm().values())
+    """How many calls of ``callee`` the LLVM IR of ``fn`` (compiled by :func:`_ir`) makes."""
     name = callee.py_func.__name__
-    return sum(1 for line in ir.splitlines() if " call " in line and f"{len(name)}{name}B" in line)
+    return sum(1 for line in _ir(fn).splitlines() if " call " in line and f"{len(name)}{name}B" in line)
 
 
 def test_the_lane_loop_calls_are_inlined_inside_the_block_only():
