@@ -192,7 +192,8 @@ def test_the_rk4_kernels_call_none_of_their_helpers():
     """Compiled from an empty cache (in a child process: cached code cannot be inspected),
     the paper's RK4 kernel holds every function its lane loops call inlined, the rotational
     NES's right-hand side (``_f_nes``, the one LLVM's default threshold leaves a call)
-    included: its LLVM IR calls no vivnes function but itself, and its loops are vectorised."""
+    included: its LLVM IR calls no vivnes function but itself, and its loops are vectorised
+    (at whatever width this CPU's vectors hold: 4 doubles with AVX2, 8 or 16 with AVX-512)."""
     import subprocess
     import sys
     import tempfile
@@ -205,7 +206,7 @@ simulate([Parameters(tau_end=2.0, tau_permanent=1.0)])
 ir = "".join(k.inspect_llvm().values())
 called = set(re.findall(r' call [^@]*@"?([\\w.$]+)', ir))
 print(sorted(c for c in called if "vivnes" in c and "_integrate_blocks" not in c))
-print(len(re.findall(r"<(?:8|16) x double>", ir)) > 0)
+print(max(map(int, re.findall(r"<(\\d+) x double>", ir)), default=1) > 1)
 """
     with tempfile.TemporaryDirectory() as cache:
         out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
