@@ -12,11 +12,14 @@ from vivnes import logs
 
 
 @pytest.mark.slow
-def test_a_second_clone_runs_its_own_library(tmp_path):
+def test_a_second_clone_runs_its_own_library(tmp_path, tiny_build):
+    """A compile job of clone B, with clone A's library first on the path, runs B's library
+    and B's cache (B holds the session build's compiled kernels, which it loads): A's
+    library is never imported, and A gets no cache."""
     a, b = tmp_path / "A", tmp_path / "B"
-    for clone in (a, b):
+    for clone, kernels in ((a, None), (b, tiny_build)):
         clone.mkdir()
-        copy_workflow(clone)
+        copy_workflow(clone, kernels=kernels)
     # clone A's library, first on the path as an editable install of A would put it
     init = a / "src" / "vivnes" / "__init__.py"
     init.write_text('raise ImportError("clone A\'s library was imported")\n' + init.read_text())
@@ -26,7 +29,6 @@ def test_a_second_clone_runs_its_own_library(tmp_path):
     assert r.returncode == 0, r.stdout + r.stderr
     assert "clone A" not in r.stdout + r.stderr
     assert "RK4 kernels ready" in (b / "results/logs/compile_kernels.log").read_text()
-    assert list((b / "src" / "vivnes" / "__pycache__").glob("*.nbi"))  # B's cache, not A's
     assert not (a / "src" / "vivnes" / "__pycache__").exists()
 
 

@@ -205,34 +205,40 @@ from numba.core.registry import cpu_target
 ps = [Parameters(m_r=0.1, r_r=0.1, zeta_theta=0.0, U=u, tau_end=300.0, tau_permanent=150.0)
       for u in np.linspace(1.2, 1.7, 20)]  # chaotic points among them
 r = simulate(ps, lyapunov=True)
-print(json.dumps({"features": cpu_target.target_context.codegen().magic_tuple()[2],
+print(json.dumps({"target": cpu_target.target_context.codegen().magic_tuple(),
                   "A": r.A.tolist(), "lyapunov": r.lyapunov.tolist(), "final": r.final_state.tolist()}))
 """
 
 
 @pytest.mark.slow  # compiles the kernels afresh in another process (about 11 s of CPU)
 def test_vector_width_never_changes_the_numbers(tmp_path):
-    """The kernel compiled with LLVM's 256-bit preference (VIVNES_PREFER_256=1, in a fresh
-    numba cache) gives the same numbers, bit for bit, as this process's kernel (512-bit
-    vectors on an AVX-512 CPU, vivnes.target), chaotic points included."""
+    """The kernel compiled for narrower vectors, in a fresh numba cache, gives the same
+    numbers, bit for bit, as this process's kernel, chaotic points included.  On an AVX-512
+    CPU this process has 512-bit vectors (vivnes.target) and the other kernel LLVM's
+    256-bit preference (VIVNES_PREFER_256=1); on any other CPU, which vivnes leaves to LLVM,
+    the other kernel is compiled for the generic x86-64 (or other) CPU, 2 doubles a vector."""
     import json
     import os
     import subprocess
     import sys
 
+    from numba.core.registry import cpu_target
+
     from vivnes.target import FEATURES
 
-    env = {**os.environ, "VIVNES_PREFER_256": "1", "NUMBA_CACHE_DIR": str(tmp_path)}
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
     env.pop("NUMBA_CPU_FEATURES", None)
+    env.pop("NUMBA_CPU_NAME", None)
+    env.update({"VIVNES_PREFER_256": "1"} if FEATURES is not None else {"NUMBA_CPU_NAME": "generic"})
     out = subprocess.run([sys.executable, "-c", _WIDTH_PROBE], env=env, capture_output=True, text=True,
                          check=True)
     narrow = json.loads(out.stdout.splitlines()[-1])
-    assert "-prefer-256-bit" not in narrow["features"]  # LLVM's own choice for the host
-    from numba.core.registry import cpu_target
-
-    used = cpu_target.target_context.codegen().magic_tuple()[2]  # what the compiler really uses
+    used = cpu_target.target_context.codegen().magic_tuple()  # what the compiler really uses
     if FEATURES is not None:  # an AVX-512 host: this process compiled for 512-bit vectors
-        assert used == FEATURES and FEATURES.endswith(",-prefer-256-bit")
+        assert used[2] == FEATURES and FEATURES.endswith(",-prefer-256-bit")
+        assert "-prefer-256-bit" not in narrow["target"][2]  # LLVM's own choice for the host
+    else:
+        assert narrow["target"][1] == "generic" and used[1] != "generic"
     ps = [Parameters(m_r=0.1, r_r=0.1, zeta_theta=0.0, U=u, tau_end=300.0, tau_permanent=150.0)
           for u in np.linspace(1.2, 1.7, 20)]
     wide = simulate(ps, lyapunov=True)

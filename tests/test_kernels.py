@@ -130,17 +130,25 @@ def test_an_error_of_the_kernel_itself_is_not_taken_for_the_cache(tmp_path):
 
 
 @pytest.mark.slow
-def test_compile_job_heals_a_corrupt_cache(tmp_path):
-    """Garbage in every cached index: --forcerun compile_kernels clears it, says so, and
-    compiles again (it failed with UnpicklingError, as every job did)."""
+def test_compile_job_heals_a_corrupt_cache(tmp_path, tiny_build):
+    """Garbage in every cached index of the RK4 kernels' modules: --forcerun compile_kernels
+    clears them, says so, and compiles again (it failed with UnpicklingError, as every job
+    did); the reference kernels' cache, another job's, is left as it was.  The cache to
+    spoil is the session build's, copied (its compile job then loads it)."""
     from wfhelp import copy_workflow, smk
 
-    d = copy_workflow(tmp_path)
+    from vivnes.kernels import REFERENCE_MODULES
+
+    def indexes(reference):
+        return {f for f in (d / "src" / "vivnes" / "__pycache__").glob("*.nbi")
+                if (f.name.split(".", 1)[0] in REFERENCE_MODULES) == reference}
+
+    d = copy_workflow(tmp_path, kernels=tiny_build)
     r = smk(d, "results/logs/compile_kernels.done")
     assert r.returncode == 0, r.stdout + r.stderr
-    indexes = list((d / "src" / "vivnes" / "__pycache__").glob("*.nbi"))
-    assert indexes
-    for f in indexes:
+    spoiled, reference = indexes(False), {f: f.read_bytes() for f in indexes(True)}
+    assert spoiled and reference
+    for f in spoiled:
         f.write_bytes(b"\x00garbage, not a pickle" * 3)
     # the target first: --forcerun takes every name after it as a rule (a target there
     # is no target, and Snakemake builds `all`)
@@ -149,5 +157,8 @@ def test_compile_job_heals_a_corrupt_cache(tmp_path):
     assert not (d / "results" / "data").exists()  # the compile job alone
     log = (d / "results/logs/compile_kernels.log").read_text()
     assert "kernel cache could not be loaded (UnpicklingError" in log and "RK4 kernels ready" in log
-    for f in indexes:  # rebuilt, loadable
+    rebuilt = indexes(False)  # the kernels this job compiles; the others' files were removed
+    assert any(f.name.startswith("integrate._integrate_blocks") for f in rebuilt)
+    for f in rebuilt:  # rebuilt, loadable
         assert f.read_bytes()[:1] == b"\x80"
+    assert {f: f.read_bytes() for f in indexes(True)} == reference

@@ -65,9 +65,12 @@ def test_bad_config_leaves_earlier_results_alone(tmp_path, tiny_build):
 
 @pytest.mark.slow
 def test_interrupted_run_resumes_to_identical_bytes(tmp_path, tiny_build):
-    """Killed mid-run, then finished: the same bytes as the session's uninterrupted run."""
+    """Killed mid-run, then finished: the same bytes as the session's uninterrupted run.  Three
+    figures (22 jobs: sweeps, swarms, a landscape, their accuracy data and plots), not all of
+    ``all``, so that the test does not run the whole tiny build a second time."""
     cut = copy_workflow(tmp_path, kernels=tiny_build)
-    proc = subprocess.Popen(smk_cmd(cut, "all"), stdout=subprocess.DEVNULL,
+    targets = ("results/fig07.pdf", "results/fig08.pdf", "results/fig10.pdf")
+    proc = subprocess.Popen(smk_cmd(cut, *targets), stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, start_new_session=True)
     deadline = time.time() + 120
     while time.time() < deadline and proc.poll() is None:
@@ -82,9 +85,11 @@ def test_interrupted_run_resumes_to_identical_bytes(tmp_path, tiny_build):
         if not p.name.startswith("."):
             pq.read_table(p)
     assert smk(cut, "--unlock").returncode == 0
-    r = smk(cut, "all", "--rerun-incomplete")
+    r = smk(cut, *targets, "--rerun-incomplete")
     assert r.returncode == 0, r.stderr
-    assert outputs(cut) == outputs(tiny_build)
+    resumed, whole = outputs(cut), outputs(tiny_build)
+    assert {t.removeprefix("results/") for t in targets} <= set(resumed)
+    assert resumed == {k: whole[k] for k in resumed}
     # temporary files of the killed writers are gone (removed as the next run starts)
     assert not list((cut / "results").rglob(".*.tmp"))
 
