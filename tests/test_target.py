@@ -1,6 +1,6 @@
 """vivnes.target's scoped LLVM options for the RK4 kernels: their lane loops' calls inlined by
-LLVM, two 512-bit vectors per operation, nothing else compiled in the process touched,
-LLVM's remarks kept off stderr."""
+LLVM, two vectors per operation (512-bit on AVX-512, 256-bit on AVX2), nothing else compiled
+in the process touched, LLVM's remarks kept off stderr."""
 from __future__ import annotations
 
 import os
@@ -10,7 +10,7 @@ import pytest
 
 from vivnes.target import FORCED_WIDTH, njit, rk4_compile_options
 
-needs_avx512 = pytest.mark.skipif(FORCED_WIDTH is None, reason="no forced width on this host")
+needs_forced_width = pytest.mark.skipif(FORCED_WIDTH is None, reason="no forced width on this host")
 
 
 def test_a_job_that_inherits_the_features_compiles_at_the_forced_width_too():
@@ -31,6 +31,11 @@ def test_a_job_that_inherits_the_features_compiles_at_the_forced_width_too():
     assert forced_width("+avx512f,+avx2,-prefer-256-bit") == 16
     assert forced_width("+avx512f,+avx2") is None and forced_width("+avx2,-prefer-256-bit") is None
     assert forced_width(None) is None
+    # AVX2 without AVX-512, numba compiling for the host's own features: two 256-bit vectors
+    assert forced_width(None, "+avx,+avx2,+fma") == 8
+    assert forced_width(None, "+avx2,+avx512f") is None  # AVX-512 keeping the 256-bit preference
+    assert forced_width("+avx,+avx2,+fma", "+avx,+avx2,+fma") is None  # features the user set
+    assert forced_width(None, "+avx,-avx2") is None and forced_width(None, "+neon") is None
 
 
 def _scale():
@@ -49,7 +54,7 @@ def _ir(fn) -> str:
     return "".join(fn.inspect_llvm().values())
 
 
-@needs_avx512
+@needs_forced_width
 def test_the_width_is_forced_inside_the_block_and_reset_after_it():
     inside, before, after = _scale(), _scale(), _scale()
     ir_before = _ir(before)
@@ -57,11 +62,11 @@ def test_the_width_is_forced_inside_the_block_and_reset_after_it():
         ir_inside = _ir(inside)
     ir_after = _ir(after)
     assert f"<{FORCED_WIDTH} x double>" in ir_inside
-    for ir in (ir_before, ir_after):  # LLVM's own choice: 8 doubles (one 512-bit vector)
-        assert f"<{FORCED_WIDTH} x double>" not in ir and "<8 x double>" in ir
+    for ir in (ir_before, ir_after):  # LLVM's own choice: one vector (8 doubles, or 4 on AVX2)
+        assert f"<{FORCED_WIDTH} x double>" not in ir and f"<{FORCED_WIDTH // 2} x double>" in ir
 
 
-@needs_avx512
+@needs_forced_width
 def test_loops_compiled_at_the_forced_width_give_the_same_numbers():
     x = np.random.default_rng(0).normal(size=1001)
     wide, own = _scale(), _scale()
@@ -73,7 +78,7 @@ def test_loops_compiled_at_the_forced_width_give_the_same_numbers():
     np.testing.assert_array_equal(a, b)
 
 
-@needs_avx512
+@needs_forced_width
 def test_a_sum_compiled_at_the_forced_width_keeps_its_order():
     """A floating-point sum is not reordered (vectorised) at the forced width: the same
     number as adding the terms one by one (with reordering allowed, this sum differs)."""
@@ -117,7 +122,7 @@ def test_an_error_inside_the_block_propagates_and_restores_stderr(capfd):
     assert "after the block" in capfd.readouterr().err
 
 
-@needs_avx512
+@needs_forced_width
 def test_simulate_compiles_its_kernels_at_the_forced_width():
     """vivnes.integrate.compiled, which simulate() calls before running a kernel, compiles
     it inside the block (checked on a fresh kernel: a cached one keeps no IR to inspect)."""

@@ -38,18 +38,23 @@ from contextlib import contextmanager
 _VAR = "NUMBA_CPU_FEATURES"
 
 
+def host_features() -> str | None:
+    """The host CPU's LLVM feature string, or None where LLVM cannot read it."""
+    from llvmlite import binding
+
+    try:
+        return binding.get_host_cpu_features().flatten()
+    except RuntimeError:
+        return None
+
+
 def wide_vector_features() -> str | None:
     """The host's LLVM feature string with 256-bit preference off, or None where it
     does not apply (no AVX-512, or ``VIVNES_PREFER_256`` set)."""
     if os.environ.get("VIVNES_PREFER_256", "") not in ("", "0") or os.environ.get("NUMBA_ENABLE_AVX") == "0":
         return None
-    from llvmlite import binding
-
-    try:
-        features = binding.get_host_cpu_features().flatten()
-    except RuntimeError:  # LLVM cannot read this host's features (numba then uses none)
-        return None
-    if "+avx512f" not in features.split(","):
+    features = host_features()
+    if features is None or "+avx512f" not in features.split(","):  # none: numba then uses none
         return None
     return features + ",-prefer-256-bit"
 
@@ -86,18 +91,30 @@ def njit_as(name: str, **options):
     return compile_as
 
 
-def forced_width(features: str | None) -> int | None:
-    """The vector width (doubles) the RK4 kernels are compiled with under numba's CPU
-    features ``features``: 16, two 512-bit vectors per operation (:func:`rk4_compile_options`),
-    where they hold AVX-512 with the 256-bit preference off (set by this module, in this
-    process or in the parent it inherited ``NUMBA_CPU_FEATURES`` from, as a Snakemake job
-    does); otherwise None, LLVM's own choice."""
+def forced_width(features: str | None, host: str | None = None) -> int | None:
+    """The vector width (doubles) the RK4 kernels are compiled with, two vectors per
+    operation (:func:`rk4_compile_options`), under numba's CPU features ``features`` on a
+    host whose own features are ``host``:
+
+    - 16, two 512-bit vectors, where ``features`` hold AVX-512 with the 256-bit preference
+      off (set by this module, in this process or in the parent it inherited
+      ``NUMBA_CPU_FEATURES`` from, as a Snakemake job does);
+    - 8, two 256-bit vectors, where numba compiles for the host's own features (none set)
+      and the host has AVX2 but not AVX-512;
+    - otherwise None, LLVM's own choice (an AVX-512 host that keeps the 256-bit preference,
+      ``VIVNES_PREFER_256``; features the user set; a CPU without AVX2)."""
     flags = (features or "").split(",")
-    return 16 if "+avx512f" in flags and "-prefer-256-bit" in flags else None
+    if "+avx512f" in flags and "-prefer-256-bit" in flags:
+        return 16
+    own = (host or "").split(",")
+    if features is None and "+avx2" in own and "+avx512f" not in own:
+        return 8
+    return None
 
 
 #: :func:`forced_width` of the features numba compiles for in this process.
-FORCED_WIDTH = None if "NUMBA_CPU_NAME" in os.environ else forced_width(numba.config.CPU_FEATURES)
+FORCED_WIDTH = (None if "NUMBA_CPU_NAME" in os.environ or os.environ.get("NUMBA_ENABLE_AVX") == "0"
+                else forced_width(numba.config.CPU_FEATURES, host_features()))
 
 
 #: LLVM's inlining threshold while the RK4 kernels compile (:func:`rk4_compile_options`).
