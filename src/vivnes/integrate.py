@@ -27,17 +27,17 @@ model a compile-time constant of each build; the translational absorbers' build 
 kernel of its own (:func:`_integrate_translational_blocks`), compiled only when a run has
 such rows.
 
-How it is fast: trajectories that share dt, the grid and the model run in
-blocks of up to ``LANES`` lanes, advanced in lockstep by one thread (blocks in
-parallel), so the lane loop of a step is a SIMD loop (AVX2 on x86: 4 lanes per
-instruction; 8 with AVX-512, see :mod:`vivnes.target`), and so is the loop that adds a
+How it is fast: trajectories that share dt, the grid and the model run in blocks of up to
+``LANES`` lanes, advanced in lockstep by one thread (blocks in parallel), so the lane loop
+of a step is a SIMD loop (AVX2 on x86: 4 lanes per instruction; 8 with AVX-512; two
+instructions per operation, see :mod:`vivnes.target`), and so is the loop that adds a
 sample to the sums and tests it for a maximum of eta (:func:`_make_accumulate`).  One
 stepper per model serves the transient, the permanent regime and the Lyapunov shadow,
 which keeps the compile short; so does leaving the inlining of the pure functions the lane
 loops call (the right-hand sides, the energies, the blow-up test) to LLVM
-(:func:`vivnes.target.rk4_compile_options`) rather than to numba.  Arithmetic is plain IEEE
-(no fastmath, no contraction into FMA), so a trajectory's result does not depend on the
-batch it runs in, bit for bit.
+(:func:`vivnes.target.rk4_compile_options`) rather than to numba.  Arithmetic is plain
+IEEE (no fastmath, no contraction into FMA), so a trajectory's result does not depend on
+the batch it runs in, bit for bit.
 """
 from __future__ import annotations
 
@@ -482,8 +482,8 @@ def _blocks(keys: list[tuple]) -> tuple[np.ndarray, np.ndarray]:
     """Group row indices by key (the rows of one block share h, n_steps, i_perm and
     the model) into blocks of at most LANES rows; a block of PAD_FROM rows or more is
     padded with its last row to a multiple of LANE_QUANTUM, the width of the kernels'
-    vector loop (16 lanes on AVX-512, :data:`vivnes.target.FORCED_WIDTH`: a block of 3 to
-    15 rows would otherwise run lane by lane, and one 16-lane iteration costs about as
+    vector loop (16 lanes on AVX-512, 8 on AVX2: :data:`vivnes.target.FORCED_WIDTH`; a block
+    of 3 to 15 rows would otherwise run lane by lane, and one 16-lane iteration costs about as
     much as two or three lanes alone).  Returns (blocks, widths)."""
     groups: dict[tuple, list[int]] = {}
     for i, key in enumerate(keys):

@@ -1,4 +1,5 @@
-"""The machine numba compiles vivnes's kernels for: full-width vectors on AVX-512 CPUs.
+"""The machine numba compiles vivnes's kernels for: full-width vectors on AVX-512 CPUs,
+and two vectors per operation in the RK4 kernels (on AVX-512 and on AVX2).
 
 Every module of vivnes that compiles code takes ``njit`` from here, so that this
 module runs before numba builds its code generator.  What it changes: on a CPU with
@@ -26,7 +27,12 @@ nothing (``tests/test_integrator.py`` checks what the code generator really uses
 
 The RK4 kernels are then compiled 16 lanes wide, two 512-bit instructions per operation
 (:func:`rk4_compile_options`, LLVM options set only while they compile, which also let
-LLVM inline the calls of their lane loops).
+LLVM inline the calls of their lane loops).  On a CPU with AVX2 but not AVX-512, where
+numba compiles for the host's own features (nothing is set here), they are compiled 8
+lanes wide, two 256-bit instructions per operation (:func:`forced_width`): the same
+numbers, and a little faster (docs/performance.md).  There is no switch for that width:
+numba's cache key (the host's CPU and features) is the same with and without it, so a
+switch would load kernels compiled under the other setting.
 """
 from __future__ import annotations
 
@@ -131,8 +137,8 @@ def default_inline_threshold() -> int:
 @contextmanager
 def rk4_compile_options(width: int | None = None):
     """Compile, inside this block, with the LLVM options of the RK4 kernels: every call
-    their lane loops make inlined by LLVM, and (on AVX-512) every vectorised loop ``width``
-    lanes wide, two vectors per operation (:data:`FORCED_WIDTH` if None; no width is
+    their lane loops make inlined by LLVM, and (on AVX-512 and AVX2) every vectorised loop
+    ``width`` lanes wide, two vectors per operation (:data:`FORCED_WIDTH` if None; no width is
     forced if that is None too).  Each option is reset after the block, so that no other
     code compiled in the process is affected; numba's cache stores the machine code, so
     loading a cached kernel needs none of them.
@@ -161,7 +167,8 @@ def rk4_compile_options(width: int | None = None):
     arithmetic; with one 8-lane vector per operation the CPU's scheduler fills with
     operations waiting on their inputs, and the kernel runs at about half the machine's
     arithmetic throughput (docs/performance.md).  At 16 lanes, LLVM writes each operation
-    as two independent 512-bit instructions side by side, and the CPU works on both chains
+    as two independent 512-bit instructions side by side (at 8 lanes on AVX2, two 256-bit
+    ones), and the CPU works on both chains
     at once.  Each lane still does the same operations in the same order: results do not
     change, bit for bit (tested).  LLVM's option ``-force-vector-width``; a forced width
     would also let LLVM reorder a floating-point sum (a reduction loop: a different
