@@ -168,9 +168,9 @@ def rk4_compile_options(width: int | None = None):
     operations waiting on their inputs, and the kernel runs at about half the machine's
     arithmetic throughput (docs/performance.md).  At 16 lanes, LLVM writes each operation
     as two independent 512-bit instructions side by side (at 8 lanes on AVX2, two 256-bit
-    ones), and the CPU works on both chains
-    at once.  Each lane still does the same operations in the same order: results do not
-    change, bit for bit (tested).  LLVM's option ``-force-vector-width``; a forced width
+    ones), and the CPU works on both chains at once.  Each lane still does the same
+    operations in the same order: results do not change, bit for bit (tested).  LLVM's
+    option ``-force-vector-width``; a forced width
     would also let LLVM reorder a floating-point sum (a reduction loop: a different
     result), so ``-hints-allow-reordering=false`` is set and reset with it and keeps every
     sum in its written order.  With the width forced, LLVM writes a remark on the standard
