@@ -269,8 +269,10 @@ def test_the_workflow_refuses_a_wrong_absorbers_value_before_any_job(tmp_path):
 # ---- end to end on the tiny config -------------------------------------------------------------
 
 @pytest.fixture(scope="module")
-def study(tmp_path_factory):
-    d = copy_workflow(tmp_path_factory.mktemp("absorbers"))
+def study(tmp_path_factory, tiny_build):
+    """``snakemake absorbers`` alone, in a copy that holds the session build's compiled kernels
+    (the paper's; the absorbers' own kernels compile from an empty cache) and no results."""
+    d = copy_workflow(tmp_path_factory.mktemp("absorbers"), kernels=tiny_build)
     r = smk(d, "absorbers")
     assert r.returncode == 0, r.stdout + r.stderr
     return d
