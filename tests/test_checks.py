@@ -70,3 +70,33 @@ def test_every_grid_problem_is_reported_in_order():
     msgs = config_problems(cfg)
     keys = [m.split(":")[0].split(" ")[0] for m in msgs]
     assert keys == ["regimes.scan_U", "pso.fig10_U", "hysteresis.U", "run.tau_end", "run.dt"]
+
+
+def test_the_shared_schema_is_parsed_once_and_left_as_it_was(tmp_path):
+    """load_schema gives every caller of one schema text the same object (parsed once, as
+    the workflow checks the main config and each variant): the checks and the canonical
+    form, run as the Snakefile runs them, leave it as it was; a new text is parsed anew."""
+    import copy
+    import shutil
+
+    import yaml
+
+    from vivnes.canonical import canonical
+    from vivnes.checks import load_schema, schema_problems, variant_problems
+    from vivnes.settings import flow_speeds_in_m_per_s
+    from wfhelp import REPO
+
+    path = str(REPO / "workflow" / "schemas" / "config.schema.yaml")
+    schema = load_schema(path)
+    before = copy.deepcopy(schema)
+    cfg = tiny_config()
+    cfg["variants"] = {"D_0.05": {"physics": {"D": 0.05}}, "dt": {"run": {"dt": 0.05}}}
+    canonical(flow_speeds_in_m_per_s(cfg), load_schema(path))
+    assert schema_problems(cfg, path) == [] and variant_problems(cfg, path) == []
+    assert load_schema(path) is schema and schema == before
+    assert before == yaml.safe_load(open(path))
+    edited = tmp_path / "schema.yaml"
+    shutil.copy(path, edited)
+    assert load_schema(str(edited)) is schema  # the same text
+    edited.write_text(edited.read_text().replace("minimum: 2}", "minimum: 3}", 1))
+    assert load_schema(str(edited)) != schema

@@ -13,15 +13,16 @@ names, variant names, a regime example's one flow speed), the JSON schema
 """
 from __future__ import annotations
 
+import functools
 import math
 import os
 import re
 
 import numpy as np
 
-from .absorbers import ROWS
+from .absorber_rows import ROWS
 from .limits import grid_sizes, size_problems
-from .params import FIELDS, ParameterError, Parameters, U_at_Omega, check_fields, is_number
+from .params import FIELDS, LOG10, ParameterError, Parameters, U_at_Omega, check_fields, is_number
 from .robustness import TABLE_COLUMNS
 from .settings import (
     curve_values,
@@ -129,8 +130,8 @@ def _absorber_cases(config: dict) -> list[dict]:
                 d = {"m_r": (m, f"absorbers.m_r[{i}]"),
                      "absorber": (ROWS[row].absorber, f"absorbers.bounds.{row}")}
                 for name, pair in b.items():
-                    v = 10.0 ** pair[j] if name.startswith("log10_") else pair[j]
-                    d[name.removeprefix("log10_")] = (v, f"absorbers.bounds.{row}.{name}[{j}]")
+                    v = 10.0 ** pair[j] if name.startswith(LOG10) else pair[j]
+                    d[name.removeprefix(LOG10)] = (v, f"absorbers.bounds.{row}.{name}[{j}]")
                 if row == "rotational_nes_paper":
                     d["zeta_theta"] = (config["pso"]["zeta_theta"], "pso.zeta_theta")
                 cases += [{**d, "U": u} for u in ends]
@@ -314,11 +315,22 @@ def precheck_problems(config) -> list[str]:
 
 
 def load_schema(schema_path: str) -> dict:
-    """The JSON schema in the YAML file ``schema_path``."""
+    """The JSON schema in the YAML file ``schema_path``: one object for every caller in
+    the process that reads the same text, which reads it and never modifies it (tested).
+
+    Parsed once per process and text: a Snakemake run checks the main configuration and
+    every variant against it, and parsing it each time was about an eighth of a no-op
+    rerun (docs/performance.md)."""
+    with open(schema_path, "rb") as f:
+        return _parsed_yaml(f.read())
+
+
+@functools.lru_cache(maxsize=4)
+def _parsed_yaml(text: bytes) -> dict:
+    """The data of the YAML document ``text``."""
     import yaml
 
-    with open(schema_path) as f:
-        return yaml.safe_load(f)
+    return yaml.safe_load(text)
 
 
 def schema_problems(config: dict, schema_path: str) -> list[str]:

@@ -12,13 +12,13 @@ map of millions of points costs what its own points cost.
 """
 from __future__ import annotations
 
-import math
 
 import numpy as np
 import pandas as pd
 
 from .cases import run_with_baseline
 from .params import Parameters
+from .shards import shard_rows
 
 #: Columns of an evaluated point (after the point set's own columns).
 RESULT_COLUMNS = ("Omega", "A", "A_LO", "S", "regime", "lyapunov", "nes_share", "blew_up")
@@ -42,11 +42,6 @@ def basin_points(theta0: np.ndarray, theta_dot0: np.ndarray, design: dict) -> pd
     return df
 
 
-def n_shards(n_points: int, size: int) -> int:
-    """How many chunks of ``size`` points a point set of ``n_points`` makes (at least one)."""
-    return max(1, math.ceil(n_points / size))
-
-
 def linspace_at(start: float, stop: float, n: int, idx: np.ndarray) -> np.ndarray:
     """``np.linspace(start, stop, n)[idx]``, bit for bit, without building the grid."""
     idx = np.asarray(idx, dtype=np.int64)
@@ -60,13 +55,6 @@ def linspace_at(start: float, stop: float, n: int, idx: np.ndarray) -> np.ndarra
         y = idx * step
     y = y + start
     return np.where(idx == n - 1, stop, y)
-
-
-def shard_rows(n_points: int, size: int, k: int) -> np.ndarray:
-    """Row numbers of chunk k (0-based) of a point set of ``n_points`` rows."""
-    if not 0 <= k < n_shards(n_points, size):
-        raise IndexError(f"shard {k} of {n_shards(n_points, size)}")
-    return np.arange(k * size, min(n_points, (k + 1) * size), dtype=np.int64)
 
 
 def map_shard(U: dict, vary: str, values: dict, fixed: dict, size: int, k: int) -> pd.DataFrame:

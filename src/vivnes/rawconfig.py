@@ -7,6 +7,8 @@ here with the file's line, before any of it is loaded as data.
 """
 from __future__ import annotations
 
+import functools
+
 import yaml
 
 #: Most scalar values a config may expand to through YAML aliases (the real one has ~1,000).
@@ -86,8 +88,6 @@ def raw_config_problem(path: str) -> str | None:
     config is data, and a YTE config runs code as it is loaded, even under
     ``snakemake -n``), YAML syntax errors (with their line), and what
     :func:`yaml_structure_problem` finds in the YAML's nodes."""
-    import yaml
-
     try:
         with open(path, "rb") as f:
             raw = f.read()
@@ -95,6 +95,14 @@ def raw_config_problem(path: str) -> str | None:
         return None
     except OSError as exc:
         return f"{path}: cannot be read: {exc.strerror or exc}"
+    return _raw_problem(path, raw)
+
+
+@functools.lru_cache(maxsize=16)
+def _raw_problem(path: str, raw: bytes) -> str | None:
+    """:func:`raw_config_problem` of the bytes ``raw`` read from ``path``: found once per
+    process and text, since the workflow checks the same files again for every variant it
+    builds as a module."""
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
