@@ -11,9 +11,8 @@ import yaml
 
 from vivnes import Parameters
 from vivnes.absorber_verdicts import mechanism, mechanisms, verdicts, winners
-from vivnes.absorber_rows import DESIGN_FIELDS, MISTUNING, ROWS
-from vivnes.absorbers import (at_bound, den_hartog, evaluate, evaluation_cases, mistuned, nominal_design,
-                              objective, study_table)
+from vivnes.absorbers import (DESIGN_FIELDS, MISTUNING, ROWS, at_bound, den_hartog, evaluate,
+                              evaluation_cases, mistuned, nominal_design, objective, study_table)
 from vivnes.checks import absorber_problems, config_problems, schema_problems, variant_problems
 from vivnes.integrate import simulate
 from vivnes.io import read_metadata

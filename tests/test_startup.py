@@ -63,20 +63,21 @@ def test_the_check_sees_numba_where_a_script_integrates(script):
     assert "numba" in heavy_modules(script)
 
 
-def test_the_workflows_own_process_imports_neither_numba_nor_pandas():
+def test_the_workflows_own_process_imports_neither_numba_nor_scipy():
     """Snakemake's process (every run, a no-op rerun and a dry run included) imports the
     vivnes modules its Snakefile and rules files name, to check the config, count the jobs
-    and list each rule's code: none of them loads numba, scipy or pandas (about 0.6 s of
-    each run when they did)."""
+    and list each rule's code: none of them loads numba or scipy (about 0.15 s of CPU in each run
+    when the job count imported the map shards' module, and with it the kernels).  pandas
+    is not checked: Snakemake's SLURM executor plugin imports it in that process anyway."""
     import re
 
     files = [REPO / "Snakefile", *sorted((REPO / "workflow" / "rules").glob("*.smk"))]
     imports = re.compile(r"^\s*(?:from (vivnes(?:\.\w+)*) import|import (vivnes(?:\.\w+)*))", re.MULTILINE)
     names = {m[1] or m[2] for f in files for m in imports.finditer(f.read_text())}
-    assert {"vivnes.checks", "vivnes.limits", "vivnes.io", "vivnes.absorber_rows"} <= names
+    assert {"vivnes.checks", "vivnes.limits", "vivnes.io", "vivnes.codeinputs"} <= names
     code = ("import importlib, json, sys\n"
             f"for name in {sorted(names)!r}:\n    importlib.import_module(name)\n"
-            "print(json.dumps(sorted(m for m in ('numba', 'scipy', 'pandas') if m in sys.modules)))")
+            f"print(json.dumps(sorted(m for m in {HEAVY!r} if m in sys.modules)))")
     env = {**os.environ, "PYTHONPATH": str(REPO / "src")}
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
     assert json.loads(out.stdout.strip().splitlines()[-1]) == []

@@ -10,7 +10,7 @@ import pandas as pd
 from matplotlib.lines import Line2D
 from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
-from .absorber_rows import ROWS
+from .absorbers import ROWS
 from .figstyle import COLUMN_WIDTH_IN, categorical_colors, plt, style
 
 MARKERS = ("o", "s", "^", "v", "D")

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .absorber_rows import NESTED, OPTIMISED, ROWS
+from .absorbers import NESTED, OPTIMISED, ROWS
 
 HOLDS, PARTLY, FAILS = "holds", "partly", "does not hold"
 #: the suppression counts as dissipative when S_wide >= this x S (docs/model.md §18.4)
@@ -25,7 +25,7 @@ def winners(table: pd.DataFrame) -> pd.DataFrame:
     """One row per (m_r, detune): the absorber row with the smallest residual 1 - S, its
     residual, the runner-up and its residual, and ``ratio`` = runner-up's / winner's residual
     (how many times more amplitude the runner-up leaves).  Ties go to the earlier row of
-    :data:`vivnes.absorber_rows.ROWS`."""
+    :data:`vivnes.absorbers.ROWS`."""
     order = {r: k for k, r in enumerate(ROWS)}
     out = []
     for (m, d), g in table.groupby(["m_r", "detune"], sort=True):

@@ -2,7 +2,7 @@
 absorber suppresses VIV best, whether by dissipation or by moving the lock-in, and does the
 ranking survive a mistuned structure?
 
-Five rows (:data:`vivnes.absorber_rows.ROWS`), each an absorber with its own free design fields, optimised at
+Five rows (:data:`ROWS`), each an absorber with its own free design fields, optimised at
 each mass ratio for the band suppression S (the criterion ``S`` of
 :mod:`vivnes.objective`, judged over the ``band`` reading of ``pso.flows``) by the paper's
 swarm (:func:`optimise`), with a landscape grid as the check:
@@ -16,22 +16,58 @@ swarm (:func:`optimise`), with a landscape grid as the check:
 Every design is then judged again (:func:`evaluation_cases`, :func:`evaluate`) at its
 nominal structure and on a structure whose natural frequency is off by ``detune``
 (:func:`mistuned`: the absorber's physical parameters kept, its dimensionless ones scaled
-by :data:`vivnes.absorber_rows.MISTUNING`), over the band (S), over a wide Omega range (S_wide), at Omega = 1
+by :data:`MISTUNING`), over the band (S), over a wide Omega range (S_wide), at Omega = 1
 (regime, peak energy share) and by DOP853 (:func:`dop853_band`, S_dop853).
 :func:`study_table` joins them.
 """
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 
-from .absorber_rows import DESIGN_FIELDS, MISTUNING, NESTED, ROWS, USES
-from .objective import Flow, Objective, design_fields, landscape
-from .params import LOG10, Parameters, U_at_Omega
+from .objective import LOG10, Flow, Objective, design_fields, landscape
+from .params import Parameters, U_at_Omega
 from .survival import band_suppression
 from .swarm import run_pso
+
+
+@dataclass(frozen=True)
+class Row:
+    """One row of the study: an absorber (``Parameters.absorber``) and the design fields
+    the swarm searches (``log10_<field>``: that field in log10; none: not optimised)."""
+
+    name: str
+    absorber: str
+    free: tuple[str, ...]
+
+
+#: The rows, in the order of the table, the figure's legend and the report.
+ROWS = {r.name: r for r in (
+    Row("rotational_nes", "rotational", ("r_r", "zeta_theta")),
+    Row("rotational_nes_paper", "rotational", ("r_r",)),
+    Row("tmd", "tmd", ("f", "zeta_a")),
+    Row("tmd_den_hartog", "tmd", ()),
+    Row("cubic_nes", "cubic", (f"{LOG10}kappa", "zeta_a")),
+)}
+#: The rows the swarm optimises (one job per row and m_r).
+OPTIMISED = tuple(name for name, r in ROWS.items() if r.free)
+#: Every absorber design field, in the table's order (NaN where a row has none).
+DESIGN_FIELDS = ("r_r", "zeta_theta", "f", "zeta_a", "kappa")
+#: The fields each absorber uses (Parameters.ABSORBER_FIELDS, in DESIGN_FIELDS' order).
+USES = {"rotational": ("r_r", "zeta_theta"), "tmd": ("f", "zeta_a"), "cubic": ("zeta_a", "kappa")}
+
+#: How each dimensionless absorber parameter scales when the structure's natural frequency
+#: is omega (1 + d) instead of the omega it was designed for, the absorber's physical
+#: parameters (m_a, k_a, c_a, k_3, c_theta, r_0) kept: the field is multiplied by
+#: (1 + d) ** exponent (docs/model.md §18.3; tests/test_absorber_study.py derives it with sympy).
+MISTUNING = {
+    "rotational": {"r_r": 0, "zeta_theta": -1},  # r_0 / D; c_theta / (2 m_n r_0^2 omega)
+    "tmd": {"f": -1, "zeta_a": 0},                # omega_a / omega; c_a / (2 m_a omega_a)
+    "cubic": {"kappa": -2, "zeta_a": -1},         # k_3 D^2 / (m_a omega^2); c_a / (2 m_a omega)
+}
 
 
 def den_hartog(m_r: float) -> dict[str, float]:
@@ -132,6 +168,11 @@ def nominal_design(row: str, m_r: float, zeta_theta: float, best: dict | None = 
 CASE_COLUMNS = ("absorber", "m_r", "detune", "kind", *DESIGN_FIELDS, "at_bound", "optimum_from")
 
 
+#: rows whose search space holds another row's designs: row -> the nested row (the paper's
+#: zeta_theta lies inside rotational_nes's bounds); the better of the two optima is the row's
+NESTED = {"rotational_nes": "rotational_nes_paper"}
+
+
 def _inside(fields: dict, bounds: dict) -> bool:
     """Whether the design ``fields`` lies inside a row's search ``bounds`` (``log10_`` names)."""
     for name, (lo, hi) in bounds.items():
@@ -151,7 +192,7 @@ def evaluation_cases(optima: list[dict], masses, detunes, zeta_theta: float) -> 
     a row's absorber does not use is NaN.  ``kind`` is ``Parameters.absorber``; ``at_bound``
     the optimum's free fields on a bound of the search (:func:`at_bound`; empty if none, and
     for Den Hartog's row); ``optimum_from`` where the design comes from: ``swarm`` or
-    ``grid`` (:func:`optimise`), ``den_hartog``, or the :data:`vivnes.absorber_rows.NESTED` row whose optimum,
+    ``grid`` (:func:`optimise`), ``den_hartog``, or the :data:`NESTED` row whose optimum,
     inside this row's bounds, has the larger band S (the swarm and its grid missed it).
     """
     meta = {(o["row"], float(o["m_r"])): o for o in optima}

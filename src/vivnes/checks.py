@@ -20,9 +20,9 @@ import re
 
 import numpy as np
 
-from .absorber_rows import ROWS
+from .absorbers import ROWS
 from .limits import grid_sizes, size_problems
-from .params import FIELDS, LOG10, ParameterError, Parameters, U_at_Omega, check_fields, is_number
+from .params import FIELDS, ParameterError, Parameters, U_at_Omega, check_fields, is_number
 from .robustness import TABLE_COLUMNS
 from .settings import (
     curve_values,
@@ -130,8 +130,8 @@ def _absorber_cases(config: dict) -> list[dict]:
                 d = {"m_r": (m, f"absorbers.m_r[{i}]"),
                      "absorber": (ROWS[row].absorber, f"absorbers.bounds.{row}")}
                 for name, pair in b.items():
-                    v = 10.0 ** pair[j] if name.startswith(LOG10) else pair[j]
-                    d[name.removeprefix(LOG10)] = (v, f"absorbers.bounds.{row}.{name}[{j}]")
+                    v = 10.0 ** pair[j] if name.startswith("log10_") else pair[j]
+                    d[name.removeprefix("log10_")] = (v, f"absorbers.bounds.{row}.{name}[{j}]")
                 if row == "rotational_nes_paper":
                     d["zeta_theta"] = (config["pso"]["zeta_theta"], "pso.zeta_theta")
                 cases += [{**d, "U": u} for u in ends]

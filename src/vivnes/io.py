@@ -22,15 +22,13 @@ import secrets
 import socket
 import time
 from pathlib import Path
-from typing import TYPE_CHECKING, Iterator
+from typing import Iterator
 
+import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
 from .logs import JobError
-
-if TYPE_CHECKING:  # pandas is imported where a table is read: the workflow's own process,
-    import pandas as pd  # which checks the Parquet files' digests before any job, does without it
 
 
 def _host() -> str:
@@ -239,8 +237,6 @@ def write_parquet(df: pd.DataFrame, path: str | os.PathLike, metadata: dict | No
 def read_parquet(path: str | os.PathLike, columns: list[str] | None = None) -> pd.DataFrame:
     """The table of the Parquet file ``path`` (only ``columns`` if given), once its bytes
     match their digest (:func:`verified_bytes`)."""
-    import pandas as pd
-
     return pd.read_parquet(io.BytesIO(verified_bytes(path)), columns=columns)
 
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 
-from .absorber_rows import ROWS
+from .absorbers import ROWS
 from .shards import n_shards
 from .settings import bifurcation_figs, curve_stems, map_names, regime_cases
 

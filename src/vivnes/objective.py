@@ -28,7 +28,7 @@ import numpy as np
 import pandas as pd
 
 from .efficiency import suppression
-from .params import LOG10, Parameters, U_at_Omega
+from .params import Parameters, U_at_Omega
 
 CRITERIA = ("total_energy", "S", "nes_share")
 
@@ -98,6 +98,10 @@ class Flow:
 
 #: the criteria whose cost needs the locked baselines
 NEEDS_BASELINE = frozenset({"S"})
+
+
+#: a free design field named ``log10_<field>`` is searched in log10 of the field
+LOG10 = "log10_"
 
 
 def field_name(name: str) -> str:

@@ -158,10 +158,6 @@ FIELDS: dict[str, FieldSpec] = {
     "q_dot0": _any("-", "initial d(q)/d(tau) (paper: 0)"),
 }
 
-#: A free design field of a swarm named ``log10_<field>`` is searched in log10 of the
-#: Parameters field ``<field>`` (:func:`vivnes.objective.design_fields`).
-LOG10 = "log10_"
-
 #: Names of the six state variables, in the integrator's order.
 STATE_NAMES = ("eta", "eta_dot", "theta", "theta_dot", "q", "q_dot")
 

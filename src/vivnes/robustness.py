@@ -9,10 +9,7 @@ under which assumption) is :func:`vivnes.reports.robustness_markdown`.
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
-if TYPE_CHECKING:  # pandas is imported where a table is built: the workflow's own process,
-    import pandas as pd  # which checks variant names against TABLE_COLUMNS, does without it
+import pandas as pd
 
 #: The columns of :func:`robustness_table` that are not a variant's verdicts (so no variant
 #: may take one of these names, nor ``main``).
@@ -70,8 +67,6 @@ def robustness_table(claims: dict[str, pd.DataFrame]) -> pd.DataFrame:
         parts += [f"{n}: {e}" for n, e in evidence.items() if n != names[0] and e != first]
         row["evidence"] = " | ".join(parts)
         rows.append(row)
-    import pandas as pd
-
     return pd.DataFrame(rows, columns=[*TABLE_COLUMNS[:2], *names, *TABLE_COLUMNS[2:]])
 
 
@@ -87,6 +82,4 @@ def optima_by_variant(optima: dict[str, pd.DataFrame], flow: str = "band") -> pd
         for r in t[t.flow == flow].itertuples(index=False):
             rows.append({"variant": name, "criterion": r.criterion, "m_r": r.m_r, "r_r": r.r_r,
                          "S": r.S, "regime": r.regime})
-    import pandas as pd
-
     return pd.DataFrame(rows, columns=["variant", "criterion", "m_r", "r_r", "S", "regime"])
