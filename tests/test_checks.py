@@ -78,6 +78,7 @@ def test_the_shared_schema_is_parsed_once_and_left_as_it_was(tmp_path):
     form, run as the Snakefile runs them, leave it as it was; a new text is parsed anew."""
     import copy
     import shutil
+    from pathlib import Path
 
     import yaml
 
@@ -94,7 +95,7 @@ def test_the_shared_schema_is_parsed_once_and_left_as_it_was(tmp_path):
     canonical(flow_speeds_in_m_per_s(cfg), load_schema(path))
     assert schema_problems(cfg, path) == [] and variant_problems(cfg, path) == []
     assert load_schema(path) is schema and schema == before
-    assert before == yaml.safe_load(open(path))
+    assert before == yaml.safe_load(Path(path).read_text())
     edited = tmp_path / "schema.yaml"
     shutil.copy(path, edited)
     assert load_schema(str(edited)) is schema  # the same text

@@ -16,7 +16,6 @@ from .absorbers import ROWS
 from .shards import n_shards
 from .settings import bifurcation_figs, curve_stems, map_names, regime_cases
 
-
 #: Defaults of the optional ``limits`` section of the config.
 LIMITS = {"job_memory_gib": 4.0, "jobs": 10_000, "points": 10_000_000}
 

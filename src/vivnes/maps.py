@@ -12,7 +12,6 @@ map of millions of points costs what its own points cost.
 """
 from __future__ import annotations
 
-
 import numpy as np
 import pandas as pd
 
