@@ -24,11 +24,14 @@ def test_a_second_clone_runs_its_own_library(tmp_path, tiny_build):
     init = a / "src" / "vivnes" / "__init__.py"
     init.write_text('raise ImportError("clone A\'s library was imported")\n' + init.read_text())
     env = {**os.environ, "PYTHONPATH": str(a / "src")}
+    cache = b / "src" / "vivnes" / "__pycache__"
+    indexes = {f.name: f.read_bytes() for f in cache.glob("*.nbi")}
     r = subprocess.run(smk_cmd(b, "results/logs/compile_kernels.done"), capture_output=True,
                        text=True, env=env)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "clone A" not in r.stdout + r.stderr
     assert "RK4 kernels ready" in (b / "results/logs/compile_kernels.log").read_text()
+    assert indexes and {f.name: f.read_bytes() for f in cache.glob("*.nbi")} == indexes  # B's, loaded
     assert not (a / "src" / "vivnes" / "__pycache__").exists()
 
 

@@ -215,8 +215,9 @@ def test_vector_width_never_changes_the_numbers(tmp_path):
     """The kernel compiled for narrower vectors, in a fresh numba cache, gives the same
     numbers, bit for bit, as this process's kernel, chaotic points included.  On an AVX-512
     CPU this process has 512-bit vectors (vivnes.target) and the other kernel LLVM's
-    256-bit preference (VIVNES_PREFER_256=1); on any other CPU, which vivnes leaves to LLVM,
-    the other kernel is compiled for the generic x86-64 (or other) CPU, 2 doubles a vector."""
+    256-bit preference (VIVNES_PREFER_256=1); on any other CPU (AVX2, where this process's
+    RK4 kernels are 8 lanes wide, included) the other kernel is compiled for the generic
+    x86-64 (or other) CPU, 2 doubles a vector."""
     import json
     import os
     import subprocess

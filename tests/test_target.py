@@ -14,9 +14,9 @@ needs_forced_width = pytest.mark.skipif(FORCED_WIDTH is None, reason="no forced 
 
 
 def test_a_job_that_inherits_the_features_compiles_at_the_forced_width_too():
-    """A Snakemake job inherits NUMBA_CPU_FEATURES from the Snakemake process (which set it
-    when it imported vivnes): the job's kernels are compiled at the same width as in a
-    process that set the features itself."""
+    """A process that inherits NUMBA_CPU_FEATURES from a parent which imported vivnes (and
+    set it) compiles its kernels at the same width as a process that sets the features
+    itself."""
     import subprocess
     import sys
 
@@ -198,7 +198,8 @@ def test_the_rk4_kernels_call_none_of_their_helpers():
     the paper's RK4 kernel holds every function its lane loops call inlined, the rotational
     NES's right-hand side (``_f_nes``, the one LLVM's default threshold leaves a call)
     included: its LLVM IR calls no vivnes function but itself, and its loops are vectorised
-    (at whatever width this CPU's vectors hold: 4 doubles with AVX2, 8 or 16 with AVX-512)."""
+    (at the forced width where vivnes forces one, 8 doubles on AVX2 and 16 on AVX-512;
+    elsewhere at any width)."""
     import subprocess
     import sys
     import tempfile
@@ -211,7 +212,9 @@ simulate([Parameters(tau_end=2.0, tau_permanent=1.0)])
 ir = "".join(k.inspect_llvm().values())
 called = set(re.findall(r' call [^@]*@"?([\\w.$]+)', ir))
 print(sorted(c for c in called if "vivnes" in c and "_integrate_blocks" not in c))
-print(max(map(int, re.findall(r"<(\\d+) x double>", ir)), default=1) > 1)
+from vivnes.target import FORCED_WIDTH
+widths = set(map(int, re.findall(r"<(\\d+) x double>", ir)))
+print(FORCED_WIDTH in widths if FORCED_WIDTH else max(widths, default=1) > 1)
 """
     with tempfile.TemporaryDirectory() as cache:
         out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,

@@ -481,10 +481,10 @@ def compiled(kernel, args: tuple) -> None:
 def _blocks(keys: list[tuple]) -> tuple[np.ndarray, np.ndarray]:
     """Group row indices by key (the rows of one block share h, n_steps, i_perm and
     the model) into blocks of at most LANES rows; a block of PAD_FROM rows or more is
-    padded with its last row to a multiple of LANE_QUANTUM, the width of the kernels'
-    vector loop (16 lanes on AVX-512, 8 on AVX2: :data:`vivnes.target.FORCED_WIDTH`; a block
-    of 3 to 15 rows would otherwise run lane by lane, and one 16-lane iteration costs about as
-    much as two or three lanes alone).  Returns (blocks, widths)."""
+    padded with its last row to a multiple of LANE_QUANTUM, 16: the width of the kernels'
+    vector loop on AVX-512, two iterations of it on AVX2 (:data:`vivnes.target.FORCED_WIDTH`;
+    a block of 3 rows or more would otherwise run its remainder lane by lane, and one 16-lane
+    iteration costs about as much as two or three lanes alone).  Returns (blocks, widths)."""
     groups: dict[tuple, list[int]] = {}
     for i, key in enumerate(keys):
         groups.setdefault(key, []).append(i)

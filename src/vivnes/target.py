@@ -103,8 +103,9 @@ def forced_width(features: str | None, host: str | None = None) -> int | None:
     host whose own features are ``host``:
 
     - 16, two 512-bit vectors, where ``features`` hold AVX-512 with the 256-bit preference
-      off (set by this module, in this process or in the parent it inherited
-      ``NUMBA_CPU_FEATURES`` from, as a Snakemake job does);
+      off (set by this module, in this process or in a parent process that imported
+      vivnes before it started this one, whose ``NUMBA_CPU_FEATURES`` it inherits; a
+      Snakemake job sets them itself: Snakemake's own process does not import this module);
     - 8, two 256-bit vectors, where numba compiles for the host's own features (none set)
       and the host has AVX2 but not AVX-512;
     - otherwise None, LLVM's own choice (an AVX-512 host that keeps the 256-bit preference,
