@@ -25,11 +25,21 @@ LIGHT = sorted(p.stem for p in SCRIPTS.glob("plot_*.py")) + list(TABLES)
 
 _CHECK = """
 import importlib, json, runpy, sys
-runpy.run_path(sys.argv[1], run_name="startup_check")  # its imports; not its __main__ part
+if sys.argv[1]:
+    runpy.run_path(sys.argv[1], run_name="startup_check")  # its imports; not its __main__ part
 for name in sys.argv[2:]:
     importlib.import_module(name)
 print(json.dumps(sorted(m for m in {heavy!r} if m in sys.modules)))
 """
+
+
+def loaded_heavy(modules, script: str = "") -> list[str]:
+    """Which of :data:`HEAVY` a fresh interpreter holds after running ``script``'s imports
+    (none if empty) and importing ``modules``."""
+    env = {**os.environ, "PYTHONPATH": str(REPO / "src")}
+    out = subprocess.run([sys.executable, "-c", _CHECK.format(heavy=HEAVY), script, *modules],
+                         env=env, capture_output=True, text=True, check=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
 
 
 def heavy_modules(script: str) -> list[str]:
@@ -40,10 +50,7 @@ def heavy_modules(script: str) -> list[str]:
         parts = Path(rel).with_suffix("").parts
         if parts[:2] == ("src", "vivnes"):
             modules.append(".".join(p for p in parts[1:] if p != "__init__"))
-    env = {**os.environ, "PYTHONPATH": str(REPO / "src")}
-    out = subprocess.run([sys.executable, "-c", _CHECK.format(heavy=HEAVY), str(path), *modules],
-                         env=env, capture_output=True, text=True, check=True)
-    return json.loads(out.stdout.strip().splitlines()[-1])
+    return loaded_heavy(modules, str(path))
 
 
 def test_every_script_named_here_exists():
@@ -66,18 +73,13 @@ def test_the_check_sees_numba_where_a_script_integrates(script):
 def test_the_workflows_own_process_imports_neither_numba_nor_scipy():
     """Snakemake's process (every run, a no-op rerun and a dry run included) imports the
     vivnes modules its Snakefile and rules files name, to check the config, count the jobs
-    and list each rule's code: none of them loads numba or scipy (about 0.15 s of CPU in each run
-    when the job count imported the map shards' module, and with it the kernels).  pandas
-    is not checked: Snakemake's SLURM executor plugin imports it in that process anyway."""
+    and list each rule's code: none of them loads numba or scipy (about 0.15 s of CPU in
+    each run when the job count imported the map shards' module, and with it the
+    kernels).  pandas is not checked: Snakemake's SLURM executor plugin imports it in that process anyway."""
     import re
 
     files = [REPO / "Snakefile", *sorted((REPO / "workflow" / "rules").glob("*.smk"))]
     imports = re.compile(r"^\s*(?:from (vivnes(?:\.\w+)*) import|import (vivnes(?:\.\w+)*))", re.MULTILINE)
     names = {m[1] or m[2] for f in files for m in imports.finditer(f.read_text())}
     assert {"vivnes.checks", "vivnes.limits", "vivnes.io", "vivnes.codeinputs"} <= names
-    code = ("import importlib, json, sys\n"
-            f"for name in {sorted(names)!r}:\n    importlib.import_module(name)\n"
-            f"print(json.dumps(sorted(m for m in {HEAVY!r} if m in sys.modules)))")
-    env = {**os.environ, "PYTHONPATH": str(REPO / "src")}
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
-    assert json.loads(out.stdout.strip().splitlines()[-1]) == []
+    assert loaded_heavy(sorted(names)) == []

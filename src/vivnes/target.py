@@ -42,6 +42,7 @@ import tempfile
 from contextlib import contextmanager
 
 _VAR = "NUMBA_CPU_FEATURES"
+_AVX_OFF = os.environ.get("NUMBA_ENABLE_AVX") == "0"  # the user turned numba's AVX off
 
 
 def host_features() -> str | None:
@@ -57,7 +58,7 @@ def host_features() -> str | None:
 def wide_vector_features() -> str | None:
     """The host's LLVM feature string with 256-bit preference off, or None where it
     does not apply (no AVX-512, or ``VIVNES_PREFER_256`` set)."""
-    if os.environ.get("VIVNES_PREFER_256", "") not in ("", "0") or os.environ.get("NUMBA_ENABLE_AVX") == "0":
+    if os.environ.get("VIVNES_PREFER_256", "") not in ("", "0") or _AVX_OFF:
         return None
     features = host_features()
     if features is None or "+avx512f" not in features.split(","):  # none: numba then uses none
@@ -120,7 +121,7 @@ def forced_width(features: str | None, host: str | None = None) -> int | None:
 
 
 #: :func:`forced_width` of the features numba compiles for in this process.
-FORCED_WIDTH = (None if "NUMBA_CPU_NAME" in os.environ or os.environ.get("NUMBA_ENABLE_AVX") == "0"
+FORCED_WIDTH = (None if "NUMBA_CPU_NAME" in os.environ or _AVX_OFF
                 else forced_width(numba.config.CPU_FEATURES, host_features()))
 
 
@@ -171,10 +172,10 @@ def rk4_compile_options(width: int | None = None):
     as two independent 512-bit instructions side by side (at 8 lanes on AVX2, two 256-bit
     ones), and the CPU works on both chains at once.  Each lane still does the same
     operations in the same order: results do not change, bit for bit (tested).  LLVM's
-    option ``-force-vector-width``; a forced width
-    would also let LLVM reorder a floating-point sum (a reduction loop: a different
-    result), so ``-hints-allow-reordering=false`` is set and reset with it and keeps every
-    sum in its written order.  With the width forced, LLVM writes a remark on the standard
+    option ``-force-vector-width``; a forced width would also let LLVM reorder a
+    floating-point sum (a reduction loop: a different result), so
+    ``-hints-allow-reordering=false`` is set and reset with it and keeps every sum in its
+    written order.  With the width forced, LLVM writes a remark on the standard
     error for every loop it cannot vectorise (``remark: ... loop not vectorized``); those
     lines are dropped, and anything else written there meanwhile is passed on.
     """
