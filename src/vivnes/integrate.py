@@ -365,9 +365,11 @@ def _store_block(rows, A, Y, alive, npk, n_acc, acc, final, L):
 
 def _make_run_block(model: str, step, step_fused, accumulate, locked: bool, fused: bool):
     """The compiled integration of one block for one model: its RK4 stepper
-    (:func:`_make_step`), with ``fused`` its stepper that also adds the samples, its
-    accumulation (:func:`_make_accumulate`; with ``fused`` only for the last sample) and
-    whether it is the locked baseline (which carries no Lyapunov shadow).  One per model
+    (:func:`_make_step`), with ``fused`` its stepper that also adds the samples (the last
+    one by a step of a copy of the states, dropped: one step per block, and one compiled
+    function fewer, about 1 s of the compile), else its accumulation
+    (:func:`_make_accumulate`; None with ``fused``), and whether it is the locked baseline
+    (which carries no Lyapunov shadow).  One per model
     (:data:`_RUN_BLOCK`), the model a compile-time constant: no branch on it in the
     per-step loop."""
 
@@ -399,8 +401,15 @@ def _make_run_block(model: str, step, step_fused, accumulate, locked: bool, fuse
             permanent, last = k >= i_perm, k == n_steps
             n_bad, n_max = 0, 0
             n_acc += 1.0 if permanent else 0.0
-            if fused and permanent and not last:
-                n_bad, n_max = step_fused(Y, cf, h, L, bound, A, S, 1.0 / n_acc, n_acc == 1.0)
+            if fused:
+                if permanent:
+                    # the last sample too, by a step of a copy that is then dropped: the
+                    # fused model compiles no accumulation loop of its own
+                    n_bad, n_max = step_fused(Y.copy() if last else Y, cf, h, L, bound, A, S,
+                                              1.0 / n_acc, n_acc == 1.0)
+                    n_bad = 0 if last else n_bad
+                elif not last:
+                    n_bad, _ = step(Y, cf, h, L, bound, A, S, 0.0, False)
             else:
                 if permanent:
                     n_max = accumulate(A, Y, cf, S, 1.0 / n_acc, n_acc == 1.0, L)
@@ -429,8 +438,9 @@ def _build(model: str, f, energy, theta: str, locked: bool, fused: bool):
     by another model's kernel in numba's cache)."""
     add_lane = _make_add_lane(model, energy, theta)
     step = _make_step(model, f, add_lane, False)
-    return _make_run_block(model, step, _make_step(model, f, add_lane, True) if fused else step,
-                           _make_accumulate(model, add_lane), locked, fused)
+    if fused:
+        return _make_run_block(model, step, _make_step(model, f, add_lane, True), None, locked, True)
+    return _make_run_block(model, step, step, _make_accumulate(model, add_lane), locked, False)
 
 
 _RUN_BLOCK = (  # indexed by the model codes ROTATIONAL, LOCKED, TRANSLATIONAL
