@@ -363,30 +363,60 @@ def _store_block(rows, A, Y, alive, npk, n_acc, acc, final, L):
             acc[rows[j], c] = A[c * LANES + j]
 
 
-def _make_run_block(model: str, step, step_fused, accumulate, locked: bool, fused: bool):
-    """The compiled integration of one block for one model: its RK4 stepper
-    (:func:`_make_step`), with ``fused`` its stepper that also adds the samples (the last
-    one by a step of a copy of the states, dropped: one step per block, and one compiled
-    function fewer, about 1 s of the compile), else its accumulation
-    (:func:`_make_accumulate`; None with ``fused``), and whether it is the locked baseline
-    (which carries no Lyapunov shadow).  One per model
-    (:data:`_RUN_BLOCK`), the model a compile-time constant: no branch on it in the
-    per-step loop."""
+def _make_advance(name: str, step, step_fused, accumulate):
+    """The compiled sample and step of a block at sample k of a model (inlined where it is
+    called): with ``step_fused`` (the rotational NES) its fused stepper adds the permanent
+    samples, the last by a step of a copy of the states that is dropped (one step per block,
+    and one compiled function fewer: about 1 s of the compile); else ``accumulate`` adds
+    them before ``step`` steps."""
+    fused = step_fused is not None
 
-    @njit_as(f"run_block_{model}", cache=True, error_model="numpy")
+    @njit_as(f"advance_{name}", cache=True, inline="always", error_model="numpy")
+    def advance(Y, cf, h, L, bound, A, S, n_acc, permanent, last):
+        """Add sample k (if ``permanent``) and step to k + 1 (unless ``last``); returns how
+        many lanes left the trusted range and how many previous samples were maxima of eta."""
+        n_bad, n_max = 0, 0
+        if fused:
+            if permanent:
+                n_bad, n_max = step_fused(Y.copy() if last else Y, cf, h, L, bound, A, S,
+                                          1.0 / n_acc, n_acc == 1.0)
+                n_bad = 0 if last else n_bad
+            elif not last:
+                n_bad, _ = step(Y, cf, h, L, bound, A, S, 0.0, False)
+        else:
+            if permanent:
+                n_max = accumulate(A, Y, cf, S, 1.0 / n_acc, n_acc == 1.0, L)
+            if not last:
+                n_bad, _ = step(Y, cf, h, L, bound, A, S, 0.0, False)
+        return n_bad, n_max
+
+    return advance
+
+
+def _make_run_block(name: str, step, advance, advance_locked=None):
+    """The compiled integration of one block: ``step``, the model's RK4 stepper
+    (:func:`_make_step`, which also steps the Lyapunov shadow), and ``advance``, its sample
+    and step (:func:`_make_advance`).  With ``advance_locked``, the locked baseline's, the
+    same kernel also integrates locked blocks (chosen by its argument ``lock``): one function
+    compiled for the paper's two models, not two, about 2 s of the compile.  Which functions
+    it calls is fixed when it compiles; the model is a branch per step, none in the lane
+    loops."""
+    with_locked = advance_locked is not None
+
+    @njit_as(f"run_block_{name}", cache=True, error_model="numpy")
     def run_block(rows, coef, y_init, h, n_steps, i_perm, bound, lyap_on, d0, renorm,
-                  acc, peaks, final, rec, record):
-        """Integrate the trajectories ``rows`` (one block: they share h, n_steps and
-        i_perm) in lockstep.  With ``lyap_on`` (and not ``locked``: a locked baseline
-        needs no chaos indicator), the lanes of ``Ys`` carry the shadow trajectories
-        of those of ``Y`` for the Lyapunov exponent.
+                  acc, peaks, final, rec, record, lock):
+        """Integrate the trajectories ``rows`` (one block: they share h, n_steps, i_perm
+        and the model, the locked baseline if ``lock``) in lockstep.  With ``lyap_on``
+        (and not ``lock``: a locked baseline needs no chaos indicator), the lanes of ``Ys``
+        carry the shadow trajectories of those of ``Y`` for the Lyapunov exponent.
 
         Sample k (the state at tau = k h) enters the sums when k >= i_perm, before (or,
         ``fused``, with) the step that leaves it; sample k - 1 is a maximum of eta once it
         and both its neighbours are permanent.
         """
         L = rows.shape[0]
-        shadow = lyap_on and not locked
+        shadow = lyap_on and not lock
         cf, Y, Ys = _load_block(rows, coef, y_init, shadow, d0, rec, record)
         A = np.empty(NACC * LANES)
         init_acc(A)
@@ -399,22 +429,11 @@ def _make_run_block(model: str, step, step_fused, accumulate, locked: bool, fuse
         # (measured; numba's reference counting of those arguments, presumably)
         for k in range(n_steps + 1):
             permanent, last = k >= i_perm, k == n_steps
-            n_bad, n_max = 0, 0
             n_acc += 1.0 if permanent else 0.0
-            if fused:
-                if permanent:
-                    # the last sample too, by a step of a copy that is then dropped: the
-                    # fused model compiles no accumulation loop of its own
-                    n_bad, n_max = step_fused(Y.copy() if last else Y, cf, h, L, bound, A, S,
-                                              1.0 / n_acc, n_acc == 1.0)
-                    n_bad = 0 if last else n_bad
-                elif not last:
-                    n_bad, _ = step(Y, cf, h, L, bound, A, S, 0.0, False)
+            if with_locked and lock:
+                n_bad, n_max = advance_locked(Y, cf, h, L, bound, A, S, n_acc, permanent, last)
             else:
-                if permanent:
-                    n_max = accumulate(A, Y, cf, S, 1.0 / n_acc, n_acc == 1.0, L)
-                if not last:
-                    n_bad, _ = step(Y, cf, h, L, bound, A, S, 0.0, False)
+                n_bad, n_max = advance(Y, cf, h, L, bound, A, S, n_acc, permanent, last)
             if n_max > 0 and k - 2 >= i_perm:  # (the lanes stopped before this step are not alive)
                 _add_peaks(A, peaks, rows, S, alive, npk, L)
             if last:
@@ -432,23 +451,22 @@ def _make_run_block(model: str, step, step_fused, accumulate, locked: bool, fuse
     return run_block
 
 
-def _build(model: str, f, energy, theta: str, locked: bool, fused: bool):
-    """The compiled block integration of one model (:func:`_make_run_block`); ``model``
-    names its kernels (:func:`vivnes.target.njit_as`: a name per model, never one shared
-    by another model's kernel in numba's cache)."""
+def _parts(model: str, f, energy, theta: str, fused: bool) -> tuple:
+    """(step, advance) of one model (:func:`_make_step`, :func:`_make_advance`), ``fused``
+    or not; ``model`` names its kernels (:func:`vivnes.target.njit_as`: a name per model,
+    never one shared by another model's kernel in numba's cache)."""
     add_lane = _make_add_lane(model, energy, theta)
     step = _make_step(model, f, add_lane, False)
     if fused:
-        return _make_run_block(model, step, _make_step(model, f, add_lane, True), None, locked, True)
-    return _make_run_block(model, step, step, _make_accumulate(model, add_lane), locked, False)
+        return step, _make_advance(model, step, _make_step(model, f, add_lane, True), None)
+    return step, _make_advance(model, step, None, _make_accumulate(model, add_lane))
 
 
-_RUN_BLOCK = (  # indexed by the model codes ROTATIONAL, LOCKED, TRANSLATIONAL
-    _build("rotational", _f_nes, _e_nes, "state", False, True),
-    _build("locked", _f_locked, _e_nes, "frozen", True, False),
-    _build("translational", _f_translational, _e_translational, "none", False, False),
-)
-_run_rotational, _run_locked, _run_translational = _RUN_BLOCK
+#: the paper's models in one kernel: the rotational NES, and (``lock``) the locked baseline
+_run_paper = _make_run_block("rotational_locked", *_parts("rotational", _f_nes, _e_nes, "state", True),
+                             _parts("locked", _f_locked, _e_nes, "frozen", False)[1])
+_run_translational = _make_run_block(
+    "translational", *_parts("translational", _f_translational, _e_translational, "none", False))
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -457,12 +475,8 @@ def _integrate_blocks(blocks, widths, coef, y_init, h, n_steps, i_perm, model, b
     """Blocks first, first + stride, ... of the paper's models, rotational NES and locked
     baseline (one thread's share, see :func:`run_threaded`)."""
     for b in range(first, blocks.shape[0], stride):
-        args = (blocks[b, :widths[b]], coef, y_init, h[b], n_steps[b], i_perm[b], bound, lyap_on, d0,
-                renorm, acc, peaks, final, rec, record)
-        if model[b] == ROTATIONAL:
-            _run_rotational(*args)
-        else:
-            _run_locked(*args)
+        _run_paper(blocks[b, :widths[b]], coef, y_init, h[b], n_steps[b], i_perm[b], bound, lyap_on, d0,
+                   renorm, acc, peaks, final, rec, record, model[b] != ROTATIONAL)
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -473,7 +487,7 @@ def _integrate_translational_blocks(blocks, widths, coef, y_init, h, n_steps, i_
     runs do not pay its compile time (``model`` is there for the common signature)."""
     for b in range(first, blocks.shape[0], stride):
         _run_translational(blocks[b, :widths[b]], coef, y_init, h[b], n_steps[b], i_perm[b], bound,
-                           lyap_on, d0, renorm, acc, peaks, final, rec, record)
+                           lyap_on, d0, renorm, acc, peaks, final, rec, record, False)
 
 
 def compiled(kernel, args: tuple) -> None:
