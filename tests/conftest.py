@@ -35,3 +35,16 @@ def tiny_build(tmp_path_factory):
     from wfhelp import built_tiny
 
     return built_tiny(tmp_path_factory, "tiny")
+
+
+@pytest.fixture(scope="session")
+def tiny_absorbers(tmp_path_factory, tiny_build):
+    """The session's tiny build with the main run's absorber study added (``snakemake
+    absorbers`` in a copy of it): built once for the study's tests and the variants' (whose
+    robustness table needs it).  Read-only like ``tiny_build``."""
+    from wfhelp import copy_run, smk
+
+    d = copy_run(tiny_build, tmp_path_factory.mktemp("tiny_absorbers") / "work")
+    r = smk(d, "absorbers")
+    assert r.returncode == 0, r.stdout + r.stderr
+    return d

@@ -21,7 +21,7 @@ from vivnes.model import translational_coefficients
 from vivnes.objective import Flow, Objective, landscape
 from vivnes.reports import absorbers_markdown
 from vivnes.swarm import run_pso
-from wfhelp import REPO, copy_workflow, smk, tiny_config
+from wfhelp import REPO, copy_workflow, planned, smk, tiny_config
 
 SHORT = Parameters(tau_end=60.0, tau_permanent=30.0)
 FLOW = Flow("band", 0.9, 1.2, 3)
@@ -269,13 +269,18 @@ def test_the_workflow_refuses_a_wrong_absorbers_value_before_any_job(tmp_path):
 # ---- end to end on the tiny config -------------------------------------------------------------
 
 @pytest.fixture(scope="module")
-def study(tmp_path_factory, tiny_build):
-    """``snakemake absorbers`` alone, in a copy that holds the session build's compiled kernels
-    (the paper's; the absorbers' own kernels compile from an empty cache) and no results."""
-    d = copy_workflow(tmp_path_factory.mktemp("absorbers"), kernels=tiny_build)
-    r = smk(d, "absorbers")
-    assert r.returncode == 0, r.stdout + r.stderr
-    return d
+def study(tiny_absorbers):
+    """``snakemake absorbers`` after ``all`` on the tiny config (the session's build)."""
+    return tiny_absorbers
+
+
+@pytest.mark.slow
+def test_the_absorbers_target_alone_builds_the_study_and_none_of_the_paper(tmp_path):
+    # from a clean copy: everything the study needs, its compile jobs included, and nothing else
+    jobs = planned(copy_workflow(tmp_path), target="absorbers")
+    assert {"compile_kernels", "compile_absorber_kernels", "absorbers_optimise", "absorbers_table",
+            "absorbers_figure"} <= set(jobs)
+    assert not {"claims", "plot_fig10", "sweep_curve", "pso_run", "map_chunk"} & set(jobs)
 
 
 @pytest.mark.slow
@@ -298,7 +303,6 @@ def test_the_study_end_to_end(study):
     md = (study / "results" / "absorbers.md").read_text()
     assert "## Verdicts" in md and "## The winner on a mistuned structure" in md
     assert (study / "results" / "fig_absorbers.pdf").stat().st_size > 0
-    assert not (study / "results" / "claims.md").exists()  # the paper's outputs are not built
 
 
 def test_den_hartog_tunings_sit_inside_the_configured_tmd_bounds():

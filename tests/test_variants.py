@@ -23,10 +23,11 @@ def variant_config(variants=VARIANTS, absorber_variants=("D_0.05",)):
 
 
 @pytest.fixture(scope="module")
-def work(tmp_path_factory, tiny_build):
-    """The main results built first (a copy of the session's build), then two variants
-    configured and the robustness table built."""
-    d = copy_run(tiny_build, tmp_path_factory.mktemp("variants") / "work")
+def work(tmp_path_factory, tiny_absorbers):
+    """The main results built first (a copy of the session's build with the main absorber
+    study, which the robustness table reads), then two variants configured and the
+    robustness table built."""
+    d = copy_run(tiny_absorbers, tmp_path_factory.mktemp("variants") / "work")
     write_config(d, variant_config())
     before = outputs(d)
     r = smk(d, "robustness")
@@ -41,10 +42,9 @@ def test_variants_build_into_their_own_folders_and_main_results_are_untouched(wo
     for name in VARIANTS:
         claims = pd.read_csv(d / "results" / "variants" / name / "tables" / "claims.csv")
         assert len(claims) >= 17
-    # new in the main folder: the robustness table, and the main absorber study its absorber
-    # rows need (absorbers.variants), which `all` does not build
-    study = ("absorbers.md", "fig_absorbers", "data/absorbers/", "tables/absorbers")
-    assert not [k for k in after if k not in before and not k.startswith(("variants/", *study))
+    # new in the main folder: the robustness table only (the main absorber study its absorber
+    # rows need was built before, and is untouched)
+    assert not [k for k in after if k not in before and not k.startswith("variants/")
                 and k not in ("robustness.md", "tables/robustness.csv")]
 
 

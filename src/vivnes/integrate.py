@@ -21,21 +21,23 @@ accumulated over the permanent regime gives the largest Lyapunov exponent
 [1 / unit tau].  Locked baselines carry no shadow (their exponent is NaN).
 
 Absorbers (docs/model.md §17): the rotational NES of the paper, the linear TMD and the
-cubic NES, in one call.  The kernel is written once and built per model (rotational NES,
-locked baseline, translational absorber: :func:`_make_step`, :func:`_make_run_block`), the
-model a compile-time constant of each build; the translational absorbers' build is a
-kernel of its own (:func:`_integrate_translational_blocks`), compiled only when a run has
-such rows.
+cubic NES, in one call.  The kernel is written once: its steppers are built per model
+(rotational NES, locked baseline, translational absorber: :func:`_make_step`), the model a
+compile-time constant of each, so the lane loops hold no branch on it; a block integrator
+(:func:`_make_run_block`) serves the paper's two models, choosing between their steppers
+once per step, and another the translational absorbers, a kernel of its own
+(:func:`_integrate_translational_blocks`) compiled only when a run has such rows.
 
 How it is fast: trajectories that share dt, the grid and the model run in blocks of up to
 ``LANES`` lanes, advanced in lockstep by one thread (blocks in parallel), so the lane loop
 of a step is a SIMD loop (AVX2 on x86: 4 lanes per instruction; 8 with AVX-512; two
 instructions per operation, see :mod:`vivnes.target`), and so is the loop that adds a
 sample to the sums and tests it for a maximum of eta (:func:`_make_accumulate`).  One
-stepper per model serves the transient, the permanent regime and the Lyapunov shadow,
-which keeps the compile short; so does leaving the inlining of the pure functions the lane
-loops call (the right-hand sides, the energies, the blow-up test) to LLVM
-(:func:`vivnes.target.rk4_compile_options`) rather than to numba.  Arithmetic is plain
+stepper per model serves the transient, the permanent regime and the Lyapunov shadow (the
+rotational NES has a second, which adds the samples too), which keeps the compile short;
+so does leaving the inlining of the pure functions the lane loops call (the right-hand
+sides, the energies, the blow-up test) to LLVM (:func:`vivnes.target.rk4_compile_options`)
+rather than to numba.  Arithmetic is plain
 IEEE (no fastmath, no contraction into FMA), so a trajectory's result does not depend on
 the batch it runs in, bit for bit.
 """
