@@ -116,6 +116,9 @@ def test_robustness_requests_the_intermediates_of_a_variants_claims(tmp_path, ma
     assert {k: robustness.get(k) for k in data} == data
     assert not {f"{prefix}{r}" for r in unread} & set(robustness), robustness
     assert (f"{prefix}map_chunk" in data) == bool(map_sample)
+    # the main run's absorber study too (absorbers.variants' verdicts are beside it), and the
+    # variant's own: the robustness table reads both
+    assert {"absorbers_optimise", "absorbers_table", f"{prefix}absorbers_table"} <= set(robustness)
 
 
 def test_robustness_rebuilds_a_deleted_variant(work, tmp_path):

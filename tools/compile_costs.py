@@ -8,16 +8,20 @@ time, and times each with ``time.process_time``:
 
 - ``rk4``: the RK4 kernel of the paper's models, rotational NES and locked baseline, in
   every mode (the ``compile_kernels`` job);
-- ``rk4 translational``: the RK4 kernel of the TMD and the cubic NES (``absorbers_compile``);
+- ``rk4 translational``: the RK4 kernel of the TMD and the cubic NES (``compile_absorber_kernels``);
 - ``dop853``, ``tangent (dop853)``, ``tangent (rk4)``: the reference kernels
   (``compile_reference``).
 
-A listener on numba's compile events also charges every compiled function its own
-(exclusive) CPU seconds: typing, lowering and its share of LLVM's work, without the
-functions it compiles on the way.  Prints the medians of ``--pairs`` runs; with ``--base``,
+The groups run in that order in one process, so a small function two groups share (an
+energy, a peak test) is charged to the first; in the workflow the absorbers' compile job
+likewise loads the paper's from the cache.  A listener on numba's compile events also
+charges every compiled function (by module and name) its own (exclusive) CPU seconds:
+typing, lowering and its share of LLVM's work, without the functions it compiles on the
+way.  Prints the medians of ``--pairs`` runs; with ``--base``,
 the same for another commit, checked out into a temporary git worktree and run alternately
 with this checkout (base first, A B A B), and the median of the paired ratios.  The tool
-calls only the package's public entry points, so it measures older commits too.
+calls only the package's public entry points, so it measures older commits too, back to the
+translational absorbers' arrival (2026-12-15).
 """
 import argparse
 import json
@@ -76,6 +80,12 @@ def exclusive(events: list[tuple]) -> dict:
     return out
 
 
+def _name(ev) -> str:
+    """The compiled function's module (without the package) and qualified name."""
+    fn = ev.data["dispatcher"].py_func
+    return f"{(fn.__module__ or '?').removeprefix('vivnes.')}.{fn.__qualname__}"
+
+
 def measure() -> dict:
     """This process's compile costs: {"import": s, "groups": {group: s}, "functions": {name: s}}
     (CPU seconds).  Run it with an empty numba cache."""
@@ -85,10 +95,10 @@ def measure() -> dict:
 
     class Listener(event.Listener):
         def on_start(self, ev):
-            events.append(("s", ev.data["dispatcher"].py_func.__qualname__, time.process_time()))
+            events.append(("s", _name(ev), time.process_time()))
 
         def on_end(self, ev):
-            events.append(("e", ev.data["dispatcher"].py_func.__qualname__, time.process_time()))
+            events.append(("e", _name(ev), time.process_time()))
 
     event.register("numba:compile", Listener())
     c0 = time.process_time()
@@ -107,7 +117,9 @@ def run(src: Path) -> dict:
     with tempfile.TemporaryDirectory() as cache:
         env = {**os.environ, "PYTHONPATH": str(src), "NUMBA_CACHE_DIR": cache}
         out = subprocess.run([sys.executable, __file__, "--child"], env=env, capture_output=True,
-                             text=True, check=True)
+                             text=True)
+    if out.returncode != 0:
+        raise RuntimeError(f"compiling the package under {src} failed:\n{out.stderr[-3000:]}")
     return json.loads(out.stdout.splitlines()[-1])
 
 

@@ -32,7 +32,8 @@ How it is fast: trajectories that share dt, the grid and the model run in blocks
 ``LANES`` lanes, advanced in lockstep by one thread (blocks in parallel), so the lane loop
 of a step is a SIMD loop (AVX2 on x86: 4 lanes per instruction; 8 with AVX-512; two
 instructions per operation, see :mod:`vivnes.target`), and so is the loop that adds a
-sample to the sums and tests it for a maximum of eta (:func:`_make_accumulate`).  One
+sample to the sums and tests it for a maximum of eta (:func:`_make_accumulate`; the
+rotational NES does it in its stepper's loop).  One
 stepper per model serves the transient, the permanent regime and the Lyapunov shadow (the
 rotational NES has a second, which adds the samples too), which keeps the compile short;
 so does leaving the inlining of the pure functions the lane loops call (the right-hand
@@ -371,7 +372,7 @@ def _make_advance(name: str, step, step_fused, accumulate):
     samples, the last by a step of a copy of the states that is dropped (one step per block,
     and one compiled function fewer: about 1 s of the compile); else ``accumulate`` adds
     them before ``step`` steps."""
-    fused = step_fused is not None
+    fused = step_fused is not None  # compile-time: the branch not taken is dropped (and its None)
 
     @njit_as(f"advance_{name}", cache=True, inline="always", error_model="numpy")
     def advance(Y, cf, h, L, bound, A, S, n_acc, permanent, last):
@@ -403,6 +404,8 @@ def _make_run_block(name: str, step, advance, advance_locked=None):
     compiled for the paper's two models, not two, about 2 s of the compile.  Which functions
     it calls is fixed when it compiles; the model is a branch per step, none in the lane
     loops."""
+    # a compile-time constant: without a locked part, numba drops the branch that calls it
+    # (advance_locked is None there; were the branch kept, compiling would fail, loudly)
     with_locked = advance_locked is not None
 
     @njit_as(f"run_block_{name}", cache=True, error_model="numpy")
@@ -414,8 +417,8 @@ def _make_run_block(name: str, step, advance, advance_locked=None):
         carry the shadow trajectories of those of ``Y`` for the Lyapunov exponent.
 
         Sample k (the state at tau = k h) enters the sums when k >= i_perm, before (or,
-        ``fused``, with) the step that leaves it; sample k - 1 is a maximum of eta once it
-        and both its neighbours are permanent.
+        for the rotational NES, with) the step that leaves it (:func:`_make_advance`);
+        sample k - 1 is a maximum of eta once it and both its neighbours are permanent.
         """
         L = rows.shape[0]
         shadow = lyap_on and not lock
@@ -426,9 +429,10 @@ def _make_run_block(name: str, step, advance, advance_locked=None):
         alive = np.ones(L, dtype=np.bool_)
         npk = np.zeros(L, dtype=np.int64)
         n_acc = 0.0
-        # the per-step code is written out here; only rare paths are helpers: an inlined helper
-        # with array arguments called on every step cost about 2 % of the kernel's time
-        # (measured; numba's reference counting of those arguments, presumably)
+        # the per-step code is written out here or in the model's advance (numba-inlined); only
+        # rare paths are helpers.  An inlined helper with array arguments called on every step
+        # once cost about 2 % of the kernel's time; the advance measured no cost
+        # (docs/performance.md, 2026-12-22)
         for k in range(n_steps + 1):
             permanent, last = k >= i_perm, k == n_steps
             n_acc += 1.0 if permanent else 0.0
