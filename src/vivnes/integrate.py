@@ -33,12 +33,11 @@ How it is fast: trajectories that share dt, the grid and the model run in blocks
 of a step is a SIMD loop (AVX2 on x86: 4 lanes per instruction; 8 with AVX-512; two
 instructions per operation, see :mod:`vivnes.target`), and so is the loop that adds a
 sample to the sums and tests it for a maximum of eta (:func:`_make_accumulate`; the
-rotational NES does it in its stepper's loop).  One
-stepper per model serves the transient, the permanent regime and the Lyapunov shadow (the
-rotational NES has a second, which adds the samples too), which keeps the compile short;
-so does leaving the inlining of the pure functions the lane loops call (the right-hand
-sides, the energies, the blow-up test) to LLVM (:func:`vivnes.target.rk4_compile_options`)
-rather than to numba.  Arithmetic is plain
+rotational NES does it in its stepper's loop).  One stepper per model serves the transient,
+the permanent regime and the Lyapunov shadow (the rotational NES has a second, which adds
+the samples too), which keeps the compile short; so does leaving the inlining of the pure
+functions the lane loops call (the right-hand sides, the energies, the blow-up test) to
+LLVM (:func:`vivnes.target.rk4_compile_options`) rather than to numba.  Arithmetic is plain
 IEEE (no fastmath, no contraction into FMA), so a trajectory's result does not depend on
 the batch it runs in, bit for bit.
 """
