@@ -17,11 +17,14 @@ energy, a peak test) is charged to the first; in the workflow the absorbers' com
 likewise loads the paper's from the cache.  A listener on numba's compile events also
 charges every compiled function (by module and name) its own (exclusive) CPU seconds:
 typing, lowering and its share of LLVM's work, without the functions it compiles on the
-way.  Prints the medians of ``--pairs`` runs; with ``--base``,
-the same for another commit, checked out into a temporary git worktree and run alternately
-with this checkout (base first, A B A B), and the median of the paired ratios.  The tool
-calls only the package's public entry points, so it measures older commits too, back to the
-translational absorbers' arrival (2026-12-15).
+way.
+
+Prints the medians of ``--pairs`` runs; with ``--base``, the same for another commit,
+checked out into a temporary git worktree and run alternately with this checkout (base
+first, A B A B), and the median of the paired ratios.  The calls are the compile jobs'
+own, written here with the package's public entry points only (not imported from the job
+scripts), so that the tool measures older commits too, back to the translational
+absorbers' arrival (2026-12-15).
 """
 import argparse
 import json
