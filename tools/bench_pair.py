@@ -18,6 +18,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -62,6 +63,20 @@ def bench(src: Path, n: int) -> dict:
     return parse(out.stdout)
 
 
+@contextmanager
+def base_checkout(rev: str):
+    """The package source (``src``) of commit ``rev``, checked out into a temporary git
+    worktree for the block and removed after it (also used by ``tools/compile_costs.py``)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        wt = Path(tmp) / "base"
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", "-q", str(wt), rev],
+                       check=True)
+        try:
+            yield wt / "src"
+        finally:
+            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(wt)], check=True)
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--base", default="HEAD~1", help="the commit to pair against (default HEAD~1)")
@@ -70,18 +85,12 @@ def main(argv=None) -> None:
     args = ap.parse_args(argv)
     if args.pairs < 1 or args.n < 1:
         ap.error("--pairs and --n must be >= 1")
-    with tempfile.TemporaryDirectory() as tmp:
-        wt = Path(tmp) / "base"
-        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", "-q", str(wt), args.base],
-                       check=True)
-        try:
-            base, head = [], []
-            for i in range(args.pairs):
-                base.append(bench(wt / "src", args.n))
-                head.append(bench(ROOT / "src", args.n))
-                print(f"pair {i + 1} of {args.pairs} done", file=sys.stderr, flush=True)
-        finally:
-            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(wt)], check=True)
+    base, head = [], []
+    with base_checkout(args.base) as base_src:
+        for i in range(args.pairs):
+            base.append(bench(base_src, args.n))
+            head.append(bench(ROOT / "src", args.n))
+            print(f"pair {i + 1} of {args.pairs} done", file=sys.stderr, flush=True)
     print(f"base {args.base} against this checkout, {args.pairs} pairs A B A B (medians; "
           f"million RK4 steps per second per thread)")
     print(f"| {'kernel, mode':<22} | base | this | this / base |")

@@ -27,6 +27,7 @@ scripts), so that the tool measures older commits too, back to the translational
 absorbers' arrival (2026-12-15).
 """
 import argparse
+import contextlib
 import json
 import os
 import statistics
@@ -35,6 +36,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+from bench_pair import base_checkout  # tools/, the script's own folder
 
 ROOT = Path(__file__).resolve().parent.parent
 GROUPS = ("rk4", "rk4 translational", "dop853", "tangent (dop853)", "tangent (rk4)")
@@ -169,21 +172,12 @@ def main(argv=None) -> None:
     if args.pairs < 1 or args.top < 0:
         ap.error("--pairs must be >= 1 and --top >= 0")
     head, base = [], []
-    with tempfile.TemporaryDirectory() as tmp:
-        wt = Path(tmp) / "base"
-        if args.base:
-            subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", "-q", str(wt),
-                            args.base], check=True)
-        try:
-            for i in range(args.pairs):
-                if args.base:
-                    base.append(run(wt / "src"))
-                head.append(run(ROOT / "src"))
-                print(f"run {i + 1} of {args.pairs} done", file=sys.stderr, flush=True)
-        finally:
+    with base_checkout(args.base) if args.base else contextlib.nullcontext() as base_src:
+        for i in range(args.pairs):
             if args.base:
-                subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(wt)],
-                               check=True)
+                base.append(run(base_src))
+            head.append(run(ROOT / "src"))
+            print(f"run {i + 1} of {args.pairs} done", file=sys.stderr, flush=True)
     print(report(head, base or None, args.top))
 
 
