@@ -21,13 +21,9 @@ from vivnes import checks
 from vivnes.canonical import canonical
 from vivnes.io import corrupt_parquet_files, remove_stale_temps
 from vivnes.rawconfig import raw_configs_problems
-from vivnes.checks import (
-    config_problems,
-    load_schema,
-    precheck_problems,
-    schema_problems,
-    variant_problems,
-)
+from vivnes.checkmemo import remembered_config_problems
+from vivnes.cmdline import asks_only_for, command_line_targets
+from vivnes.checks import load_schema
 from vivnes.settings import flow_speeds_in_m_per_s
 
 min_version("9.0")
@@ -48,11 +44,11 @@ report: "workflow/report/workflow.rst"
 
 VARIANT = workflow.modifier.namespace  # None in the main workflow; a variant's module name
 if VARIANT is None:  # a variant's config was checked here already, with its whole key path
-    _problems = precheck_problems(config)  # NaN (JSON Schema lets it through), unsafe names
-    if not _problems:
-        _problems = schema_problems(config, SCHEMA)  # one line per key, not the schema
-    if not _problems:
-        _problems = config_problems(config) + variant_problems(config, SCHEMA)
+    # NaN (JSON Schema lets it through) and unsafe names, the schema (one line per key, not
+    # the schema), then the rest, main and variants; not again for the last config that passed
+    _problems = remembered_config_problems(
+        config, SCHEMA, os.path.join(".snakemake", "vivnes", "passed-config.sha256")
+    )
     if _problems:
         raise ValueError("invalid config.yaml:\n  " + "\n  ".join(_problems))
     # as written (flow speeds in their own units): each variant converts its own, at its own D
@@ -73,11 +69,6 @@ include: "workflow/rules/review.smk"
 include: "workflow/rules/absorbers.smk"
 
 
-if VARIANT is None:
-
-    include: "workflow/rules/variants.smk"
-
-
 rule all:
     default_target: True
     input:
@@ -95,9 +86,19 @@ rule all:
     localrule: True
 
 
+# the variants' modules (config variants:), unless the command can need none of them: only
+# targets of the main workflow, no option that reads every rule (vivnes.cmdline)
 if VARIANT is None:
+    _MAIN_TARGETS = {r.name for r in workflow.rules} | set(map(os.path.normpath, declared_outputs()))
+    if not asks_only_for(lambda t: os.path.normpath(t) in _MAIN_TARGETS):
+
+        include: "workflow/rules/variants.smk"
+
+
+if VARIANT is None:
+    CODE_IMPORTS.save()  # every rule's code inputs are known (common.smk)
     # targets this configuration does not make, named by their config key, before any job
-    _problems = checks.target_problems(checks.command_line_targets(), declared_outputs(), config)
+    _problems = checks.target_problems(command_line_targets(), declared_outputs(), config)
     if _problems:
         raise ValueError("\n".join(_problems))
     # a Parquet file that fails its digest, before any job (a job's outputs are deleted

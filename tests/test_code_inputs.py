@@ -79,3 +79,69 @@ def test_the_workflow_scripts_import_no_check_of_the_config():
         if script.endswith(".py"):
             got = code_inputs(os.path.join(scripts, script), os.path.join(REPO, "src", "vivnes"), REPO)
             assert not {"src/vivnes/checks.py", "src/vivnes/limits.py"} & set(got), script
+
+
+def cached_inputs(tree, script, path):
+    from vivnes.codeinputs import ImportCache
+
+    cache = ImportCache(str(path))
+    got = code_inputs(str(tree / "workflow/scripts" / script), str(tree / "src/vivnes"), str(tree), cache)
+    cache.save()
+    return got
+
+
+def test_the_import_cache_gives_what_parsing_gives_and_parses_nothing_the_second_time(tree, tmp_path,
+                                                                                       monkeypatch):
+    memo = tmp_path / "memo" / "imports.json"
+    for script in ("maps.py", "plot.py", "lazy.py", "plain.py"):
+        assert cached_inputs(tree, script, memo) == inputs(tree, script)
+    import vivnes.codeinputs as ci
+
+    class NoParsing:
+        def __getattr__(self, name):
+            raise AssertionError("read a file's syntax that the cache knows")
+
+    monkeypatch.setattr(ci, "ast", NoParsing())
+    ci.imports.cache_clear()
+    # __init__'s lazy names are parsed once per process, not per cache (ci._lazy_names)
+    assert cached_inputs(tree, "maps.py", memo) == [
+        "src/vivnes/__init__.py", "src/vivnes/cases.py", "src/vivnes/integrate.py", "src/vivnes/kernels.py",
+        "src/vivnes/maps.py", "src/vivnes/params.py", "workflow/scripts/maps.py"]
+
+
+def test_an_edited_file_is_read_again_whatever_its_time_stamp(tree, tmp_path):
+    memo = tmp_path / "imports.json"
+    assert "src/vivnes/kernels.py" in cached_inputs(tree, "maps.py", memo)
+    integrate = tree / "src/vivnes/integrate.py"
+    stamp = integrate.stat()
+    integrate.write_text("import math\n")  # the same size would not matter either: a digest
+    os.utime(integrate, ns=(stamp.st_atime_ns, stamp.st_mtime_ns))
+    import vivnes.codeinputs as ci
+
+    ci.imports.cache_clear()
+    assert "src/vivnes/kernels.py" not in cached_inputs(tree, "maps.py", memo)
+
+
+@pytest.mark.parametrize("text", ["not json", '{"reader": "another", "files": {}}', "[1, 2]",
+                                  '{"reader": null}'])
+def test_an_unreadable_or_foreign_cache_counts_as_empty_and_is_rewritten(tree, tmp_path, text):
+    import json
+
+    import vivnes.codeinputs as ci
+
+    memo = tmp_path / "imports.json"
+    memo.write_text(text)
+    ci.imports.cache_clear()
+    assert cached_inputs(tree, "maps.py", memo) == inputs(tree, "maps.py")
+    data = json.loads(memo.read_text())
+    assert data["reader"] == ci._reader_digest() and len(data["files"]) == 7
+
+
+def test_a_cache_that_cannot_be_written_is_left_alone(tree, tmp_path):
+    blocked = tmp_path / "a file"
+    blocked.write_text("")
+    import vivnes.codeinputs as ci
+
+    ci.imports.cache_clear()
+    assert cached_inputs(tree, "maps.py", blocked / "imports.json") == inputs(tree, "maps.py")
+    assert blocked.read_text() == "" and sorted(os.listdir(tmp_path)) == ["a file", "src", "workflow"]

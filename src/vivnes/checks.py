@@ -7,9 +7,10 @@ names, variant names, a regime example's one flow speed), the JSON schema
 (everything else: ordered grids, distinct curves, the sizes of
 :mod:`vivnes.limits`, a valid and plausible case everywhere),
 :func:`variant_problems` (every variant, likewise) and :func:`target_problems`
-(targets the configuration does not make).  Every message names the key's path
-(``physics.m``, ``sweeps.fig07.values[1]``).  Knows nothing of Snakemake but for
-:func:`command_line_targets`.
+(targets the configuration does not make; the command line's are read by
+:mod:`vivnes.cmdline`).  :mod:`vivnes.checkmemo` runs the checks that read only the
+configuration once per configuration.  Every message names the key's path
+(``physics.m``, ``sweeps.fig07.values[1]``).  Knows nothing of Snakemake.
 """
 from __future__ import annotations
 
@@ -327,10 +328,11 @@ def load_schema(schema_path: str) -> dict:
 
 @functools.lru_cache(maxsize=4)
 def _parsed_yaml(text: bytes) -> dict:
-    """The data of the YAML document ``text``."""
+    """The data of the YAML document ``text`` (libyaml's safe loader where PyYAML has it:
+    a tenth of the pure-Python loader's time on the schema)."""
     import yaml
 
-    return yaml.safe_load(text)
+    return yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
 
 
 def schema_problems(config: dict, schema_path: str) -> list[str]:
@@ -531,23 +533,6 @@ def case_problems(config: dict, most: int = 10) -> list[str]:
 
 
 # ---- targets on the command line -----------------------------------------------------
-
-
-def command_line_targets(argv: list[str] | None = None) -> list[str]:
-    """The targets given to the ``snakemake`` command that is running (empty when it
-    cannot tell: the API, a job of a cluster run with ``--target-jobs``)."""
-    import sys
-
-    argv = sys.argv[1:] if argv is None else argv
-    if "--target-jobs" in argv:
-        return []
-    try:
-        from snakemake.cli import get_argument_parser
-
-        args, _ = get_argument_parser().parse_known_args(argv)
-    except (Exception, SystemExit):  # not Snakemake's command line
-        return []
-    return [str(t) for t in (getattr(args, "targets", None) or [])]
 
 
 def _accuracy_target(m, config: dict, declared: set[str]) -> str:

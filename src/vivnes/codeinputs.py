@@ -7,11 +7,18 @@ from the source (:mod:`ast`), nothing is imported; an import anywhere in a file
 counts (a function-level ``import`` too).  The paths are relative to a root
 directory (the workflow's), so that a finished tree copied elsewhere is up to
 date as it is.  Knows nothing of Snakemake.
+
+Reading a file's imports means parsing it; :class:`ImportCache` remembers what each file
+content imports, in a JSON file between processes, so that a process that finds the files
+as they were parses none of them.
 """
 from __future__ import annotations
 
 import ast
+import contextlib
 import functools
+import hashlib
+import json
 import os
 
 
@@ -73,14 +80,83 @@ def _lazy_names(package_dir: str) -> dict[str, str]:
     return {}
 
 
+def _digest(data: bytes) -> str:
+    return hashlib.blake2b(data, digest_size=16).hexdigest()
+
+
+class ImportCache:
+    """The package imports of each file (:func:`_imported_names`) with the digest of the
+    content they were read from, kept in the JSON file ``path`` between processes (or,
+    with ``path`` None, in this process only).
+
+    A file is parsed again when its digest (of its bytes, of the package's name and of
+    where the file sits in it) is not the one recorded, whatever its time stamp.  The JSON
+    file also records the digest of this module's source: a change of how imports are
+    read discards every entry.  It is a cache: one that cannot be read or is not this
+    format is taken as empty, and one that cannot be written is left as it was.
+    """
+
+    def __init__(self, path: str | None = None):
+        self.path = path
+        self._known, self._changed = {}, False
+        if path is None:
+            return
+        try:
+            with open(path, "rb") as f:
+                data = json.load(f)
+            if data.get("reader") == _reader_digest():
+                self._known = {k: v for k, v in data["files"].items()
+                               if isinstance(v, list) and len(v) == 2 and isinstance(v[1], list)}
+        except (OSError, ValueError, KeyError, AttributeError, TypeError):
+            pass
+
+    def names(self, text: bytes, filename: str, package: str, own: list[str] | None) -> set[tuple[str, ...]]:
+        """:func:`_imported_names` of the source ``text`` of the file ``filename``."""
+        digest = _digest(b"\0".join([text, package.encode(), repr(own).encode()]))
+        entry = self._known.get(filename)
+        if entry is None or entry[0] != digest:
+            tree = ast.parse(text, filename=filename)
+            entry = self._known[filename] = [digest, sorted(map(list, _imported_names(tree, package, own)))]
+            self._changed = True
+        return set(map(tuple, entry[1]))
+
+    def save(self) -> None:
+        """Write the entries, if any is new, atomically (a reader sees the old file or the
+        new one)."""
+        if self.path is None or not self._changed:
+            return
+        tmp = f"{self.path}.{os.getpid()}.tmp"
+        try:
+            os.makedirs(os.path.dirname(self.path) or ".", exist_ok=True)
+            with open(tmp, "w") as f:
+                json.dump({"reader": _reader_digest(), "files": self._known}, f, sort_keys=True)
+            os.replace(tmp, self.path)
+        except OSError:
+            with contextlib.suppress(OSError):
+                os.remove(tmp)
+            return
+        self._changed = False
+
+
 @functools.cache
-def imports(path: str, package_dir: str) -> frozenset[str]:
+def _reader_digest() -> str:
+    """The digest of this module's source: how a file's imports are read."""
+    with open(__file__, "rb") as f:
+        return _digest(f.read())
+
+
+@functools.cache
+def imports(path: str, package_dir: str, cache: ImportCache | None = None) -> frozenset[str]:
     """The files of the package at ``package_dir`` that the file ``path`` imports
-    (its ``__init__.py`` with any of them)."""
+    (its ``__init__.py`` with any of them); ``cache`` remembers them by file content."""
     package = os.path.basename(os.path.normpath(package_dir))
-    with open(path) as f:
-        tree = ast.parse(f.read(), filename=path)
-    names = _imported_names(tree, package, _own_package(path, package_dir))
+    with open(path, "rb") as f:
+        text = f.read()
+    own = _own_package(path, package_dir)
+    if cache is None:
+        names = _imported_names(ast.parse(text, filename=path), package, own)
+    else:
+        names = cache.names(text, path, package, own)
     if not names:
         return frozenset()
     # `from vivnes import simulate`: a name the package imports on first use (its _LAZY table)
@@ -90,14 +166,15 @@ def imports(path: str, package_dir: str) -> frozenset[str]:
     return frozenset(files)
 
 
-def code_inputs(script: str, package_dir: str, root: str) -> list[str]:
+def code_inputs(script: str, package_dir: str, root: str, cache: ImportCache | None = None) -> list[str]:
     """``script`` and every file of the package at ``package_dir`` it runs (its
-    imports, and theirs), sorted, as paths relative to ``root``."""
+    imports, and theirs), sorted, as paths relative to ``root``; ``cache`` (an
+    :class:`ImportCache`) spares parsing the files it has seen as they are."""
     todo = [os.path.abspath(script)]
     seen = set(todo)
     package_dir = os.path.abspath(package_dir)
     while todo:
-        for f in imports(todo.pop(), package_dir):
+        for f in imports(todo.pop(), package_dir, cache):
             f = os.path.abspath(f)
             if f not in seen:
                 seen.add(f)

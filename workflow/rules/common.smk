@@ -3,7 +3,7 @@
 import os
 import re
 
-from vivnes.codeinputs import code_inputs
+from vivnes.codeinputs import ImportCache, code_inputs
 from vivnes.limits import basin_shards, map_shards
 from vivnes.settings import curve_stems as settings_curve_stems
 from vivnes.settings import curve_value as settings_curve_value
@@ -16,8 +16,12 @@ from vivnes.settings import (
     variant_configs,
 )
 
-# one cache for the main workflow and its variants (each module runs this file again)
+# one cache for the main workflow and its variants (each module runs this file again); and
+# each file's imports by content, between runs (the main Snakefile saves it once read)
 _CODE = workflow.__dict__.setdefault("vivnes_code_inputs", {})
+CODE_IMPORTS = workflow.__dict__.setdefault(
+    "vivnes_code_imports", ImportCache(os.path.join(".snakemake", "vivnes", "code-imports.json"))
+)
 
 
 def code(script):
@@ -28,7 +32,7 @@ def code(script):
     if script not in _CODE:
         base = workflow.basedir
         path = os.path.join(base, "workflow", "scripts", script)
-        files = code_inputs(path, os.path.join(base, "src", "vivnes"), base)
+        files = code_inputs(path, os.path.join(base, "src", "vivnes"), base, CODE_IMPORTS)
         _CODE[script] = [os.path.normpath(os.path.join(os.path.relpath(base), f)) for f in files]
     return _CODE[script]
 

@@ -1,0 +1,72 @@
+"""The checks of a whole configuration, run once per configuration, schema and library.
+
+:func:`whole_config_problems` runs, in order, every check of :mod:`vivnes.checks` that
+reads only the configuration (its main part and every variant).  They are a pure
+function of three things: the configuration, the schema's text and the library's
+source.  :func:`remembered_config_problems` therefore keeps the digest of the last
+configuration that passed them, in a file, and does not run them again while the digest
+is the same.  A failing configuration is never remembered: its problems are found again
+on every run.  The checks of anything else (the raw YAML files, the command line's
+targets, the result files) are not remembered here.
+
+A no-op rerun spent about a twelfth of its time in these checks (docs/performance.md).
+Knows nothing of Snakemake.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+
+from .kernels import sources_digest
+
+
+def whole_config_problems(config: dict, schema_path: str) -> list[str]:
+    """The problems of ``config`` and of its variants, each naming its key path; a later
+    check runs only if the earlier ones found nothing: :func:`~vivnes.checks.precheck_problems`
+    (what the schema would let through or cannot say), the schema, then
+    :func:`~vivnes.checks.config_problems` and :func:`~vivnes.checks.variant_problems`."""
+    from .checks import config_problems, precheck_problems, schema_problems, variant_problems
+
+    problems = precheck_problems(config)
+    if not problems:
+        problems = schema_problems(config, schema_path)
+    if not problems:
+        problems = config_problems(config) + variant_problems(config, schema_path)
+    return problems
+
+
+def config_digest(config: dict, schema_path: str) -> str:
+    """SHA-256 of the configuration (its ``repr``: keys in their given order, types kept,
+    1, 1.0 and "1" differ; floats exact), of the schema file's bytes and of the library's
+    sources."""
+    h = hashlib.sha256(repr(config).encode())
+    with open(schema_path, "rb") as f:
+        h.update(b"\0" + f.read())
+    h.update(b"\0" + sources_digest().encode())
+    return h.hexdigest()
+
+
+def remembered_config_problems(config: dict, schema_path: str, memo: str) -> list[str]:
+    """:func:`whole_config_problems`, or none without running them if ``config`` is the
+    last configuration that passed them with this schema and library (the digest in the
+    file ``memo``).  When they pass, ``memo`` is rewritten (atomically); a memo that
+    cannot be read counts as none, one that cannot be written is skipped."""
+    digest = config_digest(config, schema_path)
+    try:
+        with open(memo) as f:
+            if f.read().strip() == digest:
+                return []
+    except OSError:
+        pass
+    problems = whole_config_problems(config, schema_path)
+    if not problems:
+        tmp = f"{memo}.{os.getpid()}.tmp"
+        try:
+            os.makedirs(os.path.dirname(memo) or ".", exist_ok=True)
+            with open(tmp, "w") as f:
+                f.write(digest + "\n")
+            os.replace(tmp, memo)
+        except OSError:
+            if os.path.exists(tmp):
+                os.remove(tmp)
+    return problems

@@ -1,0 +1,87 @@
+"""vivnes.cmdline: what the running snakemake command asks for, and the variants' modules
+built only when it may need them."""
+import subprocess
+import sys
+
+import pytest
+
+from vivnes.cmdline import WHOLE_WORKFLOW, asks_only_for, command_line_targets
+from wfhelp import copy_workflow, tiny_config
+
+MAIN = {"all", "absorbers", "results/fig10.pdf", "results/data/pso/band/S.parquet"}
+known = MAIN.__contains__
+
+
+@pytest.mark.parametrize("argv, targets", [
+    (["-j2", "all"], ["all"]),
+    (["-j2", "results/fig10.pdf", "absorbers", "--quiet"], ["results/fig10.pdf", "absorbers"]),
+    (["-n"], []),
+    (["--target-jobs", "pso_run:flow=band,criterion=S"], []),   # a job of a cluster run
+])
+def test_the_targets_are_read_with_snakemakes_own_parser(argv, targets):
+    assert command_line_targets(argv) == targets
+
+
+@pytest.mark.parametrize("argv", [
+    [], ["-j2", "all"], ["-n", "-j2", "all"], ["--cores", "2", "results/fig10.pdf"],
+    ["-j2", "--forceall", "--configfile", "other.yaml", "absorbers"], ["--summary"],
+    ["--profile", "profiles/slurm", "all"], ["-j2", "--rerun-incomplete", "--keep-going", "all"],
+])
+def test_a_run_of_main_targets_needs_only_the_main_workflow(argv):
+    assert asks_only_for(known, argv)
+
+
+@pytest.mark.parametrize("argv", [
+    ["-j2", "robustness"],                                  # not a main target
+    ["-j2", "all", "results/variants/D_0.05/fig10.pdf"],     # one of them a variant's
+    ["--target-jobs", "claims:"],                           # a cluster job: cannot tell
+    ["--lint"], ["--list-rules"], ["-l"], ["--list-target-rules"], ["--delete-all-output", "all"],
+    ["--cleanup-metadata", "results/fig10.pdf"], ["--list-untracked"], ["--print-compilation"],
+    ["--cores"],                                            # cannot parse: the safe answer
+])
+def test_anything_else_builds_every_module(argv):
+    assert not asks_only_for(known, argv)
+
+
+def test_every_whole_workflow_option_is_one_of_snakemakes():
+    from snakemake.cli import get_argument_parser
+
+    names = set(vars(get_argument_parser().parse_args([])))
+    assert set(WHOLE_WORKFLOW) <= names
+
+
+MODULES_BUILT = """
+import sys
+import snakemake.cli, snakemake.modules
+built = []
+use_rules = snakemake.modules.ModuleInfo.use_rules
+def counted(self, *a, **k):
+    built.append(self.name)
+    return use_rules(self, *a, **k)
+snakemake.modules.ModuleInfo.use_rules = counted
+sys.argv = ["snakemake", *sys.argv[1:]]
+try:
+    snakemake.cli.main()
+except SystemExit as e:
+    print("MODULES", sorted(built), "EXIT", e.code)
+"""
+
+
+@pytest.mark.slow
+def test_the_variants_modules_are_built_only_for_a_command_that_may_need_them(tmp_path):
+    cfg = tiny_config()
+    cfg["variants"] = {"D_0.05": {"physics": {"D": 0.05}}, "dt_0.05": {"run": {"dt": 0.05}}}
+    d = copy_workflow(tmp_path, cfg)
+
+    def modules(*args):
+        r = subprocess.run([sys.executable, "-c", MODULES_BUILT, "-j2", "--directory", str(d),
+                            "--snakefile", str(d / "Snakefile"), *args], capture_output=True, text=True)
+        assert r.stdout.strip().splitlines()[-1].endswith("EXIT 0"), r.stdout + r.stderr
+        return r.stdout.strip().splitlines()[-1].split(" EXIT")[0]
+
+    every = "MODULES ['variant_D_0_05_', 'variant_dt_0_05_']"
+    assert modules("-n", "all") == "MODULES []"
+    assert modules("-n", "results/fig10.pdf") == "MODULES []"
+    assert modules("-n", "robustness") == every
+    assert modules("-n", "results/variants/dt_0.05/fig10.pdf") == every
+    assert modules("--list-rules") == every
