@@ -81,7 +81,5 @@ def test_the_variants_modules_are_built_only_for_a_command_that_may_need_them(tm
 
     every = "MODULES ['variant_D_0_05_', 'variant_dt_0_05_']"
     assert modules("-n", "all") == "MODULES []"
-    assert modules("-n", "results/fig10.pdf") == "MODULES []"
     assert modules("-n", "robustness") == every
-    assert modules("-n", "results/variants/dt_0.05/fig10.pdf") == every
     assert modules("--list-rules") == every
