@@ -43,6 +43,18 @@ def test_anything_else_builds_every_module(argv):
     assert not asks_only_for(known, argv)
 
 
+@pytest.mark.parametrize("argv0, readable", [
+    ("/venv/bin/snakemake", True), ("/venv/lib/python3.11/site-packages/snakemake/__main__.py", True),
+    ("/home/me/run_my_study.py", False), ("/venv/bin/pytest", False),
+])
+def test_only_a_snakemake_command_line_is_read(monkeypatch, argv0, readable):
+    """A script that calls Snakemake's API has its own command line: nothing is known of
+    its targets, and every module is built."""
+    monkeypatch.setattr(sys, "argv", [argv0, "-j2", "all"])
+    assert command_line_targets() == (["all"] if readable else [])
+    assert asks_only_for(known) is readable
+
+
 def test_every_whole_workflow_option_is_one_of_snakemakes():
     from snakemake.cli import get_argument_parser
 

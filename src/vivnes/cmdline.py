@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import functools
+import os
 import sys
 from typing import Callable
 
@@ -38,10 +39,21 @@ def _parsed(argv: tuple[str, ...]) -> argparse.Namespace | None:
     return args
 
 
+def _is_snakemake_command(argv0: str) -> bool:
+    """Whether this process was started as ``snakemake`` or ``python -m snakemake`` (not
+    a script of its own that calls Snakemake's API)."""
+    return os.path.basename(argv0) == "snakemake" or argv0.endswith(os.path.join("snakemake", "__main__.py"))
+
+
 def parsed(argv: list[str] | None = None) -> argparse.Namespace | None:
-    """Snakemake's reading of the command line ``argv`` (by default this process's), or
-    None when it is not a ``snakemake`` command that names its own targets."""
-    return _parsed(tuple(sys.argv[1:] if argv is None else argv))
+    """Snakemake's reading of the command line ``argv`` (by default this process's, if it
+    is a ``snakemake`` command), or None when it is not a ``snakemake`` command that names
+    its own targets."""
+    if argv is None:
+        if not _is_snakemake_command(sys.argv[0]):
+            return None
+        argv = sys.argv[1:]
+    return _parsed(tuple(argv))
 
 
 def command_line_targets(argv: list[str] | None = None) -> list[str]:
