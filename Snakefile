@@ -87,7 +87,8 @@ rule all:
 
 
 # the variants' modules (config variants:), unless the command can need none of them: only
-# targets of the main workflow, no option that reads every rule (vivnes.cmdline)
+# targets (and rules or files named by -R, -U, -P, --omit-from) of the main workflow, no
+# option that reads every rule, no profile but profiles/default (vivnes.cmdline)
 if VARIANT is None:
     _MAIN_TARGETS = {r.name for r in workflow.rules} | set(map(os.path.normpath, declared_outputs()))
     if not asks_only_for(lambda t: os.path.normpath(t) in _MAIN_TARGETS):

@@ -74,3 +74,11 @@ def test_a_memo_that_cannot_be_written_still_checks(tmp_path, runs):
     for _ in range(2):
         assert cm.remembered_config_problems(tiny_config(), SCHEMA, str(blocked / "passed.sha256")) == []
     assert len(runs) == 2 and sorted(p.name for p in tmp_path.iterdir()) == ["a file"]
+
+
+@pytest.mark.parametrize("content", [b"\xff\xfe not text", b"", b"0" * 64])
+def test_a_memo_of_other_bytes_counts_as_none(tmp_path, runs, content):
+    memo = tmp_path / "passed.sha256"
+    memo.write_bytes(content)
+    assert cm.remembered_config_problems(tiny_config(), SCHEMA, str(memo)) == []
+    assert len(runs) == 1 and memo.read_text().strip() == cm.config_digest(tiny_config(), SCHEMA)

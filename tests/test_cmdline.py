@@ -25,7 +25,8 @@ def test_the_targets_are_read_with_snakemakes_own_parser(argv, targets):
 @pytest.mark.parametrize("argv", [
     [], ["-j2", "all"], ["-n", "-j2", "all"], ["--cores", "2", "results/fig10.pdf"],
     ["-j2", "--forceall", "--configfile", "other.yaml", "absorbers"], ["--summary"],
-    ["--profile", "profiles/slurm", "all"], ["-j2", "--rerun-incomplete", "--keep-going", "all"],
+    ["-j2", "--rerun-incomplete", "--keep-going", "all"], ["-j2", "all", "-R", "absorbers"],
+    ["-n", "-U", "results/fig10.pdf", "--omit-from", "all", "-P", "results/data/pso/band/S.parquet"],
 ])
 def test_a_run_of_main_targets_needs_only_the_main_workflow(argv):
     assert asks_only_for(known, argv)
@@ -38,9 +39,30 @@ def test_a_run_of_main_targets_needs_only_the_main_workflow(argv):
     ["--lint"], ["--list-rules"], ["-l"], ["--list-target-rules"], ["--delete-all-output", "all"],
     ["--cleanup-metadata", "results/fig10.pdf"], ["--list-untracked"], ["--print-compilation"],
     ["--cores"],                                            # cannot parse: the safe answer
+    ["-n", "-R", "robustness_table"], ["-n", "-U", "robustness"],  # rules and files, like targets
+    ["all", "-P", "robustness_table"], ["all", "--omit-from", "variant_D_0_05_claims"],
+    ["all", "--batch", "all=1/3"],
+    ["--profile", "profiles/slurm", "all"], ["--workflow-profile", "mine", "all"],  # options unseen
 ])
 def test_anything_else_builds_every_module(argv):
     assert not asks_only_for(known, argv)
+
+
+def test_a_profile_in_the_environment_builds_every_module(monkeypatch):
+    monkeypatch.setenv("SNAKEMAKE_PROFILE", "mycluster")
+    assert not asks_only_for(known, ["-j2", "all"])
+
+
+def test_the_workflows_own_profile_sets_no_option_that_names_rules_or_reads_every_rule():
+    """profiles/default is not read (its options are not on the command line): it may set
+    none of the options that would need the variants' modules."""
+    import yaml
+
+    from vivnes.cmdline import NAMING
+    from wfhelp import REPO
+
+    keys = {k.replace("-", "_") for k in yaml.safe_load((REPO / "profiles/default/config.yaml").read_text())}
+    assert not keys & {*WHOLE_WORKFLOW, *NAMING, "batch", "profile"}, keys
 
 
 @pytest.mark.parametrize("argv0, readable", [
@@ -94,4 +116,5 @@ def test_the_variants_modules_are_built_only_for_a_command_that_may_need_them(tm
     every = "MODULES ['variant_D_0_05_', 'variant_dt_0_05_']"
     assert modules("-n", "all") == "MODULES []"
     assert modules("-n", "robustness") == every
+    assert modules("-n", "all", "-R", "variant_D_0_05_claims") == every  # a rule named, not a target
     assert modules("--list-rules") == every

@@ -3,19 +3,21 @@
 :func:`whole_config_problems` runs, in order, every check of :mod:`vivnes.checks` that
 reads only the configuration (its main part and every variant).  They are a pure
 function of three things: the configuration, the schema's text and the library's
-source.  :func:`remembered_config_problems` therefore keeps the digest of the last
-configuration that passed them, in a file, and does not run them again while the digest
-is the same.  A failing configuration is never remembered: its problems are found again
-on every run.  The checks of anything else (the raw YAML files, the command line's
-targets, the result files) are not remembered here.
+source (and of the installed packages they call, jsonschema, PyYAML and numpy, which
+the lock file pins: after installing other versions, delete the memo).
+:func:`remembered_config_problems` therefore keeps the digest of the last configuration
+that passed them, in a file, and does not run them again while the digest is the same.
+A failing configuration is never remembered: its problems are found again on every run.
+The checks of anything else (the raw YAML files, the command line's targets, the result
+files) are not remembered here.
 
 A no-op rerun spent about a twelfth of its time in these checks (docs/performance.md).
 Knows nothing of Snakemake.
 """
 from __future__ import annotations
 
+import contextlib
 import hashlib
-import os
 
 from .kernels import sources_digest
 
@@ -50,23 +52,18 @@ def remembered_config_problems(config: dict, schema_path: str, memo: str) -> lis
     """:func:`whole_config_problems`, or none without running them if ``config`` is the
     last configuration that passed them with this schema and library (the digest in the
     file ``memo``).  When they pass, ``memo`` is rewritten (atomically); a memo that
-    cannot be read counts as none, one that cannot be written is skipped."""
+    cannot be read counts as none, one that cannot be written is left as it was."""
     digest = config_digest(config, schema_path)
     try:
-        with open(memo) as f:
-            if f.read().strip() == digest:
+        with open(memo, "rb") as f:
+            if f.read().strip() == digest.encode():
                 return []
     except OSError:
         pass
     problems = whole_config_problems(config, schema_path)
     if not problems:
-        tmp = f"{memo}.{os.getpid()}.tmp"
-        try:
-            os.makedirs(os.path.dirname(memo) or ".", exist_ok=True)
-            with open(tmp, "w") as f:
-                f.write(digest + "\n")
-            os.replace(tmp, memo)
-        except OSError:
-            if os.path.exists(tmp):
-                os.remove(tmp)
+        from .io import atomic_path  # a reader sees the old memo or the new one
+
+        with contextlib.suppress(OSError), atomic_path(memo) as tmp:
+            tmp.write_text(digest + "\n")
     return problems

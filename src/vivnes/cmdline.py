@@ -6,8 +6,9 @@ the configuration does not make is refused before any job (:mod:`vivnes.checks`)
 whether the command can need nothing but the main workflow, so that it need not build
 the variants' modules (four more copies of every rule, about a fifth of a no-op rerun,
 docs/performance.md).  When it cannot tell (a job of a cluster run, started with
-``--target-jobs``; Snakemake's Python API; a command line it cannot parse), the answers
-are the safe ones: no targets known, and every module needed.
+``--target-jobs``; Snakemake's Python API; a command line it cannot parse; a profile
+other than the workflow's own, whose options it does not read), the answers are the safe
+ones: no targets known, and every module needed.
 """
 from __future__ import annotations
 
@@ -27,7 +28,9 @@ WHOLE_WORKFLOW = (
 
 
 @functools.lru_cache(maxsize=4)
-def _parsed(argv: tuple[str, ...]) -> argparse.Namespace | None:
+def _parsed(argv: tuple[str, ...], profile_env: str | None) -> argparse.Namespace | None:
+    """Snakemake's parser on ``argv``; its defaults read ``$SNAKEMAKE_PROFILE``, which is
+    therefore part of the cache's key."""
     if "--target-jobs" in argv:  # a job of a cluster run: its rules are named by job
         return None
     try:
@@ -53,7 +56,7 @@ def parsed(argv: list[str] | None = None) -> argparse.Namespace | None:
         if not _is_snakemake_command(sys.argv[0]):
             return None
         argv = sys.argv[1:]
-    return _parsed(tuple(argv))
+    return _parsed(tuple(argv), os.environ.get("SNAKEMAKE_PROFILE"))
 
 
 def command_line_targets(argv: list[str] | None = None) -> list[str]:
@@ -63,11 +66,21 @@ def command_line_targets(argv: list[str] | None = None) -> list[str]:
     return [str(t) for t in (getattr(args, "targets", None) or [])] if args else []
 
 
+#: Options whose values Snakemake takes as rules or files of the workflow, like targets.
+NAMING = ("forcerun", "until", "omit_from", "prioritize")
+
+
 def asks_only_for(is_known: Callable[[str], bool], argv: list[str] | None = None) -> bool:
     """True if the command certainly needs only what ``is_known`` accepts: it can be read,
-    names no option of :data:`WHOLE_WORKFLOW`, and every target it names (none: the
-    default target) passes ``is_known``."""
+    uses no profile but the workflow's own (``profiles/default``: a profile's options are
+    not on the command line), names no option of :data:`WHOLE_WORKFLOW` and no ``--batch``,
+    and every target it names (none: the default target) and every value of the options of
+    :data:`NAMING` passes ``is_known``."""
     args = parsed(argv)
-    if args is None or any(getattr(args, k, None) for k in WHOLE_WORKFLOW):
+    if args is None or any(getattr(args, k, None) for k in (*WHOLE_WORKFLOW, "batch")):
         return False
-    return all(is_known(t) for t in command_line_targets(argv))
+    if getattr(args, "profile", None) or os.environ.get("SNAKEMAKE_PROFILE") \
+            or getattr(args, "workflow_profile", None) not in (None, "none"):
+        return False
+    named = [str(v) for k in NAMING for v in (getattr(args, k, None) or [])]
+    return all(is_known(t) for t in [*command_line_targets(argv), *named])

@@ -121,21 +121,14 @@ class ImportCache:
         return set(map(tuple, entry[1]))
 
     def save(self) -> None:
-        """Write the entries, if any is new, atomically (a reader sees the old file or the
-        new one)."""
+        """Write the entries, if any is new since they were read, atomically (a reader sees
+        the old file or the new one)."""
         if self.path is None or not self._changed:
             return
-        tmp = f"{self.path}.{os.getpid()}.tmp"
-        try:
-            os.makedirs(os.path.dirname(self.path) or ".", exist_ok=True)
-            with open(tmp, "w") as f:
-                json.dump({"reader": _reader_digest(), "files": self._known}, f, sort_keys=True)
-            os.replace(tmp, self.path)
-        except OSError:
-            with contextlib.suppress(OSError):
-                os.remove(tmp)
-            return
-        self._changed = False
+        from .io import atomic_path
+
+        with contextlib.suppress(OSError), atomic_path(self.path) as tmp:
+            tmp.write_text(json.dumps({"reader": _reader_digest(), "files": self._known}, sort_keys=True))
 
 
 @functools.cache
