@@ -79,8 +79,7 @@ def asks_only_for(is_known: Callable[[str], bool], argv: list[str] | None = None
     args = parsed(argv)
     if args is None or any(getattr(args, k, None) for k in (*WHOLE_WORKFLOW, "batch")):
         return False
-    if getattr(args, "profile", None) or os.environ.get("SNAKEMAKE_PROFILE") \
-            or getattr(args, "workflow_profile", None) not in (None, "none"):
+    if args.profile or args.workflow_profile not in (None, "none"):  # --profile's default: $SNAKEMAKE_PROFILE
         return False
     named = [str(v) for k in NAMING for v in (getattr(args, k, None) or [])]
     return all(is_known(t) for t in [*command_line_targets(argv), *named])
