@@ -113,7 +113,13 @@ def test_regime_map_masks_no_viv_and_hatches_chaos_whatever_the_label():
     n_chaos = int((df.lyapunov > 0.01).sum())
     assert any(s.endswith(f"any regime ({n_chaos})") for s in labels)
     hatched = [c for c in fig.axes[0].collections if c.get_hatch()]
-    assert len(hatched) == 1 and len(hatched[0].get_paths()) == n_chaos
+    assert len(hatched) == 1 and len(hatched[0].get_paths()) == 1  # one compound path
+    squares = hatched[0].get_paths()[0].vertices.reshape(-1, 5, 2)  # a closed square per cell
+    x, y = (df.U / U_PER_U_R).to_numpy(), df.r_r.to_numpy()
+    inside = [np.flatnonzero((sq[:, 0].min() < x) & (x < sq[:, 0].max()) & (sq[:, 1].min() < y)
+                             & (y < sq[:, 1].max())) for sq in squares]
+    assert len(squares) == n_chaos and all(len(i) == 1 for i in inside)  # each holds one grid point
+    assert sorted(int(i[0]) for i in inside) == sorted(np.flatnonzero(df.lyapunov > 0.01))
     pd.testing.assert_frame_equal(df, before)  # the verdicts are the classifier's still
     assert not any(IDENTIFIERS.search(t) for t in texts(fig)), texts(fig)
     assert "regime map, $m_r$ = 0.3" in fig.axes[0].get_title()

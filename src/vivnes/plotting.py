@@ -15,7 +15,8 @@ import pandas as pd
 from matplotlib.collections import PatchCollection
 from matplotlib.colors import ListedColormap
 from matplotlib.lines import Line2D
-from matplotlib.patches import Patch, Rectangle
+from matplotlib.patches import Patch, PathPatch
+from matplotlib.path import Path
 
 from .figstyle import (AMPLITUDE_LABEL, CHAOS_HATCH, COLUMN_WIDTH_IN, COST_LABEL, DISPLAY, NO_VIV,
                        OKABE_ITO, REGIME_COLORS, categorical_colors, display_name, held_text,
@@ -326,14 +327,22 @@ def _regime_image(ax, x, y, regime_grid):
 
 
 def _hatch_cells(ax, x, y, mask) -> int:
-    """Hatch the cells of a (len(y), len(x)) grid where ``mask`` holds; returns their count."""
+    """Hatch the cells of a (len(y), len(x)) grid where ``mask`` holds; returns their count.
+
+    The cells are one compound path, one closed square each, hatched in one fill: Agg
+    hatches each path of a collection on its own, and a patch per cell made saving a basin
+    figure of 3,280 hatched cells take about 9 s (docs/performance.md)."""
     xe, ye = _cell_edges(x), _cell_edges(y)
     rows, cols = np.nonzero(mask)
-    rects = [Rectangle((xe[c], ye[r]), xe[c + 1] - xe[c], ye[r + 1] - ye[r]) for r, c in zip(rows, cols)]
-    if rects:
-        ax.add_collection(PatchCollection(rects, facecolor="none", edgecolor="none", lw=0,
-                                          hatch=CHAOS_HATCH, hatchcolor="k", rasterized=True))
-    return len(rects)
+    if len(rows):
+        x0, x1, y0, y1 = xe[cols], xe[cols + 1], ye[rows], ye[rows + 1]
+        corners = [(x0, y0), (x1, y0), (x1, y1), (x0, y1), (x0, y0)]
+        vertices = np.stack([np.stack(c, axis=1) for c in corners], axis=1).reshape(-1, 2)
+        codes = np.tile([Path.MOVETO, Path.LINETO, Path.LINETO, Path.LINETO, Path.CLOSEPOLY], len(rows))
+        ax.add_collection(PatchCollection([PathPatch(Path(vertices, codes))], facecolor="none",
+                                          edgecolor="none", lw=0, hatch=CHAOS_HATCH, hatchcolor="k",
+                                          rasterized=True))
+    return len(rows)
 
 
 def _regime_handles(counts: dict, n_hatched: int, lyapunov_min: float, no_viv_A: float | None = None):
