@@ -145,3 +145,19 @@ def test_a_cache_that_cannot_be_written_is_left_alone(tree, tmp_path):
     ci.imports.cache_clear()
     assert cached_inputs(tree, "maps.py", blocked / "imports.json") == inputs(tree, "maps.py")
     assert blocked.read_text() == "" and sorted(os.listdir(tmp_path)) == ["a file", "src", "workflow"]
+
+
+def test_the_cache_serves_a_copy_of_the_tree_as_it_is(tree, tmp_path):
+    import shutil
+
+    import vivnes.codeinputs as ci
+
+    memo = tmp_path / "memo" / "imports.json"
+    cached_inputs(tree, "maps.py", memo)
+    copy = tmp_path / "copy"
+    shutil.copytree(tree / "src", copy / "src")
+    shutil.copytree(tree / "workflow", copy / "workflow")
+    ci.imports.cache_clear()
+    before = memo.read_bytes()
+    assert cached_inputs(copy, "maps.py", memo) == inputs(tree, "maps.py")
+    assert memo.read_bytes() == before  # nothing new: the entries are the copy's too

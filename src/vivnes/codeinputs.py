@@ -110,13 +110,15 @@ class ImportCache:
         except (OSError, ValueError, KeyError, AttributeError, TypeError):
             pass
 
-    def names(self, text: bytes, filename: str, package: str, own: list[str] | None) -> set[tuple[str, ...]]:
-        """:func:`_imported_names` of the source ``text`` of the file ``filename``."""
+    def names(self, text: bytes, filename: str, key: str, package: str,
+              own: list[str] | None) -> set[tuple[str, ...]]:
+        """:func:`_imported_names` of the source ``text`` of the file ``filename``, kept
+        under ``key`` (its path relative to the package: the same in a copy of the tree)."""
         digest = _digest(b"\0".join([text, package.encode(), repr(own).encode()]))
-        entry = self._known.get(filename)
+        entry = self._known.get(key)
         if entry is None or entry[0] != digest:
             tree = ast.parse(text, filename=filename)
-            entry = self._known[filename] = [digest, sorted(map(list, _imported_names(tree, package, own)))]
+            entry = self._known[key] = [digest, sorted(map(list, _imported_names(tree, package, own)))]
             self._changed = True
         return set(map(tuple, entry[1]))
 
@@ -149,7 +151,7 @@ def imports(path: str, package_dir: str, cache: ImportCache | None = None) -> fr
     if cache is None:
         names = _imported_names(ast.parse(text, filename=path), package, own)
     else:
-        names = cache.names(text, path, package, own)
+        names = cache.names(text, path, os.path.relpath(path, package_dir), package, own)
     if not names:
         return frozenset()
     # `from vivnes import simulate`: a name the package imports on first use (its _LAZY table)
