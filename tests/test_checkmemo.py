@@ -57,15 +57,17 @@ def test_a_failing_config_is_never_remembered(tmp_path, runs):
     assert len(runs) == 3 and memo.read_text().strip() == cm.config_digest(good, SCHEMA)
 
 
-def test_a_changed_library_or_schema_checks_again(tmp_path, runs, monkeypatch):
+def test_a_changed_library_schema_or_package_checks_again(tmp_path, runs, monkeypatch):
     memo = str(tmp_path / "passed.sha256")
     cm.remembered_config_problems(tiny_config(), SCHEMA, memo)
     monkeypatch.setattr(cm, "sources_digest", lambda: "another library")
     cm.remembered_config_problems(tiny_config(), SCHEMA, memo)
+    monkeypatch.setattr(cm, "_checkers", lambda: "jsonschema 9.9")  # another jsonschema installed
+    cm.remembered_config_problems(tiny_config(), SCHEMA, memo)
     schema = tmp_path / "schema.yaml"
     schema.write_bytes((REPO / "workflow" / "schemas" / "config.schema.yaml").read_bytes() + b"\n# edited\n")
     cm.remembered_config_problems(tiny_config(), str(schema), memo)
-    assert len(runs) == 3
+    assert len(runs) == 4
 
 
 def test_a_memo_that_cannot_be_written_still_checks(tmp_path, runs):

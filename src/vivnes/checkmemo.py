@@ -2,9 +2,8 @@
 
 :func:`whole_config_problems` runs, in order, every check of :mod:`vivnes.checks` that
 reads only the configuration (its main part and every variant).  They are a pure
-function of three things: the configuration, the schema's text and the library's
-source (and of the installed packages they call, jsonschema, PyYAML and numpy, which
-the lock file pins: after installing other versions, delete the memo).
+function of the configuration, the schema's text, the library's source and the versions
+of the packages they call (:func:`_checkers`).
 :func:`remembered_config_problems` therefore keeps the digest of the last configuration
 that passed them, in a file, and does not run them again while the digest is the same.
 A failing configuration is never remembered: its problems are found again on every run.
@@ -37,21 +36,31 @@ def whole_config_problems(config: dict, schema_path: str) -> list[str]:
     return problems
 
 
+def _checkers() -> str:
+    """The versions of the packages the checks call: jsonschema, PyYAML and numpy."""
+    from importlib.metadata import version
+
+    import numpy
+    import yaml
+
+    return f"jsonschema {version('jsonschema')}, PyYAML {yaml.__version__}, numpy {numpy.__version__}"
+
+
 def config_digest(config: dict, schema_path: str) -> str:
     """SHA-256 of the configuration (its ``repr``: keys in their given order, types kept,
-    1, 1.0 and "1" differ; floats exact), of the schema file's bytes and of the library's
-    sources."""
+    1, 1.0 and "1" differ; floats exact), of the schema file's bytes, of the library's
+    sources and of :func:`_checkers`."""
     h = hashlib.sha256(repr(config).encode())
     with open(schema_path, "rb") as f:
         h.update(b"\0" + f.read())
-    h.update(b"\0" + sources_digest().encode())
+    h.update(b"\0" + sources_digest().encode() + b"\0" + _checkers().encode())
     return h.hexdigest()
 
 
 def remembered_config_problems(config: dict, schema_path: str, memo: str) -> list[str]:
     """:func:`whole_config_problems`, or none without running them if ``config`` is the
-    last configuration that passed them with this schema and library (the digest in the
-    file ``memo``).  When they pass, ``memo`` is rewritten (atomically); a memo that
+    last configuration that passed them with this schema, library and packages (the digest
+    in the file ``memo``).  When they pass, ``memo`` is rewritten (atomically); a memo that
     cannot be read counts as none, one that cannot be written is left as it was."""
     digest = config_digest(config, schema_path)
     try:
