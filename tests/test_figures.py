@@ -6,6 +6,7 @@ from pathlib import Path
 
 import matplotlib.colors as mcolors
 import matplotlib.text
+from matplotlib.path import Path as MplPath
 import numpy as np
 import pandas as pd
 import pytest
@@ -13,7 +14,7 @@ import yaml
 
 from vivnes import checks, figstyle, settings
 from vivnes.figstyle import NO_VIV, REGIME_COLORS, display_name, plt, save_figure
-from vivnes.plotting import basins_figure, bifurcation_figure, phase_figure, regime_map_figure
+from vivnes.plotting import _cell_edges, basins_figure, bifurcation_figure, phase_figure, regime_map_figure
 
 CONFIG = yaml.safe_load((Path(__file__).resolve().parents[1] / "config.yaml").read_text())
 U_PER_U_R = settings.m_per_s_per_U_r(CONFIG["physics"])  # about 0.3 m/s
@@ -114,7 +115,16 @@ def test_regime_map_masks_no_viv_and_hatches_chaos_whatever_the_label():
     assert any(s.endswith(f"any regime ({n_chaos})") for s in labels)
     hatched = [c for c in fig.axes[0].collections if c.get_hatch()]
     assert len(hatched) == 1 and len(hatched[0].get_paths()) == 1  # one compound path
-    squares = hatched[0].get_paths()[0].vertices.reshape(-1, 5, 2)  # a closed square per cell
+    path = hatched[0].get_paths()[0]
+    squares = path.vertices.reshape(-1, 5, 2)  # a closed square per cell, corners in order
+    codes = [MplPath.MOVETO, MplPath.LINETO, MplPath.LINETO, MplPath.LINETO, MplPath.CLOSEPOLY]
+    assert list(path.codes) == codes * n_chaos
+    xe, ye = _cell_edges(np.unique(df.U) / U_PER_U_R), _cell_edges(np.unique(df.r_r))  # pcolormesh's
+    for sq in squares:
+        (a, c), (b, d) = sq[0], sq[2]
+        assert sq.tolist() == [[a, c], [b, c], [b, d], [a, d], [a, c]]
+        i, j = np.flatnonzero(xe == a), np.flatnonzero(ye == c)
+        assert len(i) == len(j) == 1 and xe[i[0] + 1] == b and ye[j[0] + 1] == d  # one whole cell
     x, y = (df.U / U_PER_U_R).to_numpy(), df.r_r.to_numpy()
     inside = [np.flatnonzero((sq[:, 0].min() < x) & (x < sq[:, 0].max()) & (sq[:, 1].min() < y)
                              & (y < sq[:, 1].max())) for sq in squares]
