@@ -148,10 +148,8 @@ def imports(path: str, package_dir: str, cache: ImportCache | None = None) -> fr
     with open(path, "rb") as f:
         text = f.read()
     own = _own_package(path, package_dir)
-    if cache is None:
-        names = _imported_names(ast.parse(text, filename=path), package, own)
-    else:
-        names = cache.names(text, path, os.path.relpath(path, package_dir), package, own)
+    cache = cache or ImportCache()  # without one, this call's own (nothing kept)
+    names = cache.names(text, path, os.path.relpath(path, package_dir), package, own)
     if not names:
         return frozenset()
     # `from vivnes import simulate`: a name the package imports on first use (its _LAZY table)
