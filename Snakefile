@@ -16,6 +16,7 @@ if _problem:
     raise ValueError(_problem)
 pin_library()  # the jobs' PYTHONPATH, and the library each job checks it runs
 
+from snakemake.logging import logger
 from snakemake.utils import min_version
 from vivnes import checks
 from vivnes.canonical import canonical
@@ -111,5 +112,19 @@ if VARIANT is None:
     if _problems:
         raise ValueError("\n".join(f"{p}; {_rebuild}" for p in _problems))
 
+    def _without_rate_limiter():
+        """A local run is scheduled without Snakemake's job-rate limiter (docs/performance.md,
+        "the scheduler's timers").  Snakemake 9's command line always sets one (100 jobs a
+        second).  With it, each pass of the scheduling loop arms a one-second timer that runs
+        the loop again, and each finished job starts one more such chain: after n jobs the
+        loop runs about n times a second, each pass stat-ing the inputs of every ready job.
+        Snakemake's own API has no limiter by default; a local run has nothing to limit.
+        A cluster run keeps it (it spaces the submissions)."""
+        scheduler = getattr(workflow, "scheduler", None)
+        if workflow.local_exec and getattr(scheduler, "job_rate_limiter", None) is not None:
+            scheduler.job_rate_limiter = None
+            logger.debug("vivnes: a local run, scheduled without Snakemake's job-rate limiter")
+
     onstart:
         remove_stale_temps("results")  # temporary files of killed writers (never outputs)
+        _without_rate_limiter()

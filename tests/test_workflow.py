@@ -233,6 +233,17 @@ def test_chunk_size_changes_nothing_in_the_gathered_map(work):
         assert smk(work, "results/data/maps/rr.parquet").returncode == 0
 
 
+def test_a_local_run_is_scheduled_without_the_job_rate_limiter(work, tmp_path):
+    """Snakemake's job-rate limiter re-arms a one-second timer on each pass of the scheduling
+    loop, and the timers pile up with the finished jobs (docs/performance.md); a local run
+    removes it when it starts.  The line is logged only once the limiter was found and
+    removed, so a Snakemake whose scheduler no longer has one fails here."""
+    d = copy_run(work, tmp_path / "work")
+    r = smk(d, "results/claims.md", "--forcerun", "claims", "--verbose")
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "scheduled without Snakemake's job-rate limiter" in r.stdout + r.stderr
+
+
 def test_failing_job_logs_its_traceback(work, tmp_path):
     d = copy_workflow(tmp_path)
     script = d / "workflow" / "scripts" / "compile_kernels.py"

@@ -2,8 +2,9 @@
 cores: 2
 rerun-incomplete: false
 printshellcmds: false
-# Snakemake's default (ilp) solves a linear programme in a CBC subprocess every time it
-# looks for a job to start, about 20 times a second through a run: on 2 cores that takes
-# CPU from the jobs (docs/performance.md).  Every job takes one thread, so there is no packing
-# to optimise: greedy, which starts ready jobs by priority, keeps both cores as busy.
+# Snakemake's default (ilp) solves a linear programme in a CBC subprocess at every pass of
+# its scheduling loop; on 2 cores that takes CPU from the jobs (docs/performance.md).  Every
+# job takes one thread, so there is no packing to optimise: greedy, which starts ready jobs
+# by priority, keeps both cores as busy.  (The passes came about 20 times a second from the
+# job-rate limiter's timers; a local run now removes the limiter when it starts: Snakefile.)
 scheduler: greedy
