@@ -1,0 +1,69 @@
+"""tools/process_times.py and its sitecustomize: CPU and wall seconds per process."""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+TOOLS = Path(__file__).resolve().parents[1] / "tools"
+sys.path.insert(0, str(TOOLS))
+from process_times import per_script, read_times, script_name, seconds_below_two_jobs, table  # noqa: E402
+
+
+def row(script, start, wall, user, system=0.0):
+    return {"script": script, "pid": 1, "start": start, "wall": wall, "user": user, "system": system}
+
+
+@pytest.fixture
+def times(tmp_path):
+    p = tmp_path / "times.jsonl"
+    rows = [
+        row("/w/.snakemake/scripts/tmpab12cd.pso_run.py", 100.0, 4.0, 3.0, 0.5),
+        row("/w/.snakemake/scripts/tmpzz9.pso_run.py", 104.0, 2.0, 1.5),
+        row("/w/.snakemake/scripts/tmpq.plot_fig10.py", 100.5, 1.0, 0.75, 0.25),
+        row("/venv/bin/snakemake", 99.0, 8.0, 1.0, 0.5),
+    ]
+    p.write_text("".join(json.dumps(r) + "\n" for r in rows) + "\n")
+    return p
+
+
+def test_script_names():
+    assert script_name("/w/.snakemake/scripts/tmpab12cd.pso_run.py") == "pso_run"
+    assert script_name("/venv/bin/snakemake") == "snakemake"
+    assert script_name("/w/workflow/scripts/pso_run.py") == "pso_run.py"  # not Snakemake's copy
+    assert script_name("") == "?"
+
+
+def test_per_script_sums_cpu_and_wall(times):
+    got = per_script(read_times(times))
+    assert got == [("pso_run", 2, 5.0, 6.0), ("snakemake", 1, 1.5, 8.0), ("plot_fig10", 1, 1.0, 1.0)]
+
+
+def test_seconds_below_two_jobs(times):
+    # jobs run over [100, 104) + [104, 106) and [100.5, 101.5): two at once only in second 100
+    # (to the second: [100, 101)); Snakemake's own process is not a job; the span is 99..107
+    assert seconds_below_two_jobs(read_times(times)) == (8, 7)
+
+
+def test_table_and_a_bad_line(times, tmp_path):
+    text = table(read_times(times))
+    assert "| pso_run | 2 | 5.0 | 6.0 | 0.83 |" in text
+    assert "| **all** | 4 | 7.5 | | |" in text
+    bad = tmp_path / "bad.jsonl"
+    bad.write_text('{"script": "x"\n')
+    with pytest.raises(ValueError, match="bad.jsonl:1: not a JSON line"):
+        read_times(bad)
+
+
+def test_sitecustomize_records_a_process(tmp_path):
+    out = tmp_path / "t.jsonl"
+    env = {**os.environ, "PYTHONPATH": str(TOOLS / "process_times"), "VIVNES_PROCESS_TIMES": str(out)}
+    code = "import time\nt = time.process_time()\nwhile time.process_time() - t < 0.2: pass\n"
+    subprocess.run([sys.executable, "-c", code], env=env, check=True)
+    (r,) = read_times(out)
+    assert r["user"] + r["system"] >= 0.2 and r["wall"] >= 0.2 and r["name"] == "-c"
+    env.pop("VIVNES_PROCESS_TIMES")
+    subprocess.run([sys.executable, "-c", "pass"], env=env, check=True)
+    assert len(read_times(out)) == 1  # without the variable nothing is written
