@@ -32,6 +32,7 @@ def times(tmp_path):
 def test_script_names():
     assert script_name("/w/.snakemake/scripts/tmpab12cd.pso_run.py") == "pso_run"
     assert script_name("/venv/bin/snakemake") == "snakemake"
+    assert script_name("/venv/lib/site-packages/snakemake/__main__.py") == "snakemake"  # -m
     assert script_name("/w/workflow/scripts/pso_run.py") == "pso_run.py"  # not Snakemake's copy
     assert script_name("") == "?"
 

@@ -234,14 +234,21 @@ def test_chunk_size_changes_nothing_in_the_gathered_map(work):
 
 
 def test_a_local_run_is_scheduled_without_the_job_rate_limiter(work, tmp_path):
-    """Snakemake's job-rate limiter re-arms a one-second timer on each pass of the scheduling
-    loop, and the timers pile up with the finished jobs (docs/performance.md); a local run
-    removes it when it starts.  The line is logged only once the limiter was found and
-    removed, so a Snakemake whose scheduler no longer has one fails here."""
+    """Snakemake's job-rate limiter re-arms a one-second timer at each pass of the scheduling
+    loop that finds a ready job, and every finished job adds such a chain: while jobs wait
+    for a core the passes pile up (docs/performance.md).  A local run removes the limiter
+    when it starts, so the loop passes once at the start and once per finished job.  The
+    sweep curves (four) and what reads them are rerun on one core, so that jobs wait, and
+    the passes counted (Snakemake's "Ready jobs:" debug line, one per pass that found one).
+    With the limiter, the same run made 56 passes for 11 jobs (and 13 on two cores)."""
     d = copy_run(work, tmp_path / "work")
-    r = smk(d, "results/claims.md", "--forcerun", "claims", "--verbose")
-    assert r.returncode == 0, r.stdout + r.stderr
-    assert "scheduled without Snakemake's job-rate limiter" in r.stdout + r.stderr
+    r = smk(d, "all", "--forcerun", "sweep_curve", "--verbose", "-j1")  # the last -j counts
+    log = r.stdout + r.stderr
+    assert r.returncode == 0, log
+    assert "scheduled without Snakemake's job-rate limiter" in log
+    jobs = len(re.findall(r"Finished jobid: \d+", log))
+    passes = len(re.findall(r"Ready jobs: \d+", log))
+    assert jobs >= 6 and 0 < passes <= jobs + 1, (jobs, passes)
 
 
 def test_failing_job_logs_its_traceback(work, tmp_path):

@@ -20,12 +20,15 @@ from pathlib import Path, PurePath
 
 
 def script_name(argv0: str) -> str:
-    """A job's script by name (Snakemake runs ``.snakemake/scripts/tmpXXXX.<name>.py``), or
-    the program's own name (``snakemake``)."""
-    name = PurePath(argv0).name
-    if PurePath(argv0).parent.name == "scripts" and name.startswith("tmp") and name.count(".") >= 2:
-        return name.split(".", 1)[1].rsplit(".", 1)[0]
-    return name or "?"
+    """A job's script by name (Snakemake runs ``.snakemake/scripts/tmpXXXX.<name>.py``), a
+    package run with ``-m`` by the package's name (``python -m snakemake``), or the
+    program's own name (``snakemake``)."""
+    path = PurePath(argv0)
+    if path.parent.name == "scripts" and path.name.startswith("tmp") and path.name.count(".") >= 2:
+        return path.name.split(".", 1)[1].rsplit(".", 1)[0]
+    if path.name == "__main__.py":
+        return path.parent.name
+    return path.name or "?"
 
 
 def read_times(path: Path) -> list[dict]:

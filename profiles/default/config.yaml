@@ -5,6 +5,6 @@ printshellcmds: false
 # Snakemake's default (ilp) solves a linear programme in a CBC subprocess at every pass of
 # its scheduling loop; on 2 cores that takes CPU from the jobs (docs/performance.md).  Every
 # job takes one thread, so there is no packing to optimise: greedy, which starts ready jobs
-# by priority, keeps both cores as busy.  (The passes came about 20 times a second from the
-# job-rate limiter's timers; a local run now removes the limiter when it starts: Snakefile.)
+# by priority, keeps both cores as busy.  (The passes came many times a second, likely from
+# the job-rate limiter's timers; a local run now removes the limiter when it starts: Snakefile.)
 scheduler: greedy

@@ -5,7 +5,9 @@ Python process of the run (Snakemake's own and each job's script) then appends o
 line to that file when it exits: its script, start time [s since the epoch], wall seconds
 from its interpreter's start-up (this module's import) to its exit, and user and system CPU seconds
 (``os.times``, its own threads, not its children).  Without the variable it does
-nothing.  It shadows any other ``sitecustomize`` module of the environment.
+nothing.  A process that ends without running ``atexit`` (``os._exit``, killed by a
+signal) writes no line.  Lines are appended: delete the file before a run.  It shadows
+any other ``sitecustomize`` module of the environment.
 """
 import atexit
 import json
@@ -14,6 +16,7 @@ import sys
 import time
 
 _PATH = os.environ.get("VIVNES_PROCESS_TIMES")
+_PATH = os.path.abspath(_PATH) if _PATH else None  # a job may change its directory
 _START = time.time()  # site imports this module as the interpreter starts
 
 
