@@ -16,7 +16,6 @@ if _problem:
     raise ValueError(_problem)
 pin_library()  # the jobs' PYTHONPATH, and the library each job checks it runs
 
-from snakemake.logging import logger
 from snakemake.utils import min_version
 from vivnes import checks
 from vivnes.canonical import canonical
@@ -112,21 +111,8 @@ if VARIANT is None:
     if _problems:
         raise ValueError("\n".join(f"{p}; {_rebuild}" for p in _problems))
 
-    def _without_rate_limiter():
-        """A local run is scheduled without Snakemake's job-rate limiter (docs/performance.md,
-        "2026-12-22, evening").  Snakemake 9's command line always sets one (100 jobs a
-        second, or a --max-jobs-per-timespan given, which a local run thus ignores).  With
-        it, each pass of the scheduling loop that finds a ready job arms a one-second timer
-        that runs the loop again, and each finished job starts one more such chain: while
-        jobs wait for a core, after n jobs the loop runs up to n times a second, each pass
-        stat-ing the inputs of every ready job.  Snakemake's own API has no limiter by
-        default; a local run has nothing to limit.  A cluster run keeps it, and its timers
-        (it spaces the submissions); so does a run with --no-hooks."""
-        scheduler = getattr(workflow, "scheduler", None)
-        if workflow.local_exec and getattr(scheduler, "job_rate_limiter", None) is not None:
-            scheduler.job_rate_limiter = None
-            logger.debug("vivnes: a local run, scheduled without Snakemake's job-rate limiter")
+    include: "workflow/rules/scheduler.smk"
 
     onstart:
         remove_stale_temps("results")  # temporary files of killed writers (never outputs)
-        _without_rate_limiter()
+        without_rate_limiter()  # scheduler.smk

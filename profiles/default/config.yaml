@@ -6,5 +6,5 @@ printshellcmds: false
 # its scheduling loop; on 2 cores that takes CPU from the jobs (docs/performance.md).  Every
 # job takes one thread, so there is no packing to optimise: greedy, which starts ready jobs
 # by priority, keeps both cores as busy.  (The passes came many times a second, likely from
-# the job-rate limiter's timers; a local run now removes the limiter when it starts: Snakefile.)
+# the job-rate limiter's timers, which a local run now removes: workflow/rules/scheduler.smk.)
 scheduler: greedy
