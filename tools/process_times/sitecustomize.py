@@ -3,8 +3,8 @@
 Put this directory on ``PYTHONPATH`` and name a file in ``VIVNES_PROCESS_TIMES``; every
 Python process of the run (Snakemake's own and each job's script) then appends one JSON
 line to that file when it exits: its script, start time [s since the epoch], wall seconds
-from its interpreter's start-up (this module's import) to its exit, and user and system CPU seconds
-(``os.times``, its own threads, not its children).  Without the variable it does
+from its interpreter's start-up (this module's import) to its exit, and user and system
+CPU seconds (``os.times``, its own threads, not its children).  Without the variable it does
 nothing.  A process that ends without running ``atexit`` (``os._exit``, killed by a
 signal) writes no line.  Lines are appended: delete the file before a run.  It shadows
 any other ``sitecustomize`` module of the environment.
