@@ -9,7 +9,8 @@ import sys
 # install of another clone): the code inputs of the rules are its files (common.smk)
 _LIBRARY = os.path.join(workflow.basedir, "src")
 sys.path[:] = [_LIBRARY, *(p for p in sys.path if p != _LIBRARY)]
-from vivnes.logs import library_problem, pin_library
+from vivnes.io.logs import library_problem
+from vivnes.pipeline.library import pin_library
 
 _problem = library_problem(os.path.join(_LIBRARY, "vivnes"))  # imported before this file ran
 if _problem:
@@ -17,14 +18,14 @@ if _problem:
 pin_library()  # the jobs' PYTHONPATH, and the library each job checks it runs
 
 from snakemake.utils import min_version
-from vivnes import checks
-from vivnes.canonical import canonical
+from vivnes.config import checks
+from vivnes.config.canonical import canonical
 from vivnes.io import corrupt_parquet_files, remove_stale_temps
-from vivnes.rawconfig import raw_configs_problems
-from vivnes.checkmemo import remembered_config_problems
-from vivnes.cmdline import asks_only_for, command_line_targets
-from vivnes.checks import load_schema
-from vivnes.settings import flow_speeds_in_m_per_s
+from vivnes.config.rawconfig import raw_configs_problems
+from vivnes.pipeline.checkmemo import remembered_config_problems
+from vivnes.pipeline.cmdline import asks_only_for, command_line_targets
+from vivnes.config.checks import load_schema
+from vivnes.config.settings import flow_speeds_in_m_per_s
 
 min_version("9.0")
 SCHEMA = os.path.join(workflow.basedir, "workflow", "schemas", "config.schema.yaml")
@@ -88,7 +89,7 @@ rule all:
 
 # the variants' modules (config variants:), unless the command can need none of them: only
 # targets (and rules or files named by -R, -U, -P, --omit-from) of the main workflow, no
-# option that reads every rule, no profile but profiles/default (vivnes.cmdline)
+# option that reads every rule, no profile but profiles/default (vivnes.pipeline.cmdline)
 if VARIANT is None:
     _MAIN_TARGETS = {r.name for r in workflow.rules} | set(map(os.path.normpath, declared_outputs()))
     if not asks_only_for(lambda t: os.path.normpath(t) in _MAIN_TARGETS):

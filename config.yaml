@@ -25,7 +25,7 @@ run:                 # integrator and initial state (paper, Sec. 3, unless marke
   lyap_d0: 1.0e-8    # initial separation of the Lyapunov shadow trajectory (ASSUMED)
   lyap_renorm: 10    # renormalise the shadow every this many steps (ASSUMED)
 
-classifier:          # regime thresholds (ASSUMED; definitions in src/vivnes/regimes.py)
+classifier:          # regime thresholds (ASSUMED; definitions in src/vivnes/analysis/regimes.py)
   lyapunov_min: 0.01           # 1/tau: largest Lyapunov exponent above this -> chaotic
   locked_theta_range_max: 0.1  # rad: NES excursion below this -> locked
   rotation_min_revolutions: 1.0

@@ -10,17 +10,18 @@ import sympy as sp
 import yaml
 
 from vivnes import Parameters
-from vivnes.absorber_verdicts import mechanism, mechanisms, verdicts, winners
-from vivnes.absorbers import (DESIGN_FIELDS, MISTUNING, ROWS, at_bound, den_hartog, evaluate,
-                              evaluation_cases, mistuned, nominal_design, objective, study_table)
-from vivnes.checks import absorber_problems, config_problems, schema_problems, variant_problems
-from vivnes.integrate import simulate
+from vivnes.analysis.absorber_verdicts import mechanism, mechanisms, verdicts, winners
+from vivnes.analysis.absorber_verdicts import study_table
+from vivnes.model.absorbers import DESIGN_FIELDS, MISTUNING, ROWS, den_hartog, mistuned
+from vivnes.study.absorbers import at_bound, evaluate, evaluation_cases, nominal_design, objective
+from vivnes.config.checks import absorber_problems, config_problems, schema_problems, variant_problems
+from vivnes.numerics.integrate import simulate
 from vivnes.io import read_metadata
-from vivnes.lyapunov import tangent_lyapunov
-from vivnes.model import translational_coefficients
-from vivnes.objective import Flow, Objective, landscape
-from vivnes.reports import absorbers_markdown
-from vivnes.swarm import run_pso
+from vivnes.numerics.lyapunov import tangent_lyapunov
+from vivnes.model.equations import translational_coefficients
+from vivnes.study.objective import Flow, Objective, landscape
+from vivnes.present.reports import absorbers_markdown
+from vivnes.study.swarm import run_pso
 from wfhelp import REPO, copy_workflow, planned, smk, tiny_config
 
 SHORT = Parameters(tau_end=60.0, tau_permanent=30.0)

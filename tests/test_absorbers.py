@@ -5,11 +5,11 @@ import numpy as np
 import pytest
 
 from vivnes import Parameters, simulate
-from vivnes.cases import run_with_baseline
-from vivnes.dop853 import simulate_dop853
-from vivnes.metrics import energy_series, springs, summarize
-from vivnes.params import ParameterError
-from vivnes.regimes import classify
+from vivnes.study.cases import run_with_baseline
+from vivnes.numerics.dop853 import simulate_dop853
+from vivnes.study.metrics import energy_series, springs, summarize
+from vivnes.model.params import ParameterError
+from vivnes.analysis.regimes import classify
 
 TMD = dict(absorber="tmd", f=0.95, zeta_a=0.17)
 CUBIC = dict(absorber="cubic", zeta_a=0.1, kappa=2.0)

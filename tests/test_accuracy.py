@@ -4,12 +4,12 @@ import pandas as pd
 import pytest
 
 from vivnes import Parameters
-from vivnes.accuracy import (compare, compare_optima, confirmed_at_U, confirmed_speeds, lockin_sample,
+from vivnes.study.accuracy import (compare, compare_optima, confirmed_at_U, confirmed_speeds, lockin_sample,
                              optimum_points, reference_regimes)
-from vivnes.objective import Flow
-from vivnes.params import U_at_Omega
-from vivnes.reports import accuracy_markdown
-from vivnes.survival import INTEGRATORS, band_suppression, optima_survival
+from vivnes.study.objective import Flow
+from vivnes.model.params import U_at_Omega
+from vivnes.present.reports import accuracy_markdown
+from vivnes.analysis.survival import INTEGRATORS, band_suppression, optima_survival
 
 
 def synthetic_curve(n=41, start="fixed"):
@@ -131,7 +131,7 @@ def test_confirmed_at_U_needs_both_integrators_and_the_scan_point_at_U():
 
 
 def test_reference_regimes_of_the_locked_and_periodic_examples():
-    from vivnes.regimes import RegimeThresholds
+    from vivnes.analysis.regimes import RegimeThresholds
 
     t = reference_regimes([Parameters(m_r=0.1, r_r=0.5, zeta_theta=0.2, U=1.3),   # Fig 2
                            Parameters(m_r=0.2, r_r=0.1, zeta_theta=0.2, U=1.4)],  # Fig 3

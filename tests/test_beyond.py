@@ -6,9 +6,9 @@ import pandas as pd
 import pytest
 
 from vivnes import Parameters
-from vivnes.cases import baseline_key, continuation, continuations, run_with_baseline, sweep
-from vivnes.maps import basin_points, evaluate, map_points, map_shard
-from vivnes.shards import n_shards
+from vivnes.study.cases import baseline_key, continuation, continuations, run_with_baseline, sweep
+from vivnes.study.maps import basin_points, evaluate, map_points, map_shard
+from vivnes.config.shards import n_shards
 
 SHORT = Parameters(tau_end=200.0, tau_permanent=100.0)
 

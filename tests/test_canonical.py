@@ -1,7 +1,7 @@
-"""vivnes.canonical: equal settings written differently have one form."""
+"""vivnes.config.canonical: equal settings written differently have one form."""
 import yaml
 
-from vivnes.canonical import canonical
+from vivnes.config.canonical import canonical
 
 from wfhelp import REPO, tiny_config
 

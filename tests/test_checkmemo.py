@@ -1,8 +1,8 @@
-"""vivnes.checkmemo: the whole configuration's checks, skipped only for the last config that
+"""vivnes.pipeline.checkmemo: the whole configuration's checks, skipped only for the last config that
 passed them with the same schema and library."""
 import pytest
 
-import vivnes.checkmemo as cm
+import vivnes.pipeline.checkmemo as cm
 from wfhelp import REPO, tiny_config
 
 SCHEMA = str(REPO / "workflow" / "schemas" / "config.schema.yaml")

@@ -1,8 +1,9 @@
-"""vivnes.checks and vivnes.limits on plain configs (no Snakemake): targets, grids, job counts."""
+"""vivnes.config.checks and vivnes.config.limits on plain configs (no Snakemake): targets, grids,
+job counts."""
 import pytest
 
-from vivnes.checks import config_problems, target_problems
-from vivnes.limits import basin_shards, grid_sizes, map_shards, n_jobs, planned_jobs
+from vivnes.config.checks import config_problems, target_problems
+from vivnes.config.limits import basin_shards, grid_sizes, map_shards, n_jobs, planned_jobs
 
 from wfhelp import tiny_config
 
@@ -82,9 +83,9 @@ def test_the_shared_schema_is_parsed_once_and_left_as_it_was(tmp_path):
 
     import yaml
 
-    from vivnes.canonical import canonical
-    from vivnes.checks import load_schema, schema_problems, variant_problems
-    from vivnes.settings import flow_speeds_in_m_per_s
+    from vivnes.config.canonical import canonical
+    from vivnes.config.checks import load_schema, schema_problems, variant_problems
+    from vivnes.config.settings import flow_speeds_in_m_per_s
     from wfhelp import REPO
 
     path = str(REPO / "workflow" / "schemas" / "config.schema.yaml")

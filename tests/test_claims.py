@@ -3,9 +3,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from vivnes import claims as claims_module
-from vivnes.accuracy import compare, sample_indices
-from vivnes.claims import (NOT, PARTLY, REPRODUCED, band_mean, chaos_persists, claims_table,
+from vivnes.analysis import claims as claims_module
+from vivnes.study.accuracy import compare, sample_indices
+from vivnes.analysis.claims import (NOT, PARTLY, REPRODUCED, band_mean, chaos_persists, claims_table,
                            count_rule, larger_effect, lockin_onset, monotone, peak_share,
                            regime_exists, share_near_full, similar_with_less_mass)
 from vivnes import Parameters

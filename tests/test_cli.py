@@ -192,7 +192,7 @@ def test_every_number_in_the_json_has_its_unit(short_run):
 
 
 def test_units_refuse_a_number_they_do_not_know():
-    from vivnes.design import units
+    from vivnes.present.design_plot import units
 
     with pytest.raises(KeyError):
         units({"A": 0.1, "not_a_quantity": 1.0})

@@ -1,11 +1,11 @@
-"""vivnes.cmdline: what the running snakemake command asks for, and the variants' modules
+"""vivnes.pipeline.cmdline: what the running snakemake command asks for, and the variants' modules
 built only when it may need them."""
 import subprocess
 import sys
 
 import pytest
 
-from vivnes.cmdline import WHOLE_WORKFLOW, asks_only_for, command_line_targets
+from vivnes.pipeline.cmdline import WHOLE_WORKFLOW, asks_only_for, command_line_targets
 from wfhelp import copy_workflow, tiny_config
 
 MAIN = {"all", "absorbers", "results/fig10.pdf", "results/data/pso/band/S.parquet"}
@@ -58,7 +58,7 @@ def test_the_workflows_own_profile_sets_no_option_that_names_rules_or_reads_ever
     none of the options that would need the variants' modules."""
     import yaml
 
-    from vivnes.cmdline import NAMING
+    from vivnes.pipeline.cmdline import NAMING
     from wfhelp import REPO
 
     keys = {k.replace("-", "_") for k in yaml.safe_load((REPO / "profiles/default/config.yaml").read_text())}

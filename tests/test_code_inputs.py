@@ -1,10 +1,10 @@
-"""vivnes.codeinputs: the files a script runs, by its imports and theirs."""
+"""vivnes.pipeline.codeinputs: the files a script runs, by its imports and theirs."""
 import os
 import textwrap
 
 import pytest
 
-from vivnes.codeinputs import code_inputs
+from vivnes.pipeline.codeinputs import code_inputs
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -82,7 +82,7 @@ def test_the_workflow_scripts_import_no_check_of_the_config():
 
 
 def cached_inputs(tree, script, path):
-    from vivnes.codeinputs import ImportCache
+    from vivnes.pipeline.codeinputs import ImportCache
 
     cache = ImportCache(str(path))
     got = code_inputs(str(tree / "workflow/scripts" / script), str(tree / "src/vivnes"), str(tree), cache)
@@ -95,7 +95,7 @@ def test_the_import_cache_gives_what_parsing_gives_and_parses_nothing_the_second
     memo = tmp_path / "memo" / "imports.json"
     for script in ("maps.py", "plot.py", "lazy.py", "plain.py"):
         assert cached_inputs(tree, script, memo) == inputs(tree, script)
-    import vivnes.codeinputs as ci
+    import vivnes.pipeline.codeinputs as ci
 
     class NoParsing:
         def __getattr__(self, name):
@@ -116,7 +116,7 @@ def test_an_edited_file_is_read_again_whatever_its_time_stamp(tree, tmp_path):
     stamp = integrate.stat()
     integrate.write_text("import math\n")  # the same size would not matter either: a digest
     os.utime(integrate, ns=(stamp.st_atime_ns, stamp.st_mtime_ns))
-    import vivnes.codeinputs as ci
+    import vivnes.pipeline.codeinputs as ci
 
     ci.imports.cache_clear()
     assert "src/vivnes/kernels.py" not in cached_inputs(tree, "maps.py", memo)
@@ -127,7 +127,7 @@ def test_an_edited_file_is_read_again_whatever_its_time_stamp(tree, tmp_path):
 def test_an_unreadable_or_foreign_cache_counts_as_empty_and_is_rewritten(tree, tmp_path, text):
     import json
 
-    import vivnes.codeinputs as ci
+    import vivnes.pipeline.codeinputs as ci
 
     memo = tmp_path / "imports.json"
     memo.write_text(text)
@@ -140,7 +140,7 @@ def test_an_unreadable_or_foreign_cache_counts_as_empty_and_is_rewritten(tree, t
 def test_a_cache_that_cannot_be_written_is_left_alone(tree, tmp_path):
     blocked = tmp_path / "a file"
     blocked.write_text("")
-    import vivnes.codeinputs as ci
+    import vivnes.pipeline.codeinputs as ci
 
     ci.imports.cache_clear()
     assert cached_inputs(tree, "maps.py", blocked / "imports.json") == inputs(tree, "maps.py")
@@ -150,7 +150,7 @@ def test_a_cache_that_cannot_be_written_is_left_alone(tree, tmp_path):
 def test_the_cache_serves_a_copy_of_the_tree_as_it_is(tree, tmp_path):
     import shutil
 
-    import vivnes.codeinputs as ci
+    import vivnes.pipeline.codeinputs as ci
 
     memo = tmp_path / "memo" / "imports.json"
     cached_inputs(tree, "maps.py", memo)

@@ -6,7 +6,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from vivnes.checks import precheck_problems
+from vivnes.config.checks import precheck_problems
 from wfhelp import copy_workflow, smk, smk_cmd, tiny_config
 
 F0D_PER_M = 62.8 / (2 * 3.141592653589793)  # m/s per unit U_r per metre of D (omega0 = 62.8 rad/s)
@@ -170,7 +170,7 @@ def test_tiny_config_is_still_accepted(tmp_path):
 
 
 def test_a_variant_giving_U_r_replaces_the_inherited_U():
-    from vivnes.settings import flow_speeds_in_m_per_s, variant_configs
+    from vivnes.config.settings import flow_speeds_in_m_per_s, variant_configs
 
     cfg = tiny_config()
     cfg["variants"] = {"D_0.05": {"physics": {"D": 0.05}, "regimes": {"fig04": {"U_r": 5.4}}}}
@@ -184,7 +184,7 @@ def test_the_configured_D_variants_put_their_regime_examples_at_the_main_reduced
     import yaml
 
     from wfhelp import REPO
-    from vivnes.settings import flow_speeds_in_m_per_s, m_per_s_per_U_r, variant_configs
+    from vivnes.config.settings import flow_speeds_in_m_per_s, m_per_s_per_U_r, variant_configs
 
     cfg = yaml.safe_load((REPO / "config.yaml").read_text())
     main = flow_speeds_in_m_per_s(cfg)

@@ -5,10 +5,10 @@ from scipy.integrate import DOP853
 from scipy.integrate._ivp.common import select_initial_step
 
 from vivnes import Parameters, simulate
-from vivnes.dop853 import N_STAGES, _f, _initial_step, _step, simulate_dop853
-from vivnes.integrate import coefficients
-from vivnes.metrics import summarize
-from vivnes.reference import solve_reference
+from vivnes.numerics.dop853 import N_STAGES, _f, _initial_step, _step, simulate_dop853
+from vivnes.numerics.integrate import coefficients
+from vivnes.study.metrics import summarize
+from vivnes.numerics.reference import solve_reference
 
 SHORT = dict(tau_end=300.0, tau_permanent=150.0)
 # non-chaotic points: the locked NES (Fig 2 set), the periodic one (Fig 3 set)
@@ -117,7 +117,7 @@ def test_tableau_is_scipys_own():
     """The tables read from scipy's coefficient file are those scipy.integrate uses."""
     from scipy.integrate._ivp import dop853_coefficients as scipy_dc
 
-    from vivnes.dop853 import _dc
+    from vivnes.numerics.dop853 import _dc
 
     assert _dc is not scipy_dc and _dc.N_STAGES == scipy_dc.N_STAGES == 12
     for name in ("A", "B", "C", "E3", "E5", "D"):

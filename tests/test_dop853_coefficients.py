@@ -5,8 +5,7 @@ import os
 import numpy as np
 import pytest
 
-from vivnes import dop853_coefficients as ours
-
+from vivnes.numerics import dop853_coefficients as ours
 TABLES = ("C", "A", "B", "E3", "E5", "D")
 SIZES = ("N_STAGES", "N_STAGES_EXTENDED", "INTERPOLATOR_POWER")
 
@@ -38,8 +37,7 @@ def test_sizes_are_scipys():
 
 
 def test_the_integrator_uses_the_vendored_tables():
-    from vivnes import dop853
-
+    from vivnes.numerics import dop853
     assert dop853._dc is ours
     np.testing.assert_array_equal(dop853._A, ours.A)
     np.testing.assert_array_equal(dop853._D, ours.D)

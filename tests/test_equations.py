@@ -6,7 +6,7 @@ import pytest
 import sympy as sp
 
 from vivnes import Parameters
-from vivnes.model import eom_locked, eom_nes
+from vivnes.model.equations import eom_locked, eom_nes
 
 
 def lagrange_accelerations():
@@ -118,7 +118,7 @@ def translational_accelerations(spring: str):
 
 @pytest.mark.parametrize("absorber", ["tmd", "cubic"])
 def test_translational_absorbers_match_the_lagrangian(absorber):
-    from vivnes.model import eom_cubic, eom_tmd
+    from vivnes.model.equations import eom_cubic, eom_tmd
     acc = translational_accelerations("linear" if absorber == "tmd" else "cubic")
     rng = np.random.default_rng(7)
     for _ in range(5):

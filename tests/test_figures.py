@@ -1,4 +1,4 @@
-"""The figures as a reader sees them (vivnes.plotting, vivnes.figstyle): names, axes, legends,
+"""The figures as a reader sees them (vivnes.present.plotting, vivnes.present.figstyle): names, axes, legends,
 colours, masks."""
 import re
 import struct
@@ -12,9 +12,14 @@ import pandas as pd
 import pytest
 import yaml
 
-from vivnes import checks, figstyle, settings
-from vivnes.figstyle import NO_VIV, REGIME_COLORS, display_name, plt, save_figure
-from vivnes.plotting import _cell_edges, basins_figure, bifurcation_figure, phase_figure, regime_map_figure
+from vivnes.config import checks
+
+from vivnes.present import figstyle
+
+from vivnes.config import settings
+from vivnes.present.figstyle import NO_VIV, REGIME_COLORS, display_name, plt, save_figure
+from vivnes.present.plotting import (_cell_edges, basins_figure, bifurcation_figure, phase_figure,
+                                     regime_map_figure)
 
 CONFIG = yaml.safe_load((Path(__file__).resolve().parents[1] / "config.yaml").read_text())
 U_PER_U_R = settings.m_per_s_per_U_r(CONFIG["physics"])  # about 0.3 m/s

@@ -8,12 +8,12 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from vivnes import frequency
-from vivnes.checks import config_problems
-from vivnes.frequency import dominant_frequency, f_over_f_n, frequency_sweep
-from vivnes.frequency_figure import frequency_figure
-from vivnes.params import Parameters
-from vivnes.settings import flow_speeds_in_m_per_s, m_per_s_per_U_r
+from vivnes.study import frequency
+from vivnes.config.checks import config_problems
+from vivnes.study.frequency import dominant_frequency, f_over_f_n, frequency_sweep
+from vivnes.present.frequency_figure import frequency_figure
+from vivnes.model.params import Parameters
+from vivnes.config.settings import flow_speeds_in_m_per_s, m_per_s_per_U_r
 
 from wfhelp import tiny_config
 

@@ -20,9 +20,14 @@ import yaml
 from wfhelp import (REPO, copy_workflow, outputs, smk, smk_umask, snapshot, tiny_config,
                     write_config)
 
-from vivnes import ParameterError, Parameters, checks, settings
-from vivnes.io import _host, atomic_path, read_metadata
-from vivnes.maps import basin_points, basin_shard, linspace_at, map_points, map_shard
+from vivnes import ParameterError, Parameters
+
+from vivnes.config import checks
+
+from vivnes.config import settings
+from vivnes.io import atomic_path, read_metadata
+from vivnes.io.atomic import _host
+from vivnes.study.maps import basin_points, basin_shard, linspace_at, map_points, map_shard
 
 TARGETS = ["results/fig02.pdf", "results/fig03.pdf", "results/fig07.pdf",
            "results/data/sweeps/fig08/m_r=0.123457.parquet"]

@@ -3,9 +3,9 @@ import numpy as np
 import pytest
 
 from vivnes import Parameters, simulate
-from vivnes.integrate import steps
-from vivnes.metrics import energy_series, summarize
-from vivnes.reference import solve_reference
+from vivnes.numerics.integrate import steps
+from vivnes.study.metrics import energy_series, summarize
+from vivnes.numerics.reference import solve_reference
 
 CONSERVATIVE = dict(zeta=0.0, zeta_theta=0.0, C_D=0.0, C_L0=0.0)
 
@@ -67,7 +67,7 @@ def _mixed_batch(n):
 def test_batched_equals_one_at_a_time_at_any_thread_count(n):
     """Odd batches (a padded last block; 65 rows: a full block of 64 and one of 1), every
     kernel, 1, 2 and 3 threads: each row as it is alone, bit for bit, recording or not."""
-    from vivnes.integrate import set_threads
+    from vivnes.numerics.integrate import set_threads
 
     ps, locked = _mixed_batch(n)
     alone = [simulate(p, locked=lk, lyapunov=True) for p, lk in zip(ps, locked)]
@@ -159,7 +159,7 @@ def test_locked_rows_carry_no_shadow_and_nes_rows_are_unchanged_by_it():
 
 
 def test_run_with_baseline_can_skip_the_chaos_indicator():
-    from vivnes.cases import UNCLASSIFIED, run_with_baseline
+    from vivnes.study.cases import UNCLASSIFIED, run_with_baseline
 
     ps = [Parameters(m_r=0.2, r_r=0.1, zeta_theta=0.2, U=u, tau_end=300.0, tau_permanent=150.0)
           for u in (1.3, 1.4)]
@@ -171,7 +171,7 @@ def test_run_with_baseline_can_skip_the_chaos_indicator():
 def test_threads_are_clipped_and_never_change_the_numbers():
     import numba
 
-    from vivnes.integrate import set_threads
+    from vivnes.numerics.integrate import set_threads
 
     ps = [Parameters(m_r=0.1, r_r=0.1, zeta_theta=0.0, U=u, tau_end=300.0, tau_permanent=150.0)
           for u in np.linspace(1.2, 1.7, 70)]  # two blocks, chaotic points among them
@@ -190,7 +190,7 @@ def test_plot_and_io_modules_do_not_import_numba():
     import subprocess
     import sys
 
-    code = ("import sys, vivnes, vivnes.io, vivnes.logs, vivnes.plotting, vivnes.settings; "
+    code = ("import sys, vivnes, vivnes.io, vivnes.io.logs, vivnes.present.plotting, vivnes.config.settings; "
             "assert 'numba' not in sys.modules, 'numba imported'; "
             "from vivnes import Parameters, simulate; assert 'numba' in sys.modules")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
@@ -214,7 +214,7 @@ print(json.dumps({"target": cpu_target.target_context.codegen().magic_tuple(),
 def test_vector_width_never_changes_the_numbers(tmp_path):
     """The kernel compiled for narrower vectors, in a fresh numba cache, gives the same
     numbers, bit for bit, as this process's kernel, chaotic points included.  On an AVX-512
-    CPU this process has 512-bit vectors (vivnes.target) and the other kernel LLVM's
+    CPU this process has 512-bit vectors (vivnes.jit.target) and the other kernel LLVM's
     256-bit preference (VIVNES_PREFER_256=1); on any other CPU (AVX2, where this process's
     RK4 kernels are 8 lanes wide, included) the other kernel is compiled for the generic
     x86-64 (or other) CPU, 2 doubles a vector."""
@@ -225,7 +225,7 @@ def test_vector_width_never_changes_the_numbers(tmp_path):
 
     from numba.core.registry import cpu_target
 
-    from vivnes.target import FEATURES
+    from vivnes.jit.target import FEATURES
 
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
     env.pop("NUMBA_CPU_FEATURES", None)
@@ -251,7 +251,6 @@ def test_vector_width_never_changes_the_numbers(tmp_path):
 
 def test_bench_refuses_bad_counts_and_can_skip_solve_ivp(capsys):
     from vivnes import bench
-
     for argv in (["--n", "0"], ["--n-ref", "-1"], ["--repeat", "0"]):
         with pytest.raises(SystemExit) as e:
             bench.main(argv)

@@ -115,7 +115,7 @@ def test_corrupt_files_under_a_folder_one_line_each(tmp_path):
 def test_a_job_reading_a_corrupt_file_fails_with_one_line(table_file, tmp_path):
     overwrite(table_file, 704, b"\xff" * 8)
     log = tmp_path / "job.log"
-    code = ("from vivnes.logs import job_logger; from vivnes.io import read_parquet; "
+    code = ("from vivnes.io.logs import job_logger; from vivnes.io import read_parquet; "
             f"job_logger({str(log)!r}); read_parquet({str(table_file)!r})")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 1

@@ -14,7 +14,8 @@ import importlib
 
 from numba.core.registry import CPUDispatcher
 
-MODULES = ("integrate", "dop853", "lyapunov", "summary", "trig", "model", "bench")
+MODULES = ("numerics.integrate", "numerics.dop853", "numerics.lyapunov", "numerics.summary", "jit.trig",
+           "model.equations", "bench")
 
 
 def _dispatchers(obj, seen: dict[int, CPUDispatcher]) -> None:

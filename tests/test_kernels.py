@@ -19,7 +19,7 @@ def test_clear_cache_removes_only_the_named_modules_files(tmp_path):
     for name in ("fakemod_a.f-1.py311.nbi", "fakemod_a.f-1.py311.1.nbc", "fakemod_b.g-2.py311.nbi",
                  "notes.txt"):
         (mirror / name).write_text("x")
-    out = run("from vivnes.kernels import clear_cache; print(clear_cache(['fakemod_a']))",
+    out = run("from vivnes.numerics.cache import clear_cache; print(clear_cache(['fakemod_a']))",
               {"NUMBA_CACHE_DIR": str(tmp_path / "cache")})
     assert out == "2"
     assert sorted(p.name for p in mirror.iterdir()) == ["fakemod_b.g-2.py311.nbi", "notes.txt"]
@@ -28,22 +28,21 @@ def test_clear_cache_removes_only_the_named_modules_files(tmp_path):
 def test_the_digest_follows_every_source_file(tmp_path):
     import shutil
 
-    from vivnes import kernels
-
+    from vivnes.numerics import cache as kernels
     pkg = tmp_path / "vivnes"
     shutil.copytree(kernels.PACKAGE, pkg, ignore=shutil.ignore_patterns("__pycache__"))
-    digest = "import vivnes.kernels as k; print(k.sources_digest())"
+    digest = "import vivnes.numerics.cache as k; print(k.sources_digest())"
     env = {"PYTHONPATH": str(tmp_path)}
     before = run(digest, env)
     assert before == run(digest, env)  # deterministic
-    model = pkg / "model.py"
+    model = pkg / "model" / "equations.py"
     model.write_text(model.read_text() + "\n# an edit\n")
     assert run(digest, env) != before
     # refresh: a stale cache file of a module is removed once, then the stamp matches
     (pkg / "__pycache__").mkdir()
     stale = pkg / "__pycache__" / "fakemod.k-1.py311.nbi"
     stale.write_text("x")
-    refresh = "import vivnes.kernels as k; print(k.refresh_cache(['fakemod']))"
+    refresh = "import vivnes.numerics.cache as k; print(k.refresh_cache(['fakemod']))"
     assert run(refresh, env) == "1" and not stale.exists()
     stale.write_text("x")
     assert run(refresh, env) == "0" and stale.exists()  # built from these sources: kept
@@ -54,8 +53,7 @@ def test_two_groups_refresh_side_by_side(tmp_path):
     only their own files, once per change of the sources, whatever the order."""
     import shutil
 
-    from vivnes import kernels
-
+    from vivnes.numerics import cache as kernels
     pkg = tmp_path / "vivnes"
     shutil.copytree(kernels.PACKAGE, pkg, ignore=shutil.ignore_patterns("__pycache__"))
     cache = pkg / "__pycache__"
@@ -63,8 +61,8 @@ def test_two_groups_refresh_side_by_side(tmp_path):
     files = ["integrate.f-1.py311.nbi", "trig.g-2.py311.nbi", "dop853.h-3.py311.nbi",
              "lyapunov.k-4.py311.1.nbc"]
     env = {"PYTHONPATH": str(tmp_path)}
-    rk4 = "import vivnes.kernels as k; print(k.refresh_cache(exclude=k.REFERENCE_MODULES))"
-    ref = "import vivnes.kernels as k; print(k.refresh_cache(k.REFERENCE_MODULES))"
+    rk4 = "import vivnes.numerics.cache as k; print(k.refresh_cache(exclude=k.REFERENCE_MODULES))"
+    ref = "import vivnes.numerics.cache as k; print(k.refresh_cache(k.REFERENCE_MODULES))"
     for f in files:
         (cache / f).write_text("x")
     assert run(ref, env) == "2"  # the reference group first: the RK4 files stay
@@ -74,7 +72,8 @@ def test_two_groups_refresh_side_by_side(tmp_path):
     for f in files:
         (cache / f).write_text("x")
     assert run(rk4, env) == "0" and run(ref, env) == "0"  # both current: nothing removed
-    (pkg / "model.py").write_text((pkg / "model.py").read_text() + "\n# an edit\n")
+    equations = pkg / "model" / "equations.py"
+    equations.write_text(equations.read_text() + "\n# an edit\n")
     assert run(rk4, env) == "2" and run(ref, env) == "2"  # an edit: each group clears once
 
 
@@ -87,7 +86,7 @@ def twice(x):
     return 2.0 * x
 '''
 CALL = "import vivnes.fakemod as m; print(m.twice(1.5))"
-HEAL = ("import logging, sys; import vivnes.fakemod as m, vivnes.kernels as k; "
+HEAL = ("import logging, sys; import vivnes.fakemod as m, vivnes.numerics.cache as k; "
         "logging.basicConfig(stream=sys.stdout, format='%(message)s'); "
         "k.compile_healing(lambda: print(m.twice(1.5)), logging.getLogger('t'), ['fakemod'])")
 
@@ -95,8 +94,7 @@ HEAL = ("import logging, sys; import vivnes.fakemod as m, vivnes.kernels as k; "
 def test_a_corrupt_cache_is_cleared_and_compiled_again(tmp_path):
     import shutil
 
-    from vivnes import kernels
-
+    from vivnes.numerics import cache as kernels
     pkg = tmp_path / "vivnes"
     shutil.copytree(kernels.PACKAGE, pkg, ignore=shutil.ignore_patterns("__pycache__"))
     (pkg / "fakemod.py").write_text(FAKE_KERNEL)
@@ -116,7 +114,7 @@ def test_a_corrupt_cache_is_cleared_and_compiled_again(tmp_path):
 def test_an_error_of_the_kernel_itself_is_not_taken_for_the_cache(tmp_path):
     import logging
 
-    from vivnes.kernels import compile_healing
+    from vivnes.numerics.cache import compile_healing
 
     calls = []
 
@@ -137,10 +135,10 @@ def test_compile_job_heals_a_corrupt_cache(tmp_path, tiny_build):
     spoil is the session build's, copied (its compile job then loads it)."""
     from wfhelp import copy_workflow, smk
 
-    from vivnes.kernels import REFERENCE_MODULES
+    from vivnes.numerics.cache import REFERENCE_MODULES
 
     def indexes(reference):
-        return {f for f in (d / "src" / "vivnes" / "__pycache__").glob("*.nbi")
+        return {f for f in (d / "src" / "vivnes").glob("**/__pycache__/*.nbi")
                 if (f.name.split(".", 1)[0] in REFERENCE_MODULES) == reference}
 
     d = copy_workflow(tmp_path, kernels=tiny_build)

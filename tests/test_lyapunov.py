@@ -2,7 +2,7 @@
 
 The chaotic and periodic cases are the Fig 6 and Fig 3 examples of config.yaml
 (``regimes.fig06``, ``regimes.fig03``) with the paper's run settings, which are
-the :class:`~vivnes.params.Parameters` defaults.
+the :class:`~vivnes.model.params.Parameters` defaults.
 """
 import math
 
@@ -11,11 +11,11 @@ import pandas as pd
 import pytest
 
 from vivnes import Parameters
-from vivnes.integrate import simulate
-from vivnes.lyapunov import (chaotic_sample, rhs_and_jacobian, tangent_lyapunov,
+from vivnes.numerics.integrate import simulate
+from vivnes.numerics.lyapunov import (chaotic_sample, rhs_and_jacobian, tangent_lyapunov,
                              tangent_window_exponents, window_exponents, windows)
-from vivnes.lyapunov_review import chaos_end
-from vivnes.model import eom_nes
+from vivnes.analysis.lyapunov_review import chaos_end
+from vivnes.model.equations import eom_nes
 
 FIG06 = Parameters(m_r=0.1, r_r=0.1, zeta_theta=0.0, U=1.5)   # chaotic example
 FIG03 = Parameters(m_r=0.2, r_r=0.1, zeta_theta=0.2, U=1.40)  # periodic example
@@ -124,9 +124,9 @@ def test_chaotic_sample_is_spread_and_deterministic():
 
 
 def test_review_table_and_report_on_short_windows():
-    from vivnes.lyapunov import review_table
-    from vivnes.lyapunov_review import check_verdicts
-    from vivnes.reports import lyapunov_markdown
+    from vivnes.numerics.lyapunov import review_table
+    from vivnes.analysis.lyapunov_review import check_verdicts
+    from vivnes.present.reports import lyapunov_markdown
 
     short = dict(tau_permanent=30.0, tau_end=60.0)
     cases = {"fig06": ("chaotic", FIG06.replace(**short)), "fig03": ("periodic", FIG03.replace(**short))}

@@ -1,7 +1,7 @@
-"""vivnes.mdhtml: the reviews' Markdown as the HTML page the Snakemake report shows."""
+"""vivnes.present.mdhtml: the reviews' Markdown as the HTML page the Snakemake report shows."""
 from html.parser import HTMLParser
 
-from vivnes.mdhtml import markdown_html, write_markdown
+from vivnes.present.mdhtml import markdown_html, write_markdown
 
 REVIEW = """\
 # Which claims reproduce

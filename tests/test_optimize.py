@@ -4,9 +4,10 @@ import numpy as np
 import pytest
 
 from vivnes import Parameters
-from vivnes.metrics import summarize
-from vivnes.objective import CRITERIA, Flow, Objective, cost_nes_share, cost_S, cost_total_energy, landscape
-from vivnes.swarm import run_pso
+from vivnes.study.metrics import summarize
+from vivnes.study.objective import (CRITERIA, Flow, Objective, cost_nes_share, cost_S, cost_total_energy,
+                                    landscape)
+from vivnes.study.swarm import run_pso
 
 SHORT = Parameters(tau_end=120.0, tau_permanent=60.0)
 BOUNDS = {"m_r": (0.01, 0.3), "r_r": (0.05, 0.5)}

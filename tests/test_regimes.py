@@ -3,9 +3,9 @@ import numpy as np
 import pytest
 
 from vivnes import Parameters
-from vivnes.cases import run_with_baseline
-from vivnes.metrics import summarize
-from vivnes.regimes import RegimeThresholds, classify, modulation
+from vivnes.study.cases import run_with_baseline
+from vivnes.study.metrics import summarize
+from vivnes.analysis.regimes import RegimeThresholds, classify, modulation
 
 P = Parameters(tau_end=2000.0, tau_permanent=1000.0)
 TAU = np.arange(20001) * 0.1

@@ -134,7 +134,7 @@ def test_curve_whose_points_all_fail_exits_non_zero(tmp_path, tiny_build):
 _JOB_PROCESS = """
 import atexit, gc, sys
 atexit.register(lambda: print("at exit", gc.get_freeze_count()))  # runs after job_logger's
-from vivnes.logs import job_logger
+from vivnes.io.logs import job_logger
 print("library use", gc.get_freeze_count())
 log = job_logger(None)
 print("no log file", gc.get_freeze_count())

@@ -8,7 +8,7 @@ import subprocess
 import pytest
 import yaml
 
-from vivnes.limits import n_jobs, planned_jobs
+from vivnes.config.limits import n_jobs, planned_jobs
 
 from wfhelp import REPO, copy_run, copy_workflow, planned, planned_after, tiny_config
 

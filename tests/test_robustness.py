@@ -1,8 +1,8 @@
 """The robustness table: claims of several variants side by side."""
 import pandas as pd
 
-from vivnes.reports import robustness_markdown, robustness_summary
-from vivnes.robustness import flat_overrides, optima_by_variant, robustness_table
+from vivnes.present.reports import robustness_markdown, robustness_summary
+from vivnes.analysis.robustness import flat_overrides, optima_by_variant, robustness_table
 
 
 def claims(verdicts, evidence=None):

@@ -1,13 +1,13 @@
-"""Poincaré sections at the zero up-crossings (vivnes.sections)."""
+"""Poincaré sections at the zero up-crossings (vivnes.analysis.sections)."""
 from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
 
-from vivnes import settings
-from vivnes.integrate import simulate
-from vivnes.sections import poincare_section, up_crossings
+from vivnes.config import settings
+from vivnes.numerics.integrate import simulate
+from vivnes.analysis.sections import poincare_section, up_crossings
 
 CONFIG = yaml.safe_load((Path(__file__).resolve().parents[1] / "config.yaml").read_text())
 

@@ -2,7 +2,7 @@
 neither numba nor scipy (about 0.3 s of start-up per job, numba's BLAS check pulling in
 ``scipy.linalg`` included).  Each script is checked in a fresh interpreter, as a job
 starts: its own imports run, then every vivnes module of its import closure
-(:func:`vivnes.codeinputs.code_inputs`, function-level imports included, so that a
+(:func:`vivnes.pipeline.codeinputs.code_inputs`, function-level imports included, so that a
 figure function importing a kernel module on first call fails here too)."""
 import json
 import os
@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from vivnes.codeinputs import code_inputs
+from vivnes.pipeline.codeinputs import code_inputs
 
 REPO = Path(__file__).resolve().parents[1]
 SCRIPTS = REPO / "workflow" / "scripts"
@@ -81,5 +81,6 @@ def test_the_workflows_own_process_imports_neither_numba_nor_scipy():
     files = [REPO / "Snakefile", *sorted((REPO / "workflow" / "rules").glob("*.smk"))]
     imports = re.compile(r"^\s*(?:from (vivnes(?:\.\w+)*) import|import (vivnes(?:\.\w+)*))", re.MULTILINE)
     names = {m[1] or m[2] for f in files for m in imports.finditer(f.read_text())}
-    assert {"vivnes.checks", "vivnes.limits", "vivnes.io", "vivnes.codeinputs"} <= names
+    assert {"vivnes.config.checks", "vivnes.config.limits", "vivnes.io",
+            "vivnes.pipeline.codeinputs"} <= names
     assert loaded_heavy(sorted(names)) == []

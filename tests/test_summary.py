@@ -1,10 +1,10 @@
-"""The summary contract (vivnes.summary): samples and maxima in, BatchResult out."""
+"""The summary contract (vivnes.numerics.summary): samples and maxima in, BatchResult out."""
 import math
 
 import numpy as np
 
-from vivnes.metrics import local_maxima
-from vivnes.summary import (LANES, N_PEAKS, N_SAMPLES, NACC, TAU_BLOWUP, add_peak, add_sample,
+from vivnes.study.metrics import local_maxima
+from vivnes.numerics.summary import (LANES, N_PEAKS, N_SAMPLES, NACC, TAU_BLOWUP, add_peak, add_sample,
                             batch_result, init_acc, is_peak)
 
 

@@ -1,4 +1,4 @@
-"""vivnes.target's scoped LLVM options for the RK4 kernels: their lane loops' calls inlined by
+"""vivnes.jit.target's scoped LLVM options for the RK4 kernels: their lane loops' calls inlined by
 LLVM, two vectors per operation (512-bit on AVX-512, 256-bit on AVX2), nothing else compiled
 in the process touched, LLVM's remarks kept off stderr."""
 from __future__ import annotations
@@ -8,7 +8,7 @@ import os
 import numpy as np
 import pytest
 
-from vivnes.target import FORCED_WIDTH, njit, rk4_compile_options
+from vivnes.jit.target import FORCED_WIDTH, njit, rk4_compile_options
 
 needs_forced_width = pytest.mark.skipif(FORCED_WIDTH is None, reason="no forced width on this host")
 
@@ -20,9 +20,9 @@ def test_a_job_that_inherits_the_features_compiles_at_the_forced_width_too():
     import subprocess
     import sys
 
-    from vivnes.target import FEATURES, forced_width
+    from vivnes.jit.target import FEATURES, forced_width
 
-    code = "from vivnes.target import FORCED_WIDTH; print(FORCED_WIDTH)"
+    code = "from vivnes.jit.target import FORCED_WIDTH; print(FORCED_WIDTH)"
     env = {**os.environ}
     if FEATURES is not None:
         env["NUMBA_CPU_FEATURES"] = FEATURES
@@ -124,9 +124,9 @@ def test_an_error_inside_the_block_propagates_and_restores_stderr(capfd):
 
 @needs_forced_width
 def test_simulate_compiles_its_kernels_at_the_forced_width():
-    """vivnes.integrate.compiled, which simulate() calls before running a kernel, compiles
+    """vivnes.numerics.integrate.compiled, which simulate() calls before running a kernel, compiles
     it inside the block (checked on a fresh kernel: a cached one keeps no IR to inspect)."""
-    from vivnes.integrate import compiled
+    from vivnes.numerics.integrate import compiled
 
     def kernel(x, out, first, stride):
         for i in range(x.shape[0]):
@@ -206,13 +206,13 @@ def test_the_rk4_kernels_call_none_of_their_helpers():
 
     code = """
 import re
-from vivnes.integrate import _integrate_blocks as k, simulate
-from vivnes.params import Parameters
+from vivnes.numerics.integrate import _integrate_blocks as k, simulate
+from vivnes.model.params import Parameters
 simulate([Parameters(tau_end=2.0, tau_permanent=1.0)])
 ir = "".join(k.inspect_llvm().values())
 called = set(re.findall(r' call [^@]*@"?([\\w.$]+)', ir))
 print(sorted(c for c in called if "vivnes" in c and "_integrate_blocks" not in c))
-from vivnes.target import FORCED_WIDTH
+from vivnes.jit.target import FORCED_WIDTH
 widths = set(map(int, re.findall(r"<(\\d+) x double>", ir)))
 print(FORCED_WIDTH in widths if FORCED_WIDTH else max(widths, default=1) > 1)
 """

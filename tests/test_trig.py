@@ -3,7 +3,7 @@ import math
 import numpy as np
 from numba import njit
 
-from vivnes.trig import REDUCE_MAX, sincos
+from vivnes.jit.trig import REDUCE_MAX, sincos
 
 
 @njit

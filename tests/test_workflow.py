@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 
 from vivnes.io import read_metadata
-from vivnes.mdhtml import markdown_html
+from vivnes.present.mdhtml import markdown_html
 
 from wfhelp import copy_run, copy_workflow, planned, planned_after, smk, tiny_config, write_config
 
@@ -173,14 +173,14 @@ def edited_source(work, relpath):
 
 
 def test_plotting_code_change_reruns_plots_only(work):
-    with edited_source(work, "src/vivnes/plotting.py"):  # every figure but the frequencies'
+    with edited_source(work, "src/vivnes/present/plotting.py"):  # every figure but the frequencies'
         assert planned(work) == {k: n for k, n in PLOTS.items() if k != "plot_frequency"}
-    with edited_source(work, "src/vivnes/frequency_figure.py"):
+    with edited_source(work, "src/vivnes/present/frequency_figure.py"):
         assert planned(work) == {"all": 1, "plot_frequency": 1}
 
 
 def test_claims_code_change_reruns_claims_only(work):
-    with edited_source(work, "src/vivnes/claims.py"):
+    with edited_source(work, "src/vivnes/analysis/claims.py"):
         assert planned(work) == {"all": 1, "claims": 1}
 
 
@@ -188,7 +188,7 @@ def test_report_wording_edit_reruns_no_integration(work):
     """Every report's prose is in reports.py, the Lyapunov review's too: an edit there replans
     only the jobs that write the reports, none of which integrates (no integrator in its
     code, no compile job among its inputs); the review's exponents are not recomputed."""
-    with edited_source(work, "src/vivnes/reports.py"):
+    with edited_source(work, "src/vivnes/present/reports.py"):
         plan = planned(work)
     assert plan == {"all": 1, "claims": 1, "accuracy_table": 1, "pso_optima_md": 1, "lyapunov_md": 1}
     inputs = rule_inputs(work)
@@ -206,7 +206,7 @@ def test_lyapunov_agreement_setting_rewrites_the_report_only(work):
 def test_optimisation_code_change_leaves_the_sweeps_alone(work):
     # settings.py, which nearly every script imports, no longer imports the integrator's
     # users (objective, swarm, cases) inside its functions: they were in every job's code inputs
-    with edited_source(work, "src/vivnes/objective.py"):
+    with edited_source(work, "src/vivnes/study/objective.py"):
         plan = planned(work)
     assert {"pso_run", "pso_landscape", "pso_optima", "optimum_curve"} <= set(plan)
     untouched = {"compile_kernels", "compile_reference", "sweep_curve", "regime_example",
@@ -268,7 +268,7 @@ def test_failing_job_logs_its_traceback(work, tmp_path):
 # last: it edits the library copy, after which everything is out of date
 def test_model_change_reruns_every_simulation(work):
     everything = planned(work, "--forceall")
-    with edited_source(work, "src/vivnes/model.py"):
+    with edited_source(work, "src/vivnes/model/equations.py"):
         assert planned(work) == everything
 
 
@@ -290,7 +290,7 @@ def test_every_job_that_runs_a_kernel_waits_for_its_compile_job(work):
     rules = rule_inputs(work)
     assert {"results/logs/compile_kernels.done", "results/logs/compile_reference.done",
             "results/tables/pso_optima.csv"} <= rules["accuracy_optima"]  # the parser reads inputs
-    assert "src/vivnes/dop853.py" in rules["regime_example"]  # relative to the workflow directory
+    assert "src/vivnes/numerics/dop853.py" in rules["regime_example"]  # relative to the workflow directory
     for name, inputs in rules.items():
         if name.startswith("compile_"):
             continue

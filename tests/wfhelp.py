@@ -49,17 +49,18 @@ def copy_workflow(d: Path, cfg: dict | None = None, kernels: Path | None = None)
     return d
 
 
-KERNEL_CACHE = ("*.nbi", "*.nbc", "vivnes-sources*.sha256")  # numba's files, vivnes.kernels' stamps
+KERNEL_CACHE = ("*.nbi", "*.nbc", "vivnes-sources*.sha256")  # numba's files, vivnes.numerics.cache' stamps
 
 
 def copy_kernel_cache(src: Path, dst: Path) -> None:
     """The compiled kernels of the workflow directory ``src`` into ``dst``'s cache.  numba
     keys a cached kernel by its source file's mtime and size, which the copies keep (the
-    sources are copied with their mtimes); vivnes.kernels' stamps, by the sources' digest."""
-    cache = dst / "src" / "vivnes" / "__pycache__"
-    cache.mkdir(parents=True, exist_ok=True)
+    sources are copied with their mtimes); vivnes.numerics.cache' stamps, by the sources' digest."""
+    package = src / "src" / "vivnes"
     for pattern in KERNEL_CACHE:
-        for f in (src / "src" / "vivnes" / "__pycache__").glob(pattern):
+        for f in package.glob(f"**/__pycache__/{pattern}"):
+            cache = dst / "src" / "vivnes" / f.parent.relative_to(package)
+            cache.mkdir(parents=True, exist_ok=True)
             shutil.copy2(f, cache)
 
 

@@ -45,11 +45,11 @@ GROUPS = ("rk4", "rk4 translational", "dop853", "tangent (dop853)", "tangent (rk
 
 def _calls():
     """{group: the call that compiles it}, as the compile jobs make them."""
-    from vivnes.cases import run_with_baseline
-    from vivnes.dop853 import simulate_dop853
-    from vivnes.integrate import simulate
-    from vivnes.lyapunov import tangent_lyapunov
-    from vivnes.params import Parameters
+    from vivnes.study.cases import run_with_baseline
+    from vivnes.numerics.dop853 import simulate_dop853
+    from vivnes.numerics.integrate import simulate
+    from vivnes.numerics.lyapunov import tangent_lyapunov
+    from vivnes.model.params import Parameters
 
     p = Parameters(tau_end=2.0, tau_permanent=1.0)
 

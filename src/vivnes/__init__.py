@@ -1,7 +1,8 @@
 """vivnes: cylinder VIV with a rotational nonlinear energy sink (wake-oscillator model)."""
-from .params import FIELDS, STATE_NAMES, ParameterError, Parameters, U_at_Omega
+from vivnes.model.params import FIELDS, STATE_NAMES, ParameterError, Parameters, U_at_Omega
 
-_LAZY = {"BatchResult": "integrate", "simulate": "integrate"}  # numba is imported on first use
+#: names imported on first use: numba is not imported with the package
+_LAZY = {"BatchResult": "numerics.integrate", "simulate": "numerics.integrate"}
 
 
 def __getattr__(name):

@@ -35,10 +35,10 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from .grid import sample_index
-from .integrate import coefficients, simulate
-from .params import Parameters, U_at_Omega
-from .target import njit, prange
+from vivnes.numerics.grid import sample_index
+from vivnes.numerics.integrate import coefficients, simulate
+from vivnes.model.params import Parameters, U_at_Omega
+from vivnes.jit.target import njit, prange
 
 
 def numpy_rhs(p: Parameters):
@@ -75,7 +75,7 @@ def _peer_rhs(eta, eta_d, th, th_d, q, q_d, a, r_r, zeta, c_d, c_l, zt, lam, Om,
 def peer_amplitudes(coef, y_init, h, n_steps, i_perm):
     """A = sqrt(2) std(eta) over the samples k >= i_perm of RK4 with step h [-],
     one trajectory per prange iteration (coef rows as
-    :func:`vivnes.integrate.coefficients`, y_init rows the initial states)."""
+    :func:`vivnes.numerics.integrate.coefficients`, y_init rows the initial states)."""
     n = coef.shape[0]
     out = np.empty(n)
     for r in prange(n):
@@ -255,8 +255,8 @@ def reference_first_calls() -> dict:
     """{kernel: CPU seconds of its first call} for the reference kernels: the adaptive
     DOP853 (one kernel for every model) and the tangent-linear Lyapunov kernels along a
     DOP853 and an RK4 trajectory (compiled or loaded from the cache)."""
-    from .dop853 import simulate_dop853
-    from .lyapunov import tangent_lyapunov
+    from vivnes.numerics.dop853 import simulate_dop853
+    from vivnes.numerics.lyapunov import tangent_lyapunov
 
     p = Parameters(tau_end=2.0, tau_permanent=1.0)
     return {"DOP853": _cpu_time(lambda: simulate_dop853(p)),
@@ -320,7 +320,7 @@ def main(argv: list[str] | None = None) -> None:
     print(f"plain numba RK4 peer (prange per trajectory, scalar states, libm sin/cos, A only): "
           f"{tp:.3f} s = {rate_peer:.0f} trajectories/s (median of {args.repeat})")
     print(f"  batched / peer: {rate / rate_peer:.2f}x; peer A vs batched A: median relative "
-          f"difference {np.median(rel):.1e} (libm vs vivnes.trig sin/cos; chaotic rows diverge)")
+          f"difference {np.median(rel):.1e} (libm vs vivnes.jit.trig sin/cos; chaotic rows diverge)")
     if t_ref is not None:
         print(f"solve_ivp RK45 rtol 1e-6, numpy rhs: {t_ref:.2f} s per trajectory "
               f"= {1 / t_ref:.3f} trajectories/s (mean of {args.n_ref})")

@@ -8,7 +8,7 @@ and every parameter used, derived ones included, and their units (``units``:
 key -> unit, "-" for dimensionless; the same object is the file's metadata).
 Bad input exits with status 2 and one line on stderr, before any work and
 without touching ``--out``.  ``plot`` draws a ``simulate`` output as Figs 2-6
-are drawn (PDF and PNG, :func:`vivnes.design.plot_run`).
+are drawn (PDF and PNG, :func:`vivnes.present.design_plot.plot_run`).
 
 ``--out`` must be a new path or an existing regular file (never a symlink, a
 directory, a device or a fifo).  The run's memory is estimated before anything
@@ -24,9 +24,9 @@ import stat
 import sys
 from pathlib import Path
 
-from .design import RunFileError, plot_run, units
-from .params import FIELDS, ChoiceSpec, ParameterError, Parameters, check_fields
-from .limits import GIB, job_bytes, recorded_steps, size_text
+from vivnes.present.design_plot import RunFileError, plot_run, units
+from vivnes.model.params import FIELDS, ChoiceSpec, ParameterError, Parameters, check_fields
+from vivnes.config.limits import GIB, job_bytes, recorded_steps, size_text
 
 #: Default of ``--max-memory-gib``: the estimated memory a run may take.
 MAX_MEMORY_GIB = 4.0
@@ -53,7 +53,7 @@ def _flag(name: str) -> str:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from . import __version__  # the package's one version (importlib.metadata, looked up here)
+    from vivnes import __version__  # the package's one version (importlib.metadata, looked up here)
 
     parser = _Parser(prog="python -m vivnes", description=__doc__.split("\n\n")[1])
     parser.add_argument("--version", action="version", version=f"vivnes {__version__}")
@@ -129,9 +129,9 @@ def _check_memory(p: Parameters, limit_gib: float) -> None:
 
 
 def simulate_command(args: argparse.Namespace) -> dict:
-    from .cases import run_with_baseline, states_frame, summary_record  # numba: not for `plot`
-    from .io import write_parquet
-    from .metrics import springs
+    from vivnes.study.cases import run_with_baseline, states_frame, summary_record  # numba: not for `plot`
+    from vivnes.io import write_parquet
+    from vivnes.study.metrics import springs
 
     values = {f.name: getattr(args, f.name) for f in dataclasses.fields(Parameters)}
     p = Parameters(**check_fields(values, label=_flag))  # messages name the flags

@@ -2,7 +2,7 @@
 # `snakemake -j2 absorbers` into results/absorbers.md, results/tables/absorbers.csv and
 # results/fig_absorbers.{pdf,png}; not part of `all` (its cost: docs/model.md §18.6).
 
-from vivnes.absorbers import OPTIMISED as ABSORBER_OPTIMISED
+from vivnes.model.absorbers import OPTIMISED as ABSORBER_OPTIMISED
 
 ABSORBERS = config["absorbers"]
 ABSORBER_MASSES = {f"{float(m):g}": float(m) for m in ABSORBERS["m_r"]}  # file name: value

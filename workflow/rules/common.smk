@@ -3,11 +3,11 @@
 import os
 import re
 
-from vivnes.codeinputs import ImportCache, code_inputs
-from vivnes.limits import basin_shards, map_shards
-from vivnes.settings import curve_stems as settings_curve_stems
-from vivnes.settings import curve_value as settings_curve_value
-from vivnes.settings import (
+from vivnes.pipeline.codeinputs import ImportCache, code_inputs
+from vivnes.config.limits import basin_shards, map_shards
+from vivnes.config.settings import curve_stems as settings_curve_stems
+from vivnes.config.settings import curve_value as settings_curve_value
+from vivnes.config.settings import (
     lyapunov_settings,
     m_per_s_per_U_r,
     map_names,
@@ -26,7 +26,7 @@ CODE_IMPORTS = workflow.__dict__.setdefault(
 
 def code(script):
     """A rule's code inputs: its script and the import closure of the library modules
-    it uses (vivnes.codeinputs), computed once when the DAG is built (an edit reruns
+    it uses (vivnes.pipeline.codeinputs), computed once when the DAG is built (an edit reruns
     only what runs it); paths relative to the workflow directory, so that a finished
     tree copied elsewhere is up to date."""
     if script not in _CODE:
@@ -46,7 +46,7 @@ SWEEP_FIGS = list(config["sweeps"])
 
 
 def curve_stems(fig):
-    """The curves of one bifurcation figure (vivnes.settings.curve_stems)."""
+    """The curves of one bifurcation figure (vivnes.config.settings.curve_stems)."""
     return settings_curve_stems(config, fig)
 
 

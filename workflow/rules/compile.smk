@@ -2,7 +2,7 @@
 # load numba's cache (src/vivnes/__pycache__) instead of each compiling the same kernels.
 # A compile job reruns when any source it imports changes, and then clears its modules'
 # cache if it was built from other sources (numba does not notice an edit of a module a
-# kernel inlines; vivnes.kernels.refresh_cache).  Two rules, each refreshing only its own
+# kernel inlines; vivnes.numerics.cache.refresh_cache).  Two rules, each refreshing only its own
 # modules, so that they compile side by side on the two cores at the start of a run.  A
 # variant's compile jobs wait for the main ones and clear nothing.
 

@@ -54,7 +54,7 @@ $defs:
   regime_case:
     type: object
     additionalProperties: false
-    required: [regime, m_r, r_r, zeta_theta]  # and one of U, U_r (vivnes.checks.regime_speed_problems)
+    required: [regime, m_r, r_r, zeta_theta]  # and one of U, U_r (vivnes.config.checks.regime_speed_problems)
     properties:
       regime: {enum: [locked, periodic, SMR, rotation, chaotic]}
       m_r: {$ref: "#/$defs/nonneg"}
@@ -309,7 +309,7 @@ properties:
           ensemble: {type: integer, minimum: 0}
           ensemble_rel: {$ref: "#/$defs/pos"}
           dop853_windows: {type: boolean}
-  limits:  # optional: refuse a config whose jobs would exceed these (defaults in vivnes.limits.LIMITS)
+  limits:  # optional: refuse a config whose jobs would exceed these (defaults in vivnes.config.limits.LIMITS)
     type: object
     additionalProperties: false
     properties:

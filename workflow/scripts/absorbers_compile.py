@@ -2,9 +2,9 @@
 paper's kernels, for the absorber jobs (the paper's runs never load it)."""
 import time
 
-from vivnes.integrate import set_threads, simulate
-from vivnes.logs import job_logger
-from vivnes.params import Parameters
+from vivnes.numerics.integrate import set_threads, simulate
+from vivnes.io.logs import job_logger
+from vivnes.model.params import Parameters
 
 
 def main(log):

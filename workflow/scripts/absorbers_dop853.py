@@ -2,12 +2,12 @@
 
 import time
 
-from vivnes import settings
-from vivnes.absorbers import dop853_band, evaluation_cases
-from vivnes.integrate import set_threads
+from vivnes.config import settings
+from vivnes.study.absorbers import dop853_band, evaluation_cases
+from vivnes.numerics.integrate import set_threads
 from vivnes.io import read_metadata, write_parquet
-from vivnes.logs import describe, job_logger
-from vivnes.objective import Flow
+from vivnes.io.logs import describe, job_logger
+from vivnes.study.objective import Flow
 
 
 def main(paths_to_optima, path_to_output, *, physics, run, zeta_theta, band, masses, detunes, rtol, atol,

@@ -3,12 +3,12 @@ and the regime and peak energy share at Omega = 1."""
 
 import time
 
-from vivnes import settings
-from vivnes.absorbers import evaluate, evaluation_cases
-from vivnes.integrate import set_threads
+from vivnes.config import settings
+from vivnes.study.absorbers import evaluate, evaluation_cases
+from vivnes.numerics.integrate import set_threads
 from vivnes.io import read_metadata, write_parquet
-from vivnes.logs import describe, job_logger
-from vivnes.objective import Flow
+from vivnes.io.logs import describe, job_logger
+from vivnes.study.objective import Flow
 
 
 def main(paths_to_optima, path_to_output, *, physics, run, classifier, zeta_theta, band, wide, masses,

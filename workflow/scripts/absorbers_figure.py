@@ -1,9 +1,9 @@
 """The absorber figure: residual amplitude against m_r, and against mistuning at one m_r."""
 import pandas as pd
 
-from vivnes.absorber_figure import absorbers_figure
-from vivnes.figstyle import save_figure
-from vivnes.logs import job_logger
+from vivnes.present.absorber_figure import absorbers_figure
+from vivnes.present.figstyle import save_figure
+from vivnes.io.logs import job_logger
 
 
 def main(path_to_table, path_to_pdf, path_to_png, *, plot, figure_m_r, log):

@@ -2,12 +2,12 @@
 
 import time
 
-from vivnes import settings
-from vivnes.absorbers import optimise
-from vivnes.integrate import set_threads
+from vivnes.config import settings
+from vivnes.study.absorbers import optimise
+from vivnes.numerics.integrate import set_threads
 from vivnes.io import write_parquet
-from vivnes.logs import describe, job_logger
-from vivnes.objective import Flow
+from vivnes.io.logs import describe, job_logger
+from vivnes.study.objective import Flow
 
 
 def main(path_to_swarm, path_to_landscape, row, *, physics, run, m_r, zeta_theta, flow, swarm, bounds,

@@ -1,9 +1,9 @@
 """The absorber table (CSV) and its report (Markdown)."""
-from vivnes.absorber_verdicts import WIDE_FRACTION, claims_like, mechanisms, verdicts, winners
-from vivnes.absorbers import study_table
+from vivnes.analysis.absorber_verdicts import WIDE_FRACTION, claims_like, mechanisms, verdicts, winners
+from vivnes.analysis.absorber_verdicts import study_table
 from vivnes.io import read_parquet, write_csv, write_text
-from vivnes.logs import job_logger
-from vivnes.reports import absorbers_markdown
+from vivnes.io.logs import job_logger
+from vivnes.present.reports import absorbers_markdown
 
 
 def main(path_to_evaluation, path_to_dop853, path_to_csv, path_to_md, path_to_verdicts, *, S_tol, study,

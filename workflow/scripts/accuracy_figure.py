@@ -2,11 +2,11 @@
 its lock-in band, and a few over the whole grid), integrated three ways in one batch."""
 import pandas as pd
 
-from vivnes import settings
-from vivnes.accuracy import compare, lockin_sample
-from vivnes.integrate import set_threads
+from vivnes.config import settings
+from vivnes.study.accuracy import compare, lockin_sample
+from vivnes.numerics.integrate import set_threads
 from vivnes.io import read_parquet, write_parquet
-from vivnes.logs import describe, job_logger
+from vivnes.io.logs import describe, job_logger
 
 
 def main(paths_to_curves, path_to_output, *, physics, run, classifier, accuracy, lockin_A_LO_min, log):

@@ -2,12 +2,12 @@
 baselines, integrated three ways."""
 import pandas as pd
 
-from vivnes import settings
-from vivnes.accuracy import compare_optima, optimum_points
-from vivnes.integrate import set_threads
+from vivnes.config import settings
+from vivnes.study.accuracy import compare_optima, optimum_points
+from vivnes.numerics.integrate import set_threads
 from vivnes.io import write_parquet
-from vivnes.logs import describe, job_logger
-from vivnes.objective import Flow
+from vivnes.io.logs import describe, job_logger
+from vivnes.study.objective import Flow
 
 
 def main(path_to_optima, path_to_output, *, physics, run, classifier, accuracy, zeta_theta,

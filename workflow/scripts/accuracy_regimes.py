@@ -1,9 +1,9 @@
 """Accuracy data: the regime examples, integrated three ways."""
-from vivnes import settings
-from vivnes.accuracy import compare
-from vivnes.integrate import set_threads
+from vivnes.config import settings
+from vivnes.study.accuracy import compare
+from vivnes.numerics.integrate import set_threads
 from vivnes.io import write_parquet
-from vivnes.logs import describe, job_logger
+from vivnes.io.logs import describe, job_logger
 
 
 def main(path_to_output, *, physics, run, classifier, accuracy, cases, log):

@@ -1,11 +1,11 @@
 """The accuracy table: Parquet, CSV and Markdown, and whether each optimum's band S holds."""
 import pandas as pd
 
-from vivnes.survival import optima_survival
+from vivnes.analysis.survival import optima_survival
 from vivnes.io import read_parquet, write_csv, write_parquet
-from vivnes.logs import job_logger
-from vivnes.mdhtml import write_markdown
-from vivnes.reports import accuracy_markdown
+from vivnes.io.logs import job_logger
+from vivnes.present.mdhtml import write_markdown
+from vivnes.present.reports import accuracy_markdown
 
 
 def main(paths_to_tables, path_to_optima, path_to_parquet, path_to_csv, path_to_optima_csv,

@@ -1,10 +1,10 @@
 """One shard of a basin-of-attraction grid."""
-from vivnes import settings
-from vivnes.integrate import set_threads
+from vivnes.config import settings
+from vivnes.numerics.integrate import set_threads
 from vivnes.io import write_parquet
-from vivnes.logs import describe, job_logger
-from vivnes.maps import basin_shard, evaluate_part
-from vivnes.swarm import optimum_design
+from vivnes.io.logs import describe, job_logger
+from vivnes.study.maps import basin_shard, evaluate_part
+from vivnes.study.swarm import optimum_design
 
 
 def main(path_to_optima, path_to_output, k, *, physics, run, classifier, theta0_n, theta_dot0,

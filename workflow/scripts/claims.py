@@ -1,11 +1,11 @@
 """results/claims.md: the paper's claims, the evidence from our runs, the verdicts."""
 import pandas as pd
 
-from vivnes.claims import claims_table
+from vivnes.analysis.claims import claims_table
 from vivnes.io import read_metadata, read_parquet, write_csv
-from vivnes.logs import job_logger
-from vivnes.mdhtml import write_markdown
-from vivnes.reports import claims_markdown
+from vivnes.io.logs import job_logger
+from vivnes.present.mdhtml import write_markdown
+from vivnes.present.reports import claims_markdown
 
 
 def main(inputs, path_to_md, path_to_html, path_to_csv, *, lockin_A_LO_min, bounds, criteria, tau_permanent,

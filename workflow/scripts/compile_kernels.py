@@ -1,11 +1,11 @@
 """Compile the RK4 kernels every simulation job uses (numba's cache refreshed first)."""
 import time
 
-from vivnes.cases import run_with_baseline
-from vivnes.integrate import set_threads
-from vivnes.kernels import REFERENCE_MODULES, compile_healing, refresh_cache
-from vivnes.logs import job_logger
-from vivnes.params import Parameters
+from vivnes.study.cases import run_with_baseline
+from vivnes.numerics.integrate import set_threads
+from vivnes.numerics.cache import REFERENCE_MODULES, compile_healing, refresh_cache
+from vivnes.io.logs import job_logger
+from vivnes.model.params import Parameters
 
 
 def main(clear_cache, log):

@@ -1,15 +1,15 @@
 """Compile the DOP853 reference and the tangent-linear kernels (their cache refreshed first).
 
 One DOP853 kernel serves every model (rotational NES, locked baseline, translational
-absorbers: :mod:`vivnes.dop853`), so one call compiles it for all rows."""
+absorbers: :mod:`vivnes.numerics.dop853`), so one call compiles it for all rows."""
 import time
 
-from vivnes.dop853 import simulate_dop853
-from vivnes.integrate import set_threads
-from vivnes.kernels import REFERENCE_MODULES, compile_healing, refresh_cache
-from vivnes.logs import job_logger
-from vivnes.lyapunov import tangent_lyapunov
-from vivnes.params import Parameters
+from vivnes.numerics.dop853 import simulate_dop853
+from vivnes.numerics.integrate import set_threads
+from vivnes.numerics.cache import REFERENCE_MODULES, compile_healing, refresh_cache
+from vivnes.io.logs import job_logger
+from vivnes.numerics.lyapunov import tangent_lyapunov
+from vivnes.model.params import Parameters
 
 
 def main(clear_cache, log):

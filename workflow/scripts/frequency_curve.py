@@ -1,12 +1,12 @@
 """The lock-in frequency data: the locked baseline and each band optimum over the U grid,
 recorded, with the dominant frequencies of eta and q over the permanent regime."""
-from vivnes import settings
-from vivnes.cases import baseline_key
-from vivnes.frequency import frequency_sweep
-from vivnes.integrate import set_threads
+from vivnes.config import settings
+from vivnes.study.cases import baseline_key
+from vivnes.study.frequency import frequency_sweep
+from vivnes.numerics.integrate import set_threads
 from vivnes.io import write_parquet
-from vivnes.logs import describe, job_logger
-from vivnes.swarm import optimum_design
+from vivnes.io.logs import describe, job_logger
+from vivnes.study.swarm import optimum_design
 
 
 def main(path_to_optima, outputs, *, physics, run, criteria, zeta_theta, baseline_of, U, welch,

@@ -2,7 +2,7 @@
 import pandas as pd
 
 from vivnes.io import read_parquet, write_parquet
-from vivnes.logs import job_logger
+from vivnes.io.logs import job_logger
 
 
 def main(paths_to_chunks, path_to_output, log):

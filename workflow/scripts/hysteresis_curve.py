@@ -2,12 +2,12 @@
 the four chains in lockstep."""
 import pandas as pd
 
-from vivnes import settings
-from vivnes.cases import baseline_key, continuations
-from vivnes.integrate import set_threads
+from vivnes.config import settings
+from vivnes.study.cases import baseline_key, continuations
+from vivnes.numerics.integrate import set_threads
 from vivnes.io import write_parquet
-from vivnes.logs import describe, job_logger
-from vivnes.swarm import optimum_design
+from vivnes.io.logs import describe, job_logger
+from vivnes.study.swarm import optimum_design
 
 CHAINS = [("nes", "up"), ("nes", "down"), ("lo", "up"), ("lo", "down")]  # (system, direction)
 

@@ -2,11 +2,11 @@
 estimate, finite-time exponents by window, and nearby starts of the chaotic example
 (results/lyapunov.md is written from them by lyapunov_md.py)."""
 
-from vivnes import settings
-from vivnes.integrate import set_threads
+from vivnes.config import settings
+from vivnes.numerics.integrate import set_threads
 from vivnes.io import read_parquet, write_parquet
-from vivnes.logs import describe, job_logger
-from vivnes.lyapunov import chaotic_sample, review_table, windows
+from vivnes.io.logs import describe, job_logger
+from vivnes.numerics.lyapunov import chaotic_sample, review_table, windows
 
 
 def main(paths_to_maps, path_to_table, *, physics, run, cases, lyapunov, map_names, log):

@@ -1,9 +1,9 @@
 """results/lyapunov.md and results/tables/lyapunov.csv from the Lyapunov review's numbers."""
 
 from vivnes.io import read_parquet, write_csv
-from vivnes.logs import job_logger
-from vivnes.mdhtml import write_markdown
-from vivnes.reports import lyapunov_markdown
+from vivnes.io.logs import job_logger
+from vivnes.present.mdhtml import write_markdown
+from vivnes.present.reports import lyapunov_markdown
 
 
 def main(path_to_table, path_to_csv, path_to_md, path_to_html, *, lyapunov_min, rel_tol, log):

@@ -1,9 +1,9 @@
 """One shard of a regime map."""
-from vivnes import settings
-from vivnes.integrate import set_threads
+from vivnes.config import settings
+from vivnes.numerics.integrate import set_threads
 from vivnes.io import write_parquet
-from vivnes.logs import describe, job_logger
-from vivnes.maps import evaluate_part, map_shard
+from vivnes.io.logs import describe, job_logger
+from vivnes.study.maps import evaluate_part, map_shard
 
 
 def main(path_to_output, k, *, physics, run, classifier, spec, size, log):

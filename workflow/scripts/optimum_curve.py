@@ -1,10 +1,10 @@
 """Fig 10 data: each band optimum over the U grid, with its locked baseline."""
-from vivnes import settings
-from vivnes.cases import sweep
-from vivnes.integrate import set_threads
+from vivnes.config import settings
+from vivnes.study.cases import sweep
+from vivnes.numerics.integrate import set_threads
 from vivnes.io import write_parquet
-from vivnes.logs import describe, job_logger
-from vivnes.swarm import optimum_design
+from vivnes.io.logs import describe, job_logger
+from vivnes.study.swarm import optimum_design
 
 
 def main(path_to_optima, paths_to_outputs, *, criteria, physics, run, classifier, zeta_theta, U,

@@ -1,10 +1,10 @@
 """Fig 9 data: each band optimum at Omega = 1, full time series with its baseline."""
-from vivnes import settings
-from vivnes.cases import example
-from vivnes.integrate import set_threads
+from vivnes.config import settings
+from vivnes.study.cases import example
+from vivnes.numerics.integrate import set_threads
 from vivnes.io import write_parquet
-from vivnes.logs import describe, job_logger
-from vivnes.swarm import optimum_design
+from vivnes.io.logs import describe, job_logger
+from vivnes.study.swarm import optimum_design
 
 
 def main(path_to_optima, paths_to_outputs, *, criteria, physics, run, classifier, zeta_theta, log):

@@ -1,8 +1,8 @@
 """Basins of attraction over (theta(0), theta'(0))."""
 
 from vivnes.io import read_parquet
-from vivnes.logs import job_logger
-from vivnes.plotting import basins_figure, save_figure
+from vivnes.io.logs import job_logger
+from vivnes.present.plotting import basins_figure, save_figure
 
 
 def main(paths_to_basins, path_to_pdf, path_to_png, *, plot, cases, lyapunov_min, initial, log):

@@ -1,9 +1,9 @@
 """Figs 7-8: bifurcation diagrams, one curve per file."""
 
 from vivnes.io import read_parquet
-from vivnes.logs import job_logger
-from vivnes.figstyle import display_name, held_text
-from vivnes.plotting import configured_bifurcation_figure, save_figure
+from vivnes.io.logs import job_logger
+from vivnes.present.figstyle import display_name, held_text
+from vivnes.present.plotting import configured_bifurcation_figure, save_figure
 
 
 def main(paths_to_curves, path_to_accuracy, path_to_pdf, path_to_png, *, plot, vary, fixed, U_per_U_r,

@@ -1,9 +1,9 @@
 """Fig 9: time responses of the three band optima at Omega = 1."""
 
 from vivnes.io import read_metadata, read_parquet
-from vivnes.logs import job_logger
-from vivnes.figstyle import display_name
-from vivnes.plotting import TIMESERIES_COLUMNS, optima_figure, save_figure
+from vivnes.io.logs import job_logger
+from vivnes.present.figstyle import display_name
+from vivnes.present.plotting import TIMESERIES_COLUMNS, optima_figure, save_figure
 
 
 def main(paths_to_series, path_to_pdf, path_to_png, *, plot, log):

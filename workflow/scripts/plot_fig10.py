@@ -1,9 +1,9 @@
 """Fig 10: bifurcation diagrams of the three band optima against the locked baseline."""
 
 from vivnes.io import read_parquet
-from vivnes.logs import job_logger
-from vivnes.figstyle import display_name
-from vivnes.plotting import configured_bifurcation_figure, save_figure
+from vivnes.io.logs import job_logger
+from vivnes.present.figstyle import display_name
+from vivnes.present.plotting import configured_bifurcation_figure, save_figure
 
 
 def main(paths_to_curves, path_to_accuracy, path_to_pdf, path_to_png, *, plot, zeta_theta, U_per_U_r, log):

@@ -1,8 +1,8 @@
 """The lock-in frequency figure: f/f_n of eta and q against U_r, baseline and band optima."""
-from vivnes.frequency_figure import frequency_figure
+from vivnes.present.frequency_figure import frequency_figure
 from vivnes.io import read_curves
-from vivnes.logs import job_logger
-from vivnes.figstyle import save_figure
+from vivnes.io.logs import job_logger
+from vivnes.present.figstyle import save_figure
 
 
 def main(paths_to_curves, path_to_pdf, path_to_png, *, plot, U_per_U_r, baseline_of, log):

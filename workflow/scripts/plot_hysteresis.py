@@ -1,8 +1,8 @@
 """Hysteresis: up and down continuation sweeps of the baseline and of the optimum."""
 
 from vivnes.io import read_curves
-from vivnes.logs import job_logger
-from vivnes.plotting import hysteresis_figure, save_figure
+from vivnes.io.logs import job_logger
+from vivnes.present.plotting import hysteresis_figure, save_figure
 
 
 def main(paths_to_curves, path_to_pdf, path_to_png, *, plot, band_tol, U_per_U_r, log):

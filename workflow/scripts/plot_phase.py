@@ -1,9 +1,9 @@
 """Phase portraits (eta, eta') of the regime examples with their Poincaré sections."""
 
 from vivnes.io import read_metadata, read_parquet
-from vivnes.logs import job_logger
-from vivnes.figstyle import display_name
-from vivnes.plotting import PHASE_COLUMNS, phase_figure, save_figure
+from vivnes.io.logs import job_logger
+from vivnes.present.figstyle import display_name
+from vivnes.present.plotting import PHASE_COLUMNS, phase_figure, save_figure
 
 
 def main(paths_to_examples, path_to_pdf, path_to_png, *, plot, figs, log):

@@ -1,8 +1,8 @@
 """The PSO landscape check and the convergence plot."""
 
 from vivnes.io import read_metadata, read_parquet
-from vivnes.logs import job_logger
-from vivnes.plotting import convergence_figure, landscape_figure, save_figure
+from vivnes.io.logs import job_logger
+from vivnes.present.plotting import convergence_figure, landscape_figure, save_figure
 
 
 def main(paths_to_runs, paths_to_landscapes, outputs, *, plot, log):

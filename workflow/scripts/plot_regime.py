@@ -1,8 +1,8 @@
 """Figs 2-6: time responses of one regime example."""
 
 from vivnes.io import read_metadata, read_parquet
-from vivnes.logs import job_logger
-from vivnes.plotting import TIMESERIES_COLUMNS, regime_figure, save_figure
+from vivnes.io.logs import job_logger
+from vivnes.present.plotting import TIMESERIES_COLUMNS, regime_figure, save_figure
 
 
 def main(path_to_data, path_to_pdf, path_to_png, *, plot, log):

@@ -1,8 +1,8 @@
 """Regime map over (U, r_r) or (U, m_r)."""
 
 from vivnes.io import read_parquet
-from vivnes.logs import job_logger
-from vivnes.plotting import regime_map_figure, save_figure
+from vivnes.io.logs import job_logger
+from vivnes.present.plotting import regime_map_figure, save_figure
 
 
 def main(path_to_data, path_to_pdf, path_to_png, *, plot, vary, fixed, lockin_A_LO_min, U_per_U_r,

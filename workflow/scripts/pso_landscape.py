@@ -3,11 +3,11 @@ import time
 
 import numpy as np
 
-from vivnes import settings
-from vivnes.integrate import set_threads
+from vivnes.config import settings
+from vivnes.numerics.integrate import set_threads
 from vivnes.io import write_parquet
-from vivnes.logs import describe, job_logger
-from vivnes.objective import Flow, Objective, landscape
+from vivnes.io.logs import describe, job_logger
+from vivnes.study.objective import Flow, Objective, landscape
 
 
 def main(path_to_output, flow_name, *, physics, run, zeta_theta, flow, bounds, landscape_grid, log):

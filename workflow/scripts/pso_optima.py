@@ -1,11 +1,11 @@
 """The optima table and the swarm-versus-grid check (CSV): one row per criterion and flow."""
 
-from vivnes import settings
-from vivnes.integrate import set_threads
+from vivnes.config import settings
+from vivnes.numerics.integrate import set_threads
 from vivnes.io import read_metadata, read_parquet, write_csv
-from vivnes.logs import job_logger
-from vivnes.objective import Flow
-from vivnes.swarm import optima_table
+from vivnes.io.logs import job_logger
+from vivnes.study.objective import Flow
+from vivnes.study.swarm import optima_table
 
 
 def main(paths_to_runs, paths_to_landscapes, path_to_csv, path_to_check, *, physics, run,

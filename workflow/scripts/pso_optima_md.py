@@ -2,8 +2,8 @@
 import pandas as pd
 
 from vivnes.io import write_text
-from vivnes.logs import job_logger
-from vivnes.reports import optima_markdown
+from vivnes.io.logs import job_logger
+from vivnes.present.reports import optima_markdown
 
 
 def main(path_to_optima, path_to_check, path_to_md, log):

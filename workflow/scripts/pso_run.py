@@ -1,12 +1,12 @@
 """One PSO run: every particle of every iteration, and the optimum in the metadata."""
 import time
 
-from vivnes import settings
-from vivnes.integrate import set_threads
+from vivnes.config import settings
+from vivnes.numerics.integrate import set_threads
 from vivnes.io import write_parquet
-from vivnes.logs import describe, job_logger
-from vivnes.objective import Flow, Objective
-from vivnes.swarm import run_pso
+from vivnes.io.logs import describe, job_logger
+from vivnes.study.objective import Flow, Objective
+from vivnes.study.swarm import run_pso
 
 
 def main(path_to_output, flow_name, criterion, *, physics, run, zeta_theta, flow, swarm, log):

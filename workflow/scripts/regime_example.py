@@ -4,12 +4,12 @@ import math
 
 import numpy as np
 
-from vivnes import settings
-from vivnes.accuracy import confirmed_at_U, confirmed_speeds, reference_regimes
-from vivnes.cases import example, run_with_baseline
-from vivnes.integrate import set_threads
+from vivnes.config import settings
+from vivnes.study.accuracy import confirmed_at_U, confirmed_speeds, reference_regimes
+from vivnes.study.cases import example, run_with_baseline
+from vivnes.numerics.integrate import set_threads
 from vivnes.io import write_parquet
-from vivnes.logs import describe, job_logger
+from vivnes.io.logs import describe, job_logger
 
 
 def main(path_to_output, fig, *, physics, run, classifier, case, scan_U, accuracy, log):

@@ -2,10 +2,10 @@
 import pandas as pd
 
 from vivnes.io import write_csv
-from vivnes.logs import job_logger
-from vivnes.mdhtml import write_markdown
-from vivnes.reports import robustness_markdown
-from vivnes.robustness import optima_by_variant, robustness_table
+from vivnes.io.logs import job_logger
+from vivnes.present.mdhtml import write_markdown
+from vivnes.present.reports import robustness_markdown
+from vivnes.analysis.robustness import optima_by_variant, robustness_table
 
 
 def main(paths_to_claims, paths_to_optima, paths_to_absorbers, path_to_md, path_to_html, path_to_csv, *,

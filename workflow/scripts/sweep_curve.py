@@ -1,9 +1,9 @@
 """Figs 7-8 data: one bifurcation curve (every U of the grid) with its locked baseline."""
-from vivnes import settings
-from vivnes.cases import sweep
-from vivnes.integrate import set_threads
+from vivnes.config import settings
+from vivnes.study.cases import sweep
+from vivnes.numerics.integrate import set_threads
 from vivnes.io import write_parquet
-from vivnes.logs import describe, job_logger
+from vivnes.io.logs import describe, job_logger
 
 
 def main(path_to_output, *, physics, run, classifier, fixed, design, U, start, classify, log):

@@ -1,0 +1,170 @@
+"""What the absorber study's table says (docs/model.md §18.5): the winner at each mass
+ratio, nominal and mistuned; whether each absorber suppresses by dissipation or by moving
+the lock-in; and verdict rows, each a rule and its computed verdict, in the style of
+:mod:`vivnes.analysis.claims`.  Table arithmetic only (:func:`study_table`'s rows);
+the words around them are :func:`vivnes.present.reports.absorbers_markdown`'s.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from vivnes.model.absorbers import DESIGN_FIELDS, NESTED, OPTIMISED, ROWS
+
+#: The columns of the study's table (:func:`study_table`), in order.
+TABLE_COLUMNS = ("absorber", "m_r", "detune", *DESIGN_FIELDS, "S", "S_dop853", "S_wide",
+                 "dissipated_share", "regime", "peak_share", "residual", "integrator_dependent",
+                 "wide_holds_lockin", "at_bound", "optimum_from", "A", "A_LO", "blew_up")
+
+
+def study_table(evaluation: pd.DataFrame, dop853: pd.DataFrame, S_tol: float) -> pd.DataFrame:
+    """The study's table: :func:`vivnes.study.absorbers.evaluate` joined with
+    :func:`vivnes.study.absorbers.dop853_band`; ``residual`` =
+    1 - S (the band's residual amplitude, mean A / mean A_LO) and ``integrator_dependent``
+    (|S_dop853 - S| > ``S_tol``, or DOP853 failed)."""
+    key = ["absorber", "m_r", "detune"]
+    t = evaluation.merge(dop853, on=key, how="left", validate="one_to_one")
+    t["residual"] = 1.0 - t.S
+    dS = (t.S_dop853 - t.S).abs()
+    t["integrator_dependent"] = ~(dS <= S_tol)
+    return t[list(TABLE_COLUMNS)].reset_index(drop=True)
+
+
+HOLDS, PARTLY, FAILS = "holds", "partly", "does not hold"
+#: the suppression counts as dissipative when S_wide >= this x S (docs/model.md §18.4)
+WIDE_FRACTION = 0.5
+
+
+def count_verdict(n_true: int, n: int) -> str:
+    """``holds`` if all ``n`` cases, ``partly`` if some, else ``does not hold``."""
+    return HOLDS if n and n_true == n else (PARTLY if n_true else FAILS)
+
+
+def winners(table: pd.DataFrame) -> pd.DataFrame:
+    """One row per (m_r, detune): the absorber row with the smallest residual 1 - S, its
+    residual, the runner-up and its residual, and ``ratio`` = runner-up's / winner's residual
+    (how many times more amplitude the runner-up leaves).  Ties go to the earlier row of
+    :data:`vivnes.study.absorbers.ROWS`."""
+    order = {r: k for k, r in enumerate(ROWS)}
+    out = []
+    for (m, d), g in table.groupby(["m_r", "detune"], sort=True):
+        g = g.assign(_o=g.absorber.map(order)).sort_values(["residual", "_o"], kind="stable")
+        w, r = g.iloc[0], g.iloc[1] if len(g) > 1 else None
+        out.append({"m_r": float(m), "detune": float(d), "winner": w.absorber, "residual": float(w.residual),
+                    "runner_up": r.absorber if r is not None else "",
+                    "runner_up_residual": float(r.residual) if r is not None else np.nan,
+                    "ratio": float(r.residual / w.residual) if r is not None else np.nan})
+    return pd.DataFrame(out)
+
+
+def mechanism(S: float, S_wide: float, holds_lockin: bool) -> str:
+    """Where a design's band suppression comes from: ``dissipation`` (it survives over the
+    wide range that holds both lock-ins: S_wide >= WIDE_FRACTION x S), ``moving the lock-in``
+    (it does not), ``no suppression`` (S <= 0), or ``undetermined`` (the wide range does not
+    hold the lock-ins)."""
+    if not S > 0:
+        return "no suppression"
+    if not holds_lockin:
+        return "undetermined"
+    return "dissipation" if S_wide >= WIDE_FRACTION * S else "moving the lock-in"
+
+
+def mechanisms(table: pd.DataFrame) -> pd.DataFrame:
+    """One row per absorber row: the mechanism of its nominal optimum at each m_r
+    (``by_m_r``: "m_r: mechanism; ..."), the median dissipated share [%], and ``verdict``:
+    the mechanism of every m_r if they agree, else ``mixed``."""
+    nom = table[table.detune == 0.0]
+    out = []
+    for row in [r for r in ROWS if r in set(nom.absorber)]:
+        g = nom[nom.absorber == row].sort_values("m_r")
+        each = [mechanism(r.S, r.S_wide, bool(r.wide_holds_lockin)) for r in g.itertuples()]
+        out.append({"absorber": row,
+                    "by_m_r": "; ".join(f"{m:g}: {e}" for m, e in zip(g.m_r, each)),
+                    "dissipated_share_median": float(g.dissipated_share.median()),
+                    "verdict": each[0] if len(set(each)) == 1 else "mixed"})
+    return pd.DataFrame(out)
+
+
+def _beats(table: pd.DataFrame, a: str, b: str, detune: float = 0.0) -> tuple[int, int, str]:
+    """(m_r at which row ``a`` leaves less residual than row ``b``, m_r compared, evidence)."""
+    t = table[table.detune == detune].set_index(["absorber", "m_r"]).residual
+    masses = sorted(set(t.loc[a].index) & set(t.loc[b].index)) if a in t and b in t else []
+    wins = [m for m in masses if t[(a, m)] < t[(b, m)]]
+    ev = "; ".join(f"m_r {m:g}: {t[(a, m)]:.3g} vs {t[(b, m)]:.3g}" for m in masses)
+    return len(wins), len(masses), ev
+
+
+def verdicts(table: pd.DataFrame, S_tol: float) -> pd.DataFrame:
+    """The verdict rows: claim, evidence, rule, verdict (each computed by its rule)."""
+    rows = []
+
+    def beat(claim, a, b):
+        n, k, ev = _beats(table, a, b)
+        rows.append({"claim": claim, "evidence": f"residual 1 - S, {a} vs {b}: {ev}",
+                     "rule": f"holds if {a}'s residual is below {b}'s at every m_r; partly if at some",
+                     "verdict": count_verdict(n, k)})
+
+    beat("the rotational NES suppresses more than a TMD of equal mass (band S)", "rotational_nes", "tmd")
+    beat("the rotational NES suppresses more than a cubic NES of equal mass (band S)", "rotational_nes",
+         "cubic_nes")
+    beat("the cubic NES suppresses more than a TMD of equal mass (band S)", "cubic_nes", "tmd")
+    beat("the optimised TMD suppresses more than Den Hartog's tuning (band S)", "tmd", "tmd_den_hartog")
+    nom = table[table.detune == 0.0]
+    for row, nested in NESTED.items():
+        g = nom[nom.absorber == row]
+        missed = g[g.optimum_from == nested]
+        rows.append({"claim": f"the swarm of {row} finds at least the optimum of {nested}, a design "
+                              "inside its bounds (band S)",
+                     "evidence": "; ".join(f"m_r {r.m_r:g}" for r in missed.itertuples()) or "none missed",
+                     "rule": f"holds if at no m_r {nested}'s optimum has the larger S (it is then "
+                             f"{row}'s, optimum_from = {nested}); partly if at some",
+                     "verdict": count_verdict(len(g) - len(missed), len(g))})
+    w = winners(table)
+    nominal = w[w.detune == 0.0].set_index("m_r").winner
+    mis = w[w.detune != 0.0]
+    same = [r for r in mis.itertuples() if nominal.get(r.m_r) == r.winner]
+    changed = "; ".join(f"m_r {r.m_r:g}, d {r.detune:+g}: {r.winner}" for r in mis.itertuples()
+                        if nominal.get(r.m_r) != r.winner) or "none"
+    rows.append({"claim": "the winner at each m_r is also the winner on a mistuned structure",
+                 "evidence": f"nominal winners: {'; '.join(f'm_r {m:g}: {v}' for m, v in nominal.items())}; "
+                             f"changed under mistuning: {changed}",
+                 "rule": "holds if every (m_r, detune) has its nominal winner; partly if some",
+                 "verdict": count_verdict(len(same), len(mis))})
+    ok = ~nom.integrator_dependent.astype(bool)
+    bad = "; ".join(f"{r.absorber} m_r {r.m_r:g}: {r.S:.3g} vs {r.S_dop853:.3g}"
+                    for r in nom[~ok].itertuples()) or "none"
+    rows.append({"claim": "every optimum's band S holds under a converged integrator (DOP853)",
+                 "evidence": f"{int(ok.sum())} of {len(nom)} optima hold; flagged (S vs S_dop853): {bad}",
+                 "rule": f"holds if every nominal optimum's |S_dop853 - S| <= review.accuracy.S_tol "
+                         f"= {S_tol:g}; partly if some",
+                 "verdict": count_verdict(int(ok.sum()), len(nom))})
+    opt = nom[nom.absorber.isin(OPTIMISED)]
+    pinned = opt[opt.at_bound.fillna("").astype(str) != ""]
+    on_bound = "; ".join(f"{r.absorber} m_r {r.m_r:g}: {r.at_bound}" for r in pinned.itertuples())
+    rows.append({"claim": "no optimum sits on a bound of its search (the bounds are wide enough)",
+                 "evidence": on_bound or "none on a bound",
+                 "rule": "holds if no optimised row's optimum has a free parameter on a bound; "
+                         "partly if some",
+                 "verdict": count_verdict(len(opt) - len(pinned), len(opt))})
+    mech = mechanisms(table).set_index("absorber")
+    for row in mech.index:
+        g = nom[nom.absorber == row]
+        diss = [mechanism(r.S, r.S_wide, bool(r.wide_holds_lockin)) == "dissipation" for r in g.itertuples()]
+        rows.append({"claim": f"{row}'s suppression comes from dissipation, not from moving the lock-in",
+                     "evidence": f"{mech.loc[row, 'by_m_r']}; median dissipated share "
+                                 f"{mech.loc[row, 'dissipated_share_median']:.3g} %",
+                     "rule": f"holds if at every m_r S_wide >= {WIDE_FRACTION:g} S with the wide range "
+                             "holding both lock-ins; partly if at some",
+                     "verdict": count_verdict(int(sum(diss)), len(diss))})
+    return pd.DataFrame(rows, columns=["claim", "evidence", "rule", "verdict"])
+
+
+#: Where the absorber study's claims are judged (the ``where`` column of a claims table).
+WHERE = "absorber study (results/absorbers.md)"
+
+
+def claims_like(rows: pd.DataFrame) -> pd.DataFrame:
+    """The verdict rows (:func:`verdicts`) in the columns of a claims table (``claim``,
+    ``where``, ``evidence``, ``rule``, ``verdict``), so that the robustness table lines
+    them up per variant beside the paper's claims."""
+    return rows.assign(where=WHERE)[["claim", "where", "evidence", "rule", "verdict"]]

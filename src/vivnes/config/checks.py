@@ -1,0 +1,626 @@
+"""Check a configuration before any job runs.
+
+The checks, in the order the Snakefile runs them: :func:`vivnes.config.rawconfig.raw_config_problem`
+(the file's bytes and YAML nodes), :func:`precheck_problems` (every number finite, safe
+names, variant names, a regime example's one flow speed), the JSON schema
+(:func:`schema_problems`), :func:`config_problems`
+(everything else: ordered grids, distinct curves, the sizes of
+:mod:`vivnes.config.limits`, a valid and plausible case everywhere),
+:func:`variant_problems` (every variant, likewise) and :func:`target_problems`
+(targets the configuration does not make; the command line's are read by
+:mod:`vivnes.pipeline.cmdline`).  :mod:`vivnes.pipeline.checkmemo` runs the checks that read only the
+configuration once per configuration.  Every message names the key's path
+(``physics.m``, ``sweeps.fig07.values[1]``).  Knows nothing of Snakemake.
+"""
+from __future__ import annotations
+
+import functools
+import math
+import os
+import re
+
+import numpy as np
+
+from vivnes.model.absorbers import ROWS
+from vivnes.config.limits import grid_sizes, size_problems
+from vivnes.model.params import FIELDS, ParameterError, Parameters, U_at_Omega, check_fields, is_number
+from vivnes.analysis.robustness import TABLE_COLUMNS
+from vivnes.config.settings import (
+    curve_values,
+    grid,
+    flow_speeds_in_m_per_s,
+    map_names,
+    regime_cases,
+    variant_configs,
+    variant_module,
+)
+
+
+def _grid_problem(path: str, g: dict) -> list[str]:
+    if not g["stop"] > g["start"]:
+        return [f"{path}: stop ({g['stop']}) must be greater than start ({g['start']})"]
+    return []
+
+
+def _sweep_problems(config: dict) -> list[str]:
+    problems = _grid_problem("regimes.scan_U", config["regimes"]["scan_U"])
+    for fig, sw in config["sweeps"].items():
+        problems += _grid_problem(f"sweeps.{fig}.U", sw["U"])
+        if sw["vary"] in sw["fixed"]:
+            problems.append(f"sweeps.{fig}.fixed: must not contain the varied key {sw['vary']!r}")
+        if sw["vary"] == "r_r" and min(sw["values"]) <= 0:
+            problems.append(f"sweeps.{fig}.values: r_r must be > 0")
+    return problems
+
+
+def _flow_problems(name: str, f: dict) -> list[str]:
+    if f["mode"] == "band":
+        if not ("Omega_lo" in f and "Omega_hi" in f and "n" in f):
+            return [f"pso.flows.{name}: a band needs Omega_lo, Omega_hi and n"]
+        if not f["Omega_lo"] < f["Omega_hi"]:
+            return [f"pso.flows.{name}: Omega_lo ({f['Omega_lo']}) must be below "
+                    f"Omega_hi ({f['Omega_hi']})"]
+    if f["mode"] == "fixed_U" and not f.get("U"):
+        return [f"pso.flows.{name}: mode fixed_U needs a list U"]
+    return []
+
+
+def _pso_problems(pso: dict) -> list[str]:
+    problems = [f"pso.bounds.{name}: low ({lo}) must be below high ({hi})"
+                for name, (lo, hi) in pso["bounds"].items() if not lo < hi]
+    for name, f in pso["flows"].items():
+        problems += _flow_problems(name, f)
+    return problems + _grid_problem("pso.fig10_U", pso["fig10_U"])
+
+
+def _beyond_problems(config: dict) -> list[str]:
+    problems = []
+    for name in map_names(config):
+        problems += _grid_problem(f"maps.{name}.U", config["maps"][name]["U"])
+        problems += _grid_problem(f"maps.{name}.values", config["maps"][name]["values"])
+    problems += _grid_problem("hysteresis.U", config["hysteresis"]["U"])
+    problems += _grid_problem("frequency.U", config["frequency"]["U"])
+    if config["frequency"]["baseline_of"] not in config["pso"]["criteria"]:
+        problems.append(f"frequency.baseline_of: {config['frequency']['baseline_of']} is not one of "
+                        f"pso.criteria ({', '.join(config['pso']['criteria'])})")
+    td = config["basins"]["theta_dot0"]
+    if td["n"] > 1:
+        problems += _grid_problem("basins.theta_dot0", td)
+    problems += basins_initial_problems(config["basins"], config["run"]["initial"])
+    return problems
+
+
+def absorber_problems(config: dict) -> list[str]:
+    """The absorber study (``absorbers``, docs/model.md §18): ordered bounds, distinct mass
+    ratios, a wide range that holds the band, the figure's m_r among the study's."""
+    ab, band = config["absorbers"], config["pso"]["flows"]["band"]
+    problems = [f"absorbers.bounds.{row}.{name}: low ({lo}) must be below high ({hi})"
+                for row, b in ab["bounds"].items() for name, (lo, hi) in b.items() if not lo < hi]
+    names = {}
+    for i, m in enumerate(ab["m_r"]):
+        if f"{float(m):g}" in names:
+            problems.append(f"absorbers.m_r[{names[f'{float(m):g}']}] and absorbers.m_r[{i}] are one "
+                            f"mass ratio ({float(m):g}); allowed: values distinct to 6 significant figures")
+        names.setdefault(f"{float(m):g}", i)
+    w = ab["wide"]
+    if not w["Omega_lo"] < w["Omega_hi"]:
+        problems.append(f"absorbers.wide: Omega_lo ({w['Omega_lo']}) must be below "
+                        f"Omega_hi ({w['Omega_hi']})")
+    elif band["mode"] == "band" and not (w["Omega_lo"] <= band["Omega_lo"]
+                                         and w["Omega_hi"] >= band["Omega_hi"]):
+        problems.append(f"absorbers.wide = Omega {w['Omega_lo']}-{w['Omega_hi']} must hold the band "
+                        f"pso.flows.band = Omega {band['Omega_lo']}-{band['Omega_hi']}")
+    if band["mode"] != "band":
+        problems.append(f"pso.flows.band.mode = {band['mode']!r}: the absorber study judges over a band "
+                        f"(mode band)")
+    if not any(math.isclose(float(m), float(ab["figure_m_r"]), rel_tol=1e-9) for m in ab["m_r"]):
+        problems.append(f"absorbers.figure_m_r = {ab['figure_m_r']!r} is not one of absorbers.m_r "
+                        f"{list(ab['m_r'])}")
+    return problems
+
+
+def _absorber_cases(config: dict) -> list[dict]:
+    """Each absorber's bounds (``log10_kappa``: kappa) at each of the study's m_r, at the
+    ends of the wide range."""
+    ab, cases = config["absorbers"], []
+    for i, m in enumerate(ab["m_r"]):
+        ends = _flow_speeds(config, "band", {**ab["wide"], "mode": "band"}, float(m))
+        ends = [(u, path.replace("pso.flows.band", "absorbers.wide")) for u, path in ends]
+        for row, b in ab["bounds"].items():
+            for j in (0, 1):
+                d = {"m_r": (m, f"absorbers.m_r[{i}]"),
+                     "absorber": (ROWS[row].absorber, f"absorbers.bounds.{row}")}
+                for name, pair in b.items():
+                    v = 10.0 ** pair[j] if name.startswith("log10_") else pair[j]
+                    d[name.removeprefix("log10_")] = (v, f"absorbers.bounds.{row}.{name}[{j}]")
+                if row == "rotational_nes_paper":
+                    d["zeta_theta"] = (config["pso"]["zeta_theta"], "pso.zeta_theta")
+                cases += [{**d, "U": u} for u in ends]
+    return cases
+
+
+def basins_initial_problems(basins: dict, initial: dict) -> list[str]:
+    """The basins grid must hold the paper's initial state (``run.initial``'s theta0 [rad]
+    and theta_dot0 [rad per unit tau]), so that one of its cells is the paper's run: one
+    message per grid that misses it (an unordered theta_dot0 grid is another check's)."""
+    problems = []
+    td = basins["theta_dot0"]
+    ordered = td["n"] == 1 or td["stop"] > td["start"]
+    if ordered and not np.isclose(grid(td), initial["theta_dot0"], rtol=0.0, atol=1e-9).any():
+        problems.append(f"basins.theta_dot0: the grid misses the paper's initial theta'(0) = "
+                        f"{initial['theta_dot0']:g} (run.initial.theta_dot0); take n odd and start = -stop")
+    n = basins["theta0_n"]
+    k = n * (initial["theta0"] % (2 * np.pi)) / (2 * np.pi)
+    if abs(k - round(k)) > 1e-9 * n:
+        problems.append(f"basins.theta0_n: {n} even steps of [0, 2 pi) miss the paper's initial theta(0) = "
+                        f"{initial['theta0']:.6g} (run.initial.theta0); pi/2 needs a multiple of 4")
+    return problems
+
+
+def _run_problems(run: dict) -> list[str]:
+    problems = []
+    if not run["tau_end"] > run["tau_permanent"]:
+        problems.append(f"run.tau_end ({run['tau_end']}) must be greater than run.tau_permanent "
+                        f"({run['tau_permanent']})")
+    if run["dt"] > run["tau_end"] - run["tau_permanent"]:
+        problems.append("run.dt must not exceed run.tau_end - run.tau_permanent")
+    return problems
+
+
+def _curve_problems(config: dict) -> list[str]:
+    problems = []
+    for fig, sw in config["sweeps"].items():
+        try:
+            curve_values(sw, f"sweeps.{fig}")
+        except ValueError as exc:
+            problems.append(str(exc))
+    return problems
+
+
+def config_problems(config: dict) -> list[str]:
+    """Checks a JSON schema cannot state, on a config the schema accepted: ordered
+    bounds and increasing grids, distinct curve names, the sizes of grids, jobs and
+    per-job memory (:func:`vivnes.config.limits.size_problems`), and a valid, plausible
+    :class:`~vivnes.model.params.Parameters` for every configured case
+    (:func:`case_problems`).  Run :func:`precheck_problems` (NaN, unsafe names)
+    before the schema.
+
+    Returns one message per problem, each naming the key's path in the YAML.
+    """
+    problems = (_sweep_problems(config) + _pso_problems(config["pso"]) + _beyond_problems(config)
+                + _run_problems(config["run"]) + _curve_problems(config) + absorber_problems(config))
+    if problems:  # the checks below assume ordered grids and distinct curves
+        return problems
+    problems = size_problems(config)
+    if problems:  # the cases below would be as many as the points
+        return problems
+    return case_problems(flow_speeds_in_m_per_s(config))  # the cases in m/s
+
+
+# ---- every number finite ----------------------------------------------------------
+
+
+def key_path(parts) -> str:
+    """``physics.m``, ``sweeps.fig07.values[1]``: a key's path in the YAML."""
+    out = ""
+    for p in parts:
+        out += f"[{p}]" if isinstance(p, int) else (f".{p}" if out else str(p))
+    return out
+
+
+def finite_problems(config) -> list[str]:
+    """Every non-finite number (NaN, +-inf: YAML's ``.nan``, ``.inf``) anywhere in
+    ``config``, by its key path.  JSON Schema bounds never reject NaN (every
+    comparison with NaN is false), so this runs before the schema."""
+    problems = []
+
+    def walk(x, parts):
+        if isinstance(x, dict):
+            for k, v in x.items():
+                walk(v, [*parts, str(k)])
+        elif isinstance(x, (list, tuple)):
+            for i, v in enumerate(x):
+                walk(v, [*parts, i])
+        elif is_number(x) and not isinstance(x, int):
+            if not math.isfinite(float(x)):
+                problems.append(f"{key_path(parts)}: must be a finite number, got {x!r}")
+
+    walk(config, [])
+    return problems
+
+
+#: A name that becomes part of a file path (flows, criteria, cases): no "/", no leading dot.
+SAFE_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]*$")
+
+
+def name_problems(config) -> list[str]:
+    """Names that become file names (``pso.flows``, ``pso.criteria``, ``basins.cases``)
+    that are not safe names."""
+    problems = []
+    pso = config.get("pso") if isinstance(config, dict) else None
+    named = []
+    if isinstance(pso, dict):
+        if isinstance(pso.get("flows"), dict):
+            named += [("pso.flows", k) for k in pso["flows"]]
+        if isinstance(pso.get("criteria"), list):
+            named += [(f"pso.criteria[{i}]", k) for i, k in enumerate(pso["criteria"])]
+    basins = config.get("basins") if isinstance(config, dict) else None
+    if isinstance(basins, dict) and isinstance(basins.get("cases"), list):
+        named += [(f"basins.cases[{i}]", k) for i, k in enumerate(basins["cases"])]
+    for path, name in named:
+        if not (isinstance(name, str) and SAFE_NAME.match(name)):
+            problems.append(f"{path}: {name!r} is not a safe name; allowed: letters, digits and _ . - "
+                            f"(not first: . -), pattern {SAFE_NAME.pattern}")
+    return problems
+
+
+#: Names no variant may take: the robustness table's own columns and the main run's.
+RESERVED_VARIANT_NAMES = ("main", *TABLE_COLUMNS)
+
+
+def variant_name_problems(config) -> list[str]:
+    """Variant names (``variants.<name>``) that would collide or break a path: not a
+    string (YAML reads ``off:``, ``0.05:``, ``~:`` as other types), not folder-safe, a
+    reserved word of the robustness table, or one Snakemake module name for two
+    variants (``D-0.05`` and ``D_0.05``); and a ``variants:`` inside a variant (a
+    variant has no variants of its own)."""
+    variants = config.get("variants") if isinstance(config, dict) else None
+    if not isinstance(variants, dict):
+        return []
+    problems, modules = [], {}
+    for name, override in variants.items():
+        if not isinstance(name, str) or not SAFE_NAME.match(name):
+            problems.append(f"variants: {name!r} ({type(name).__name__}) is not a variant name; allowed: "
+                            f"a string of letters, digits and _ . - (not first: . -); quote it in the YAML")
+            continue
+        if name in RESERVED_VARIANT_NAMES:
+            problems.append(f"variants.{name}: {name!r} is reserved (a column of the robustness table); "
+                            f"reserved: {', '.join(RESERVED_VARIANT_NAMES)}")
+        module = variant_module(name)
+        if module in modules:
+            problems.append(f"variants.{name}: one module name ({module}) with variants.{modules[module]}; "
+                            f"names must differ in more than their punctuation")
+        modules.setdefault(module, name)
+        if isinstance(override, dict) and "variants" in override:
+            problems.append(f"variants.{name}.variants: a variant cannot have variants of its own; "
+                            f"name each as a variant of the main configuration")
+    return problems
+
+
+def regime_speed_problems(config) -> list[str]:
+    """A regime example (``regimes.figNN``) gives its flow speed once: ``U`` [m/s] or
+    ``U_r`` (reduced velocity, converted with the configuration's own D)."""
+    regimes = config.get("regimes") if isinstance(config, dict) else None
+    if not isinstance(regimes, dict):
+        return []
+    problems = []
+    for fig, case in regimes.items():
+        if not (isinstance(case, dict) and str(fig).startswith("fig")):
+            continue
+        given = [k for k in ("U", "U_r") if k in case]
+        if len(given) != 1:
+            problems.append(f"regimes.{fig}: give the flow speed as U (m/s) or as U_r (reduced velocity), "
+                            f"exactly one; got {' and '.join(given) or 'neither'}")
+    return problems
+
+
+def precheck_problems(config) -> list[str]:
+    """What must be refused before the schema runs: :func:`finite_problems` (the
+    schema lets NaN through), :func:`name_problems` (names become paths),
+    :func:`variant_name_problems` and :func:`regime_speed_problems`."""
+    return (finite_problems(config) + name_problems(config) + variant_name_problems(config)
+            + regime_speed_problems(config))
+
+
+# ---- the schema, and every variant ---------------------------------------------------
+
+
+def load_schema(schema_path: str) -> dict:
+    """The JSON schema in the YAML file ``schema_path``: one object for every caller in
+    the process that reads the same text, which reads it and never modifies it (tested).
+
+    Parsed once per process and text: a Snakemake run checks the main configuration and
+    every variant against it, and parsing it each time was about an eighth of a no-op
+    rerun (docs/performance.md)."""
+    with open(schema_path, "rb") as f:
+        return _parsed_yaml(f.read())
+
+
+@functools.lru_cache(maxsize=4)
+def _parsed_yaml(text: bytes) -> dict:
+    """The data of the YAML document ``text`` (libyaml's safe loader where PyYAML has it:
+    a tenth of the pure-Python loader's time on the schema)."""
+    import yaml
+
+    return yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+
+
+def schema_problems(config: dict, schema_path: str) -> list[str]:
+    """JSON-schema violations of ``config``, one line per problem: the key's dotted path
+    and what is allowed there (never the schema itself)."""
+    import jsonschema
+
+    schema = load_schema(schema_path)
+    validator = jsonschema.Draft202012Validator(schema)
+    out = []
+    for e in sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path))):
+        msg = e.message if len(e.message) <= 300 else e.message[:297] + "..."
+        out.append(f"{key_path(e.absolute_path) or '(top level)'}: {msg}")
+    return out
+
+
+#: The configuration's sections: a key path in a message starts with one of them.
+_SECTION = re.compile(r"(?<![\w.\[])(physics|run|classifier|regimes|sweeps|pso|maps|basins|hysteresis|"
+                      r"frequency|review|plot|absorbers)(?=[.\[ :]|$)")
+
+
+def variant_problems(config: dict, schema_path: str) -> list[str]:
+    """Every variant checked like the main configuration (schema, then the checks a schema
+    cannot state), built as the workflow builds it (:func:`vivnes.config.settings.variant_configs`
+    of the configuration as written); every key path in a message is named as
+    ``variants.<name>.<key>``."""
+    configured = config.get("variants") or {}
+    problems = [f"absorbers.variants[{i}] = {v!r} is not a configured variant; allowed: "
+                f"{sorted(configured) or 'none (no variants: configured)'}"
+                for i, v in enumerate(config["absorbers"].get("variants", [])) if v not in configured]
+    for name, cfg in variant_configs(config).items():
+        found = schema_problems(cfg, schema_path) or config_problems(cfg)
+        for p in found:
+            named, n = _SECTION.subn(lambda m: f"variants.{name}.{m[1]}", p)
+            problems.append(named if n else f"variants.{name}: {p.removeprefix('(top level): ')}")
+    return problems
+
+
+# ---- every configured case: a valid, plausible Parameters ---------------------------
+
+
+#: Most flow speed per step: Omega * dt <= 2 pi, i.e. at least one RK4 step per
+#: shedding period (beyond it the scheme cannot follow the forcing; it blows up
+#: well before: Omega dt ~ 2.8).
+MAX_OMEGA_DT = 2 * math.pi
+
+
+def _labels(config: dict) -> dict[str, str]:
+    lab = {k: f"physics.{k}" for k in config["physics"]}
+    lab.update({k: f"run.{k}" for k in ("tau_end", "dt", "tau_permanent")})
+    lab.update({k: f"run.initial.{k}" for k in config["run"].get("initial", {})})
+    return lab
+
+
+def case_problem(config: dict, design: dict[str, tuple[float, str]], plausible: bool = True) -> str | None:
+    """Why the Parameters of ``physics`` + ``run`` + ``design`` ({field: (value, key
+    path)}) are refused, naming key paths, or None."""
+    physics, run = config["physics"], config["run"]
+    values = {f: getattr(Parameters, f) for f in FIELDS}  # class defaults
+    values.update(physics)
+    values.update({k: run[k] for k in ("tau_end", "dt", "tau_permanent")})
+    values.update(run.get("initial", {}))
+    lab = _labels(config)
+    for f, (v, path) in design.items():
+        values[f] = v
+        lab[f] = path
+    label = lambda f: lab.get(f, f"{f} (default)")  # noqa: E731
+    try:
+        v = check_fields(values, label)
+    except ParameterError as exc:
+        return str(exc)
+    p = Parameters(**v)
+    if plausible and p.Omega * p.dt > MAX_OMEGA_DT:
+        U_max = U_at_Omega(MAX_OMEGA_DT / p.dt, p)
+        return (f"{label('U')} = {p.U!r} m/s is implausible: Omega = {p.Omega:.4g} at {label('dt')} = "
+                f"{p.dt!r} is fewer than one RK4 step per shedding period (Omega dt = "
+                f"{p.Omega * p.dt:.3g} > 2 pi); allowed: U <= {U_max:.4g} m/s for this design")
+    return None
+
+
+def _corners(pso: dict) -> list[dict[str, tuple[float, str]]]:
+    b = pso["bounds"]
+    return [{"m_r": (b["m_r"][i], f"pso.bounds.m_r[{i}]"), "r_r": (b["r_r"][j], f"pso.bounds.r_r[{j}]"),
+             "zeta_theta": (pso["zeta_theta"], "pso.zeta_theta")} for i in (0, 1) for j in (0, 1)]
+
+
+def _ends(spec: dict, path: str):
+    return [(spec["start"], f"{path}.start"), (spec["stop"], f"{path}.stop")]
+
+
+def _regime_design(config: dict, fig: str) -> dict[str, tuple[float, str]]:
+    c = config["regimes"][fig]
+    return {k: (c[k], f"regimes.{fig}.{k}") for k in ("m_r", "r_r", "zeta_theta", "U")}
+
+
+def _regime_cases(config: dict) -> list[dict]:
+    cases = []
+    for fig in regime_cases(config):
+        d = _regime_design(config, fig)
+        cases.append(d)
+        cases += [{**d, "U": u} for u in _ends(config["regimes"]["scan_U"], "regimes.scan_U")]
+    return cases
+
+
+def _sweep_cases(config: dict) -> list[dict]:
+    cases = []
+    for fig, sw in config["sweeps"].items():
+        fixed = {k: (v, f"sweeps.{fig}.fixed.{k}") for k, v in sw["fixed"].items()}
+        for i, v in enumerate(sw["values"]):
+            for u in _ends(sw["U"], f"sweeps.{fig}.U"):
+                cases.append({**fixed, sw["vary"]: (v, f"sweeps.{fig}.values[{i}]"), "U": u})
+    return cases
+
+
+def _flow_speeds(config: dict, name: str, f: dict, m_r: float) -> list[tuple[float, str]]:
+    """The ends of the flow ``pso.flows.<name>`` as (U [m/s], key path), at mass ratio ``m_r``."""
+    if f["mode"] == "fixed_U":
+        return [(u, f"pso.flows.{name}.U[{i}]") for i, u in enumerate(f.get("U", []))]
+    if f["mode"] == "band":
+        omegas = [(f[k], f"U (at pso.flows.{name}.{k} = {f[k]:g})") for k in ("Omega_lo", "Omega_hi")]
+    else:
+        omegas = [(1.0, f"U (at Omega = 1, pso.flows.{name})")]
+    out = []
+    for om, path in omegas:
+        try:
+            out.append((U_at_Omega(om, _physics_only(config), m_r), path))
+        except (ParameterError, ZeroDivisionError, OverflowError, ValueError):
+            continue  # the physics itself is refused by the regime cases
+    return out
+
+
+def _pso_cases(config: dict) -> list[dict]:
+    pso, cases = config["pso"], []
+    grids = ((pso["fig10_U"], "pso.fig10_U"), (config["hysteresis"]["U"], "hysteresis.U"),
+             (config["frequency"]["U"], "frequency.U"))
+    for corner in _corners(pso):
+        for name, f in pso["flows"].items():
+            cases += [{**corner, "U": u} for u in _flow_speeds(config, name, f, corner["m_r"][0])]
+        cases += [{**corner, "U": u} for spec, path in grids for u in _ends(spec, path)]
+    return cases
+
+
+def _map_cases(config: dict) -> list[dict]:
+    cases = []
+    for name in map_names(config):
+        m = config["maps"][name]
+        sw = config["sweeps"][m["like"]]
+        fixed = {k: (v, f"sweeps.{m['like']}.fixed.{k}") for k, v in sw["fixed"].items()}
+        for val in _ends(m["values"], f"maps.{name}.values"):
+            cases += [{**fixed, sw["vary"]: val, "U": u} for u in _ends(m["U"], f"maps.{name}.U")]
+    return cases
+
+
+def _basin_cases(config: dict) -> list[dict]:
+    b, cases = config["basins"], []
+    for case in b["cases"]:
+        d = _regime_design(config, case) if case in regime_cases(config) else {**_corners(config["pso"])[0]}
+        cases += [{**d, "theta_dot0": td} for td in _ends(b["theta_dot0"], "basins.theta_dot0")]
+    return cases
+
+
+def _accuracy_cases(config: dict) -> list[dict]:
+    """The first regime example at the accuracy check's fine step."""
+    figs = regime_cases(config)
+    dt_fine = (config["review"]["accuracy"]["dt_fine"], "review.accuracy.dt_fine")
+    return [{**_regime_design(config, figs[0]), "dt": dt_fine}] if figs else []
+
+
+def configured_cases(config: dict) -> list[dict[str, tuple[float, str]]]:
+    """The designs at the corners of everything the workflow will integrate: every
+    regime example, sweep curve, PSO bound, flow, map and basin grid, at the ends of
+    its U grid, as {field: (value, key path)}."""
+    return (_regime_cases(config) + _sweep_cases(config) + _pso_cases(config) + _map_cases(config)
+            + _basin_cases(config) + _accuracy_cases(config) + _absorber_cases(config))
+
+
+def _physics_only(config: dict) -> Parameters:
+    return Parameters(**{k: float(v) for k, v in config["physics"].items()})
+
+
+def case_problems(config: dict, most: int = 10) -> list[str]:
+    """:func:`case_problem` of every :func:`configured_cases`, each message once (at
+    most ``most`` of them).  The physics and run sections are checked first, on
+    their own: a problem there is one message, not one per case."""
+    base = case_problem(config, {f: (getattr(Parameters, f), f"{f} (any design)")
+                                 for f in ("m_r", "r_r", "zeta_theta", "U")}, plausible=False)
+    if base:
+        return [base]
+    seen, out = set(), []
+    for d in configured_cases(config):
+        m = case_problem(config, d, plausible="dt" not in d)
+        if m and m not in seen:
+            seen.add(m)
+            out.append(m)
+    if len(out) > most:
+        out = out[:most] + [f"... and {len(out) - most} more"]
+    return out
+
+
+# ---- targets on the command line -----------------------------------------------------
+
+
+def _accuracy_target(m, config: dict, declared: set[str]) -> str:
+    figs = [*config["sweeps"], "fig10"]
+    return (f"no such accuracy table {m[1]} (one per bifurcation figure of sweeps, and fig10: "
+            f"{', '.join(figs)}; and regimes, optima)")
+
+
+def _curve_target(m, config: dict, declared: set[str]) -> str:
+    fig, curve, sweeps = m[1], m[2], config["sweeps"]
+    if fig == "fig10":
+        return (f"no such curve {curve} of fig10 in pso.criteria "
+                f"(configured: {', '.join(config['pso']['criteria'])})")
+    if fig not in sweeps:
+        return f"no such figure {fig} in sweeps (configured: {', '.join([*sweeps, 'fig10'])})"
+    names = curve_values(sweeps[fig], f"sweeps.{fig}")
+    return f"no such curve {curve} in sweeps.{fig}.values (configured: {', '.join(names)})"
+
+
+def _grid_names(kind: str, config: dict) -> tuple[list[str], str]:
+    """The configured maps or basin cases, and the key that lists them."""
+    if kind == "maps":
+        return map_names(config), "maps"
+    return list(config["basins"]["cases"]), "basins.cases"
+
+
+def _shard_target(m, config: dict, declared: set[str]) -> str:
+    kind, name, k = m[1], m[2], m[3]
+    names, key = _grid_names(kind, config)
+    if name not in names:
+        return f"no such {kind[:-1]} {name} in {key} (configured: {', '.join(names)})"
+    grid = next(g for g in grid_sizes(config)
+                if g[0] == (f"maps.{name}" if kind == "maps" else f"basins ({name})"))
+    return (f"no such shard chunk{k} of {grid[0]}: {grid[3]} make {grid[2]} shards "
+            f"(chunk0 .. chunk{grid[2] - 1})")
+
+
+def _gathered_target(m, config: dict, declared: set[str]) -> str:
+    names, key = _grid_names(m[1], config)
+    return f"no such {m[1][:-1]} {m[2]} in {key} (configured: {', '.join(names)})"
+
+
+def _regime_target(m, config: dict, declared: set[str]) -> str:
+    return f"no such regime example {m[1]} in regimes (configured: {', '.join(regime_cases(config))})"
+
+
+def _pso_target(m, config: dict, declared: set[str]) -> str:
+    pso = config["pso"]
+    if m[1] not in pso["flows"] and m[1] != "band":
+        return f"no such flow {m[1]} in pso.flows (configured: {', '.join(pso['flows'])})"
+    return (f"no such PSO output {m[2]} of flow {m[1]} (pso.criteria: {', '.join(pso['criteria'])}; "
+            f"and landscape)")
+
+
+def _figure_target(m, config: dict, declared: set[str]) -> str:
+    figs = sorted(p[len("results/"):-len(".pdf")] for p in declared
+                  if re.fullmatch(r"results/fig[^/]*\.pdf", p))
+    return (f"no such figure {m[1]} (configured: {', '.join(figs)}; regimes.figNN and "
+            f"sweeps.figNN name them)")
+
+
+#: (pattern of a path under results/, what names the configured alternatives), first match wins.
+_TARGETS = (
+    (r"results/data/accuracy/([^/]+)\.parquet", _accuracy_target),
+    (r"results/data/sweeps/([^/]+)/([^/]+)\.parquet", _curve_target),
+    (r"results/data/(maps|basins)/([^/]+)/chunk([^/]*)\.parquet", _shard_target),
+    (r"results/data/(maps|basins)/([^/]+)\.parquet", _gathered_target),
+    (r"results/data/regimes/([^/]+)\.parquet", _regime_target),
+    (r"results/data/pso/([^/]+)/([^/]+)\.parquet", _pso_target),
+    (r"results/(fig[^/]*)\.(pdf|png)", _figure_target),
+)
+
+
+def target_problem(target: str, declared: set[str], config: dict) -> str | None:
+    """Why ``target`` (a path under results/) is not something this configuration
+    makes, naming the config key that lists what is; None if it is declared."""
+    t = os.path.normpath(target)
+    if t in declared or not t.startswith("results/") or t.startswith(("results/logs/", "results/variants/")):
+        return None  # a variant's targets are its module's to judge
+    for pattern, problem in _TARGETS:
+        m = re.fullmatch(pattern, t)
+        if m:
+            return problem(m, config, declared)
+    return f"no such output {target}: not among the outputs of this configuration (see `snakemake -n all`)"
+
+
+def target_problems(targets, declared, config: dict) -> list[str]:
+    """:func:`target_problem` of every target; ``declared``: every path the workflow
+    makes (the outputs `all` requests and those of the rules without wildcards)."""
+    declared = {os.path.normpath(str(p)) for p in declared}
+    return [m for m in (target_problem(str(t), declared, config) for t in targets) if m]

@@ -1,0 +1,169 @@
+"""Parquet tables that carry a digest of their content, checked on every read.
+
+Every Parquet file :func:`write_parquet` writes carries, in its footer's key-value
+metadata under :data:`DIGEST_KEY`, the SHA-256 of the whole file's bytes (computed with
+the digest's own 64 bytes read as ``0``); :func:`read_parquet` and :func:`read_metadata`
+recompute it before decoding anything and raise :class:`CorruptFileError`, one line
+naming the file, on a mismatch, a missing digest or a file cut short.  Parquet's page
+checksums alone miss most corruptions (a flipped byte in a page decodes as another
+number).
+"""
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+import os
+from pathlib import Path
+
+import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from vivnes.io.atomic import atomic_path
+from vivnes.io.logs import JobError
+
+
+#: The footer key of a Parquet file's digest (hex SHA-256 of the file, this value read as zeros).
+DIGEST_KEY = "vivnes.sha256"
+_ZEROS = b"0" * 64
+#: The digest's key-value pair as Parquet's footer (Thrift compact protocol) stores it:
+#: field 1, the key (length 13), field 2, the value (length 64).
+_DIGEST_FIELD = b"\x18\x0d" + DIGEST_KEY.encode() + b"\x18\x40"
+_MAGIC = b"PAR1"
+
+
+class CorruptFileError(JobError, ValueError):
+    """A Parquet file whose bytes do not match the digest it carries, or that has none."""
+
+    def __init__(self, path: str | os.PathLike, reason: str):
+        self.path = str(path)
+        self.reason = reason
+        super().__init__(f"{path}: {reason}")
+
+
+class UndigestedFileError(CorruptFileError):
+    """A Parquet file without a vivnes digest: its footer is damaged, or an older vivnes
+    wrote it."""
+
+
+def _digest_offset(data: bytes) -> int | None:
+    """Where in ``data`` (a whole Parquet file) the digest's 64 bytes start; None if the
+    file has no complete footer or no digest in it."""
+    if len(data) < 12 or data[:4] != _MAGIC or data[-4:] != _MAGIC:
+        return None
+    footer_len = int.from_bytes(data[-8:-4], "little")
+    start = len(data) - 8 - footer_len
+    if not 4 <= start:
+        return None
+    at = data.rfind(_DIGEST_FIELD, start, len(data) - 8)
+    if at < 0:
+        return None
+    at += len(_DIGEST_FIELD)
+    return at if at + 64 <= len(data) - 8 else None
+
+
+def _file_digest(data: bytes, at: int) -> str:
+    h = hashlib.sha256()
+    h.update(memoryview(data)[:at])
+    h.update(_ZEROS)
+    h.update(memoryview(data)[at + 64:])
+    return h.hexdigest()
+
+
+def verified_bytes(path: str | os.PathLike) -> bytes:
+    """The bytes of the Parquet file ``path``, once they match the digest they carry.
+
+    Raises :class:`CorruptFileError` (naming ``path``) if the file is cut short, has no
+    digest, or its content does not match it; OSError if it cannot be read."""
+    with open(path, "rb") as f:
+        data = f.read()
+    at = _digest_offset(data)
+    if at is None:
+        if len(data) < 12 or data[:4] != _MAGIC or data[-4:] != _MAGIC:
+            raise CorruptFileError(path, "not a complete Parquet file (cut short or overwritten)")
+        raise UndigestedFileError(path, "carries no vivnes digest (its footer is damaged, "
+                                        "or vivnes did not write it)")
+    if _file_digest(data, at) != data[at:at + 64].decode("ascii", "replace"):
+        raise CorruptFileError(path, "content does not match its digest (the file is corrupt)")
+    return data
+
+
+def check_parquet(path: str | os.PathLike, undigested_ok: bool = False) -> str | None:
+    """None if the Parquet file ``path`` matches its digest, else one line naming it.
+
+    With ``undigested_ok``, a file with an intact Parquet footer but no digest (written
+    by an older vivnes) passes too: the workflow's check at start uses it, because each
+    such file's writer has changed since (it now writes digests), so the workflow
+    rewrites the file before any job reads it; a read still refuses it."""
+    try:
+        verified_bytes(path)
+    except UndigestedFileError as exc:
+        if not undigested_ok:
+            return str(exc)
+        try:
+            pq.read_metadata(path)
+        except Exception:  # any failure to parse the footer: damaged
+            return str(exc)
+    except CorruptFileError as exc:
+        return str(exc)
+    except OSError as exc:
+        return f"{path}: cannot be read ({exc.strerror or exc})"
+    return None
+
+
+def corrupt_parquet_files(root: str | os.PathLike, undigested_ok: bool = False) -> list[str]:
+    """One line for every Parquet file under ``root`` (temporary files aside) that fails
+    :func:`check_parquet` (with ``undigested_ok``), in path order."""
+    root = Path(root)
+    if not root.is_dir():
+        return []
+    found = (check_parquet(p, undigested_ok) for p in sorted(root.rglob("*.parquet"))
+             if not p.name.startswith("."))
+    return [line for line in found if line]
+
+
+def write_parquet(df: pd.DataFrame, path: str | os.PathLike, metadata: dict | None = None) -> None:
+    """Write ``df`` to Parquet atomically; ``metadata`` (JSON-able) goes into the
+    schema metadata under the key ``vivnes``, and the file's digest into the footer
+    under :data:`DIGEST_KEY`.  Bytes are deterministic."""
+    table = pa.Table.from_pandas(df, preserve_index=False)
+    if metadata is not None:
+        meta = dict(table.schema.metadata or {})
+        meta[b"vivnes"] = json.dumps(metadata, sort_keys=True).encode()
+        table = table.replace_schema_metadata(meta)
+    sink = pa.BufferOutputStream()
+    with pq.ParquetWriter(sink, table.schema) as writer:
+        writer.write_table(table)
+        writer.add_key_value_metadata({DIGEST_KEY: _ZEROS.decode()})
+    data = bytearray(sink.getvalue().to_pybytes())
+    at = _digest_offset(bytes(data))
+    data[at:at + 64] = _file_digest(bytes(data), at).encode()
+    with atomic_path(path) as tmp:
+        tmp.write_bytes(data)
+
+
+def read_parquet(path: str | os.PathLike, columns: list[str] | None = None) -> pd.DataFrame:
+    """The table of the Parquet file ``path`` (only ``columns`` if given), once its bytes
+    match their digest (:func:`verified_bytes`)."""
+    return pd.read_parquet(io.BytesIO(verified_bytes(path)), columns=columns)
+
+
+def read_curves(paths, *by: str) -> dict:
+    """The tables of the Parquet files ``paths`` (one curve each, :func:`read_parquet`),
+    keyed by their first row's value of the column ``by`` (a tuple of them for several
+    columns), in the order of ``paths``."""
+    curves = {}
+    for path in paths:
+        d = read_parquet(path)
+        key = tuple(d[c].iloc[0] for c in by)
+        curves[key if len(by) > 1 else key[0]] = d
+    return curves
+
+
+def read_metadata(path: str | os.PathLike) -> dict:
+    """The ``vivnes`` metadata written by :func:`write_parquet` (empty if none), once the
+    file's bytes match their digest."""
+    meta = pq.read_schema(pa.BufferReader(verified_bytes(path))).metadata or {}
+    raw = meta.get(b"vivnes")
+    return json.loads(raw) if raw else {}

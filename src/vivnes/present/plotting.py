@@ -1,0 +1,464 @@
+"""Every figure: the regime time responses (Figs 2-6) and the optima's (Fig 9), the
+phase portraits with Poincaré sections, the bifurcation diagrams (Figs 7, 8, 10), the PSO
+landscape and convergence, the regime maps, the hysteresis sweeps and the basins of
+attraction.
+
+Functions take tables (pandas) and plain values and return a matplotlib Figure;
+:func:`save_figure` writes it.  Names, labels, palettes and sizes come from
+:mod:`vivnes.present.figstyle`; flow speeds are drawn in reduced velocity U_r = U / (f0 D) with U
+in m/s on a secondary axis.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+from matplotlib.collections import PatchCollection
+from matplotlib.colors import ListedColormap
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch, PathPatch
+from matplotlib.path import Path
+
+from vivnes.present.figstyle import (AMPLITUDE_LABEL, CHAOS_HATCH, COLUMN_WIDTH_IN, COST_LABEL, DISPLAY,
+                       NO_VIV, OKABE_ITO, REGIME_COLORS, categorical_colors, display_name, held_text,
+                       ordered_colors, reduced_velocity_axis, style)
+from vivnes.present.figstyle import plt  # pyplot on the Agg backend
+from vivnes.present.figstyle import save_figure  # noqa: F401  (the scripts save from here)
+from vivnes.analysis.sections import poincare_section
+
+TIMESERIES_COLUMNS = ("tau", "eta", "theta_dot", "nes_share", "eta_LO")  # what a time-series figure reads
+PHASE_COLUMNS = ("tau", "eta", "eta_dot", "q")  # what a phase portrait reads
+
+
+def _maxima_cloud(d: pd.DataFrame, column: str = "eta_maxima") -> tuple[np.ndarray, np.ndarray]:
+    """(U, maximum) pairs of every recorded eta maximum in ``d`` (one row per U)."""
+    lists = d[column].to_numpy()
+    counts = np.fromiter((len(m) for m in lists), dtype=np.int64, count=len(lists))
+    if counts.sum() == 0:
+        return np.empty(0), np.empty(0)
+    return np.repeat(d.U.to_numpy(), counts), np.concatenate([np.asarray(m, float) for m in lists])
+
+
+def draw_timeseries(axes, ts: pd.DataFrame, info: dict, fontsize: float, legend: bool = True):
+    """Into three stacked axes: eta (baseline behind), theta', NES energy share;
+    the permanent regime shaded."""
+    ax = axes[0]
+    ax.plot(ts.tau, ts.eta_LO, color="0.7", lw=0.4, label=DISPLAY["lo"])
+    ax.plot(ts.tau, ts.eta, color=OKABE_ITO[0], lw=0.4, label=DISPLAY["nes"])
+    ax.set_ylabel(r"$\eta = y/D$ [-]")
+    if legend:
+        ax.legend(loc="lower right", ncol=2, frameon=False, fontsize=fontsize - 1.5)
+    axes[1].plot(ts.tau, ts.theta_dot, color=OKABE_ITO[1], lw=0.4)
+    axes[1].set_ylabel(r"$\theta'$ [rad per unit $\tau$]")
+    axes[2].plot(ts.tau, ts.nes_share, color=OKABE_ITO[2], lw=0.4)
+    axes[2].set_ylabel("NES energy share [%]")
+    axes[2].set_ylim(0, 100)
+    axes[2].set_xlabel(r"$\tau = \omega t$ [-]")
+    for a in axes:
+        a.axvspan(info["tau_permanent"], ts.tau.iloc[-1], color="0.93", zorder=-1, lw=0)
+
+
+def _design_text(info: dict, sep: str = ", ") -> str:
+    return (f"$m_r$={info['m_r']:.3g}, $r_r$={info['r_r']:.3g}, $\\zeta_\\theta$={info['zeta_theta']:g}"
+            f"{sep}$U$={info['U']:.4g} m/s ($\\Omega$={info['Omega']:.3f})")
+
+
+def _num(x, fmt):  # None (JSON null) or NaN: a blown-up run has no amplitude
+    return "n/a" if x is None or x != x else format(x, fmt)
+
+
+def _result_text(info: dict) -> str:
+    if info.get("blew_up"):
+        return f"classifier: {info['regime']}; blew up at $\\tau$={info['tau_blowup']:.4g}"
+    return (f"classifier: {info['regime']}; $A/D$={_num(info['A'], '.3f')}, "
+            f"$A_{{LO}}/D$={_num(info['A_LO'], '.3f')}, $S$={_num(info['S'], '.2f')}")
+
+
+def regime_figure(ts: pd.DataFrame, info: dict, width_in: float = COLUMN_WIDTH_IN,
+                  height_in: float = 4.2, fontsize: float = 7.0):
+    """Figs 2-6: eta(tau) (baseline behind it), theta'(tau) and the NES energy share.
+
+    ``ts`` has columns tau, eta, theta_dot, nes_share and eta_LO; ``info`` the
+    case's parameters and results (m_r, r_r, zeta_theta, U, Omega, regime,
+    expected, A, A_LO, S, tau_permanent, found_at, n_scan).
+    """
+    with plt.rc_context(style(fontsize)):
+        fig, axes = plt.subplots(3, 1, figsize=(width_in, height_in), sharex=True,
+                                 constrained_layout=True)
+        draw_timeseries(axes, ts, info, fontsize)
+        tail = _result_text(info)
+        if info["regime"] != info["expected"]:
+            found = info.get("found_at") or []
+            tail += (f"\npaper: {info['expected']}; found at {len(found)} of {info.get('n_scan', 0)} "
+                     f"scanned $U$" + ("" if found else " (none)"))
+        elif info.get("U_confirmed") is False:
+            near = info.get("nearest_confirmed_U")
+            tail += (f"\nnot confirmed by the reference integrator ({info.get('regime_reference')} there); "
+                     + (f"confirmed at $U$ = {near:.3f} m/s" if near is not None
+                        else "confirmed at no scanned $U$"))
+        axes[0].set_title(_design_text(info) + "\n" + tail, fontsize=fontsize - 0.5)
+    return fig
+
+
+def optima_figure(series: list[tuple[str, pd.DataFrame, dict]], width_in: float = 7.0,
+                  height_in: float = 4.2, fontsize: float = 7.0):
+    """Fig 9: one column per optimum (label, time series, info), as in Figs 2-6."""
+    with plt.rc_context(style(fontsize)):
+        fig, axes = plt.subplots(3, len(series), figsize=(width_in, height_in), sharex=True,
+                                 constrained_layout=True, squeeze=False)
+        for k, (label, ts, info) in enumerate(series):
+            draw_timeseries(axes[:, k], ts, info, fontsize, legend=k == 0)
+            axes[0, k].set_title(f"({chr(97 + k)}) {label}\n" + _design_text(info, sep="\n") + "\n"
+                                 + _result_text(info), fontsize=fontsize - 1.5)
+    return fig
+
+
+SECTION_ZOOM_MIN = 0.05  # the zoomed section spans at least this fraction of the orbit's extent
+
+
+def _section_window(x: np.ndarray, orbit: np.ndarray) -> tuple[float, float]:
+    """Limits around the section points ``x``, at least :data:`SECTION_ZOOM_MIN` of the
+    orbit's extent wide, so that a fixed point (spread only by the interpolation between
+    samples, about dt^2 / 8 of the amplitude) stays a point."""
+    half = max(0.55 * np.ptp(x), 0.5 * SECTION_ZOOM_MIN * np.ptp(orbit)) if len(x) else 1.0
+    mid = 0.5 * (x.min() + x.max()) if len(x) else 0.0
+    return mid - half, mid + half
+
+
+def phase_figure(examples: list[tuple[str, pd.DataFrame, dict]], width_in: float = 7.0,
+                 height_in: float = 4.0, fontsize: float = 7.0):
+    """Phase portraits of the regime examples, one column each (label, time series with
+    columns tau, eta, eta_dot and q, info with tau_permanent, regime and expected): (eta,
+    eta') over the permanent regime with the Poincaré section at the wake's zero
+    up-crossings on top (:func:`vivnes.analysis.sections.poincare_section`, in the colour of the
+    classifier's regime), and the section alone, zoomed, below it."""
+    with plt.rc_context(style(fontsize)):
+        fig, axes = plt.subplots(2, len(examples), figsize=(width_in, height_in),
+                                 constrained_layout=True, squeeze=False)
+        for k, (label, ts, info) in enumerate(examples):
+            p = ts[ts.tau >= info["tau_permanent"]]
+            _, eta, eta_dot = poincare_section(p.tau, p.q, p.eta, p.eta_dot)
+            dots = {"marker": "o", "mew": 0.3, "mec": "k", "ls": "none",
+                    "mfc": REGIME_COLORS.get(info["regime"], "k")}
+            ax = axes[0, k]
+            ax.plot(p.eta, p.eta_dot, color="0.6", lw=0.3, rasterized=True)
+            ax.plot(eta, eta_dot, ms=2.0, **dots)
+            ax.set_title(f"({chr(97 + k)}) {label}\npaper: {info['expected']}\n"
+                         f"classifier: {info['regime']}", fontsize=fontsize - 1)
+            ax = axes[1, k]
+            ax.plot(eta, eta_dot, ms=2.0, **dots)
+            ax.set_xlim(*_section_window(eta, p.eta.to_numpy()))
+            ax.set_ylim(*_section_window(eta_dot, p.eta_dot.to_numpy()))
+            ax.text(0.03, 0.03, f"{len(eta)} crossings", transform=ax.transAxes, fontsize=fontsize - 2,
+                    ha="left", va="bottom")
+            for a in axes[:, k]:
+                a.set_xlabel(r"$\eta$ [-]")
+                a.tick_params(labelsize=fontsize - 2)
+                a.locator_params(axis="x", nbins=3)
+        axes[0, 0].set_ylabel(r"$\eta' = d\eta/d\tau$ [-]")
+        axes[1, 0].set_ylabel("section, zoomed:\n" + r"$\eta'$ [-]")
+        tau_p = examples[0][2]["tau_permanent"]
+        fig.legend(handles=[Line2D([], [], color="0.6", lw=0.6, label=f"orbit, $\\tau \\geq$ {tau_p:g}"),
+                            Line2D([], [], marker="o", ms=3, mec="k", mfc="0.85", mew=0.3, ls="none",
+                                   label="Poincaré section: $q = 0$, $q' > 0$ "
+                                         "(colour: classifier's regime)")],
+                   loc="outside lower center", ncol=2, frameon=False)
+    return fig
+
+
+def landscape_figure(panels: list[dict], width_in: float = 7.0, height_in: float = 4.6,
+                     fontsize: float = 7.0):
+    """The cost landscape per (flow, criterion) panel as a heat map, the swarm's
+    best position over iterations on top, and the grid optimum marked.
+
+    Each panel: flow, criterion, grid (m_r, r_r, cost columns), path (best_m_r,
+    best_r_r per iteration), pso (m_r, r_r).
+    """
+    flows = list(dict.fromkeys(p["flow"] for p in panels))
+    crits = list(dict.fromkeys(p["criterion"] for p in panels))
+    with plt.rc_context(style(fontsize)):
+        fig, axes = plt.subplots(len(flows), len(crits), figsize=(width_in, height_in),
+                                 constrained_layout=True, squeeze=False)
+        for p in panels:
+            ax = axes[flows.index(p["flow"]), crits.index(p["criterion"])]
+            g = p["grid"]
+            m_r, r_r = np.unique(g.m_r), np.unique(g.r_r)
+            C = g.pivot(index="r_r", columns="m_r", values="cost").to_numpy()
+            C = np.where(np.isfinite(C), C, np.nan)
+            mesh = ax.pcolormesh(m_r, r_r, C, shading="nearest", cmap="viridis", rasterized=True)
+            fig.colorbar(mesh, ax=ax, label=COST_LABEL.get(p["criterion"], "cost"), shrink=0.9)
+            ax.plot(p["path"].best_m_r, p["path"].best_r_r, "-", color="w", lw=0.7,
+                    label="swarm best, by iteration")
+            ax.plot(p["pso"][0], p["pso"][1], "o", mfc="none", mec=OKABE_ITO[5], ms=5, label="PSO optimum")
+            k = int(np.nanargmin(g.cost.to_numpy()))
+            ax.plot(g.m_r.iloc[k], g.r_r.iloc[k], "x", color=OKABE_ITO[3], ms=5, label="grid optimum")
+            ax.set_title(f"{display_name(p['criterion'])} ({display_name(p['flow'])})", fontsize=fontsize)
+            ax.set_xlabel("$m_r$ [-]")
+            ax.set_ylabel("$r_r$ [-]")
+        handles, labels = axes[0, 0].get_legend_handles_labels()
+        fig.legend(handles, labels, loc="outside lower center", ncol=3, frameon=False)
+    return fig
+
+
+def convergence_figure(runs: list[dict], width_in: float = 7.0, height_in: float = 2.2,
+                       fontsize: float = 7.0):
+    """Best cost against iteration, one panel per criterion, one line per flow.
+
+    Each run: criterion, flow, history (iteration, best_cost)."""
+    crits = list(dict.fromkeys(r["criterion"] for r in runs))
+    flows = list(dict.fromkeys(r["flow"] for r in runs))
+    colors = dict(zip(flows, categorical_colors(len(flows))))
+    with plt.rc_context(style(fontsize)):
+        fig, axes = plt.subplots(1, len(crits), figsize=(width_in, height_in),
+                                 constrained_layout=True, squeeze=False)
+        for r in runs:
+            ax = axes[0, crits.index(r["criterion"])]
+            h = r["history"].groupby("iteration").best_cost.first()
+            ax.plot(h.index, h.to_numpy(), drawstyle="steps-post", color=colors[r["flow"]],
+                    label=display_name(r["flow"]))
+            ax.set_title(display_name(r["criterion"]), fontsize=fontsize)
+            ax.set_xlabel("iteration")
+            ax.set_ylabel("best " + COST_LABEL.get(r["criterion"], "cost"))
+        fig.legend(handles=[Line2D([], [], color=colors[f], label=display_name(f)) for f in flows],
+                   loc="outside lower center", ncol=len(flows), frameon=False)
+    return fig
+
+
+def _mark_handles(accuracy, n_maxima: int, baselines: int) -> list:
+    """Legend entries for the kinds of mark a bifurcation diagram drew (in black)."""
+    h = [Line2D([], [], color="k" if baselines == 1 else "0.5", lw=0.6, ls="--",
+                label=DISPLAY["lo"] + ", $A_{LO}/D$" if baselines == 1 else "LO baselines (curve colours)")]
+    if n_maxima:
+        h.append(Line2D([], [], color="k", marker=".", ms=3, mew=0, ls="none",
+                        label=r"local maxima of $\eta$"))
+    if accuracy is not None:
+        dep = np.concatenate([a.integrator_dependent.to_numpy(bool) for a in accuracy] or [np.empty(0, bool)])
+        if (~dep).any():
+            h.append(Line2D([], [], color="k", marker="o", ms=3, mew=0.6, ls="none",
+                            label="re-integrated, reliable"))
+        if dep.any():
+            h.append(Line2D([], [], marker="o", mfc="none", mec="k", ms=3, mew=0.6, ls="none",
+                            label="re-integrated, integrator-dependent"))
+    return h
+
+
+def bifurcation_figure(curves: list[tuple[str, pd.DataFrame]], title: str, U_per_U_r: float,
+                       width_in: float = COLUMN_WIDTH_IN, height_in: float = 2.8,
+                       fontsize: float = 7.0, marker_size: float = 0.8,
+                       accuracy: list[pd.DataFrame] | None = None, ordered: bool = True):
+    """Local maxima of eta over the permanent regime against the reduced velocity U_r
+    (``U_per_U_r``: m/s per unit of U_r; U in m/s on the top axis), one colour per
+    curve (a sequential map if the curves are ``ordered`` values of one parameter),
+    A/D = sqrt(2) std(eta) as a line, and each curve's locked-NES baseline (A_LO,
+    dashed).  Blown-up points are left off (and counted in the legend).  With
+    ``accuracy`` (one table per curve, columns U, A_rk4, integrator_dependent), the
+    re-integrated points are circled on the A line: filled if reliable, hollow if the
+    answer depends on the integrator.  The legend lists the curves, then every kind of
+    mark."""
+    colors = (ordered_colors if ordered else categorical_colors)(len(curves))
+    with plt.rc_context(style(fontsize)):
+        fig, ax = plt.subplots(figsize=(width_in, height_in), constrained_layout=True)
+        keys = [tuple(np.round(df.A_LO.to_numpy(), 12)) for _, df in curves]
+        baselines: list[tuple] = []  # curves that share a baseline (Fig 7) draw it once
+        curve_handles, n_maxima = [], 0
+        for k, (label, df) in enumerate(curves):
+            color = colors[k]
+            ok = ~df.blew_up.to_numpy(bool)
+            d = df[ok]
+            U, pk = _maxima_cloud(d)
+            n_maxima += len(U)
+            n_bad = int((~ok).sum())
+            ax.plot(U / U_per_U_r, pk, color=color, marker=".", ms=marker_size, ls="none", mew=0,
+                    rasterized=True)
+            starts = d.start.unique() if "start" in d else ["fixed"]
+            for s in starts:  # continuation 'both': U increasing solid, decreasing dotted
+                ds = d[d.start == s] if "start" in d else d
+                tag = "" if len(starts) == 1 else f", $U$ {'increasing' if s == 'up' else 'decreasing'}"
+                curve_handles += ax.plot(ds.U / U_per_U_r, ds.A, color=color, lw=0.8,
+                                         ls=":" if s == "down" else "-",
+                                         label=label + tag + (f" ({n_bad} diverged)" if n_bad else ""))
+            if accuracy is not None:
+                acc = accuracy[k]
+                dep = acc.integrator_dependent.to_numpy(bool)
+                Ur = acc.U.to_numpy() / U_per_U_r
+                ax.plot(Ur[~dep], acc.A_rk4[~dep], "o", color=color, ms=3, mew=0.6)
+                ax.plot(Ur[dep], acc.A_rk4[dep], "o", mfc="none", mec=color, ms=3, mew=0.6)
+            if keys[k] not in baselines:
+                baselines.append(keys[k])
+                ax.plot(df.U / U_per_U_r, df.A_LO, color="k" if len(set(keys)) == 1 else color,
+                        lw=0.6, ls="--")
+        reduced_velocity_axis(ax, U_per_U_r)
+        ax.set_ylabel(AMPLITUDE_LABEL)
+        ax.set_title(title, fontsize=fontsize)
+        ax.set_ylim(bottom=0)
+        handles = curve_handles + _mark_handles(accuracy, n_maxima, len(baselines))
+        fig.legend(handles=handles, frameon=False, loc="outside lower center", ncol=2)
+    return fig
+
+
+def configured_bifurcation_figure(curves: list[tuple[str, pd.DataFrame]], sources: list[str],
+                                  accuracy: pd.DataFrame, title: str, plot: dict, U_per_U_r: float,
+                                  ordered: bool = True):
+    """:func:`bifurcation_figure` laid out by the ``plot`` config section; ``accuracy`` is
+    one table for all the curves, its ``source`` column naming each curve's file (``sources``,
+    in the order of ``curves``)."""
+    return bifurcation_figure(curves, title=title, U_per_U_r=U_per_U_r, width_in=plot["width_in"],
+                              height_in=plot["bifurcation_height_in"], fontsize=plot["fontsize"],
+                              marker_size=plot["marker_size"], ordered=ordered,
+                              accuracy=[accuracy[accuracy.source == s] for s in sources])
+
+
+def _cell_edges(c) -> np.ndarray:
+    """Edges of the cells centred on the sorted values ``c`` (midpoints; the ends mirrored),
+    as ``pcolormesh(shading="nearest")`` draws them."""
+    c = np.asarray(c, float)
+    if len(c) == 1:
+        return np.array([c[0] - 0.5, c[0] + 0.5])
+    mid = (c[:-1] + c[1:]) / 2
+    return np.concatenate([[2 * c[0] - mid[0]], mid, [2 * c[-1] - mid[-1]]])
+
+
+def _regime_image(ax, x, y, regime_grid):
+    """Draw a (len(y), len(x)) grid of regime names as discrete colours; returns counts."""
+    names = list(REGIME_COLORS)
+    idx = np.vectorize(names.index)(regime_grid)
+    ax.pcolormesh(x, y, idx, shading="nearest", cmap=ListedColormap(list(REGIME_COLORS.values())),
+                  vmin=-0.5, vmax=len(names) - 0.5, rasterized=True)
+    return {n: int((regime_grid == n).sum()) for n in names}
+
+
+def _hatch_cells(ax, x, y, mask) -> int:
+    """Hatch the cells of a (len(y), len(x)) grid where ``mask`` holds; returns their count.
+
+    The cells are one compound path, one closed square each, hatched in one fill: Agg
+    hatches each path of a collection on its own, and a patch per cell made saving a basin
+    figure of 3,280 hatched cells take about 9 s (docs/performance.md)."""
+    xe, ye = _cell_edges(x), _cell_edges(y)
+    rows, cols = np.nonzero(mask)
+    if len(rows):
+        x0, x1, y0, y1 = xe[cols], xe[cols + 1], ye[rows], ye[rows + 1]
+        corners = [(x0, y0), (x1, y0), (x1, y1), (x0, y1), (x0, y0)]
+        vertices = np.stack([np.stack(c, axis=1) for c in corners], axis=1).reshape(-1, 2)
+        codes = np.tile([Path.MOVETO, Path.LINETO, Path.LINETO, Path.LINETO, Path.CLOSEPOLY], len(rows))
+        ax.add_collection(PatchCollection([PathPatch(Path(vertices, codes))], facecolor="none",
+                                          edgecolor="none", lw=0, hatch=CHAOS_HATCH, hatchcolor="k",
+                                          rasterized=True))
+    return len(rows)
+
+
+def _regime_handles(counts: dict, n_hatched: int, lyapunov_min: float, no_viv_A: float | None = None):
+    """Legend entries: each regime drawn (with its count of cells), then the hatching."""
+    def name(n):
+        return f"{NO_VIV} ($A/D$ < {no_viv_A:g})" if n == NO_VIV else n
+
+    h = [Patch(facecolor=REGIME_COLORS[n], edgecolor="0.5", lw=0.3, label=f"{name(n)} ({c})")
+         for n, c in counts.items() if c]
+    if n_hatched:
+        h.append(Patch(facecolor="w", edgecolor="0.5", lw=0.3, hatch=CHAOS_HATCH,
+                       label=rf"$\lambda$ > {lyapunov_min:g} per unit $\tau$, any regime ({n_hatched})"))
+    return h
+
+
+def regime_map_figure(df: pd.DataFrame, vary: str, fixed: dict, lockin_A_LO_min: float,
+                      U_per_U_r: float, no_viv_A: float, lyapunov_min: float,
+                      width_in: float = COLUMN_WIDTH_IN, height_in: float = 3.0,
+                      fontsize: float = 7.0):
+    """Regime of every (U_r, vary) grid point (``U_per_U_r``: m/s per unit of U_r; U in m/s
+    on the top axis), shown as "no VIV" where A/D < ``no_viv_A`` (the classifier's verdict
+    is left as it is), hatched where the largest Lyapunov exponent exceeds
+    ``lyapunov_min`` [1/tau], contours of S over it, and the locked baseline's lock-in
+    edge (A_LO/D = ``lockin_A_LO_min``, dashed)."""
+    U, V = np.unique(df.U), np.unique(df[vary])
+    grid = lambda col: df.pivot(index=vary, columns="U", values=col).to_numpy()  # noqa: E731
+    x = U / U_per_U_r
+    with plt.rc_context(style(fontsize)):
+        fig, ax = plt.subplots(figsize=(width_in, height_in), constrained_layout=True)
+        A, regime = grid("A").astype(float), grid("regime")
+        shown = np.where((A < no_viv_A) & (regime != "diverged"), NO_VIV, regime)
+        counts = _regime_image(ax, x, V, shown)
+        n_hatched = _hatch_cells(ax, x, V, grid("lyapunov").astype(float) > lyapunov_min)
+        S = np.where(np.isfinite(grid("S").astype(float)), grid("S").astype(float), np.nan)
+        cs = ax.contour(x, V, S, levels=[0.5, 0.8, 0.9], colors="0.15", linewidths=0.5)
+        ax.clabel(cs, fontsize=fontsize - 2, fmt="$S$=%.1f")
+        ax.contour(x, V, grid("A_LO").astype(float), levels=[lockin_A_LO_min], colors="k",
+                   linestyles="--", linewidths=0.9)
+        handles = _regime_handles(counts, n_hatched, lyapunov_min, no_viv_A) + [
+            Line2D([], [], color="0.15", lw=0.5, label="contours of $S$"),
+            Line2D([], [], color="k", ls="--", lw=0.9,
+                   label=f"{DISPLAY['lo']} lock-in edge, $A_{{LO}}/D$ = {lockin_A_LO_min:g}")]
+        fig.legend(handles=handles, loc="outside lower center", ncol=2, frameon=False,
+                   fontsize=fontsize - 1.5)
+        reduced_velocity_axis(ax, U_per_U_r)
+        ax.set_ylabel(f"{display_name(vary)} [-]")
+        ax.set_title(f"regime map, {held_text(fixed)}", fontsize=fontsize)
+    return fig
+
+
+def hysteresis_figure(curves: dict[tuple[str, str], pd.DataFrame], band_tol: float, U_per_U_r: float,
+                      width_in: float = COLUMN_WIDTH_IN, height_in: float = 4.0,
+                      fontsize: float = 7.0):
+    """Up and down continuation sweeps, locked baseline (top) and NES design
+    (bottom): A/D and the eta maxima against U_r (``U_per_U_r``: m/s per unit of U_r; U
+    in m/s on the top axis); shaded where A_up and A_down differ by more than
+    ``band_tol``."""
+    with plt.rc_context(style(fontsize)):
+        fig, axes = plt.subplots(2, 1, figsize=(width_in, height_in), sharex=True,
+                                 constrained_layout=True)
+        for ax, system in zip(axes, ("lo", "nes")):
+            up, down = curves[(system, "up")], curves[(system, "down")]
+            for d, color, name in ((up, OKABE_ITO[5], "$U$ increasing"),
+                                   (down, OKABE_ITO[0], "$U$ decreasing")):
+                ok = ~d.blew_up.to_numpy(bool)
+                dd = d[ok]
+                Um, pk = _maxima_cloud(dd)
+                ax.plot(Um / U_per_U_r, pk, ".", color=color, ms=0.8, mew=0, rasterized=True)
+                ax.plot(dd.U / U_per_U_r, dd.A, color=color, lw=0.8, label=name + ", $A/D$")
+            diff = np.abs(up.A.to_numpy() - down.A.to_numpy()) > band_tol
+            ax.fill_between(up.U / U_per_U_r, 0, 1, where=diff, color="0.85",
+                            transform=ax.get_xaxis_transform(), lw=0,
+                            label=rf"hysteresis band, $|\Delta A/D|$ > {band_tol:g}")
+            ax.plot([], [], ".", color="k", ms=3, mew=0, label=r"local maxima of $\eta$")
+            r = up.iloc[0]
+            what = "locked baseline (LO)" if system == "lo" else "NES"
+            ax.set_title(f"{what}: $m_r$={r.m_r:.3g}" + ("" if system == "lo" else
+                         f", $r_r$={r.r_r:.3g}, $\\zeta_\\theta$={r.zeta_theta:g}"), fontsize=fontsize)
+            ax.set_ylabel(AMPLITUDE_LABEL)
+            ax.set_ylim(bottom=0)
+            ax.legend(frameon=False, fontsize=fontsize - 1.5, loc="upper left")
+        reduced_velocity_axis(axes[0], U_per_U_r)
+        axes[0].set_xlabel("")
+        reduced_velocity_axis(axes[-1], U_per_U_r, top=False)
+    return fig
+
+
+def basins_figure(basins: list[tuple[str, pd.DataFrame]], lyapunov_min: float,
+                  initial: tuple[float, float] = (np.pi / 2, 0.0), width_in: float = 7.0,
+                  height_in: float = 4.6, fontsize: float = 7.0):
+    """Per design: regime reached (top; hatched where the largest Lyapunov exponent exceeds
+    ``lyapunov_min`` [1/tau], whatever the regime) and A/D (bottom) over (theta(0) [rad],
+    theta'(0) [rad per unit tau]); a star at the paper's ``initial`` (theta(0), theta'(0))."""
+    with plt.rc_context(style(fontsize)):
+        fig, axes = plt.subplots(2, len(basins), figsize=(width_in, height_in),
+                                 constrained_layout=True, squeeze=False)
+        star = Line2D([], [], marker="*", color="w", mec="k", mew=0.4, ms=6, ls="none",
+                      label=r"paper's initial state $(\theta(0), \theta'(0))$")
+        for k, (label, df) in enumerate(basins):
+            T, TD = np.unique(df.theta0), np.unique(df.theta_dot0)
+            grid = lambda col: df.pivot(index="theta_dot0", columns="theta0", values=col).to_numpy()  # noqa: E731
+            ax = axes[0, k]
+            counts = _regime_image(ax, T, TD, grid("regime"))
+            n_hatched = _hatch_cells(ax, T, TD, grid("lyapunov").astype(float) > lyapunov_min)
+            ax.legend(handles=_regime_handles(counts, n_hatched, lyapunov_min) + [star],
+                      fontsize=fontsize - 1.5, loc="upper center", bbox_to_anchor=(0.5, -0.16),
+                      ncol=2, frameon=False)
+            r = df.iloc[0]
+            ax.set_title(f"{display_name(label)}: $m_r$={r.m_r:.3g}, $r_r$={r.r_r:.3g}, "
+                         f"$\\zeta_\\theta$={r.zeta_theta:g}, $U$={r.U:.4g} m/s", fontsize=fontsize - 1)
+            ax = axes[1, k]
+            mesh = ax.pcolormesh(T, TD, grid("A").astype(float), shading="nearest", cmap="magma",
+                                 rasterized=True)
+            fig.colorbar(mesh, ax=ax, label="$A/D$ [-]")
+            for a in axes[:, k]:
+                a.set_xlabel(r"$\theta(0)$ [rad]")
+                a.set_ylabel(r"$\theta'(0)$ [rad per unit $\tau$]")
+                a.plot(*initial, "w*", ms=6, mec="k", mew=0.4)
+    return fig
