@@ -286,7 +286,7 @@ def test_the_absorbers_target_alone_builds_the_study_and_none_of_the_paper(tmp_p
 
 @pytest.mark.slow
 def test_the_study_end_to_end(study):
-    cfg = yaml.safe_load((study / "config.yaml").read_text())["absorbers"]
+    cfg = yaml.safe_load((study / "config" / "config.yaml").read_text())["absorbers"]
     t = pd.read_csv(study / "results" / "tables" / "absorbers.csv")
     want = {(r, float(m), float(dd)) for r in ROWS for m in cfg["m_r"] for dd in [0.0, *cfg["detune"]]}
     assert set(zip(t.absorber, t.m_r, t.detune)) == want and len(t) == len(want)
@@ -308,7 +308,7 @@ def test_the_study_end_to_end(study):
 
 def test_den_hartog_tunings_sit_inside_the_configured_tmd_bounds():
     # the optimised TMD could always have found Den Hartog's design
-    b = yaml.safe_load((REPO / "config.yaml").read_text())["absorbers"]["bounds"]["tmd"]
-    for m in yaml.safe_load((REPO / "config.yaml").read_text())["absorbers"]["m_r"]:
+    b = yaml.safe_load((REPO / "config" / "config.yaml").read_text())["absorbers"]["bounds"]["tmd"]
+    for m in yaml.safe_load((REPO / "config" / "config.yaml").read_text())["absorbers"]["m_r"]:
         dh = den_hartog(m)
         assert b["f"][0] <= dh["f"] <= b["f"][1] and b["zeta_a"][0] <= dh["zeta_a"] <= b["zeta_a"][1]

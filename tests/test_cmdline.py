@@ -109,7 +109,8 @@ def test_the_variants_modules_are_built_only_for_a_command_that_may_need_them(tm
 
     def modules(*args):
         r = subprocess.run([sys.executable, "-c", MODULES_BUILT, "-j2", "--directory", str(d),
-                            "--snakefile", str(d / "Snakefile"), *args], capture_output=True, text=True)
+                            "--snakefile", str(d / "workflow" / "Snakefile"), *args],
+                           capture_output=True, text=True)
         assert r.stdout.strip().splitlines()[-1].endswith("EXIT 0"), r.stdout + r.stderr
         return r.stdout.strip().splitlines()[-1].split(" EXIT")[0]
 

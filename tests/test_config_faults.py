@@ -52,8 +52,8 @@ def test_variant_name_that_is_not_a_string_is_named(raw_key):
 @pytest.mark.slow
 def test_variant_name_that_is_not_a_string_is_refused_before_any_job(tmp_path):
     d = copy_workflow(tmp_path)
-    text = (d / "config.yaml").read_text() + "variants:\n  off:\n    run: {dt: 0.05}\n"
-    (d / "config.yaml").write_text(text)
+    text = (d / "config" / "config.yaml").read_text() + "variants:\n  off:\n    run: {dt: 0.05}\n"
+    (d / "config" / "config.yaml").write_text(text)
     out = refused(d, "robustness")
     assert "variants" in out and "not a variant name" in out, out[-1500:]
 
@@ -76,8 +76,8 @@ def test_nested_variants_are_refused(tmp_path):
 @pytest.mark.slow
 def test_recursive_alias_is_refused(tmp_path):
     d = copy_workflow(tmp_path)
-    text = (d / "config.yaml").read_text() + "variants:\n  loop: &loop\n    run: *loop\n"
-    (d / "config.yaml").write_text(text)
+    text = (d / "config" / "config.yaml").read_text() + "variants:\n  loop: &loop\n    run: *loop\n"
+    (d / "config" / "config.yaml").write_text(text)
     out = refused(d)
     assert "recursive" in out and "line" in out, out[-1500:]
 
@@ -87,7 +87,8 @@ def test_alias_bomb_is_refused_at_once(tmp_path):
     d = copy_workflow(tmp_path)
     lines = ["lol0: &a0 [" + ", ".join(["1.5"] * 9) + "]"]
     lines += [f"lol{i}: &a{i} [" + ", ".join([f"*a{i - 1}"] * 9) + "]" for i in range(1, 8)]
-    (d / "config.yaml").write_text((d / "config.yaml").read_text() + "\n".join(lines) + "\n")
+    cfg = d / "config" / "config.yaml"
+    cfg.write_text(cfg.read_text() + "\n".join(lines) + "\n")
     out = refused(d, timeout=60)  # it hung for more than 300 s at 1.2 GB
     assert "lol" in out, out[-1500:]
 
@@ -95,7 +96,7 @@ def test_alias_bomb_is_refused_at_once(tmp_path):
 @pytest.mark.slow
 def test_duplicate_anchor_names_the_anchor(tmp_path):
     d = copy_workflow(tmp_path)
-    (d / "config.yaml").write_text((d / "config.yaml").read_text()
+    (d / "config" / "config.yaml").write_text((d / "config" / "config.yaml").read_text()
                                    + "x1: &dup 1\nx2: &dup 2\n")
     out = refused(d)
     assert "duplicate anchor" in out and "'dup'" in out, out[-1500:]
@@ -104,9 +105,9 @@ def test_duplicate_anchor_names_the_anchor(tmp_path):
 @pytest.mark.slow
 def test_duplicate_key_is_refused_with_its_line(tmp_path):
     d = copy_workflow(tmp_path)
-    text = (d / "config.yaml").read_text()
+    text = (d / "config" / "config.yaml").read_text()
     n = text.count("\n")
-    (d / "config.yaml").write_text(text + "plot:\n  fontsize: 9\n")
+    (d / "config" / "config.yaml").write_text(text + "plot:\n  fontsize: 9\n")
     out = refused(d)
     assert "duplicate key 'plot'" in out and f"line {n + 1}" in out, out[-1500:]
 
@@ -186,7 +187,7 @@ def test_the_configured_D_variants_put_their_regime_examples_at_the_main_reduced
     from wfhelp import REPO
     from vivnes.config.settings import flow_speeds_in_m_per_s, m_per_s_per_U_r, variant_configs
 
-    cfg = yaml.safe_load((REPO / "config.yaml").read_text())
+    cfg = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
     main = flow_speeds_in_m_per_s(cfg)
     for name in ("D_0.02", "D_0.05"):
         v = flow_speeds_in_m_per_s(variant_configs(cfg)[name])

@@ -21,7 +21,7 @@ from vivnes.present.figstyle import NO_VIV, REGIME_COLORS, display_name, plt, sa
 from vivnes.present.plotting import (_cell_edges, basins_figure, bifurcation_figure, phase_figure,
                                      regime_map_figure)
 
-CONFIG = yaml.safe_load((Path(__file__).resolve().parents[1] / "config.yaml").read_text())
+CONFIG = yaml.safe_load((Path(__file__).resolve().parents[1] / "config" / "config.yaml").read_text())
 U_PER_U_R = settings.m_per_s_per_U_r(CONFIG["physics"])  # about 0.3 m/s
 IDENTIFIERS = re.compile(r"total_energy|nes_share|zeta_theta|_optimum|\bfig0\d|\{'")
 
@@ -196,7 +196,7 @@ def test_saved_figure_keeps_a_title_wider_than_the_figure_and_is_deterministic(t
     (lambda b: b.update(theta0_n=30), "basins.theta0_n"),            # pi/2 is not k 2 pi / 30
 ])
 def test_basins_grid_must_hold_the_paper_initial_state(edit, key):
-    cfg = yaml.safe_load((Path(__file__).resolve().parents[1] / "config.yaml").read_text())
+    cfg = yaml.safe_load((Path(__file__).resolve().parents[1] / "config" / "config.yaml").read_text())
     assert checks.basins_initial_problems(cfg["basins"], cfg["run"]["initial"]) == []
     edit(cfg["basins"])
     problems = checks.basins_initial_problems(cfg["basins"], cfg["run"]["initial"])

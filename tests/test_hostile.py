@@ -65,17 +65,17 @@ def refused(d, cfg=None, *args, text=None, raw=None, dry=True):
     bytes), check it fails and changes nothing under results/, restore the config;
     return the combined output."""
     before = snapshot(d)
-    good = (d / "config.yaml").read_bytes()
+    good = (d / "config" / "config.yaml").read_bytes()
     try:
         if cfg is not None:
             write_config(d, cfg)
         elif text is not None:
-            (d / "config.yaml").write_text(text)
+            (d / "config" / "config.yaml").write_text(text)
         elif raw is not None:
-            (d / "config.yaml").write_bytes(raw)
+            (d / "config" / "config.yaml").write_bytes(raw)
         r = smk(d, *(["-n"] if dry else []), *(args or ["all"]))
     finally:
-        (d / "config.yaml").write_bytes(good)
+        (d / "config" / "config.yaml").write_bytes(good)
     out = r.stdout + r.stderr
     assert r.returncode != 0, out[-2000:]
     assert snapshot(d) == before, "a refused run changed results/"
@@ -120,7 +120,7 @@ def test_nonfinite_values_refused_before_any_job(built):
 @pytest.mark.slow
 def test_nan_from_yaml_text_refused_even_on_a_real_run(built):
     # the issue's repro: `.nan` typed into the file, then a real (not dry) run
-    text = (built / "config.yaml").read_text().replace("  m: 0.044", "  m: .nan", 1)
+    text = (built / "config" / "config.yaml").read_text().replace("  m: 0.044", "  m: .nan", 1)
     assert ".nan" in text
     out = refused(built, text=text, dry=False)
     assert "physics.m: must be a finite number, got nan" in out

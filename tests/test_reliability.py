@@ -46,9 +46,9 @@ def test_bad_config_is_refused_with_the_key_named(tmp_path, name, cfg, words):
 @pytest.mark.slow
 def test_yaml_syntax_error_names_the_line(tmp_path):
     d = copy_workflow(tmp_path)
-    lines = (d / "config.yaml").read_text().splitlines()
+    lines = (d / "config" / "config.yaml").read_text().splitlines()
     lines[3] = "\t" + lines[3].strip()  # line 4: a tab, which YAML forbids as indentation
-    (d / "config.yaml").write_text("\n".join(lines) + "\n")
+    (d / "config" / "config.yaml").write_text("\n".join(lines) + "\n")
     r = smk(d, "-n", "all")
     assert r.returncode != 0 and "YAML syntax error at line 4" in r.stdout + r.stderr
     assert not (d / "results").exists()

@@ -9,7 +9,7 @@ from vivnes.config import settings
 from vivnes.numerics.integrate import simulate
 from vivnes.analysis.sections import poincare_section, up_crossings
 
-CONFIG = yaml.safe_load((Path(__file__).resolve().parents[1] / "config.yaml").read_text())
+CONFIG = yaml.safe_load((Path(__file__).resolve().parents[1] / "config" / "config.yaml").read_text())
 
 
 def test_sinusoid_section_is_one_point():

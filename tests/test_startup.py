@@ -78,7 +78,7 @@ def test_the_workflows_own_process_imports_neither_numba_nor_scipy():
     kernels).  pandas is not checked: Snakemake's SLURM executor plugin imports it in that process anyway."""
     import re
 
-    files = [REPO / "Snakefile", *sorted((REPO / "workflow" / "rules").glob("*.smk"))]
+    files = [REPO / "workflow" / "Snakefile", *sorted((REPO / "workflow" / "rules").glob("*.smk"))]
     imports = re.compile(r"^\s*(?:from (vivnes(?:\.\w+)*) import|import (vivnes(?:\.\w+)*))", re.MULTILINE)
     names = {m[1] or m[2] for f in files for m in imports.finditer(f.read_text())}
     assert {"vivnes.config.checks", "vivnes.config.limits", "vivnes.io",

@@ -11,35 +11,15 @@ REPO = Path(__file__).resolve().parents[1]
 
 
 def tiny_config():
-    cfg = yaml.safe_load((REPO / "config.yaml").read_text())
-    cfg.pop("variants", None)  # tests/test_variants.py adds its own
-    cfg["run"].update(tau_end=60.0, tau_permanent=30.0)
-    cfg["regimes"]["scan_U"] = {"start": 1.2, "stop": 1.6, "n": 4}
-    for sw in cfg["sweeps"].values():
-        sw["values"] = sw["values"][:2]
-        sw["U"] = {"start": 1.2, "stop": 1.6, "n": 6}
-    pso = cfg["pso"]
-    pso.update(n_particles=4, iterations=3, landscape={"n_m_r": 3, "n_r_r": 3},
-               fig10_U={"start": 1.2, "stop": 1.6, "n": 4})
-    pso["flows"]["band"]["n"] = 3
-    cfg["maps"]["points_per_job"] = 5  # 12 points per map: 3 shards
-    for m in ("rr", "mr"):
-        cfg["maps"][m]["values"]["n"] = 3
-        cfg["maps"][m]["U"] = {"start": 1.2, "stop": 1.6, "n": 4}
-    cfg["basins"].update(points_per_job=4, theta0_n=4, theta_dot0={"start": -1.0, "stop": 1.0, "n": 3})
-    cfg["hysteresis"]["U"] = {"start": 1.2, "stop": 1.6, "n": 4}
-    cfg["frequency"].update(U={"start": 1.2, "stop": 1.6, "n": 4}, welch={"window": "hann", "nperseg": 128})
-    cfg["absorbers"].update(m_r=[0.05, 0.2], detune=[-0.1, 0.2], landscape_n=3, figure_m_r=0.2,
-                            variants=[], wide={"mode": "band", "Omega_lo": 0.6, "Omega_hi": 1.6, "n": 5})
-    return cfg
+    """The tiny configuration, ``.test/config/config.yaml`` (the catalog's test config)."""
+    return yaml.safe_load((REPO / ".test" / "config" / "config.yaml").read_text())
 
 
 def copy_workflow(d: Path, cfg: dict | None = None, kernels: Path | None = None) -> Path:
-    """Snakefile, workflow/ and the library's source (the declared inputs) in ``d``,
-    with ``cfg`` (default: the tiny config) as its config.yaml.  Without ``kernels`` the
+    """workflow/ (its Snakefile too) and the library's source (the declared inputs) in
+    ``d``, with ``cfg`` (default: the tiny config) as its config/config.yaml.  Without ``kernels`` the
     copy has no numba cache (a clean clone: its compile jobs compile); with a built
     workflow directory there, its cache is copied in and the compile jobs load it."""
-    shutil.copy(REPO / "Snakefile", d)
     shutil.copytree(REPO / "workflow", d / "workflow")
     shutil.copytree(REPO / "src" / "vivnes", d / "src" / "vivnes",
                     ignore=shutil.ignore_patterns("__pycache__"))
@@ -73,12 +53,13 @@ def built_tiny(tmp_path_factory, name: str) -> Path:
 
 
 def write_config(d, cfg):
-    (d / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+    (d / "config").mkdir(exist_ok=True)
+    (d / "config" / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
 
 
 def smk_cmd(d, *args):
     return [sys.executable, "-m", "snakemake", "-j2", "--directory", str(d),
-            "--snakefile", str(d / "Snakefile"), *args]
+            "--snakefile", str(d / "workflow" / "Snakefile"), *args]
 
 
 def smk(d, *args):

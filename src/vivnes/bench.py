@@ -37,6 +37,8 @@ from scipy.integrate import solve_ivp
 
 from vivnes.numerics.grid import sample_index
 from vivnes.numerics.integrate import coefficients, simulate
+from vivnes.numerics.dop853 import simulate_dop853
+from vivnes.numerics.lyapunov import tangent_lyapunov
 from vivnes.model.params import Parameters, U_at_Omega
 from vivnes.jit.target import njit, prange
 
@@ -255,9 +257,6 @@ def reference_first_calls() -> dict:
     """{kernel: CPU seconds of its first call} for the reference kernels: the adaptive
     DOP853 (one kernel for every model) and the tangent-linear Lyapunov kernels along a
     DOP853 and an RK4 trajectory (compiled or loaded from the cache)."""
-    from vivnes.numerics.dop853 import simulate_dop853
-    from vivnes.numerics.lyapunov import tangent_lyapunov
-
     p = Parameters(tau_end=2.0, tau_permanent=1.0)
     return {"DOP853": _cpu_time(lambda: simulate_dop853(p)),
             "tangent-linear (DOP853)": _cpu_time(lambda: tangent_lyapunov(p)),

@@ -4,6 +4,7 @@ import os
 import re
 
 from vivnes.pipeline.codeinputs import ImportCache, code_inputs
+from vivnes.pipeline.snakemake_internals import shared
 from vivnes.config.limits import basin_shards, map_shards
 from vivnes.config.settings import curve_stems as settings_curve_stems
 from vivnes.config.settings import curve_value as settings_curve_value
@@ -14,13 +15,16 @@ from vivnes.config.settings import (
     regime_cases,
     swarm_settings,
     variant_configs,
+    variant_module,
 )
 
 # one cache for the main workflow and its variants (each module runs this file again); and
 # each file's imports by content, between runs (the main Snakefile saves it once read)
-_CODE = workflow.__dict__.setdefault("vivnes_code_inputs", {})
-CODE_IMPORTS = workflow.__dict__.setdefault(
-    "vivnes_code_imports", ImportCache(os.path.join(".snakemake", "vivnes", "code-imports.json"))
+_CODE = shared(workflow, "vivnes_code_inputs", dict)
+CODE_IMPORTS = shared(
+    workflow,
+    "vivnes_code_imports",
+    lambda: ImportCache(os.path.join(".snakemake", "vivnes", "code-imports.json")),
 )
 
 
@@ -30,8 +34,8 @@ def code(script):
     only what runs it); paths relative to the workflow directory, so that a finished
     tree copied elsewhere is up to date."""
     if script not in _CODE:
-        base = workflow.basedir
-        path = os.path.join(base, "workflow", "scripts", script)
+        base = os.path.dirname(WORKFLOW_DIR)  # the checkout: workflow/ and src/
+        path = os.path.join(WORKFLOW_DIR, "scripts", script)
         files = code_inputs(path, os.path.join(base, "src", "vivnes"), base, CODE_IMPORTS)
         _CODE[script] = [os.path.normpath(os.path.join(os.path.relpath(base), f)) for f in files]
     return _CODE[script]
@@ -151,12 +155,6 @@ def basin_design(case):
 def figures(*stems):
     """Every figure's PDF and PNG."""
     return [f"results/{s}.{ext}" for s in stems for ext in ("pdf", "png")]
-
-
-def variant_module(name):
-    """The module (and rule-name prefix) of the variant ``name``."""
-    safe = re.sub(r"\W", "_", name)
-    return f"variant_{safe}_"
 
 
 def variant_rule(name, rule):

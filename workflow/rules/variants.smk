@@ -14,7 +14,7 @@ for _variant, _vconfig in VARIANTS.items():
     module:
         name: _vmodule
         snakefile:
-            "../../Snakefile"
+            "../Snakefile"
         config:
             _vconfig
         replace_prefix:

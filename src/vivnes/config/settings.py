@@ -221,7 +221,12 @@ def lyapunov_settings(lyapunov: dict, run: dict) -> dict:
     return out
 
 
+#: How every variant's module name begins (and no other module's the workflow loads).
+VARIANT_PREFIX = "variant_"
+
+
 def variant_module(name: str) -> str:
-    """The Snakemake module (and rule-name prefix) of the variant ``name``: its name with
-    every character that is not a letter, digit or ``_`` replaced by ``_``."""
-    return "variant_" + re.sub(r"\W", "_", name) + "_"
+    """The module (and rule-name prefix) the workflow builds the variant ``name`` in: its name
+    with every character that is not a letter, digit or ``_`` replaced by ``_``, between
+    :data:`VARIANT_PREFIX` and ``_``."""
+    return VARIANT_PREFIX + re.sub(r"\W", "_", name) + "_"

@@ -32,6 +32,9 @@ from vivnes.study.objective import Flow, Objective, design_fields, landscape
 from vivnes.model.params import Parameters, U_at_Omega
 from vivnes.analysis.survival import band_suppression
 from vivnes.study.swarm import run_pso
+from vivnes.study.cases import run_with_baseline
+from vivnes.numerics.dop853 import simulate_dop853
+from vivnes.numerics.integrate import simulate
 
 
 def row_bounds(row: str, bounds: dict) -> dict[str, tuple[float, float]]:
@@ -191,9 +194,6 @@ def evaluate(cases: pd.DataFrame, base: Parameters, band: Flow, wide: Flow, thre
     baseline), and at Omega = 1 ``regime`` and ``peak_share`` (the largest instantaneous
     absorber energy share over tau >= tau_permanent) [%].
     """
-    from vivnes.study.cases import run_with_baseline
-    from vivnes.numerics.integrate import simulate
-
     opts = dict(sim_options or {})
     cases = cases.reset_index(drop=True)
     out = cases.copy()
@@ -233,8 +233,6 @@ def dop853_band(cases: pd.DataFrame, base: Parameters, band: Flow, rtol: float =
     """Every case's band S by the DOP853 reference (designs and locked baselines, sampled
     on the run's Delta-tau grid): ``cases``' identifying columns and ``S_dop853`` [-] (NaN
     where DOP853 failed on a design or a baseline: blow-up, step-size underflow)."""
-    from vivnes.numerics.dop853 import simulate_dop853
-
     opts = {k: v for k, v in (sim_options or {}).items() if k in ("max_peaks", "blowup_bound")}
     cases = cases.reset_index(drop=True)
     designs, lo, _ = _flow_rows(cases, base, band)

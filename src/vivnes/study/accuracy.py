@@ -22,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from vivnes.analysis.regimes import classify
 from vivnes.numerics.dop853 import simulate_dop853
 from vivnes.numerics.integrate import simulate
 from vivnes.model.params import Parameters
@@ -249,8 +250,6 @@ def reference_regimes(params: list[Parameters], thresholds, *, dt_fine: float = 
         RK4 run failed),
         ``lyapunov_fine`` [1/tau] (RK4 at dt_fine) and ``A_dop853`` [-].
     """
-    from vivnes.analysis.regimes import classify
-
     params = list(params)
     ref = simulate_dop853(params, rtol=rtol, atol=atol, **sim_options)
     fine = simulate([p.replace(dt=dt_fine) for p in params], lyapunov=True, **sim_options)

@@ -21,7 +21,9 @@ from typing import Sequence
 
 import numpy as np
 import pandas as pd
+from scipy.signal import welch
 
+from vivnes.numerics.integrate import simulate, steps
 from vivnes.model.params import Parameters
 
 #: Most bytes of recorded states one batch of :func:`frequency_sweep` holds.
@@ -49,8 +51,6 @@ def dominant_frequency(x, dt: float, nperseg: int = 4096, window: str = "hann") 
     interpolation of the log spectrum (a bin's width is 1 / (nperseg dt)).  NaN if ``x``
     is not finite, shorter than 4 samples, or constant.
     """
-    from scipy.signal import welch  # the computing job's only: plot jobs never import scipy
-
     x = np.asarray(x, float)
     if len(x) < 4 or not np.isfinite(x).all():
         return math.nan
@@ -81,8 +81,6 @@ def frequency_sweep(systems: Sequence[tuple[str, Parameters, bool]], U: np.ndarr
     dominant frequencies of eta and q over tau >= tau_permanent by f_n,
     ``f_eta_over_f_n`` and ``f_q_over_f_n`` (:func:`dominant_frequency`, NaN where the
     run blew up).  Keywords go to :func:`vivnes.numerics.integrate.simulate`."""
-    from vivnes.numerics.integrate import simulate, steps
-
     rows = [(name, p.replace(U=float(u)), bool(locked)) for name, p, locked in systems for u in U]
     params = [p for _, p, _ in rows]
     n_steps, i_perm = steps(params[0])

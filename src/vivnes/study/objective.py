@@ -30,6 +30,7 @@ import pandas as pd
 from vivnes.analysis.efficiency import suppression
 from vivnes.model.absorbers import LOG10
 from vivnes.model.params import Parameters, U_at_Omega
+from vivnes.numerics.integrate import simulate
 
 CRITERIA = ("total_energy", "S", "nes_share")
 
@@ -178,9 +179,6 @@ class Objective:
         missing = list(dict.fromkeys(k for k in lo_keys if k not in self._lo_cache)) if with_lo else []
         lo = [self.base.replace(m_r=m, U=u) for m, u in missing]
         if nes or lo:
-            # here: the absorber study's tables import this module
-            from vivnes.numerics.integrate import (simulate)
-
             res = simulate(nes + lo, locked=[False] * len(nes) + [True] * len(lo), **self.sim_options)
             self.n_integrated += len(nes) + len(lo)
             for i, key in enumerate(new):

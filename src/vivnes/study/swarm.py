@@ -18,6 +18,7 @@ import numpy as np
 import pandas as pd
 
 from vivnes.study.objective import Flow, Objective
+from vivnes.study.cases import run_with_baseline
 from vivnes.model.params import Parameters, U_at_Omega
 
 
@@ -144,8 +145,6 @@ def optima_table(runs: list[dict], landscapes: dict[str, pd.DataFrame], base: Pa
     of the fluid force's work on the cylinder that the NES damper dissipates over the
     permanent regime (docs/model.md §17.4), from the same run.
     """
-    from vivnes.study.cases import run_with_baseline
-
     sim_options = sim_options or {}
     rows, checks = [], []
     designs = [design_at_omega1(base, r["best_m_r"], r["best_r_r"], zeta_theta) for r in runs]
