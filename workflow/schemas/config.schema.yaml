@@ -1,5 +1,5 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
-description: vivnes config.yaml (checked before any job runs)
+description: vivnes config/config.yaml (checked before any job runs)
 type: object
 additionalProperties: false
 required: [physics, run, classifier, regimes, sweeps, pso, maps, hysteresis, frequency, basins, review, plot, absorbers]

@@ -297,6 +297,22 @@ class Parameters:
                 "Omega": self.Omega, "mu": self.mu, "c_d": self.c_d, "c_l": self.c_l}
 
 
+def _numpydoc_fields() -> str:
+    """The numpydoc ``Parameters`` section of :class:`Parameters`, from :data:`FIELDS`: each
+    field's type, default, unit, meaning and allowed range (one source for the docs and the
+    checks)."""
+    lines = ["", "    Parameters", "    ----------"]
+    for f in dataclasses.fields(Parameters):
+        spec = FIELDS[f.name]
+        kind = "str" if isinstance(spec, ChoiceSpec) else "float"
+        lines.append(f"    {f.name} : {kind}, default {f.default!r}")
+        lines.append(f"        {spec.help} [{spec.unit}]; allowed: {spec.range_text()}.")
+    return "\n".join(lines) + "\n"
+
+
+Parameters.__doc__ += _numpydoc_fields()
+
+
 #: Derived quantities that must be finite: name -> (formula, fields it depends on).
 _DERIVED = {
     "omega": ("omega0 / sqrt(1 + m_r)", ("omega0", "m_r")),

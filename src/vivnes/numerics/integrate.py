@@ -432,7 +432,6 @@ def _make_run_block(name: str, step, advance, advance_locked=None):
         # the per-step code is written out here or in the model's advance (numba-inlined); only
         # rare paths are helpers.  An inlined helper with array arguments called on every step
         # once cost about 2 % of the kernel's time; the advance measured no cost
-        # (docs/performance.md, 2026-12-22)
         for k in range(n_steps + 1):
             permanent, last = k >= i_perm, k == n_steps
             n_acc += 1.0 if permanent else 0.0
@@ -550,46 +549,25 @@ def steps(p: Parameters) -> tuple[int, int]:
     return sample_index(p.tau_end, p.dt), sample_index(p.tau_permanent, p.dt)
 
 
-def simulate(params: Parameters | Sequence[Parameters], *, locked: bool | Sequence[bool] = False,
-             record: bool = False, lyapunov: bool = False, max_peaks: int = 512,
-             blowup_bound: float = 1e6, lyap_d0: float = 1e-8, lyap_renorm: int = 10,
-             initial_states: np.ndarray | None = None) -> BatchResult:
-    """Integrate one or many parameter sets with RK4 in one compiled, parallel call.
-
-    Parameters
-    ----------
-    params : one :class:`Parameters` or a sequence of them (each row may
-        differ in every field, Delta-tau and tau_end included)
-    locked : per row (or for all), integrate the locked baseline instead (the same for
-        every absorber: rows of different absorbers run in blocks of their own, but
-        locked rows share one kernel)
-    record : keep the full states on the Delta-tau grid (all rows must then
-        share dt, tau_end); memory N * (n_steps + 1) * 6 * 8 bytes
-    lyapunov : also estimate the largest Lyapunov exponent of the NES rows (about
-        doubles their cost; locked rows never carry the shadow trajectory)
-    max_peaks : how many eta maxima to keep per row (all are counted)
-    blowup_bound : |state| beyond this counts as blow-up
-    lyap_d0, lyap_renorm : initial separation and renormalisation interval (steps)
-    initial_states : (N, 6) starting states overriding the parameters' own
-        (used by continuation sweeps)
-    """
+def _parameter_list(params: Parameters | Sequence[Parameters]) -> list[Parameters]:
+    """``params`` as a non-empty list of :class:`Parameters`, or a TypeError / ValueError."""
     if isinstance(params, Parameters):
-        plist = [params]
-    elif isinstance(params, (str, bytes, dict)) or not hasattr(params, "__iter__"):
+        return [params]
+    if isinstance(params, (str, bytes, dict)) or not hasattr(params, "__iter__"):
         raise TypeError(f"simulate: params must be a Parameters or a sequence of Parameters, "
                         f"not {type(params).__name__}")
-    else:
-        plist = list(params)
+    plist = list(params)
     for i, p in enumerate(plist):
         if not isinstance(p, Parameters):
             raise TypeError(f"simulate: params[{i}] is a {type(p).__name__}, not a Parameters")
-    n = len(plist)
-    if n == 0:
+    if not plist:
         raise ValueError("simulate: no parameter sets given")
-    lk = np.broadcast_to(np.asarray(locked, dtype=bool), (n,))
-    if max_peaks < 1 or lyap_renorm < 1 or not blowup_bound > 0 or not lyap_d0 > 0:
-        raise ValueError("simulate: max_peaks, lyap_renorm must be >= 1; blowup_bound, lyap_d0 > 0")
-    coef = np.stack([coefficients(p) for p in plist])
+    return plist
+
+
+def _block_plan(plist: list[Parameters], lk: np.ndarray):
+    """The rows' blocks of lanes (rows of one step, grid and model) and each block's step
+    Delta-tau, number of steps, first permanent step and model; and every row's grid key."""
     grid = [steps(p) for p in plist]
     models = [model_of(p, bool(lock)) for p, lock in zip(plist, lk)]
     keys = [(p.dt, g[0], g[1], m) for p, g, m in zip(plist, grid, models)]
@@ -598,14 +576,90 @@ def simulate(params: Parameters | Sequence[Parameters], *, locked: bool | Sequen
     h = np.array([plist[i].dt for i in first], dtype=np.float64)
     n_steps = np.array([grid[i][0] for i in first], dtype=np.int64)
     i_perm = np.array([grid[i][1] for i in first], dtype=np.int64)
-    blk_model = np.array(models, dtype=np.int64)[first]
+    return keys, blocks, widths, h, n_steps, i_perm, np.array(models, dtype=np.int64)[first]
+
+
+def simulate(params: Parameters | Sequence[Parameters], *, locked: bool | Sequence[bool] = False,
+             record: bool = False, lyapunov: bool = False, max_peaks: int = 512,
+             blowup_bound: float = 1e6, lyap_d0: float = 1e-8, lyap_renorm: int = 10,
+             initial_states: np.ndarray | None = None) -> BatchResult:
+    """Integrate one or many parameter sets with RK4 in one compiled, parallel call.
+
+    The paper's method (docs/model.md §7.1): classical fourth-order Runge-Kutta on a fixed
+    grid of step Delta-tau in the dimensionless time tau = omega t, of the equations of
+    motion of :mod:`vivnes.model.equations` (the rotational NES, paper Eq. 2; the locked
+    baseline; the TMD and the cubic NES).  Each row's numbers are the same bit for bit
+    whatever batch, thread count or vector width it runs in.
+
+    Parameters
+    ----------
+    params : Parameters or sequence of Parameters, length N
+        The parameter sets; each row may differ in every field, Delta-tau and tau_end
+        included.
+    locked : bool or sequence of bool, length N, default False
+        Per row (or for all), integrate the locked baseline instead (the absorber attached
+        but unable to move; the same for every absorber: rows of different absorbers run
+        in blocks of their own, but locked rows share one kernel).
+    record : bool, default False
+        Keep the full states on the Delta-tau grid; all rows must then share dt and
+        tau_end.  Memory: N * (n_steps + 1) * 6 * 8 bytes.
+    lyapunov : bool, default False
+        Also estimate the largest Lyapunov exponent [1/tau] of the absorber rows (about
+        doubles their cost; locked rows never carry the shadow trajectory).
+    max_peaks : int, default 512
+        How many maxima of eta over the permanent regime to keep per row (all are counted).
+    blowup_bound : float, default 1e6
+        A state component beyond this in magnitude counts as blow-up [-].
+    lyap_d0 : float, default 1e-8
+        Initial separation of the shadow trajectory [-].
+    lyap_renorm : int, default 10
+        Steps between renormalisations of the separation.
+    initial_states : ndarray of shape (N, 6), optional
+        Starting states (eta, eta', theta or xi, theta' or xi', q, q') overriding the
+        parameters' own (used by continuation sweeps).
+
+    Returns
+    -------
+    BatchResult
+        Per row: A = sqrt(2) std(eta) over tau >= tau_permanent [-] (A/D), the mean
+        energies by k D^2 and the absorber's energy share [%], the dissipated share of the
+        fluid's work [%], the maxima of eta (``peaks``, shape (N, max_peaks), NaN-padded)
+        and their count, the final state (N, 6), ``blew_up`` and ``tau_blowup``, the
+        Lyapunov exponent (NaN unless ``lyapunov``), and with ``record`` the states
+        (N, n_steps + 1, 6) on the grid ``tau``.
+
+    Raises
+    ------
+    TypeError
+        ``params`` is not a Parameters or a sequence of them.
+    ValueError
+        No parameter sets; ``max_peaks`` or ``lyap_renorm`` below 1, ``blowup_bound`` or
+        ``lyap_d0`` not positive; ``record`` with rows of different dt or tau_end.
+
+    References
+    ----------
+    Placeres Araujo, da Silva, Marques, *Passive control of vortex-induced vibrations with
+    a rotational nonlinear energy sink* (the model and the method); Facchinetti, de Langre,
+    Biolley (2004), *J. Fluids Struct.* 19, 123-140 (the wake oscillator).
+
+    Examples
+    --------
+    >>> from vivnes import Parameters, simulate
+    >>> res = simulate([Parameters(m_r=0.1, r_r=0.05, zeta_theta=0.05, U=u) for u in (1.3, 1.4)])
+    >>> res.A.shape
+    (2,)
+    """
+    plist = _parameter_list(params)
+    n = len(plist)
+    lk = np.broadcast_to(np.asarray(locked, dtype=bool), (n,))
+    if max_peaks < 1 or lyap_renorm < 1 or not blowup_bound > 0 or not lyap_d0 > 0:
+        raise ValueError("simulate: max_peaks, lyap_renorm must be >= 1; blowup_bound, lyap_d0 > 0")
+    coef = np.stack([coefficients(p) for p in plist])
+    keys, blocks, widths, h, n_steps, i_perm, blk_model = _block_plan(plist, lk)
     y_init = initial_state_array(plist, initial_states, "simulate")
-    if record:
-        if len(set(k[:2] for k in keys)) != 1:
-            raise ValueError("simulate(record=True): all parameter sets must share dt and tau_end")
-        rec = np.full((n, int(n_steps[0]) + 1, 6), np.nan)
-    else:
-        rec = np.empty((1, 1, 6))
+    if record and len(set(k[:2] for k in keys)) != 1:
+        raise ValueError("simulate(record=True): all parameter sets must share dt and tau_end")
+    rec = np.full((n, int(n_steps[0]) + 1, 6), np.nan) if record else np.empty((1, 1, 6))
     acc = np.empty((n, NACC))
     peaks = np.full((n, max_peaks), np.nan)
     final = np.empty((n, 6))

@@ -169,31 +169,47 @@ def init_acc(A):
 class BatchResult:
     """Summary (and optionally full states) of N trajectories, in input order.
 
-    All per-trajectory arrays have length N; quantities are over the
-    permanent regime tau >= tau_permanent and dimensionless (energies by k D^2).
+    All per-trajectory arrays have length N; quantities are over the permanent regime
+    tau >= tau_permanent and dimensionless (lengths by D, energies by k D^2, tau = omega t).
 
     Attributes
     ----------
-    A : sqrt(2) std(eta), the characteristic amplitude [-] (paper Sec. 3)
-    E_LO, E_NES, E : mean energies [-] (E_NES: the absorber's, whichever it is)
-    nes_share : mean of the instantaneous absorber share 100 E_NES / E [%]
-    nes_share_max : its maximum [%]
-    theta_dot_mean, theta_dot_std, theta_dot_abs_mean, theta_dot_abs_max :
-        statistics of theta' [rad per unit tau]
-    theta_min, theta_max : range of theta [rad]; revolutions : net turns (theta_end - theta_start) / 2 pi
-    n_peaks : number of local maxima of eta; peaks : (N, max_peaks) their values, NaN-padded
-        (``peaks_truncated`` marks rows where more maxima existed than were kept)
-    peak_min, peak_max : smallest and largest maximum (over all, kept or not)
-    lyapunov : largest Lyapunov exponent [1/tau] (NaN unless ``lyapunov=True``, and
-        always NaN on locked-baseline rows, which carry no shadow trajectory)
-    blew_up, tau_blowup : blow-up flag and the tau where it happened (NaN if none)
-    final_state : (N, 6) state at the last step reached
-    locked : whether each row is the locked-NES baseline
-    dissipated : energy dissipated by the absorber's damper over the permanent regime,
-        by k D^2 (rectangle rule: dt times the sum of the samples' powers; docs/model.md §17.4)
-    fluid_work : work of the fluid force on the cylinder over the same samples, by k D^2
-    dissipated_share : 100 dissipated / fluid_work [%]
-    tau, states : the grid and the (N, n_steps+1, 6) states, only with ``record=True``
+    A : ndarray of float, shape (N,)
+        sqrt(2) std(eta), the characteristic amplitude A/D [-] (paper Sec. 3).
+    E_LO, E_NES, E : ndarray of float, shape (N,)
+        Mean energies [-] (E_NES: the absorber's, whichever it is).
+    nes_share, nes_share_max : ndarray of float, shape (N,)
+        Mean and maximum of the instantaneous absorber share 100 E_NES / E [%].
+    theta_dot_mean, theta_dot_std, theta_dot_abs_mean, theta_dot_abs_max : ndarray of float, shape (N,)
+        Statistics of theta' [rad per unit tau].
+    theta_min, theta_max : ndarray of float, shape (N,)
+        Range of theta [rad].
+    revolutions : ndarray of float, shape (N,)
+        Net turns (theta_end - theta_start) / 2 pi [-].
+    n_peaks : ndarray of int, shape (N,)
+        Number of local maxima of eta.
+    peaks : ndarray of float, shape (N, max_peaks)
+        Their values, NaN-padded (``peaks_truncated`` marks rows where more maxima existed
+        than were kept).
+    peak_min, peak_max : ndarray of float, shape (N,)
+        Smallest and largest maximum (over all, kept or not) [-].
+    lyapunov : ndarray of float, shape (N,)
+        Largest Lyapunov exponent [1/tau] (NaN unless ``lyapunov=True``, and always NaN on
+        locked-baseline rows, which carry no shadow trajectory).
+    blew_up : ndarray of bool, shape (N,); tau_blowup : ndarray of float, shape (N,)
+        Blow-up flag and the tau where it happened (NaN if none).
+    final_state : ndarray of float, shape (N, 6)
+        State at the last step reached.
+    locked : ndarray of bool, shape (N,)
+        Whether each row is the locked baseline.
+    dissipated, fluid_work : ndarray of float, shape (N,)
+        Energy dissipated by the absorber's damper, and the work of the fluid force on the
+        cylinder, over the permanent regime, by k D^2 (rectangle rule: dt times the sum of
+        the samples' powers; docs/model.md §17.4).
+    dissipated_share : ndarray of float, shape (N,)
+        100 dissipated / fluid_work [%].
+    tau : ndarray of float, shape (n_steps + 1,); states : ndarray of float, shape (N, n_steps + 1, 6)
+        The grid and the states on it, only with ``record=True`` (else None).
     """
 
     A: np.ndarray

@@ -142,23 +142,31 @@ def evaluation_cases(optima: list[dict], masses, detunes, zeta_theta: float) -> 
             m = float(m)
             if r.free and (row, m) not in meta:
                 raise ValueError(f"no optimum of {row} at m_r = {m:g}")
-            own = meta.get((row, m), {})
-            nominal = nominal_design(row, m, zeta_theta, own.get("best"))
-            source, bound = own.get("optimum_from", "den_hartog"), own.get("at_bound", "")
-            other = meta.get((NESTED.get(row), m))
-            if other is not None and other["S"] > own["S"]:
-                design = nominal_design(other["row"], m, zeta_theta, other["best"])
-                if _inside(design, own["bounds"]):
-                    nominal, source = design, other["row"]
-                    bound = at_bound({n: (math.log10(design[n[len(LOG10):]]) if n.startswith(LOG10)
-                                          else design[n]) for n in own["bounds"]},
-                                     {n: tuple(b) for n, b in own["bounds"].items()})
+            nominal, source, bound = _row_design(row, m, meta, zeta_theta)
             for d in ds:
                 fields = mistuned(nominal, r.absorber, d)
                 out.append({"absorber": row, "m_r": m, "detune": d, "kind": r.absorber,
                             **{f: fields.get(f, math.nan) for f in DESIGN_FIELDS},
                             "at_bound": bound, "optimum_from": source})
     return pd.DataFrame(out, columns=list(CASE_COLUMNS))
+
+
+def _row_design(row: str, m: float, meta: dict, zeta_theta: float) -> tuple[dict, str, str]:
+    """The nominal design of ``row`` at mass ratio ``m``, where it comes from and its fields
+    on a bound (:func:`evaluation_cases`): the row's own optimum (or Den Hartog's tuning), or
+    the :data:`NESTED` row's when that lies inside this row's bounds with a larger band S."""
+    own = meta.get((row, m), {})
+    nominal = nominal_design(row, m, zeta_theta, own.get("best"))
+    source, bound = own.get("optimum_from", "den_hartog"), own.get("at_bound", "")
+    other = meta.get((NESTED.get(row), m))
+    if other is None or not other["S"] > own["S"]:
+        return nominal, source, bound
+    design = nominal_design(other["row"], m, zeta_theta, other["best"])
+    if not _inside(design, own["bounds"]):
+        return nominal, source, bound
+    searched = {n: (math.log10(design[n[len(LOG10):]]) if n.startswith(LOG10) else design[n])
+                for n in own["bounds"]}
+    return design, other["row"], at_bound(searched, {n: tuple(b) for n, b in own["bounds"].items()})
 
 
 def case_parameters(case, base: Parameters, U: float) -> Parameters:

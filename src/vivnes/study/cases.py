@@ -174,13 +174,16 @@ def continuations(chains: Sequence[tuple[Parameters, str, bool]], U: np.ndarray,
         params.append(ps)
         state = np.where(r.blew_up[:, None], starts, r.final_state)
         state[angle, 2] = np.mod(state[angle, 2], 2.0 * np.pi)
-    out = []
-    for c in range(len(chains)):
-        chain = [ps[c] for ps in params]
-        idx = np.argsort([p.U for p in chain], kind="stable")
-        res = concat([r.take(slice(c, c + 1)) for r in parts]).take(idx)
-        out.append(([chain[j] for j in idx], res, np.array([s[c] for s in inits])[idx]))
-    return out
+    return [_chain_in_U_order(c, params, parts, inits) for c in range(len(chains))]
+
+
+def _chain_in_U_order(c: int, params: list, parts: list[BatchResult], inits: list[np.ndarray]):
+    """Chain ``c`` of :func:`continuations`' lockstep steps: (parameters, results, initial
+    states), sorted by ascending U."""
+    chain = [ps[c] for ps in params]
+    idx = np.argsort([p.U for p in chain], kind="stable")
+    res = concat([r.take(slice(c, c + 1)) for r in parts]).take(idx)
+    return [chain[j] for j in idx], res, np.array([s[c] for s in inits])[idx]
 
 
 def continuation(base: Parameters, U: np.ndarray, direction: str, locked: bool = False,

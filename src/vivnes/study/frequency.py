@@ -92,8 +92,14 @@ def frequency_sweep(systems: Sequence[tuple[str, Parameters, bool]], U: np.ndarr
         f_eta[part] = [dominant_frequency(s[:, 0], dt, nperseg, window) for s in perm]
         f_q[part] = [dominant_frequency(s[:, 4], dt, nperseg, window) for s in perm]
         A[part], blew[part] = res.A, res.blew_up
+    return _sweep_table([name for name, _, _ in rows], params, U_per_U_r, f_eta, f_q, A, blew)
+
+
+def _sweep_table(names: list[str], params: list[Parameters], U_per_U_r: float, f_eta: np.ndarray,
+                 f_q: np.ndarray, A: np.ndarray, blew: np.ndarray) -> pd.DataFrame:
+    """The rows of :func:`frequency_sweep` (frequencies in Omega's units of f_n)."""
     return pd.DataFrame({
-        "system": [name for name, _, _ in rows], "m_r": [p.m_r for p in params],
+        "system": names, "m_r": [p.m_r for p in params],
         "r_r": [p.r_r for p in params], "zeta_theta": [p.zeta_theta for p in params],
         "U": [p.U for p in params], "U_r": [p.U / U_per_U_r for p in params],
         "Omega": [p.Omega for p in params],

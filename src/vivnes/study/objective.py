@@ -167,8 +167,14 @@ class Objective:
             raise ValueError(f"criteria {unknown}: expected some of {CRITERIA}")
         with_lo = any(c in NEEDS_BASELINE for c in criteria)
         X = np.asarray(X, float).reshape(-1, len(self.names))
-        n, nf = len(X), self.flow.n_flow
         designs = [tuple(float(v) for v in row) for row in X]
+        lo_keys = self._integrate(designs, with_lo)
+        return self._tabulate(X, designs, lo_keys if with_lo else None, criteria)
+
+    def _requests(self, designs: list[tuple[float, ...]], with_lo: bool):
+        """What :meth:`_integrate` must integrate: the designs not in the cache and their runs
+        at every flow point, the baselines' keys (m_r, U) of every design and flow point, and
+        (``with_lo``) the keys not in the cache and their runs."""
         fields = {d: {"zeta_theta": self.zeta_theta, **self.fixed, **design_fields(self.names, d)}
                   for d in dict.fromkeys(designs)}
         mass = {d: f.get("m_r", self.base.m_r) for d, f in fields.items()}
@@ -177,27 +183,38 @@ class Objective:
         nes = [self.base.replace(**fields[d], U=float(u)) for d in new for u in speeds[mass[d]]]
         lo_keys = [(mass[d], float(u)) for d in designs for u in speeds[mass[d]]]
         missing = list(dict.fromkeys(k for k in lo_keys if k not in self._lo_cache)) if with_lo else []
-        lo = [self.base.replace(m_r=m, U=u) for m, u in missing]
-        if nes or lo:
-            res = simulate(nes + lo, locked=[False] * len(nes) + [True] * len(lo), **self.sim_options)
-            self.n_integrated += len(nes) + len(lo)
-            for i, key in enumerate(new):
-                rows = slice(i * nf, (i + 1) * nf)
-                self._nes_cache[key] = (res.A[rows].copy(), res.E[rows].copy(), res.nes_share[rows].copy(),
-                                        bool(res.blew_up[rows].any()))
-            for j, key in enumerate(missing):
-                self._lo_cache[key] = (res.A[len(nes) + j], res.blew_up[len(nes) + j])
+        return new, nes, lo_keys, missing, [self.base.replace(m_r=m, U=u) for m, u in missing]
+
+    def _integrate(self, designs: list[tuple[float, ...]], with_lo: bool) -> list[tuple[float, float]]:
+        """Integrate, in one call, every design of ``designs`` not in the cache at every flow
+        point, and (``with_lo``) every locked baseline (m_r, U) they need that is not in it;
+        returns the baselines' keys, design by design and flow point by flow point."""
+        nf = self.flow.n_flow
+        new, nes, lo_keys, missing, lo = self._requests(designs, with_lo)
+        if not (nes or lo):
+            return lo_keys
+        res = simulate(nes + lo, locked=[False] * len(nes) + [True] * len(lo), **self.sim_options)
+        self.n_integrated += len(nes) + len(lo)
+        for i, key in enumerate(new):
+            rows = slice(i * nf, (i + 1) * nf)
+            self._nes_cache[key] = (res.A[rows].copy(), res.E[rows].copy(), res.nes_share[rows].copy(),
+                                    bool(res.blew_up[rows].any()))
+        for j, key in enumerate(missing):
+            self._lo_cache[key] = (res.A[len(nes) + j], res.blew_up[len(nes) + j])
+        return lo_keys
+
+    def _tabulate(self, X: np.ndarray, designs: list, lo_keys: list | None, criteria: tuple) -> pd.DataFrame:
+        """The table of :meth:`evaluate_points` from the caches (``lo_keys`` None: no
+        baselines, A_LO and S NaN)."""
+        n, nf = len(designs), self.flow.n_flow
         cached = [self._nes_cache[d] for d in designs]
-        A = np.array([c[0] for c in cached]).reshape(n, nf)
-        E = np.array([c[1] for c in cached]).reshape(n, nf)
-        share = np.array([c[2] for c in cached]).reshape(n, nf)
+        A, E, share = (np.array([c[k] for c in cached]).reshape(n, nf) for k in range(3))
         blew_nes = np.array([c[3] for c in cached], dtype=bool)
-        if with_lo:
+        if lo_keys is None:
+            A_LO, blew_lo = np.full((n, nf), np.nan), np.zeros(n, bool)
+        else:
             A_LO = np.array([self._lo_cache[k][0] for k in lo_keys]).reshape(n, nf)
             blew_lo = np.array([self._lo_cache[k][1] for k in lo_keys]).reshape(n, nf).any(axis=1)
-        else:
-            A_LO = np.full((n, nf), np.nan)
-            blew_lo = np.zeros(n, bool)
         costs = {"total_energy": cost_total_energy(E), "S": cost_S(A, A_LO),
                  "nes_share": cost_nes_share(share)}
         df = pd.DataFrame({**{name: X[:, k] for k, name in enumerate(self.names)},
