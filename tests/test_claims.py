@@ -5,7 +5,7 @@ import pytest
 
 from vivnes import claims as claims_module
 from vivnes.accuracy import compare, sample_indices
-from vivnes.claims import (NOT, PARTLY, REPRODUCED, band_mean, chaos_persists, claims_table,
+from vivnes.claims import (NOT, PARTLY, REPRODUCED, UNDETERMINED, band_mean, chaos_persists, claims_table,
                            count_rule, larger_effect, lockin_onset, monotone, peak_share,
                            regime_exists, share_near_full, similar_with_less_mass)
 from vivnes import Parameters
@@ -135,7 +135,7 @@ def test_chaos_persists():
     assert chaos_persists([0.2, 0.25, 0.3], 0.01) == REPRODUCED
     assert chaos_persists([0.2, 0.0, 0.0], 0.01) == PARTLY  # a chaotic transient
     assert chaos_persists([0.001, 0.2], 0.01) == NOT
-    assert chaos_persists([], 0.01) == NOT
+    assert chaos_persists([], 0.01) == UNDETERMINED  # no window: no evidence
 
 
 def lyapunov_table(fig06_by_window, ensemble_last):

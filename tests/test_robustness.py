@@ -30,7 +30,7 @@ def test_a_claim_missing_in_a_variant_is_marked_not_dropped_and_not_counted_as_a
     assert t.loc[1, "changes"] == "v"  # a verdict evaluated in both and different: a change
     text = robustness_summary(t, {"v": {"run": {"dt": 0.025}}})
     assert ("1 of the 2 verdicts evaluated in both change (1 claims are not evaluated in both, "
-            "marked n/a)") in text
+            "marked n/a or undetermined)") in text
     assert "2 of 3 claims have the same verdict in every variant that evaluates them" in text
 
 

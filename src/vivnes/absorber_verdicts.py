@@ -9,44 +9,64 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from . import claims
 from .absorbers import NESTED, OPTIMISED, ROWS
 
 HOLDS, PARTLY, FAILS = "holds", "partly", "does not hold"
+#: the verdict of a rule with too little evidence (nothing to count, or blown-up rows that
+#: could tip it either way): the same word as :data:`vivnes.claims.UNDETERMINED`
+UNDETERMINED = claims.UNDETERMINED
+_WORDS = {claims.REPRODUCED: HOLDS, claims.PARTLY: PARTLY, claims.NOT: FAILS,
+          claims.UNDETERMINED: UNDETERMINED}
 #: the suppression counts as dissipative when S_wide >= this x S (docs/model.md §18.4)
 WIDE_FRACTION = 0.5
 
 
-def count_verdict(n_true: int, n: int) -> str:
-    """``holds`` if all ``n`` cases, ``partly`` if some, else ``does not hold``."""
-    return HOLDS if n and n_true == n else (PARTLY if n_true else FAILS)
+def count_verdict(n_true: int, n: int, n_unknown: int = 0) -> str:
+    """``holds`` if all ``n`` cases, ``partly`` if some, else ``does not hold``;
+    ``undetermined`` when n = 0 or the ``n_unknown`` cases (blown up, NaN) could give
+    either of two verdicts (:func:`vivnes.claims.count_rule`, in this study's words)."""
+    return _WORDS[claims.count_rule(n_true, n, n_unknown)]
+
+
+def valid(table: pd.DataFrame) -> pd.Series:
+    """Rows with evidence: not blown up and a finite residual."""
+    return ~table.blew_up.astype(bool) & table.residual.notna()
 
 
 def winners(table: pd.DataFrame) -> pd.DataFrame:
     """One row per (m_r, detune): the absorber row with the smallest residual 1 - S, its
     residual, the runner-up and its residual, and ``ratio`` = runner-up's / winner's residual
     (how many times more amplitude the runner-up leaves).  Ties go to the earlier row of
-    :data:`vivnes.absorbers.ROWS`."""
+    :data:`vivnes.absorbers.ROWS`.  Blown-up rows (:func:`valid`) are never winners nor
+    runners-up; ``n_blew_up`` counts them, and where every row blew up the winner is ""."""
     order = {r: k for k, r in enumerate(ROWS)}
     out = []
     for (m, d), g in table.groupby(["m_r", "detune"], sort=True):
+        ok = valid(g)
+        g = g[ok]
         g = g.assign(_o=g.absorber.map(order)).sort_values(["residual", "_o"], kind="stable")
-        w, r = g.iloc[0], g.iloc[1] if len(g) > 1 else None
-        out.append({"m_r": float(m), "detune": float(d), "winner": w.absorber, "residual": float(w.residual),
+        w, r = (g.iloc[0] if len(g) else None), (g.iloc[1] if len(g) > 1 else None)
+        out.append({"m_r": float(m), "detune": float(d), "winner": w.absorber if w is not None else "",
+                    "residual": float(w.residual) if w is not None else np.nan, "n_blew_up": int((~ok).sum()),
                     "runner_up": r.absorber if r is not None else "",
                     "runner_up_residual": float(r.residual) if r is not None else np.nan,
                     "ratio": float(r.residual / w.residual) if r is not None else np.nan})
-    return pd.DataFrame(out)
+    return pd.DataFrame(out, columns=["m_r", "detune", "winner", "residual", "n_blew_up", "runner_up",
+                                      "runner_up_residual", "ratio"])
 
 
 def mechanism(S: float, S_wide: float, holds_lockin: bool) -> str:
     """Where a design's band suppression comes from: ``dissipation`` (it survives over the
     wide range that holds both lock-ins: S_wide >= WIDE_FRACTION x S), ``moving the lock-in``
     (it does not), ``no suppression`` (S <= 0), or ``undetermined`` (the wide range does not
-    hold the lock-ins)."""
+    hold the lock-ins, or S or S_wide is NaN: a blown-up design)."""
+    if np.isnan(S) or np.isnan(S_wide):
+        return UNDETERMINED
     if not S > 0:
         return "no suppression"
     if not holds_lockin:
-        return "undetermined"
+        return UNDETERMINED
     return "dissipation" if S_wide >= WIDE_FRACTION * S else "moving the lock-in"
 
 
@@ -66,13 +86,17 @@ def mechanisms(table: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(out)
 
 
-def _beats(table: pd.DataFrame, a: str, b: str, detune: float = 0.0) -> tuple[int, int, str]:
-    """(m_r at which row ``a`` leaves less residual than row ``b``, m_r compared, evidence)."""
-    t = table[table.detune == detune].set_index(["absorber", "m_r"]).residual
+def _beats(table: pd.DataFrame, a: str, b: str, detune: float = 0.0) -> tuple[int, int, int, str]:
+    """(m_r at which row ``a`` leaves less residual than row ``b``, m_r compared, of them
+    m_r where either row has no evidence (:func:`valid`), evidence)."""
+    sub = table[table.detune == detune]
+    t = sub.set_index(["absorber", "m_r"]).residual.where(valid(sub).to_numpy())
     masses = sorted(set(t.loc[a].index) & set(t.loc[b].index)) if a in t and b in t else []
     wins = [m for m in masses if t[(a, m)] < t[(b, m)]]
-    ev = "; ".join(f"m_r {m:g}: {t[(a, m)]:.3g} vs {t[(b, m)]:.3g}" for m in masses)
-    return len(wins), len(masses), ev
+    unknown = [m for m in masses if np.isnan(t[(a, m)]) or np.isnan(t[(b, m)])]
+    ev = "; ".join(f"m_r {m:g}: " + (f"{t[(a, m)]:.3g} vs {t[(b, m)]:.3g}" if m not in unknown else "blew up")
+                   for m in masses)
+    return len(wins), len(masses), len(unknown), ev
 
 
 def verdicts(table: pd.DataFrame, S_tol: float) -> pd.DataFrame:
@@ -80,10 +104,10 @@ def verdicts(table: pd.DataFrame, S_tol: float) -> pd.DataFrame:
     rows = []
 
     def beat(claim, a, b):
-        n, k, ev = _beats(table, a, b)
-        rows.append({"claim": claim, "evidence": f"residual 1 - S, {a} vs {b}: {ev}",
+        n, k, u, ev = _beats(table, a, b)
+        rows.append({"claim": claim, "evidence": f"residual 1 - S, {a} vs {b}: {ev or 'no m_r'}",
                      "rule": f"holds if {a}'s residual is below {b}'s at every m_r; partly if at some",
-                     "verdict": count_verdict(n, k)})
+                     "verdict": count_verdict(n, k, u)})
 
     beat("the rotational NES suppresses more than a TMD of equal mass (band S)", "rotational_nes", "tmd")
     beat("the rotational NES suppresses more than a cubic NES of equal mass (band S)", "rotational_nes",
@@ -93,32 +117,37 @@ def verdicts(table: pd.DataFrame, S_tol: float) -> pd.DataFrame:
     nom = table[table.detune == 0.0]
     for row, nested in NESTED.items():
         g = nom[nom.absorber == row]
-        missed = g[g.optimum_from == nested]
+        blown = ~valid(g)
+        missed = g[(g.optimum_from == nested) & ~blown]
         rows.append({"claim": f"the swarm of {row} finds at least the optimum of {nested}, a design "
                               "inside its bounds (band S)",
                      "evidence": "; ".join(f"m_r {r.m_r:g}" for r in missed.itertuples()) or "none missed",
                      "rule": f"holds if at no m_r {nested}'s optimum has the larger S (it is then "
                              f"{row}'s, optimum_from = {nested}); partly if at some",
-                     "verdict": count_verdict(len(g) - len(missed), len(g))})
+                     "verdict": count_verdict(len(g) - len(missed) - int(blown.sum()), len(g),
+                                              int(blown.sum()))})
     w = winners(table)
     nominal = w[w.detune == 0.0].set_index("m_r").winner
     mis = w[w.detune != 0.0]
-    same = [r for r in mis.itertuples() if nominal.get(r.m_r) == r.winner]
-    changed = "; ".join(f"m_r {r.m_r:g}, d {r.detune:+g}: {r.winner}" for r in mis.itertuples()
-                        if nominal.get(r.m_r) != r.winner) or "none"
+    unknown = [not r.winner or not nominal.get(r.m_r) for r in mis.itertuples()]
+    same = [not u and nominal.get(r.m_r) == r.winner for r, u in zip(mis.itertuples(), unknown)]
+    changed = "; ".join(f"m_r {r.m_r:g}, d {r.detune:+g}: {r.winner or 'every row blew up'}"
+                        for r, s in zip(mis.itertuples(), same) if not s)
+    changed = changed or ("none" if len(mis) else "no mistuning configured")
     rows.append({"claim": "the winner at each m_r is also the winner on a mistuned structure",
                  "evidence": f"nominal winners: {'; '.join(f'm_r {m:g}: {v}' for m, v in nominal.items())}; "
                              f"changed under mistuning: {changed}",
                  "rule": "holds if every (m_r, detune) has its nominal winner; partly if some",
-                 "verdict": count_verdict(len(same), len(mis))})
-    ok = ~nom.integrator_dependent.astype(bool)
+                 "verdict": count_verdict(sum(same), len(mis), sum(unknown))})
+    known = valid(nom) & nom.S_dop853.notna()
+    ok = ~nom.integrator_dependent.astype(bool) & known
     bad = "; ".join(f"{r.absorber} m_r {r.m_r:g}: {r.S:.3g} vs {r.S_dop853:.3g}"
                     for r in nom[~ok].itertuples()) or "none"
     rows.append({"claim": "every optimum's band S holds under a converged integrator (DOP853)",
                  "evidence": f"{int(ok.sum())} of {len(nom)} optima hold; flagged (S vs S_dop853): {bad}",
                  "rule": f"holds if every nominal optimum's |S_dop853 - S| <= review.accuracy.S_tol "
                          f"= {S_tol:g}; partly if some",
-                 "verdict": count_verdict(int(ok.sum()), len(nom))})
+                 "verdict": count_verdict(int(ok.sum()), len(nom), int((~known).sum()))})
     opt = nom[nom.absorber.isin(OPTIMISED)]
     pinned = opt[opt.at_bound.fillna("").astype(str) != ""]
     on_bound = "; ".join(f"{r.absorber} m_r {r.m_r:g}: {r.at_bound}" for r in pinned.itertuples())
@@ -130,13 +159,14 @@ def verdicts(table: pd.DataFrame, S_tol: float) -> pd.DataFrame:
     mech = mechanisms(table).set_index("absorber")
     for row in mech.index:
         g = nom[nom.absorber == row]
-        diss = [mechanism(r.S, r.S_wide, bool(r.wide_holds_lockin)) == "dissipation" for r in g.itertuples()]
+        each = [mechanism(r.S, r.S_wide, bool(r.wide_holds_lockin)) for r in g.itertuples()]
         rows.append({"claim": f"{row}'s suppression comes from dissipation, not from moving the lock-in",
                      "evidence": f"{mech.loc[row, 'by_m_r']}; median dissipated share "
                                  f"{mech.loc[row, 'dissipated_share_median']:.3g} %",
                      "rule": f"holds if at every m_r S_wide >= {WIDE_FRACTION:g} S with the wide range "
                              "holding both lock-ins; partly if at some",
-                     "verdict": count_verdict(int(sum(diss)), len(diss))})
+                     "verdict": count_verdict(each.count("dissipation"), len(each),
+                                              each.count(UNDETERMINED))})
     return pd.DataFrame(rows, columns=["claim", "evidence", "rule", "verdict"])
 
 

@@ -13,8 +13,10 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-VERDICTS = ("reproduced", "partly", "not reproduced")
-REPRODUCED, PARTLY, NOT = VERDICTS
+VERDICTS = ("reproduced", "partly", "not reproduced", "undetermined")
+#: ``undetermined``: the run gives the rule too little evidence to decide (nothing to
+#: count, NaN evidence, or unknown cases that could tip it either way; docs/model.md §14).
+REPRODUCED, PARTLY, NOT, UNDETERMINED = VERDICTS
 
 # The thresholds of the rules of :func:`claims_table`; each row's rule text is formatted
 # from the same constant its verdict uses, so the two cannot drift apart.
@@ -30,19 +32,26 @@ S_SIMILAR_TOL = 0.05
 
 def regime_exists(regimes, A_LO, name: str, lockin_A_LO_min: float) -> str:
     """reproduced: the regime occurs at a scanned U inside the lock-in band;
-    partly: only outside it; not reproduced: nowhere."""
+    partly: only outside it; not reproduced: nowhere; undetermined: no U scanned, or
+    found only where A_LO is NaN (inside or outside unknown)."""
     regimes, A_LO = np.asarray(regimes), np.asarray(A_LO, float)
     hit = regimes == name
     if (hit & (A_LO >= lockin_A_LO_min)).any():
         return REPRODUCED
+    if not len(hit) or (hit & np.isnan(A_LO)).any():
+        return UNDETERMINED
     return PARTLY if hit.any() else NOT
 
 
 def monotone(x, y, increasing: bool) -> str:
     """reproduced: y strictly monotone in x the stated way; partly: the end
-    points are ordered that way but not every step; not reproduced otherwise."""
+    points are ordered that way but not every step; not reproduced otherwise;
+    undetermined with fewer than two points or any NaN (a point without evidence could
+    sit anywhere)."""
     order = np.argsort(np.asarray(x, float))
     y = np.asarray(y, float)[order]
+    if len(y) < 2 or np.isnan(y).any():
+        return UNDETERMINED
     d = np.diff(y) if increasing else -np.diff(y)
     if len(d) and (d > 0).all():
         return REPRODUCED
@@ -50,22 +59,52 @@ def monotone(x, y, increasing: bool) -> str:
 
 
 def larger_effect(range_a: float, range_b: float) -> str:
-    """reproduced: the first parameter's effect (range of S) exceeds the second's."""
+    """reproduced: the first parameter's effect (range of S) exceeds the second's;
+    undetermined if either range is NaN (see :func:`value_range`)."""
+    if np.isnan(range_a) or np.isnan(range_b):
+        return UNDETERMINED
     return REPRODUCED if range_a > range_b else NOT
 
 
-def count_rule(n_true: int, n: int) -> str:
-    """reproduced: all n hold; partly: some; not reproduced: none."""
-    return REPRODUCED if n_true == n and n > 0 else (PARTLY if n_true > 0 else NOT)
+def value_range(values) -> float:
+    """max - min of ``values``; NaN with fewer than two values or any NaN (no effect measured)."""
+    v = np.asarray(values, float)
+    return float(np.ptp(v)) if len(v) >= 2 and not np.isnan(v).any() else float("nan")
+
+
+def count_rule(n_true: int, n: int, n_unknown: int = 0) -> str:
+    """Of ``n`` cases, ``n_true`` hold and ``n_unknown`` cannot be judged (NaN evidence):
+    reproduced: all n hold; partly: some; not reproduced: none; undetermined when n = 0,
+    or when the unknown cases could give either of two verdicts."""
+    n_false = n - n_true - n_unknown
+    if n == 0 or n_unknown == n:
+        return UNDETERMINED
+    if n_true == n:
+        return REPRODUCED
+    if n_true > 0 and n_false > 0:
+        return PARTLY
+    return UNDETERMINED if n_unknown else (PARTLY if n_true > 0 else NOT)
+
+
+def count_finite(holds, evidence) -> tuple[int, int, int]:
+    """(n_true, n, n_unknown) for :func:`count_rule`: ``holds`` element by element, a case
+    unknown where its ``evidence`` is NaN or None."""
+    known = ~pd.isna(pd.Series(list(evidence), dtype=object)).to_numpy()
+    holds = np.asarray(holds, bool)
+    return int((holds & known).sum()), len(known), int((~known).sum())
 
 
 def similar_with_less_mass(m_r_S: float, S_S: float, m_r_others, S_others,
                            tol: float = S_SIMILAR_TOL) -> str:
     """reproduced: the S optimum has less mass than every energy optimum and an S
     within ``tol`` of the best of them; partly: one of the two; not: neither."""
-    less = m_r_S < min(m_r_others)
-    similar = S_S >= max(S_others) - tol
-    return count_rule(int(less) + int(similar), 2)
+    m_r_others, S_others = np.asarray(m_r_others, float), np.asarray(S_others, float)
+    if not len(m_r_others):
+        return UNDETERMINED
+    known = [not np.isnan([m_r_S, *m_r_others]).any(), not np.isnan([S_S, *S_others]).any()]
+    less = known[0] and m_r_S < m_r_others.min()
+    similar = known[1] and S_S >= S_others.max() - tol
+    return count_rule(int(less) + int(similar), 2, known.count(False))
 
 
 def band_mean(df: pd.DataFrame, column: str, lockin_A_LO_min: float) -> float:
@@ -90,14 +129,17 @@ def peak_share(series: pd.DataFrame, tau_permanent: float) -> float:
 def share_near_full(peaks, level: float = 90.0) -> str:
     """reproduced: every optimum's peak NES share reaches ``level`` [%]; partly: some do."""
     peaks = np.asarray(peaks, float)
-    return count_rule(int((peaks >= level).sum()), len(peaks))
+    return count_rule(*count_finite(peaks >= level, peaks))
 
 
 def chaos_persists(exponents, threshold: float) -> str:
     """Finite-time Lyapunov exponents [1/tau] of consecutive windows: reproduced
     if every one is above ``threshold`` (the chaos persists); partly if the first
-    is but a later one is not (a chaotic transient); not reproduced otherwise."""
+    is but a later one is not (a chaotic transient); not reproduced otherwise;
+    undetermined with no window or a NaN exponent."""
     lam = np.asarray(exponents, float)
+    if not len(lam) or np.isnan(lam).any():
+        return UNDETERMINED
     if len(lam) and (lam > threshold).all():
         return REPRODUCED
     return PARTLY if len(lam) and lam[0] > threshold else NOT
@@ -127,6 +169,8 @@ def _confirmation(r: dict, name: str, A_LO_of: dict, th: float) -> tuple[str, st
                                     + (f" (nearest confirmed {r['nearest_confirmed_U']:.4g} m/s)"
                                        if r.get("nearest_confirmed_U") is not None else "")))
     verdict = REPRODUCED if ok else (PARTLY if r["confirmed_at"] else NOT)
+    if not r.get("checked_at"):
+        verdict = UNDETERMINED
     return text, verdict
 
 
@@ -174,8 +218,8 @@ def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.
                      "lock-in-band mean A by r_r: " + ", ".join(f"{x:g}: {a:.3f}" for x, a, _ in rr),
                      _monotone_rule("mean A", "r_r", increasing=True),
                      monotone([x[0] for x in rr], [x[1] for x in rr], increasing=True)))
-    d_rr = np.ptp([x[2] for x in rr])
-    d_mr = np.ptp([x[2] for x in mr])
+    d_rr = value_range([x[2] for x in rr])
+    d_mr = value_range([x[2] for x in mr])
     rows.append(_row("r_r matters more than m_r", "Sec. 4.2, Figs 7-8",
                      f"range of lock-in-band mean S: over the r_r set {d_rr:.3f}, over the m_r set "
                      f"{d_mr:.3f}", "reproduced if the r_r range exceeds the m_r range",
@@ -196,16 +240,16 @@ def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.
         tag = f" ({flow} reading)"
         rows.append(_row(f"all three optima are {OPTIMA_REGIME}" + tag, "Sec. 4.3, Fig 9", desc,
                          f"reproduced if all three are {OPTIMA_REGIME} at Omega = 1; partly if some",
-                         count_rule(int((opt.regime == OPTIMA_REGIME).sum()), len(opt))))
+                         count_rule(*count_finite(opt.regime == OPTIMA_REGIME, opt.regime))))
         rows.append(_row(f"all optima sit at r_r = {lo_r:g}" + tag, "Sec. 4.3", desc,
                          f"reproduced if every optimum's r_r is within {100 * R_R_AT_BOUND_REL:g}% of the "
                          "lower bound; partly if some",
-                         count_rule(int((opt.r_r <= lo_r * (1 + R_R_AT_BOUND_REL)).sum()), len(opt))))
+                         count_rule(*count_finite(opt.r_r <= lo_r * (1 + R_R_AT_BOUND_REL), opt.r_r))))
         energy = opt.loc[[c for c in ("total_energy", "nes_share") if c in opt.index]]
         rows.append(_row(f"energy criteria put m_r near its upper bound {hi_m:g}" + tag, "Sec. 4.3, Fig 10",
                          desc, f"reproduced if both energy optima have m_r >= {M_R_NEAR_BOUND:g} x the "
                          "bound; partly if one",
-                         count_rule(int((energy.m_r >= M_R_NEAR_BOUND * hi_m).sum()), len(energy))))
+                         count_rule(*count_finite(energy.m_r >= M_R_NEAR_BOUND * hi_m, energy.m_r))))
         if "S" in opt.index and len(energy):
             rows.append(_row("S gives similar mitigation with less mass" + tag, "Sec. 4.3, Fig 10", desc,
                              "reproduced if the S optimum has less m_r than both energy optima and an S "
@@ -246,7 +290,7 @@ def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.
         band = accuracy_optima[accuracy_optima.flow == "band"]
         ev = "; ".join(f"{o.criterion}: S {o.S_rk4:.3f} (RK4) vs {o.S_dop853:.3f} (DOP853)"
                        for o in band.itertuples())
-        verdict = count_rule(int(band.S_holds.sum()), len(band))
+        verdict = count_rule(*count_finite(band.S_holds.fillna(False), band.S_holds))
         rows.append(_row("the band optima's S holds under a converged integrator", "Sec. 4.3",
                          ev, "reproduced if every band optimum's |S_DOP853 - S_RK4| is within "
                          "review.accuracy.S_tol; partly if some", verdict, verdict))

@@ -109,7 +109,9 @@ def claims_markdown(table: pd.DataFrame, lockin_A_LO_min: float) -> str:
         "(regime examples re-checked by DOP853, the optima's band S; `results/accuracy.md`); "
         "every claim under RK4 at a quarter of the step, and under the other assumptions, is in "
         "`results/robustness.md` (`snakemake -j2 robustness`).", "",
-        "Totals: " + ", ".join(f"{v} {k}" for k, v in counts.items()) + ".", "",
+        "Totals: " + ", ".join(f"{v} {k}" for k, v in counts.items()) + ".  `undetermined`: the run "
+        "gives the rule too little evidence to decide (nothing to count, NaN evidence such as a "
+        "curve without a lock-in band, or unknown cases that could give either of two verdicts).", "",
         markdown_table(table), ""]
     return "\n".join(text)
 
@@ -264,7 +266,7 @@ def robustness_summary(table: pd.DataFrame, overrides: dict[str, dict]) -> str:
         both = evaluated_in_both(table[n], table[ref])
         moved = table[verdict_changed(table[n], table[ref])]
         unjudged = "" if both.all() else (f" ({int((~both).sum())} claims are not evaluated in both, "
-                                          f"marked {NOT_EVALUATED})")
+                                          f"marked {NOT_EVALUATED} or undetermined)")
         if moved.empty:
             sentences.append(f"Under `{n}` ({what}) every verdict evaluated in both is the same as in "
                              f"`{ref}`{unjudged}.")
@@ -317,11 +319,17 @@ def absorbers_markdown(table: pd.DataFrame, verdicts: pd.DataFrame, winners: pd.
     band, wide = study["band"], study["wide"]
     w = winners
     nominal = w[w.detune == 0.0]
-    lines = [f"at m_r = {r.m_r:g}, **{r.winner}** (residual {r.residual:.3g}); the runner-up "
-             f"{r.runner_up} leaves {r.ratio:.2f} times as much ({r.runner_up_residual:.3g})"
+    lines = [(f"at m_r = {r.m_r:g}, **{r.winner}** (residual {r.residual:.3g}); the runner-up "
+              f"{r.runner_up} leaves {r.ratio:.2f} times as much ({r.runner_up_residual:.3g})")
+             if r.winner else f"at m_r = {r.m_r:g}, no winner: every absorber row blew up"
              for r in nominal.itertuples()]
     mis = w[w.detune != 0.0][["m_r", "detune", "winner", "residual", "runner_up", "ratio"]]
     nom = table[table.detune == 0.0]
+    blew = table[table.blew_up.astype(bool)]
+    blown = (f"{len(blew)} of {len(table)} rows blew up (a state past run.blowup_bound): "
+             + "; ".join(f"{r.absorber} m_r {r.m_r:g} d {r.detune:+g}" for r in blew.itertuples())
+             + "; a blown-up row is never a winner, and a verdict its evidence could tip is "
+             "`undetermined`." if len(blew) else f"None of the {len(table)} rows blew up.")
     bounds = "; ".join(f"{row}: " + ", ".join(f"{k} in [{lo:g}, {hi:g}]" for k, (lo, hi) in b.items())
                        for row, b in study["bounds"].items())
     text = [
@@ -347,6 +355,8 @@ def absorbers_markdown(table: pd.DataFrame, verdicts: pd.DataFrame, winners: pd.
         "frequency omega (1 + d), the absorber's physical parameters as designed; every row of "
         "`results/tables/absorbers.csv` is one (absorber, m_r, d).", "",
         "## Verdicts", "",
+        "`undetermined`: the run gives the rule too little evidence (nothing to count, or cases "
+        "without evidence that could give either of two verdicts).  " + blown, "",
         markdown_table(verdicts), "",
         "## The winner at each m_r (nominal structure)", "",
         *[f"- {line}" for line in lines], "",

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import pandas as pd
 
+from .claims import UNDETERMINED
+
 #: The columns of :func:`robustness_table` that are not a variant's verdicts (so no variant
 #: may take one of these names, nor ``main``).
 TABLE_COLUMNS = ("claim", "where", "changes", "evidence")
@@ -20,10 +22,15 @@ TABLE_COLUMNS = ("claim", "where", "changes", "evidence")
 NOT_EVALUATED = "n/a"
 
 
+def _judged(verdict):
+    return (verdict != NOT_EVALUATED) & (verdict != UNDETERMINED)
+
+
 def evaluated_in_both(verdict, reference) -> bool:
-    """Do both verdicts judge the claim (neither is :data:`NOT_EVALUATED`)?  Works on
-    strings and, element by element, on pandas columns."""
-    return (verdict != NOT_EVALUATED) & (reference != NOT_EVALUATED)
+    """Do both verdicts judge the claim (neither is :data:`NOT_EVALUATED` nor
+    :data:`vivnes.claims.UNDETERMINED`, a rule without enough evidence)?  Works on strings
+    and, element by element, on pandas columns."""
+    return _judged(verdict) & _judged(reference)
 
 
 def verdict_changed(verdict, reference) -> bool:
