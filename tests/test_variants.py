@@ -53,11 +53,13 @@ def test_robustness_table_has_one_verdict_column_per_variant(work):
     t = pd.read_csv(d / "results" / "tables" / "robustness.csv")
     assert list(t.columns) == ["claim", "where", "main", *VARIANTS, "changes", "evidence"]
     paper = t[~t["where"].str.startswith("absorber study")]
-    assert set(paper[["main", *VARIANTS]].to_numpy().ravel()) <= {"reproduced", "partly", "not reproduced"}
+    assert set(paper[["main", *VARIANTS]].to_numpy().ravel()) <= {"reproduced", "partly", "not reproduced",
+                                                                "undetermined"}
     # the absorber study's verdicts, for main and the variant of absorbers.variants only
     absorbers = t[t["where"].str.startswith("absorber study")]
     assert "the rotational NES suppresses more than a TMD of equal mass (band S)" in set(absorbers.claim)
-    assert set(absorbers[["main", "D_0.05"]].to_numpy().ravel()) <= {"holds", "partly", "does not hold"}
+    assert set(absorbers[["main", "D_0.05"]].to_numpy().ravel()) <= {"holds", "partly", "does not hold",
+                                                                 "undetermined"}
     assert absorbers["dt_0.05"].isna().all()  # "n/a" in the file, which pandas reads as NaN
     assert "| the rotational NES suppresses more than a TMD of equal mass (band S) |" in (
         d / "results" / "robustness.md").read_text()

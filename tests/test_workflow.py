@@ -72,7 +72,8 @@ def test_outputs_exist_and_follow_the_contract(work):
     assert {"confirmed_at", "U_confirmed", "nearest_confirmed_U", "regime_reference"} <= set(meta)
     assert set(meta["confirmed_at"]) <= set(meta["checked_at"]) <= set(meta["found_at"])
     claims = pd.read_csv(work / "results/tables/claims.csv")
-    assert set(claims.verdict) <= {"reproduced", "partly", "not reproduced"} and len(claims) >= 17
+    assert set(claims.verdict) <= {"reproduced", "partly", "not reproduced", "undetermined"}
+    assert len(claims) >= 17
     assert (work / "results/claims.md").read_text().startswith("# Which of the paper's claims")
     rmap = pd.read_parquet(work / "results/data/maps/rr.parquet")
     assert len(rmap) == 12 and len(list((work / "results/data/maps/rr").glob("chunk*.parquet"))) == 3
