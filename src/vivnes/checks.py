@@ -25,6 +25,7 @@ from .absorbers import ROWS
 from .limits import grid_sizes, size_problems
 from .params import FIELDS, ParameterError, Parameters, U_at_Omega, check_fields, is_number
 from .robustness import TABLE_COLUMNS
+from .stepbound import step_problems
 from .settings import (
     curve_values,
     grid,
@@ -194,7 +195,9 @@ def config_problems(config: dict) -> list[str]:
     problems = size_problems(config)
     if problems:  # the cases below would be as many as the points
         return problems
-    return case_problems(flow_speeds_in_m_per_s(config))  # the cases in m/s
+    in_m_per_s = flow_speeds_in_m_per_s(config)  # the cases in m/s
+    # then run.dt against the RK4 bound of every case (docs/model.md §7.5)
+    return case_problems(in_m_per_s) or step_problems(in_m_per_s)
 
 
 # ---- every number finite ----------------------------------------------------------

@@ -78,6 +78,11 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--max-memory-gib", dest="max_memory_gib", type=_number, default=MAX_MEMORY_GIB,
                      metavar="GiB", help="refuse a run whose estimated memory exceeds this "
                                          "(default %(default)s)")
+    sim.add_argument("--dt-override", dest="dt_override", action="store_true",
+                     help="run a --dt past the RK4 accuracy bound of the design (docs/model.md §7.5); "
+                          "the JSON and the file's metadata then say so")
+    sim.add_argument("--check", action="store_true",
+                     help="run the design again at dt/2 and state the difference (check_* in the JSON)")
     plot = sub.add_parser("plot", help="draw a simulate output as Figs 2-6 (PDF and PNG)",
                           description="Draw the regime figure (eta over its locked baseline, "
                                       "theta', NES energy share) of a `simulate` output.")
@@ -128,6 +133,37 @@ def _check_memory(p: Parameters, limit_gib: float) -> None:
                              f"{limit_gib:g}; lower --tau-end or raise --dt")
 
 
+def _check_step(p: Parameters, override: bool) -> dict:
+    """``--dt`` against the design's RK4 bound (:func:`vivnes.stepbound.dt_bound`): refused
+    past it unless ``--dt-override``; the record's ``dt_bound`` (and ``dt_override``)."""
+    from .stepbound import DEFAULT_REL_TOL, dt_bound
+
+    bound, why = dt_bound(p, DEFAULT_REL_TOL)
+    if p.dt > bound and not override:
+        raise ParameterError(f"--dt = {p.dt:g} is past the RK4 accuracy bound dtau <= {bound:.3g} of this "
+                             f"design, set by {why} (accuracy {DEFAULT_REL_TOL:g}; docs/model.md §7.5); "
+                             f"allowed: --dt <= {bound:.3g}, or --dt-override to run with it anyway")
+    return {"dt_bound": bound, **({"dt_override": True} if p.dt > bound else {})}
+
+
+def _half_step_check(p: Parameters, result: dict, baseline: bool) -> dict:
+    """``--check``: the design again at dt/2 (its summary only): ``check_dt``, ``check_A``,
+    ``check_regime``, ``check_dA`` (|A(dt/2) - A(dt)| / A(dt/2)), and a sentence; of the
+    baseline's A_LO with ``baseline``."""
+    from .cases import run_with_baseline, summary_record
+
+    half = summary_record(run_with_baseline([p.replace(dt=p.dt / 2)]))
+    if baseline:
+        half["A"], half["regime"] = half["A_LO"], "locked"
+    A, A2 = result["A"], half["A"]
+    dA = abs(A2 - A) / abs(A2) if A is not None and A2 not in (None, 0.0) else None
+    said = (f"at dt/2 = {p.dt / 2:g}: A {A2 if A2 is None else f'{A2:.4g}'} vs "
+            f"{A if A is None else f'{A:.4g}'} at dt = {p.dt:g} (relative difference "
+            f"{'n/a' if dA is None else f'{dA:.2g}'}), regime {half['regime']} vs {result['regime']}")
+    return {"check_dt": p.dt / 2, "check_A": A2, "check_regime": half["regime"], "check_dA": dA,
+            "check": said}
+
+
 def simulate_command(args: argparse.Namespace) -> dict:
     from .cases import run_with_baseline, states_frame, summary_record  # numba: not for `plot`
     from .io import write_parquet
@@ -136,6 +172,7 @@ def simulate_command(args: argparse.Namespace) -> dict:
     values = {f.name: getattr(args, f.name) for f in dataclasses.fields(Parameters)}
     p = Parameters(**check_fields(values, label=_flag))  # messages name the flags
     _check_memory(p, args.max_memory_gib)
+    step = _check_step(p, args.dt_override)
     _check_out(args.out)
     cr = run_with_baseline([p], record=True)
     result = summary_record(cr)
@@ -150,6 +187,9 @@ def simulate_command(args: argparse.Namespace) -> dict:
         df = states_frame(cr.nes.tau, cr.nes.states[0], p.a, p.r_r, springs(p))
     df["eta_LO"] = cr.lo.states[0][:, 0]
     result["baseline"] = bool(args.baseline)
+    result.update(step)
+    if args.check:
+        result.update(_half_step_check(p, result, args.baseline))
     result["units"] = units(result)
     write_parquet(df, args.out, metadata=result)
     return result

@@ -19,6 +19,8 @@ RESULT_UNITS = {
     "lyapunov": "1/tau", "revolutions": "turns", "tau_blowup": "-",
     "a": "-", "omega": "rad/s", "k": "N/m per m", "omega_f": "rad/s", "Omega": "-", "mu": "-",
     "c_d": "-", "c_l": "-",
+    # the RK4 step bound (vivnes.stepbound) and the --check rerun at dt/2
+    "dt_bound": "-", "check_dt": "-", "check_A": "-", "check_dA": "-",
 }
 
 #: What :func:`plot_run` needs from the file's metadata (what ``regime_figure`` reads).

@@ -148,5 +148,7 @@ rule claims:
         lyapunov_min=config["classifier"]["lyapunov_min"],
         share_level=REVIEW["share_level"],
         chaos_case=next(k for k in LYAP["cases"] if config["regimes"][k]["regime"] == "chaotic"),
+        dt=config["run"]["dt"],
+        dt_override=config["run"].get("dt_override", False),
     script:
         "../scripts/claims.py"

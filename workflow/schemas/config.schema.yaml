@@ -131,6 +131,7 @@ properties:
       blowup_bound: {$ref: "#/$defs/pos"}
       lyap_d0: {$ref: "#/$defs/pos"}
       lyap_renorm: {type: integer, minimum: 1}
+      dt_override: {type: boolean}  # optional (default false): run a dt past the RK4 bound (docs/model.md §7.5)
   classifier:  # bounds: a threshold outside them switches a regime off or labels everything with it
     type: object
     additionalProperties: false

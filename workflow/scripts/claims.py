@@ -6,10 +6,11 @@ from vivnes.io import read_metadata, read_parquet, write_csv
 from vivnes.logs import job_logger
 from vivnes.mdhtml import write_markdown
 from vivnes.reports import claims_markdown
+from vivnes.stepbound import override_note
 
 
 def main(inputs, path_to_md, path_to_html, path_to_csv, *, lockin_A_LO_min, bounds, criteria, tau_permanent,
-         chaos_from, lyapunov_min, share_level, chaos_case, log):
+         chaos_from, lyapunov_min, share_level, chaos_case, dt, dt_override, log):
     table = claims_table([read_metadata(p) for p in inputs.regimes],
                          [read_parquet(p) for p in inputs.fig07],
                          [read_parquet(p) for p in inputs.fig08],
@@ -21,7 +22,8 @@ def main(inputs, path_to_md, path_to_html, path_to_csv, *, lockin_A_LO_min, boun
                          chaos_case=chaos_case, chaos_from=chaos_from,
                          accuracy_optima=pd.read_csv(inputs.accuracy_optima))
     write_csv(table, path_to_csv, float_format=None)
-    write_markdown(claims_markdown(table, lockin_A_LO_min), path_to_md, path_to_html)
+    note = override_note({"dt": dt, "dt_override": dt_override})
+    write_markdown(claims_markdown(table, lockin_A_LO_min, note), path_to_md, path_to_html)
     log.info("\n%s", table[["claim", "verdict"]].to_string())
 
 
