@@ -140,3 +140,15 @@ def test_a_revisited_design_costs_the_same_without_a_second_integration():
     assert len(h.drop_duplicates(["m_r", "r_r"])) < len(h)  # the swarm did revisit
     fresh = Objective(SHORT, 0.1, flow).cost("nes_share", h[["m_r", "r_r"]].to_numpy())
     np.testing.assert_array_equal(h.cost.to_numpy(), fresh)
+
+
+def test_a_swarm_whose_every_particle_blew_up_stops_with_one_line():
+    """run.blowup_bound 3.0: pyswarms crashed with "operands could not be broadcast together"."""
+    from vivnes.logs import JobError
+    from vivnes.swarm import SwarmBlewUp
+
+    obj = Objective(SHORT, 0.1, Flow("band", 0.9, 1.2, 3), {"blowup_bound": 1e-3})
+    with pytest.raises(SwarmBlewUp, match=r"criterion S: every one of the 6 particles") as exc:
+        run_pso(obj, "S", **SWARM)
+    assert isinstance(exc.value, JobError) and "\n" not in str(exc.value)
+    assert "run.blowup_bound" in str(exc.value) and "run.dt" in str(exc.value)

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from .logs import JobError
 from .objective import Flow, Objective
 from .params import Parameters, U_at_Omega
 
@@ -58,6 +59,10 @@ class SwarmResult:
         return self.best["r_r"]
 
 
+class SwarmBlewUp(JobError, ValueError):
+    """Every particle of a swarm's first iteration blew up: one line, no traceback."""
+
+
 def run_pso(objective: Objective, criterion: str, *, n_particles: int, iterations: int,
             c1: float, c2: float, w: float, seed: int,
             bounds: dict[str, tuple[float, float]], bh_strategy: str = "nearest",
@@ -71,6 +76,8 @@ def run_pso(objective: Objective, criterion: str, *, n_particles: int, iteration
     default "periodic" (wrap around) does not.  ``progress(i, best_cost)`` is
     called after every iteration if given.  ``bounds`` names the objective's free fields
     (``objective.names``, in its order: the paper's m_r, r_r), one dimension each.
+    A first iteration whose every particle costs +inf (every design or baseline blew up)
+    stops the swarm with one line (:class:`SwarmBlewUp`): the swarm has no best to follow.
     """
     names = tuple(bounds)
     if names != objective.names:
@@ -85,6 +92,11 @@ def run_pso(objective: Objective, criterion: str, *, n_particles: int, iteration
     try:
         def f(X):
             c = objective.cost(criterion, X)
+            if not rows and not np.isfinite(c).any():
+                raise SwarmBlewUp(f"criterion {criterion}: every one of the {len(c)} particles of the "
+                                  "swarm's first iteration blew up (cost +inf), so the swarm has no best "
+                                  "to follow; no design inside the bounds runs with these settings "
+                                  "(run.dt, run.blowup_bound, physics)")
             rows.append((X.copy(), c.copy()))
             if progress is not None:
                 progress(len(rows), float(np.min([r[1].min() for r in rows])))
