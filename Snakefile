@@ -22,7 +22,8 @@ from vivnes.canonical import canonical
 from vivnes.io import corrupt_parquet_files, remove_stale_temps
 from vivnes.rawconfig import raw_configs_problems
 from vivnes.checkmemo import remembered_config_problems
-from vivnes.cmdline import asks_only_for, command_line_targets
+from vivnes.cmdline import asks_only_for, command_line_targets, parsed
+from vivnes.preflight import workflow_problems
 from vivnes.checks import load_schema
 from vivnes.settings import flow_speeds_in_m_per_s
 
@@ -100,6 +101,11 @@ if VARIANT is None:
     CODE_IMPORTS.save()  # every rule's code inputs are known (common.smk)
     # targets this configuration does not make, named by their config key, before any job
     _problems = checks.target_problems(command_line_targets(), declared_outputs(), config)
+    if _problems:
+        raise ValueError("\n".join(_problems))
+    # what would fail a job after its outputs were deleted: numba's variables, `results` not a
+    # directory, a file modified in the future, a cluster executor without its commands
+    _problems = workflow_problems(workflow.basedir, parsed()) if workflow.is_main_process else []
     if _problems:
         raise ValueError("\n".join(_problems))
     # a Parquet file that fails its digest, before any job (a job's outputs are deleted

@@ -165,6 +165,11 @@ def _half_step_check(p: Parameters, result: dict, baseline: bool) -> dict:
 
 
 def simulate_command(args: argparse.Namespace) -> dict:
+    from .preflight import environment_problems
+
+    problems = environment_problems()  # NUMBA_DISABLE_JIT, NUMBA_NUM_THREADS: before numba loads
+    if problems:
+        raise ParameterError(problems[0])
     from .cases import run_with_baseline, states_frame, summary_record  # numba: not for `plot`
     from .io import write_parquet
     from .metrics import springs

@@ -12,7 +12,9 @@ by side: neither clears the other's modules (the reference job also writes the c
 the small :mod:`vivnes.model` and :mod:`vivnes.summary` functions it calls, which the RK4
 kernels call too; if the RK4 job clears those, they are compiled again on first use,
 nothing stale is ever loaded).  Code that loads kernels outside the workflow after such an
-edit should call it too, or delete ``src/vivnes/__pycache__``.
+edit should call it too, or delete ``src/vivnes/__pycache__``.  With ``NUMBA_CACHE_DIR``
+set numba keeps the cache there, and the stamps go beside it (a read-only ``src`` then
+works); a stamp that cannot be written is one line naming it.
 
 A cache that cannot be loaded (a damaged index or data file: numba raises
 ``UnpicklingError`` or the like while reading it) heals in the compile jobs:
@@ -26,16 +28,31 @@ import logging
 import os
 from typing import Callable, Sequence
 
+from .logs import JobError
+
 PACKAGE = os.path.dirname(os.path.abspath(__file__))
 STAMP = "vivnes-sources.sha256"  # the digest the cache was built from, beside the cache
 REFERENCE_MODULES = ("dop853", "lyapunov")  # the reference kernels' modules (their own compile job)
+
+
+def _user_cache_dir() -> str | None:
+    """Where numba keeps this package's cache under ``NUMBA_CACHE_DIR`` (its first choice
+    when set), or None when it is not set."""
+    import numba
+    from numba.core.caching import UserProvidedCacheLocator
+
+    if not numba.config.CACHE_DIR:
+        return None
+    sub = UserProvidedCacheLocator.get_suitable_cache_subpath(os.path.join(PACKAGE, "kernels.py"))
+    return os.path.join(numba.config.CACHE_DIR, sub)
 
 
 def _cache_dirs() -> list[str]:
     import numba
 
     dirs = [os.path.join(PACKAGE, "__pycache__")]
-    if numba.config.CACHE_DIR:  # NUMBA_CACHE_DIR mirrors the source tree below it
+    if numba.config.CACHE_DIR:  # NUMBA_CACHE_DIR: numba's own subdirectory, or a mirror of the tree
+        dirs += [_user_cache_dir()]
         dirs += glob.glob(os.path.join(numba.config.CACHE_DIR, "**", "vivnes"), recursive=True)
     return dirs
 
@@ -71,7 +88,7 @@ def _stamp(modules: Sequence[str] | None, exclude: Sequence[str]) -> str:
     if exclude:
         group += "-except-" + "+".join(sorted(exclude))
     name = STAMP if group == "all" else STAMP.replace(".sha256", f".{group}.sha256")
-    return os.path.join(PACKAGE, "__pycache__", name)
+    return os.path.join(_user_cache_dir() or os.path.join(PACKAGE, "__pycache__"), name)
 
 
 def refresh_cache(modules: Sequence[str] | None = None, exclude: Sequence[str] = ()) -> int:
@@ -84,12 +101,17 @@ def refresh_cache(modules: Sequence[str] | None = None, exclude: Sequence[str] =
         with open(stamp) as f:
             if f.read().strip() == digest:
                 return 0
-    except FileNotFoundError:
+    except OSError:  # no stamp yet, or none can be there (written below, or refused in one line)
         pass
     removed = clear_cache(modules, exclude)
-    os.makedirs(os.path.dirname(stamp), exist_ok=True)
-    with open(stamp, "w") as f:
-        f.write(digest + "\n")
+    try:
+        os.makedirs(os.path.dirname(stamp), exist_ok=True)
+        with open(stamp, "w") as f:
+            f.write(digest + "\n")
+    except OSError as exc:
+        raise JobError(f"the kernel cache's stamp {stamp} cannot be written ({exc.strerror}); set "
+                       "NUMBA_CACHE_DIR to a writable directory (numba then keeps the cache and the "
+                       "stamp there)") from None
     return removed
 
 
