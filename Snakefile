@@ -23,6 +23,7 @@ from vivnes.io import corrupt_parquet_files, remove_stale_temps
 from vivnes.rawconfig import raw_configs_problems
 from vivnes.checkmemo import remembered_config_problems
 from vivnes.cmdline import asks_only_for, command_line_targets, parsed
+from vivnes.overrides import refusal_text
 from vivnes.preflight import workflow_problems
 from vivnes.checks import load_schema
 from vivnes.settings import flow_speeds_in_m_per_s
@@ -50,8 +51,8 @@ if VARIANT is None:  # a variant's config was checked here already, with its who
     _problems = remembered_config_problems(
         config, SCHEMA, os.path.join(".snakemake", "vivnes", "passed-config.sha256")
     )
-    if _problems:
-        raise ValueError("invalid config.yaml:\n  " + "\n  ".join(_problems))
+    if _problems:  # a value set by --config is named as such (vivnes.overrides)
+        raise ValueError(refusal_text(_problems, workflow.config_settings.overwrite_config))
     # as written (flow speeds in their own units): each variant converts its own, at its own D
     CONFIG_AS_WRITTEN = copy.deepcopy(config)
 # grids in reduced velocity become m/s; then one canonical form (floats as floats, keys in the
