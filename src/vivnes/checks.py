@@ -91,6 +91,28 @@ def _beyond_problems(config: dict) -> list[str]:
     return problems
 
 
+#: Two mistunings closer than this are one (and one this close to 0 is the nominal structure).
+DETUNE_RESOLUTION = 1e-6
+
+
+def _detune_problems(detune) -> list[str]:
+    """``absorbers.detune``: values at least :data:`DETUNE_RESOLUTION` apart, and none that
+    close to 0 but 0 itself (the nominal structure, always in the study)."""
+    problems, d = [], [float(x) for x in detune]
+    for j, b in enumerate(d):
+        if b != 0.0 and abs(b) < DETUNE_RESOLUTION:
+            problems.append(f"absorbers.detune[{j}] = {detune[j]!r} is the nominal structure (|d| < "
+                            f"{DETUNE_RESOLUTION:g}), which the study always includes; allowed: 0 or "
+                            f"|d| >= {DETUNE_RESOLUTION:g}")
+        for i, a in enumerate(d[:j]):
+            if abs(a - b) < DETUNE_RESOLUTION:
+                problems.append(f"absorbers.detune[{i}] and absorbers.detune[{j}] are one mistuning "
+                                f"({detune[i]!r} and {detune[j]!r}); allowed: values at least "
+                                f"{DETUNE_RESOLUTION:g} apart")
+                break
+    return problems
+
+
 def absorber_problems(config: dict) -> list[str]:
     """The absorber study (``absorbers``, docs/model.md §18): ordered bounds, distinct mass
     ratios, a wide range that holds the band, the figure's m_r among the study's."""
@@ -103,6 +125,7 @@ def absorber_problems(config: dict) -> list[str]:
             problems.append(f"absorbers.m_r[{names[f'{float(m):g}']}] and absorbers.m_r[{i}] are one "
                             f"mass ratio ({float(m):g}); allowed: values distinct to 6 significant figures")
         names.setdefault(f"{float(m):g}", i)
+    problems += _detune_problems(ab["detune"])
     w = ab["wide"]
     if not w["Omega_lo"] < w["Omega_hi"]:
         problems.append(f"absorbers.wide: Omega_lo ({w['Omega_lo']}) must be below "

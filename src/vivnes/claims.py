@@ -30,6 +30,18 @@ M_R_NEAR_BOUND = 0.9
 S_SIMILAR_TOL = 0.05
 
 
+#: Over a permanent regime the NES can dissipate at most the fluid force's work (energy
+#: balance: the work feeds both dampers); a larger ``dissipated_share`` [%] means the stored
+#: energy fell over the window, which is then too short to be permanent.
+FULL_SHARE = 100.0
+
+
+def share_text(share: float) -> str:
+    """A ``dissipated_share`` [%] as the reports print it, flagged past :data:`FULL_SHARE`."""
+    flag = " (over 100 %: the window is not a permanent regime)" if share > FULL_SHARE else ""
+    return f"{share:.1f} %{flag}"
+
+
 def regime_exists(regimes, A_LO, name: str, lockin_A_LO_min: float) -> str:
     """reproduced: the regime occurs at a scanned U inside the lock-in band;
     partly: only outside it; not reproduced: nowhere; undetermined: no U scanned, or
@@ -263,7 +275,8 @@ def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.
                          f"largest instantaneous NES share over tau >= {tau_permanent:g}: "
                          + ", ".join(f"{c}: {v:.1f} %" for c, v in peaks.items())
                          + "; energy the NES dissipates there at Omega = 1, in % of the fluid force's "
-                         "work on the cylinder: " + ", ".join(f"{c}: {dissipated[c]:.1f} %" for c in peaks),
+                         "work on the cylinder: "
+                         + ", ".join(f"{c}: {share_text(dissipated[c])}" for c in peaks),
                          f"reproduced if every optimum reaches {share_level:g} %; partly if some",
                          share_near_full(list(peaks.values()), share_level)))
     if lyapunov is not None:

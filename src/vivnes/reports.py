@@ -14,6 +14,7 @@ import math
 import numpy as np
 import pandas as pd
 
+from .claims import FULL_SHARE, share_text
 from .io import markdown_table
 from .lyapunov_review import (check_verdicts, ensemble_chaos_ends, ensemble_summary, kernel_rows,
                               map_sample_counts, window_wide)
@@ -117,14 +118,33 @@ def claims_markdown(table: pd.DataFrame, lockin_A_LO_min: float, note: str = "")
     return "\n".join(text)
 
 
+def _share_notes(table: pd.DataFrame) -> tuple[pd.DataFrame, list[str]]:
+    """The optima table with ``dissipated_share`` flagged where it exceeds 100 % (a window
+    too short to be permanent: :data:`vivnes.claims.FULL_SHARE`), and a paragraph on them."""
+    over = table.dissipated_share > FULL_SHARE
+    if not over.any():
+        return table, []
+    shown = table.astype({"dissipated_share": object})
+    shown.loc[over, "dissipated_share"] = [share_text(v) for v in table.dissipated_share[over]]
+    rows = "; ".join(f"{r.criterion} ({r.flow}): {r.dissipated_share:.1f} %"
+                     for r in table[over].itertuples())
+    return shown, [f"**dissipated_share over 100 %** ({rows}): over a permanent regime the NES dissipates at "
+                   "most the fluid force's work, so the energy stored in the system fell over the window "
+                   "tau >= tau_permanent, which is too short to be permanent; lengthen run.tau_end - "
+                   "run.tau_permanent before reading these shares.", ""]
+
+
 def optima_markdown(table: pd.DataFrame, check: pd.DataFrame) -> str:
-    """``results/tables/pso_optima.md``: the optima and the swarm-versus-grid check."""
+    """``results/tables/pso_optima.md``: the optima and the swarm-versus-grid check; a
+    ``dissipated_share`` over 100 % is flagged (:func:`_share_notes`)."""
+    table, notes = _share_notes(table)
     text = [
         "# PSO optima", "",
         "One row per criterion and flow reading; `A`, `A_LO`, `S`, `nes_share` are band means for "
         "`band` (a fresh evaluation of the optimum), `dissipated_share`, `regime` and `U` at Omega = 1. "
         "`dissipated_share`: the energy the NES damper dissipates over tau >= tau_permanent, in % of "
         "the work the fluid force does on the cylinder there.", "",
+        *notes,
         markdown_table(table), "",
         "## Did the swarm find the optimum?", "",
         "PSO's best cost beside the best cost on the dense grid (same cost function); `dm_r`, `dr_r` "
