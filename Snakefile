@@ -19,7 +19,7 @@ pin_library()  # the jobs' PYTHONPATH, and the library each job checks it runs
 from snakemake.utils import min_version
 from vivnes import checks
 from vivnes.canonical import canonical
-from vivnes.io import corrupt_parquet_files, remove_stale_temps
+from vivnes.io import corrupt_csv_files, corrupt_parquet_files, remove_stale_temps
 from vivnes.rawconfig import raw_configs_problems
 from vivnes.checkmemo import remembered_config_problems
 from vivnes.cmdline import asks_only_for, command_line_targets, parsed
@@ -109,11 +109,16 @@ if VARIANT is None:
     _problems = workflow_problems(workflow.basedir, parsed()) if workflow.is_main_process else []
     if _problems:
         raise ValueError("\n".join(_problems))
-    # a Parquet file that fails its digest, before any job (a job's outputs are deleted
+    # a Parquet or CSV file that fails its digest, before any job (a job's outputs are deleted
     # when it starts): Snakemake would take it as up to date and its consumers read it.
     # Once per run: not again in each job of a cluster run (each job checks what it reads)
     # (a file of an older vivnes, with no digest, passes: its writer has changed, so it is rewritten)
-    _problems = corrupt_parquet_files("results", undigested_ok=True) if workflow.is_main_process else []
+    _problems = (
+        corrupt_parquet_files("results", undigested_ok=True)
+        + corrupt_csv_files("results", undigested_ok=True)
+        if workflow.is_main_process
+        else []
+    )
     _rebuild = "delete it, and `snakemake all` (a variant's: `robustness`) rebuilds it"
     if _problems:
         raise ValueError("\n".join(f"{p}; {_rebuild}" for p in _problems))

@@ -14,8 +14,9 @@ from vivnes import Parameters
 from vivnes.checks import config_problems
 from vivnes.io import read_metadata
 from vivnes.reports import claims_markdown
+from vivnes.checks import step_problems
 from vivnes.stepbound import (RK4_IMAG_LIMIT, RK4_REAL_LIMIT, _R, dt_bound, frequency_error,
-                              numerical_damping, override_note, step_problems, time_scales)
+                              numerical_damping, override_note, time_scales)
 from wfhelp import copy_workflow, smk_cmd, tiny_config
 
 

@@ -25,10 +25,11 @@ from .absorbers import ROWS
 from .limits import grid_sizes, size_problems
 from .params import FIELDS, ParameterError, Parameters, U_at_Omega, check_fields, is_number
 from .robustness import TABLE_COLUMNS
-from .stepbound import step_problems
+from .stepbound import OVERRIDE_KEY, dt_bound, within_bound
 from .settings import (
     curve_values,
     grid,
+    parameters,
     flow_speeds_in_m_per_s,
     map_names,
     regime_cases,
@@ -556,6 +557,36 @@ def case_problems(config: dict, most: int = 10) -> list[str]:
     if len(out) > most:
         out = out[:most] + [f"... and {len(out) - most} more"]
     return out
+
+
+def step_problems(config: dict) -> list[str]:
+    """``run.dt`` against :func:`vivnes.stepbound.dt_bound` of every configured case
+    (:func:`configured_cases`, flow speeds in m/s) at
+    ``review.accuracy.rel_tol``: one message naming the key, the bound, the case that sets
+    it and the override, or none (none either under ``run.dt_override: true``)."""
+    run = config["run"]
+    if run.get("dt_override", False):
+        return []
+    rel_tol = config["review"]["accuracy"]["rel_tol"]
+    worst = None
+    for case in configured_cases(config):
+        if "dt" in case:  # the review's own finer step
+            continue
+        try:
+            p = parameters(config["physics"], run, **{f: v for f, (v, _) in case.items()})
+        except (ValueError, TypeError):
+            continue  # refused by the case checks
+        if within_bound(p, run["dt"], rel_tol):
+            continue
+        bound, why = dt_bound(p, rel_tol)
+        if worst is None or bound < worst[0]:
+            worst = (bound, why, ", ".join(path for _, path in case.values()))
+    if worst is None:
+        return []
+    bound, why, where = worst
+    return [f"run.dt = {run['dt']!r} is past the RK4 accuracy bound dtau <= {bound:.3g}, set by {why} "
+            f"at {where} (review.accuracy.rel_tol = {rel_tol:g}; docs/model.md §7.5); allowed: run.dt <= "
+            f"{bound:.3g}, or {OVERRIDE_KEY}: true to run with it anyway (the claims report then says so)"]
 
 
 # ---- targets on the command line -----------------------------------------------------

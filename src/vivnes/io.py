@@ -1,6 +1,8 @@
 """Writing and reading vivnes' files: atomic writes (a file appears complete or not at
 all), Parquet tables that carry a digest of their content and are checked on every read,
-and the Markdown, CSV and text writers.
+and the Markdown, CSV and text writers.  A CSV file has its SHA-256 beside it
+(:func:`csv_digest_path`), written by :func:`write_csv` and checked by :func:`read_csv`
+and :func:`corrupt_csv_files` (a table saved again by a spreadsheet fails it).
 
 Every Parquet file :func:`write_parquet` writes carries, in its footer's key-value
 metadata under :data:`DIGEST_KEY`, the SHA-256 of the whole file's bytes (computed with
@@ -125,7 +127,7 @@ _MAGIC = b"PAR1"
 
 
 class CorruptFileError(JobError, ValueError):
-    """A Parquet file whose bytes do not match the digest it carries, or that has none."""
+    """A Parquet (or CSV) file whose bytes do not match the digest it carries, or that has none."""
 
     def __init__(self, path: str | os.PathLike, reason: str):
         self.path = str(path)
@@ -273,10 +275,66 @@ def markdown_table(df: pd.DataFrame, floatfmt: str = ".4g") -> str:
     return "\n".join([head, rule, *body])
 
 
+def csv_digest_path(path: str | os.PathLike) -> Path:
+    """Where the SHA-256 of the CSV file ``path`` is kept: ``.NAME.sha256`` beside it (a CSV
+    has no footer of its own; a copy saved by a spreadsheet then fails its digest)."""
+    path = Path(path)
+    return path.parent / f".{path.name}.sha256"
+
+
 def write_csv(df: pd.DataFrame, path: str | os.PathLike, float_format: str | None = "%.6g") -> None:
-    """Write ``df`` to CSV atomically (no index; floats to 6 significant digits by default)."""
+    """Write ``df`` to CSV atomically (no index; floats to 6 significant digits by default),
+    and its digest beside it (:func:`csv_digest_path`), which :func:`read_csv` checks."""
     with atomic_path(path) as tmp:
         df.to_csv(tmp, index=False, float_format=float_format)
+        digest = hashlib.sha256(tmp.read_bytes()).hexdigest()
+        with atomic_path(csv_digest_path(path)) as side:
+            side.write_text(digest + "\n")
+
+
+def verified_csv_bytes(path: str | os.PathLike) -> bytes:
+    """The bytes of the CSV file ``path``, once they match the digest beside it; raises
+    :class:`CorruptFileError` (or :class:`UndigestedFileError` with no digest), naming it."""
+    with open(path, "rb") as f:
+        data = f.read()
+    try:
+        digest = csv_digest_path(path).read_text().strip()
+    except FileNotFoundError:
+        raise UndigestedFileError(path, f"has no vivnes digest beside it ({csv_digest_path(path).name}; "
+                                        "vivnes did not write it)") from None
+    if hashlib.sha256(data).hexdigest() != digest:
+        raise CorruptFileError(path, "content does not match its digest (edited, or saved by another "
+                                     "program, after vivnes wrote it)")
+    return data
+
+
+def read_csv(path: str | os.PathLike, **kwargs) -> pd.DataFrame:
+    """The table of the CSV file ``path`` (``pandas.read_csv``'s ``kwargs``), once its bytes
+    match their digest (:func:`verified_csv_bytes`)."""
+    return pd.read_csv(io.BytesIO(verified_csv_bytes(path)), **kwargs)
+
+
+def corrupt_csv_files(root: str | os.PathLike, undigested_ok: bool = False) -> list[str]:
+    """One line for every CSV file under ``root`` that fails its digest (with
+    ``undigested_ok``, one without a digest passes: an older vivnes wrote it, and its writer,
+    changed since, rewrites it before any job reads it), in path order."""
+    root = Path(root)
+    if not root.is_dir():
+        return []
+    out = []
+    for p in sorted(root.rglob("*.csv")):
+        if p.name.startswith("."):
+            continue
+        try:
+            verified_csv_bytes(p)
+        except UndigestedFileError as exc:
+            if not undigested_ok:
+                out.append(str(exc))
+        except CorruptFileError as exc:
+            out.append(str(exc))
+        except OSError as exc:
+            out.append(f"{p}: cannot be read ({exc.strerror or exc})")
+    return out
 
 
 def write_text(text: str, path: str | os.PathLike) -> None:

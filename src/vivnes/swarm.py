@@ -136,7 +136,9 @@ def design_at_omega1(base: Parameters, m_r: float, r_r: float, zeta_theta: float
 def optimum_design(optima_csv, criterion: str, base: Parameters, zeta_theta: float,
                    flow: str = "band") -> Parameters:
     """The optimum of ``criterion`` under ``flow`` from the optima table (CSV), at Omega = 1."""
-    opt = pd.read_csv(optima_csv).set_index(["criterion", "flow"]).loc[(criterion, flow)]
+    from .io import read_csv
+
+    opt = read_csv(optima_csv).set_index(["criterion", "flow"]).loc[(criterion, flow)]
     return design_at_omega1(base, opt.m_r, opt.r_r, zeta_theta)
 
 

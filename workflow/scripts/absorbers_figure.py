@@ -1,13 +1,12 @@
 """The absorber figure: residual amplitude against m_r, and against mistuning at one m_r."""
-import pandas as pd
-
 from vivnes.absorber_figure import absorbers_figure
 from vivnes.figstyle import save_figure
+from vivnes.io import read_csv
 from vivnes.logs import job_logger
 
 
 def main(path_to_table, path_to_pdf, path_to_png, *, plot, figure_m_r, log):
-    fig = absorbers_figure(pd.read_csv(path_to_table), figure_m_r, plot)
+    fig = absorbers_figure(read_csv(path_to_table), figure_m_r, plot)
     save_figure(fig, path_to_pdf, path_to_png)
     log.info("wrote %s", path_to_pdf)
 

@@ -1,11 +1,9 @@
 """Accuracy data: every PSO optimum at each flow point of its reading, with its locked
 baselines, integrated three ways."""
-import pandas as pd
-
 from vivnes import settings
 from vivnes.accuracy import compare_optima, optimum_points
 from vivnes.integrate import set_threads
-from vivnes.io import write_parquet
+from vivnes.io import read_csv, write_parquet
 from vivnes.logs import describe, job_logger
 from vivnes.objective import Flow
 
@@ -13,7 +11,7 @@ from vivnes.objective import Flow
 def main(path_to_optima, path_to_output, *, physics, run, classifier, accuracy, zeta_theta,
          flows, log):
     base = settings.parameters(physics, run)
-    points = optimum_points(pd.read_csv(path_to_optima), base, zeta_theta,
+    points = optimum_points(read_csv(path_to_optima), base, zeta_theta,
                             {name: Flow(**spec) for name, spec in flows.items()})
     log.info("accuracy of %d optimum flow points: %s", len(points),
              describe(accuracy=accuracy, zeta_theta=zeta_theta, flows=flows))

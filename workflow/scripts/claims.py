@@ -1,8 +1,6 @@
 """results/claims.md: the paper's claims, the evidence from our runs, the verdicts."""
-import pandas as pd
-
 from vivnes.claims import claims_table
-from vivnes.io import read_metadata, read_parquet, write_csv
+from vivnes.io import read_csv, read_metadata, read_parquet, write_csv
 from vivnes.logs import job_logger
 from vivnes.mdhtml import write_markdown
 from vivnes.reports import claims_markdown
@@ -14,13 +12,13 @@ def main(inputs, path_to_md, path_to_html, path_to_csv, *, lockin_A_LO_min, boun
     table = claims_table([read_metadata(p) for p in inputs.regimes],
                          [read_parquet(p) for p in inputs.fig07],
                          [read_parquet(p) for p in inputs.fig08],
-                         pd.read_csv(inputs.optima), bounds, lockin_A_LO_min,
+                         read_csv(inputs.optima), bounds, lockin_A_LO_min,
                          fig09={c: read_parquet(f, columns=["tau", "nes_share"])
                                 for c, f in zip(criteria, inputs.fig09)},
                          tau_permanent=tau_permanent, share_level=share_level,
                          lyapunov=read_parquet(inputs.lyapunov), lyapunov_min=lyapunov_min,
                          chaos_case=chaos_case, chaos_from=chaos_from,
-                         accuracy_optima=pd.read_csv(inputs.accuracy_optima))
+                         accuracy_optima=read_csv(inputs.accuracy_optima))
     write_csv(table, path_to_csv, float_format=None)
     note = override_note({"dt": dt, "dt_override": dt_override})
     write_markdown(claims_markdown(table, lockin_A_LO_min, note), path_to_md, path_to_html)

@@ -1,13 +1,11 @@
 """results/tables/pso_optima.md: the optima and the swarm-versus-grid check."""
-import pandas as pd
-
-from vivnes.io import write_text
+from vivnes.io import read_csv, write_text
 from vivnes.logs import job_logger
 from vivnes.reports import optima_markdown
 
 
 def main(path_to_optima, path_to_check, path_to_md, log):
-    write_text(optima_markdown(pd.read_csv(path_to_optima), pd.read_csv(path_to_check)), path_to_md)
+    write_text(optima_markdown(read_csv(path_to_optima), read_csv(path_to_check)), path_to_md)
     log.info("wrote %s", path_to_md)
 
 

@@ -1,7 +1,7 @@
 """results/robustness.md: the claims' verdicts per variant of the configuration."""
 import pandas as pd
 
-from vivnes.io import write_csv
+from vivnes.io import read_csv, write_csv
 from vivnes.logs import job_logger
 from vivnes.mdhtml import write_markdown
 from vivnes.reports import robustness_markdown
@@ -10,11 +10,11 @@ from vivnes.robustness import optima_by_variant, robustness_table
 
 def main(paths_to_claims, paths_to_optima, paths_to_absorbers, path_to_md, path_to_html, path_to_csv, *,
          names, absorber_runs, overrides, log):
-    claims = {n: pd.read_csv(p) for n, p in zip(names, paths_to_claims)}
+    claims = {n: read_csv(p) for n, p in zip(names, paths_to_claims)}
     for n, p in zip(absorber_runs, paths_to_absorbers):  # the absorber study's verdicts, as claims
-        claims[n] = pd.concat([claims[n], pd.read_csv(p)], ignore_index=True)
+        claims[n] = pd.concat([claims[n], read_csv(p)], ignore_index=True)
     table = robustness_table(claims)
-    optima = optima_by_variant({n: pd.read_csv(p) for n, p in zip(names, paths_to_optima)})
+    optima = optima_by_variant({n: read_csv(p) for n, p in zip(names, paths_to_optima)})
     write_csv(table, path_to_csv, float_format=None)
     write_markdown(robustness_markdown(table, optima, overrides), path_to_md, path_to_html)
     log.info("\n%s", table[["claim", *names]].to_string())
