@@ -183,14 +183,15 @@ def verified_bytes(path: str | os.PathLike) -> bytes:
 
 
 def check_parquet(path: str | os.PathLike, undigested_ok: bool = False) -> str | None:
-    """None if the Parquet file ``path`` matches its digest, else one line naming it.
+    """None if the Parquet file ``path`` matches its digest and was written under this name
+    (:data:`PATH_KEY`), else one line naming it.
 
     With ``undigested_ok``, a file with an intact Parquet footer but no digest (written
     by an older vivnes) passes too: the workflow's check at start uses it, because each
     such file's writer has changed since (it now writes digests), so the workflow
     rewrites the file before any job reads it; a read still refuses it."""
     try:
-        verified_bytes(path)
+        _check_path(path, pq.read_schema(pa.BufferReader(verified_bytes(path))).metadata)
     except UndigestedFileError as exc:
         if not undigested_ok:
             return str(exc)
@@ -216,14 +217,40 @@ def corrupt_parquet_files(root: str | os.PathLike, undigested_ok: bool = False) 
     return [line for line in found if line]
 
 
+#: The schema-metadata key of the path a result file was written as (from its ``results``).
+PATH_KEY = b"vivnes_path"
+
+
+def results_path(path: str | os.PathLike) -> str | None:
+    """``path`` from its last ``results`` directory on (``results/data/regimes/fig02.parquet``,
+    whatever the working directory), or None outside one."""
+    parts = Path(os.path.abspath(path)).parts
+    hits = [i for i, p in enumerate(parts[:-1]) if p == "results"]
+    return "/".join(parts[hits[-1]:]) if hits else None
+
+
+def _check_path(path: str | os.PathLike, schema_meta: dict | None) -> None:
+    """Refuse a result file read under another name than it was written as (swapped)."""
+    written = (schema_meta or {}).get(PATH_KEY)
+    here = results_path(path)
+    if written is not None and here is not None and written.decode() != here:
+        raise CorruptFileError(path, f"was written as {written.decode()} (two result files swapped or "
+                                     "renamed); delete both and rerun")
+
+
 def write_parquet(df: pd.DataFrame, path: str | os.PathLike, metadata: dict | None = None) -> None:
     """Write ``df`` to Parquet atomically; ``metadata`` (JSON-able) goes into the
-    schema metadata under the key ``vivnes``, and the file's digest into the footer
-    under :data:`DIGEST_KEY`.  Bytes are deterministic."""
+    schema metadata under the key ``vivnes``, the path under ``results`` it is written as
+    under :data:`PATH_KEY` (a read under another name is refused), and the file's digest
+    into the footer under :data:`DIGEST_KEY`.  Bytes are deterministic."""
     table = pa.Table.from_pandas(df, preserve_index=False)
-    if metadata is not None:
+    named = results_path(path)
+    if metadata is not None or named is not None:
         meta = dict(table.schema.metadata or {})
-        meta[b"vivnes"] = json.dumps(metadata, sort_keys=True).encode()
+        if metadata is not None:
+            meta[b"vivnes"] = json.dumps(metadata, sort_keys=True).encode()
+        if named is not None:
+            meta[PATH_KEY] = named.encode()
         table = table.replace_schema_metadata(meta)
     sink = pa.BufferOutputStream()
     with pq.ParquetWriter(sink, table.schema) as writer:
@@ -238,8 +265,10 @@ def write_parquet(df: pd.DataFrame, path: str | os.PathLike, metadata: dict | No
 
 def read_parquet(path: str | os.PathLike, columns: list[str] | None = None) -> pd.DataFrame:
     """The table of the Parquet file ``path`` (only ``columns`` if given), once its bytes
-    match their digest (:func:`verified_bytes`)."""
-    return pd.read_parquet(io.BytesIO(verified_bytes(path)), columns=columns)
+    match their digest (:func:`verified_bytes`) and it was written under this name."""
+    data = verified_bytes(path)
+    _check_path(path, pq.read_schema(pa.BufferReader(data)).metadata)
+    return pd.read_parquet(io.BytesIO(data), columns=columns)
 
 
 def read_curves(paths, *by: str) -> dict:
@@ -258,6 +287,7 @@ def read_metadata(path: str | os.PathLike) -> dict:
     """The ``vivnes`` metadata written by :func:`write_parquet` (empty if none), once the
     file's bytes match their digest."""
     meta = pq.read_schema(pa.BufferReader(verified_bytes(path))).metadata or {}
+    _check_path(path, meta)
     raw = meta.get(b"vivnes")
     return json.loads(raw) if raw else {}
 
