@@ -53,6 +53,12 @@ if VARIANT is None:  # a variant's config was checked here already, with its who
     )
     if _problems:  # a value set by --config is named as such (vivnes.overrides)
         raise ValueError(refusal_text(_problems, workflow.config_settings.overwrite_config))
+    if config["run"].get("dt_override") and workflow.is_main_process:  # docs/model.md §7.5
+        print(
+            f"vivnes: run.dt = {config['run']['dt']} runs under run.dt_override: true, past the "
+            "RK4 accuracy bound; results/claims.md says so",
+            file=sys.stderr,
+        )
     # as written (flow speeds in their own units): each variant converts its own, at its own D
     CONFIG_AS_WRITTEN = copy.deepcopy(config)
 # grids in reduced velocity become m/s; then one canonical form (floats as floats, keys in the

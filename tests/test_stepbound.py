@@ -138,3 +138,13 @@ def test_cli_check_reruns_at_half_the_step_and_states_the_difference(tmp_path, v
     assert res["check_dt"] == 0.05 and "dt_override" not in res
     assert res["check_dA"] == pytest.approx(abs(res["check_A"] - res["A"]) / res["check_A"])
     assert res["check"].startswith("at dt/2 = 0.05: A ") and "relative difference" in res["check"]
+
+
+@pytest.mark.slow
+def test_under_the_override_the_workflow_plans_and_says_so(tmp_path):
+    cfg = tiny_config()
+    cfg["run"].update(dt=2.0, dt_override=True)
+    d = copy_workflow(tmp_path, cfg)
+    r = subprocess.run(smk_cmd(d, "-n", "all"), capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, (r.stdout + r.stderr)[-2000:]
+    assert "run.dt = 2.0 runs under run.dt_override: true" in r.stderr
