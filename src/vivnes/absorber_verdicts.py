@@ -9,15 +9,15 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from . import claims
+from . import evidence
 from .absorbers import NESTED, OPTIMISED, ROWS
 
 HOLDS, PARTLY, FAILS = "holds", "partly", "does not hold"
 #: the verdict of a rule with too little evidence (nothing to count, or blown-up rows that
-#: could tip it either way): the same word as :data:`vivnes.claims.UNDETERMINED`
-UNDETERMINED = claims.UNDETERMINED
-_WORDS = {claims.REPRODUCED: HOLDS, claims.PARTLY: PARTLY, claims.NOT: FAILS,
-          claims.UNDETERMINED: UNDETERMINED}
+#: could tip it either way): the same word as :data:`vivnes.evidence.UNDETERMINED`
+UNDETERMINED = evidence.UNDETERMINED
+_WORDS = {evidence.REPRODUCED: HOLDS, evidence.PARTLY: PARTLY, evidence.NOT: FAILS,
+          evidence.UNDETERMINED: UNDETERMINED}
 #: the suppression counts as dissipative when S_wide >= this x S (docs/model.md §18.4)
 WIDE_FRACTION = 0.5
 
@@ -25,8 +25,8 @@ WIDE_FRACTION = 0.5
 def count_verdict(n_true: int, n: int, n_unknown: int = 0) -> str:
     """``holds`` if all ``n`` cases, ``partly`` if some, else ``does not hold``;
     ``undetermined`` when n = 0 or the ``n_unknown`` cases (blown up, NaN) could give
-    either of two verdicts (:func:`vivnes.claims.count_rule`, in this study's words)."""
-    return _WORDS[claims.count_rule(n_true, n, n_unknown)]
+    either of two verdicts (:func:`vivnes.evidence.count_rule`, in this study's words)."""
+    return _WORDS[evidence.count_rule(n_true, n, n_unknown)]
 
 
 def valid(table: pd.DataFrame) -> pd.Series:

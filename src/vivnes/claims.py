@@ -13,10 +13,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-VERDICTS = ("reproduced", "partly", "not reproduced", "undetermined")
-#: ``undetermined``: the run gives the rule too little evidence to decide (nothing to
-#: count, NaN evidence, or unknown cases that could tip it either way; docs/model.md §14).
-REPRODUCED, PARTLY, NOT, UNDETERMINED = VERDICTS
+from .evidence import (FULL_SHARE, NOT, PARTLY, REPRODUCED, UNDETERMINED, VERDICTS,  # noqa: F401
+                       count_finite, count_rule, share_text)
 
 # The thresholds of the rules of :func:`claims_table`; each row's rule text is formatted
 # from the same constant its verdict uses, so the two cannot drift apart.
@@ -28,18 +26,6 @@ R_R_AT_BOUND_REL = 0.01
 M_R_NEAR_BOUND = 0.9
 #: "Similar mitigation": the S optimum's band S at most this far below the energy optima's best.
 S_SIMILAR_TOL = 0.05
-
-
-#: Over a permanent regime the NES can dissipate at most the fluid force's work (energy
-#: balance: the work feeds both dampers); a larger ``dissipated_share`` [%] means the stored
-#: energy fell over the window, which is then too short to be permanent.
-FULL_SHARE = 100.0
-
-
-def share_text(share: float) -> str:
-    """A ``dissipated_share`` [%] as the reports print it, flagged past :data:`FULL_SHARE`."""
-    flag = " (over 100 %: the window is not a permanent regime)" if share > FULL_SHARE else ""
-    return f"{share:.1f} %{flag}"
 
 
 def regime_exists(regimes, A_LO, name: str, lockin_A_LO_min: float) -> str:
@@ -82,28 +68,6 @@ def value_range(values) -> float:
     """max - min of ``values``; NaN with fewer than two values or any NaN (no effect measured)."""
     v = np.asarray(values, float)
     return float(np.ptp(v)) if len(v) >= 2 and not np.isnan(v).any() else float("nan")
-
-
-def count_rule(n_true: int, n: int, n_unknown: int = 0) -> str:
-    """Of ``n`` cases, ``n_true`` hold and ``n_unknown`` cannot be judged (NaN evidence):
-    reproduced: all n hold; partly: some; not reproduced: none; undetermined when n = 0,
-    or when the unknown cases could give either of two verdicts."""
-    n_false = n - n_true - n_unknown
-    if n == 0 or n_unknown == n:
-        return UNDETERMINED
-    if n_true == n:
-        return REPRODUCED
-    if n_true > 0 and n_false > 0:
-        return PARTLY
-    return UNDETERMINED if n_unknown else (PARTLY if n_true > 0 else NOT)
-
-
-def count_finite(holds, evidence) -> tuple[int, int, int]:
-    """(n_true, n, n_unknown) for :func:`count_rule`: ``holds`` element by element, a case
-    unknown where its ``evidence`` is NaN or None."""
-    known = ~pd.isna(pd.Series(list(evidence), dtype=object)).to_numpy()
-    holds = np.asarray(holds, bool)
-    return int((holds & known).sum()), len(known), int((~known).sum())
 
 
 def similar_with_less_mass(m_r_S: float, S_S: float, m_r_others, S_others,

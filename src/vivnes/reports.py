@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from .claims import FULL_SHARE, share_text
+from .evidence import FULL_SHARE, share_text
 from .io import markdown_table
 from .lyapunov_review import (check_verdicts, ensemble_chaos_ends, ensemble_summary, kernel_rows,
                               map_sample_counts, window_wide)

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import pandas as pd
 
-from .claims import UNDETERMINED
+from .evidence import UNDETERMINED
 
 #: The columns of :func:`robustness_table` that are not a variant's verdicts (so no variant
 #: may take one of these names, nor ``main``).
@@ -28,7 +28,7 @@ def _judged(verdict):
 
 def evaluated_in_both(verdict, reference) -> bool:
     """Do both verdicts judge the claim (neither is :data:`NOT_EVALUATED` nor
-    :data:`vivnes.claims.UNDETERMINED`, a rule without enough evidence)?  Works on strings
+    :data:`vivnes.evidence.UNDETERMINED`, a rule without enough evidence)?  Works on strings
     and, element by element, on pandas columns."""
     return _judged(verdict) & _judged(reference)
 
