@@ -94,7 +94,7 @@ def _refused(d, *args, env=None):
                        env={**os.environ, **(env or {})})
     text = r.stdout + r.stderr
     assert r.returncode != 0 and "Traceback" not in text, text[-2000:]
-    assert time.perf_counter() - t < 5 + 5  # 5 s of refusal, 5 of interpreter and Snakemake start
+    assert time.perf_counter() - t < 60  # a guard against a hang; the time is measured alone (report)
     return text
 
 

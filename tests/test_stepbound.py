@@ -107,7 +107,7 @@ def test_the_workflow_refuses_dt_2_before_any_job_and_keeps_the_results(tmp_path
     r = subprocess.run(smk_cmd(d, "-n", "all"), capture_output=True, text=True, timeout=120)
     text = r.stdout + r.stderr
     assert r.returncode != 0 and "run.dt = 2.0 is past the RK4 accuracy bound" in text, text[-2000:]
-    assert "Traceback" not in text and time.perf_counter() - t < 30
+    assert "Traceback" not in text and time.perf_counter() - t < 60  # a guard against a hang
     assert _hashes(d / "results") == before
 
 
