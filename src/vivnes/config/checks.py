@@ -25,9 +25,11 @@ from vivnes.model.absorbers import ROWS
 from vivnes.config.limits import grid_sizes, size_problems
 from vivnes.model.params import FIELDS, ParameterError, Parameters, U_at_Omega, check_fields, is_number
 from vivnes.analysis.robustness import TABLE_COLUMNS
+from vivnes.model.stepbound import OVERRIDE_KEY, dt_bound, within_bound
 from vivnes.config.settings import (
     curve_values,
     grid,
+    parameters,
     flow_speeds_in_m_per_s,
     map_names,
     regime_cases,
@@ -90,6 +92,28 @@ def _beyond_problems(config: dict) -> list[str]:
     return problems
 
 
+#: Two mistunings closer than this are one (and one this close to 0 is the nominal structure).
+DETUNE_RESOLUTION = 1e-6
+
+
+def _detune_problems(detune) -> list[str]:
+    """``absorbers.detune``: values at least :data:`DETUNE_RESOLUTION` apart, and none that
+    close to 0 but 0 itself (the nominal structure, always in the study)."""
+    problems, d = [], [float(x) for x in detune]
+    for j, b in enumerate(d):
+        if b != 0.0 and abs(b) < DETUNE_RESOLUTION:
+            problems.append(f"absorbers.detune[{j}] = {detune[j]!r} is the nominal structure (|d| < "
+                            f"{DETUNE_RESOLUTION:g}), which the study always includes; allowed: 0 or "
+                            f"|d| >= {DETUNE_RESOLUTION:g}")
+        for i, a in enumerate(d[:j]):
+            if abs(a - b) < DETUNE_RESOLUTION:
+                problems.append(f"absorbers.detune[{i}] and absorbers.detune[{j}] are one mistuning "
+                                f"({detune[i]!r} and {detune[j]!r}); allowed: values at least "
+                                f"{DETUNE_RESOLUTION:g} apart")
+                break
+    return problems
+
+
 def absorber_problems(config: dict) -> list[str]:
     """The absorber study (``absorbers``, docs/model.md §18): ordered bounds, distinct mass
     ratios, a wide range that holds the band, the figure's m_r among the study's."""
@@ -102,6 +126,7 @@ def absorber_problems(config: dict) -> list[str]:
             problems.append(f"absorbers.m_r[{names[f'{float(m):g}']}] and absorbers.m_r[{i}] are one "
                             f"mass ratio ({float(m):g}); allowed: values distinct to 6 significant figures")
         names.setdefault(f"{float(m):g}", i)
+    problems += _detune_problems(ab["detune"])
     w = ab["wide"]
     if not w["Omega_lo"] < w["Omega_hi"]:
         problems.append(f"absorbers.wide: Omega_lo ({w['Omega_lo']}) must be below "
@@ -194,7 +219,9 @@ def config_problems(config: dict) -> list[str]:
     problems = size_problems(config)
     if problems:  # the cases below would be as many as the points
         return problems
-    return case_problems(flow_speeds_in_m_per_s(config))  # the cases in m/s
+    in_m_per_s = flow_speeds_in_m_per_s(config)  # the cases in m/s
+    # then run.dt against the RK4 bound of every case (docs/model.md §7.5)
+    return case_problems(in_m_per_s) or step_problems(in_m_per_s)
 
 
 # ---- every number finite ----------------------------------------------------------
@@ -530,6 +557,36 @@ def case_problems(config: dict, most: int = 10) -> list[str]:
     if len(out) > most:
         out = out[:most] + [f"... and {len(out) - most} more"]
     return out
+
+
+def step_problems(config: dict) -> list[str]:
+    """``run.dt`` against :func:`vivnes.model.stepbound.dt_bound` of every configured case
+    (:func:`configured_cases`, flow speeds in m/s) at
+    ``review.accuracy.rel_tol``: one message naming the key, the bound, the case that sets
+    it and the override, or none (none either under ``run.dt_override: true``)."""
+    run = config["run"]
+    if run.get("dt_override", False):
+        return []
+    rel_tol = config["review"]["accuracy"]["rel_tol"]
+    worst = None
+    for case in configured_cases(config):
+        if "dt" in case:  # the review's own finer step
+            continue
+        try:
+            p = parameters(config["physics"], run, **{f: v for f, (v, _) in case.items()})
+        except (ValueError, TypeError):
+            continue  # refused by the case checks
+        if within_bound(p, run["dt"], rel_tol):
+            continue
+        bound, why = dt_bound(p, rel_tol)
+        if worst is None or bound < worst[0]:
+            worst = (bound, why, ", ".join(path for _, path in case.values()))
+    if worst is None:
+        return []
+    bound, why, where = worst
+    return [f"run.dt = {run['dt']!r} is past the RK4 accuracy bound dtau <= {bound:.3g}, set by {why} "
+            f"at {where} (review.accuracy.rel_tol = {rel_tol:g}; docs/model.md §7.5); allowed: run.dt <= "
+            f"{bound:.3g}, or {OVERRIDE_KEY}: true to run with it anyway (the claims report then says so)"]
 
 
 # ---- targets on the command line -----------------------------------------------------

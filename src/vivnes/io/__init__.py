@@ -5,6 +5,7 @@ and the per-job logs (:mod:`~vivnes.io.logs`).  No numba, no scipy."""
 from vivnes.io.atomic import atomic_path, remove_stale_temps
 from vivnes.io.parquet import (
     DIGEST_KEY,
+    PATH_KEY,
     CorruptFileError,
     UndigestedFileError,
     check_parquet,
@@ -12,11 +13,22 @@ from vivnes.io.parquet import (
     read_curves,
     read_metadata,
     read_parquet,
+    results_path,
     verified_bytes,
     write_parquet,
 )
-from vivnes.io.text import markdown_table, write_csv, write_text
+from vivnes.io.text import (
+    corrupt_csv_files,
+    csv_digest_path,
+    markdown_table,
+    read_csv,
+    verified_csv_bytes,
+    write_csv,
+    write_text,
+)
 
-__all__ = ["DIGEST_KEY", "CorruptFileError", "UndigestedFileError", "atomic_path", "check_parquet",
-           "corrupt_parquet_files", "markdown_table", "read_curves", "read_metadata", "read_parquet",
-           "remove_stale_temps", "verified_bytes", "write_csv", "write_parquet", "write_text"]
+__all__ = ["DIGEST_KEY", "PATH_KEY", "CorruptFileError", "UndigestedFileError", "atomic_path",
+           "check_parquet", "corrupt_csv_files", "corrupt_parquet_files", "csv_digest_path",
+           "markdown_table", "read_csv", "read_curves", "read_metadata", "read_parquet",
+           "remove_stale_temps", "results_path", "verified_bytes", "verified_csv_bytes", "write_csv",
+           "write_parquet", "write_text"]

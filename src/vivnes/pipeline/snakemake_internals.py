@@ -52,6 +52,11 @@ def configfiles(workflow) -> list[str]:
     return list(_get(workflow, "config_settings.configfiles", "the --configfile files"))
 
 
+def overwrite_config(workflow) -> dict:
+    """The values given with ``--config`` (Snakemake reads nested ones as text)."""
+    return dict(_get(workflow, "config_settings.overwrite_config", "the --config values") or {})
+
+
 def is_main_process(workflow) -> bool:
     """Whether this is the process that plans the run (not a job's own Snakemake)."""
     return bool(_get(workflow, "is_main_process", "whether this process plans the run"))

@@ -17,8 +17,9 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from vivnes.study.objective import Flow, Objective
+from vivnes.io.logs import JobError
 from vivnes.study.cases import run_with_baseline
+from vivnes.study.objective import Flow, Objective
 from vivnes.model.params import Parameters, U_at_Omega
 
 
@@ -59,6 +60,10 @@ class SwarmResult:
         return self.best["r_r"]
 
 
+class SwarmBlewUp(JobError, ValueError):
+    """Every particle of a swarm's first iteration blew up: one line, no traceback."""
+
+
 def run_pso(objective: Objective, criterion: str, *, n_particles: int, iterations: int,
             c1: float, c2: float, w: float, seed: int,
             bounds: dict[str, tuple[float, float]], bh_strategy: str = "nearest",
@@ -72,6 +77,8 @@ def run_pso(objective: Objective, criterion: str, *, n_particles: int, iteration
     default "periodic" (wrap around) does not.  ``progress(i, best_cost)`` is
     called after every iteration if given.  ``bounds`` names the objective's free fields
     (``objective.names``, in its order: the paper's m_r, r_r), one dimension each.
+    A first iteration whose every particle costs +inf (every design or baseline blew up)
+    stops the swarm with one line (:class:`SwarmBlewUp`): the swarm has no best to follow.
     """
     names = tuple(bounds)
     if names != objective.names:
@@ -86,6 +93,11 @@ def run_pso(objective: Objective, criterion: str, *, n_particles: int, iteration
     try:
         def f(X):
             c = objective.cost(criterion, X)
+            if not rows and not np.isfinite(c).any():
+                raise SwarmBlewUp(f"criterion {criterion}: every one of the {len(c)} particles of the "
+                                  "swarm's first iteration blew up (cost +inf), so the swarm has no best "
+                                  "to follow; no design inside the bounds runs with these settings "
+                                  "(run.dt, run.blowup_bound, physics)")
             rows.append((X.copy(), c.copy()))
             if progress is not None:
                 progress(len(rows), float(np.min([r[1].min() for r in rows])))
@@ -125,7 +137,9 @@ def design_at_omega1(base: Parameters, m_r: float, r_r: float, zeta_theta: float
 def optimum_design(optima_csv, criterion: str, base: Parameters, zeta_theta: float,
                    flow: str = "band") -> Parameters:
     """The optimum of ``criterion`` under ``flow`` from the optima table (CSV), at Omega = 1."""
-    opt = pd.read_csv(optima_csv).set_index(["criterion", "flow"]).loc[(criterion, flow)]
+    from vivnes.io import read_csv
+
+    opt = read_csv(optima_csv).set_index(["criterion", "flow"]).loc[(criterion, flow)]
     return design_at_omega1(base, opt.m_r, opt.r_r, zeta_theta)
 
 
