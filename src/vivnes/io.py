@@ -234,8 +234,8 @@ def _check_path(path: str | os.PathLike, schema_meta: dict | None) -> None:
     written = (schema_meta or {}).get(PATH_KEY)
     here = results_path(path)
     if written is not None and here is not None and written.decode() != here:
-        raise CorruptFileError(path, f"was written as {written.decode()} (two result files swapped or "
-                                     "renamed); delete both and rerun")
+        raise CorruptFileError(path, f"was written as {written.decode()} (two result files swapped, or "
+                                     "one renamed)")
 
 
 def write_parquet(df: pd.DataFrame, path: str | os.PathLike, metadata: dict | None = None) -> None:
