@@ -31,7 +31,7 @@ def test_swapped_files_are_refused_naming_them(tmp_path):
     os.replace(d / "tmp", d / "fig03.parquet")
     with pytest.raises(CorruptFileError, match=r"fig02.parquet: was written as results/data/regimes/fig03"):
         read_parquet(d / "fig02.parquet")
-    with pytest.raises(CorruptFileError, match="swapped or renamed"):
+    with pytest.raises(CorruptFileError, match="swapped, or one renamed"):
         read_metadata(d / "fig03.parquet")
     assert "was written as" in check_parquet(d / "fig02.parquet")
     assert len(corrupt_parquet_files(tmp_path / "work" / "results")) == 2  # before any job
