@@ -116,7 +116,9 @@ review:              # the reviewer's view: claims report and integrator accurac
     dt_fine: 0.025           # the finer RK4 step
     rtol: 1.0e-10            # DOP853 tolerances
     atol: 1.0e-12
-    rel_tol: 0.01            # |A - A_DOP853| / A_DOP853 above this flags the point
+    rel_tol: 0.01            # relative: |A - A_DOP853| / A_DOP853 above this, the point is cross-checked
+    perturbed_starts: 4      # where RK4 and DOP853 disagree: this many perturbed starts by DOP853 ...
+    perturbation: 1.0e-3     # ... each this far from the run's start (absolute, state units; docs/model.md)
     S_tol: 0.02              # an optimum's band S holds if |S_DOP853 - S_RK4| <= this
     confirm_points: 12       # a regime example's named regime is re-checked by the reference at
                              # the configured U and at this many scanned U where RK4 finds it

@@ -211,3 +211,22 @@ def test_reference_verdicts_from_the_confirmed_regimes_and_the_optima_survival()
         assert t.loc["the band optima's S holds under a converged integrator", "verdict"] == PARTLY
     plain = claims_table([base], fig, fig, optima, bounds).set_index("claim")
     assert plain.loc["the SMR regime exists", "reference_verdict"] == ""
+
+
+def test_band_S_reference_verdict_counts_differences_that_are_not_integrator_dependent():
+    """An optimum whose S differs only at flow points classed multistable, a transient of the
+    reference, or chaos whose statistics agree (n_dependent 0) holds under the reference."""
+    base = dict(expected="SMR", m_r=0.1, r_r=0.05, zeta_theta=0.05, U=1.0, scan_U=[0.9, 1.0, 1.5],
+                scan_regime=["SMR", "SMR", "locked"], scan_A_LO=[0.01, 0.3, 0.3])
+    fig = [curve(r, "r_r", [0.01, 0.1, 0.01], [0.01, 0.4, 0.01]).assign(m_r=0.3) for r in (0.05, 0.5)]
+    optima = pd.DataFrame({"criterion": ["S"], "flow": "band", "m_r": [0.2], "r_r": [0.05], "S": [0.9],
+                           "regime": ["SMR"]})
+    bounds = {"m_r": [0.01, 0.3], "r_r": [0.05, 0.5]}
+    claim = "the band optima's S holds under a converged integrator"
+    for n_dependent, expected in (([0, 0], REPRODUCED), ([0, 2], PARTLY)):
+        survival = pd.DataFrame({"criterion": ["S", "total_energy"], "flow": "band", "S_rk4": [0.91, 0.89],
+                                 "S_dop853": [0.915, 0.80], "S_holds": [True, False],
+                                 "n_dependent": n_dependent})
+        t = claims_table([base], fig, fig, optima, bounds, accuracy_optima=survival)
+        row = t.set_index("claim").loc[claim]
+        assert row.verdict == PARTLY and row.reference_verdict == expected

@@ -5,11 +5,11 @@ from RK4 at the run's Delta-tau (the paper's 0.1), from RK4 at a finer step,
 and from the adaptive DOP853 integrator with tight tolerances
 (:func:`vivnes.dop853.simulate_dop853`: compiled and batched, the algorithm of
 ``solve_ivp(method="DOP853")``, sampled on the same grid); the relative differences
-against DOP853; and a flag ``integrator_dependent`` on the points whose
-answer depends on the integrator: an amplitude difference above ``rel_tol``
-or a positive Lyapunov exponent (chaotic motion, where no two integrators
-follow the same trajectory for long; multistable points show up through the
-first test, when the integrators land on different branches).
+against DOP853; where RK4 and DOP853 disagree, the ``outcome`` of
+:func:`vivnes.attractors.crosscheck` (integrator error, coexisting attractors, a long
+transient, or chaotic with statistics that agree or not); and a flag
+``integrator_dependent`` on the points whose RK4 number should not be trusted (the
+outcomes :data:`vivnes.attractors.DEPENDENT`).
 
 Where to look: :func:`lockin_sample` picks a curve's points inside its lock-in band
 (where the NES acts) as well as a few over the whole grid; :func:`optimum_points` and
@@ -22,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from .attractors import DEPENDENT, crosscheck
 from .dop853 import simulate_dop853
 from .integrate import simulate
 from .params import Parameters
@@ -77,11 +78,13 @@ def integrate_three(params: list[Parameters], *, locked: bool = False, dt_fine: 
 
 def compare(params: list[Parameters], dt_fine: float = 0.025, rtol: float = 1e-10,
             atol: float = 1e-12, rel_tol: float = 0.01, lyapunov_min: float = 0.01,
+            perturbed_starts: int = 4, perturbation: float = 1e-3,
             **sim_options) -> pd.DataFrame:
     """One row per parameter set: A, eta-maxima statistics and their relative
     differences for RK4 (dt, dt_fine) and DOP853 (rtol, atol); the Lyapunov
-    exponent [1/tau]; the flag.  ``sim_options`` go to both integrators
-    (``max_peaks``, ``blowup_bound``, ...).
+    exponent [1/tau]; the :func:`vivnes.attractors.crosscheck` columns (``outcome``;
+    ``perturbed_starts`` starts at absolute distance ``perturbation``); the flag.
+    ``sim_options`` go to both integrators (``max_peaks``, ``blowup_bound``, ...).
 
     ``A_dop853`` etc. are the reference sampled on the run's Delta-tau grid, against which
     ``dA_rk4``, ``dmax_rk4`` are measured; ``dA_rk4_fine``, ``dmax_rk4_fine`` are measured
@@ -102,10 +105,17 @@ def compare(params: list[Parameters], dt_fine: float = 0.025, rtol: float = 1e-1
             row[f"dA_{name}"] = abs(row[f"A_{name}"] - row[f"A_{ref}"]) / abs(row[f"A_{ref}"])
             row[f"dmax_{name}"] = (abs(row[f"mean_max_{name}"] - row[f"mean_max_{ref}"])
                                    / abs(row[f"mean_max_{ref}"]))
-        row["integrator_dependent"] = bool(max(row["dA_rk4"], row["dA_rk4_fine"]) > rel_tol
-                                           or row["lyapunov"] > lyapunov_min)
         rows.append(row)
-    return pd.DataFrame(rows)
+    table = pd.DataFrame(rows)
+    cross = crosscheck(
+        params, res["rk4"].A, res["dop853"].A, res["rk4"].final_state, res["dop853"].final_state,
+        res["rk4"].lyapunov, rel_tol=rel_tol, lyapunov_min=lyapunov_min,
+        perturbed_starts=perturbed_starts, perturbation=perturbation,
+        run_rk4=lambda p, y0: simulate(p, initial_states=y0, **sim_options),
+        run_ref=lambda p, y0: simulate_dop853(p, rtol=rtol, atol=atol, initial_states=y0, **sim_options))
+    table = pd.concat([table, cross], axis=1)
+    table["integrator_dependent"] = table.outcome.isin(DEPENDENT)
+    return table
 
 
 def sample_indices(n: int, k: int) -> np.ndarray:
@@ -178,14 +188,16 @@ def optimum_points(optima: pd.DataFrame, base: Parameters, zeta_theta: float,
 
 def compare_optima(points: pd.DataFrame, base: Parameters, *, dt_fine: float = 0.025,
                    rtol: float = 1e-10, atol: float = 1e-12, rel_tol: float = 0.01,
-                   lyapunov_min: float = 0.01, **sim_options) -> pd.DataFrame:
+                   lyapunov_min: float = 0.01, perturbed_starts: int = 4, perturbation: float = 1e-3,
+                   **sim_options) -> pd.DataFrame:
     """The optima's flow points and their locked baselines, each by the three integrators.
 
     Parameters
     ----------
     points : :func:`optimum_points`
     base : the physics and run settings
-    dt_fine, rtol, atol, rel_tol, lyapunov_min, **sim_options : as :func:`compare`
+    dt_fine, rtol, atol, rel_tol, lyapunov_min, perturbed_starts, perturbation, **sim_options :
+        as :func:`compare`
 
     Returns
     -------
@@ -202,7 +214,8 @@ def compare_optima(points: pd.DataFrame, base: Parameters, *, dt_fine: float = 0
     designs = [base.replace(m_r=r.m_r, r_r=r.r_r, zeta_theta=r.zeta_theta, U=r.U)
                for r in points.itertuples()]
     table = compare(designs, dt_fine=dt_fine, rtol=rtol, atol=atol, rel_tol=rel_tol,
-                    lyapunov_min=lyapunov_min, **sim_options)
+                    lyapunov_min=lyapunov_min, perturbed_starts=perturbed_starts,
+                    perturbation=perturbation, **sim_options)
     keys = [(float(m), float(u)) for m, u in zip(points.m_r, points.U)]
     distinct = list(dict.fromkeys(keys))
     where = {k: j for j, k in enumerate(distinct)}

@@ -247,7 +247,12 @@ def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.
         ev = "; ".join(f"{o.criterion}: S {o.S_rk4:.3f} (RK4) vs {o.S_dop853:.3f} (DOP853)"
                        for o in band.itertuples())
         verdict = count_rule(int(band.S_holds.sum()), len(band))
+        # reference: a difference that no flow point's outcome calls integrator-dependent
+        # (multistable, a transient of the reference, chaos whose statistics agree) holds too
+        free = band.n_dependent.eq(0) if "n_dependent" in band else False
+        ref = count_rule(int((band.S_holds | free).sum()), len(band))
         rows.append(_row("the band optima's S holds under a converged integrator", "Sec. 4.3",
                          ev, "reproduced if every band optimum's |S_DOP853 - S_RK4| is within "
-                         "review.accuracy.S_tol; partly if some", verdict, verdict))
+                         "review.accuracy.S_tol; partly if some (reference: also holds where no "
+                         "flow point is integrator-dependent, docs/model.md 7.5)", verdict, ref))
     return pd.DataFrame(rows)

@@ -22,7 +22,8 @@ from .robustness import NOT_EVALUATED, evaluated_in_both, flat_overrides, varian
 ACCURACY_COLUMNS = ("source", "m_r", "r_r", "zeta_theta", "U", "Omega", "in_lockin", "A_rk4",
                     "A_rk4_fine", "A_dop853", "dA_rk4", "dA_rk4_fine", "mean_max_rk4",
                     "mean_max_dop853", "dmax_rk4", "A_LO_dop853", "dA_LO_rk4", "lyapunov",
-                    "integrator_dependent")
+                    "A_rk4_then_dop853", "A_dop853_then_rk4", "A_dop853_then_dop853",
+                    "A_perturbed_min", "A_perturbed_max", "outcome", "integrator_dependent")
 
 SURVIVAL_COLUMNS = ("criterion", "flow", "m_r", "r_r", "n_flow", "S_table", "S_rk4", "S_rk4_fine",
                     "S_dop853", "S_dop853_fine", "dS_rk4", "dS_rk4_fine", "n_dependent", "S_holds")
@@ -52,9 +53,17 @@ def accuracy_markdown(table: pd.DataFrame, accuracy: dict, optima: pd.DataFrame 
         f"and the adaptive DOP853 reference (rtol {accuracy['rtol']:g}, atol {accuracy['atol']:g}).  "
         "`dA_*` and `dmax_*` are relative differences against DOP853 of A and of the mean eta "
         "maximum, each RK4 run against the reference sampled on its own grid (so that a difference "
-        "is the integrator's error, not a sampling one).  `integrator_dependent` is true where an "
-        "amplitude differs by more than "
-        f"{accuracy['rel_tol']:g} or the Lyapunov exponent is positive (chaotic): read no precision "
+        "is the integrator's error, not a sampling one).", "",
+        f"Where A by RK4 at the run's step and by DOP853 differ by more than {accuracy['rel_tol']:g} "
+        "*relative* (|A_RK4 - A_DOP853| / A_DOP853), each end state is continued by both "
+        "integrators (`A_rk4_then_dop853`: RK4's end state run on by DOP853, and so on) and DOP853 "
+        f"starts from {accuracy.get('perturbed_starts', 0)} perturbed initial states "
+        f"(`A_perturbed_min`-`A_perturbed_max`; each {accuracy.get('perturbation', 0):g} away, "
+        "*absolute*, in state units).  `outcome` then says which it is: integrator error, "
+        "coexisting attractors (multistable), a long transient of one run, a window not settled "
+        "at tau_end, or chaotic with statistics that agree or disagree (the rule: docs/model.md, "
+        "section 7.5).  `integrator_dependent` is true for integrator error, chaotic statistics "
+        "that disagree, a long transient of RK4's run and an unsettled window: read no precision "
         "into those points; the bifurcation figures draw them hollow.", "",
         "The sample: the five regime examples; for every Fig 7, 8 and 10 curve, "
         f"{accuracy.get('points_in_lockin', 0)} points spread over its lock-in band{band_rule} "
@@ -63,6 +72,9 @@ def accuracy_markdown(table: pd.DataFrame, accuracy: dict, optima: pd.DataFrame 
         "baseline (`A_LO_dop853`, `dA_LO_rk4`).", "",
         f"{int(dep.sum())} of {len(table)} points depend on the integrator; "
         f"median dA_rk4 over the others: {median}."]
+    if "outcome" in table:
+        counts = table.outcome.value_counts()
+        text += ["", "Outcomes: " + ", ".join(f"{k} {v}" for k, v in counts.items()) + "."]
     if "in_lockin" in table:
         inside = table.in_lockin.fillna(False).astype(bool)
         d_in = dep[inside]

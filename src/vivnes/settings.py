@@ -71,7 +71,8 @@ def sweep_inputs(physics: dict, run: dict, classifier: dict, design: dict, U_spe
 
 def accuracy_options(accuracy: dict) -> dict:
     """Keyword arguments of :func:`vivnes.accuracy.compare` from ``review.accuracy``."""
-    return {k: accuracy[k] for k in ("dt_fine", "rtol", "atol", "rel_tol")}
+    return {k: accuracy[k] for k in ("dt_fine", "rtol", "atol", "rel_tol", "perturbed_starts",
+                                     "perturbation")}
 
 
 # ---- curves of a sweep --------------------------------------------------------------

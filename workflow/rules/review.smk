@@ -1,5 +1,8 @@
 # The reviewer's view: the paper-claims report and the integrator-accuracy table.
 
+# the review.accuracy keys of vivnes.accuracy.compare (vivnes.settings.accuracy_options)
+ACCURACY_COMPARE = ("dt_fine", "rtol", "atol", "rel_tol", "perturbed_starts", "perturbation")
+
 
 rule accuracy_figure:
     """A sample of each curve's points of one bifurcation figure (spread over the curve's
@@ -27,8 +30,7 @@ rule accuracy_figure:
         run=config["run"],
         classifier=config["classifier"],
         accuracy={
-            k: REVIEW["accuracy"][k]
-            for k in ("dt_fine", "rtol", "atol", "rel_tol", "points_per_curve", "points_in_lockin")
+            k: REVIEW["accuracy"][k] for k in (*ACCURACY_COMPARE, "points_per_curve", "points_in_lockin")
         },
         lockin_A_LO_min=REVIEW["lockin_A_LO_min"],
     script:
@@ -55,7 +57,7 @@ rule accuracy_regimes:
         physics=config["physics"],
         run=config["run"],
         classifier=config["classifier"],
-        accuracy={k: REVIEW["accuracy"][k] for k in ("dt_fine", "rtol", "atol", "rel_tol")},
+        accuracy={k: REVIEW["accuracy"][k] for k in ACCURACY_COMPARE},
         cases={k: config["regimes"][k] for k in REGIME_CASES},
     script:
         "../scripts/accuracy_regimes.py"
@@ -83,7 +85,7 @@ rule accuracy_optima:
         physics=config["physics"],
         run=config["run"],
         classifier=config["classifier"],
-        accuracy={k: REVIEW["accuracy"][k] for k in ("dt_fine", "rtol", "atol", "rel_tol")},
+        accuracy={k: REVIEW["accuracy"][k] for k in ACCURACY_COMPARE},
         zeta_theta=PSO["zeta_theta"],
         flows=PSO["flows"],
     script:

@@ -269,7 +269,8 @@ properties:
       accuracy:
         type: object
         additionalProperties: false
-        required: [points_per_curve, points_in_lockin, dt_fine, rtol, atol, rel_tol, S_tol, confirm_points]
+        required: [points_per_curve, points_in_lockin, dt_fine, rtol, atol, rel_tol, S_tol, confirm_points,
+                   perturbed_starts, perturbation]
         properties:
           points_per_curve: {type: integer, minimum: 0}
           points_in_lockin: {type: integer, minimum: 0}
@@ -279,6 +280,8 @@ properties:
           atol: {$ref: "#/$defs/pos"}
           rel_tol: {$ref: "#/$defs/pos"}
           S_tol: {$ref: "#/$defs/pos"}
+          perturbed_starts: {type: integer, minimum: 0, maximum: 64}
+          perturbation: {type: number, exclusiveMinimum: 0, maximum: 0.1}
       share_level: {type: number, exclusiveMinimum: 0, maximum: 100}
       lyapunov:
         type: object
