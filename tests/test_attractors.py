@@ -136,3 +136,13 @@ def test_the_real_point_m_r_0_1_U_1_5425(config):
     assert row.A_rk4 > 5 * row.A_dop853  # the 8x jump of the issue
     assert abs(row.A_rk4_then_dop853 - row.A_rk4) <= acc["rel_tol"] * row.A_rk4
     assert row.outcome == TRANSIENT_REF and not row.integrator_dependent
+
+
+def test_answers_a_tolerance_apart_are_not_two_attractors():
+    """fig07 r_r 0.05, U 1.2675 m/s: A 0.028781 (RK4) against 0.029079 (DOP853), 1.03 % apart;
+    a perturbed start at 0.028792 lies within 1 % of both, so it tells neither from the other,
+    and DOP853's own continuation moves onto RK4's answer."""
+    cont = {("rk4", "rk4"): 0.028781, ("rk4", "dop853"): 0.028787, ("dop853", "rk4"): 0.028784,
+            ("dop853", "dop853"): 0.028784}
+    assert outcome(0.028781, 0.029079, 0.00024, cont=cont, perturbed=[0.028781, 0.028792],
+                   **OPT) == TRANSIENT_REF

@@ -53,6 +53,11 @@ def near(x: float, a: float, rel_tol: float) -> bool:
     return bool(np.isfinite(x) and np.isfinite(a) and abs(x - a) <= rel_tol * abs(a))
 
 
+def reaches(x: float, a: float, b: float, rel_tol: float) -> bool:
+    """x is near a (:func:`near`) and not near b: it tells answer a from answer b."""
+    return near(x, a, rel_tol) and not near(x, b, rel_tol)
+
+
 def outcome(A_rk4: float, A_ref: float, lyapunov: float, *, rel_tol: float, lyapunov_min: float,
             cont: dict | None = None, perturbed: Sequence[float] = ()) -> str:
     """The outcome of one point (one of :data:`OUTCOMES`), by this rule, in this order:
@@ -63,8 +68,9 @@ def outcome(A_rk4: float, A_ref: float, lyapunov: float, *, rel_tol: float, lyap
        spread of A over the reference's re-runs (its continuation and its perturbed starts:
        what nearby starts under one integrator give): *chaotic: statistics agree*.
     3. Each answer persists under both integrators (its end state continued by RK4 and by
-       DOP853 keeps its A within ``rel_tol``), or the reference's perturbed starts reach both
-       answers: *coexisting attractors (multistable)*.
+       DOP853 keeps its A within ``rel_tol``, and not within ``rel_tol`` of the other answer),
+       or the reference's perturbed starts reach both answers (each in that sense):
+       *coexisting attractors (multistable)*.
     4. One answer, continued by its own integrator, moves onto the other answer, which
        persists under both: a *long transient* of that integrator's window.
     5. Chaotic: *chaotic: statistics disagree*.
@@ -91,9 +97,10 @@ def outcome(A_rk4: float, A_ref: float, lyapunov: float, *, rel_tol: float, lyap
         if abs(A_rk4 - A_ref) <= spread:
             return CHAOTIC_AGREE
     keeps = {x: near(c[x, x], A[x], rel_tol) for x in A}
-    persists = {x: keeps[x] and near(c[x, other[x]], A[x], rel_tol) for x in A}
-    both_reached = (any(near(a, A_rk4, rel_tol) for a in pert)
-                    and any(near(a, A_ref, rel_tol) for a in pert))
+    persists = {x: reaches(c[x, x], A[x], A[other[x]], rel_tol)
+                and reaches(c[x, other[x]], A[x], A[other[x]], rel_tol) for x in A}
+    both_reached = (any(reaches(a, A_rk4, A_ref, rel_tol) for a in pert)
+                    and any(reaches(a, A_ref, A_rk4, rel_tol) for a in pert))
     if (persists["rk4"] and persists["dop853"]) or both_reached:
         return MULTISTABLE
     for x, name in (("dop853", TRANSIENT_REF), ("rk4", TRANSIENT_RK4)):
@@ -161,8 +168,9 @@ def crosscheck(params: Sequence[Parameters], A_rk4, A_ref, final_rk4, final_ref,
             if len(pert[i]) and np.isfinite(pert[i]).any():
                 out.loc[i, "A_perturbed_min"] = np.nanmin(pert[i])
                 out.loc[i, "A_perturbed_max"] = np.nanmax(pert[i])
-            out.loc[i, "n_perturbed_at_rk4"] = sum(near(a, A_rk4[i], rel_tol) for a in pert[i])
-            out.loc[i, "n_perturbed_at_dop853"] = sum(near(a, A_ref[i], rel_tol) for a in pert[i])
+            out.loc[i, "n_perturbed_at_rk4"] = sum(reaches(a, A_rk4[i], A_ref[i], rel_tol) for a in pert[i])
+            out.loc[i, "n_perturbed_at_dop853"] = sum(reaches(a, A_ref[i], A_rk4[i], rel_tol)
+                                                      for a in pert[i])
     names = []
     for i in range(n):
         r = out.iloc[i]
