@@ -12,7 +12,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from vivnes import checks, figstyle, settings
+from vivnes import Parameters, checks, figstyle, settings
 from vivnes.figstyle import NO_VIV, REGIME_COLORS, display_name, plt, save_figure
 from vivnes.plotting import _cell_edges, basins_figure, bifurcation_figure, phase_figure, regime_map_figure
 
@@ -148,10 +148,46 @@ def test_basins_hatch_chaotic_smr_and_star_the_paper_state():
     df["lyapunov"] = np.where(df.theta_dot0 > 0, 0.2, 0.001)
     fig = basins_figure([("fig04", df)], lyapunov_min=0.01)
     labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
-    assert labels[0] == "SMR (12)" and labels[1].endswith("any regime (4)")
-    assert "paper's initial state" in labels[2]
+    # (0, 0) and (pi, 0) sit on the invariant set theta = 0, pi: their own class
+    assert labels[0] == "SMR (10)" and labels[1].startswith("invariant set") and labels[1].endswith("(2)")
+    assert labels[2].endswith("any regime (4)")
+    assert "paper's initial state" in labels[3]
     assert fig.axes[0].get_title().startswith("Fig. 4 example")
     plt.close(fig)
+
+
+def test_basins_invariant_starts_are_their_own_class_out_of_the_colour_range_and_the_chaos():
+    T, TD = np.meshgrid(np.arange(8) * np.pi / 4, [-1.0, 0.0, 1.0], indexing="ij")
+    df = pd.DataFrame({"theta0": T.ravel(), "theta_dot0": TD.ravel(), "m_r": 0.1, "r_r": 0.05,
+                       "zeta_theta": 0.05, "U": 1.64, "A": 0.03, "regime": "SMR", "lyapunov": 0.1})
+    inv = np.isclose(np.sin(df.theta0), 0, atol=1e-12) & (df.theta_dot0 == 0)
+    df.loc[inv, ["A", "lyapunov", "regime"]] = [0.39, 1.05, "locked"]  # the NES at rest
+    df.loc[0, "A"] = 0.02
+    fig = basins_figure([("S_optimum", df)], lyapunov_min=0.01)
+    legend = fig.axes[0].get_legend()
+    labels = [t.get_text() for t in legend.get_texts()]
+    assert labels[:2] == ["SMR (22)", r"invariant set $\theta \equiv 0, \pi$, NES at rest (2)"]
+    assert not any("any regime" in t for t in labels)  # every other start is chaotic: nothing hatched
+    assert "chaotic from every start" in legend.get_title().get_text()
+    assert "22 of the 22 starts" in legend.get_title().get_text()
+    mesh = fig.axes[1].collections[0]
+    assert mesh.get_clim() == (0.02, 0.03)  # not stretched to the invariant cells' 0.39
+    plt.close(fig)
+    df.loc[~inv & (df.theta_dot0 > 0), "lyapunov"] = 0.001  # a third of the starts periodic
+    fig = basins_figure([("S_optimum", df)], lyapunov_min=0.01)
+    legend = fig.axes[0].get_legend()
+    assert legend.get_title().get_text() == "" and any(t.get_text().endswith("any regime (14)")
+                                                       for t in legend.get_texts())
+    plt.close(fig)
+
+
+def test_the_nes_at_rest_along_the_flow_stays_there():
+    """theta(0) = 0 or pi with theta'(0) = 0: sin(theta) eta'' / r_r vanishes, the NES never moves."""
+    from vivnes.integrate import simulate
+    for theta0 in (0.0, np.pi):
+        r = simulate(Parameters(m_r=0.19, r_r=0.05, zeta_theta=0.1, U=1.375, theta0=theta0,
+                                theta_dot0=0.0, tau_end=400.0, tau_permanent=200.0))
+        assert abs(r.theta_max[0] - theta0) < 1e-6 and abs(r.theta_min[0] - theta0) < 1e-6
 
 
 def test_phase_figure_draws_the_section_points():

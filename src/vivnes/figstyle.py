@@ -53,7 +53,8 @@ def held_text(fixed: dict) -> str:
 
 NO_VIV = "no VIV"  # drawn where A/D < plot.no_viv_A: the cylinder hardly moves
 REGIME_COLORS = {NO_VIV: "#E8E8E8", "locked": "#CC79A7", "periodic": "#56B4E9", "SMR": "#009E73",
-                 "rotation": "#E69F00", "chaotic": "#D55E00", "diverged": "#000000"}  # Okabe-Ito
+                 "rotation": "#E69F00", "chaotic": "#D55E00", "diverged": "#000000",
+                 "invariant set": "#F0E442"}  # Okabe-Ito; the last: vivnes.basins.INVARIANT
 
 
 def style(fontsize: float) -> dict:

@@ -18,6 +18,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, PathPatch
 from matplotlib.path import Path
 
+from .basins import INVARIANT, basin_classes, chaos_summary, on_invariant_set
 from .figstyle import (AMPLITUDE_LABEL, CHAOS_HATCH, COLUMN_WIDTH_IN, COST_LABEL, DISPLAY, NO_VIV,
                        OKABE_ITO, REGIME_COLORS, categorical_colors, display_name, held_text,
                        ordered_colors, reduced_velocity_axis, style)
@@ -433,9 +434,14 @@ def hysteresis_figure(curves: dict[tuple[str, str], pd.DataFrame], band_tol: flo
 def basins_figure(basins: list[tuple[str, pd.DataFrame]], lyapunov_min: float,
                   initial: tuple[float, float] = (np.pi / 2, 0.0), width_in: float = 7.0,
                   height_in: float = 4.6, fontsize: float = 7.0):
-    """Per design: regime reached (top; hatched where the largest Lyapunov exponent exceeds
-    ``lyapunov_min`` [1/tau], whatever the regime) and A/D (bottom) over (theta(0) [rad],
-    theta'(0) [rad per unit tau]); a star at the paper's ``initial`` (theta(0), theta'(0))."""
+    """Per design: regime reached (top) and A/D (bottom) over (theta(0) [rad], theta'(0)
+    [rad per unit tau]); a star at the paper's ``initial`` (theta(0), theta'(0)).
+
+    The starts on the invariant set theta = 0, pi, theta' = 0 (:mod:`vivnes.basins`) are
+    their own class, left out of the hatching and of the A colour range.  The other starts
+    are hatched where the largest Lyapunov exponent exceeds ``lyapunov_min`` [1/tau],
+    whatever the regime, unless almost every one is (:data:`vivnes.basins.ALMOST_EVERY`):
+    then the legend says so in words, and nothing is hatched."""
     with plt.rc_context(style(fontsize)):
         fig, axes = plt.subplots(2, len(basins), figsize=(width_in, height_in),
                                  constrained_layout=True, squeeze=False)
@@ -445,17 +451,35 @@ def basins_figure(basins: list[tuple[str, pd.DataFrame]], lyapunov_min: float,
             T, TD = np.unique(df.theta0), np.unique(df.theta_dot0)
             grid = lambda col: df.pivot(index="theta_dot0", columns="theta0", values=col).to_numpy()  # noqa: E731
             ax = axes[0, k]
-            counts = _regime_image(ax, T, TD, grid("regime"))
-            n_hatched = _hatch_cells(ax, T, TD, grid("lyapunov").astype(float) > lyapunov_min)
-            ax.legend(handles=_regime_handles(counts, n_hatched, lyapunov_min) + [star],
-                      fontsize=fontsize - 1.5, loc="upper center", bbox_to_anchor=(0.5, -0.16),
-                      ncol=2, frameon=False)
+            df = df.assign(basin_class=basin_classes(df))
+            inv = on_invariant_set(grid("theta0").astype(float), grid("theta_dot0").astype(float))
+            counts = _regime_image(ax, T, TD, grid("basin_class"))
+            chaos = chaos_summary(df, lyapunov_min)
+            hatch = (grid("lyapunov").astype(float) > lyapunov_min) & ~inv & (not chaos["almost_every"])
+            n_hatched = _hatch_cells(ax, T, TD, hatch)
+            handles = _regime_handles(counts, n_hatched, lyapunov_min)
+            for h in handles:
+                if h.get_label().startswith(INVARIANT):
+                    h.set_label(rf"invariant set $\theta \equiv 0, \pi$, NES at rest ({counts[INVARIANT]})")
+            verdict = (f"chaotic from {'almost ' if chaos['n_chaotic'] < chaos['n'] else ''}every "
+                       rf"start: $\lambda$ > {lyapunov_min:g} per unit $\tau$" + "\n"
+                       rf"at {chaos['n_chaotic']} of the {chaos['n']} starts off $\theta \equiv 0, \pi$"
+                       if chaos["almost_every"] else None)
+            ax.legend(handles=handles + [star], fontsize=fontsize - 1.5, loc="upper center",
+                      bbox_to_anchor=(0.5, -0.16), ncol=1, frameon=False, title=verdict,
+                      title_fontsize=fontsize - 1.5)
             r = df.iloc[0]
             ax.set_title(f"{display_name(label)}: $m_r$={r.m_r:.3g}, $r_r$={r.r_r:.3g}, "
                          f"$\\zeta_\\theta$={r.zeta_theta:g}, $U$={r.U:.4g} m/s", fontsize=fontsize - 1)
             ax = axes[1, k]
-            mesh = ax.pcolormesh(T, TD, grid("A").astype(float), shading="nearest", cmap="magma",
-                                 rasterized=True)
+            A = grid("A").astype(float)
+            off = A[~inv & np.isfinite(A)]
+            mesh = ax.pcolormesh(T, TD, np.where(inv, np.nan, A), shading="nearest", cmap="magma",
+                                 vmin=off.min() if len(off) else None,
+                                 vmax=off.max() if len(off) else None, rasterized=True)
+            if inv.any():
+                ax.pcolormesh(T, TD, np.ma.masked_where(~inv, np.zeros_like(A)), shading="nearest",
+                              cmap=ListedColormap([REGIME_COLORS[INVARIANT]]), rasterized=True)
             fig.colorbar(mesh, ax=ax, label="$A/D$ [-]")
             for a in axes[:, k]:
                 a.set_xlabel(r"$\theta(0)$ [rad]")
