@@ -8,7 +8,8 @@ two peers: a plain numba RK4 as a researcher fluent in numba would write it
 states as scalar locals, libm ``math.sin``/``math.cos``, only A computed), and
 a sample of ``n_ref`` with ``scipy.integrate.solve_ivp`` (RK45, rtol 1e-6) and
 a numpy right-hand side, the way a first script would.  Prints trajectories
-per second (median of ``repeat`` timings) and the ratios.
+per second (median of ``repeat`` timings) and the ratios (the one against solve_ivp is
+labelled for what it is: another method at another accuracy).
 
 Then the kernel table: RK4 steps per second per thread (lane steps of the
 trajectories, the Lyapunov shadow's not counted, over the CPU seconds of the call, so
@@ -22,7 +23,8 @@ empty ``NUMBA_CACHE_DIR`` to measure compiling; so is that of the reference kern
 
 Last, the machine's ceiling (:func:`machine_peak`): additions and multiplications per
 second on one core, in a loop of independent 512-bit (AVX-512) or 256-bit operations,
-and divisions per second likewise; with the rotational NES kernel's count of operations
+and divisions per second likewise (in thread CPU time, like the kernels; the fastest of
+``repeat``); with the rotational NES kernel's count of operations
 per lane step (:data:`ROTATIONAL_OPS`), the steps per second the arithmetic alone would
 allow, and the fraction of it the kernel reaches.
 """
@@ -153,8 +155,14 @@ def _div_probe(x, out, reps):
 
 def machine_peak(repeat: int = 3) -> tuple[float, float]:
     """(additions and multiplications per second, divisions per second) on one core:
-    independent operations on 512 doubles (they stay in the L1 cache), median of
-    ``repeat`` timings of about 0.2 s each [1/s]."""
+    independent operations on 512 doubles (they stay in the L1 cache), the fastest of
+    ``repeat`` timings of about 0.2 s each [1/s].
+
+    Timed in the CPU time of the calling thread (``time.thread_time``), the clock the
+    kernel table charges the kernels by: on a shared machine a wall-clock timing also
+    counts the time the thread waited for a core, and read a ceiling up to 3 times too
+    low, which the kernel then "exceeded".  The fastest timing, not the median: a
+    ceiling is the most the machine was seen to do."""
     x = np.linspace(0.05, 0.1, 512)
     out = np.empty_like(x)
     rates = []
@@ -162,10 +170,10 @@ def machine_peak(repeat: int = 3) -> tuple[float, float]:
         probe(x, out, 1)
         times = []
         for _ in range(repeat):
-            t0 = time.perf_counter()
+            t0 = time.thread_time()
             probe(x, out, reps)
-            times.append(time.perf_counter() - t0)
-        rates.append(ops * x.shape[0] * reps / float(np.median(times)))
+            times.append(time.thread_time() - t0)
+        rates.append(ops * x.shape[0] * reps / max(min(times), 1e-9))
     return rates[0], rates[1]
 
 
@@ -178,7 +186,8 @@ def print_peak(rate: dict, ps: list[Parameters], repeat: int) -> None:
                                                                    ROTATIONAL_OPS["fused"])]
     ceiling = min(add_mul / ops[0], div / ops[1])
     print(f"machine, one core: {add_mul / 1e9:.1f} G additions and multiplications per s, "
-          f"{div / 1e9:.2f} G divisions per s (independent operations, median of {repeat})")
+          f"{div / 1e9:.2f} G divisions per s (independent operations, thread CPU time, fastest "
+          f"of {repeat})")
     print(f"  rotational NES lane step: {ops[0]:.0f} additions and multiplications, {ops[1]:.1f} "
           f"divisions (summary mode, {fused:.0%} of the steps fused); ceiling "
           f"{ceiling / 1e6:.1f} M steps/s per thread; the kernel reaches "
@@ -324,7 +333,9 @@ def main(argv: list[str] | None = None) -> None:
     if t_ref is not None:
         print(f"solve_ivp RK45 rtol 1e-6, numpy rhs: {t_ref:.2f} s per trajectory "
               f"= {1 / t_ref:.3f} trajectories/s (mean of {args.n_ref})")
-        print(f"speed-up over solve_ivp: {rate * t_ref:.0f}x")
+        print(f"batched RK4 (fixed step dtau {ps[0].dt:g}) / solve_ivp (RK45, adaptive, rtol 1e-6), "
+              f"trajectories per second: {rate * t_ref:.0f}x; different methods at different "
+              "accuracies, not a speed-up at equal accuracy")
     print_kernel_table(*table, args.repeat)
     print_peak(table[0], ps, args.repeat)
 
