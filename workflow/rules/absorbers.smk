@@ -143,6 +143,11 @@ rule absorbers_table:
             caption="../report/absorbers.rst",
         ),
         md="results/absorbers.md",
+        html=report(
+            "results/report/absorbers.html",
+            category="Reviews",
+            caption="../report/absorbers.rst",
+        ),
         verdicts="results/tables/absorbers_verdicts.csv",  # claims.csv's columns: robustness
     log:
         "results/logs/absorbers_table.log",

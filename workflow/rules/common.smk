@@ -5,6 +5,7 @@ import re
 
 from vivnes.codeinputs import ImportCache, code_inputs
 from vivnes.limits import basin_shards, map_shards
+from vivnes.report_order import figure_labels
 from vivnes.settings import curve_stems as settings_curve_stems
 from vivnes.settings import curve_value as settings_curve_value
 from vivnes.settings import (

@@ -173,7 +173,12 @@ rule plot_fig09:
         code=code("plot_fig09.py"),
     output:
         pdf="results/fig09.pdf",
-        png=report("results/fig09.png", category="Figures", caption="../report/fig09.rst"),
+        png=report(
+            "results/fig09.png",
+            category="Figures",
+            caption="../report/fig09.rst",
+            labels=figure_labels("fig09", "the optima's time series"),
+        ),
     log:
         "results/logs/plot_fig09.log",
     localrule: True
@@ -194,7 +199,12 @@ rule plot_fig10:
         code=code("plot_fig10.py"),
     output:
         pdf="results/fig10.pdf",
-        png=report("results/fig10.png", category="Figures", caption="../report/fig10.rst"),
+        png=report(
+            "results/fig10.png",
+            category="Figures",
+            caption="../report/fig10.rst",
+            labels=figure_labels("fig10", "the optima's bifurcation diagrams"),
+        ),
     log:
         "results/logs/plot_fig10.log",
     localrule: True

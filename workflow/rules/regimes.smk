@@ -37,7 +37,12 @@ rule plot_regime:
         code=code("plot_regime.py"),
     output:
         pdf="results/{fig}.pdf",
-        png=report("results/{fig}.png", category="Figures", caption="../report/regime.rst"),
+        png=report(
+            "results/{fig}.png",
+            category="Figures",
+            caption="../report/regime.rst",
+            labels=lambda w: figure_labels(w.fig, f"{config['regimes'][w.fig]['regime']} regime"),
+        ),
     log:
         "results/logs/plot_regime/{fig}.log",
     wildcard_constraints:
@@ -60,7 +65,12 @@ rule plot_phase:
         code=code("plot_phase.py"),
     output:
         pdf="results/fig_phase.pdf",
-        png=report("results/fig_phase.png", category="Figures", caption="../report/phase.rst"),
+        png=report(
+            "results/fig_phase.png",
+            category="Figures",
+            caption="../report/phase.rst",
+            labels=figure_labels("fig_phase", "phase portraits and Poincare sections"),
+        ),
     log:
         "results/logs/plot_phase.log",
     localrule: True

@@ -38,7 +38,14 @@ rule plot_bifurcation:
         code=code("plot_bifurcation.py"),
     output:
         pdf="results/{fig}.pdf",
-        png=report("results/{fig}.png", category="Figures", caption="../report/bifurcation.rst"),
+        png=report(
+            "results/{fig}.png",
+            category="Figures",
+            caption="../report/bifurcation.rst",
+            labels=lambda w: figure_labels(
+                w.fig, f"bifurcation diagram over {config['sweeps'][w.fig]['vary']}"
+            ),
+        ),
     log:
         "results/logs/plot_bifurcation/{fig}.log",
     wildcard_constraints:

@@ -1,24 +1,25 @@
-"""The absorber table (CSV) and its report (Markdown)."""
+"""The absorber table (CSV) and its report (Markdown, and its HTML page for the Snakemake report)."""
 from vivnes.absorber_verdicts import WIDE_FRACTION, claims_like, mechanisms, verdicts, winners
 from vivnes.absorbers import study_table
-from vivnes.io import read_parquet, write_csv, write_text
+from vivnes.io import read_parquet, write_csv
 from vivnes.logs import job_logger
+from vivnes.mdhtml import write_markdown
 from vivnes.reports import absorbers_markdown
 
 
-def main(path_to_evaluation, path_to_dop853, path_to_csv, path_to_md, path_to_verdicts, *, S_tol, study,
-         log):
+def main(path_to_evaluation, path_to_dop853, path_to_csv, path_to_md, path_to_html, path_to_verdicts, *,
+         S_tol, study, log):
     table = study_table(read_parquet(path_to_evaluation), read_parquet(path_to_dop853), S_tol)
     write_csv(table, path_to_csv)
     rows = verdicts(table, S_tol)
     write_csv(claims_like(rows), path_to_verdicts)
     md = absorbers_markdown(table, rows, winners(table), mechanisms(table), S_tol,
                             {**study, "wide_fraction": WIDE_FRACTION})
-    write_text(md, path_to_md)
+    write_markdown(md, path_to_md, path_to_html)
     log.info("wrote %s (%d rows) and %s", path_to_csv, len(table), path_to_md)
 
 
 if __name__ == "__main__":
     main(snakemake.input.evaluation, snakemake.input.dop853, snakemake.output.csv, snakemake.output.md,
-         snakemake.output.verdicts,
+         snakemake.output.html, snakemake.output.verdicts,
          log=job_logger(snakemake.log[0]), **snakemake.params)
