@@ -1,9 +1,17 @@
 """Fixtures shared by several test modules."""
 import contextlib
 import io
+import os
 import subprocess
+from pathlib import Path
 
 import pytest
+
+# pyproject's pythonpath = ["src"] puts this checkout's library first for the tests; the
+# processes they start (python -m vivnes, python -c) get it first on PYTHONPATH too
+_SRC = str(Path(__file__).resolve().parents[1] / "src")
+os.environ["PYTHONPATH"] = os.pathsep.join(
+    [_SRC, *(p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p and p != _SRC)])
 
 
 @pytest.fixture(scope="session")

@@ -88,7 +88,8 @@ def test_version_is_the_package_version_even_when_not_installed(monkeypatch, cap
     monkeypatch.setattr(importlib.metadata, "version", missing)
     with pytest.raises(SystemExit):
         build_parser().parse_args(["--version"])
-    assert capsys.readouterr().out.strip() == f"vivnes {vivnes.__version__}" == "vivnes 0+unknown"
+    out = capsys.readouterr().out.strip()
+    assert out.startswith(f"vivnes {vivnes.__version__} (library: ") and vivnes.__version__ == "0+unknown"
 
 
 @pytest.mark.parametrize("params, words", [

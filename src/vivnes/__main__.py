@@ -1,5 +1,8 @@
 import sys
 
+from .checkout import checkout_warning
 from .cli import main
 
+if (warning := checkout_warning()) is not None:
+    print(warning, file=sys.stderr)
 sys.exit(main())

@@ -56,7 +56,9 @@ def build_parser() -> argparse.ArgumentParser:
     from . import __version__  # the package's one version (importlib.metadata, looked up here)
 
     parser = _Parser(prog="python -m vivnes", description=__doc__.split("\n\n")[1])
-    parser.add_argument("--version", action="version", version=f"vivnes {__version__}")
+    from .logs import PACKAGE  # which library this is: an editable install may point elsewhere
+
+    parser.add_argument("--version", action="version", version=f"vivnes {__version__} (library: {PACKAGE})")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     sim = sub.add_parser("simulate", help="integrate one design and its locked baseline",
                          description="Integrate one design (and its locked baseline) with RK4.")
