@@ -15,6 +15,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+#: fonts embedded as TrueType (Type 42), not Type 3, which many journals refuse
+FONT_TYPES = {"pdf.fonttype": 42, "ps.fonttype": 42}
+matplotlib.rcParams.update(FONT_TYPES)
+
 from .io import atomic_path  # noqa: E402
 
 COLUMN_WIDTH_IN = 3.5  # a journal column
@@ -61,7 +65,7 @@ def style(fontsize: float) -> dict:
     """matplotlib rc settings for a figure whose base type size is ``fontsize`` [pt]."""
     return {"font.size": fontsize, "axes.labelsize": fontsize, "legend.fontsize": fontsize - 1,
             "xtick.labelsize": fontsize - 1, "ytick.labelsize": fontsize - 1,
-            "hatch.linewidth": 0.5, "svg.hashsalt": "vivnes"}
+            "hatch.linewidth": 0.5, "svg.hashsalt": "vivnes", **FONT_TYPES}
 
 
 PNG_DPI = 200  # the PNG beside every PDF
