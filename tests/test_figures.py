@@ -232,3 +232,15 @@ def test_basins_grid_must_hold_the_paper_initial_state(edit, key):
     edit(cfg["basins"])
     problems = checks.basins_initial_problems(cfg["basins"], cfg["run"]["initial"])
     assert len(problems) == 1 and problems[0].startswith(key + ":"), problems
+
+
+@pytest.mark.parametrize("ref, words", [
+    ("rotation", "DOP853: rotation here, not at the scan's same $U$\n"
+                 "both integrators: rotation at $U$ = 1.135 m/s"),
+    ("periodic", "DOP853: periodic here\nboth integrators: rotation at $U$ = 1.135 m/s")])
+def test_an_unconfirmed_example_says_what_the_reference_compared(ref, words):
+    """Fig 5: the reference names rotation at U itself; what fails is the scan point at the same U."""
+    from vivnes.plotting import _unconfirmed_text
+    info = {"expected": "rotation", "regime_reference": ref, "nearest_confirmed_U": 1.135}
+    assert _unconfirmed_text(info) == words
+    assert "not confirmed by the reference integrator (rotation there)" not in words

@@ -42,3 +42,20 @@ def test_no_type3_font(tmp_path, make):
     kinds = fonts(tmp_path / "f.pdf")
     assert kinds and not any("Type 3" in k for k in kinds), kinds
     assert any("TrueType" in k for k in kinds), kinds
+
+
+def test_a_saved_figure_keeps_a_margin_of_at_least_2_pt(tmp_path):
+    """A frame that fills the figure still gets 2 pt of white all round (it touched the
+    right edge at 0-2 px with a 0.02 in pad)."""
+    from PIL import Image
+
+    from vivnes.figstyle import PNG_DPI
+    fig, ax = plt.subplots(figsize=(3.5, 2.0))
+    ax.set_position([0, 0, 1, 1])
+    ax.plot([0, 1], [0, 1])
+    save_figure(fig, tmp_path / "f.pdf", tmp_path / "f.png")
+    plt.close(fig)
+    ink = np.asarray(Image.open(tmp_path / "f.png").convert("L")) < 250
+    rows, cols = np.flatnonzero(ink.any(1)), np.flatnonzero(ink.any(0))
+    margins = [rows[0], ink.shape[0] - 1 - rows[-1], cols[0], ink.shape[1] - 1 - cols[-1]]
+    assert min(margins) * 72 / PNG_DPI >= 2.0, margins

@@ -32,7 +32,8 @@ DISPLAY = {  # identifiers and config keys, as a figure prints them
 }
 COST_LABEL = {"total_energy": "cost: mean total energy [$k D^2$]", "S": "cost: $-S$ [-]",
               "nes_share": "cost: $-$NES energy share [%]"}
-AMPLITUDE_LABEL = r"maxima of $\eta$; $A/D = \sqrt{2}\,\mathrm{std}(\eta)$ [-]"
+#: two quantities on one axis, each named with the mark that draws it
+AMPLITUDE_LABEL = r"$\eta$ maxima (dots), $A/D = \sqrt{2}\,\mathrm{std}(\eta)$ (lines) [-]"
 U_R_LABEL = r"reduced velocity $U_r = U/(f_0 D)$ [-]"
 OKABE_ITO = ("#0072B2", "#E69F00", "#009E73", "#CC79A7", "#56B4E9", "#D55E00", "#F0E442", "#000000")
 CHAOS_HATCH = "///"
@@ -70,7 +71,9 @@ def style(fontsize: float) -> dict:
 
 PNG_DPI = 200  # the PNG beside every PDF
 RASTER_DPI = 300  # dense dot clouds inside a PDF are drawn as an image at this resolution
-PAD_IN = 0.02  # margin kept around what is drawn [in]
+#: margin kept around what is drawn [in]: 4 pt, so that at least 2 pt stay clear all round
+#: (the tight box can miss half a frame line's width, and the frame touched the edge at 0.02 in)
+PAD_IN = 4 / 72
 
 
 def save_figure(fig, pdf: str | os.PathLike, png: str | os.PathLike | None = None) -> None:
@@ -89,9 +92,9 @@ def save_figure(fig, pdf: str | os.PathLike, png: str | os.PathLike | None = Non
 
 
 def ordered_colors(n: int) -> list:
-    """``n`` colours for an ordered parameter (r_r, m_r): viridis, dark to green,
-    without its light yellow end."""
-    return list(plt.get_cmap("viridis")(np.linspace(0.0, 0.8, n) if n > 1 else [0.0]))
+    """``n`` colours for an ordered parameter (r_r, m_r): viridis, dark to mid green,
+    without its light end (its green above 0.7 is faint on white at a line's width)."""
+    return list(plt.get_cmap("viridis")(np.linspace(0.0, 0.7, n) if n > 1 else [0.0]))
 
 
 def categorical_colors(n: int) -> list:

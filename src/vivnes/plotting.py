@@ -39,23 +39,50 @@ def _maxima_cloud(d: pd.DataFrame, column: str = "eta_maxima") -> tuple[np.ndarr
     return np.repeat(d.U.to_numpy(), counts), np.concatenate([np.asarray(m, float) for m in lists])
 
 
-def draw_timeseries(axes, ts: pd.DataFrame, info: dict, fontsize: float, legend: bool = True):
-    """Into three stacked axes: eta (baseline behind), theta', NES energy share;
-    the permanent regime shaded."""
+#: the locked baseline's eta in Figs 2-6 and 9: dark, so that it shows against the light
+#: permanent-regime shading and beside the NES's blue
+LO_COLOR = "0.25"
+PERMANENT_SHADE = "0.93"
+
+
+def timeseries_handles(info: dict) -> list:
+    """The legend entries of :func:`draw_timeseries`: the two eta lines and the shading."""
+    return [Line2D([], [], color=LO_COLOR, lw=1.2, label=DISPLAY["lo"]),
+            Line2D([], [], color=OKABE_ITO[0], lw=1.2, label=DISPLAY["nes"]),
+            Patch(facecolor=PERMANENT_SHADE, edgecolor="0.6", lw=0.3,
+                  label=rf"$\tau \geq$ {info['tau_permanent']:g}: permanent regime")]
+
+
+def draw_timeseries(axes, ts: pd.DataFrame, info: dict, fontsize: float, legend: bool = True,
+                    letters: str = "abc"):
+    """Into three stacked axes: eta (baseline behind), theta', NES energy share; the
+    permanent regime shaded and named in the legend; the legend in a band above the eta
+    data (the axis extended for it, so that it covers none); panel letters ``letters``
+    (one per axis; empty: none), the first in that band, the others above their panels."""
     ax = axes[0]
-    ax.plot(ts.tau, ts.eta_LO, color="0.7", lw=0.4, label=DISPLAY["lo"])
+    ax.plot(ts.tau, ts.eta_LO, color=LO_COLOR, lw=0.4, label=DISPLAY["lo"])
     ax.plot(ts.tau, ts.eta, color=OKABE_ITO[0], lw=0.4, label=DISPLAY["nes"])
     ax.set_ylabel(r"$\eta = y/D$ [-]")
+    top = np.nanmax(np.abs(np.concatenate([ts.eta.to_numpy(float), ts.eta_LO.to_numpy(float)])))
+    if np.isfinite(top) and top > 0:
+        ax.set_ylim(-1.08 * top, 1.6 * top)  # the band above 1.08 top holds the legend
     if legend:
-        ax.legend(loc="lower right", ncol=2, frameon=False, fontsize=fontsize - 1.5)
+        ax.legend(handles=timeseries_handles(info), loc="upper right", ncol=3, frameon=False,
+                  fontsize=fontsize - 1.5, handlelength=1.3, columnspacing=0.8, handletextpad=0.4,
+                  borderaxespad=0.3)
     axes[1].plot(ts.tau, ts.theta_dot, color=OKABE_ITO[1], lw=0.4)
     axes[1].set_ylabel(r"$\theta'$ [rad per unit $\tau$]")
     axes[2].plot(ts.tau, ts.nes_share, color=OKABE_ITO[2], lw=0.4)
     axes[2].set_ylabel("NES energy share [%]")
-    axes[2].set_ylim(0, 100)
+    axes[2].set_ylim(0, 105)  # the share reaches 100 %: not clipped at the frame
+    axes[2].set_yticks([0, 50, 100])
     axes[2].set_xlabel(r"$\tau = \omega t$ [-]")
-    for a in axes:
-        a.axvspan(info["tau_permanent"], ts.tau.iloc[-1], color="0.93", zorder=-1, lw=0)
+    for a, letter in zip(axes, letters or [""] * len(axes)):
+        a.axvspan(info["tau_permanent"], ts.tau.iloc[-1], color=PERMANENT_SHADE, zorder=-1, lw=0)
+        if letter:
+            inside = a is axes[0]
+            a.text(0.015 if inside else 0.0, 0.97 if inside else 1.01, f"({letter})", transform=a.transAxes,
+                   ha="left", va="top" if inside else "bottom", fontsize=fontsize, fontweight="bold")
 
 
 def _design_text(info: dict, sep: str = ", ") -> str:
@@ -72,6 +99,16 @@ def _result_text(info: dict) -> str:
         return f"classifier: {info['regime']}; blew up at $\\tau$={info['tau_blowup']:.4g}"
     return (f"classifier: {info['regime']}; $A/D$={_num(info['A'], '.3f')}, "
             f"$A_{{LO}}/D$={_num(info['A_LO'], '.3f')}, $S$={_num(info['S'], '.2f')}")
+
+
+def _unconfirmed_text(info: dict) -> str:
+    """What the reference (DOP853) compared, where it does not confirm the example's regime:
+    its own regime at U, or, where it agrees there, the scan point at the same U (a rounding
+    error apart) where it does not (:func:`vivnes.accuracy.confirmed_at_U`)."""
+    name, ref, near = info["expected"], info.get("regime_reference"), info.get("nearest_confirmed_U")
+    where = (f"DOP853: {ref} here" if ref != name else f"DOP853: {name} here, not at the scan's same $U$")
+    return where + (f"\nboth integrators: {name} at $U$ = {near:.3f} m/s" if near is not None
+                    else f"\nboth integrators: {name} at no scanned $U$")
 
 
 def regime_figure(ts: pd.DataFrame, info: dict, width_in: float = COLUMN_WIDTH_IN,
@@ -92,24 +129,28 @@ def regime_figure(ts: pd.DataFrame, info: dict, width_in: float = COLUMN_WIDTH_I
             tail += (f"\npaper: {info['expected']}; found at {len(found)} of {info.get('n_scan', 0)} "
                      f"scanned $U$" + ("" if found else " (none)"))
         elif info.get("U_confirmed") is False:
-            near = info.get("nearest_confirmed_U")
-            tail += (f"\nnot confirmed by the reference integrator ({info.get('regime_reference')} there); "
-                     + (f"confirmed at $U$ = {near:.3f} m/s" if near is not None
-                        else "confirmed at no scanned $U$"))
+            tail += "\n" + _unconfirmed_text(info)
         axes[0].set_title(_design_text(info) + "\n" + tail, fontsize=fontsize - 0.5)
     return fig
 
 
 def optima_figure(series: list[tuple[str, pd.DataFrame, dict]], width_in: float = 7.0,
                   height_in: float = 4.2, fontsize: float = 7.0):
-    """Fig 9: one column per optimum (label, time series, info), as in Figs 2-6."""
+    """Fig 9: one column per optimum (label, time series, info), as in Figs 2-6; one legend
+    for the figure, below it; three-line column titles (the flow point's Omega is in the
+    label's line)."""
     with plt.rc_context(style(fontsize)):
         fig, axes = plt.subplots(3, len(series), figsize=(width_in, height_in), sharex=True,
                                  constrained_layout=True, squeeze=False)
         for k, (label, ts, info) in enumerate(series):
-            draw_timeseries(axes[:, k], ts, info, fontsize, legend=k == 0)
-            axes[0, k].set_title(f"({chr(97 + k)}) {label}\n" + _design_text(info, sep="\n") + "\n"
+            draw_timeseries(axes[:, k], ts, info, fontsize, legend=False, letters="")
+            design = (f"$m_r$={info['m_r']:.3g}, $r_r$={info['r_r']:.3g}, "
+                      f"$\\zeta_\\theta$={info['zeta_theta']:g}, $U$={info['U']:.4g} m/s")
+            axes[0, k].set_title(f"({chr(97 + k)}) {label}, $\\Omega$={info['Omega']:.3f}\n{design}\n"
                                  + _result_text(info), fontsize=fontsize - 1.5)
+        if series:
+            fig.legend(handles=timeseries_handles(series[0][2]), loc="outside lower center", ncol=3,
+                       frameon=False, fontsize=fontsize - 1)
     return fig
 
 
@@ -274,25 +315,29 @@ def bifurcation_figure(curves: list[tuple[str, pd.DataFrame]], title: str, U_per
             for s in starts:  # continuation 'both': U increasing solid, decreasing dotted
                 ds = d[d.start == s] if "start" in d else d
                 tag = "" if len(starts) == 1 else f", $U$ {'increasing' if s == 'up' else 'decreasing'}"
-                curve_handles += ax.plot(ds.U / U_per_U_r, ds.A, color=color, lw=0.8,
+                # unordered curves (Fig 10's optima) may coincide: each drawn thinner than the one
+                # before it, so that one under another still shows at its edges
+                lw = 0.8 if ordered else (1.8, 1.1, 0.5)[k % 3]
+                curve_handles += ax.plot(ds.U / U_per_U_r, ds.A, color=color, lw=lw, zorder=3,
                                          ls=":" if s == "down" else "-",
                                          label=label + tag + (f" ({n_bad} diverged)" if n_bad else ""))
             if accuracy is not None:
                 acc = accuracy[k]
                 dep = acc.integrator_dependent.to_numpy(bool)
                 Ur = acc.U.to_numpy() / U_per_U_r
-                ax.plot(Ur[~dep], acc.A_rk4[~dep], "o", color=color, ms=3, mew=0.6)
-                ax.plot(Ur[dep], acc.A_rk4[dep], "o", mfc="none", mec=color, ms=3, mew=0.6)
+                ax.plot(Ur[~dep], acc.A_rk4[~dep], "o", color=color, ms=3, mew=0.6, zorder=4)
+                ax.plot(Ur[dep], acc.A_rk4[dep], "o", mfc="none", mec=color, ms=3, mew=0.6, zorder=4)
             if keys[k] not in baselines:
                 baselines.append(keys[k])
                 ax.plot(df.U / U_per_U_r, df.A_LO, color="k" if len(set(keys)) == 1 else color,
-                        lw=0.6, ls="--")
+                        lw=0.6 if ordered else (1.4, 0.9, 0.5)[k % 3], ls="--", zorder=3)
         reduced_velocity_axis(ax, U_per_U_r)
         ax.set_ylabel(AMPLITUDE_LABEL)
         ax.set_title(title, fontsize=fontsize)
         ax.set_ylim(bottom=0)
         handles = curve_handles + _mark_handles(accuracy, n_maxima, len(baselines))
-        fig.legend(handles=handles, frameon=False, loc="outside lower center", ncol=2)
+        fig.legend(handles=handles, frameon=False, loc="outside lower center", ncol=2,
+                   fontsize=fontsize - 1.5, handlelength=1.6, columnspacing=1.0)
     return fig
 
 
