@@ -244,3 +244,22 @@ def test_an_unconfirmed_example_says_what_the_reference_compared(ref, words):
     info = {"expected": "rotation", "regime_reference": ref, "nearest_confirmed_U": 1.135}
     assert _unconfirmed_text(info) == words
     assert "not confirmed by the reference integrator (rotation there)" not in words
+
+
+def test_pso_figures_draw_S_and_the_share_not_their_costs():
+    from vivnes.plotting import convergence_figure, landscape_figure
+    M, R = np.meshgrid([0.1, 0.2, 0.3], [0.05, 0.1], indexing="ij")
+    S = 0.5 + M.ravel()  # the swarm minimises -S
+    grid = pd.DataFrame({"m_r": M.ravel(), "r_r": R.ravel(), "cost": -S})
+    path = pd.DataFrame({"best_m_r": [0.2, 0.3], "best_r_r": [0.1, 0.05]})
+    fig = landscape_figure([{"flow": "band", "criterion": "S", "grid": grid, "path": path,
+                             "pso": (0.3, 0.05)}])
+    mesh = fig.axes[0].collections[0]
+    assert np.nanmax(mesh.get_array()) == pytest.approx(0.8) and np.nanmin(mesh.get_array()) > 0
+    assert "maximised" in fig.axes[1].get_ylabel()  # the colour bar
+    assert all(not ln.get_clip_on() for ln in fig.axes[0].get_lines()[1:])  # optima on the bounds, whole
+    plt.close(fig)
+    hist = pd.DataFrame({"iteration": [0, 1], "best_cost": [-0.7, -0.8]})
+    fig = convergence_figure([{"criterion": "S", "flow": "band", "history": hist}])
+    assert list(fig.axes[0].get_lines()[0].get_ydata()) == [0.7, 0.8]
+    plt.close(fig)

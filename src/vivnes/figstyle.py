@@ -30,8 +30,11 @@ DISPLAY = {  # identifiers and config keys, as a figure prints them
     "band": "band reading", "omega1": r"$\Omega = 1$ reading",
     "lo": "locked NES (LO)", "nes": "NES",
 }
-COST_LABEL = {"total_energy": "cost: mean total energy [$k D^2$]", "S": "cost: $-S$ [-]",
-              "nes_share": "cost: $-$NES energy share [%]"}
+#: the quantity a criterion is about, as the PSO figures draw it (not its cost, which is
+#: minus S and minus the share: vivnes.objective.COST_SIGN)
+QUANTITY_LABEL = {"total_energy": "mean total energy [$k D^2$] (minimised)",
+                  "S": "band suppression $S$ [-] (maximised)",
+                  "nes_share": "mean NES energy share [%] (maximised)"}
 #: two quantities on one axis, each named with the mark that draws it
 AMPLITUDE_LABEL = r"$\eta$ maxima (dots), $A/D = \sqrt{2}\,\mathrm{std}(\eta)$ (lines) [-]"
 U_R_LABEL = r"reduced velocity $U_r = U/(f_0 D)$ [-]"

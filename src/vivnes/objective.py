@@ -31,6 +31,9 @@ from .efficiency import suppression
 from .params import Parameters, U_at_Omega
 
 CRITERIA = ("total_energy", "S", "nes_share")
+#: cost = COST_SIGN[criterion] x the quantity the criterion is about: the total energy is
+#: minimised as it is, S and the NES share are maximised (their costs are minus them)
+COST_SIGN = {"total_energy": 1.0, "S": -1.0, "nes_share": -1.0}
 
 
 def cost_total_energy(E_band: np.ndarray) -> np.ndarray:

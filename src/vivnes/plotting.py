@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
+from matplotlib import patheffects
 from matplotlib.collections import PatchCollection
 from matplotlib.colors import ListedColormap
 from matplotlib.lines import Line2D
@@ -19,11 +20,12 @@ from matplotlib.patches import Patch, PathPatch
 from matplotlib.path import Path
 
 from .basins import INVARIANT, basin_classes, chaos_summary, on_invariant_set
-from .figstyle import (AMPLITUDE_LABEL, CHAOS_HATCH, COLUMN_WIDTH_IN, COST_LABEL, DISPLAY, NO_VIV,
+from .figstyle import (AMPLITUDE_LABEL, CHAOS_HATCH, COLUMN_WIDTH_IN, DISPLAY, NO_VIV, QUANTITY_LABEL,
                        OKABE_ITO, REGIME_COLORS, categorical_colors, display_name, held_text,
                        ordered_colors, reduced_velocity_axis, style)
 from .figstyle import plt  # pyplot on the Agg backend
 from .figstyle import save_figure  # noqa: F401  (the scripts save from here)
+from .objective import COST_SIGN
 from .sections import poincare_section
 
 TIMESERIES_COLUMNS = ("tau", "eta", "theta_dot", "nes_share", "eta_LO")  # what a time-series figure reads
@@ -224,15 +226,20 @@ def landscape_figure(panels: list[dict], width_in: float = 7.0, height_in: float
             ax = axes[flows.index(p["flow"]), crits.index(p["criterion"])]
             g = p["grid"]
             m_r, r_r = np.unique(g.m_r), np.unique(g.r_r)
-            C = g.pivot(index="r_r", columns="m_r", values="cost").to_numpy()
+            sign = COST_SIGN.get(p["criterion"], 1.0)  # draw S and the share, not minus them
+            C = sign * g.pivot(index="r_r", columns="m_r", values="cost").to_numpy()
             C = np.where(np.isfinite(C), C, np.nan)
             mesh = ax.pcolormesh(m_r, r_r, C, shading="nearest", cmap="viridis", rasterized=True)
-            fig.colorbar(mesh, ax=ax, label=COST_LABEL.get(p["criterion"], "cost"), shrink=0.9)
+            fig.colorbar(mesh, ax=ax, label=QUANTITY_LABEL.get(p["criterion"], "cost"), shrink=0.9)
             ax.plot(p["path"].best_m_r, p["path"].best_r_r, "-", color="w", lw=0.7,
+                    path_effects=[patheffects.withStroke(linewidth=1.6, foreground="k")],
                     label="swarm best, by iteration")
-            ax.plot(p["pso"][0], p["pso"][1], "o", mfc="none", mec=OKABE_ITO[5], ms=5, label="PSO optimum")
+            # the optima sit on the bounds, the box's edge: markers drawn whole, not clipped
+            ax.plot(p["pso"][0], p["pso"][1], "o", mfc="none", mec=OKABE_ITO[5], ms=5, clip_on=False,
+                    zorder=5, label="PSO optimum")
             k = int(np.nanargmin(g.cost.to_numpy()))
-            ax.plot(g.m_r.iloc[k], g.r_r.iloc[k], "x", color=OKABE_ITO[3], ms=5, label="grid optimum")
+            ax.plot(g.m_r.iloc[k], g.r_r.iloc[k], "x", color=OKABE_ITO[3], ms=5, clip_on=False, zorder=5,
+                    label="grid optimum")
             ax.set_title(f"{display_name(p['criterion'])} ({display_name(p['flow'])})", fontsize=fontsize)
             ax.set_xlabel("$m_r$ [-]")
             ax.set_ylabel("$r_r$ [-]")
@@ -255,11 +262,12 @@ def convergence_figure(runs: list[dict], width_in: float = 7.0, height_in: float
         for r in runs:
             ax = axes[0, crits.index(r["criterion"])]
             h = r["history"].groupby("iteration").best_cost.first()
-            ax.plot(h.index, h.to_numpy(), drawstyle="steps-post", color=colors[r["flow"]],
+            sign = COST_SIGN.get(r["criterion"], 1.0)  # S and the share, not minus them
+            ax.plot(h.index, sign * h.to_numpy(), drawstyle="steps-post", color=colors[r["flow"]],
                     label=display_name(r["flow"]))
             ax.set_title(display_name(r["criterion"]), fontsize=fontsize)
             ax.set_xlabel("iteration")
-            ax.set_ylabel("best " + COST_LABEL.get(r["criterion"], "cost"))
+            ax.set_ylabel("swarm's best:\n" + QUANTITY_LABEL.get(r["criterion"], "cost"))
         fig.legend(handles=[Line2D([], [], color=colors[f], label=display_name(f)) for f in flows],
                    loc="outside lower center", ncol=len(flows), frameon=False)
     return fig
