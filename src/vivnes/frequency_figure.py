@@ -51,6 +51,10 @@ def frequency_figure(curves: list[tuple[str, pd.DataFrame]], baseline_of: str, U
         handles.append(Line2D([], [], color="0.4", lw=0.6, ls="--",
                               label=r"Strouhal $f = St\,U/D$, i.e. $f/f_n = \Omega$ (each system's colour)"))
         handles.append(Line2D([], [], color="0.4", lw=0.6, ls=":", label=r"$f = f_n$"))
+        # two normalisations, on purpose: one U_r axis for every mass ratio, and each
+        # system's frequencies against its own natural frequency
+        handles.append(Line2D([], [], ls="none", label=r"$U_r$ by the bare cylinder's $f_0$ (one axis for "
+                              "every $m_r$);\n" r"$f$ by each system's own $f_n = f_0/\sqrt{1 + m_r}$"))
         for ax, (_, ylabel, title) in zip(axes, PANELS):
             ax.axhline(1.0, color="0.4", lw=0.6, ls=":", zorder=0)
             ax.set_ylabel(ylabel)

@@ -400,9 +400,13 @@ def _hatch_cells(ax, x, y, mask) -> int:
 
 
 def _regime_handles(counts: dict, n_hatched: int, lyapunov_min: float, no_viv_A: float | None = None):
-    """Legend entries: each regime drawn (with its count of cells), then the hatching."""
+    """Legend entries: each regime drawn (with its count of cells), then the hatching.  The
+    NES regime "locked" is named as the NES state it is, so that no VIV reader takes it for
+    the lock-in band."""
     def name(n):
-        return f"{NO_VIV} ($A/D$ < {no_viv_A:g})" if n == NO_VIV else n
+        if n == NO_VIV:
+            return f"{NO_VIV} ($A/D$ < {no_viv_A:g})"
+        return "NES at rest (locked)" if n == "locked" else n
 
     h = [Patch(facecolor=REGIME_COLORS[n], edgecolor="0.5", lw=0.3, label=f"{name(n)} ({c})")
          for n, c in counts.items() if c]
@@ -431,14 +435,16 @@ def regime_map_figure(df: pd.DataFrame, vary: str, fixed: dict, lockin_A_LO_min:
         counts = _regime_image(ax, x, V, shown)
         n_hatched = _hatch_cells(ax, x, V, grid("lyapunov").astype(float) > lyapunov_min)
         S = np.where(np.isfinite(grid("S").astype(float)), grid("S").astype(float), np.nan)
-        cs = ax.contour(x, V, S, levels=[0.5, 0.8, 0.9], colors="0.15", linewidths=0.5)
-        ax.clabel(cs, fontsize=fontsize - 2, fmt="$S$=%.1f")
+        # the S levels told apart by line style in the legend: labels on the lines overprinted
+        # where the contours crowd at the lock-in edge
+        levels, styles = [0.5, 0.8, 0.9], [":", "-.", "-"]
+        ax.contour(x, V, S, levels=levels, colors="0.1", linewidths=0.7, linestyles=styles)
         ax.contour(x, V, grid("A_LO").astype(float), levels=[lockin_A_LO_min], colors="k",
                    linestyles="--", linewidths=0.9)
         handles = _regime_handles(counts, n_hatched, lyapunov_min, no_viv_A) + [
-            Line2D([], [], color="0.15", lw=0.5, label="contours of $S$"),
-            Line2D([], [], color="k", ls="--", lw=0.9,
-                   label=f"{DISPLAY['lo']} lock-in edge, $A_{{LO}}/D$ = {lockin_A_LO_min:g}")]
+            Line2D([], [], color="0.1", lw=0.7, ls=s, label=f"$S$ = {v:g}") for v, s in zip(levels, styles)
+        ] + [Line2D([], [], color="k", ls="--", lw=0.9,
+                    label=f"lock-in edge of the {DISPLAY['lo']}, $A_{{LO}}/D$ = {lockin_A_LO_min:g}")]
         fig.legend(handles=handles, loc="outside lower center", ncol=2, frameon=False,
                    fontsize=fontsize - 1.5)
         reduced_velocity_axis(ax, U_per_U_r)
@@ -453,31 +459,42 @@ def hysteresis_figure(curves: dict[tuple[str, str], pd.DataFrame], band_tol: flo
     """Up and down continuation sweeps, locked baseline (top) and NES design
     (bottom): A/D and the eta maxima against U_r (``U_per_U_r``: m/s per unit of U_r; U
     in m/s on the top axis); shaded where A_up and A_down differ by more than
-    ``band_tol``."""
+    ``band_tol``.  One legend, below the panels (off the data), listing only the marks
+    drawn."""
+    sweeps = (("up", OKABE_ITO[5], "$U$ increasing"), ("down", OKABE_ITO[0], "$U$ decreasing"))
     with plt.rc_context(style(fontsize)):
         fig, axes = plt.subplots(2, 1, figsize=(width_in, height_in), sharex=True,
                                  constrained_layout=True)
+        n_maxima, banded = 0, False
         for ax, system in zip(axes, ("lo", "nes")):
             up, down = curves[(system, "up")], curves[(system, "down")]
-            for d, color, name in ((up, OKABE_ITO[5], "$U$ increasing"),
-                                   (down, OKABE_ITO[0], "$U$ decreasing")):
-                ok = ~d.blew_up.to_numpy(bool)
-                dd = d[ok]
+            for direction, color, _ in sweeps:
+                d = curves[(system, direction)]
+                dd = d[~d.blew_up.to_numpy(bool)]
                 Um, pk = _maxima_cloud(dd)
+                n_maxima += len(Um)
                 ax.plot(Um / U_per_U_r, pk, ".", color=color, ms=0.8, mew=0, rasterized=True)
-                ax.plot(dd.U / U_per_U_r, dd.A, color=color, lw=0.8, label=name + ", $A/D$")
+                ax.plot(dd.U / U_per_U_r, dd.A, color=color, lw=0.8)
             diff = np.abs(up.A.to_numpy() - down.A.to_numpy()) > band_tol
+            banded |= bool(diff.any())
             ax.fill_between(up.U / U_per_U_r, 0, 1, where=diff, color="0.85",
-                            transform=ax.get_xaxis_transform(), lw=0,
-                            label=rf"hysteresis band, $|\Delta A/D|$ > {band_tol:g}")
-            ax.plot([], [], ".", color="k", ms=3, mew=0, label=r"local maxima of $\eta$")
+                            transform=ax.get_xaxis_transform(), lw=0)
             r = up.iloc[0]
             what = "locked baseline (LO)" if system == "lo" else "NES"
             ax.set_title(f"{what}: $m_r$={r.m_r:.3g}" + ("" if system == "lo" else
                          f", $r_r$={r.r_r:.3g}, $\\zeta_\\theta$={r.zeta_theta:g}"), fontsize=fontsize)
-            ax.set_ylabel(AMPLITUDE_LABEL)
             ax.set_ylim(bottom=0)
-            ax.legend(frameon=False, fontsize=fontsize - 1.5, loc="upper left")
+        fig.supylabel(AMPLITUDE_LABEL, fontsize=fontsize)  # one label: two panels' worth of height
+        handles = [Line2D([], [], color=c, lw=0.8, label=name + ": $A/D$ (line), maxima (dots)")
+                   for _, c, name in sweeps]
+        if banded:
+            handles.append(Patch(facecolor="0.85", lw=0,
+                                 label=rf"hysteresis band, $|\Delta A/D|$ > {band_tol:g}"))
+        if not n_maxima:
+            handles = [Line2D([], [], color=c, lw=0.8, label=name + ": $A/D$") for _, c, name in sweeps] \
+                + handles[2:]
+        fig.legend(handles=handles, loc="outside lower center", ncol=1, frameon=False,
+                   fontsize=fontsize - 1.5)
         reduced_velocity_axis(axes[0], U_per_U_r)
         axes[0].set_xlabel("")
         reduced_velocity_axis(axes[-1], U_per_U_r, top=False)
