@@ -444,7 +444,7 @@ def regime_map_figure(df: pd.DataFrame, vary: str, fixed: dict, lockin_A_LO_min:
         handles = _regime_handles(counts, n_hatched, lyapunov_min, no_viv_A) + [
             Line2D([], [], color="0.1", lw=0.7, ls=s, label=f"$S$ = {v:g}") for v, s in zip(levels, styles)
         ] + [Line2D([], [], color="k", ls="--", lw=0.9,
-                    label=f"lock-in edge of the {DISPLAY['lo']}, $A_{{LO}}/D$ = {lockin_A_LO_min:g}")]
+                    label=f"lock-in edge of the baseline (LO), $A_{{LO}}/D$ = {lockin_A_LO_min:g}")]
         fig.legend(handles=handles, loc="outside lower center", ncol=2, frameon=False,
                    fontsize=fontsize - 1.5)
         reduced_velocity_axis(ax, U_per_U_r)
