@@ -311,3 +311,14 @@ def test_den_hartog_tunings_sit_inside_the_configured_tmd_bounds():
     for m in yaml.safe_load((REPO / "config.yaml").read_text())["absorbers"]["m_r"]:
         dh = den_hartog(m)
         assert b["f"][0] <= dh["f"] <= b["f"][1] and b["zeta_a"][0] <= dh["zeta_a"] <= b["zeta_a"][1]
+
+
+def test_the_figure_says_when_a_row_took_another_rows_optimum():
+    from vivnes.absorber_figure import absorbers_figure
+    from vivnes.figstyle import plt
+    res = {(r, m): v for m in (0.1, 0.2) for r, v in zip(ROWS, (0.5, 0.6, 0.3, 0.4, 0.9))}
+    fig = absorbers_figure(_table(res), 0.1, {"fontsize": 7.0, "width_in": 3.5})
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    took = [t for t in labels if "optimum_from" in t]
+    assert len(took) == 1 and "the optimum of" in took[0] and "$m_r$ = 0.2" in took[0]
+    plt.close(fig)

@@ -52,8 +52,10 @@ def _log_axis(ax) -> None:
 def absorbers_figure(table: pd.DataFrame, figure_m_r: float, plot: dict):
     """Two panels: (a) 1 - S of every row's nominal optimum against m_r; (b) 1 - S of every
     row's optimum at ``figure_m_r`` against the mistuning d [%].  Log y axes; hollow markers
-    where S depends on the integrator (``integrator_dependent``).  ``plot``: the config's
-    plot section (width_in, fontsize)."""
+    where S depends on the integrator (``integrator_dependent``); a black + on a nominal
+    optimum that another row's optimum supplied (``optimum_from`` names a row: it had the
+    larger S inside this row's bounds), said in the legend.  ``plot``: the config's plot
+    section (width_in, fontsize)."""
     rows = [r for r in ROWS if r in set(table.absorber)]
     colors = dict(zip(rows, categorical_colors(len(rows))))
     with plt.rc_context(style(plot["fontsize"])):
@@ -65,6 +67,9 @@ def absorbers_figure(table: pd.DataFrame, figure_m_r: float, plot: dict):
             _draw(a, nom.m_r.to_numpy(float), nom.residual.to_numpy(float), nom.integrator_dependent,
                   colors[row], MARKERS[k % len(MARKERS)], LINESTYLES.get(row, "-"), row_label(row, table),
                   **UNDER.get(row, {}))
+            took = nom[nom.optimum_from.isin(list(ROWS))]
+            a.plot(took.m_r.to_numpy(float), took.residual.to_numpy(float), "+", color="k", ms=5,
+                   mew=0.8, ls="none", zorder=4)
             at = t[np.isclose(t.m_r, figure_m_r)].sort_values("detune")
             _draw(b, 100.0 * at.detune.to_numpy(float), at.residual.to_numpy(float), at.integrator_dependent,
                   colors[row], MARKERS[k % len(MARKERS)], LINESTYLES.get(row, "-"), **UNDER.get(row, {}))
@@ -81,6 +86,12 @@ def absorbers_figure(table: pd.DataFrame, figure_m_r: float, plot: dict):
         if table.integrator_dependent.astype(bool).any():
             handles.append(Line2D([], [], marker="o", mfc="white", mec="0.3", ls="none", ms=3.2))
             labels.append(r"hollow: $S$ depends on the integrator")
+        nominal = table[table.detune == 0.0]
+        for row, g in nominal[nominal.optimum_from.isin(list(ROWS))].groupby("absorber", sort=False):
+            handles.append(Line2D([], [], marker="+", color="k", ls="none", ms=5, mew=0.8))
+            labels.append(f"{row_label(row, table)} at $m_r$ = " + ", ".join(f"{m:g}" for m in g.m_r)
+                          + ": the optimum of\n" + f"{row_label(g.optimum_from.iloc[0], table)} "
+                          "(its own swarm found less, optimum_from)")
         fig.legend(handles, labels, loc="outside lower center", ncol=1, frameon=False,
                    fontsize=plot["fontsize"] - 1)
     return fig
