@@ -142,13 +142,15 @@ def test_plot_writes_a_valid_pdf_and_png(short_run, tmp_path, vivnes_cli):
     assert png.startswith(b"\x89PNG\r\n\x1a\n") and len(png) > 20_000  # three panels drawn
 
 
-def test_plot_without_o_writes_beside_the_run(short_run, tmp_path, vivnes_cli):
+def test_plot_without_o_writes_into_the_current_directory(short_run, tmp_path, vivnes_cli, monkeypatch):
     out, _ = short_run
-    run_copy = tmp_path / "mine.parquet"
+    (tmp_path / "runs").mkdir()
+    run_copy = tmp_path / "runs" / "mine.parquet"
     run_copy.write_bytes(out.read_bytes())
+    monkeypatch.chdir(tmp_path)
     r = vivnes_cli("plot", str(run_copy))
     assert r.returncode == 0, r.stderr
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["mine.parquet", "mine.pdf", "mine.png"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["mine.pdf", "mine.png", "runs"]
 
 
 def test_plot_of_a_file_without_the_baseline_is_one_line(short_run, tmp_path, vivnes_cli):

@@ -369,7 +369,8 @@ def test_version():
                                                               if os.path.exists(script) else [])
     for cmd in cmds:
         r = subprocess.run(cmd, capture_output=True, text=True)
-        assert r.returncode == 0 and r.stdout.strip() == f"vivnes {version('vivnes')}", r
+        # the version, then the library loaded (an editable install may point at another clone)
+        assert r.returncode == 0 and r.stdout.startswith(f"vivnes {version('vivnes')} (library: "), r
 
 
 # ---- 8. sweep values: the configured value is simulated; no two values per name ------

@@ -20,6 +20,7 @@ import argparse
 import dataclasses
 import json
 import os
+import re
 import stat
 import sys
 from pathlib import Path
@@ -52,10 +53,38 @@ def _flag(name: str) -> str:
     return "--" + name.replace("_", "-")
 
 
+class _Given(argparse.Action):
+    """Store the value and remember that the flag was typed (``given``: a default is not)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        setattr(namespace, self.dest, values)
+        namespace.given = {*getattr(namespace, "given", ()), self.dest}
+
+
+def _check_used(args: argparse.Namespace) -> None:
+    """Refuse a flag of another absorber's only (``--absorber tmd --r-r 0.3``), which the
+    run would silently ignore."""
+    from .params import ABSORBER_ONLY
+
+    own = set(ABSORBER_ONLY.get(args.absorber, ()))
+    foreign = {f for fields in ABSORBER_ONLY.values() for f in fields} - own
+    unused = sorted(set(getattr(args, "given", ())) & foreign)
+    if unused:
+        its_own = ", ".join(_flag(f) for f in ABSORBER_ONLY[args.absorber])
+        raise ParameterError(", ".join(_flag(f) for f in unused) + f" not used with --absorber = "
+                             f"{args.absorber!r} (its own: {its_own})")
+
+
+def plain(text: str) -> str:
+    """reST as plain text, for ``--help``: ``literal`` and :role:`target` lose their markup."""
+    text = re.sub(r":\w+:`~?([^`]+)`", r"\1", text)
+    return re.sub(r"``([^`]+)``", r"\1", text)
+
+
 def build_parser() -> argparse.ArgumentParser:
     from . import __version__  # the package's one version (importlib.metadata, looked up here)
 
-    parser = _Parser(prog="python -m vivnes", description=__doc__.split("\n\n")[1])
+    parser = _Parser(prog="python -m vivnes", description=plain(__doc__.split("\n\n")[1]))
     from .logs import PACKAGE  # which library this is: an editable install may point elsewhere
 
     parser.add_argument("--version", action="version", version=f"vivnes {__version__} (library: {PACKAGE})")
@@ -67,7 +96,7 @@ def build_parser() -> argparse.ArgumentParser:
         spec = FIELDS[f.name]
         choice = isinstance(spec, ChoiceSpec)  # --absorber: a name, checked by Parameters
         unset = not choice and spec.unset_ok  # an absorber's own parameter: no default
-        sim.add_argument(_flag(f.name), dest=f.name, type=str if choice else _number,
+        sim.add_argument(_flag(f.name), dest=f.name, type=str if choice else _number, action=_Given,
                          default=getattr(defaults, f.name),
                          metavar="NAME" if choice else spec.unit if spec.unit != "-" else "X",
                          help=f"{spec.help}; unit {spec.unit}; allowed {spec.range_text()} "
@@ -85,7 +114,8 @@ def build_parser() -> argparse.ArgumentParser:
                                       "theta', NES energy share) of a `simulate` output.")
     plot.add_argument("run", help="Parquet file written by `simulate`")
     plot.add_argument("-o", "--out", dest="figure", default=None,
-                      help="PDF to write, its PNG beside it (default: RUN with .pdf and .png)")
+                      help="PDF to write, its PNG beside it (default: RUN's name with .pdf and .png, "
+                           "in the current directory)")
     return parser
 
 
@@ -137,6 +167,7 @@ def simulate_command(args: argparse.Namespace) -> dict:
 
     values = {f.name: getattr(args, f.name) for f in dataclasses.fields(Parameters)}
     p = Parameters(**check_fields(values, label=_flag))  # messages name the flags
+    _check_used(args)
     _check_memory(p, args.max_memory_gib)
     _check_out(args.out)
     cr = run_with_baseline([p], record=True)
@@ -158,7 +189,8 @@ def simulate_command(args: argparse.Namespace) -> dict:
 
 
 def plot_command(args: argparse.Namespace) -> None:
-    figure = args.figure or str(Path(args.run).with_suffix(".pdf"))
+    # by default into the current directory, not beside the run (which may be a results tree)
+    figure = args.figure or Path(args.run).with_suffix(".pdf").name
     for path in plot_run(args.run, figure):
         print(path)
 
@@ -176,5 +208,6 @@ def main(argv: list[str] | None = None) -> int:
     except MemoryError:
         print("vivnes: error: out of memory; lower --tau-end or raise --dt", file=sys.stderr)
         return 2
-    print(json.dumps(result, sort_keys=True))
+    # indented for a reader at a terminal; one line for a pipe or a file
+    print(json.dumps(result, sort_keys=True, indent=2 if sys.stdout.isatty() else None))
     return 0

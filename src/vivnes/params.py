@@ -335,10 +335,11 @@ def _check_between(out: dict[str, float], label: Callable[[str], str]) -> None:
     """The rules between fields (the run's time grid) and the derived quantities, on
     checked float fields; raise :class:`ParameterError` on the first problem."""
     L = label
-    for name in ABSORBER_FIELDS[out["absorber"]]:
-        if math.isnan(out[name]):
-            raise ParameterError(f"{L(name)} is required with {L('absorber')} = {out['absorber']!r} "
-                                 f"(allowed: {FIELDS[name].range_text()})")
+    missing = [name for name in ABSORBER_FIELDS[out["absorber"]] if math.isnan(out[name])]
+    if missing:  # every missing one in the one message
+        raise ParameterError(", ".join(f"{L(n)} (allowed: {FIELDS[n].range_text()})" for n in missing)
+                             + f" {'is' if len(missing) == 1 else 'are'} required with {L('absorber')} = "
+                             f"{out['absorber']!r}")
     te, tp, dt = out["tau_end"], out["tau_permanent"], out["dt"]
     if not te > tp:
         raise ParameterError(f"{L('tau_end')} = {te!r} must be greater than {L('tau_permanent')} = "

@@ -1,0 +1,61 @@
+"""The command line as an explorer uses it: help as plain text, every missing flag named, a
+flag of another absorber refused, the JSON readable at a terminal, plot into the current
+directory."""
+import contextlib
+import io
+import json
+
+import pytest
+
+from vivnes.cli import build_parser, main
+
+SHORT = ("--tau-end", "40", "--tau-permanent", "20")
+
+
+def test_help_is_plain_text_not_rest():
+    text = build_parser().format_help()
+    assert "``" not in text and ":func:" not in text and "--baseline" in text
+
+
+def test_every_missing_flag_is_named_at_once(tmp_path, vivnes_cli):
+    out = tmp_path / "r.parquet"
+    r = vivnes_cli("simulate", "--absorber", "tmd", *SHORT, "--out", str(out))
+    assert r.returncode == 2 and "--f " in r.stderr and "--zeta-a " in r.stderr, r.stderr
+    assert r.stderr.count("\n") == 1 and not out.exists()
+
+
+@pytest.mark.parametrize("flags", [("--absorber", "tmd", "--f", "1", "--zeta-a", "0.05", "--r-r", "0.3"),
+                                   ("--absorber", "rotational", "--kappa", "2")])
+def test_a_flag_the_absorber_does_not_use_is_refused(tmp_path, vivnes_cli, flags):
+    out = tmp_path / "r.parquet"
+    r = vivnes_cli("simulate", *flags, *SHORT, "--out", str(out))
+    assert r.returncode == 2 and "not used with --absorber" in r.stderr and not out.exists(), r.stderr
+    assert flags[-2] in r.stderr
+
+
+class _Terminal(io.StringIO):
+    def isatty(self):
+        return True
+
+
+def test_json_is_indented_at_a_terminal_and_one_line_in_a_pipe(tmp_path, vivnes_cli):
+    piped = vivnes_cli("simulate", *SHORT, "--out", str(tmp_path / "a.parquet"))
+    assert piped.returncode == 0 and piped.stdout.count("\n") == 1
+    term = _Terminal()
+    with contextlib.redirect_stdout(term):
+        assert main(["simulate", *SHORT, "--out", str(tmp_path / "b.parquet")]) == 0
+    text = term.getvalue()
+    assert text.count("\n") > 10 and json.loads(text) == json.loads(piped.stdout)
+
+
+def test_plot_without_o_writes_into_the_current_directory(tmp_path, vivnes_cli, monkeypatch):
+    runs = tmp_path / "results" / "data"
+    runs.mkdir(parents=True)
+    assert vivnes_cli("simulate", *SHORT, "--out", str(runs / "run.parquet")).returncode == 0
+    here = tmp_path / "here"
+    here.mkdir()
+    monkeypatch.chdir(here)
+    r = vivnes_cli("plot", str(runs / "run.parquet"))
+    assert r.returncode == 0, r.stderr
+    assert (here / "run.pdf").is_file() and (here / "run.png").is_file()
+    assert not (runs / "run.pdf").exists()
