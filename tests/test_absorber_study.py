@@ -17,6 +17,7 @@ from vivnes.checks import absorber_problems, config_problems, schema_problems, v
 from vivnes.integrate import simulate
 from vivnes.io import read_metadata
 from vivnes.lyapunov import tangent_lyapunov
+from vivnes.mdhtml import markdown_html
 from vivnes.model import translational_coefficients
 from vivnes.objective import Flow, Objective, landscape
 from vivnes.reports import absorbers_markdown
@@ -303,6 +304,8 @@ def test_the_study_end_to_end(study):
     md = (study / "results" / "absorbers.md").read_text()
     assert "## Verdicts" in md and "## The winner on a mistuned structure" in md
     assert (study / "results" / "fig_absorbers.pdf").stat().st_size > 0
+    # its HTML page, as the other reviews have (the report's Reviews category)
+    assert (study / "results" / "report" / "absorbers.html").read_text() == markdown_html(md)
 
 
 def test_den_hartog_tunings_sit_inside_the_configured_tmd_bounds():

@@ -59,3 +59,16 @@ def test_plot_without_o_writes_into_the_current_directory(tmp_path, vivnes_cli, 
     assert r.returncode == 0, r.stderr
     assert (here / "run.pdf").is_file() and (here / "run.png").is_file()
     assert not (runs / "run.pdf").exists()
+
+
+def test_simulate_takes_the_reduced_velocity_and_reports_it(tmp_path, vivnes_cli):
+    import math
+    r = vivnes_cli("simulate", "--U-r", "5", *SHORT, "--out", str(tmp_path / "r.parquet"))
+    assert r.returncode == 0, r.stderr
+    res = json.loads(r.stdout)
+    assert res["U_r"] == pytest.approx(5.0) and res["units"]["U_r"] == "-"
+    assert res["U"] == pytest.approx(5.0 * res["omega0"] * res["D"] / (2 * math.pi))
+    both = vivnes_cli("simulate", "--U-r", "5", "--U", "1.4", *SHORT, "--out", str(tmp_path / "b.parquet"))
+    assert both.returncode == 2 and "alternatives" in both.stderr
+    bad = vivnes_cli("simulate", "--U-r", "-1", *SHORT, "--out", str(tmp_path / "c.parquet"))
+    assert bad.returncode == 2 and "--U-r" in bad.stderr

@@ -19,6 +19,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import math
 import os
 import re
 import stat
@@ -102,6 +103,9 @@ def build_parser() -> argparse.ArgumentParser:
                          help=f"{spec.help}; unit {spec.unit}; allowed {spec.range_text()} "
                               + ("(required by the absorbers that use it)" if unset
                                  else "(default %(default)s)"))
+    sim.add_argument("--U-r", dest="U_r", type=_number, default=None, action=_Given, metavar="X",
+                     help="reduced velocity U / (f0 D), f0 = omega0 / (2 pi): sets --U from --omega0 "
+                          "and --D (give one of --U, --U-r); the result reports U_r either way")
     sim.add_argument("--baseline", action="store_true",
                      help="write the locked-NES baseline (theta frozen) instead of the NES run")
     sim.add_argument("--out", required=True,
@@ -166,6 +170,12 @@ def simulate_command(args: argparse.Namespace) -> dict:
     from .metrics import springs
 
     values = {f.name: getattr(args, f.name) for f in dataclasses.fields(Parameters)}
+    if args.U_r is not None:
+        if "U" in getattr(args, "given", ()):
+            raise ParameterError("--U and --U-r are alternatives; give one of them")
+        if not (math.isfinite(args.U_r) and args.U_r > 0):
+            raise ParameterError(f"--U-r = {args.U_r!r} is out of range; allowed: > 0")
+        values["U"] = args.U_r * float(values["omega0"]) * float(values["D"]) / (2.0 * math.pi)
     p = Parameters(**check_fields(values, label=_flag))  # messages name the flags
     _check_used(args)
     _check_memory(p, args.max_memory_gib)
@@ -182,6 +192,7 @@ def simulate_command(args: argparse.Namespace) -> dict:
     else:
         df = states_frame(cr.nes.tau, cr.nes.states[0], p.a, p.r_r, springs(p))
     df["eta_LO"] = cr.lo.states[0][:, 0]
+    result["U_r"] = p.U * 2.0 * math.pi / (p.omega0 * p.D)  # U / (f0 D)
     result["baseline"] = bool(args.baseline)
     result["units"] = units(result)
     write_parquet(df, args.out, metadata=result)

@@ -16,7 +16,7 @@ from .params import FIELDS
 #: :meth:`vivnes.params.Parameters.derived` ("-": dimensionless; A by D, energies by k D^2).
 RESULT_UNITS = {
     "A": "-", "A_LO": "-", "S": "-", "E_LO": "-", "E_NES": "-", "E": "-", "nes_share": "%",
-    "lyapunov": "1/tau", "revolutions": "turns", "tau_blowup": "-",
+    "lyapunov": "1/tau", "revolutions": "turns", "tau_blowup": "-", "U_r": "-",
     "a": "-", "omega": "rad/s", "k": "N/m per m", "omega_f": "rad/s", "Omega": "-", "mu": "-",
     "c_d": "-", "c_l": "-",
 }
