@@ -72,3 +72,14 @@ def test_simulate_takes_the_reduced_velocity_and_reports_it(tmp_path, vivnes_cli
     assert both.returncode == 2 and "alternatives" in both.stderr
     bad = vivnes_cli("simulate", "--U-r", "-1", *SHORT, "--out", str(tmp_path / "c.parquet"))
     assert bad.returncode == 2 and "--U-r" in bad.stderr
+
+
+@pytest.mark.parametrize("flags", [("--absorber", "tmd", "--f", "0.95", "--zeta-a", "0.17"),
+                                   ("--absorber", "cubic", "--kappa", "1", "--zeta-a", "0.1")])
+def test_a_translational_run_reports_its_own_quantities(tmp_path, vivnes_cli, flags):
+    r = vivnes_cli("simulate", *flags, "--U", "1.64", *SHORT, "--out", str(tmp_path / "r.parquet"))
+    assert r.returncode == 0, r.stderr
+    res = json.loads(r.stdout)
+    assert not {"nes_share", "E_NES", "revolutions"} & set(res)
+    assert 0 <= res["absorber_share"] <= 100 and res["E_absorber"] >= 0 and res["stroke"] > 0
+    assert res["units"]["stroke"] == "-" and res["units"]["absorber_share"] == "%"

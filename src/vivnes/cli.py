@@ -164,6 +164,18 @@ def _check_memory(p: Parameters, limit_gib: float) -> None:
                              f"{limit_gib:g}; lower --tau-end or raise --dt")
 
 
+def _translational_names(result: dict, nes) -> None:
+    """A TMD's or cubic NES's result under its own names: ``absorber_share`` [%] and
+    ``E_absorber`` for the rotational NES's ``nes_share`` and ``E_NES``, and its ``stroke``,
+    max |xi| = max |y_a - y| / D over the permanent regime, for ``revolutions`` (a
+    translational absorber does not turn)."""
+    result["absorber_share"] = result.pop("nes_share")
+    result["E_absorber"] = result.pop("E_NES")
+    result.pop("revolutions")
+    stroke = max(abs(float(nes.theta_min[0])), abs(float(nes.theta_max[0])))  # xi's range
+    result["stroke"] = stroke if math.isfinite(stroke) else None
+
+
 def simulate_command(args: argparse.Namespace) -> dict:
     from .cases import run_with_baseline, states_frame, summary_record  # numba: not for `plot`
     from .io import write_parquet
@@ -192,6 +204,8 @@ def simulate_command(args: argparse.Namespace) -> dict:
     else:
         df = states_frame(cr.nes.tau, cr.nes.states[0], p.a, p.r_r, springs(p))
     df["eta_LO"] = cr.lo.states[0][:, 0]
+    if p.absorber != "rotational" and not args.baseline:
+        _translational_names(result, cr.nes)
     result["U_r"] = p.U * 2.0 * math.pi / (p.omega0 * p.D)  # U / (f0 D)
     result["baseline"] = bool(args.baseline)
     result["units"] = units(result)
