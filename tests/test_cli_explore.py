@@ -83,3 +83,16 @@ def test_a_translational_run_reports_its_own_quantities(tmp_path, vivnes_cli, fl
     assert not {"nes_share", "E_NES", "revolutions"} & set(res)
     assert 0 <= res["absorber_share"] <= 100 and res["E_absorber"] >= 0 and res["stroke"] > 0
     assert res["units"]["stroke"] == "-" and res["units"]["absorber_share"] == "%"
+
+
+def test_every_thins_the_file_not_the_results(tmp_path, vivnes_cli):
+    import pandas as pd
+    full = vivnes_cli("simulate", *SHORT, "--out", str(tmp_path / "full.parquet"))
+    thin = vivnes_cli("simulate", *SHORT, "--every", "7", "--out", str(tmp_path / "thin.parquet"))
+    assert full.returncode == 0 and thin.returncode == 0, thin.stderr
+    a, b = pd.read_parquet(tmp_path / "full.parquet"), pd.read_parquet(tmp_path / "thin.parquet")
+    assert b.tau.tolist() == a.tau.iloc[list(range(0, len(a), 7)) + [len(a) - 1]].tolist()
+    ra, rb = json.loads(full.stdout), json.loads(thin.stdout)
+    assert rb["A"] == ra["A"] and rb["every"] == 7
+    bad = vivnes_cli("simulate", *SHORT, "--every", "0", "--out", str(tmp_path / "bad.parquet"))
+    assert bad.returncode == 2 and "--every" in bad.stderr

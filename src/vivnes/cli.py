@@ -106,6 +106,9 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--U-r", dest="U_r", type=_number, default=None, action=_Given, metavar="X",
                      help="reduced velocity U / (f0 D), f0 = omega0 / (2 pi): sets --U from --omega0 "
                           "and --D (give one of --U, --U-r); the result reports U_r either way")
+    sim.add_argument("--every", type=int, default=1, metavar="N",
+                     help="write every N-th sample of the time series, the last one included (the "
+                          "results are of the whole run; default %(default)s)")
     sim.add_argument("--baseline", action="store_true",
                      help="write the locked-NES baseline (theta frozen) instead of the NES run")
     sim.add_argument("--out", required=True,
@@ -177,6 +180,8 @@ def _translational_names(result: dict, nes) -> None:
 
 
 def simulate_command(args: argparse.Namespace) -> dict:
+    import numpy as np
+
     from .cases import run_with_baseline, states_frame, summary_record  # numba: not for `plot`
     from .io import write_parquet
     from .metrics import springs
@@ -190,6 +195,8 @@ def simulate_command(args: argparse.Namespace) -> dict:
         values["U"] = args.U_r * float(values["omega0"]) * float(values["D"]) / (2.0 * math.pi)
     p = Parameters(**check_fields(values, label=_flag))  # messages name the flags
     _check_used(args)
+    if not args.every >= 1:
+        raise ParameterError(f"--every = {args.every!r} is out of range; allowed: an integer >= 1")
     _check_memory(p, args.max_memory_gib)
     _check_out(args.out)
     cr = run_with_baseline([p], record=True)
@@ -204,6 +211,10 @@ def simulate_command(args: argparse.Namespace) -> dict:
     else:
         df = states_frame(cr.nes.tau, cr.nes.states[0], p.a, p.r_r, springs(p))
     df["eta_LO"] = cr.lo.states[0][:, 0]
+    if args.every > 1:  # thinned for the file only, its last sample kept
+        keep = np.unique(np.r_[np.arange(0, len(df), args.every), len(df) - 1])
+        df = df.iloc[keep].reset_index(drop=True)
+    result["every"] = int(args.every)
     if p.absorber != "rotational" and not args.baseline:
         _translational_names(result, cr.nes)
     result["U_r"] = p.U * 2.0 * math.pi / (p.omega0 * p.D)  # U / (f0 D)

@@ -17,7 +17,7 @@ from .params import FIELDS
 RESULT_UNITS = {
     "A": "-", "A_LO": "-", "S": "-", "E_LO": "-", "E_NES": "-", "E": "-", "nes_share": "%",
     "lyapunov": "1/tau", "revolutions": "turns", "tau_blowup": "-", "U_r": "-",
-    "absorber_share": "%", "E_absorber": "-", "stroke": "-",
+    "absorber_share": "%", "E_absorber": "-", "stroke": "-", "every": "samples",
     "a": "-", "omega": "rad/s", "k": "N/m per m", "omega_f": "rad/s", "Omega": "-", "mu": "-",
     "c_d": "-", "c_l": "-",
 }
