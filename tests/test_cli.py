@@ -210,12 +210,11 @@ def test_plot_never_overwrites_the_run_file(short_run, tmp_path, vivnes_cli):
     assert named_png.read_bytes() == out.read_bytes() and not (tmp_path / "run.pdf").exists()
 
 
-def test_plot_of_a_translational_absorber_run_is_one_line(tmp_path, vivnes_cli):
+def test_plot_of_a_translational_absorber_run_draws_it(tmp_path, vivnes_cli):
     out = tmp_path / "tmd.parquet"
     r = vivnes_cli("simulate", "--absorber", "tmd", "--m-r", "0.1", "--f", "0.95", "--zeta-a", "0.17",
                    "--U", "1.3", "--tau-end", "40", "--tau-permanent", "20", "--out", str(out))
     assert r.returncode == 0, r.stderr
     r = vivnes_cli("plot", str(out), "-o", str(tmp_path / "tmd.pdf"))
-    assert r.returncode == 2 and "'tmd' absorber" in r.stderr, r.stderr
-    assert len(r.stderr.strip().splitlines()) == 1, r.stderr
-    assert not (tmp_path / "tmd.pdf").exists()
+    assert r.returncode == 0 and r.stderr == "", r.stderr  # xi' and the TMD's share (test_cli_explore)
+    assert (tmp_path / "tmd.pdf").is_file() and (tmp_path / "tmd.png").is_file()

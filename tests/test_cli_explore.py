@@ -96,3 +96,22 @@ def test_every_thins_the_file_not_the_results(tmp_path, vivnes_cli):
     assert rb["A"] == ra["A"] and rb["every"] == 7
     bad = vivnes_cli("simulate", *SHORT, "--every", "0", "--out", str(tmp_path / "bad.parquet"))
     assert bad.returncode == 2 and "--every" in bad.stderr
+
+
+@pytest.mark.parametrize("flags, name", [(("--absorber", "tmd", "--f", "0.95", "--zeta-a", "0.17"), "TMD"),
+                                         (("--absorber", "cubic", "--kappa", "1", "--zeta-a", "0.1"),
+                                          "cubic NES")])
+def test_plot_draws_every_absorber(tmp_path, vivnes_cli, monkeypatch, flags, name):
+    from vivnes.design import _figure_inputs
+    from vivnes.figstyle import plt
+    from vivnes.plotting import regime_figure
+    run = tmp_path / "r.parquet"
+    assert vivnes_cli("simulate", *flags, "--U", "1.64", *SHORT, "--out", str(run)).returncode == 0
+    monkeypatch.chdir(tmp_path)
+    r = vivnes_cli("plot", str(run))
+    assert r.returncode == 0 and (tmp_path / "r.png").is_file(), r.stderr
+    ts, info = _figure_inputs(run)
+    fig = regime_figure(ts, {**info, "expected": info["regime"]})
+    assert fig.axes[1].get_ylabel().startswith(r"$\xi'") and name in fig.axes[2].get_ylabel()
+    assert name in fig.axes[0].get_title()
+    plt.close(fig)

@@ -10,7 +10,7 @@ import math
 import os
 from pathlib import Path
 
-from .params import FIELDS
+from .params import ABSORBER_FIELDS, FIELDS
 
 #: Units of the results of :func:`vivnes.cases.summary_record` and of the derived groups of
 #: :meth:`vivnes.params.Parameters.derived` ("-": dimensionless; A by D, energies by k D^2).
@@ -49,12 +49,11 @@ def _figure_inputs(path: str | os.PathLike):
         raise RunFileError(f"{path}: {exc.reason}") from None
     except OSError as exc:
         raise RunFileError(f"{path}: {exc.strerror or exc}") from None
-    absorber = info.get("absorber", "rotational")
-    if absorber != "rotational":  # the figure's second panel is the pendulum's theta'
-        raise RunFileError(f"{path}: a run of the {absorber!r} absorber; `vivnes plot` draws rotational-NES "
-                           f"runs only (Figs 2-6 show theta')")
+    absorber = info.get("absorber") or "rotational"  # the figure names each absorber's own fields
+    own = ABSORBER_FIELDS.get(absorber, ABSORBER_FIELDS["rotational"])
+    keys = [k for k in FIGURE_KEYS if k not in ABSORBER_FIELDS["rotational"]] + list(own)
     missing = [c for c in TIMESERIES_COLUMNS if c not in ts.columns]
-    missing += [f"metadata {k}" for k in FIGURE_KEYS if k not in info]
+    missing += [f"metadata {k}" for k in keys if k not in info]
     if missing:
         raise RunFileError(f"{path}: not a `vivnes simulate` output (no {', '.join(missing)}); "
                            "write one with `python -m vivnes simulate --out FILE`")

@@ -6,6 +6,7 @@ drawn, with deterministic bytes).
 """
 from __future__ import annotations
 
+import logging
 import os
 import re
 
@@ -18,6 +19,9 @@ import numpy as np  # noqa: E402
 #: fonts embedded as TrueType (Type 42), not Type 3, which many journals refuse
 FONT_TYPES = {"pdf.fonttype": 42, "ps.fonttype": 42}
 matplotlib.rcParams.update(FONT_TYPES)
+# subsetting a TrueType font, fontTools warns on every save that the font's 'created' date
+# (matplotlib's deterministic 0) "seems very low": noise on stderr and in every job's log
+logging.getLogger("fontTools.ttLib.tables._h_e_a_d").setLevel(logging.ERROR)
 
 from .io import atomic_path  # noqa: E402
 

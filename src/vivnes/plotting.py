@@ -10,6 +10,8 @@ in m/s on a secondary axis.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pandas as pd
 from matplotlib import patheffects
@@ -47,12 +49,25 @@ LO_COLOR = "0.25"
 PERMANENT_SHADE = "0.93"
 
 
+#: per absorber: its name, its coordinate's velocity (the second panel; xi = (y_a - y)/D,
+#: the absorber's stroke by the diameter), the third panel
+ABSORBER_PANELS = {"rotational": ("NES", r"$\theta'$ [rad per unit $\tau$]", "NES energy share [%]"),
+                   "tmd": ("TMD", r"$\xi' = d\xi/d\tau$ [-]", "TMD energy share [%]"),
+                   "cubic": ("cubic NES", r"$\xi' = d\xi/d\tau$ [-]", "cubic NES energy share [%]")}
+
+
+def _absorber(info: dict) -> tuple[str, str, str]:
+    return ABSORBER_PANELS[info.get("absorber") or "rotational"]
+
+
 def timeseries_handles(info: dict) -> list:
     """The legend entries of :func:`draw_timeseries`: the two eta lines and the shading."""
-    return [Line2D([], [], color=LO_COLOR, lw=1.2, label=DISPLAY["lo"]),
-            Line2D([], [], color=OKABE_ITO[0], lw=1.2, label=DISPLAY["nes"]),
+    name = _absorber(info)[0]
+    lo = DISPLAY["lo"] if name == "NES" else "locked (LO)"  # short: the legend shares a line
+    return [Line2D([], [], color=LO_COLOR, lw=1.2, label=lo),
+            Line2D([], [], color=OKABE_ITO[0], lw=1.2, label=name),
             Patch(facecolor=PERMANENT_SHADE, edgecolor="0.6", lw=0.3,
-                  label=rf"$\tau \geq$ {info['tau_permanent']:g}: permanent regime")]
+                  label=rf"$\tau \geq$ {info['tau_permanent']:g}: permanent")]
 
 
 def draw_timeseries(axes, ts: pd.DataFrame, info: dict, fontsize: float, legend: bool = True,
@@ -72,10 +87,11 @@ def draw_timeseries(axes, ts: pd.DataFrame, info: dict, fontsize: float, legend:
         ax.legend(handles=timeseries_handles(info), loc="upper right", ncol=3, frameon=False,
                   fontsize=fontsize - 1.5, handlelength=1.3, columnspacing=0.8, handletextpad=0.4,
                   borderaxespad=0.3)
+    _, velocity, share = _absorber(info)  # theta' of the NES, xi' of a TMD or cubic NES
     axes[1].plot(ts.tau, ts.theta_dot, color=OKABE_ITO[1], lw=0.4)
-    axes[1].set_ylabel(r"$\theta'$ [rad per unit $\tau$]")
+    axes[1].set_ylabel(velocity)
     axes[2].plot(ts.tau, ts.nes_share, color=OKABE_ITO[2], lw=0.4)
-    axes[2].set_ylabel("NES energy share [%]")
+    axes[2].set_ylabel(share)
     axes[2].set_ylim(0, 105)  # the share reaches 100 %: not clipped at the frame
     axes[2].set_yticks([0, 50, 100])
     axes[2].set_xlabel(r"$\tau = \omega t$ [-]")
@@ -88,8 +104,18 @@ def draw_timeseries(axes, ts: pd.DataFrame, info: dict, fontsize: float, legend:
 
 
 def _design_text(info: dict, sep: str = ", ") -> str:
-    return (f"$m_r$={info['m_r']:.3g}, $r_r$={info['r_r']:.3g}, $\\zeta_\\theta$={info['zeta_theta']:g}"
-            f"{sep}$U$={info['U']:.4g} m/s ($\\Omega$={info['Omega']:.3f})")
+    """The design's line of a time-series title: m_r, the absorber's own parameters, U."""
+    def num(key):  # JSON null (a field the absorber does not use): NaN
+        return math.nan if info.get(key) is None else float(info[key])
+
+    kind = info.get("absorber") or "rotational"
+    if kind == "tmd":
+        own = f"TMD: $f$={num('f'):.3g}, $\\zeta_a$={num('zeta_a'):g}"
+    elif kind == "cubic":
+        own = f"cubic NES: $\\kappa$={num('kappa'):.3g}, $\\zeta_a$={num('zeta_a'):g}"
+    else:
+        own = f"$r_r$={num('r_r'):.3g}, $\\zeta_\\theta$={num('zeta_theta'):g}"
+    return f"$m_r$={info['m_r']:.3g}, {own}{sep}$U$={info['U']:.4g} m/s ($\\Omega$={info['Omega']:.3f})"
 
 
 def _num(x, fmt):  # None (JSON null) or NaN: a blown-up run has no amplitude
