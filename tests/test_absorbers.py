@@ -131,9 +131,9 @@ def test_translational_rows_are_never_rotation_and_lock_only_when_locked():
 
 
 def test_an_absorber_needs_its_own_parameters():
-    with pytest.raises(ParameterError, match="f is required"):
+    with pytest.raises(ParameterError, match=r"^f \(allowed: > 0\) is required"):
         Parameters(absorber="tmd", zeta_a=0.1)
-    with pytest.raises(ParameterError, match="kappa is required"):
+    with pytest.raises(ParameterError, match=r"kappa \(allowed: >= 0\) is required"):
         Parameters(absorber="cubic", zeta_a=0.1)
     with pytest.raises(ParameterError, match="not an absorber"):
         Parameters(absorber="pendulum")
@@ -164,6 +164,6 @@ def test_cli_simulates_a_tmd_and_names_the_flag_it_misses(tmp_path, capsys):
     rec = json.loads(capsys.readouterr().out)
     assert rec["absorber"] == "tmd" and rec["f"] == 0.95 and "r_r" not in rec and out.exists()
     assert main(args[:5] + args[7:]) == 2  # no --f
-    assert "--f is required" in capsys.readouterr().err
+    assert "--f (allowed: > 0) is required" in capsys.readouterr().err
     assert main(["simulate", "--absorber", "pendulum", "--out", str(out)]) == 2
     assert "--absorber = 'pendulum'" in capsys.readouterr().err

@@ -102,3 +102,23 @@ def test_the_shared_schema_is_parsed_once_and_left_as_it_was(tmp_path):
     assert load_schema(str(edited)) is schema  # the same text
     edited.write_text(edited.read_text().replace("minimum: 2}", "minimum: 3}", 1))
     assert load_schema(str(edited)) != schema
+
+
+def test_the_tiny_config_has_every_key_of_the_main_one():
+    """.test/config/config.yaml is the main config cut down: a key added to one is added to
+    the other (variants aside: the tests add their own)."""
+    import yaml
+
+    from wfhelp import REPO
+
+    def keys(d, prefix=""):
+        out = set()
+        for k, v in d.items():
+            out.add(prefix + str(k))
+            if isinstance(v, dict) and k not in ("variants", "regimes", "sweeps", "maps"):
+                out |= keys(v, f"{prefix}{k}.")
+        return out
+
+    main = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    main.pop("variants", None)
+    assert keys(main) == keys(tiny_config())

@@ -88,7 +88,8 @@ def test_version_is_the_package_version_even_when_not_installed(monkeypatch, cap
     monkeypatch.setattr(importlib.metadata, "version", missing)
     with pytest.raises(SystemExit):
         build_parser().parse_args(["--version"])
-    assert capsys.readouterr().out.strip() == f"vivnes {vivnes.__version__}" == "vivnes 0+unknown"
+    out = capsys.readouterr().out.strip()
+    assert out.startswith(f"vivnes {vivnes.__version__} (library: ") and vivnes.__version__ == "0+unknown"
 
 
 @pytest.mark.parametrize("params, words", [
@@ -141,13 +142,15 @@ def test_plot_writes_a_valid_pdf_and_png(short_run, tmp_path, vivnes_cli):
     assert png.startswith(b"\x89PNG\r\n\x1a\n") and len(png) > 20_000  # three panels drawn
 
 
-def test_plot_without_o_writes_beside_the_run(short_run, tmp_path, vivnes_cli):
+def test_plot_without_o_writes_into_the_current_directory(short_run, tmp_path, vivnes_cli, monkeypatch):
     out, _ = short_run
-    run_copy = tmp_path / "mine.parquet"
+    (tmp_path / "runs").mkdir()
+    run_copy = tmp_path / "runs" / "mine.parquet"
     run_copy.write_bytes(out.read_bytes())
+    monkeypatch.chdir(tmp_path)
     r = vivnes_cli("plot", str(run_copy))
     assert r.returncode == 0, r.stderr
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["mine.parquet", "mine.pdf", "mine.png"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["mine.pdf", "mine.png", "runs"]
 
 
 def test_plot_of_a_file_without_the_baseline_is_one_line(short_run, tmp_path, vivnes_cli):
@@ -207,12 +210,11 @@ def test_plot_never_overwrites_the_run_file(short_run, tmp_path, vivnes_cli):
     assert named_png.read_bytes() == out.read_bytes() and not (tmp_path / "run.pdf").exists()
 
 
-def test_plot_of_a_translational_absorber_run_is_one_line(tmp_path, vivnes_cli):
+def test_plot_of_a_translational_absorber_run_draws_it(tmp_path, vivnes_cli):
     out = tmp_path / "tmd.parquet"
     r = vivnes_cli("simulate", "--absorber", "tmd", "--m-r", "0.1", "--f", "0.95", "--zeta-a", "0.17",
                    "--U", "1.3", "--tau-end", "40", "--tau-permanent", "20", "--out", str(out))
     assert r.returncode == 0, r.stderr
     r = vivnes_cli("plot", str(out), "-o", str(tmp_path / "tmd.pdf"))
-    assert r.returncode == 2 and "'tmd' absorber" in r.stderr, r.stderr
-    assert len(r.stderr.strip().splitlines()) == 1, r.stderr
-    assert not (tmp_path / "tmd.pdf").exists()
+    assert r.returncode == 0 and r.stderr == "", r.stderr  # xi' and the TMD's share (test_cli_explore)
+    assert (tmp_path / "tmd.pdf").is_file() and (tmp_path / "tmd.png").is_file()

@@ -195,6 +195,8 @@ review:
     rtol: 1.0e-10
     atol: 1.0e-12
     rel_tol: 0.01
+    perturbed_starts: 4
+    perturbation: 0.001
     S_tol: 0.02
     confirm_points: 12
   share_level: 90.0

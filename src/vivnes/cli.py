@@ -19,7 +19,9 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import math
 import os
+import re
 import stat
 import sys
 from pathlib import Path
@@ -52,11 +54,41 @@ def _flag(name: str) -> str:
     return "--" + name.replace("_", "-")
 
 
+class _Given(argparse.Action):
+    """Store the value and remember that the flag was typed (``given``: a default is not)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        setattr(namespace, self.dest, values)
+        namespace.given = {*getattr(namespace, "given", ()), self.dest}
+
+
+def _check_used(args: argparse.Namespace) -> None:
+    """Refuse a flag of another absorber's only (``--absorber tmd --r-r 0.3``), which the
+    run would silently ignore."""
+    from vivnes.model.params import ABSORBER_ONLY
+
+    own = set(ABSORBER_ONLY.get(args.absorber, ()))
+    foreign = {f for fields in ABSORBER_ONLY.values() for f in fields} - own
+    unused = sorted(set(getattr(args, "given", ())) & foreign)
+    if unused:
+        its_own = ", ".join(_flag(f) for f in ABSORBER_ONLY[args.absorber])
+        raise ParameterError(", ".join(_flag(f) for f in unused) + f" not used with --absorber = "
+                             f"{args.absorber!r} (its own: {its_own})")
+
+
+def plain(text: str) -> str:
+    """reST as plain text, for ``--help``: ``literal`` and :role:`target` lose their markup."""
+    text = re.sub(r":\w+:`~?([^`]+)`", r"\1", text)
+    return re.sub(r"``([^`]+)``", r"\1", text)
+
+
 def build_parser() -> argparse.ArgumentParser:
     from vivnes import __version__  # the package's one version (importlib.metadata, looked up here)
 
-    parser = _Parser(prog="python -m vivnes", description=__doc__.split("\n\n")[1])
-    parser.add_argument("--version", action="version", version=f"vivnes {__version__}")
+    parser = _Parser(prog="python -m vivnes", description=plain(__doc__.split("\n\n")[1]))
+    from vivnes.io.logs import PACKAGE  # which library this is: an editable install may point elsewhere
+
+    parser.add_argument("--version", action="version", version=f"vivnes {__version__} (library: {PACKAGE})")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     sim = sub.add_parser("simulate", help="integrate one design and its locked baseline",
                          description="Integrate one design (and its locked baseline) with RK4.")
@@ -65,12 +97,18 @@ def build_parser() -> argparse.ArgumentParser:
         spec = FIELDS[f.name]
         choice = isinstance(spec, ChoiceSpec)  # --absorber: a name, checked by Parameters
         unset = not choice and spec.unset_ok  # an absorber's own parameter: no default
-        sim.add_argument(_flag(f.name), dest=f.name, type=str if choice else _number,
+        sim.add_argument(_flag(f.name), dest=f.name, type=str if choice else _number, action=_Given,
                          default=getattr(defaults, f.name),
                          metavar="NAME" if choice else spec.unit if spec.unit != "-" else "X",
                          help=f"{spec.help}; unit {spec.unit}; allowed {spec.range_text()} "
                               + ("(required by the absorbers that use it)" if unset
                                  else "(default %(default)s)"))
+    sim.add_argument("--U-r", dest="U_r", type=_number, default=None, action=_Given, metavar="X",
+                     help="reduced velocity U / (f0 D), f0 = omega0 / (2 pi): sets --U from --omega0 "
+                          "and --D (give one of --U, --U-r); the result reports U_r either way")
+    sim.add_argument("--every", type=int, default=1, metavar="N",
+                     help="write every N-th sample of the time series, the last one included (the "
+                          "results are of the whole run; default %(default)s)")
     sim.add_argument("--baseline", action="store_true",
                      help="write the locked-NES baseline (theta frozen) instead of the NES run")
     sim.add_argument("--out", required=True,
@@ -88,7 +126,8 @@ def build_parser() -> argparse.ArgumentParser:
                                       "theta', NES energy share) of a `simulate` output.")
     plot.add_argument("run", help="Parquet file written by `simulate`")
     plot.add_argument("-o", "--out", dest="figure", default=None,
-                      help="PDF to write, its PNG beside it (default: RUN with .pdf and .png)")
+                      help="PDF to write, its PNG beside it (default: RUN's name with .pdf and .png, "
+                           "in the current directory)")
     return parser
 
 
@@ -133,6 +172,18 @@ def _check_memory(p: Parameters, limit_gib: float) -> None:
                              f"{limit_gib:g}; lower --tau-end or raise --dt")
 
 
+def _translational_names(result: dict, nes) -> None:
+    """A TMD's or cubic NES's result under its own names: ``absorber_share`` [%] and
+    ``E_absorber`` for the rotational NES's ``nes_share`` and ``E_NES``, and its ``stroke``,
+    max |xi| = max |y_a - y| / D over the permanent regime, for ``revolutions`` (a
+    translational absorber does not turn)."""
+    result["absorber_share"] = result.pop("nes_share")
+    result["E_absorber"] = result.pop("E_NES")
+    result.pop("revolutions")
+    stroke = max(abs(float(nes.theta_min[0])), abs(float(nes.theta_max[0])))  # xi's range
+    result["stroke"] = stroke if math.isfinite(stroke) else None
+
+
 def _check_step(p: Parameters, override: bool) -> dict:
     """``--dt`` against the design's RK4 bound (:func:`vivnes.model.stepbound.dt_bound`): refused
     past it unless ``--dt-override``; the record's ``dt_bound`` (and ``dt_override``)."""
@@ -170,11 +221,23 @@ def simulate_command(args: argparse.Namespace) -> dict:
     problems = environment_problems()  # NUMBA_DISABLE_JIT, NUMBA_NUM_THREADS: before numba loads
     if problems:
         raise ParameterError(problems[0])
-    from vivnes.study.cases import run_with_baseline, states_frame, summary_record  # numba: not for `plot`
+    import numpy as np
+
     from vivnes.io import write_parquet
+    from vivnes.study.cases import run_with_baseline, states_frame, summary_record  # numba: not for `plot`
     from vivnes.study.metrics import springs
+
     values = {f.name: getattr(args, f.name) for f in dataclasses.fields(Parameters)}
+    if args.U_r is not None:
+        if "U" in getattr(args, "given", ()):
+            raise ParameterError("--U and --U-r are alternatives; give one of them")
+        if not (math.isfinite(args.U_r) and args.U_r > 0):
+            raise ParameterError(f"--U-r = {args.U_r!r} is out of range; allowed: > 0")
+        values["U"] = args.U_r * float(values["omega0"]) * float(values["D"]) / (2.0 * math.pi)
     p = Parameters(**check_fields(values, label=_flag))  # messages name the flags
+    _check_used(args)
+    if not args.every >= 1:
+        raise ParameterError(f"--every = {args.every!r} is out of range; allowed: an integer >= 1")
     _check_memory(p, args.max_memory_gib)
     step = _check_step(p, args.dt_override)
     _check_out(args.out)
@@ -190,6 +253,13 @@ def simulate_command(args: argparse.Namespace) -> dict:
     else:
         df = states_frame(cr.nes.tau, cr.nes.states[0], p.a, p.r_r, springs(p))
     df["eta_LO"] = cr.lo.states[0][:, 0]
+    if args.every > 1:  # thinned for the file only, its last sample kept
+        keep = np.unique(np.r_[np.arange(0, len(df), args.every), len(df) - 1])
+        df = df.iloc[keep].reset_index(drop=True)
+    result["every"] = int(args.every)
+    if p.absorber != "rotational" and not args.baseline:
+        _translational_names(result, cr.nes)
+    result["U_r"] = p.U * 2.0 * math.pi / (p.omega0 * p.D)  # U / (f0 D)
     result["baseline"] = bool(args.baseline)
     result.update(step)
     if args.check:
@@ -200,7 +270,8 @@ def simulate_command(args: argparse.Namespace) -> dict:
 
 
 def plot_command(args: argparse.Namespace) -> None:
-    figure = args.figure or str(Path(args.run).with_suffix(".pdf"))
+    # by default into the current directory, not beside the run (which may be a results tree)
+    figure = args.figure or Path(args.run).with_suffix(".pdf").name
     for path in plot_run(args.run, figure):
         print(path)
 
@@ -218,5 +289,6 @@ def main(argv: list[str] | None = None) -> int:
     except MemoryError:
         print("vivnes: error: out of memory; lower --tau-end or raise --dt", file=sys.stderr)
         return 2
-    print(json.dumps(result, sort_keys=True))
+    # indented for a reader at a terminal; one line for a pipe or a file
+    print(json.dumps(result, sort_keys=True, indent=2 if sys.stdout.isatty() else None))
     return 0

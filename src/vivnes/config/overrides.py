@@ -54,8 +54,8 @@ def _set_by(path: str, keys: dict[str, object]) -> str | None:
     return None
 
 
-def refusal_text(problems: list[str], overrides: dict | None) -> str:
-    """The refusal of a configuration: ``invalid config.yaml:`` and one indented line per
+def refusal_text(problems: list[str], overrides: dict | None, configfile: str = "config/config.yaml") -> str:
+    """The refusal of a configuration: ``invalid config/config.yaml:`` and one indented line per
     problem, as before, unless ``--config`` (``overrides``) set a refused key: then the header
     names ``--config`` and each such line says so and gives the ``--configfile`` form."""
     keys = flat_keys(overrides or {})
@@ -72,5 +72,5 @@ def refusal_text(problems: list[str], overrides: dict | None) -> str:
         lines.append(f"{p} (this value came from --config {k.split('.')[0]}=..., which Snakemake reads "
                      f"as {value!r}; put it in a file, e.g. override.yaml holding `{form}`, and pass "
                      f"--configfile override.yaml)")
-    header = "invalid config.yaml with --config:" if from_cli else "invalid config.yaml:"
+    header = f"invalid {configfile} with --config:" if from_cli else f"invalid {configfile}:"
     return header + "\n  " + "\n  ".join(lines)

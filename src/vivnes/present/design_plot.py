@@ -10,13 +10,14 @@ import math
 import os
 from pathlib import Path
 
-from vivnes.model.params import FIELDS
+from vivnes.model.params import ABSORBER_FIELDS, FIELDS
 
 #: Units of the results of :func:`vivnes.study.cases.summary_record` and of the derived groups of
 #: :meth:`vivnes.model.params.Parameters.derived` ("-": dimensionless; A by D, energies by k D^2).
 RESULT_UNITS = {
     "A": "-", "A_LO": "-", "S": "-", "E_LO": "-", "E_NES": "-", "E": "-", "nes_share": "%",
-    "lyapunov": "1/tau", "revolutions": "turns", "tau_blowup": "-",
+    "lyapunov": "1/tau", "revolutions": "turns", "tau_blowup": "-", "U_r": "-",
+    "absorber_share": "%", "E_absorber": "-", "stroke": "-", "every": "samples",
     "a": "-", "omega": "rad/s", "k": "N/m per m", "omega_f": "rad/s", "Omega": "-", "mu": "-",
     "c_d": "-", "c_l": "-",
     # the RK4 step bound (vivnes.model.stepbound) and the --check rerun at dt/2
@@ -50,12 +51,11 @@ def _figure_inputs(path: str | os.PathLike):
         raise RunFileError(f"{path}: {exc.reason}") from None
     except OSError as exc:
         raise RunFileError(f"{path}: {exc.strerror or exc}") from None
-    absorber = info.get("absorber", "rotational")
-    if absorber != "rotational":  # the figure's second panel is the pendulum's theta'
-        raise RunFileError(f"{path}: a run of the {absorber!r} absorber; `vivnes plot` draws rotational-NES "
-                           f"runs only (Figs 2-6 show theta')")
+    absorber = info.get("absorber") or "rotational"  # the figure names each absorber's own fields
+    own = ABSORBER_FIELDS.get(absorber, ABSORBER_FIELDS["rotational"])
+    keys = [k for k in FIGURE_KEYS if k not in ABSORBER_FIELDS["rotational"]] + list(own)
     missing = [c for c in TIMESERIES_COLUMNS if c not in ts.columns]
-    missing += [f"metadata {k}" for k in FIGURE_KEYS if k not in info]
+    missing += [f"metadata {k}" for k in keys if k not in info]
     if missing:
         raise RunFileError(f"{path}: not a `vivnes simulate` output (no {', '.join(missing)}); "
                            "write one with `python -m vivnes simulate --out FILE`")

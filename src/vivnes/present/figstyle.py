@@ -6,6 +6,7 @@ drawn, with deterministic bytes).
 """
 from __future__ import annotations
 
+import logging
 import os
 import re
 
@@ -14,6 +15,13 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+#: fonts embedded as TrueType (Type 42), not Type 3, which many journals refuse
+FONT_TYPES = {"pdf.fonttype": 42, "ps.fonttype": 42}
+matplotlib.rcParams.update(FONT_TYPES)
+# subsetting a TrueType font, fontTools warns on every save that the font's 'created' date
+# (matplotlib's deterministic 0) "seems very low": noise on stderr and in every job's log
+logging.getLogger("fontTools.ttLib.tables._h_e_a_d").setLevel(logging.ERROR)
 
 from vivnes.io import atomic_path  # noqa: E402
 
@@ -26,9 +34,13 @@ DISPLAY = {  # identifiers and config keys, as a figure prints them
     "band": "band reading", "omega1": r"$\Omega = 1$ reading",
     "lo": "locked NES (LO)", "nes": "NES",
 }
-COST_LABEL = {"total_energy": "cost: mean total energy [$k D^2$]", "S": "cost: $-S$ [-]",
-              "nes_share": "cost: $-$NES energy share [%]"}
-AMPLITUDE_LABEL = r"maxima of $\eta$; $A/D = \sqrt{2}\,\mathrm{std}(\eta)$ [-]"
+#: the quantity a criterion is about, as the PSO figures draw it (not its cost, which is
+#: minus S and minus the share: vivnes.analysis.efficiency.COST_SIGN)
+QUANTITY_LABEL = {"total_energy": "mean total energy [$k D^2$] (minimised)",
+                  "S": "band suppression $S$ [-] (maximised)",
+                  "nes_share": "mean NES energy share [%] (maximised)"}
+#: two quantities on one axis, each named with the mark that draws it
+AMPLITUDE_LABEL = r"$\eta$ maxima (dots), $A/D = \sqrt{2}\,\mathrm{std}(\eta)$ (lines) [-]"
 U_R_LABEL = r"reduced velocity $U_r = U/(f_0 D)$ [-]"
 OKABE_ITO = ("#0072B2", "#E69F00", "#009E73", "#CC79A7", "#56B4E9", "#D55E00", "#F0E442", "#000000")
 CHAOS_HATCH = "///"
@@ -53,19 +65,22 @@ def held_text(fixed: dict) -> str:
 
 NO_VIV = "no VIV"  # drawn where A/D < plot.no_viv_A: the cylinder hardly moves
 REGIME_COLORS = {NO_VIV: "#E8E8E8", "locked": "#CC79A7", "periodic": "#56B4E9", "SMR": "#009E73",
-                 "rotation": "#E69F00", "chaotic": "#D55E00", "diverged": "#000000"}  # Okabe-Ito
+                 "rotation": "#E69F00", "chaotic": "#D55E00", "diverged": "#000000",
+                 "invariant set": "#F0E442"}  # Okabe-Ito; the last: vivnes.analysis.basins.INVARIANT
 
 
 def style(fontsize: float) -> dict:
     """matplotlib rc settings for a figure whose base type size is ``fontsize`` [pt]."""
     return {"font.size": fontsize, "axes.labelsize": fontsize, "legend.fontsize": fontsize - 1,
             "xtick.labelsize": fontsize - 1, "ytick.labelsize": fontsize - 1,
-            "hatch.linewidth": 0.5, "svg.hashsalt": "vivnes"}
+            "hatch.linewidth": 0.5, "svg.hashsalt": "vivnes", **FONT_TYPES}
 
 
 PNG_DPI = 200  # the PNG beside every PDF
 RASTER_DPI = 300  # dense dot clouds inside a PDF are drawn as an image at this resolution
-PAD_IN = 0.02  # margin kept around what is drawn [in]
+#: margin kept around what is drawn [in]: 4 pt, so that at least 2 pt stay clear all round
+#: (the tight box can miss half a frame line's width, and the frame touched the edge at 0.02 in)
+PAD_IN = 4 / 72
 
 
 def save_figure(fig, pdf: str | os.PathLike, png: str | os.PathLike | None = None) -> None:
@@ -84,9 +99,9 @@ def save_figure(fig, pdf: str | os.PathLike, png: str | os.PathLike | None = Non
 
 
 def ordered_colors(n: int) -> list:
-    """``n`` colours for an ordered parameter (r_r, m_r): viridis, dark to green,
-    without its light yellow end."""
-    return list(plt.get_cmap("viridis")(np.linspace(0.0, 0.8, n) if n > 1 else [0.0]))
+    """``n`` colours for an ordered parameter (r_r, m_r): viridis, dark to mid green,
+    without its light end (its green above 0.7 is faint on white at a line's width)."""
+    return list(plt.get_cmap("viridis")(np.linspace(0.0, 0.7, n) if n > 1 else [0.0]))
 
 
 def categorical_colors(n: int) -> list:

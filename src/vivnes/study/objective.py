@@ -27,12 +27,10 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from vivnes.analysis.efficiency import suppression
+from vivnes.analysis.efficiency import CRITERIA, suppression
 from vivnes.model.absorbers import LOG10
 from vivnes.model.params import Parameters, U_at_Omega
 from vivnes.numerics.integrate import simulate
-
-CRITERIA = ("total_energy", "S", "nes_share")
 
 
 def cost_total_energy(E_band: np.ndarray) -> np.ndarray:
