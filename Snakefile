@@ -67,6 +67,7 @@ include: "workflow/rules/beyond.smk"
 include: "workflow/rules/lyapunov.smk"
 include: "workflow/rules/review.smk"
 include: "workflow/rules/absorbers.smk"
+include: "workflow/rules/paper.smk"
 
 
 rule all:
@@ -91,6 +92,7 @@ rule all:
 # option that reads every rule, no profile but profiles/default (vivnes.cmdline)
 if VARIANT is None:
     _MAIN_TARGETS = {r.name for r in workflow.rules} | set(map(os.path.normpath, declared_outputs()))
+    _MAIN_TARGETS -= PAPER_VARIANT_TARGETS  # paper.robustness: the article needs the variants
     if not asks_only_for(lambda t: os.path.normpath(t) in _MAIN_TARGETS):
 
         include: "workflow/rules/variants.smk"

@@ -163,6 +163,11 @@ absorbers:           # beyond the paper: the absorbers compared at equal mass, `
                      # join the robustness table of `snakemake -j2 robustness` ([]: none; each
                      # costs about the main study again)
 
+paper:               # the reproduction article, `snakemake -j2 paper` -> results/paper/article.pdf
+                     # (not part of `all`; needs TeX Live, README "Set up")
+  robustness: false  # true: the article includes the robustness table (`snakemake -j2 robustness`
+                     # runs every variant first, about 22 minutes on 2 cores)
+
 variants:            # named deep overrides of this file, each built into results/variants/<name>/
                      # by `snakemake -j2 robustness` (not part of `all`) and checked like it.
                      # Grids in reduced velocity U_r = U / (f0 D) (f0 = omega0 / 2 pi, about

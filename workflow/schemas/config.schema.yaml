@@ -394,3 +394,9 @@ properties:
           Omega_hi: {$ref: "#/$defs/pos"}
           n: {type: integer, minimum: 2}
       figure_m_r: {$ref: "#/$defs/pos"}
+  paper:  # the reproduction article, `snakemake -j2 paper` (not part of `all`; needs TeX)
+    type: object
+    additionalProperties: false
+    default: {robustness: false}
+    properties:
+      robustness: {type: boolean, default: false}  # include the robustness table (runs the variants)

@@ -1,0 +1,153 @@
+# The reproduction article (ReScience C form) and the results archive: `snakemake -j2 paper`
+# builds results/paper/article.pdf from paper/ and the results; neither target is part of
+# `all`, which needs no TeX.
+import glob
+
+from vivnes.article import tex_problem
+
+PAPER = config.get("paper") or {"robustness": False}
+PAPER_SOURCES = sorted(
+    os.path.relpath(p)
+    for pattern in ("*.tex", "*.sty", "*.bib", "*.yaml", "sections/*.tex")
+    for p in glob.glob(os.path.join(workflow.basedir, "paper", pattern))
+)
+PAPER_FIGURES = [
+    f"results/{s}.pdf"
+    for s in (
+        *REGIME_CASES,
+        *SWEEP_FIGS,
+        "fig09",
+        "fig10",
+        "fig_pso_landscape",
+        "fig_pso_convergence",
+        *(f"fig_regime_map_{m}" for m in MAP_NAMES),
+        "fig_hysteresis",
+        "fig_basins",
+        "fig_frequency",
+        "fig_phase",
+    )
+]
+# the targets that need TeX, and (with paper.robustness) the variants' modules
+PAPER_TARGETS = {"paper", "results/paper/article.pdf"}
+PAPER_VARIANT_TARGETS = PAPER_TARGETS if PAPER["robustness"] else set()
+if VARIANT is None and PAPER_TARGETS & set(map(os.path.normpath, command_line_targets())):
+    _problem = tex_problem()
+    if _problem:
+        raise ValueError(_problem)
+
+
+rule paper_numbers:
+    """One macro per number the article prints, and the ReScience metadata as macros."""
+    input:
+        claims=rules.claims.output.csv,
+        optima=rules.pso_optima.output.csv,
+        regimes=expand(rules.regime_example.output[0], fig=REGIME_CASES),
+        accuracy=rules.accuracy_table.output.csv,
+        accuracy_optima=rules.accuracy_table.output.optima_csv,
+        lyapunov=rules.lyapunov_check.output[0],
+        absorber_verdicts=rules.absorbers_table.output.verdicts,
+        metadata=os.path.relpath(os.path.join(workflow.basedir, "paper", "metadata.yaml")),
+        code=code("paper_numbers.py"),
+    output:
+        numbers="results/paper/numbers.tex",
+        metadata="results/paper/metadata.tex",
+    log:
+        "results/logs/paper_numbers.log",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    params:
+        config={k: config[k] for k in ("physics", "run", "classifier", "regimes", "sweeps", "pso", "review")},
+        chaos_case=next(k for k in LYAP["cases"] if config["regimes"][k]["regime"] == "chaotic"),
+    script:
+        "../scripts/paper_numbers.py"
+
+
+rule paper_claims_table:
+    """The claims table as LaTeX, generated from claims.csv."""
+    input:
+        claims=rules.claims.output.csv,
+        code=code("paper_tables.py"),
+    output:
+        claims="results/paper/claims.tex",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    script:
+        "../scripts/paper_tables.py"
+
+
+rule paper_absorbers_table:
+    """The absorber study's verdicts as LaTeX, generated from absorbers_verdicts.csv."""
+    input:
+        absorber_verdicts=rules.absorbers_table.output.verdicts,
+        code=code("paper_tables.py"),
+    output:
+        absorbers="results/paper/absorbers.tex",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    script:
+        "../scripts/paper_tables.py"
+
+
+rule paper_robustness_table:
+    """The robustness table as LaTeX (paper.robustness), or a sentence that it is not built."""
+    input:
+        robustness=["results/tables/robustness.csv"] if PAPER["robustness"] else [],
+        code=code("paper_tables.py"),
+    output:
+        robustness="results/paper/robustness.tex",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    params:
+        robustness=PAPER["robustness"],
+    script:
+        "../scripts/paper_tables.py"
+
+
+rule paper_pdf:
+    """The article, by latexmk and pdflatex; byte-identical from the same inputs."""
+    input:
+        sources=PAPER_SOURCES,
+        numbers=rules.paper_numbers.output.numbers,
+        metadata=rules.paper_numbers.output.metadata,
+        tables=[
+            rules.paper_claims_table.output.claims,
+            rules.paper_absorbers_table.output.absorbers,
+            rules.paper_robustness_table.output.robustness,
+        ],
+        figures=PAPER_FIGURES,
+        absorbers_figure=rules.absorbers_figure.output.pdf,
+        code=code("paper_pdf.py"),
+    output:
+        pdf="results/paper/article.pdf",
+        log="results/paper/article.log",
+    log:
+        "results/logs/paper_pdf.log",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    params:
+        main=os.path.relpath(os.path.join(workflow.basedir, "paper", "article.tex")),
+        search=[os.path.relpath(os.path.join(workflow.basedir, "paper")), "results/paper", "results"],
+    script:
+        "../scripts/paper_pdf.py"
+
+
+rule paper:
+    """The reproduction article, results/paper/article.pdf (not part of `all`; needs TeX)."""
+    input:
+        rules.paper_pdf.output.pdf,
+    localrule: True
