@@ -28,6 +28,8 @@ _WORDS = ("Zero", "One", "Two", "Three", "Four", "Five", "Six", "Seven", "Eight"
 #: The criteria and flow readings as they appear in macro names (TeX names are letters only).
 CRITERION_NAMES = {"total_energy": "TotalEnergy", "S": "S", "nes_share": "NesShare"}
 FLOW_NAMES = {"band": "band", "omega1": "omegaOne"}
+#: Significant figures of a configured value in the text (results get :func:`number`'s 3).
+CONFIG_DIGITS = 6
 
 
 class ArticleError(ValueError):
@@ -70,20 +72,27 @@ def number(x, sig: int = 3) -> str:
     return rf"\ensuremath{{{times}10^{{{e}}}}}"
 
 
+#: The paper's symbols as they appear in the tables' text, and their LaTeX.
+SYMBOLS = {"zeta_theta": r"$\zeta_\theta$", "m_r": "$m_r$", "r_r": "$r_r$", "A_LO": "$A_{LO}$",
+           "S_DOP853": "$S_{DOP853}$", "S_RK4": "$S_{RK4}$", "S_wide": "$S_{wide}$",
+           "Omega": r"$\Omega$", "tau": r"$\tau$", "dtau": r"$\Delta\tau$", "zeta_a": r"$\zeta_a$",
+           "kappa": r"$\kappa$", "eta": r"$\eta$", "theta": r"$\theta$"}
+_SYMBOL = re.compile(r"(?<![A-Za-z_])(" + "|".join(map(re.escape, sorted(SYMBOLS, key=len, reverse=True)))
+                     + r")(?![A-Za-z_])")
+
+
+def _escape(s: str) -> str:
+    s = (s.replace("\\", "\0").replace("{", r"\{").replace("}", r"\}").replace("&", r"\&")
+         .replace("%", r"\%").replace("#", r"\#").replace("$", r"\$").replace("_", r"\_")
+         .replace("~", r"\textasciitilde{}").replace("^", r"\textasciicircum{}"))
+    return s.replace("\0", r"\textbackslash{}").replace("|", r"\textbar{}").replace(" - ", " -- ")
+
+
 def latex_text(s) -> str:
     """A table cell as LaTeX: special characters escaped, the paper's symbols in math."""
     s = "" if s is None or (isinstance(s, float) and math.isnan(s)) else str(s)
-    s = (s.replace("\\", r"\textbackslash{}").replace("&", r"\&").replace("%", r"\%")
-         .replace("#", r"\#").replace("$", r"\$").replace("{", r"\{").replace("}", r"\}")
-         .replace("~", r"\textasciitilde{}").replace("^", r"\textasciicircum{}"))
-    symbols = {"zeta_theta": r"$\zeta_\theta$", "m_r": "$m_r$", "r_r": "$r_r$", "A_LO": "$A_{LO}$",
-               "S_DOP853": "$S_{DOP853}$", "S_RK4": "$S_{RK4}$", "S_wide": "$S_{wide}$",
-               "Omega": r"$\Omega$", "tau": r"$\tau$", "dtau": r"$\Delta\tau$", "zeta_a": r"$\zeta_a$",
-               "kappa": r"$\kappa$", "eta": r"$\eta$", "theta": r"$\theta$"}
-    names = "|".join(map(re.escape, sorted(symbols, key=len, reverse=True)))
-    pattern = r"(?<![A-Za-z_])(" + names + r")(?![A-Za-z_])"
-    s = re.sub(pattern, lambda m: symbols[m.group(1)], s)
-    return s.replace("_", r"\_").replace("|", r"\textbar{}").replace(" - ", " -- ")
+    parts = _SYMBOL.split(s)  # odd items: the symbols
+    return "".join(SYMBOLS[p] if k % 2 else _escape(p) for k, p in enumerate(parts))
 
 
 def macro(name: str, value) -> str:
@@ -196,8 +205,9 @@ def config_numbers(config: dict) -> dict:
         sw = config["sweeps"][fig]
         w = figure_word(fig)
         out[w + "UStart"], out[w + "UStop"], out[w + "UN"] = sw["U"]["start"], sw["U"]["stop"], sw["U"]["n"]
-        out[w + "Values"] = ", ".join(number(float(v)) for v in sw["values"])
-    return out
+        out[w + "Values"] = ", ".join(number(float(v), CONFIG_DIGITS) for v in sw["values"])
+    # a configured value is printed as written (to CONFIG_DIGITS figures), not rounded like a result
+    return {k: v if isinstance(v, str) else number(v, CONFIG_DIGITS) for k, v in out.items()}
 
 
 def numbers_tex(values: dict, header: str = "") -> str:
@@ -261,9 +271,9 @@ def claims_tex(claims: pd.DataFrame, caption: str) -> str:
     """The claims table (``results/tables/claims.csv``) as a LaTeX longtable."""
     df = claims.copy()
     df.insert(0, "n", [str(i + 1) for i in range(len(df))])
-    return longtable(df, [("n", "", "r"), ("claim", "claim", "p{0.2\\textwidth}"),
+    return longtable(df, [("n", "", "r"), ("claim", "claim", "p{0.18\\textwidth}"),
                           ("where", "paper", "p{0.1\\textwidth}"),
-                          ("evidence", "evidence from this run", "p{0.38\\textwidth}"),
+                          ("evidence", "evidence from this run", "p{0.34\\textwidth}"),
                           ("verdict", "verdict", "p{0.1\\textwidth}"),
                           ("reference_verdict", "DOP853", "p{0.1\\textwidth}")],
                      caption, "tab:claims")

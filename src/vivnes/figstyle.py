@@ -74,7 +74,7 @@ def save_figure(fig, pdf: str | os.PathLike, png: str | os.PathLike | None = Non
     an edge), written atomically, with deterministic bytes (no creation date; the same
     software string)."""
     crop = {"bbox_inches": "tight", "pad_inches": PAD_IN}
-    with atomic_path(pdf) as tmp:
+    with atomic_path(pdf) as tmp, plt.rc_context({"pdf.fonttype": 42}):  # TrueType: no Type 3 fonts
         fig.savefig(tmp, format="pdf", dpi=RASTER_DPI, **crop,
                     metadata={"CreationDate": None, "ModDate": None, "Producer": "vivnes / matplotlib"})
     if png is not None:

@@ -1,0 +1,197 @@
+"""The reproduction article: no result number typed in its sources, the generated numbers
+and tables, the title's rule, and (slow) the article built on the tiny config with the
+checks of a finished PDF: fonts, references, boxes, a number of numbers.tex in its text,
+and the same bytes from two builds."""
+import os
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from vivnes import article
+
+REPO = Path(__file__).resolve().parents[1]
+PAPER = REPO / "paper"
+
+# The allow-list of number literals in the hand-written sources: each pattern is removed
+# before the scan, and nothing else may carry a digit that is not part of a name
+# (fig07, RK4, DOP853, facchinetti2004 are names).
+ALLOWED = [
+    # the original's figure, equation and section numbers: "Fig.~7", "Figs~2--6", "Eq.~(2)", "Sec.~4.1"
+    r"\b(?:Figs?|Eqs?|Secs?)\.?(?:~|\s)+\(?\d+(?:\.\d+)?\)?(?:(?:--|,~?|~and~|\s+and~?)\d+)*",
+    # layout: lengths with their unit, fractions of the text width, font sizes of the class
+    r"-?\d+(?:\.\d+)?\s*(?:pt|cm|mm|in|em|ex|bp)\b|\d*\.\d+\\(?:text|line)width|\[\d+pt\]",
+    # pdfTeX's switches of the byte-identical PDF (\pdfinfoomitdate=1, \pdfsuppressptexinfo=-1)
+    r"\\pdf[a-z]+=-?\d+",
+    # colour definitions (rgb components)
+    r"\\definecolor\{[a-z]+\}\{rgb\}\{[0-9.,]+\}",
+    # a macro's parameters: \newcommand{\rebuild}[2] and its #1, #2
+    r"\\newcommand\{\\[A-Za-z]+\}\[\d\]|#\d",
+    # the years in citations, if one is written out: "(2004)"
+    r"\((?:19|20)\d\d\)",
+]
+MATH = re.compile(r"\$[^$]*\$|\\\[.*?\\\]|\\begin\{(align|equation)\*?\}.*?\\end\{\1\*?\}", re.S)
+
+
+def number_literals(tex: str) -> list[str]:
+    """The number literals of a LaTeX source outside the allow-list: every decimal, and in
+    text (not math, where an equation's small integers live) every integer too."""
+    tex = "\n".join(line.split("%")[0] if not line.lstrip().startswith("%") else ""
+                    for line in tex.replace(r"\%", "").splitlines())  # comments off
+    for pattern in ALLOWED:
+        tex = re.sub(pattern, " ", tex)
+    found = []
+    for m in MATH.finditer(tex):
+        found += re.findall(r"(?<![\w.])\d+\.\d+", m.group(0))
+    text = MATH.sub(" ", tex)
+    found += re.findall(r"(?<![\w\\])\d+(?:\.\d+)?(?![\w])", text)
+    return found
+
+
+def hand_written_sources() -> list[Path]:
+    return sorted(p for p in PAPER.rglob("*") if p.suffix in (".tex", ".sty"))
+
+
+def test_the_hand_written_sources_hold_no_result_number():
+    sources = hand_written_sources()
+    assert len(sources) >= 6  # article.tex, the preamble and the sections
+    bad = {str(p.relative_to(REPO)): number_literals(p.read_text()) for p in sources}
+    assert not {k: v for k, v in bad.items() if v}, bad
+
+
+@pytest.mark.parametrize("tex, found", [
+    ("the optimum sits at $m_r = 0.19$", ["0.19"]),
+    ("with 20 of 22 claims reproduced", ["20", "22"]),
+    ("the suppression S is 0.916 here", ["0.916"]),
+    (r"$\eta'' + 2\zeta\eta' = 0$ (Eq.~(2), Figs~2--6, Sec.~4.1)", []),
+    (r"\includegraphics[width=0.6\textwidth]{fig07} % 0.5 in a comment", []),
+    (r"\texttt{snakemake results/fig07.pdf}, RK4, DOP853, \cite{facchinetti2004}", []),
+])
+def test_the_scan_finds_numbers_and_passes_the_allowed(tex, found):
+    assert number_literals(tex) == found
+
+
+def test_title_mark_by_the_stated_rule():
+    R, P, N = article.REPRODUCED, article.PARTLY, article.NOT
+    assert article.reproduction_mark([R, R, P]) == "[Re]"
+    assert article.reproduction_mark([R, P, N, R]) == r"[$\neg$Re]"  # half is not a majority
+    assert article.reproduction_mark([R, P, P]) == r"[$\neg$Re]"  # partly does not count
+    assert article.reproduction_mark([]) == r"[$\neg$Re]"
+
+
+def test_numbers_are_formatted_without_typed_exponents():
+    assert article.number(0.916385) == "0.916"
+    assert article.number(1.0e-10) == r"\ensuremath{10^{-10}}"
+    assert article.number(2.5e-8) == r"\ensuremath{2.5\times 10^{-8}}"
+    assert article.number(441) == "441" and article.number(12000) == "12{,}000"
+    assert article.number(float("nan")) == "n/a" and article.number(2000.0) == "2000"
+
+
+def test_macro_names_are_letters_only():
+    assert article.macro("bandSoptimumS", 0.9163) == r"\newcommand{\bandSoptimumS}{0.916}"
+    with pytest.raises(article.ArticleError, match="letters only"):
+        article.macro("fig07U", 1.3)
+    assert article.figure_word("fig07") == "figSeven"
+
+
+def test_numbers_file_is_sorted_and_independent_of_order():
+    a = article.numbers_tex({"b": 1, "a": 0.5})
+    assert a == article.numbers_tex({"a": 0.5, "b": 1}) == "\\newcommand{\\a}{0.5}\n\\newcommand{\\b}{1}\n"
+
+
+def test_claims_table_escapes_and_counts():
+    claims = pd.DataFrame({"claim": ["smaller r_r mitigates more", "100 % & more"],
+                           "where": ["Sec. 4.2", "Sec. 4.3"], "evidence": ["A by r_r: 0.05: 0.1", "x_y"],
+                           "rule": ["", ""], "verdict": [article.REPRODUCED, article.NOT],
+                           "reference_verdict": [float("nan"), article.NOT]})
+    tex = article.claims_tex(claims, "cap")
+    assert r"smaller $r_r$ mitigates more" in tex and r"100 \% \& more" in tex and r"x\_y" in tex
+    assert article.latex_text("a\\b {c}") == r"a\textbackslash{}b \{c\}"
+    assert r"\textbf{reproduced}" in tex and r"\textit{not reproduced}" in tex
+    assert article.claim_counts(claims) == {"claimsTotal": 2, "claimsReproduced": 1, "claimsPartly": 0,
+                                            "claimsNotReproduced": 1}
+
+
+def test_log_problems_name_undefined_references_and_wide_boxes():
+    log = ("LaTeX Warning: Reference `fig:x' on page 2 undefined on input line 7.\n"
+           "Overfull \\hbox (3.2pt too wide) in paragraph at lines 1--2\n"
+           "Overfull \\hbox (12.5pt too wide) in paragraph at lines 3--4\n")
+    problems = article.log_problems(log)
+    assert len(problems) == 2 and "fig:x" in problems[0] and "12.5pt" in problems[1]
+
+
+def test_tex_problem_names_the_install_command(monkeypatch):
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+    problem = article.tex_problem()
+    assert "\n" not in problem and article.TEX_INSTALL in problem
+
+
+def test_readme_and_ci_install_the_same_packages():
+    line = article.TEX_INSTALL
+    assert line in (REPO / "README.md").read_text()
+    assert " ".join(article.TEX_PACKAGES) in (REPO / ".ci" / "run").read_text()
+
+
+# --- the article built on the tiny config -------------------------------------------------
+
+HAVE_TEX = article.tex_problem() is None and shutil.which("pdffonts") is not None
+IN_CI = bool(os.environ.get("VIVNES_REQUIRE_TEX"))  # .ci/run installs TeX and sets it
+
+
+def _paper_copy(tiny_absorbers, tmp_path, name):
+    from wfhelp import copy_run
+
+    d = copy_run(tiny_absorbers, tmp_path / name)
+    shutil.copytree(PAPER, d / "paper")  # the copied workflow's article sources
+    return d
+
+
+def _pdf_text(pdf: Path) -> str:
+    return subprocess.run(["pdftotext", "-layout", str(pdf), "-"], capture_output=True, text=True,
+                          check=True).stdout
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not HAVE_TEX and not IN_CI, reason="TeX Live / poppler-utils not installed (README)")
+def test_the_article_builds_and_passes_the_checks(tiny_absorbers, tmp_path):
+    from wfhelp import smk
+
+    d = _paper_copy(tiny_absorbers, tmp_path, "a")
+    r = smk(d, "paper")
+    assert r.returncode == 0, r.stdout + r.stderr
+    pdf = d / "results" / "paper" / "article.pdf"
+    assert article.log_problems((d / "results" / "paper" / "article.log").read_text(errors="replace")) == []
+    fonts = subprocess.run(["pdffonts", str(pdf)], capture_output=True, text=True, check=True).stdout
+    rows = fonts.splitlines()[2:]
+    assert rows and not [f for f in rows if "Type 3" in f], fonts
+    assert all(f.split()[-5] == "yes" for f in rows), fonts  # every font embedded
+    text = _pdf_text(pdf)
+    assert "??" not in text
+    numbers = (d / "results" / "paper" / "numbers.tex").read_text()
+    shown = re.search(r"\\newcommand\{\\bandSoptimumS\}\{([^}]*)\}", numbers).group(1)
+    assert re.search(rf"S = {re.escape(shown)}\b", text), shown
+    total = re.search(r"\\newcommand\{\\claimsTotal\}\{(\d+)\}", numbers).group(1)
+    assert f"of {total} are reproduced" in " ".join(text.split())
+    # a second build of the same results gives the same bytes
+    first = pdf.read_bytes()
+    r = smk(d, "paper", "--forcerun", "paper_pdf")
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert pdf.read_bytes() == first
+
+
+@pytest.mark.slow
+def test_paper_without_tex_stops_before_any_job_naming_the_install(tiny_build, tmp_path):
+    from wfhelp import copy_run, smk_cmd
+
+    d = copy_run(tiny_build, tmp_path / "w")
+    shutil.copytree(PAPER, d / "paper")
+    bindir = tmp_path / "bin"  # a PATH with Python but no TeX
+    bindir.mkdir()
+    env = dict(os.environ, PATH=str(bindir))
+    r = subprocess.run(smk_cmd(d, "paper"), capture_output=True, text=True, env=env)
+    assert r.returncode != 0
+    assert article.TEX_INSTALL in r.stdout + r.stderr
+    assert not (d / "results" / "paper").exists()
