@@ -84,7 +84,25 @@ def build_parser() -> argparse.ArgumentParser:
     plot.add_argument("run", help="Parquet file written by `simulate`")
     plot.add_argument("-o", "--out", dest="figure", default=None,
                       help="PDF to write, its PNG beside it (default: RUN with .pdf and .png)")
+    ver = sub.add_parser("verify", help="compare a built tree with a results archive or its manifest",
+                         description="List every result file that differs from, is missing from or "
+                                     "is not in the archive's MANIFEST.sha256; exit 1 on any.")
+    ver.add_argument("source", help="results archive (.tar.gz) or a MANIFEST.sha256")
+    ver.add_argument("--root", default=".", help="the workflow directory holding results/ (default: .)")
     return parser
+
+
+def verify_command(args) -> int:
+    """``verify``: 0 if the tree matches the manifest, 1 if a file differs, is missing or extra."""
+    from .archive import ArchiveError, verify
+
+    try:
+        comparison = verify(args.source, args.root)
+    except (ArchiveError, OSError) as exc:
+        print(f"vivnes: error: {exc}", file=sys.stderr)
+        return 2
+    print(comparison.report())
+    return 0 if comparison.ok else 1
 
 
 _KINDS = ((stat.S_ISDIR, "a directory"), (stat.S_ISCHR, "a character device"),
@@ -163,6 +181,8 @@ def plot_command(args: argparse.Namespace) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    if args.command == "verify":
+        return verify_command(args)
     try:
         if args.command == "plot":
             plot_command(args)

@@ -3,6 +3,8 @@
 # `all`, which needs no TeX.
 import glob
 
+from vivnes import __version__ as VIVNES_VERSION
+from vivnes.archive import is_result
 from vivnes.article import tex_problem
 
 PAPER = config.get("paper") or {"robustness": False}
@@ -150,4 +152,43 @@ rule paper:
     """The reproduction article, results/paper/article.pdf (not part of `all`; needs TeX)."""
     input:
         rules.paper_pdf.output.pdf,
+    localrule: True
+
+
+def archive_files():
+    """The result files the archive holds: what `all` and `absorbers` request (and, with
+    paper.robustness, the robustness table), but logs and benchmarks (vivnes.archive)."""
+    robustness = ["results/tables/robustness.csv", "results/robustness.md"] if PAPER["robustness"] else []
+    files = {str(f) for f in [*rules.all.input, *rules.absorbers.input, *robustness]}
+    return sorted(f for f in files if is_result(f))
+
+
+rule archive_results:
+    """Every result file under results/ (vivnes.archive.result_files: once `all` and
+    `absorbers`, and with paper.robustness the variants, are built), their MANIFEST.sha256,
+    the config as read, the packages' versions, the commit and the CPU, as one deterministic
+    .tar.gz."""
+    input:
+        results=lambda w: archive_files(),
+        code=code("archive_results.py"),
+    output:
+        f"results/archive/vivnes-{VIVNES_VERSION}-results.tar.gz",
+    log:
+        "results/logs/archive_results.log",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    params:
+        config=config,
+        workdir=workflow.basedir,
+    script:
+        "../scripts/archive_results.py"
+
+
+rule archive:
+    """The results archive, results/archive/vivnes-<version>-results.tar.gz (not part of `all`)."""
+    input:
+        rules.archive_results.output,
     localrule: True

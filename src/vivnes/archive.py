@@ -1,0 +1,216 @@
+"""The results archive and its check: a deterministic ``.tar.gz`` of every result file with
+a ``MANIFEST.sha256``, and :func:`verify`, which compares a built tree with it.
+
+The archive (:func:`write_archive`) holds, under ``results/``, the files it is given (the
+workflow's declared results), and beside them
+
+- ``MANIFEST.sha256``: one ``<sha256>  <path>`` line per result file, sorted by path, in
+  the format of ``sha256sum`` (so ``sha256sum -c MANIFEST.sha256`` checks it too);
+- ``config.yaml``: the configuration as the workflow read it, in its canonical form;
+- ``environment.txt``: the installed packages' versions (``name==version``, sorted);
+- ``provenance.json``: vivnes' version, the commit, the CPU's model, its vector extensions
+  and the width the RK4 kernels were compiled with.
+
+It is byte-deterministic: members sorted by name, every mtime 0, owner and group 0 with
+no names, modes 0644, and a gzip header with no time and no file name.  The same results,
+config, environment, commit and CPU give the same bytes.
+
+:func:`verify` reads the manifest (from an archive or a ``MANIFEST.sha256``) and lists
+every file of the tree whose bytes differ, every listed file that is missing and every
+result file the manifest does not list (:func:`result_files`); any of them is a failure.
+"""
+from __future__ import annotations
+
+import gzip
+import hashlib
+import io
+import json
+import os
+import re
+import tarfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+#: Directories under results/ that hold no result: run records (logs, benchmarks, which
+#: carry times), the archive itself, and the article (built from the results by `paper`).
+NOT_RESULTS = ("archive", "logs", "benchmarks", "paper")
+MANIFEST = "MANIFEST.sha256"
+_LINE = re.compile(r"^([0-9a-f]{64})  (.+)$")
+
+
+class ArchiveError(ValueError):
+    """An archive or manifest that cannot be read."""
+
+
+def is_result(path: str) -> bool:
+    """Whether the path (relative to the workflow directory, under ``results/``) is a
+    result file: not hidden, not under a directory of :data:`NOT_RESULTS` (at any depth, so
+    a variant's logs are not results either)."""
+    parts = Path(path).parts
+    return (len(parts) > 1 and parts[0] == "results" and not any(p.startswith(".") for p in parts)
+            and not any(p in NOT_RESULTS for p in parts[1:-1]))
+
+
+def result_files(root: str | os.PathLike) -> list[str]:
+    """Every result file under ``root``/results, as sorted paths relative to ``root``."""
+    root = Path(root)
+    found = [p.relative_to(root).as_posix() for p in (root / "results").rglob("*") if p.is_file()]
+    return sorted(f for f in found if is_result(f))
+
+
+def sha256(path: str | os.PathLike) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def manifest_text(root: str | os.PathLike, files) -> str:
+    """The ``sha256sum`` lines of ``files`` (paths relative to ``root``), sorted by path."""
+    return "".join(f"{sha256(Path(root) / f)}  {f}\n" for f in sorted(set(files)))
+
+
+def parse_manifest(text: str) -> dict[str, str]:
+    """path -> sha256 of a manifest's lines (an :class:`ArchiveError` naming a bad line)."""
+    out = {}
+    for k, line in enumerate(text.splitlines(), 1):
+        m = _LINE.match(line)
+        if not m:
+            raise ArchiveError(f"{MANIFEST} line {k} is not '<sha256>  <path>': {line[:80]!r}")
+        out[m.group(2)] = m.group(1)
+    return out
+
+
+def environment_text() -> str:
+    """The installed distributions, ``name==version`` one a line, sorted (case-insensitively)."""
+    from importlib.metadata import distributions
+
+    seen = {}
+    for d in distributions():
+        name = d.metadata["Name"]
+        if name:
+            seen.setdefault(name.lower(), f"{name}=={d.version}")
+    return "".join(seen[k] + "\n" for k in sorted(seen))
+
+
+def cpu_info() -> dict:
+    """The CPU's model, its vector extensions (from /proc/cpuinfo; empty where there is none)
+    and the width [doubles] the RK4 kernels are compiled with here (:mod:`vivnes.target`)."""
+    model, flags = "", set()
+    try:
+        text = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        text = ""
+    for line in text.splitlines():
+        key, _, value = line.partition(":")
+        if key.strip() == "model name" and not model:
+            model = value.strip()
+        elif key.strip() == "flags" and not flags:
+            flags = set(value.split())
+    from .target import FORCED_WIDTH
+
+    return {"model": model, "avx2": "avx2" in flags, "avx512f": "avx512f" in flags,
+            "rk4_vector_width_doubles": FORCED_WIDTH}
+
+
+def commit_of(directory: str | os.PathLike) -> str:
+    """The git commit of ``directory`` (``+dirty`` if its tracked files differ), or ``unknown``."""
+    import subprocess
+
+    def git(*args):
+        return subprocess.run(["git", "-C", str(directory), *args], capture_output=True, text=True)
+
+    r = git("rev-parse", "HEAD")
+    if r.returncode != 0:
+        return "unknown"
+    dirty = git("status", "--porcelain", "--untracked-files=no").stdout.strip()
+    return r.stdout.strip() + ("+dirty" if dirty else "")
+
+
+def _member(name: str, size: int) -> tarfile.TarInfo:
+    info = tarfile.TarInfo(name)
+    info.size, info.mtime, info.mode = size, 0, 0o644
+    info.uid = info.gid = 0
+    info.uname = info.gname = ""
+    return info
+
+
+def write_archive(path: str | os.PathLike, root: str | os.PathLike, files, extra: dict[str, str]) -> None:
+    """The archive of ``files`` (paths relative to ``root``) with its manifest and the texts
+    ``extra`` (member name -> text: the config, the environment, the provenance), written
+    atomically, byte-deterministic."""
+    from .io import atomic_path
+
+    root = Path(root)
+    files = sorted(set(files))
+    bad = [f for f in files if not is_result(f)]
+    if bad:
+        raise ArchiveError(f"not a result file (under results/, no logs or benchmarks): {bad[0]}")
+    members = {MANIFEST: manifest_text(root, files).encode(), **{k: v.encode() for k, v in extra.items()}}
+    with atomic_path(path) as tmp, open(tmp, "wb") as raw:
+        with gzip.GzipFile(filename="", mode="wb", fileobj=raw, mtime=0, compresslevel=9) as gz:
+            with tarfile.open(fileobj=gz, mode="w", format=tarfile.PAX_FORMAT) as tar:
+                for name in sorted(members):
+                    tar.addfile(_member(name, len(members[name])), io.BytesIO(members[name]))
+                for f in files:
+                    data = (root / f).read_bytes()
+                    tar.addfile(_member(f, len(data)), io.BytesIO(data))
+
+
+def read_manifest(path: str | os.PathLike) -> dict[str, str]:
+    """The manifest of an archive (its ``MANIFEST.sha256`` member) or of a manifest file."""
+    path = Path(path)
+    if not path.is_file():
+        raise ArchiveError(f"{path}: no such file")
+    if tarfile.is_tarfile(path):
+        with tarfile.open(path, "r:*") as tar:
+            try:
+                member = tar.extractfile(MANIFEST)
+            except KeyError:
+                member = None
+            if member is None:
+                raise ArchiveError(f"{path}: the archive has no {MANIFEST}")
+            return parse_manifest(member.read().decode())
+    return parse_manifest(path.read_text(encoding="utf-8", errors="replace"))
+
+
+@dataclass
+class Comparison:
+    """The files of a tree that differ from a manifest, are missing, or are extra."""
+    matching: list[str] = field(default_factory=list)
+    differing: list[str] = field(default_factory=list)
+    missing: list[str] = field(default_factory=list)
+    extra: list[str] = field(default_factory=list)
+
+    @property
+    def ok(self) -> bool:
+        return not (self.differing or self.missing or self.extra)
+
+    def report(self) -> str:
+        lines = [f"differs: {f}" for f in self.differing] + [f"missing: {f}" for f in self.missing]
+        lines += [f"extra: {f}" for f in self.extra]
+        summary = (f"{len(self.matching)} files match, {len(self.differing)} differ, "
+                   f"{len(self.missing)} missing, {len(self.extra)} extra")
+        return "\n".join([*lines, ("ok: " if self.ok else "FAILED: ") + summary])
+
+
+def verify(manifest_or_archive: str | os.PathLike, root: str | os.PathLike = ".") -> Comparison:
+    """Compare the tree ``root`` with the manifest of ``manifest_or_archive``."""
+    expected = read_manifest(manifest_or_archive)
+    root = Path(root)
+    out = Comparison()
+    for f, digest in sorted(expected.items()):
+        p = root / f
+        if not p.is_file():
+            out.missing.append(f)
+        elif sha256(p) != digest:
+            out.differing.append(f)
+        else:
+            out.matching.append(f)
+    out.extra = [f for f in result_files(root) if f not in expected]
+    return out
+
+
+def provenance_text(version: str, commit: str, cpu: dict) -> str:
+    return json.dumps({"vivnes": version, "commit": commit, "cpu": cpu}, indent=2, sort_keys=True) + "\n"
