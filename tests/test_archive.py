@@ -1,0 +1,136 @@
+"""The results archive: deterministic bytes, its manifest, and `python -m vivnes verify`,
+which passes on the same results and names every file that differs, is missing or extra."""
+import gzip
+import os
+import tarfile
+from pathlib import Path
+
+import pytest
+
+from vivnes import archive
+from vivnes.cli import main as cli
+
+EXTRA = {"config.yaml": "physics: {D: 0.03}\n", "provenance.json": "{}\n"}
+
+
+def _tree(root: Path) -> Path:
+    (root / "results" / "data" / "pso").mkdir(parents=True)
+    (root / "results" / "logs").mkdir()
+    (root / "results" / "tables").mkdir()
+    (root / "results" / "data" / "pso" / "S.parquet").write_bytes(bytes(range(256)) * 4)
+    (root / "results" / "tables" / "claims.csv").write_text("claim,verdict\nx,reproduced\n")
+    (root / "results" / "fig07.pdf").write_bytes(b"%PDF-1.4 figure")
+    (root / "results" / "logs" / "job.log").write_text("a time that changes\n")
+    (root / "results" / ".tmp-fig07.pdf").write_text("a temporary file")
+    return root
+
+
+def _write(root: Path, name="a.tar.gz") -> Path:
+    out = root / "results" / "archive" / name
+    archive.write_archive(out, root, archive.result_files(root), EXTRA)
+    return out
+
+
+def test_result_files_leave_out_logs_archives_and_hidden_files(tmp_path):
+    assert archive.result_files(_tree(tmp_path)) == [
+        "results/data/pso/S.parquet", "results/fig07.pdf", "results/tables/claims.csv"]
+    assert not archive.is_result("results/variants/D_0.02/logs/x.log")
+    assert not archive.is_result("results/paper/article.log")
+
+
+def test_the_same_results_give_the_same_bytes_whatever_their_mtimes(tmp_path):
+    root = _tree(tmp_path)
+    first = _write(root, "1.tar.gz").read_bytes()
+    os.utime(root / "results" / "fig07.pdf", (1e9, 1e9))
+    (root / "results" / "logs" / "job.log").write_text("another time\n")
+    assert _write(root, "2.tar.gz").read_bytes() == first
+    assert first[4:8] == b"\0\0\0\0"  # the gzip header's mtime
+    assert first[3] & 0x08 == 0  # no file name in the gzip header
+    with tarfile.open(root / "results" / "archive" / "1.tar.gz") as tar:
+        members = tar.getmembers()
+    names = [m.name for m in members]
+    assert names[:3] == ["MANIFEST.sha256", "config.yaml", "provenance.json"]
+    assert names[3:] == sorted(names[3:])
+    assert {(m.mtime, m.uid, m.gid, m.uname, m.gname, m.mode) for m in members} == {(0, 0, 0, "", "", 0o644)}
+
+
+def test_the_manifest_is_sha256sum_format(tmp_path):
+    root = _tree(tmp_path)
+    with tarfile.open(_write(root)) as tar:
+        text = tar.extractfile("MANIFEST.sha256").read().decode()
+    line = text.splitlines()[0]
+    assert line == f"{archive.sha256(root / 'results/data/pso/S.parquet')}  results/data/pso/S.parquet"
+
+
+def test_verify_passes_on_the_same_tree_and_names_a_flipped_byte(tmp_path, capsys):
+    root = _tree(tmp_path)
+    tgz = _write(root)
+    assert cli(["verify", str(tgz), "--root", str(root)]) == 0
+    assert capsys.readouterr().out.strip() == "ok: 3 files match, 0 differ, 0 missing, 0 extra"
+    p = root / "results" / "tables" / "claims.csv"
+    data = bytearray(p.read_bytes())
+    data[7] ^= 1
+    p.write_bytes(bytes(data))
+    assert cli(["verify", str(tgz), "--root", str(root)]) == 1
+    out = capsys.readouterr().out
+    assert "differs: results/tables/claims.csv" in out and "1 differ" in out
+
+
+def test_verify_lists_missing_and_extra_files_from_a_manifest_file(tmp_path, capsys):
+    root = _tree(tmp_path)
+    with tarfile.open(_write(root)) as tar:
+        (tmp_path / "MANIFEST.sha256").write_bytes(tar.extractfile("MANIFEST.sha256").read())
+    (root / "results" / "fig07.pdf").unlink()
+    (root / "results" / "fig08.pdf").write_bytes(b"new")
+    assert cli(["verify", str(tmp_path / "MANIFEST.sha256"), "--root", str(root)]) == 1
+    out = capsys.readouterr().out.splitlines()
+    assert "missing: results/fig07.pdf" in out and "extra: results/fig08.pdf" in out
+
+
+def test_verify_refuses_an_unreadable_manifest_in_one_line(tmp_path, capsys):
+    bad = tmp_path / "MANIFEST.sha256"
+    bad.write_text("not a digest line\n")
+    assert cli(["verify", str(bad), "--root", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "line 1" in err
+    assert cli(["verify", str(tmp_path / "none.tar.gz")]) == 2
+
+
+def test_an_archive_of_a_non_result_is_refused(tmp_path):
+    root = _tree(tmp_path)
+    with pytest.raises(archive.ArchiveError, match="logs"):
+        archive.write_archive(tmp_path / "x.tar.gz", root, ["results/logs/job.log"], {})
+
+
+def test_gzip_layer_reads_back(tmp_path):
+    data = gzip.decompress(_write(_tree(tmp_path)).read_bytes())
+    assert data[257:262] == b"ustar"
+
+
+# --- the workflow's archive on the tiny config ---------------------------------------------
+
+@pytest.mark.slow
+def test_archive_of_the_tiny_build_verifies_on_a_fresh_rebuild(tiny_absorbers, tmp_path):
+    from wfhelp import copy_run, copy_workflow, smk
+
+    d = copy_run(tiny_absorbers, tmp_path / "a")
+    r = smk(d, "archive")
+    assert r.returncode == 0, r.stdout + r.stderr
+    (tgz,) = (d / "results" / "archive").glob("vivnes-*-results.tar.gz")
+    first = tgz.read_bytes()
+    r = smk(d, "archive", "--forcerun", "archive_results")  # the same results: the same bytes
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert tgz.read_bytes() == first
+    # a clean rebuild of the same config elsewhere (the compiled kernels copied in) passes
+    (tmp_path / "fresh").mkdir()
+    fresh = copy_workflow(tmp_path / "fresh", kernels=tiny_absorbers)
+    r = smk(fresh, "all", "absorbers")
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert cli(["verify", str(tgz), "--root", str(fresh)]) == 0
+    # one byte of one result flipped: verify fails, naming that file
+    victim = fresh / "results" / "tables" / "pso_optima.csv"
+    data = bytearray(victim.read_bytes())
+    data[0] ^= 1
+    victim.write_bytes(bytes(data))
+    comparison = archive.verify(tgz, fresh)
+    assert comparison.differing == ["results/tables/pso_optima.csv"] and not comparison.ok
