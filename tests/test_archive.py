@@ -134,3 +134,12 @@ def test_archive_of_the_tiny_build_verifies_on_a_fresh_rebuild(tiny_absorbers, t
     victim.write_bytes(bytes(data))
     comparison = archive.verify(tgz, fresh)
     assert comparison.differing == ["results/tables/pso_optima.csv"] and not comparison.ok
+
+
+def test_zenodo_metadata_names_the_deposition():
+    import json
+
+    meta = json.loads((Path(__file__).resolve().parents[1] / ".zenodo.json").read_text())
+    assert meta["upload_type"] == "dataset" and meta["license"] == "MIT" and meta["creators"]
+    assert "Rotational Nonlinear Energy Sink" in meta["title"]
+    assert any(r["relation"] == "isSupplementTo" for r in meta["related_identifiers"])
