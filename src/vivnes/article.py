@@ -255,7 +255,8 @@ def longtable(df: pd.DataFrame, columns: list[tuple[str, str, str]], caption: st
     for col, _, _ in columns:
         if col not in df.columns:
             raise ArticleError(f"the table for {label} needs the column {col!r}")
-    spec = "".join(c[2] for c in columns)
+    ragged = r">{\raggedright\arraybackslash}"
+    spec = "".join(ragged + c[2] if c[2].startswith("p") else c[2] for c in columns)
     head = " & ".join(rf"\textbf{{{h}}}" for _, h, _ in columns) + r" \\"
     lines = [r"\begingroup\footnotesize", rf"\begin{{longtable}}{{{spec}}}",
              rf"\caption{{{caption}}}\label{{{label}}}\\", r"\toprule", head, r"\midrule", r"\endfirsthead",
@@ -289,12 +290,11 @@ def verdicts_tex(verdicts: pd.DataFrame, caption: str, label: str) -> str:
 def robustness_tex(table: pd.DataFrame, caption: str) -> str:
     """The robustness table (``results/tables/robustness.csv``): one verdict column per run."""
     runs = [c for c in table.columns if c not in ("claim", "where", "changes", "evidence")]
-    width = 0.6 / max(len(runs), 1)
-    cols = [("claim", "claim", "p{0.3\\textwidth}")]
-    cols += [(c, latex_text(c), f"p{{{width:.3f}\\textwidth}}") for c in runs]
-    df = table.rename(columns={c: f"verdict_{c}" for c in runs})
-    cols = [cols[0]] + [(f"verdict_{c}", h, s) for (c, h, s) in cols[1:]]
-    return longtable(df, cols, caption, "tab:robustness")
+    width = 0.45 / max(len(runs), 1)
+    df = table.rename(columns={c: f"verdict_{c}" for c in runs}).fillna("")
+    cols = [("claim", "claim", "p{0.28\\textwidth}")]
+    cols += [(f"verdict_{c}", latex_text(c), f"p{{{width:.3f}\\textwidth}}") for c in runs]
+    return longtable(df, [*cols, ("changes", "changes", "p{0.15\\textwidth}")], caption, "tab:robustness")
 
 
 def metadata_tex(meta: dict) -> str:

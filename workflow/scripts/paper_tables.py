@@ -23,7 +23,7 @@ def main(inputs, output):
         write_text(verdicts_tex(pd.read_csv(inputs.absorber_verdicts), ABSORBERS, "tab:absorbers"),
                    output.absorbers)
     if "robustness" in output.keys():
-        text = (robustness_tex(pd.read_csv(inputs.robustness), ROBUSTNESS)
+        text = (robustness_tex(pd.read_csv(inputs.robustness[0]), ROBUSTNESS)
                 if getattr(inputs, "robustness", None) else NO_ROBUSTNESS + "\n")
         write_text(text, output.robustness)
 
