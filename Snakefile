@@ -67,7 +67,11 @@ include: "workflow/rules/beyond.smk"
 include: "workflow/rules/lyapunov.smk"
 include: "workflow/rules/review.smk"
 include: "workflow/rules/absorbers.smk"
-include: "workflow/rules/paper.smk"
+
+
+if VARIANT is None:  # the article and the results archive: the main workflow's only
+
+    include: "workflow/rules/paper.smk"
 
 
 rule all:

@@ -183,15 +183,19 @@ def test_the_article_builds_and_passes_the_checks(tiny_absorbers, tmp_path):
 
 
 @pytest.mark.slow
-def test_paper_without_tex_stops_before_any_job_naming_the_install(tiny_build, tmp_path):
-    from wfhelp import copy_run, smk_cmd
+def test_paper_without_tex_stops_before_any_job_naming_the_install(tmp_path):
+    from wfhelp import copy_workflow, smk_cmd
 
-    d = copy_run(tiny_build, tmp_path / "w")
+    d = copy_workflow(tmp_path)
     shutil.copytree(PAPER, d / "paper")
-    bindir = tmp_path / "bin"  # a PATH with Python but no TeX
+    bindir = tmp_path / "bin"  # the system's programs but TeX's
     bindir.mkdir()
+    for p in sorted(Path("/usr/bin").iterdir()):
+        if p.name not in article.TEX_PROGRAMS and not (bindir / p.name).exists():
+            (bindir / p.name).symlink_to(p)
     env = dict(os.environ, PATH=str(bindir))
     r = subprocess.run(smk_cmd(d, "paper"), capture_output=True, text=True, env=env)
     assert r.returncode != 0
-    assert article.TEX_INSTALL in r.stdout + r.stderr
-    assert not (d / "results" / "paper").exists()
+    problem = [line for line in (r.stdout + r.stderr).splitlines() if article.TEX_INSTALL in line]
+    assert problem and "latexmk" in problem[0], r.stdout + r.stderr
+    assert not (d / "results").exists()  # no job ran

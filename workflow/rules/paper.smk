@@ -4,13 +4,12 @@
 import glob
 
 from vivnes import __version__ as VIVNES_VERSION
-from vivnes.archive import is_result
 from vivnes.article import tex_problem
 
 PAPER = config.get("paper") or {"robustness": False}
 PAPER_SOURCES = sorted(
     os.path.relpath(p)
-    for pattern in ("*.tex", "*.sty", "*.bib", "*.yaml", "sections/*.tex")
+    for pattern in ("*.sty", "*.bib", "sections/*.tex")
     for p in glob.glob(os.path.join(workflow.basedir, "paper", pattern))
 )
 PAPER_FIGURES = [
@@ -74,6 +73,8 @@ rule paper_claims_table:
         code=code("paper_tables.py"),
     output:
         claims="results/paper/claims.tex",
+    log:
+        "results/logs/paper_claims_table.log",
     localrule: True
     threads: 1
     resources:
@@ -90,6 +91,8 @@ rule paper_absorbers_table:
         code=code("paper_tables.py"),
     output:
         absorbers="results/paper/absorbers.tex",
+    log:
+        "results/logs/paper_absorbers_table.log",
     localrule: True
     threads: 1
     resources:
@@ -106,6 +109,8 @@ rule paper_robustness_table:
         code=code("paper_tables.py"),
     output:
         robustness="results/paper/robustness.tex",
+    log:
+        "results/logs/paper_robustness_table.log",
     localrule: True
     threads: 1
     resources:
@@ -120,6 +125,7 @@ rule paper_robustness_table:
 rule paper_pdf:
     """The article, by latexmk and pdflatex; byte-identical from the same inputs."""
     input:
+        main=os.path.relpath(os.path.join(workflow.basedir, "paper", "article.tex")),
         sources=PAPER_SOURCES,
         numbers=rules.paper_numbers.output.numbers,
         metadata=rules.paper_numbers.output.metadata,
@@ -141,9 +147,6 @@ rule paper_pdf:
     resources:
         mem_mb=1000,
         runtime=10,
-    params:
-        main=os.path.relpath(os.path.join(workflow.basedir, "paper", "article.tex")),
-        search=[os.path.relpath(os.path.join(workflow.basedir, "paper")), "results/paper", "results"],
     script:
         "../scripts/paper_pdf.py"
 
@@ -155,12 +158,9 @@ rule paper:
     localrule: True
 
 
-def archive_files():
-    """The result files the archive holds: what `all` and `absorbers` request (and, with
-    paper.robustness, the robustness table), but logs and benchmarks (vivnes.archive)."""
-    robustness = ["results/tables/robustness.csv", "results/robustness.md"] if PAPER["robustness"] else []
-    files = {str(f) for f in [*rules.all.input, *rules.absorbers.input, *robustness]}
-    return sorted(f for f in files if is_result(f))
+# what `all` and `absorbers` request (and, with paper.robustness, the robustness table): the
+# archive job runs once they are built, and packs every result file (vivnes.archive)
+ARCHIVE_NEEDS = ["results/tables/robustness.csv", "results/robustness.md"] if PAPER["robustness"] else []
 
 
 rule archive_results:
@@ -169,7 +169,7 @@ rule archive_results:
     the config as read, the packages' versions, the commit and the CPU, as one deterministic
     .tar.gz."""
     input:
-        results=lambda w: archive_files(),
+        results=lambda w: sorted({str(f) for f in [*rules.all.input, *rules.absorbers.input, *ARCHIVE_NEEDS]}),
         code=code("archive_results.py"),
     output:
         f"results/archive/vivnes-{VIVNES_VERSION}-results.tar.gz",

@@ -1,4 +1,6 @@
-"""results/paper/article.pdf: the article, by latexmk in a temporary directory."""
+"""results/paper/article.pdf: the article, by latexmk in a temporary directory, with the
+article's sources, the generated numbers and tables, and the figures on TeX's path."""
+import os
 import tempfile
 
 from vivnes.article import build_pdf
@@ -12,5 +14,7 @@ def main(main_tex, pdf, latex_log, *, search, log):
 
 
 if __name__ == "__main__":
-    main(snakemake.params.main, snakemake.output.pdf, snakemake.output.log, search=snakemake.params.search,
+    inputs = snakemake.input
+    search = [os.path.dirname(f) for f in (inputs.main, inputs.numbers, inputs.figures[0])]
+    main(inputs.main, snakemake.output.pdf, snakemake.output.log, search=search,
          log=job_logger(snakemake.log[0]))

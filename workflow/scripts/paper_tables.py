@@ -4,6 +4,7 @@ import pandas as pd
 
 from vivnes.article import claims_tex, robustness_tex, verdicts_tex
 from vivnes.io import write_text
+from vivnes.logs import job_logger
 
 CLAIMS = ("The original's claims, judged from this run (generated from "
           r"\texttt{results/tables/claims.csv}; \texttt{snakemake results/claims.md}).")
@@ -16,7 +17,7 @@ NO_ROBUSTNESS = (r"The robustness table is not part of this build (\texttt{paper
                  r"\texttt{snakemake -j2 robustness} has run the variants.")
 
 
-def main(inputs, output):
+def main(inputs, output, log):
     if "claims" in inputs.keys():
         write_text(claims_tex(pd.read_csv(inputs.claims), CLAIMS), output.claims)
     if "absorber_verdicts" in inputs.keys():
@@ -26,7 +27,8 @@ def main(inputs, output):
         text = (robustness_tex(pd.read_csv(inputs.robustness[0]), ROBUSTNESS)
                 if getattr(inputs, "robustness", None) else NO_ROBUSTNESS + "\n")
         write_text(text, output.robustness)
+    log.info("wrote %s", ", ".join(output))
 
 
 if __name__ == "__main__":
-    main(snakemake.input, snakemake.output)
+    main(snakemake.input, snakemake.output, job_logger(snakemake.log[0]))
