@@ -175,6 +175,22 @@ def test_the_article_builds_and_passes_the_checks(tiny_absorbers, tmp_path):
     assert re.search(rf"S = {re.escape(shown)}\b", text), shown
     total = re.search(r"\\newcommand\{\\claimsTotal\}\{(\d+)\}", numbers).group(1)
     assert f"of {total} are reproduced" in " ".join(text.split())
+    # a config edit reruns the jobs of its result, then only the numbers, the tables they
+    # feed and the PDF; a layout edit only the figures and the PDF
+    from wfhelp import planned, tiny_config, write_config
+
+    for edit, wanted, unwanted in (
+            (lambda c: c["sweeps"]["fig07"].update(values=[0.05, 0.2]),
+             {"sweep_curve", "claims", "paper_numbers", "paper_claims_table", "paper_pdf"},
+             {"paper_absorbers_table", "paper_robustness_table", "absorbers_table"}),
+            (lambda c: c["plot"].update(fontsize=8.0), {"plot_bifurcation", "paper_pdf"},
+             {"paper_numbers", "paper_claims_table", "paper_absorbers_table", "claims"})):
+        cfg = tiny_config()
+        edit(cfg)
+        write_config(d, cfg)
+        jobs = planned(d, target="paper")
+        write_config(d, tiny_config())
+        assert wanted <= set(jobs) and not unwanted & set(jobs), jobs
     # a second build of the same results gives the same bytes
     first = pdf.read_bytes()
     r = smk(d, "paper", "--forcerun", "paper_pdf")

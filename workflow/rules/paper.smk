@@ -6,7 +6,7 @@ import glob
 from vivnes import __version__ as VIVNES_VERSION
 from vivnes.article import tex_problem
 
-PAPER = config.get("paper") or {"robustness": False}
+PAPER = {"robustness": False, **(config.get("paper") or {})}  # the schema's defaults
 PAPER_SOURCES = sorted(
     os.path.relpath(p)
     for pattern in ("*.sty", "*.bib", "sections/*.tex")
