@@ -240,6 +240,7 @@ def article_numbers(claims: pd.DataFrame, optima: pd.DataFrame, regimes: dict[st
     out["chaosCaseNumber"] = str(int(chaos_case[3:]))
     if absorber_verdicts is not None:
         out.update(verdict_counts(absorber_verdicts, "absorberVerdicts"))
+        out["absorberListFail"] = _claim_list(absorber_verdicts, FAILS)
     out.update(config_numbers(config))
     out["vivnesVersion"] = latex_text(version)
     return out
