@@ -143,3 +143,22 @@ def test_zenodo_metadata_names_the_deposition():
     assert meta["upload_type"] == "dataset" and meta["license"] == "MIT" and meta["creators"]
     assert "Rotational Nonlinear Energy Sink" in meta["title"]
     assert any(r["relation"] == "isSupplementTo" for r in meta["related_identifiers"])
+
+
+@pytest.mark.slow
+def test_kernels_compiled_for_the_generic_cpu_give_the_same_bytes(tiny_absorbers, tmp_path):
+    """Every result family (regimes, sweeps, optima, maps, basins, hysteresis, frequencies,
+    Lyapunov, accuracy, absorbers, figures) with numba compiling for the generic x86-64 CPU
+    (SSE2, no AVX, LLVM's own vector width) equals the native build (AVX2 8 lanes wide here,
+    or AVX-512 16 wide) byte for byte (docs/model.md §19.3)."""
+    import subprocess
+
+    from wfhelp import copy_workflow, outputs, smk_cmd
+
+    d = copy_workflow(tmp_path)  # no kernel cache: its compile jobs compile for the generic CPU
+    env = dict(os.environ, NUMBA_CPU_NAME="generic")
+    r = subprocess.run(smk_cmd(d, "all", "absorbers"), capture_output=True, text=True, env=env)
+    assert r.returncode == 0, r.stdout + r.stderr
+    native, generic = outputs(tiny_absorbers), outputs(d)
+    assert set(generic) <= set(native) and len(generic) > 100
+    assert [f for f in generic if generic[f] != native[f]] == []
