@@ -215,3 +215,15 @@ def test_paper_without_tex_stops_before_any_job_naming_the_install(tmp_path):
     problem = [line for line in (r.stdout + r.stderr).splitlines() if article.TEX_INSTALL in line]
     assert problem and "latexmk" in problem[0], r.stdout + r.stderr
     assert not (d / "results").exists()  # no job ran
+
+
+def test_saved_figures_embed_truetype_not_type3_fonts(tmp_path):
+    """The article's PDF may hold no Type 3 font: the figures it includes are TrueType."""
+    from vivnes.figstyle import plt, save_figure
+
+    fig, ax = plt.subplots(figsize=(2, 1.5))
+    ax.plot([0, 1], [0, 1])
+    ax.set_xlabel(r"$\tau = \omega t$ [-]")
+    save_figure(fig, tmp_path / "f.pdf")
+    data = (tmp_path / "f.pdf").read_bytes()
+    assert b"/Type3" not in data and b"/FontFile2" in data
