@@ -61,7 +61,7 @@ rule paper_numbers:
         runtime=5,
     params:
         config={k: config[k] for k in ("physics", "run", "classifier", "regimes", "sweeps", "pso", "review")},
-        chaos_case=next(k for k in LYAP["cases"] if config["regimes"][k]["regime"] == "chaotic"),
+        chaos_case=rules.claims.params.chaos_case,  # the claims' chaotic example
     script:
         "../scripts/paper_numbers.py"
 
