@@ -152,9 +152,16 @@ rule paper_pdf:
 
 
 rule paper:
-    """The reproduction article, results/paper/article.pdf (not part of `all`; needs TeX)."""
+    """The reproduction article, results/paper/article.pdf (not part of `all`; needs TeX),
+    and what it is built from, so that a deleted intermediate is rebuilt (Snakemake does not
+    rebuild a missing input of an up-to-date output): the generated numbers and tables, and
+    what `all` and `absorbers` request."""
     input:
         rules.paper_pdf.output.pdf,
+        rules.paper_pdf.input.numbers,
+        rules.paper_pdf.input.metadata,
+        rules.paper_pdf.input.tables,
+        lambda w: [*rules.all.input, *rules.absorbers.input],
     localrule: True
 
 
@@ -188,7 +195,9 @@ rule archive_results:
 
 
 rule archive:
-    """The results archive, results/archive/vivnes-<version>-results.tar.gz (not part of `all`)."""
+    """The results archive, results/archive/vivnes-<version>-results.tar.gz (not part of
+    `all`), and every file it packs (a deleted one is rebuilt)."""
     input:
         rules.archive_results.output,
+        lambda w: sorted({str(f) for f in [*rules.all.input, *rules.absorbers.input, *ARCHIVE_NEEDS]}),
     localrule: True
