@@ -162,3 +162,19 @@ def test_kernels_compiled_for_the_generic_cpu_give_the_same_bytes(tiny_absorbers
     native, generic = outputs(tiny_absorbers), outputs(d)
     assert set(generic) <= set(native) and len(generic) > 100
     assert [f for f in generic if generic[f] != native[f]] == []
+
+
+def test_a_failed_verify_says_when_the_archive_comes_from_another_cpu(tmp_path, capsys):
+    here = archive.cpu_info()
+    other = dict(here, model="Another CPU", avx512f=not here["avx512f"])
+    root = _tree(tmp_path)
+    out = root / "results" / "archive" / "a.tar.gz"
+    archive.write_archive(out, root, archive.result_files(root),
+                          {"provenance.json": archive.provenance_text("0", "abc", other)})
+    assert cli(["verify", str(out), "--root", str(root)]) == 0
+    assert "note:" not in capsys.readouterr().out  # a match needs no note
+    (root / "results" / "fig07.pdf").write_bytes(b"other bytes")
+    assert cli(["verify", str(out), "--root", str(root)]) == 1
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0] == "differs: results/fig07.pdf" and "Another CPU" in lines[-1] and "19.3" in lines[-1]
+    assert archive.cpu_note(here, here) == "" and archive.cpu_note(None, here) == ""

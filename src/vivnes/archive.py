@@ -212,5 +212,44 @@ def verify(manifest_or_archive: str | os.PathLike, root: str | os.PathLike = "."
     return out
 
 
+#: What the manifest's digests prove across CPUs (docs/model.md §19.3), carried in the
+#: archive's provenance.json: every file is compared by its bytes.
+CROSS_CPU = {
+    "byte_identical_across_kernel_instruction_sets": "every result file: the kernels compiled for the "
+    "generic x86-64 CPU and for the host give the same bytes (tested on an AVX2 host, "
+    "tests/test_archive.py)",
+    "not_established": "CPUs whose C library or numpy take other code paths (AVX-512 variants of "
+    "log, exp, the FFT, reductions): there a file may differ in its last bits, chaotic results "
+    "entirely; verify then lists it as differing (no numeric tolerance)",
+    "see": "docs/model.md section 19.3",
+}
+
+
 def provenance_text(version: str, commit: str, cpu: dict) -> str:
-    return json.dumps({"vivnes": version, "commit": commit, "cpu": cpu}, indent=2, sort_keys=True) + "\n"
+    return json.dumps({"vivnes": version, "commit": commit, "cpu": cpu, "cross_cpu": CROSS_CPU},
+                      indent=2, sort_keys=True) + "\n"
+
+
+def archive_cpu(path: str | os.PathLike) -> dict | None:
+    """The CPU an archive was made on (its provenance.json), or None (a manifest file)."""
+    if not tarfile.is_tarfile(path):
+        return None
+    with tarfile.open(path, "r:*") as tar:
+        try:
+            member = tar.extractfile("provenance.json")
+        except KeyError:
+            return None
+        return json.loads(member.read()).get("cpu") if member else None
+
+
+def cpu_note(made_on: dict | None, here: dict) -> str:
+    """A line saying that the archive comes from another kind of CPU, if it does (empty if
+    not, or unknown): the reader of a failed verify knows where to look (§19.3)."""
+    keys = ("model", "avx2", "avx512f")
+    if not made_on or all(made_on.get(k) == here.get(k) for k in keys):
+        return ""
+
+    def show(c):
+        return f"{c.get('model') or 'unknown'} (AVX2 {c.get('avx2')}, AVX-512 {c.get('avx512f')})"
+    return (f"note: the archive was made on {show(made_on)}, this machine is {show(here)}: "
+            "see docs/model.md section 19.3 for what may differ across CPUs")

@@ -94,14 +94,15 @@ def build_parser() -> argparse.ArgumentParser:
 
 def verify_command(args) -> int:
     """``verify``: 0 if the tree matches the manifest, 1 if a file differs, is missing or extra."""
-    from .archive import ArchiveError, verify
+    from .archive import ArchiveError, archive_cpu, cpu_info, cpu_note, verify
 
     try:
         comparison = verify(args.source, args.root)
+        note = "" if comparison.ok else cpu_note(archive_cpu(args.source), cpu_info())
     except (ArchiveError, OSError) as exc:
         print(f"vivnes: error: {exc}", file=sys.stderr)
         return 2
-    print(comparison.report())
+    print(comparison.report() + (f"\n{note}" if note else ""))
     return 0 if comparison.ok else 1
 
 
