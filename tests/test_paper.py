@@ -115,6 +115,13 @@ def test_claims_table_escapes_and_counts():
                                             "claimsNotReproduced": 1}
 
 
+def test_a_sentence_that_states_a_verdict_reads_it_from_the_claims():
+    claim = article.VERDICT_MACROS["verdictOptimaSHolds"]
+    claims = pd.DataFrame({"claim": ["other", claim], "verdict": [article.REPRODUCED, article.PARTLY]})
+    assert article.verdict_macros(claims) == {"verdictOptimaSHolds": "partly"}
+    assert article.verdict_macros(claims.iloc[:1]) == {"verdictOptimaSHolds": "n/a"}
+
+
 def test_log_problems_name_undefined_references_and_wide_boxes():
     log = ("LaTeX Warning: Reference `fig:x' on page 2 undefined on input line 7.\n"
            "Overfull \\hbox (3.2pt too wide) in paragraph at lines 1--2\n"

@@ -28,6 +28,9 @@ _WORDS = ("Zero", "One", "Two", "Three", "Four", "Five", "Six", "Seven", "Eight"
 #: The criteria and flow readings as they appear in macro names (TeX names are letters only).
 CRITERION_NAMES = {"total_energy": "TotalEnergy", "S": "S", "nes_share": "NesShare"}
 FLOW_NAMES = {"band": "band", "omega1": "omegaOne"}
+#: Macros holding one claim's verdict, for sentences that state it (the claim's text as in
+#: :func:`vivnes.claims.claims_table`; "n/a" when the run has no such row).
+VERDICT_MACROS = {"verdictOptimaSHolds": "the band optima's S holds under a converged integrator"}
 #: Significant figures of a configured value in the text (results get :func:`number`'s 3).
 CONFIG_DIGITS = 6
 
@@ -108,6 +111,15 @@ def claim_counts(claims: pd.DataFrame) -> dict[str, int]:
     v = claims.verdict
     return {"claimsTotal": len(v), "claimsReproduced": int((v == REPRODUCED).sum()),
             "claimsPartly": int((v == PARTLY).sum()), "claimsNotReproduced": int((v == NOT).sum())}
+
+
+def verdict_macros(claims: pd.DataFrame) -> dict[str, str]:
+    """The verdicts of the claims of :data:`VERDICT_MACROS` ("n/a" where the run has none)."""
+    out = {}
+    for name, claim in VERDICT_MACROS.items():
+        rows = claims[claims.claim == claim]
+        out[name] = latex_text(rows.verdict.iloc[0]) if len(rows) else "n/a"
+    return out
 
 
 def _claim_list(claims: pd.DataFrame, verdict: str) -> str:
@@ -231,6 +243,7 @@ def article_numbers(claims: pd.DataFrame, optima: pd.DataFrame, regimes: dict[st
     out["claimsListNotReproduced"] = _claim_list(claims, NOT)
     out["claimsListPartly"] = _claim_list(claims, PARTLY)
     out["claimsListReproduced"] = _claim_list(claims, REPRODUCED)
+    out.update(verdict_macros(claims))
     out.update(optima_numbers(optima))
     out.update(regime_numbers(regimes))
     out.update(accuracy_numbers(accuracy, accuracy_optima))
