@@ -263,3 +263,5 @@ absorbers:
     n: 5
   figure_m_r: 0.2
   variants: []
+paper:
+  robustness: false

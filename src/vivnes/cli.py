@@ -128,7 +128,26 @@ def build_parser() -> argparse.ArgumentParser:
     plot.add_argument("-o", "--out", dest="figure", default=None,
                       help="PDF to write, its PNG beside it (default: RUN's name with .pdf and .png, "
                            "in the current directory)")
+    ver = sub.add_parser("verify", help="compare a built tree with a results archive or its manifest",
+                         description="List every result file that differs from, is missing from or "
+                                     "is not in the archive's MANIFEST.sha256; exit 1 on any.")
+    ver.add_argument("source", help="results archive (.tar.gz) or a MANIFEST.sha256")
+    ver.add_argument("--root", default=".", help="the workflow directory holding results/ (default: .)")
     return parser
+
+
+def verify_command(args) -> int:
+    """``verify``: 0 if the tree matches the manifest, 1 if a file differs, is missing or extra."""
+    from vivnes.pipeline.archive import ArchiveError, archive_cpu, cpu_info, cpu_note, verify
+
+    try:
+        comparison = verify(args.source, args.root)
+        note = "" if comparison.ok else cpu_note(archive_cpu(args.source), cpu_info())
+    except (ArchiveError, OSError) as exc:
+        print(f"vivnes: error: {exc}", file=sys.stderr)
+        return 2
+    print(comparison.report() + (f"\n{note}" if note else ""))
+    return 0 if comparison.ok else 1
 
 
 _KINDS = ((stat.S_ISDIR, "a directory"), (stat.S_ISCHR, "a character device"),
@@ -278,6 +297,8 @@ def plot_command(args: argparse.Namespace) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    if args.command == "verify":
+        return verify_command(args)
     try:
         if args.command == "plot":
             plot_command(args)
