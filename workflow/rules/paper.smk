@@ -106,7 +106,7 @@ rule paper_robustness_table:
     """The robustness table as LaTeX (paper.robustness), or a sentence that it is not built."""
     input:
         robustness=["results/tables/robustness.csv"] if PAPER["robustness"] else [],
-        code=code("paper_tables.py"),
+        code=code("paper_robustness.py"),
     output:
         robustness="results/paper/robustness.tex",
     log:
@@ -119,7 +119,7 @@ rule paper_robustness_table:
     params:
         robustness=PAPER["robustness"],
     script:
-        "../scripts/paper_tables.py"
+        "../scripts/paper_robustness.py"
 
 
 rule paper_pdf:
