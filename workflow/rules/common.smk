@@ -4,6 +4,7 @@ import os
 import re
 
 from vivnes.pipeline.codeinputs import ImportCache, code_inputs
+from vivnes.pipeline.snakemake_internals import shared
 from vivnes.config.limits import basin_shards, map_shards
 from vivnes.pipeline.report_order import figure_labels
 from vivnes.config.settings import curve_stems as settings_curve_stems

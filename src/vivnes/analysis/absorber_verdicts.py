@@ -120,32 +120,43 @@ def _beats(table: pd.DataFrame, a: str, b: str, detune: float = 0.0) -> tuple[in
 
 def verdicts(table: pd.DataFrame, S_tol: float) -> pd.DataFrame:
     """The verdict rows: claim, evidence, rule, verdict (each computed by its rule)."""
-    rows = []
-
-    def beat(claim, a, b):
-        n, k, u, ev = _beats(table, a, b)
-        rows.append({"claim": claim, "evidence": f"residual 1 - S, {a} vs {b}: {ev or 'no m_r'}",
-                     "rule": f"holds if {a}'s residual is below {b}'s at every m_r; partly if at some",
-                     "verdict": count_verdict(n, k, u)})
-
-    beat("the rotational NES suppresses more than a TMD of equal mass (band S)", "rotational_nes", "tmd")
-    beat("the rotational NES suppresses more than a cubic NES of equal mass (band S)", "rotational_nes",
-         "cubic_nes")
-    beat("the cubic NES suppresses more than a TMD of equal mass (band S)", "cubic_nes", "tmd")
-    beat("the optimised TMD suppresses more than Den Hartog's tuning (band S)", "tmd", "tmd_den_hartog")
     nom = table[table.detune == 0.0]
-    for row, nested in NESTED.items():
-        g = nom[nom.absorber == row]
-        blown = ~valid(g)
-        missed = g[(g.optimum_from == nested) & ~blown]
-        rows.append({"claim": f"the swarm of {row} finds at least the optimum of {nested}, a design "
-                              "inside its bounds (band S)",
-                     "evidence": "; ".join(f"m_r {r.m_r:g}" for r in missed.itertuples()) or "none missed",
-                     "rule": f"holds if at no m_r {nested}'s optimum has the larger S (it is then "
-                             f"{row}'s, optimum_from = {nested}); partly if at some",
-                     "verdict": count_verdict(len(g) - len(missed) - int(blown.sum()), len(g),
-                                              int(blown.sum()))})
-    w = winners(table)
+    rows = [_beat(table, claim, a, b) for claim, a, b in (
+        ("the rotational NES suppresses more than a TMD of equal mass (band S)", "rotational_nes", "tmd"),
+        ("the rotational NES suppresses more than a cubic NES of equal mass (band S)", "rotational_nes",
+         "cubic_nes"),
+        ("the cubic NES suppresses more than a TMD of equal mass (band S)", "cubic_nes", "tmd"),
+        ("the optimised TMD suppresses more than Den Hartog's tuning (band S)", "tmd", "tmd_den_hartog"),
+    )]
+    rows += [_nested_row(nom, row, nested) for row, nested in NESTED.items()]
+    rows += [_mistuning_row(winners(table)), _survival_row(nom, S_tol), _bounds_row(nom)]
+    rows += _mechanism_rows(table, nom)
+    return pd.DataFrame(rows, columns=["claim", "evidence", "rule", "verdict"])
+
+
+def _beat(table: pd.DataFrame, claim: str, a: str, b: str) -> dict:
+    """Row ``a`` leaves less residual amplitude than row ``b`` at every m_r."""
+    n, k, u, ev = _beats(table, a, b)
+    return {"claim": claim, "evidence": f"residual 1 - S, {a} vs {b}: {ev or 'no m_r'}",
+            "rule": f"holds if {a}'s residual is below {b}'s at every m_r; partly if at some",
+            "verdict": count_verdict(n, k, u)}
+
+
+def _nested_row(nom: pd.DataFrame, row: str, nested: str) -> dict:
+    """The swarm of ``row`` finds at least the optimum of ``nested``, a design inside its bounds."""
+    g = nom[nom.absorber == row]
+    blown = ~valid(g)
+    missed = g[(g.optimum_from == nested) & ~blown]
+    return {"claim": f"the swarm of {row} finds at least the optimum of {nested}, a design "
+                     "inside its bounds (band S)",
+            "evidence": "; ".join(f"m_r {r.m_r:g}" for r in missed.itertuples()) or "none missed",
+            "rule": f"holds if at no m_r {nested}'s optimum has the larger S (it is then "
+                    f"{row}'s, optimum_from = {nested}); partly if at some",
+            "verdict": count_verdict(len(g) - len(missed) - int(blown.sum()), len(g), int(blown.sum()))}
+
+
+def _mistuning_row(w: pd.DataFrame) -> dict:
+    """The winner at each m_r is also the winner on a mistuned structure (``w``: :func:`winners`)."""
     nominal = w[w.detune == 0.0].set_index("m_r").winner
     mis = w[w.detune != 0.0]
     unknown = [not r.winner or not nominal.get(r.m_r) for r in mis.itertuples()]
@@ -153,29 +164,42 @@ def verdicts(table: pd.DataFrame, S_tol: float) -> pd.DataFrame:
     changed = "; ".join(f"m_r {r.m_r:g}, d {r.detune:+g}: {r.winner or 'every row blew up'}"
                         for r, s in zip(mis.itertuples(), same) if not s)
     changed = changed or ("none" if len(mis) else "no mistuning configured")
-    rows.append({"claim": "the winner at each m_r is also the winner on a mistuned structure",
-                 "evidence": f"nominal winners: {'; '.join(f'm_r {m:g}: {v}' for m, v in nominal.items())}; "
-                             f"changed under mistuning: {changed}",
-                 "rule": "holds if every (m_r, detune) has its nominal winner; partly if some",
-                 "verdict": count_verdict(sum(same), len(mis), sum(unknown))})
+    return {"claim": "the winner at each m_r is also the winner on a mistuned structure",
+            "evidence": f"nominal winners: {'; '.join(f'm_r {m:g}: {v}' for m, v in nominal.items())}; "
+                        f"changed under mistuning: {changed}",
+            "rule": "holds if every (m_r, detune) has its nominal winner; partly if some",
+            "verdict": count_verdict(sum(same), len(mis), sum(unknown))}
+
+
+def _survival_row(nom: pd.DataFrame, S_tol: float) -> dict:
+    """Every nominal optimum's band S holds under DOP853."""
     known = valid(nom) & nom.S_dop853.notna()
     ok = ~nom.integrator_dependent.astype(bool) & known
     bad = "; ".join(f"{r.absorber} m_r {r.m_r:g}: {r.S:.3g} vs {r.S_dop853:.3g}"
                     for r in nom[~ok].itertuples()) or "none"
-    rows.append({"claim": "every optimum's band S holds under a converged integrator (DOP853)",
-                 "evidence": f"{int(ok.sum())} of {len(nom)} optima hold; flagged (S vs S_dop853): {bad}",
-                 "rule": f"holds if every nominal optimum's |S_dop853 - S| <= review.accuracy.S_tol "
-                         f"= {S_tol:g}; partly if some",
-                 "verdict": count_verdict(int(ok.sum()), len(nom), int((~known).sum()))})
+    return {"claim": "every optimum's band S holds under a converged integrator (DOP853)",
+            "evidence": f"{int(ok.sum())} of {len(nom)} optima hold; flagged (S vs S_dop853): {bad}",
+            "rule": f"holds if every nominal optimum's |S_dop853 - S| <= review.accuracy.S_tol "
+                    f"= {S_tol:g}; partly if some",
+            "verdict": count_verdict(int(ok.sum()), len(nom), int((~known).sum()))}
+
+
+def _bounds_row(nom: pd.DataFrame) -> dict:
+    """No optimised row's optimum sits on a bound of its search."""
     opt = nom[nom.absorber.isin(OPTIMISED)]
     pinned = opt[opt.at_bound.fillna("").astype(str) != ""]
     on_bound = "; ".join(f"{r.absorber} m_r {r.m_r:g}: {r.at_bound}" for r in pinned.itertuples())
-    rows.append({"claim": "no optimum sits on a bound of its search (the bounds are wide enough)",
-                 "evidence": on_bound or "none on a bound",
-                 "rule": "holds if no optimised row's optimum has a free parameter on a bound; "
-                         "partly if some",
-                 "verdict": count_verdict(len(opt) - len(pinned), len(opt))})
+    return {"claim": "no optimum sits on a bound of its search (the bounds are wide enough)",
+            "evidence": on_bound or "none on a bound",
+            "rule": "holds if no optimised row's optimum has a free parameter on a bound; "
+                    "partly if some",
+            "verdict": count_verdict(len(opt) - len(pinned), len(opt))}
+
+
+def _mechanism_rows(table: pd.DataFrame, nom: pd.DataFrame) -> list[dict]:
+    """Each absorber's suppression comes from dissipation, not from moving the lock-in."""
     mech = mechanisms(table).set_index("absorber")
+    rows = []
     for row in mech.index:
         g = nom[nom.absorber == row]
         each = [mechanism(r.S, r.S_wide, bool(r.wide_holds_lockin)) for r in g.itertuples()]
@@ -186,7 +210,7 @@ def verdicts(table: pd.DataFrame, S_tol: float) -> pd.DataFrame:
                              "holding both lock-ins; partly if at some",
                      "verdict": count_verdict(each.count("dissipation"), len(each),
                                               each.count(UNDETERMINED))})
-    return pd.DataFrame(rows, columns=["claim", "evidence", "rule", "verdict"])
+    return rows
 
 
 #: Where the absorber study's claims are judged (the ``where`` column of a claims table).

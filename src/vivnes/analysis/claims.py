@@ -174,6 +174,18 @@ def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.
     converged integrator where this run knows it (regime examples re-checked by DOP853).
     """
     th = lockin_A_LO_min
+    rows = [*_regime_rows(regimes, th), *_trend_rows(fig07, fig08, th), *_optima_rows(optima, bounds)]
+    if fig09:
+        rows.append(_share_row(fig09, optima, tau_permanent, share_level))
+    if lyapunov is not None:
+        rows.append(_chaos_row(lyapunov, chaos_case, chaos_from, lyapunov_min))
+    if accuracy_optima is not None:
+        rows.append(_survival_row(accuracy_optima))
+    return pd.DataFrame(rows)
+
+
+def _regime_rows(regimes: list[dict], th: float) -> list[dict]:
+    """Claims 1a-e: each regime example's regime exists inside the lock-in band."""
     rows = []
     for r in regimes:
         name = r["expected"]
@@ -187,28 +199,40 @@ def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.
                          "reproduced if found at a U inside the lock-in band; partly if only "
                          "outside; else not reproduced (reference: the same rule on the U it confirms)",
                          regime_exists(reg, A_LO, name, th), ref_verdict))
+    return rows
+
+
+def _trend_rows(fig07: list[pd.DataFrame], fig08: list[pd.DataFrame], th: float) -> list[dict]:
+    """Claims 2-3: the trends over r_r (Fig 7) and m_r (Fig 8) of the lock-in-band means."""
     rr = [(float(d.r_r.iloc[0]), band_mean(d, "A", th), band_mean(d, "S", th)) for d in fig07]
     mr = [(float(d.m_r.iloc[0]), band_mean(d, "A", th), band_mean(d, "S", th), lockin_onset(d, th))
           for d in fig08]
-    rows.append(_row("smaller r_r mitigates more", "Sec. 4.2, Fig 7",
-                     "lock-in-band mean A by r_r: " + ", ".join(f"{x:g}: {a:.3f}" for x, a, _ in rr),
-                     _monotone_rule("mean A", "r_r", increasing=True),
-                     monotone([x[0] for x in rr], [x[1] for x in rr], increasing=True)))
     d_rr = value_range([x[2] for x in rr])
     d_mr = value_range([x[2] for x in mr])
-    rows.append(_row("r_r matters more than m_r", "Sec. 4.2, Figs 7-8",
-                     f"range of lock-in-band mean S: over the r_r set {d_rr:.3f}, over the m_r set "
-                     f"{d_mr:.3f}", "reproduced if the r_r range exceeds the m_r range",
-                     larger_effect(d_rr, d_mr)))
-    rows.append(_row("larger m_r lowers the amplitude", "Sec. 4.2, Fig 8",
-                     "lock-in-band mean A by m_r: " + ", ".join(f"{x[0]:g}: {x[1]:.3f}" for x in mr),
-                     _monotone_rule("mean A", "m_r", increasing=False),
-                     monotone([x[0] for x in mr], [x[1] for x in mr], increasing=False)))
-    rows.append(_row("larger m_r moves the curves to lower U", "Sec. 4.2, Fig 8",
-                     "lock-in onset U [m/s] by m_r: " + ", ".join(f"{x[0]:g}: {x[3]:.3f}" for x in mr),
-                     _monotone_rule("onset", "m_r", increasing=False),
-                     monotone([x[0] for x in mr], [x[3] for x in mr], increasing=False)))
+    return [
+        _row("smaller r_r mitigates more", "Sec. 4.2, Fig 7",
+             "lock-in-band mean A by r_r: " + ", ".join(f"{x:g}: {a:.3f}" for x, a, _ in rr),
+             _monotone_rule("mean A", "r_r", increasing=True),
+             monotone([x[0] for x in rr], [x[1] for x in rr], increasing=True)),
+        _row("r_r matters more than m_r", "Sec. 4.2, Figs 7-8",
+             f"range of lock-in-band mean S: over the r_r set {d_rr:.3f}, over the m_r set "
+             f"{d_mr:.3f}", "reproduced if the r_r range exceeds the m_r range",
+             larger_effect(d_rr, d_mr)),
+        _row("larger m_r lowers the amplitude", "Sec. 4.2, Fig 8",
+             "lock-in-band mean A by m_r: " + ", ".join(f"{x[0]:g}: {x[1]:.3f}" for x in mr),
+             _monotone_rule("mean A", "m_r", increasing=False),
+             monotone([x[0] for x in mr], [x[1] for x in mr], increasing=False)),
+        _row("larger m_r moves the curves to lower U", "Sec. 4.2, Fig 8",
+             "lock-in onset U [m/s] by m_r: " + ", ".join(f"{x[0]:g}: {x[3]:.3f}" for x in mr),
+             _monotone_rule("onset", "m_r", increasing=False),
+             monotone([x[0] for x in mr], [x[3] for x in mr], increasing=False)),
+    ]
+
+
+def _optima_rows(optima: pd.DataFrame, bounds: dict) -> list[dict]:
+    """Claim 4, under each reading of "at resonance": the optima's regime, r_r and m_r."""
     lo_r, hi_m = bounds["r_r"][0], bounds["m_r"][1]
+    rows = []
     for flow, opt in optima.groupby("flow", sort=False):
         opt = opt.set_index("criterion")
         desc = "; ".join(f"{c}: m_r={o.m_r:.3g}, r_r={o.r_r:.3g}, S={o.S:.3f}, {o.regime}"
@@ -232,48 +256,57 @@ def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.
                              f"within {S_SIMILAR_TOL:g} of theirs; partly if one of the two",
                              similar_with_less_mass(opt.loc["S", "m_r"], opt.loc["S", "S"],
                                                     energy.m_r, energy.S, tol=S_SIMILAR_TOL)))
-    if fig09:
-        peaks = {c: peak_share(df, tau_permanent) for c, df in fig09.items()}
-        dissipated = optima[optima.flow == "band"].set_index("criterion").dissipated_share
-        rows.append(_row("the NES energy share comes close to 100 % (band optima)", "Sec. 4.3, Fig 9",
-                         f"largest instantaneous NES share over tau >= {tau_permanent:g}: "
-                         + ", ".join(f"{c}: {v:.1f} %" for c, v in peaks.items())
-                         + "; energy the NES dissipates there at Omega = 1, in % of the fluid force's "
-                         "work on the cylinder: "
-                         + ", ".join(f"{c}: {share_text(dissipated[c])}" for c in peaks),
-                         f"reproduced if every optimum reaches {share_level:g} %; partly if some",
-                         share_near_full(list(peaks.values()), share_level)))
-    if lyapunov is not None:
-        sub = lyapunov[(lyapunov.kind == "window") & (lyapunov.method == "kernel")
-                       & (lyapunov.case == chaos_case) & (lyapunov.tau_start >= chaos_from)]
-        sub = sub.sort_values("tau_start")
-        ens = lyapunov[(lyapunov.kind == "ensemble") & (lyapunov.method == "kernel")
-                       & lyapunov.case.str.startswith(chaos_case + "~")]
-        ev = (f"{chaos_case}, largest Lyapunov exponent [1/tau] by window: "
-              + ", ".join(f"{a:g}-{b:g}: {v:.3g}"
-                          for a, b, v in zip(sub.tau_start, sub.tau_end, sub.lyapunov)))
-        if len(ens) and len(sub):
-            last = ens[ens.tau_start == ens.tau_start.max()]
-            ev += (f"; nearby starts chaotic in the last window: {int((last.lyapunov > lyapunov_min).sum())} "
-                   f"of {len(last)}")
-        rows.append(_row(f"the {chaos_case} chaos persists beyond tau {chaos_from:g}",
-                         "Sec. 4.1; beyond the paper (its runs end at tau_end)",
-                         ev if len(sub) else "no windows",
-                         f"reproduced if the exponent is above {lyapunov_min:g} in every window from tau "
-                         f"{chaos_from:g}; partly if in the first of them but not in every one (a "
-                         "chaotic transient); else not reproduced",
-                         chaos_persists(sub.lyapunov.to_numpy(), lyapunov_min)))
-    if accuracy_optima is not None:
-        band = accuracy_optima[accuracy_optima.flow == "band"]
-        ev = "; ".join(f"{o.criterion}: S {o.S_rk4:.3f} (RK4) vs {o.S_dop853:.3f} (DOP853)"
-                       for o in band.itertuples())
-        verdict = count_rule(*count_finite(band.S_holds.fillna(False), band.S_holds))
-        # reference: a difference that no flow point's outcome calls integrator-dependent
-        # (multistable, a transient of the reference, chaos whose statistics agree) holds too
-        free = band.n_dependent.eq(0) if "n_dependent" in band else False
-        ref = count_rule(*count_finite((band.S_holds.fillna(False) | free), band.S_holds))
-        rows.append(_row("the band optima's S holds under a converged integrator", "Sec. 4.3",
-                         ev, "reproduced if every band optimum's |S_DOP853 - S_RK4| is within "
-                         "review.accuracy.S_tol; partly if some (reference: also holds where no "
-                         "flow point is integrator-dependent, docs/model.md 7.6)", verdict, ref))
-    return pd.DataFrame(rows)
+    return rows
+
+
+def _share_row(fig09: dict, optima: pd.DataFrame, tau_permanent: float, share_level: float) -> dict:
+    """The band optima's NES energy share comes close to 100 % (Fig 9)."""
+    peaks = {c: peak_share(df, tau_permanent) for c, df in fig09.items()}
+    dissipated = optima[optima.flow == "band"].set_index("criterion").dissipated_share
+    return _row("the NES energy share comes close to 100 % (band optima)", "Sec. 4.3, Fig 9",
+                f"largest instantaneous NES share over tau >= {tau_permanent:g}: "
+                + ", ".join(f"{c}: {v:.1f} %" for c, v in peaks.items())
+                + "; energy the NES dissipates there at Omega = 1, in % of the fluid force's "
+                "work on the cylinder: "
+                + ", ".join(f"{c}: {share_text(dissipated[c])}" for c in peaks),
+                f"reproduced if every optimum reaches {share_level:g} %; partly if some",
+                share_near_full(list(peaks.values()), share_level))
+
+
+def _chaos_row(lyapunov: pd.DataFrame, chaos_case: str, chaos_from: float, lyapunov_min: float) -> dict:
+    """The chaos of ``chaos_case`` persists beyond tau ``chaos_from`` (kernel exponents by window)."""
+    sub = lyapunov[(lyapunov.kind == "window") & (lyapunov.method == "kernel")
+                   & (lyapunov.case == chaos_case) & (lyapunov.tau_start >= chaos_from)]
+    sub = sub.sort_values("tau_start")
+    ens = lyapunov[(lyapunov.kind == "ensemble") & (lyapunov.method == "kernel")
+                   & lyapunov.case.str.startswith(chaos_case + "~")]
+    ev = (f"{chaos_case}, largest Lyapunov exponent [1/tau] by window: "
+          + ", ".join(f"{a:g}-{b:g}: {v:.3g}"
+                      for a, b, v in zip(sub.tau_start, sub.tau_end, sub.lyapunov)))
+    if len(ens) and len(sub):
+        last = ens[ens.tau_start == ens.tau_start.max()]
+        ev += (f"; nearby starts chaotic in the last window: {int((last.lyapunov > lyapunov_min).sum())} "
+               f"of {len(last)}")
+    return _row(f"the {chaos_case} chaos persists beyond tau {chaos_from:g}",
+                "Sec. 4.1; beyond the paper (its runs end at tau_end)",
+                ev if len(sub) else "no windows",
+                f"reproduced if the exponent is above {lyapunov_min:g} in every window from tau "
+                f"{chaos_from:g}; partly if in the first of them but not in every one (a "
+                "chaotic transient); else not reproduced",
+                chaos_persists(sub.lyapunov.to_numpy(), lyapunov_min))
+
+
+def _survival_row(accuracy_optima: pd.DataFrame) -> dict:
+    """The band optima's S holds under a converged integrator (the accuracy review's optima)."""
+    band = accuracy_optima[accuracy_optima.flow == "band"]
+    ev = "; ".join(f"{o.criterion}: S {o.S_rk4:.3f} (RK4) vs {o.S_dop853:.3f} (DOP853)"
+                   for o in band.itertuples())
+    verdict = count_rule(*count_finite(band.S_holds.fillna(False), band.S_holds))
+    # reference: a difference that no flow point's outcome calls integrator-dependent
+    # (multistable, a transient of the reference, chaos whose statistics agree) holds too
+    free = band.n_dependent.eq(0) if "n_dependent" in band else False
+    ref = count_rule(*count_finite((band.S_holds.fillna(False) | free), band.S_holds))
+    return _row("the band optima's S holds under a converged integrator", "Sec. 4.3",
+                ev, "reproduced if every band optimum's |S_DOP853 - S_RK4| is within "
+                "review.accuracy.S_tol; partly if some (reference: also holds where no "
+                "flow point is integrator-dependent, docs/model.md 7.6)", verdict, ref)

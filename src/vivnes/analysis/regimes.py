@@ -97,19 +97,20 @@ def classify(r, thr: RegimeThresholds = RegimeThresholds(), absorber=None) -> np
     mod = modulation(get("peak_min"), get("peak_max"))
     rot = np.broadcast_to(np.asarray("rotational" if absorber is None else absorber) == "rotational",
                           lyap.shape)
-    out = np.empty(len(lyap), dtype=object)
-    for i in range(len(lyap)):
-        if blew_up[i]:
-            out[i] = DIVERGED
-        elif locked[i] or (rot[i] and th_range[i] < thr.locked_theta_range_max):
-            out[i] = "locked"
-        elif rot[i] and abs(rev[i]) >= thr.rotation_min_revolutions and cv[i] < thr.rotation_cv_max:
-            out[i] = "rotation"
-        elif mod[i] > thr.smr_modulation_min and (
-                not rot[i] or th_range[i] >= 2 * np.pi * thr.smr_min_revolutions):
-            out[i] = "SMR"
-        elif lyap[i] > thr.lyapunov_min:
-            out[i] = "chaotic"
-        else:
-            out[i] = "periodic"
-    return out.astype(str)
+    rows = zip(blew_up, locked, rot, th_range, rev, cv, mod, lyap)
+    return np.array([_regime(thr, *row) for row in rows], dtype=object).astype(str)
+
+
+def _regime(thr: RegimeThresholds, blew_up, locked, rot, th_range, rev, cv, mod, lyap) -> str:
+    """The regime of one row of :func:`classify`, by the module's rules in their order."""
+    if blew_up:
+        return DIVERGED
+    if locked or (rot and th_range < thr.locked_theta_range_max):
+        return "locked"
+    if rot and abs(rev) >= thr.rotation_min_revolutions and cv < thr.rotation_cv_max:
+        return "rotation"
+    if mod > thr.smr_modulation_min and (not rot or th_range >= 2 * np.pi * thr.smr_min_revolutions):
+        return "SMR"
+    if lyap > thr.lyapunov_min:
+        return "chaotic"
+    return "periodic"

@@ -62,19 +62,22 @@ def robustness_table(claims: dict[str, pd.DataFrame]) -> pd.DataFrame:
     for name in names[1:]:
         order += [c for c in claims[name].claim if c not in order]
     by = {n: t.drop_duplicates("claim").set_index("claim") for n, t in claims.items()}
-    rows = []
-    for c in order:
-        row = {"claim": c, "where": next(by[n].loc[c, "where"] for n in names if c in by[n].index)}
-        verdicts = {n: (by[n].loc[c, "verdict"] if c in by[n].index else NOT_EVALUATED) for n in names}
-        row.update(verdicts)
-        row["changes"] = ", ".join(n for n in names[1:] if verdict_changed(verdicts[n], verdicts[names[0]]))
-        evidence = {n: by[n].loc[c, "evidence"] for n in names if c in by[n].index}
-        first = evidence.get(names[0])
-        parts = [f"{names[0]}: {first}"] if first is not None else []
-        parts += [f"{n}: {e}" for n, e in evidence.items() if n != names[0] and e != first]
-        row["evidence"] = " | ".join(parts)
-        rows.append(row)
+    rows = [_claim_row(c, names, by) for c in order]
     return pd.DataFrame(rows, columns=[*TABLE_COLUMNS[:2], *names, *TABLE_COLUMNS[2:]])
+
+
+def _claim_row(c: str, names: list[str], by: dict[str, pd.DataFrame]) -> dict:
+    """The row of claim ``c`` in :func:`robustness_table` (``by``: each run's claims by claim)."""
+    row = {"claim": c, "where": next(by[n].loc[c, "where"] for n in names if c in by[n].index)}
+    verdicts = {n: (by[n].loc[c, "verdict"] if c in by[n].index else NOT_EVALUATED) for n in names}
+    row.update(verdicts)
+    row["changes"] = ", ".join(n for n in names[1:] if verdict_changed(verdicts[n], verdicts[names[0]]))
+    evidence = {n: by[n].loc[c, "evidence"] for n in names if c in by[n].index}
+    first = evidence.get(names[0])
+    parts = [f"{names[0]}: {first}"] if first is not None else []
+    parts += [f"{n}: {e}" for n, e in evidence.items() if n != names[0] and e != first]
+    row["evidence"] = " | ".join(parts)
+    return row
 
 
 def variant_columns(table: pd.DataFrame) -> list[str]:

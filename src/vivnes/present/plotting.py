@@ -345,22 +345,13 @@ def bifurcation_figure(curves: list[tuple[str, pd.DataFrame]], title: str, U_per
             n_bad = int((~ok).sum())
             ax.plot(U / U_per_U_r, pk, color=color, marker=".", ms=marker_size, ls="none", mew=0,
                     rasterized=True)
-            starts = d.start.unique() if "start" in d else ["fixed"]
-            for s in starts:  # continuation 'both': U increasing solid, decreasing dotted
-                ds = d[d.start == s] if "start" in d else d
-                tag = "" if len(starts) == 1 else f", $U$ {'increasing' if s == 'up' else 'decreasing'}"
-                # unordered curves (Fig 10's optima) may coincide: each drawn thinner than the one
-                # before it, so that one under another still shows at its edges
-                lw = 0.8 if ordered else (1.8, 1.1, 0.5)[k % 3]
-                curve_handles += ax.plot(ds.U / U_per_U_r, ds.A, color=color, lw=lw, zorder=3,
-                                         ls=":" if s == "down" else "-",
-                                         label=label + tag + (f" ({n_bad} diverged)" if n_bad else ""))
+            # unordered curves (Fig 10's optima) may coincide: each drawn thinner than the one
+            # before it, so that one under another still shows at its edges
+            lw = 0.8 if ordered else (1.8, 1.1, 0.5)[k % 3]
+            suffix = f" ({n_bad} diverged)" if n_bad else ""
+            curve_handles += _amplitude_lines(ax, d, U_per_U_r, color, lw, label, suffix)
             if accuracy is not None:
-                acc = accuracy[k]
-                dep = acc.integrator_dependent.to_numpy(bool)
-                Ur = acc.U.to_numpy() / U_per_U_r
-                ax.plot(Ur[~dep], acc.A_rk4[~dep], "o", color=color, ms=3, mew=0.6, zorder=4)
-                ax.plot(Ur[dep], acc.A_rk4[dep], "o", mfc="none", mec=color, ms=3, mew=0.6, zorder=4)
+                _accuracy_marks(ax, accuracy[k], U_per_U_r, color)
             if keys[k] not in baselines:
                 baselines.append(keys[k])
                 ax.plot(df.U / U_per_U_r, df.A_LO, color="k" if len(set(keys)) == 1 else color,
@@ -373,6 +364,30 @@ def bifurcation_figure(curves: list[tuple[str, pd.DataFrame]], title: str, U_per
         fig.legend(handles=handles, frameon=False, loc="outside lower center", ncol=2,
                    fontsize=fontsize - 1.5, handlelength=1.6, columnspacing=1.0)
     return fig
+
+
+def _amplitude_lines(ax, d: pd.DataFrame, U_per_U_r: float, color, lw: float, label: str,
+                     suffix: str) -> list:
+    """A/D of one curve against U_r; a continuation 'both' as two lines, U increasing solid
+    and decreasing dotted (labelled ``label``, the direction, ``suffix``).  Returns the lines
+    (for the legend)."""
+    starts = d.start.unique() if "start" in d else ["fixed"]
+    lines = []
+    for s in starts:
+        ds = d[d.start == s] if "start" in d else d
+        tag = "" if len(starts) == 1 else f", $U$ {'increasing' if s == 'up' else 'decreasing'}"
+        lines += ax.plot(ds.U / U_per_U_r, ds.A, color=color, lw=lw, zorder=3,
+                         ls=":" if s == "down" else "-", label=label + tag + suffix)
+    return lines
+
+
+def _accuracy_marks(ax, acc: pd.DataFrame, U_per_U_r: float, color) -> None:
+    """The re-integrated points of one curve on its A line: filled if reliable, hollow if the
+    answer depends on the integrator."""
+    dep = acc.integrator_dependent.to_numpy(bool)
+    Ur = acc.U.to_numpy() / U_per_U_r
+    ax.plot(Ur[~dep], acc.A_rk4[~dep], "o", color=color, ms=3, mew=0.6, zorder=4)
+    ax.plot(Ur[dep], acc.A_rk4[dep], "o", mfc="none", mec=color, ms=3, mew=0.6, zorder=4)
 
 
 def configured_bifurcation_figure(curves: list[tuple[str, pd.DataFrame]], sources: list[str],

@@ -87,21 +87,35 @@ def outcome(A_rk4: float, A_ref: float, lyapunov: float, *, rel_tol: float, lyap
         return CHAOTIC_AGREE if chaotic else AGREE
     cont = cont or {}
     A = {"rk4": A_rk4, "dop853": A_ref}
-    other = {"rk4": "dop853", "dop853": "rk4"}
     c = {k: cont.get(k, np.nan) for k in [(x, y) for x in A for y in A]}
     pert = np.asarray(perturbed, float)
-    if chaotic:
-        reruns = np.concatenate([[c["dop853", "dop853"]], pert])
-        reruns = reruns[np.isfinite(reruns)]
-        spread = float(np.ptp(reruns)) if len(reruns) else 0.0
-        if abs(A_rk4 - A_ref) <= spread:
-            return CHAOTIC_AGREE
+    if chaotic and abs(A_rk4 - A_ref) <= _rerun_spread(c["dop853", "dop853"], pert):
+        return CHAOTIC_AGREE
+    return _settled_outcome(A, c, pert, chaotic, rel_tol)
+
+
+def _rerun_spread(continued: float, perturbed: np.ndarray) -> float:
+    """The spread (max - min) of A over the reference's re-runs: its continuation and its
+    perturbed starts (0 if none is finite)."""
+    reruns = np.concatenate([[continued], perturbed])
+    reruns = reruns[np.isfinite(reruns)]
+    return float(np.ptp(reruns)) if len(reruns) else 0.0
+
+
+def _both_reached(A: dict, pert: np.ndarray, rel_tol: float) -> bool:
+    """Whether the reference's perturbed starts reach each of the two answers."""
+    return (any(reaches(a, A["rk4"], A["dop853"], rel_tol) for a in pert)
+            and any(reaches(a, A["dop853"], A["rk4"], rel_tol) for a in pert))
+
+
+def _settled_outcome(A: dict, c: dict, pert: np.ndarray, chaotic: bool, rel_tol: float) -> str:
+    """Rules 3-7 of :func:`outcome`: ``A`` each integrator's answer, ``c`` the continuations
+    keyed (from, by), ``pert`` the reference's perturbed starts."""
+    other = {"rk4": "dop853", "dop853": "rk4"}
     keeps = {x: near(c[x, x], A[x], rel_tol) for x in A}
     persists = {x: reaches(c[x, x], A[x], A[other[x]], rel_tol)
                 and reaches(c[x, other[x]], A[x], A[other[x]], rel_tol) for x in A}
-    both_reached = (any(reaches(a, A_rk4, A_ref, rel_tol) for a in pert)
-                    and any(reaches(a, A_ref, A_rk4, rel_tol) for a in pert))
-    if (persists["rk4"] and persists["dop853"]) or both_reached:
+    if (persists["rk4"] and persists["dop853"]) or _both_reached(A, pert, rel_tol):
         return MULTISTABLE
     for x, name in (("dop853", TRANSIENT_REF), ("rk4", TRANSIENT_RK4)):
         if persists[other[x]] and near(c[x, x], A[other[x]], rel_tol):
@@ -155,28 +169,38 @@ def crosscheck(params: Sequence[Parameters], A_rk4, A_ref, final_rk4, final_ref,
     todo = [i for i in range(n) if not near(A_rk4[i], A_ref[i], rel_tol)]
     pert = {i: np.array([]) for i in todo}
     if todo:
-        ends = np.concatenate([np.asarray(final_rk4, float)[todo], np.asarray(final_ref, float)[todo]])
-        twice = [params[i] for i in todo] * 2
-        by_rk4 = _A(run_rk4(twice, ends))
-        k = len(todo)
-        starts = [perturbed_states(params[i].initial_state, perturbed_starts, perturbation) for i in todo]
-        ref_params = twice + [params[i] for i in todo for _ in range(perturbed_starts)]
-        by_ref = _A(run_ref(ref_params, np.concatenate([ends, *starts])))
-        for j, i in enumerate(todo):
-            out.loc[i, list(COLUMNS[:4])] = [by_rk4[j], by_ref[j], by_rk4[k + j], by_ref[k + j]]
-            pert[i] = by_ref[2 * k + j * perturbed_starts: 2 * k + (j + 1) * perturbed_starts]
-            if len(pert[i]) and np.isfinite(pert[i]).any():
-                out.loc[i, "A_perturbed_min"] = np.nanmin(pert[i])
-                out.loc[i, "A_perturbed_max"] = np.nanmax(pert[i])
-            out.loc[i, "n_perturbed_at_rk4"] = sum(reaches(a, A_rk4[i], A_ref[i], rel_tol) for a in pert[i])
-            out.loc[i, "n_perturbed_at_dop853"] = sum(reaches(a, A_ref[i], A_rk4[i], rel_tol)
-                                                      for a in pert[i])
-    names = []
-    for i in range(n):
-        r = out.iloc[i]
-        cont = {("rk4", "rk4"): r.A_rk4_then_rk4, ("rk4", "dop853"): r.A_rk4_then_dop853,
-                ("dop853", "rk4"): r.A_dop853_then_rk4, ("dop853", "dop853"): r.A_dop853_then_dop853}
-        names.append(outcome(A_rk4[i], A_ref[i], lam[i], rel_tol=rel_tol, lyapunov_min=lyapunov_min,
-                             cont=cont, perturbed=pert.get(i, ())))
-    out["outcome"] = names
+        _rerun(out, pert, todo, params, A_rk4, A_ref, final_rk4, final_ref, run_rk4, run_ref, rel_tol,
+               perturbed_starts, perturbation)
+    out["outcome"] = [outcome(A_rk4[i], A_ref[i], lam[i], rel_tol=rel_tol, lyapunov_min=lyapunov_min,
+                              cont=_continuations(out.iloc[i]), perturbed=pert.get(i, ()))
+                      for i in range(n)]
     return out
+
+
+def _continuations(r) -> dict:
+    """A row of :func:`crosscheck`'s table as :func:`outcome`'s ``cont``, keyed (from, by)."""
+    return {("rk4", "rk4"): r.A_rk4_then_rk4, ("rk4", "dop853"): r.A_rk4_then_dop853,
+            ("dop853", "rk4"): r.A_dop853_then_rk4, ("dop853", "dop853"): r.A_dop853_then_dop853}
+
+
+def _rerun(out: pd.DataFrame, pert: dict, todo: list[int], params, A_rk4, A_ref, final_rk4, final_ref,
+           run_rk4: Callable, run_ref: Callable, rel_tol: float, perturbed_starts: int,
+           perturbation: float) -> None:
+    """Re-run the points ``todo`` of :func:`crosscheck` (one call of each integrator), into
+    ``out``'s continuation and perturbed-start columns and ``pert`` (A of each point's
+    perturbed starts)."""
+    ends = np.concatenate([np.asarray(final_rk4, float)[todo], np.asarray(final_ref, float)[todo]])
+    twice = [params[i] for i in todo] * 2
+    by_rk4 = _A(run_rk4(twice, ends))
+    k = len(todo)
+    starts = [perturbed_states(params[i].initial_state, perturbed_starts, perturbation) for i in todo]
+    ref_params = twice + [params[i] for i in todo for _ in range(perturbed_starts)]
+    by_ref = _A(run_ref(ref_params, np.concatenate([ends, *starts])))
+    for j, i in enumerate(todo):
+        out.loc[i, list(COLUMNS[:4])] = [by_rk4[j], by_ref[j], by_rk4[k + j], by_ref[k + j]]
+        pert[i] = by_ref[2 * k + j * perturbed_starts: 2 * k + (j + 1) * perturbed_starts]
+        if len(pert[i]) and np.isfinite(pert[i]).any():
+            out.loc[i, "A_perturbed_min"] = np.nanmin(pert[i])
+            out.loc[i, "A_perturbed_max"] = np.nanmax(pert[i])
+        out.loc[i, "n_perturbed_at_rk4"] = sum(reaches(a, A_rk4[i], A_ref[i], rel_tol) for a in pert[i])
+        out.loc[i, "n_perturbed_at_dop853"] = sum(reaches(a, A_ref[i], A_rk4[i], rel_tol) for a in pert[i])
