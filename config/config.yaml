@@ -149,10 +149,10 @@ plot:                # figure layout only: changing these reruns plots, never si
                      # (ASSUMED; the figure only: the classifier's verdicts and tables keep theirs)
 
 absorbers:           # beyond the paper: the absorbers compared at equal mass, `snakemake -j2 absorbers`
-                     # (not part of `all`; docs/model.md §18). Each row's free parameters are optimised
+                     # (not part of `all`; docs/model.md §17). Each row's free parameters are optimised
                      # for band S (pso.flows.band, the swarm settings of pso: for S) at each m_r
   m_r: [0.02, 0.05, 0.1, 0.2, 0.3]
-  bounds:            # the free parameters' bounds (ASSUMED, docs/model.md §18.2)
+  bounds:            # the free parameters' bounds (ASSUMED, docs/model.md §17.2)
     rotational_nes: {r_r: [0.05, 0.5], zeta_theta: [0.0, 2.0]}   # r_r: the paper's bounds
     rotational_nes_paper: {r_r: [0.05, 0.5]}                     # zeta_theta = pso.zeta_theta
     tmd: {f: [0.5, 1.5], zeta_a: [0.0, 0.5]}

@@ -1,4 +1,4 @@
-"""The absorber comparison (docs/model.md §18): the mistuning scalings against sympy, Den
+"""The absorber comparison (docs/model.md §17): the mistuning scalings against sympy, Den
 Hartog's tuning, the generalised objective and swarm, the Lyapunov refusal, the verdict
 rules, the config checks, and the study end to end on the tiny config."""
 import math
@@ -34,7 +34,7 @@ SCHEMA = str(REPO / "workflow" / "schemas" / "config.schema.yaml")
 
 w, d = sp.symbols("omega d", positive=True)
 m_a, k_a, c_a, k_3, D, c_th, m_n, r_0 = sp.symbols("m_a k_a c_a k_3 D c_theta m_n r_0", positive=True)
-#: docs/model.md §3.1 and §17.2: each group as a function of the structure's omega
+#: docs/model.md §3.1 and §16.2: each group as a function of the structure's omega
 GROUPS = {
     "rotational": {"r_r": lambda om: r_0 / D, "zeta_theta": lambda om: c_th / (2 * m_n * r_0 ** 2 * om)},
     "tmd": {"f": lambda om: sp.sqrt(k_a / m_a) / om,

@@ -1,4 +1,4 @@
-"""The two translational absorbers (linear TMD, cubic NES; docs/model.md §17) through the
+"""The two translational absorbers (linear TMD, cubic NES; docs/model.md §16) through the
 one RK4 kernel and the DOP853 reference: conservation, the TMD's linear modes, DOP853,
 the shared locked baseline, the energy balance, batching across absorbers."""
 import numpy as np

@@ -150,7 +150,7 @@ def test_kernels_compiled_for_the_generic_cpu_give_the_same_bytes(tiny_absorbers
     """Every result family (regimes, sweeps, optima, maps, basins, hysteresis, frequencies,
     Lyapunov, accuracy, absorbers, figures) with numba compiling for the generic x86-64 CPU
     (SSE2, no AVX, LLVM's own vector width) equals the native build (AVX2 8 lanes wide here,
-    or AVX-512 16 wide) byte for byte (docs/model.md §19.3)."""
+    or AVX-512 16 wide) byte for byte (docs/model.md §18.3)."""
     import subprocess
 
     from wfhelp import copy_workflow, outputs, smk_cmd

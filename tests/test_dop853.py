@@ -128,7 +128,7 @@ def test_tableau_is_scipys_own():
                                 dict(absorber="cubic", zeta_a=0.1, kappa=2.0, U=1.4)],
                          ids=["tmd", "cubic"])
 def test_translational_absorbers_match_scipy_dop853(kw):
-    """The same right-hand side through the compiled DOP853 and solve_ivp (docs/model.md §17.5)."""
+    """The same right-hand side through the compiled DOP853 and solve_ivp (docs/model.md §16.5)."""
     p = Parameters(m_r=0.1, **kw, **SHORT)
     r = simulate_dop853(p)
     tau, states = solve_reference(p, rtol=1e-10, atol=1e-12)

@@ -86,7 +86,7 @@ def test_lift_coefficient_is_dimensionless_facchinetti_M():
 
 def translational_accelerations(spring: str):
     """Derive (y'', y_a'' - y'', q'') of the cylinder with a translational absorber (mass
-    m_a at y_a, docs/model.md §17.1) from T, V, Rayleigh's dissipation and the fluid force."""
+    m_a at y_a, docs/model.md §16.1) from T, V, Rayleigh's dissipation and the fluid force."""
     t = sp.symbols("t")
     m, m_a, k, k_a, c, c_a, rho, D, C_D, C_L0, U = sp.symbols(
         "m m_a k k_a c c_a rho D C_D C_L0 U", positive=True)

@@ -1,6 +1,6 @@
-# Beyond the paper: the absorbers compared at equal mass (docs/model.md §18), built by
+# Beyond the paper: the absorbers compared at equal mass (docs/model.md §17), built by
 # `snakemake -j2 absorbers` into results/absorbers.md, results/tables/absorbers.csv and
-# results/fig_absorbers.{pdf,png}; not part of `all` (its cost: docs/model.md §18.6).
+# results/fig_absorbers.{pdf,png}; not part of `all` (its cost: docs/model.md §17.6).
 
 from vivnes.model.absorbers import OPTIMISED as ABSORBER_OPTIMISED
 

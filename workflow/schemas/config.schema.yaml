@@ -333,7 +333,7 @@ properties:
       marker_size: {$ref: "#/$defs/pos"}
       phase_height_in: {$ref: "#/$defs/pos"}
       no_viv_A: {type: number, minimum: 0, maximum: 0.5}  # A/D [-]; 0: no point is masked
-  absorbers:  # the absorber comparison, `snakemake -j2 absorbers` (docs/model.md §18)
+  absorbers:  # the absorber comparison, `snakemake -j2 absorbers` (docs/model.md §17)
     type: object
     additionalProperties: false
     required: [m_r, bounds, landscape_n, detune, wide, figure_m_r]

@@ -1,4 +1,4 @@
-"""What the absorber study's table says (docs/model.md §18.5): the winner at each mass
+"""What the absorber study's table says (docs/model.md §17.5): the winner at each mass
 ratio, nominal and mistuned; whether each absorber suppresses by dissipation or by moving
 the lock-in; and verdict rows, each a rule and its computed verdict, in the style of
 :mod:`vivnes.analysis.claims`.  Table arithmetic only (:func:`study_table`'s rows);
@@ -37,7 +37,7 @@ HOLDS, PARTLY, FAILS = "holds", "partly", "does not hold"
 UNDETERMINED = evidence.UNDETERMINED
 _WORDS = {evidence.REPRODUCED: HOLDS, evidence.PARTLY: PARTLY, evidence.NOT: FAILS,
           evidence.UNDETERMINED: UNDETERMINED}
-#: the suppression counts as dissipative when S_wide >= this x S (docs/model.md §18.4)
+#: the suppression counts as dissipative when S_wide >= this x S (docs/model.md §17.4)
 WIDE_FRACTION = 0.5
 
 

@@ -30,7 +30,7 @@ The tests are applied in this order, the first that holds wins:
 A locked NES or a steady rotation with a positive exponent would be reported
 by 2 or 3; on the paper's parameter sets these rows have exponents near 0.
 
-The translational absorbers (the linear TMD and the cubic NES, docs/model.md §17.6)
+The translational absorbers (the linear TMD and the cubic NES, docs/model.md §16.6)
 have no angle: tests 2 and 3 (theta's range, revolutions) apply to the rotational
 NES only, and SMR is the envelope test alone.  Their rows are ``diverged``,
 ``locked`` (the locked baseline only), ``SMR`` (envelope modulation above

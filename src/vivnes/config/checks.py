@@ -115,7 +115,7 @@ def _detune_problems(detune) -> list[str]:
 
 
 def absorber_problems(config: dict) -> list[str]:
-    """The absorber study (``absorbers``, docs/model.md §18): ordered bounds, distinct mass
+    """The absorber study (``absorbers``, docs/model.md §17): ordered bounds, distinct mass
     ratios, a wide range that holds the band, the figure's m_r among the study's."""
     ab, band = config["absorbers"], config["pso"]["flows"]["band"]
     problems = [f"absorbers.bounds.{row}.{name}: low ({lo}) must be below high ({hi})"

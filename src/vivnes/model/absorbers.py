@@ -1,4 +1,4 @@
-"""The absorbers compared at equal mass (docs/model.md §18): the study's rows (which absorber,
+"""The absorbers compared at equal mass (docs/model.md §17): the study's rows (which absorber,
 which design fields the swarm searches), Den Hartog's classical tuning of a TMD, and how each
 absorber's dimensionless parameters scale on a mistuned structure.  Plain Python: the
 workflow's own process reads the rows (its rules, checks and job counts), and so do the table
@@ -41,7 +41,7 @@ USES = {"rotational": ("r_r", "zeta_theta"), "tmd": ("f", "zeta_a"), "cubic": ("
 #: How each dimensionless absorber parameter scales when the structure's natural frequency
 #: is omega (1 + d) instead of the omega it was designed for, the absorber's physical
 #: parameters (m_a, k_a, c_a, k_3, c_theta, r_0) kept: the field is multiplied by
-#: (1 + d) ** exponent (docs/model.md §18.3; tests/test_absorber_study.py derives it with sympy).
+#: (1 + d) ** exponent (docs/model.md §17.3; tests/test_absorber_study.py derives it with sympy).
 MISTUNING = {
     "rotational": {"r_r": 0, "zeta_theta": -1},  # r_0 / D; c_theta / (2 m_n r_0^2 omega)
     "tmd": {"f": -1, "zeta_a": 0},                # omega_a / omega; c_a / (2 m_a omega_a)
@@ -55,7 +55,7 @@ def den_hartog(m_r: float) -> dict[str, float]:
     Den Hartog: omega_a = omega_p / (1 + mu), omega_p = sqrt(k / m) the primary without the
     absorber, and zeta_a = sqrt(3 mu / (8 (1 + mu)^3)).  This model's f is omega_a / omega,
     omega = omega_p / sqrt(1 + mu) (docs/model.md §6.2), so f = 1 / sqrt(1 + mu); zeta_a is
-    defined on omega_a as Den Hartog's is (docs/model.md §17.2).
+    defined on omega_a as Den Hartog's is (docs/model.md §16.2).
     """
     mu = float(m_r)
     return {"f": 1.0 / math.sqrt(1.0 + mu), "zeta_a": math.sqrt(3.0 * mu / (8.0 * (1.0 + mu) ** 3))}

@@ -1,5 +1,5 @@
 """Equations of motion: the paper's Eq. (2), the locked-NES baseline and the two
-translational absorbers (linear TMD, cubic NES; docs/model.md §17).
+translational absorbers (linear TMD, cubic NES; docs/model.md §16).
 
 State, in this order everywhere in vivnes::
 
@@ -91,7 +91,7 @@ def energies(eta, eta_d, sin_theta, cos_theta, theta_d, a, r_r):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def eom_translational(eta, eta_d, xi, xi_d, q, q_d, a, zeta, c_d, c_l, d_a, k_1, k_3, lam, Omega, A0):
-    """Accelerations of the cylinder + wake + a translational absorber (docs/model.md §17.1).
+    """Accelerations of the cylinder + wake + a translational absorber (docs/model.md §16.1).
 
     The absorber, mass m_a = m_r m, moves along y; xi = (y_a - y)/D.  Newton's law for
     the cylinder and for the absorber, divided by (m + m_a) omega^2 D and m_a omega^2 D::
@@ -118,7 +118,7 @@ def eom_translational(eta, eta_d, xi, xi_d, q, q_d, a, zeta, c_d, c_l, d_a, k_1,
 def translational_coefficients(absorber: str, f: float, zeta_a: float,
                                kappa: float) -> tuple[float, float, float]:
     """``(d_a, k_1, k_3)`` of :func:`eom_translational` for ``absorber`` "tmd" or "cubic"
-    (docs/model.md §17.2): the dashpot, linear and cubic spring coefficients [-]."""
+    (docs/model.md §16.2): the dashpot, linear and cubic spring coefficients [-]."""
     if absorber == "tmd":
         return 2.0 * zeta_a * f, f * f, 0.0
     if absorber == "cubic":
@@ -128,7 +128,7 @@ def translational_coefficients(absorber: str, f: float, zeta_a: float,
 
 def eom_tmd(eta, eta_d, xi, xi_d, q, q_d, a, zeta, c_d, c_l, f, zeta_a, lam, Omega, A0):
     """Linear tuned mass damper: F2 = -2 zeta_a f xi' - f^2 xi, f = omega_a / omega,
-    zeta_a = c_a / (2 m_a omega_a) (docs/model.md §17.2).  Returns ``(eta'', xi'', q'')``."""
+    zeta_a = c_a / (2 m_a omega_a) (docs/model.md §16.2).  Returns ``(eta'', xi'', q'')``."""
     d_a, k_1, k_3 = translational_coefficients("tmd", f, zeta_a, 0.0)
     return eom_translational(eta, eta_d, xi, xi_d, q, q_d, a, zeta, c_d, c_l, d_a, k_1, k_3,
                              lam, Omega, A0)
@@ -136,7 +136,7 @@ def eom_tmd(eta, eta_d, xi, xi_d, q, q_d, a, zeta, c_d, c_l, f, zeta_a, lam, Ome
 
 def eom_cubic(eta, eta_d, xi, xi_d, q, q_d, a, zeta, c_d, c_l, zeta_a, kappa, lam, Omega, A0):
     """Cubic translational NES: F2 = -2 zeta_a xi' - kappa xi^3, kappa = k3 D^2 / (m_a omega^2),
-    zeta_a = c_a / (2 m_a omega) (docs/model.md §17.2).  Returns ``(eta'', xi'', q'')``."""
+    zeta_a = c_a / (2 m_a omega) (docs/model.md §16.2).  Returns ``(eta'', xi'', q'')``."""
     d_a, k_1, k_3 = translational_coefficients("cubic", 0.0, zeta_a, kappa)
     return eom_translational(eta, eta_d, xi, xi_d, q, q_d, a, zeta, c_d, c_l, d_a, k_1, k_3,
                              lam, Omega, A0)
@@ -144,7 +144,7 @@ def eom_cubic(eta, eta_d, xi, xi_d, q, q_d, a, zeta, c_d, c_l, zeta_a, kappa, la
 
 @njit(cache=True, error_model="numpy")
 def energies_translational(eta, eta_d, xi, xi_d, a, k_1, k_3):
-    """Mechanical energies of a translational absorber by k D^2 (docs/model.md §17.3).
+    """Mechanical energies of a translational absorber by k D^2 (docs/model.md §16.3).
 
     ``E_LO = (1 - a) eta'^2 / 2 + eta^2 / 2`` as for the NES, and the absorber's
     kinetic plus spring energy ``E_abs = a (eta' + xi')^2 / 2 + a (k_1 xi^2 / 2 + k_3 xi^4 / 4)``
@@ -162,14 +162,14 @@ def energies_translational(eta, eta_d, xi, xi_d, a, k_1, k_3):
 
 @njit(cache=True, error_model="numpy")
 def fluid_power(eta_d, q, c_d, c_l):
-    """Power of the fluid force on the cylinder, by k D^2 omega (docs/model.md §17.4):
+    """Power of the fluid force on the cylinder, by k D^2 omega (docs/model.md §16.4):
     ``(c_l q - c_d eta') eta'``, the lift's work less the fluid (drag) damping's."""
     return (c_l * q - c_d * eta_d) * eta_d
 
 
 @njit(cache=True, error_model="numpy")
 def damper_power(x_d, d):
-    """Power dissipated by the absorber's damper, by k D^2 omega (docs/model.md §17.4):
+    """Power dissipated by the absorber's damper, by k D^2 omega (docs/model.md §16.4):
     ``d x'^2`` with ``d`` = 2 zeta_theta a r_r^2 (rotational NES, x = theta),
     2 zeta_a f a (TMD) or 2 zeta_a a (cubic NES, x = xi)."""
     return d * x_d * x_d

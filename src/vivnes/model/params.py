@@ -91,7 +91,7 @@ class ChoiceSpec:
         return ", ".join(self.choices)
 
 
-#: The absorbers (docs/model.md §17): the paper's rotational NES, a linear tuned mass
+#: The absorbers (docs/model.md §16): the paper's rotational NES, a linear tuned mass
 #: damper and a cubic (translational) NES of the same mass m_r m.
 ABSORBERS = ("rotational", "tmd", "cubic")
 
@@ -135,7 +135,7 @@ FIELDS: dict[str, FieldSpec] = {
     "m_r": _nonneg("-", "NES mass ratio m_n/m"),
     "r_r": _pos("-", "NES radius ratio r_0/D"),
     "zeta_theta": _nonneg("-", "NES angular damping ratio c_theta/(2 m_n r_0^2 omega)"),
-    # the absorber (docs/model.md §17); m_r is its mass ratio whichever it is
+    # the absorber (docs/model.md §16); m_r is its mass ratio whichever it is
     "absorber": ChoiceSpec("-", "absorber: the paper's rotational NES, a linear tuned mass damper "
                                 "(tmd) or a cubic translational NES (cubic)", ABSORBERS),
     "f": FieldSpec("-", "TMD tuning ratio omega_a/omega, omega_a = sqrt(k_a/m_a) (tmd only)",

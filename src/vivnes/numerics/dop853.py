@@ -62,7 +62,7 @@ _N_INTERP = _dc.INTERPOLATOR_POWER        # 7
 @njit(cache=True, error_model="numpy")
 def _f(y, args, out):
     """d/dtau of the 6-state y into out: Eq. (2), the locked baseline, or a translational
-    absorber (TMD, cubic NES; docs/model.md §17.1).
+    absorber (TMD, cubic NES; docs/model.md §16.1).
 
     ``args = (cf, model)``: the row's coefficients (:func:`~vivnes.numerics.summary.coefficients`)
     and its model code (:func:`~vivnes.numerics.summary.model_of`: a locked row of any absorber

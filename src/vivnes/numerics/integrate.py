@@ -20,7 +20,7 @@ trajectory started ``lyap_d0`` away; the separation is renormalised every
 accumulated over the permanent regime gives the largest Lyapunov exponent
 [1 / unit tau].  Locked baselines carry no shadow (their exponent is NaN).
 
-Absorbers (docs/model.md §17): the rotational NES of the paper, the linear TMD and the
+Absorbers (docs/model.md §16): the rotational NES of the paper, the linear TMD and the
 cubic NES, in one call.  The kernel is written once: its steppers are built per model
 (rotational NES, locked baseline, translational absorber: :func:`_make_step`), the model a
 compile-time constant of each, so the lane loops hold no branch on it; a block integrator

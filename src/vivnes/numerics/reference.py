@@ -18,7 +18,7 @@ from vivnes.model.params import Parameters
 
 def rhs(p: Parameters, locked: bool = False):
     """The right-hand side f(tau, y) of Eq. (2), of a translational absorber (docs/model.md
-    §17) or of the locked baseline, for solve_ivp."""
+    §16) or of the locked baseline, for solve_ivp."""
     a, r_r, zeta, c_d, c_l = p.a, p.r_r, p.zeta, p.c_d, p.c_l
     zt, lam, Om, A0 = p.zeta_theta, p.lam, p.Omega, p.A0
 

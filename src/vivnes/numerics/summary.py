@@ -38,11 +38,11 @@ from vivnes.jit.target import njit
 
 # Columns of a trajectory's coefficient row (:func:`coefficients`): Eq. (2)'s, then the
 # translational absorber's dashpot, linear and cubic spring (vivnes.model.equations.eom_translational;
-# 0 for the rotational NES) and the damper's dissipation coefficient C_DAMP (docs/model.md §17.4).
+# 0 for the rotational NES) and the damper's dissipation coefficient C_DAMP (docs/model.md §16.4).
 C_A, C_RR, C_ZETA, C_CD, C_CL, C_ZT, C_LAM, C_OM, C_A0, C_DA, C_K1, C_K3, C_DAMP = range(13)
 NCOEF = 13
 
-#: The models a block of lanes runs (a compile-time choice of the kernels, docs/model.md §17.5).
+#: The models a block of lanes runs (a compile-time choice of the kernels, docs/model.md §16.5).
 ROTATIONAL, LOCKED, TRANSLATIONAL = range(3)
 
 # Columns of the accumulators.  ETA_MEAN is the running mean of Welford's update for
@@ -205,7 +205,7 @@ class BatchResult:
     dissipated, fluid_work : ndarray of float, shape (N,)
         Energy dissipated by the absorber's damper, and the work of the fluid force on the
         cylinder, over the permanent regime, by k D^2 (rectangle rule: dt times the sum of
-        the samples' powers; docs/model.md §17.4).
+        the samples' powers; docs/model.md §16.4).
     dissipated_share : ndarray of float, shape (N,)
         100 dissipated / fluid_work [%].
     tau : ndarray of float, shape (n_steps + 1,); states : ndarray of float, shape (N, n_steps + 1, 6)

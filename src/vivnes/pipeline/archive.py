@@ -212,7 +212,7 @@ def verify(manifest_or_archive: str | os.PathLike, root: str | os.PathLike = "."
     return out
 
 
-#: What the manifest's digests prove across CPUs (docs/model.md §19.3), carried in the
+#: What the manifest's digests prove across CPUs (docs/model.md §18.3), carried in the
 #: archive's provenance.json: every file is compared by its bytes.
 CROSS_CPU = {
     "byte_identical_across_kernel_instruction_sets": "every result file: the kernels compiled for the "
@@ -244,7 +244,7 @@ def archive_cpu(path: str | os.PathLike) -> dict | None:
 
 def cpu_note(made_on: dict | None, here: dict) -> str:
     """A line saying that the archive comes from another kind of CPU, if it does (empty if
-    not, or unknown): the reader of a failed verify knows where to look (§19.3)."""
+    not, or unknown): the reader of a failed verify knows where to look (§18.3)."""
     keys = ("model", "avx2", "avx512f")
     if not made_on or all(made_on.get(k) == here.get(k) for k in keys):
         return ""

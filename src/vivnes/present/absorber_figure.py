@@ -1,4 +1,4 @@
-"""The absorber comparison's figure (docs/model.md §18): the band's residual amplitude of each
+"""The absorber comparison's figure (docs/model.md §17): the band's residual amplitude of each
 absorber's optimum against the mass ratio, and against the mistuning of the structure at one
 mass ratio.  Takes the study's table (:func:`vivnes.study.absorbers.study_table`), returns a Figure;
 names, palette and sizes from :mod:`vivnes.present.figstyle`.

@@ -1,4 +1,4 @@
-"""The absorber comparison (docs/model.md §18): for the same added mass m_r m, which
+"""The absorber comparison (docs/model.md §17): for the same added mass m_r m, which
 absorber suppresses VIV best, whether by dissipation or by moving the lock-in, and does the
 ranking survive a mistuned structure?
 

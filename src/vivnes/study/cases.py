@@ -25,7 +25,7 @@ UNCLASSIFIED = "unclassified"  # the regime of a row integrated without the chao
 
 def baseline_key(p: Parameters) -> Parameters:
     """The parameters that define p's locked baseline (absorber-only fields normalised: the
-    locked baseline is the same rigid mass m_r m for every absorber, docs/model.md §17.5)."""
+    locked baseline is the same rigid mass m_r m for every absorber, docs/model.md §16.5)."""
     return p.replace(absorber="rotational", r_r=1.0, zeta_theta=0.0, theta0=0.0, theta_dot0=0.0,
                      f=math.nan, zeta_a=math.nan, kappa=math.nan, xi0=0.0, xi_dot0=0.0)
 
@@ -51,7 +51,7 @@ class CaseResults:
     def table(self, energy_flow: bool = False) -> pd.DataFrame:
         """One row per design: inputs, derived Omega, and every summary quantity; with
         ``energy_flow`` also the absorber, its parameters and the energy balance
-        (``dissipated``, ``fluid_work``, ``dissipated_share``, docs/model.md §17.4)."""
+        (``dissipated``, ``fluid_work``, ``dissipated_share``, docs/model.md §16.4)."""
         r = self.nes
         df = pd.DataFrame({
             "m_r": [p.m_r for p in self.params], "r_r": [p.r_r for p in self.params],

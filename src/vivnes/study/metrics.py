@@ -59,7 +59,7 @@ def energy_series(states: np.ndarray, a: float, r_r: float,
 
 def energy_flow(states: np.ndarray, p: Parameters) -> dict[str, float]:
     """The energy balance of recorded permanent-regime samples ``states`` (docs/model.md
-    §17.4), by k D^2: ``dissipated`` by the absorber's damper and ``fluid_work`` of the
+    §16.4), by k D^2: ``dissipated`` by the absorber's damper and ``fluid_work`` of the
     fluid force on the cylinder, each dt times the sum of the samples' powers (the
     integrators' rectangle rule), and ``dissipated_share`` = 100 dissipated / fluid_work [%]."""
     c = coefficients(p)

@@ -1,5 +1,5 @@
 """The costs of the NES design (m_r, r_r) a particle swarm minimises, paper Sec. 4.3, and of
-any two (or one) design fields at a fixed m_r (the absorber study, docs/model.md §18).
+any two (or one) design fields at a fixed m_r (the absorber study, docs/model.md §17).
 
 Three criteria (docs/model.md §11.1), each turned into a cost to minimise:
 

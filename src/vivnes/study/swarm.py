@@ -157,7 +157,7 @@ def optima_table(runs: list[dict], landscapes: dict[str, pd.DataFrame], base: Pa
     by flow name.  Each optimum is evaluated afresh (its ``cost`` column) and
     classified at Omega = 1, where its ``dissipated_share`` is also taken: the share [%]
     of the fluid force's work on the cylinder that the NES damper dissipates over the
-    permanent regime (docs/model.md §17.4), from the same run.
+    permanent regime (docs/model.md §16.4), from the same run.
     """
     sim_options = sim_options or {}
     rows, checks = [], []
