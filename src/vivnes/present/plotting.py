@@ -30,6 +30,8 @@ from vivnes.present.figstyle import (AMPLITUDE_LABEL, CHAOS_HATCH, COLUMN_WIDTH_
 from vivnes.present.figstyle import plt  # pyplot on the Agg backend
 from vivnes.present.figstyle import save_figure  # noqa: F401  (the scripts save from here)
 
+#: the maxima of eta are a cloud under the A/D lines: faint, so that the lines read first
+MAXIMA_ALPHA = 0.35
 TIMESERIES_COLUMNS = ("tau", "eta", "theta_dot", "nes_share", "eta_LO")  # what a time-series figure reads
 PHASE_COLUMNS = ("tau", "eta", "eta_dot", "q")  # what a phase portrait reads
 
@@ -344,7 +346,7 @@ def bifurcation_figure(curves: list[tuple[str, pd.DataFrame]], title: str, U_per
             n_maxima += len(U)
             n_bad = int((~ok).sum())
             ax.plot(U / U_per_U_r, pk, color=color, marker=".", ms=marker_size, ls="none", mew=0,
-                    rasterized=True)
+                    alpha=MAXIMA_ALPHA, zorder=1, rasterized=True)
             # unordered curves (Fig 10's optima) may coincide: each drawn thinner than the one
             # before it, so that one under another still shows at its edges
             lw = 0.8 if ordered else (1.8, 1.1, 0.5)[k % 3]
