@@ -36,6 +36,7 @@ TARGETS = ["results/fig02.pdf", "results/fig03.pdf", "results/fig07.pdf",
 def fixture_config():
     cfg = tiny_config()
     cfg["regimes"]["fig03"]["U"] = 50.0  # RK4 at dtau = 0.1 blows up: a regime example as data
+    cfg["run"]["dt_override"] = True  # past the RK4 bound (docs/model.md §7.5), on purpose
     cfg["sweeps"]["fig08"]["values"] = [0.01, 0.123456789]  # a value the file name rounds
     return cfg
 

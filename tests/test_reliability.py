@@ -108,6 +108,7 @@ def test_two_clean_runs_are_byte_identical(tmp_path, tiny_build):
 def test_divergent_point_is_flagged_and_left_off(tmp_path, tiny_build):
     # RK4 at dtau = 0.1 is unstable once Omega dtau exceeds ~2.8: U = 50 m/s is such a point
     cfg = edited(lambda c: c["sweeps"]["fig07"].update(values=[0.05], U={"start": 1.2, "stop": 50.0, "n": 4}))
+    cfg["run"]["dt_override"] = True  # past the RK4 bound (docs/model.md §7.5), on purpose
     d = copy_workflow(tmp_path, cfg, kernels=tiny_build)
     r = smk(d, "results/fig07.pdf")
     assert r.returncode == 0, r.stderr
@@ -123,6 +124,7 @@ def test_divergent_point_is_flagged_and_left_off(tmp_path, tiny_build):
 def test_curve_whose_points_all_fail_exits_non_zero(tmp_path, tiny_build):
     cfg = edited(lambda c: c["sweeps"]["fig07"].update(values=[0.05],
                                                        U={"start": 45.0, "stop": 50.0, "n": 2}))
+    cfg["run"]["dt_override"] = True  # past the RK4 bound (docs/model.md §7.5), on purpose
     d = copy_workflow(tmp_path, cfg, kernels=tiny_build)
     r = smk(d, "results/fig07.pdf")
     assert r.returncode != 0
