@@ -88,6 +88,24 @@ def _seeded(tmp_path):
     return d
 
 
+def _path_without(shadow, *programs: str) -> str:
+    """$PATH with ``programs`` hidden: each directory that holds one is replaced by a shadow
+    directory of links to everything else in it (where SLURM is installed, sbatch and sacct
+    sit in /usr/bin beside `which`, which the SLURM plugin runs)."""
+    out = []
+    for k, p in enumerate(os.environ["PATH"].split(os.pathsep)):
+        if not any(shutil.which(prog, path=p) for prog in programs):
+            out.append(p)
+            continue
+        d = shadow / str(k)
+        d.mkdir(parents=True)
+        for entry in os.scandir(p):
+            if entry.name not in programs:
+                (d / entry.name).symlink_to(entry.path)
+        out.append(str(d))
+    return os.pathsep.join(out)
+
+
 def _refused(d, *args, env=None):
     t = time.perf_counter()
     r = subprocess.run(smk_cmd(d, *args), capture_output=True, text=True, timeout=120,
@@ -108,8 +126,7 @@ def test_faults_are_refused_before_any_job_and_every_result_is_kept(tmp_path):
     text = _refused(d, "all")  # a real run: nothing may start
     assert "workflow/scripts/claims.py: modified" in text and "in the future" in text, text[-1500:]
     os.utime(script, None)
-    path = os.pathsep.join(p for p in os.environ["PATH"].split(os.pathsep)
-                           if not (shutil.which("sbatch", path=p) or shutil.which("sacct", path=p)))
+    path = _path_without(tmp_path / "bin", "sbatch", "sacct")
     text = _refused(d, "--profile", "profiles/slurm", "--forcerun", "regime_example",
                     "results/data/regimes/fig02.parquet", env={"PATH": path})
     assert "--profile profiles/slurm submits every job through slurm, but sbatch" in text, text[-1500:]
