@@ -185,7 +185,9 @@ griffin:             # beyond the paper: the bare cylinder (no absorber) against
 cylinders:           # issue 35 item 2, the design chart (`snakemake -j2 cylinders`, not in `all`; docs/model.md
                      # §20.7): the absorber study on each cylinder, judged over that cylinder's own lock-in
                      # (griffin.lockin_fraction of its bare peak); fluid, rho, C_A as griffin:
-  m_star: [2.0, 5.0, 10.0, 20.0, 51.0, 200.0]
+  m_star: [2.0, 5.0, 10.0, 20.0, paper, 200.0]   # paper: physics' m and rho, m* = 50.8; at zeta =
+                     # physics.zeta the paper's cylinder, where the chart also optimises for the
+                     # paper's band as the absorber study does (rows objective = band), held to its rows
   zeta: [0.0013, 0.005, 0.02]
   m_r: [0.02, 0.05, 0.1]   # the added-mass budgets
   U_r: {start: 2.5, stop: 16.0, n: 136}   # the bare cylinder's sweep that sets each band
@@ -196,6 +198,8 @@ cylinders:           # issue 35 item 2, the design chart (`snakemake -j2 cylinde
   seeds: [1, 2, 3]   # swarm seeds of every optimisation: the best kept, S_seed_spread = max - min of their best S
   stroke_limit_D: 1.0   # D, the stroke limit of the second winner (rows of stroke_over_D <= it; ASSUMED)
   pareto_m_r: 0.05   # the budget (one of m_r) of fig_design_pareto, residual against stroke on the paper's cylinder
+  variants: []       # variants (of `variants:` below) whose design chart's verdicts join the robustness
+                     # table of `snakemake -j2 robustness` ([]: none; each runs the whole chart again)
 
 paper:               # the reproduction article, `snakemake -j2 paper` -> results/paper/article.pdf
                      # (not part of `all`; needs TeX Live, README "Set up")

@@ -6,7 +6,7 @@
 # U_r sweep.  Each job asks for the runtime its size needs (vivnes.config.limits.design_cell_minutes);
 # its results replace the default chart's under results/ (same file names).
 cylinders:
-  m_star: [1.5, 2.0, 3.0, 5.0, 7.0, 10.0, 15.0, 20.0, 30.0, 51.0, 100.0, 200.0, 500.0]
+  m_star: [1.5, 2.0, 3.0, 5.0, 7.0, 10.0, 15.0, 20.0, 30.0, paper, 100.0, 200.0, 500.0]
   zeta: [0.0013, 0.003, 0.005, 0.01, 0.02, 0.05]
   m_r: [0.01, 0.02, 0.05, 0.1, 0.2]
   U_r: {start: 2.0, stop: 18.0, n: 321}

@@ -6,11 +6,13 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from vivnes.analysis.design_chart import (WITHIN_SPREAD, chart_winners, claims_like, limited, nearest_cell,
-                                          pareto_front, seed_spread, stroke_over_D, verdicts, winners)
-from vivnes.config.checks import griffin_problems
+from vivnes.analysis.design_chart import (ABSENT, BETTER, OTHER_S, SAME, WITHIN_SPREAD, WORSE, chart_winners,
+                                          claims_like, limited, nearest_cell, paper_cell_index, pareto_front,
+                                          reproduction, reproduction_verdict, seed_spread, stroke_over_D,
+                                          verdicts, winners)
+from vivnes.config.checks import griffin_problems, schema_problems
 
-from wfhelp import copy_run, smk, tiny_config
+from wfhelp import REPO, copy_run, smk, tiny_config
 
 
 def _rows(scores, detuned=None, strokes=None, spreads=None):
@@ -143,11 +145,118 @@ def test_wrong_grid_values_are_refused_naming_the_key(edit, words):
     assert any(words in p for p in griffin_problems(cfg)), griffin_problems(cfg)
 
 
+def test_the_paper_entry_is_the_physics_cylinder_exactly_and_its_cell_is_found():
+    from vivnes.config.settings import parameters
+    from vivnes.study.design import band_seeds, chart_cells, cell_base
+
+    cfg = tiny_config()
+    base = parameters(cfg["physics"], cfg["run"])
+    g = cfg["griffin"]
+    cells = chart_cells(base, [5.0, "paper"], [0.02, 0.0013], g["C_A"], g["fluids"], g["water_below_m_star"])
+    paper = cells[cells.paper]
+    assert len(paper) == 1 and paper.index[0] == paper_cell_index([5.0, "paper"], [0.02, 0.0013], 0.0013) == 3
+    c = paper.iloc[0]
+    assert (c.m, c.rho, c.zeta, c.fluid) == (base.m, base.rho, base.zeta, "air")
+    assert c.m_star == pytest.approx(0.044 / (1.225 * math.pi * 0.03**2 / 4))
+    assert c.cell == "m*=50.8 zeta=0.0013"
+    assert cell_base(base, next(cells[cells.paper].itertuples())) == base  # no field of the paper's moved
+    assert not cells.paper[cells.m_star == c.m_star].iloc[0]  # the paper's mass at another damping
+    assert paper_cell_index([5.0, 51.0], [0.0013], 0.0013) is None
+    assert paper_cell_index([5.0, "paper"], [0.02], 0.0013) is None
+    assert band_seeds(1, [1, 2, 3]) == [1, 2, 3] and band_seeds(4, [1, 2]) == [4, 1, 2]
+
+
+def _band(absorber, detune, f, S):
+    return {"absorber": absorber, "m_r": 0.05, "detune": detune, "f": f, "zeta_a": 0.1, "S_band": S, "S": S}
+
+
+def test_the_band_rows_are_held_to_the_study_same_better_worse_or_absent():
+    fields = ("f", "zeta_a")
+    study = pd.DataFrame([_band("tmd", 0.0, 1.0, 0.5), _band("tmd", 0.1, 1.0, 0.4),
+                          _band("cubic", 0.0, 2.0, 0.3), _band("rot", 0.0, 3.0, 0.2)])
+    ours = pd.DataFrame([_band("tmd", 0.0, 1.0, 0.5), _band("tmd", 0.1, 1.0, 0.4),  # the same
+                         _band("cubic", 0.0, 2.5, 0.35), _band("rot", 0.0, 3.5, 0.1),  # better, worse
+                         _band("tmd", -0.2, 1.0, 0.45)])  # a detune the study does not run
+    rep = reproduction(ours, study, fields)
+    assert list(rep.reproduces) == [SAME, SAME, BETTER, WORSE, ABSENT]
+    assert list(rep.S_absorber_study[:4]) == [0.5, 0.4, 0.3, 0.2] and math.isnan(rep.S_absorber_study[4])
+    v = reproduction_verdict(rep).iloc[0]
+    assert v.verdict == "does not hold" and "2 of 4 rows the same, 1 better" in v.evidence
+    assert "rot m_r 0.05 detune 0: worse" in v.evidence
+    v = reproduction_verdict(rep[rep.reproduces != WORSE]).iloc[0]
+    assert v.verdict == "holds" and "cubic m_r 0.05 detune 0: better" in v.evidence
+    other = ours.iloc[:1].assign(S_band=0.49)  # the same design judged to another S: not the study
+    assert reproduction(other, study, fields).reproduces.tolist() == [OTHER_S]
+    assert reproduction_verdict(reproduction(other, study, fields)).verdict.iloc[0] == "does not hold"
+    assert reproduction_verdict(rep.iloc[4:]).verdict.iloc[0] == "undetermined"
+
+
+def test_the_band_rows_never_win_a_cell():
+    rows = _rows({"tmd": 0.5, "cubic_nes": 0.4}).assign(objective="lockin")
+    band = _rows({"tmd": 0.1, "cubic_nes": 0.9}).assign(objective="band")
+    w = chart_winners(pd.concat([rows, band], ignore_index=True), 1.0)
+    assert w.winner.tolist() == ["tmd"] and len(w) == 1
+
+
+def test_cylinders_variants_must_name_configured_variants():
+    from vivnes.config.checks import variant_problems
+
+    cfg = tiny_config()
+    schema = REPO / "workflow" / "schemas" / "config.schema.yaml"
+    cfg["variants"] = {"D_0.05": {"physics": {"D": 0.05}}}
+    cfg["cylinders"]["variants"] = ["D_0.05"]
+    assert variant_problems(cfg, schema) == []
+    cfg["cylinders"]["variants"] = ["D_0.5"]
+    problems = variant_problems(cfg, schema)
+    assert len(problems) == 1 and problems[0].startswith("cylinders.variants[0] = 'D_0.5'"), problems
+    cfg["cylinders"]["variants"] = [1]
+    assert schema_problems(cfg, schema)[0].startswith("cylinders.variants[0]")
+
+
 @pytest.mark.slow
-def test_the_chart_end_to_end_on_the_tiny_config(tiny_build, tmp_path):
-    d = copy_run(tiny_build, tmp_path / "work")
+def test_the_robustness_table_waits_for_the_charts_of_cylinders_variants(tmp_path):
+    from wfhelp import copy_workflow, planned
+
+    cfg = tiny_config()
+    cfg["variants"] = {"D_0.05": {"physics": {"D": 0.05}}}
+    d = copy_workflow(tmp_path / "w", cfg)
+    assert "design_table" not in planned(d, target="robustness")  # by default no chart joins it
+    cfg["cylinders"]["variants"] = ["D_0.05"]
+    d = copy_workflow(tmp_path / "v", cfg)
+    jobs = planned(d, target="robustness")
+    assert jobs["design_table"] == 1 and jobs["variant_D_0_05_design_table"] == 1, jobs
+
+
+@pytest.fixture(scope="module")
+def chart_run(tiny_absorbers, tmp_path_factory):
+    """The tiny config's ``snakemake cylinders`` in a copy of the session's build with its absorber
+    study (which the paper's cell is held to): built once for this module's end-to-end tests."""
+    d = copy_run(tiny_absorbers, tmp_path_factory.mktemp("chart") / "work")
     r = smk(d, "cylinders")
     assert r.returncode == 0, r.stdout + r.stderr
+    return d
+
+
+@pytest.mark.parametrize("entry", ["papr", 0.5, None])
+def test_a_mass_ratio_that_is_neither_a_number_above_0_54_nor_paper_is_refused_naming_it(entry):
+    cfg = tiny_config()
+    schema = REPO / "workflow" / "schemas" / "config.schema.yaml"
+    assert schema_problems(cfg, schema) == []
+    cfg["cylinders"]["m_star"][1] = entry
+    problems = schema_problems(cfg, schema)
+    assert any(p.startswith("cylinders.m_star[1]") for p in problems), problems
+
+
+def test_the_paper_entry_counts_as_its_mass_ratio_among_the_others():
+    cfg = tiny_config()
+    cfg["cylinders"]["m_star"] = ["paper", 50.8141]  # the paper's 50.81409..., to 6 figures
+    assert any("cylinders.m_star[0] and cylinders.m_star[1] are one value (50.8141)" in p
+               for p in griffin_problems(cfg)), griffin_problems(cfg)
+
+
+@pytest.mark.slow
+def test_the_chart_end_to_end_on_the_tiny_config(chart_run):
+    d = chart_run
     from vivnes.io import read_csv
 
     t = read_csv(d / "results" / "tables" / "design_chart.csv")
@@ -175,21 +284,65 @@ def test_the_chart_end_to_end_on_the_tiny_config(tiny_build, tmp_path):
     md = (d / "results" / "design_chart.md").read_text()
     assert "the TMD wins at every cylinder (stroke <= 1 D)" in md
     c = tiny_config()["cylinders"]
-    assert len(t) == len(c["m_star"]) * len(c["zeta"]) * len(c["m_r"]) * 5 * (1 + len(c["detune"]))
+    per_cell = len(c["m_r"]) * 5 * (1 + len(c["detune"]))
+    lockin, band = t[t.objective == "lockin"], t[t.objective == "band"]
+    assert len(lockin) == len(c["m_star"]) * len(c["zeta"]) * per_cell
+    # the paper's cell (tiny: m* paper at physics.zeta) also optimised for the paper's band, once
+    assert len(band) == per_cell and set(band.cell) == {"m*=50.8 zeta=0.0013"}
     # each cell's own band (tau_end 60 has no lock-in to compare: test_griffin's band test does that)
-    assert (t.Omega_hi > t.Omega_lo).all() and set(t.objective) == {"lockin"}
-    # every design again by the DOP853 reference: the linear TMD's band S agrees with RK4's
+    assert (t.Omega_hi > t.Omega_lo).all() and set(t.objective) == {"lockin", "band"}
+    # every design again by the DOP853 reference over its objective's band: the linear TMD's band S
+    # agrees with RK4's
     S_tol = tiny_config()["review"]["accuracy"]["S_tol"]
     assert {"S_dop853", "integrator_dependent"} <= set(t.columns)
+    t["S"] = np.where(t.objective == "band", t.S_band, t.S_lockin)
     tmd = t[(t.absorber == "tmd") & ~t.blew_up.astype(bool)]
-    assert len(tmd) and ((tmd.S_dop853 - tmd.S_lockin).abs() <= S_tol).all()
-    assert (t.integrator_dependent.astype(bool) == ~((t.S_dop853 - t.S_lockin).abs() <= S_tol)).all()
+    assert len(tmd) and ((tmd.S_dop853 - tmd.S).abs() <= S_tol).all()
+    assert (t.integrator_dependent.astype(bool) == ~((t.S_dop853 - t.S).abs() <= S_tol)).all()
     assert "## Verdicts" in (d / "results" / "design_chart.md").read_text()
     claims = read_csv(d / "results" / "tables" / "design_chart_claims.csv")
     assert list(claims.columns) == ["claim", "where", "evidence", "rule", "verdict"]
-    # the five rules, without and with the stroke limit
-    assert set(claims["where"]) == {"design chart"} and len(claims) == 10
+    # the five rules, without and with the stroke limit, and the paper's cell against the absorber study
+    assert set(claims["where"]) == {"design chart"} and len(claims) == 11
     assert claims.claim.str.endswith("(stroke <= 1 D)").sum() == 5
+    assert claims.verdict[claims.claim.str.startswith("the chart reproduces")].tolist() == ["holds"]
     assert (d / "results" / "fig_design_chart.png").stat().st_size > 1000
     assert (d / "results" / "fig_design_pareto.png").stat().st_size > 1000
     assert (d / "results" / "fig_design_pareto.pdf").stat().st_size > 1000
+
+
+@pytest.mark.slow
+def test_the_paper_cell_is_the_absorber_study_at_the_same_settings(chart_run):
+    """The paper's cell's rows optimised for the paper's band, at the absorber study's seed, are the
+    study's optima bit for bit; another seed's better optimum is flagged, never a worse one."""
+    from vivnes.io import read_csv, read_metadata, read_parquet
+    from vivnes.study.absorbers import nominal_design
+
+    d, cfg = chart_run, tiny_config()
+    cyl = cfg["cylinders"]
+    k = cyl["m_star"].index("paper") * len(cyl["zeta"]) + cyl["zeta"].index(cfg["physics"]["zeta"])
+    cell = read_parquet(d / "results" / "data" / "design" / f"cell{k}.parquet")
+    designs = read_parquet(d / "results" / "data" / "design" / f"cell{k}_designs.parquet")
+    study = read_parquet(d / "results" / "data" / "absorbers" / "evaluation.parquet")
+    seed = cfg["pso"]["seed"]
+    for row in ("rotational_nes", "rotational_nes_paper", "tmd", "cubic_nes"):
+        for m_r in cyl["m_r"]:
+            meta = read_metadata(d / "results" / "data" / "absorbers" / row / f"m_r_{m_r:g}.parquet")
+            ours = designs[(designs.objective == "band") & (designs.absorber == row) & (designs.m_r == m_r)
+                           & (designs.source == "seed") & (designs.seed == seed)]
+            assert len(ours) == 1 and ours.S_band.iloc[0] == meta["S"], (row, m_r)
+            design = nominal_design(row, m_r, cfg["pso"]["zeta_theta"], meta["best"])
+            assert {f: ours[f].iloc[0] for f in design} == design, (row, m_r)
+    keys = ["absorber", "m_r", "detune"]
+    band = cell[cell.objective == "band"].merge(study, on=keys, suffixes=("", "_study"))
+    assert len(band) == len(cyl["m_r"]) * 5 * (1 + len(cyl["detune"]))
+    t = read_csv(d / "results" / "tables" / "design_chart.csv")
+    flags = t[t.objective == "band"].set_index(keys).reproduces
+    assert (flags == "same").any()
+    for b in band.itertuples():
+        same = all(getattr(b, f) == getattr(b, f + "_study")
+                   or (math.isnan(getattr(b, f)) and math.isnan(getattr(b, f + "_study")))
+                   for f in ("r_r", "zeta_theta", "f", "zeta_a", "kappa"))
+        flag = flags.loc[(b.absorber, b.m_r, b.detune)]
+        ok = (b.S_band == b.S and flag == "same") if same else flag == "better"
+        assert ok, (b.absorber, b.detune, flag)

@@ -50,7 +50,19 @@ def test_the_large_grid_is_a_valid_overlay_of_the_cylinders_only():
     assert set(LARGE) == {"cylinders"} and set(LARGE["cylinders"]) <= set(MAIN["cylinders"])
     assert griffin_problems(_with(LARGE["cylinders"])) == []
     c = LARGE["cylinders"]
-    assert len(c["m_star"]) * len(c["zeta"]) >= 60 and 51.0 in c["m_star"] and 0.0013 in c["zeta"]
+    assert len(c["m_star"]) * len(c["zeta"]) >= 60 and "paper" in c["m_star"] and 0.0013 in c["zeta"]
+
+
+def test_the_paper_cell_asks_for_the_absorber_studys_optimisations_too():
+    cyl, pso, ab = MAIN["cylinders"], MAIN["pso"], MAIN["absorbers"]
+    extra = design_cell_integrations(MAIN, paper=True) - design_cell_integrations(MAIN)
+    seeds = len({pso["seed"], *cyl["seeds"]})
+    band = pso["flows"]["band"]["n"]
+    swarms = seeds * 4 * pso["n_particles"] * pso["iterations"] * band  # 4 optimised rows
+    grids = (3 * ab["landscape_n"] ** 2 + ab["landscape_n"]) * band  # three rows of 2 free fields, one of 1
+    assert extra > len(cyl["m_r"]) * (swarms + grids)  # and the band rows' evaluation
+    big = _with(LARGE["cylinders"])
+    assert design_cell_minutes(big, paper=True) > design_cell_minutes(big)
 
 
 @pytest.mark.slow
@@ -64,6 +76,10 @@ def test_the_slurm_profile_plans_the_large_grid_with_its_runtime(tmp_path):
     assert r.returncode == 0, r.stdout + r.stderr
     c = LARGE["cylinders"]
     assert re.search(rf"^design_cell +{len(c['m_star']) * len(c['zeta'])}$", r.stdout, re.M), r.stdout[-2000:]
-    minutes = design_cell_minutes(_with(c))
-    jobs = r.stdout.split("rule design_cell:")[1:]
-    assert jobs and all(f"runtime={minutes}," in j.split("\n\n")[0] for j in jobs)
+    minutes, paper = design_cell_minutes(_with(c)), design_cell_minutes(_with(c), paper=True)
+    paper_k = c["m_star"].index("paper") * len(c["zeta"]) + c["zeta"].index(MAIN["physics"]["zeta"])
+    jobs = [j.split("\n\n")[0] for j in r.stdout.split("rule design_cell:")[1:]]
+    assert len(jobs) == len(c["m_star"]) * len(c["zeta"])
+    for j in jobs:
+        k = int(re.search(r"wildcards: k=(\d+)", j).group(1))
+        assert f"runtime={paper if k == paper_k else minutes}," in j, j

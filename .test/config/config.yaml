@@ -295,9 +295,9 @@ griffin:
 cylinders:
   m_star:
   - 5.0
-  - 200.0
+  - paper
   zeta:
-  - 0.02
+  - 0.0013
   m_r:
   - 0.05
   U_r:
@@ -310,12 +310,13 @@ cylinders:
     iterations: 1
   landscape_n: 2
   detune:
-  - 0.1
+  - -0.1
   seeds:
   - 1
   - 2
   stroke_limit_D: 1.0
   pareto_m_r: 0.05
+  variants: []
 paper:
   robustness: false
   design_chart: false

@@ -1,6 +1,7 @@
 # Beyond the paper: the bare cylinder against the Griffin plot (docs/model.md §20), into
 # results/fig_griffin.{pdf,png}, results/tables/griffin.csv and results/griffin.md (in `all`).
 
+from vivnes.analysis.design_chart import paper_cell_index
 from vivnes.config.limits import design_cell_minutes
 
 GRIFFIN = config["griffin"]
@@ -116,6 +117,9 @@ GRIFFIN_OUTPUTS = (
 # Issue 35, item 2: the design chart (docs/model.md §20.7), `snakemake -j2 cylinders` (not in `all`)
 CYLINDERS = config["cylinders"]
 DESIGN_CELLS = range(len(CYLINDERS["m_star"]) * len(CYLINDERS["zeta"]))
+# the paper's own cylinder (cylinders.m_star's `paper` at physics.zeta), or None: there the chart
+# also optimises for the paper's band, as the absorber study, and is held to the study's rows
+PAPER_CELL = paper_cell_index(CYLINDERS["m_star"], CYLINDERS["zeta"], config["physics"]["zeta"])
 
 
 rule design_cell:
@@ -134,7 +138,7 @@ rule design_cell:
     threads: 1
     resources:
         mem_mb=1500,
-        runtime=design_cell_minutes(config),
+        runtime=lambda wildcards: design_cell_minutes(config, paper=int(wildcards.k) == PAPER_CELL),
     params:
         physics=config["physics"],
         run=config["run"],
@@ -149,6 +153,11 @@ rule design_cell:
         lockin_A_LO_min=REVIEW["lockin_A_LO_min"],
         U_per_U_r=U_PER_U_R,
         reference={k: REVIEW["accuracy"][k] for k in ("rtol", "atol", "S_tol")},
+        # the absorber study's swarm and landscape, for the paper's cell only (None elsewhere, so
+        # that an edit of them reruns that cell alone)
+        paper_study=lambda w: (
+            {"swarm": ABSORBER_SWARM, "n_grid": ABSORBERS["landscape_n"]} if int(w.k) == PAPER_CELL else None
+        ),
     script:
         "../scripts/design_cell.py"
 
@@ -158,6 +167,8 @@ rule design_table:
     input:
         cells=expand(rules.design_cell.output.table, k=DESIGN_CELLS),
         designs=expand(rules.design_cell.output.designs, k=DESIGN_CELLS),
+        # the absorber study's rows, which the paper's cell's band rows must reproduce
+        study=rules.absorbers_evaluate.output[0] if PAPER_CELL is not None else [],
         code=code("design_table.py"),
     output:
         csv="results/tables/design_chart.csv",

@@ -7,6 +7,10 @@ VARIANTS = variant_configs(CONFIG_AS_WRITTEN)
 ABSORBER_RUNS = (
     ["main", *config["absorbers"].get("variants", [])] if config["absorbers"].get("variants") else []
 )
+# ... and those whose design chart's verdicts join it: main and cylinders.variants
+DESIGN_RUNS = (
+    ["main", *config["cylinders"].get("variants", [])] if config["cylinders"].get("variants") else []
+)
 
 for _variant, _vconfig in VARIANTS.items():
     _vmodule = variant_module(_variant)
@@ -39,6 +43,14 @@ rule robustness_table:
             )
             for v in ABSORBER_RUNS
         ],
+        design=[
+            (
+                rules.design_table.output.claims
+                if v == "main"
+                else variant_rule(v, "design_table").output.claims
+            )
+            for v in DESIGN_RUNS
+        ],
         code=code("robustness.py"),
     output:
         md="results/robustness.md",
@@ -54,6 +66,7 @@ rule robustness_table:
     params:
         names=["main", *VARIANTS],
         absorber_runs=ABSORBER_RUNS,
+        design_runs=DESIGN_RUNS,
         overrides=config.get("variants", {}),
     script:
         "../scripts/robustness.py"

@@ -448,11 +448,14 @@ properties:
     additionalProperties: false
     required: [m_star, zeta, m_r, U_r, band_n, swarm, landscape_n, detune, seeds, stroke_limit_D, pareto_m_r]
     properties:
-      m_star:
+      m_star:  # numbers, or `paper`: physics' own m and rho (m* = m / (rho pi D^2 / 4))
         type: array
         minItems: 1
         uniqueItems: true
-        items: {type: number, exclusiveMinimum: 0.54}
+        items:
+          anyOf:
+            - {type: number, exclusiveMinimum: 0.54}
+            - {const: paper}
       zeta:
         type: array
         minItems: 1
@@ -483,6 +486,10 @@ properties:
         items: {type: integer, minimum: 0}
       stroke_limit_D: {$ref: "#/$defs/pos"}  # D, the stroke limit of the second winner
       pareto_m_r: {type: number, exclusiveMinimum: 0}  # one of m_r: the budget of fig_design_pareto
+      variants:  # names of `variants:` whose design chart's verdicts join the robustness table
+        type: array
+        uniqueItems: true
+        items: {type: string}
   paper:  # the reproduction article, `snakemake -j2 paper` (not part of `all`; needs TeX)
     type: object
     additionalProperties: false

@@ -29,6 +29,7 @@ def main(
     lockin_A_LO_min,
     U_per_U_r,
     reference,
+    paper_study,
     log,
 ):
     base = settings.parameters(physics, run)
@@ -66,6 +67,7 @@ def main(
         log=log,
         seeds=cylinders["seeds"],
         reference=reference,
+        paper_study=paper_study,
     )
     write_parquet(table, path_to_output, metadata=meta)
     write_parquet(designs, path_to_designs, metadata=meta)

@@ -8,10 +8,11 @@ from vivnes.present.reports import robustness_markdown
 from vivnes.analysis.robustness import optima_by_variant, robustness_table
 
 
-def main(paths_to_claims, paths_to_optima, paths_to_absorbers, path_to_md, path_to_html, path_to_csv, *,
-         names, absorber_runs, overrides, log):
+def main(paths_to_claims, paths_to_optima, paths_to_absorbers, paths_to_design, path_to_md, path_to_html,
+         path_to_csv, *, names, absorber_runs, design_runs, overrides, log):
     claims = {n: read_csv(p) for n, p in zip(names, paths_to_claims)}
-    for n, p in zip(absorber_runs, paths_to_absorbers):  # the absorber study's verdicts, as claims
+    # the absorber study's and the design chart's verdicts, as claims
+    for n, p in [*zip(absorber_runs, paths_to_absorbers), *zip(design_runs, paths_to_design)]:
         claims[n] = pd.concat([claims[n], read_csv(p)], ignore_index=True)
     table = robustness_table(claims)
     optima = optima_by_variant({n: read_csv(p) for n, p in zip(names, paths_to_optima)})
@@ -21,6 +22,6 @@ def main(paths_to_claims, paths_to_optima, paths_to_absorbers, path_to_md, path_
 
 
 if __name__ == "__main__":
-    main(snakemake.input.claims, snakemake.input.optima, snakemake.input.absorbers, snakemake.output.md,
-         snakemake.output.html, snakemake.output.csv,
+    main(snakemake.input.claims, snakemake.input.optima, snakemake.input.absorbers, snakemake.input.design,
+         snakemake.output.md, snakemake.output.html, snakemake.output.csv,
          log=job_logger(snakemake.log[0], snakemake.params), **snakemake.params)

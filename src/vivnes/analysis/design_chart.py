@@ -11,6 +11,7 @@ import numpy as np
 import pandas as pd
 
 from vivnes.analysis import absorber_verdicts
+from vivnes.analysis.griffin import mass_ratio
 
 #: Where the chart's claims are judged (the ``where`` column of a claims table).
 WHERE = "design chart"
@@ -21,6 +22,29 @@ NES_ROWS = ("rotational_nes", "rotational_nes_paper", "cubic_nes")
 ROTATIONAL_ROWS = ("rotational_nes", "rotational_nes_paper")
 #: What a verdict's evidence says where a winner's lead is smaller than the seeds' spread.
 WITHIN_SPREAD = "within the swarm's spread"
+#: The entry of ``cylinders.m_star`` that is the paper's own cylinder: ``physics``' m and rho, so
+#: m* = m / (rho pi D^2 / 4) (50.8 for the paper's 0.044 kg/m in air at D = 0.03 m).
+PAPER = "paper"
+#: The ``objective`` of the chart's rows: optimised for S over the cell's own lock-in, or (at the
+#: paper's cell only) for the paper's band S, as the absorber study.
+LOCKIN, BAND = "lockin", "band"
+
+
+def m_star_value(entry, m: float, rho: float, D: float) -> float:
+    """The mass ratio [-] of one ``cylinders.m_star`` entry: a number, or :data:`PAPER` for the
+    cylinder of ``m`` [kg/m], ``rho`` [kg/m^3] and ``D`` [m] (``physics``)."""
+    return float(mass_ratio(m, rho, D)) if entry == PAPER else float(entry)
+
+
+def paper_cell_index(m_stars, zetas, zeta: float) -> int | None:
+    """The index of the paper's cell among the chart's cells (``m_stars`` then ``zetas``, the
+    order of :func:`vivnes.study.design.chart_cells`): the :data:`PAPER` entry of ``m_stars`` at the
+    entry of ``zetas`` equal to the paper's ``zeta`` (``physics.zeta``, exactly); None if the grid
+    has no such cell."""
+    m_stars, zetas = list(m_stars), [float(z) for z in zetas]
+    if PAPER not in m_stars or float(zeta) not in zetas:
+        return None
+    return m_stars.index(PAPER) * len(zetas) + zetas.index(float(zeta))
 
 
 def stroke_over_D(kind, r_r, x_min, x_max):
@@ -106,16 +130,25 @@ def _runner_up(win, run, score: str) -> dict:
     }
 
 
+def lockin_rows(table: pd.DataFrame) -> pd.DataFrame:
+    """The chart's rows optimised for its score, S over each cell's own lock-in (``objective`` =
+    :data:`LOCKIN`; all rows of a table without an ``objective``): the paper's cell's rows optimised
+    for the paper's band (:data:`BAND`) check the chart against the absorber study and never win."""
+    return table[table.objective == LOCKIN] if "objective" in table else table
+
+
 def winners(table: pd.DataFrame, score: str = "S_lockin", stroke_limit: float | None = None) -> pd.DataFrame:
-    """Per (cell, m_r), on the nominal structure (detune 0): the row with the largest ``score``
-    among those that did not blow up (and, with ``stroke_limit`` [D], whose ``stroke_over_D`` is at
-    most that: a row without a stroke never wins then), the runner-up, their residuals 1 - S and
-    the margin (the runner-up's residual over the winner's); the lead in S (``S_margin``), the
-    larger of the two rows' seed spreads (``S_seed_spread``) and whether the lead is smaller
-    (``within_seed_spread``); the winner's stroke; and on each mistuned structure whether the
-    nominal winner still has the largest score (``robust``: every detune, same stroke rule)."""
+    """Per (cell, m_r), on the nominal structure (detune 0), among the :func:`lockin_rows`: the row
+    with the largest ``score`` among those that did not blow up (and, with ``stroke_limit`` [D],
+    whose ``stroke_over_D`` is at most that: a row without a stroke never wins then), the
+    runner-up, their residuals 1 - S and the margin (the runner-up's residual over the winner's);
+    the lead in S (``S_margin``), the larger of the two rows' seed spreads (``S_seed_spread``) and
+    whether the lead is smaller (``within_seed_spread``); the winner's stroke; and on each
+    mistuned structure whether the nominal winner still has the largest score (``robust``: every
+    detune, same stroke rule)."""
     rows = []
-    ok = table[~table.blew_up.astype(bool)]
+    ok = lockin_rows(table)
+    ok = ok[~ok.blew_up.astype(bool)]
     if stroke_limit is not None:
         ok = ok[ok.stroke_over_D.to_numpy(float) <= float(stroke_limit)]
     for (cell, m_r), part in ok.groupby(["cell", "m_r"], sort=False):
@@ -279,7 +312,7 @@ def claims_like(rows: pd.DataFrame) -> pd.DataFrame:
 
 def nearest_cell(cells: pd.DataFrame, m_star: float, zeta: float, rel: float = 0.05) -> tuple[str, bool]:
     """The cell of ``cells`` (columns cell, m_star, zeta) nearest to (``m_star``, ``zeta``) in
-    log10 of both, and whether it is that cylinder (both within ``rel`` of it: the grid's m* = 51 is
+    log10 of both, and whether it is that cylinder (both within ``rel`` of it: a grid's m* = 51 is
     the paper's 50.8)."""
     c = cells.drop_duplicates("cell")
 
@@ -290,3 +323,89 @@ def nearest_cell(cells: pd.DataFrame, m_star: float, zeta: float, rel: float = 0
     best = c.iloc[int(np.argmin(d))]
     same = abs(best.m_star / m_star - 1.0) <= rel and abs(best.zeta - zeta) <= rel * abs(zeta)
     return str(best.cell), bool(same)
+
+
+#: What ``reproduces`` says of a row of the paper's cell optimised for the paper's band S
+#: (``objective`` = :data:`BAND`) against the absorber study's row of the same absorber, m_r and detune.
+SAME = "same"  # the same design fields and the same band S, bit for bit
+BETTER = "better"  # another design (a seed the study does not run found it), of larger nominal band S
+WORSE = "worse"  # another design, of smaller nominal band S: the chart did not reproduce the study
+OTHER_S = "same design, other S"  # the same design judged to another S: the chart is not the study
+ABSENT = "not in the absorber study"  # its m_r or detune is not one of absorbers.m_r, absorbers.detune
+KEYS = ["absorber", "m_r", "detune"]
+
+
+def _same_fields(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Row by row, whether two arrays of design fields are equal (NaN, a field the absorber does
+    not use, equal to NaN)."""
+    return ((x == y) | (np.isnan(x) & np.isnan(y))).all(axis=1)
+
+
+def reproduction(band_rows: pd.DataFrame, study: pd.DataFrame, fields) -> pd.DataFrame:
+    """The paper's cell's rows optimised for the paper's band S (``band_rows``: absorber, m_r,
+    detune, the design ``fields``, S_band) against the absorber study's rows (``study``: its
+    evaluation, absorber, m_r, detune, ``fields``, S): per row its key, ``S_absorber_study`` (the
+    study's band S of that row, NaN if absent) and ``reproduces`` (:data:`SAME`, :data:`BETTER`,
+    :data:`WORSE`, :data:`OTHER_S`, :data:`ABSENT`).  A design that differs is judged by its nominal
+    structure: a better optimum's mistuned rows are "better" too."""
+    ours = band_rows[[*KEYS, *fields, "S_band"]].reset_index(drop=True)
+    theirs = study[[*KEYS, *fields, "S"]].drop_duplicates(KEYS)
+    joined = ours.merge(theirs, on=KEYS, how="left", suffixes=("", "_study"), indicator=True)
+    found = (joined._merge == "both").to_numpy()
+    same = _same_fields(joined[list(fields)].to_numpy(float),
+                        joined[[f"{f}_study" for f in fields]].to_numpy(float))
+    S, S_study = joined.S_band.to_numpy(float), joined.S.to_numpy(float)
+    equal_S = (S == S_study) | (np.isnan(S) & np.isnan(S_study))
+    nominal = joined[joined.detune == 0.0].set_index(["absorber", "m_r"])
+    lead = {k: (r.S_band, r.S) for k, r in nominal.iterrows()}
+    out = []
+    for i, r in joined.iterrows():
+        if not found[i]:
+            out.append(ABSENT)
+        elif same[i]:
+            out.append(SAME if equal_S[i] else OTHER_S)
+        else:
+            ours_S, study_S = lead.get((r.absorber, r.m_r), (math.nan, math.nan))
+            out.append(BETTER if ours_S > study_S else WORSE)
+    return pd.DataFrame({**{k: joined[k] for k in KEYS}, "S_absorber_study": S_study, "reproduces": out})
+
+
+def reproduction_verdict(rep: pd.DataFrame) -> pd.DataFrame:
+    """The chart's claim that it is the absorber study at the paper's cylinder, on
+    :func:`reproduction`'s rows: holds if every row found in the study is :data:`SAME` or
+    :data:`BETTER` (the better ones named in the evidence), undetermined with none (the grid has no
+    paper's cell, or none of its budgets is one of the study's)."""
+    found = rep[rep.reproduces != ABSENT]
+    counts = {k: int((found.reproduces == k).sum()) for k in (SAME, BETTER, WORSE, OTHER_S)}
+    named = "; ".join(f"{r.absorber} m_r {r.m_r:g} detune {r.detune:g}: {r.reproduces}"
+                      for r in found[found.reproduces != SAME].itertuples())
+    evidence = (f"{counts[SAME]} of {len(found)} rows the same, {counts[BETTER]} better (flagged), "
+                f"{counts[WORSE]} worse, {counts[OTHER_S]} the same design with another S"
+                + (f" ({named})" if named else ""))
+    verdict = ("undetermined" if found.empty
+               else "holds" if counts[WORSE] + counts[OTHER_S] == 0 else "does not hold")
+    return pd.DataFrame([{
+        "claim": "the chart reproduces the absorber study at the paper's cylinder",
+        "evidence": evidence,
+        "rule": ("every row of the paper's cell optimised for the paper's band S (objective = band) has the "
+                 "absorber study's design and band S, or a design of larger nominal band S"),
+        "verdict": verdict,
+    }])
+
+
+def with_reproduction(
+    table: pd.DataFrame, study: pd.DataFrame | None, fields
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """``table`` (the chart's rows) with ``S_absorber_study`` and ``reproduces`` of
+    :func:`reproduction` on its :data:`BAND` rows (NaN and empty on the others), and those rows;
+    ``study`` None (no paper's cell, so no absorber study read): no band row to hold against it."""
+    band = table[table.objective == BAND]
+    if study is None or band.empty:
+        rep = pd.DataFrame(columns=[*KEYS, "S_absorber_study", "reproduces"])
+    else:
+        rep = reproduction(band, study, fields)
+    out = table.copy()
+    out["S_absorber_study"], out["reproduces"] = math.nan, ""
+    out.loc[band.index, "S_absorber_study"] = rep.S_absorber_study.to_numpy(float)
+    out.loc[band.index, "reproduces"] = rep.reproduces.to_numpy(object)
+    return out, rep

@@ -25,6 +25,7 @@ from vivnes.model.absorbers import ROWS
 from vivnes.config.limits import size_problems
 from vivnes.model.params import FIELDS, ParameterError, Parameters, U_at_Omega, check_fields, is_number
 from vivnes.analysis.robustness import TABLE_COLUMNS
+from vivnes.analysis.design_chart import m_star_value
 from vivnes.model.stepbound import OVERRIDE_KEY, dt_bound, within_bound
 from vivnes.config.settings import (
     curve_values,
@@ -215,9 +216,11 @@ def griffin_problems(config: dict) -> list[str]:
         names.setdefault(f"{float(m):g}", i)
     c = config["cylinders"]
     problems += _grid_problem("cylinders.U_r", c["U_r"])
+    ph = config["physics"]
     for key in ("m_star", "zeta", "m_r"):
         seen = {}
         for i, v in enumerate(c[key]):
+            v = m_star_value(v, ph["m"], ph["rho"], ph["D"]) if key == "m_star" else v
             if f"{float(v):g}" in seen:
                 problems.append(f"cylinders.{key}[{seen[f'{float(v):g}']}] and cylinders.{key}[{i}] are one "
                                 f"value ({float(v):g}); allowed: values distinct to 6 significant figures")
@@ -421,9 +424,10 @@ def variant_problems(config: dict, schema_path: str) -> list[str]:
     of the configuration as written); every key path in a message is named as
     ``variants.<name>.<key>``."""
     configured = config.get("variants") or {}
-    problems = [f"absorbers.variants[{i}] = {v!r} is not a configured variant; allowed: "
+    problems = [f"{section}.variants[{i}] = {v!r} is not a configured variant; allowed: "
                 f"{sorted(configured) or 'none (no variants: configured)'}"
-                for i, v in enumerate(config["absorbers"].get("variants", [])) if v not in configured]
+                for section in ("absorbers", "cylinders")
+                for i, v in enumerate(config[section].get("variants", [])) if v not in configured]
     for name, cfg in variant_configs(config).items():
         found = schema_problems(cfg, schema_path) or config_problems(cfg)
         for p in found:

@@ -143,33 +143,42 @@ def runtime_estimate(config: dict) -> tuple[float, list[tuple[str, float, str]]]
     return sum(p[1] for p in parts), parts
 
 
-def design_cell_integrations(config: dict) -> float:
+def design_cell_integrations(config: dict, paper: bool = False) -> float:
     """Design points one ``design_cell`` job (one cylinder of the chart, ``snakemake
     cylinders``) integrates, in integrations of ``run.tau_end / run.dt`` steps: its bare sweep
     (``cylinders.U_r.n``, at a bare cylinder's 0.4 weight), at each budget ``cylinders.m_r``
     and swarm seed each optimised row's swarm (``n_particles x iterations`` over
     ``cylinders.band_n`` points) and landscape (``landscape_n`` per free field), then every row
-    on the nominal and mistuned structures over both bands, the wide range and Omega = 1.  An
-    upper bound: the swarm's revisits are not integrated again."""
+    on the nominal and mistuned structures over both bands, the wide range and Omega = 1.  With
+    ``paper`` (the paper's cell), the same again with the absorber study's swarm (``pso``, its seed
+    added to ``cylinders.seeds``) and landscape (``absorbers.landscape_n``) over ``pso.flows.band``.
+    An upper bound: the swarm's revisits are not integrated again."""
     cyl, pso = config["cylinders"], config["pso"]
-    swarm = {**{k: pso[k] for k in ("n_particles", "iterations")}, **cyl["swarm"]}
-    seeds = len(cyl.get("seeds", [pso["seed"]]))
-    band, n = cyl["band_n"], cyl["landscape_n"]
-    per_budget = sum(seeds * swarm["n_particles"] * swarm["iterations"] * band
-                     + n ** len(ROWS[r].free) * band for r in OPTIMISED)
+    seeds = cyl.get("seeds", [pso["seed"]])
+    study = {k: pso[k] for k in ("n_particles", "iterations")}
+    paper_band = _flow_points(pso["flows"]["band"])
     wide = _flow_points(config["absorbers"]["wide"]) + 1
     structures = len(ROWS) * (1 + len(cyl["detune"]))
-    evaluation = structures * (band + wide + _flow_points(pso["flows"]["band"]) + wide)
-    return cyl["U_r"]["n"] * 0.4 + len(cyl["m_r"]) * (per_budget + evaluation)
+    evaluation = structures * (cyl["band_n"] + wide + paper_band + wide)
+
+    def per_budget(swarm, n_seeds, band, n):
+        return sum(n_seeds * swarm["n_particles"] * swarm["iterations"] * band
+                   + n ** len(ROWS[r].free) * band for r in OPTIMISED) + evaluation
+
+    total = per_budget({**study, **cyl["swarm"]}, len(seeds), cyl["band_n"], cyl["landscape_n"])
+    if paper:
+        n_seeds = len({int(pso["seed"]), *(int(s) for s in seeds)})
+        total += per_budget(study, n_seeds, paper_band, config["absorbers"]["landscape_n"])
+    return cyl["U_r"]["n"] * 0.4 + len(cyl["m_r"]) * total
 
 
-def design_cell_minutes(config: dict, headroom: float = 1.0, floor: int = 10) -> int:
+def design_cell_minutes(config: dict, headroom: float = 1.0, floor: int = 10, paper: bool = False) -> int:
     """The ``runtime`` [min] to ask for one ``design_cell`` job (the SLURM profile's
-    allocation): :func:`design_cell_integrations` at ``limits.step_rate``, times
-    ``headroom``, and at least ``floor`` minutes.  The estimate is itself an upper bound
-    (a default cell used about a fifth of it: docs/performance.md, "The design chart")."""
+    allocation): :func:`design_cell_integrations` (``paper``: the paper's cell's) at
+    ``limits.step_rate``, times ``headroom``, and at least ``floor`` minutes.  The estimate is
+    itself an upper bound (a default cell used about a fifth of it: docs/model.md §20.7)."""
     steps = recorded_steps(config["run"]["tau_end"], config["run"]["dt"])
-    seconds = design_cell_integrations(config) * steps / limits(config)["step_rate"]
+    seconds = design_cell_integrations(config, paper) * steps / limits(config)["step_rate"]
     return max(floor, math.ceil(headroom * seconds / 60.0))
 
 

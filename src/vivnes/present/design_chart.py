@@ -9,7 +9,7 @@ import pandas as pd
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from vivnes.analysis.design_chart import nearest_cell, pareto_front
+from vivnes.analysis.design_chart import BAND, lockin_rows, nearest_cell, pareto_front
 from vivnes.io.text import markdown_table
 from vivnes.present.figstyle import COLUMN_WIDTH_IN, OKABE_ITO, plt, style
 
@@ -56,13 +56,14 @@ def design_chart_figure(
             ax.set_xlim(-0.5, len(zetas) - 0.5)
             ax.set_ylim(-0.5, len(m_stars) - 0.5)
             ax.set_xticks(range(len(zetas)), [f"{z:g}" for z in zetas])
-            ax.set_yticks(range(len(m_stars)), [f"{m:g}" for m in m_stars])
+            ax.set_yticks(range(len(m_stars)), [f"{m:.3g}" for m in m_stars])
             ax.set_xlabel(r"structural damping $\zeta$ [-]")
             if j == 0:
                 ax.set_ylabel(r"mass ratio $m^*$ [-]")
             ax.set_title(f"winner, $1 - S_{{lockin}}$ at $m_r$ = {m_r:g}", fontsize=fontsize)
         ax = fig.add_subplot(grid[1, :])
-        nom = table[(table.detune == 0.0) & ~table.blew_up.astype(bool)]
+        chart = lockin_rows(table)
+        nom = chart[(chart.detune == 0.0) & ~chart.blew_up.astype(bool)]
         for row, d in nom.groupby("absorber", sort=False):
             for m_r, e in d.groupby("m_r"):
                 e = e.sort_values("alpha")
@@ -132,10 +133,9 @@ def design_chart_markdown(
         "",
         markdown_table(w, floatfmt=".3g"),
         "",
-        "## Not built here",
+        "## The paper's cell against the absorber study",
         "",
-        "The DOP853 column (`integrator_dependent`) and the `objective = band` rows at the paper's cell are "
-        "not computed by this chart; see docs/model.md §20.7.",
+        *_reproduction_lines(table, settings["band"]),
         "",
         "## Settings",
         "",
@@ -143,6 +143,32 @@ def design_chart_markdown(
         "",
     ]
     return "\n".join(out)
+
+
+def _reproduction_lines(table: pd.DataFrame, band_flow: dict) -> list[str]:
+    """The page's lines on the paper's cell's rows optimised for the paper's band ``band_flow``
+    (``pso.flows.band``; rows ``objective`` = band) against the absorber study's rows
+    (``reproduces``, ``S_absorber_study``)."""
+    band = table[table.objective == BAND] if "objective" in table else table.iloc[:0]
+    if band.empty:
+        return [
+            "The grid has no paper's cell (`cylinders.m_star` has no `paper` entry, or `cylinders.zeta` "
+            "no entry equal to `physics.zeta`): no row was optimised for the paper's band."
+        ]
+    cols = ["absorber", "m_r", "detune", "S_band", "S_absorber_study", "reproduces", "optimum_from"]
+    return [
+        f"The paper's cylinder is the cell {band.cell.iloc[0]} (`physics`' m, rho and zeta). Its chart rows "
+        f"are optimised for the band S over its own lock-in (Omega {band.Omega_lo.iloc[0]:.3g}-"
+        f"{band.Omega_hi.iloc[0]:.3g}); its rows `objective = band` are optimised a second time as the "
+        f"absorber study optimises them: for the paper's band (Omega {band_flow['Omega_lo']:g}-"
+        f"{band_flow['Omega_hi']:g}, `pso.flows.band`), with the study's swarm (`pso`), landscape "
+        "(`absorbers.landscape_n`) and bounds, the study's seed first and then the chart's other seeds. "
+        "`reproduces` holds each against the study's row: `same` (the study's design and band S, bit for "
+        "bit), `better` (another seed found a design of larger nominal band S: flagged), `worse`, "
+        "`same design, other S`, or `not in the absorber study` (an m_r or detune the study does not run).",
+        "",
+        markdown_table(band[cols], floatfmt=".6g"),
+    ]
 
 
 def chart_table(parts: list[pd.DataFrame]) -> pd.DataFrame:
@@ -162,6 +188,7 @@ def pareto_points(table: pd.DataFrame, designs: pd.DataFrame, cell: str, m_r: fl
     rows (``source`` "chart") and the optimisations' designs (each seed's optimum, every landscape
     point), with ``residual`` = 1 - S_lockin and ``on_front`` (:func:`pareto_front`, per device)."""
     cols = ["absorber", "kind", "source", "residual", "stroke_over_D"]
+    table, designs = lockin_rows(table), lockin_rows(designs)
     nom = table[(table.cell == cell) & np.isclose(table.m_r, m_r) & (table.detune == 0.0)].assign(
         source="chart"
     )
