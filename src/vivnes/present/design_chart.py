@@ -244,9 +244,9 @@ def design_pareto_figure(
         ax.set_xlabel(r"stroke: largest excursion of the absorber mass relative to the cylinder [$D$]")
         ax.set_ylabel(r"residual $1 - S_{lockin}$ [-]")
         where = (
-            f"the paper's cylinder, m* = {c.m_star:g}, $\\zeta$ = {c.zeta:g}"
+            f"the paper's cylinder, m* = {c.m_star:.3g}, $\\zeta$ = {c.zeta:g}"
             if same
-            else f"m* = {c.m_star:g}, $\\zeta$ = {c.zeta:g}, the grid's nearest cell:\nthe paper's cylinder "
+            else f"m* = {c.m_star:.3g}, $\\zeta$ = {c.zeta:g}, the grid's nearest cell:\nthe paper's cylinder "
             f"(m* = {paper_m_star:.3g}, $\\zeta$ = {paper_zeta:g}) is not in the grid"
         )
         ax.set_title(
