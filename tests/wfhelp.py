@@ -46,12 +46,14 @@ def copy_kernel_cache(src: Path, dst: Path) -> None:
 
 
 def compile_here() -> None:
-    """Every kernel the workflow's two compile jobs compile, compiled (or loaded) in this
-    process, by the same calls (workflow/scripts/compile_kernels.py, compile_reference.py),
-    into this checkout's numba cache; the cache was refreshed at the session's start
-    (tests/conftest.py), so nothing stale is loaded.  The test process needs them anyway."""
+    """Every kernel the workflow's three compile jobs compile, compiled (or loaded) in this
+    process, by the same calls (workflow/scripts/compile_kernels.py, compile_reference.py,
+    absorbers_compile.py), into this checkout's numba cache; the cache was refreshed at the
+    session's start (tests/conftest.py), so nothing stale is loaded.  The test process needs
+    them anyway (the absorber study's tests integrate a TMD and a cubic NES)."""
     from vivnes.model.params import Parameters
     from vivnes.numerics.dop853 import simulate_dop853
+    from vivnes.numerics.integrate import simulate
     from vivnes.numerics.lyapunov import tangent_lyapunov
     from vivnes.study.cases import run_with_baseline
 
@@ -62,6 +64,8 @@ def compile_here() -> None:
     simulate_dop853(p)
     tangent_lyapunov(p)
     tangent_lyapunov(p, trajectory="rk4")
+    simulate([p.replace(absorber="tmd", f=1.0, zeta_a=0.1),
+              p.replace(absorber="cubic", zeta_a=0.1, kappa=1.0)])
 
 
 def built_tiny(tmp_path_factory, name: str) -> Path:
