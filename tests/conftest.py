@@ -19,7 +19,7 @@ def pytest_sessionstart(session):
     workflow's compile jobs refresh it (vivnes.numerics.cache.refresh_cache): after an edit of a
     module the kernels inline, the session compiles them afresh instead of loading stale
     machine code; unchanged sources remove nothing.  Its kernels are copied into the
-    session's tiny build (wfhelp.built_tiny), so that they are compiled once."""
+    session's tiny build (wfhelp.start_tiny), so that they are compiled once."""
     from vivnes.numerics.cache import REFERENCE_MODULES, refresh_cache
 
     refresh_cache(exclude=REFERENCE_MODULES)
@@ -28,10 +28,33 @@ def pytest_sessionstart(session):
 
 def pytest_collection_modifyitems(config, items):
     """docs/tutorial.md's doctest integrates and draws for seconds: ``slow`` like the tests
-    that do (left out of the quick loop, run by CI)."""
+    that do (left out of the quick loop, run by CI).  The test files that need none of the
+    session's builds run first, while the builds run in the background (``_session_builds``),
+    then those that read the tiny build, the absorber study, and last the rebuild elsewhere
+    (the longest build); each file's tests keep their order and stay together."""
+    from wfhelp import SESSION_BUILDS
+
     for item in items:
         if item.nodeid.endswith("tutorial.md::tutorial.md"):
             item.add_marker(pytest.mark.slow)
+    rank = {}
+    for item in items:
+        uses = set(getattr(item, "fixturenames", ())) & set(SESSION_BUILDS)
+        r = 3 if "tiny_elsewhere" in uses else 2 if "tiny_absorbers" in uses else 1 if uses else 0
+        rank[item.path] = max(rank.get(item.path, 0), r)
+    items.sort(key=lambda item: rank[item.path])
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _session_builds(request, tmp_path_factory):
+    """The builds that the session's tests need, started at its first test in the background
+    (wfhelp.start_session_builds); each build's fixture waits for it, and on 2 cores the tests
+    that need none run meanwhile.  Those still running at the session's end are stopped."""
+    from wfhelp import start_session_builds, stop_session_builds
+
+    start_session_builds(request.session.items, tmp_path_factory)
+    yield
+    stop_session_builds()
 
 
 @pytest.fixture(scope="session")
@@ -56,25 +79,26 @@ def vivnes_cli():
 @pytest.fixture(scope="session")
 def tiny_build(tmp_path_factory):
     """The tiny config's ``snakemake all``, run once per session in a clean copy (its compile
-    jobs load the kernels the test process compiled, wfhelp.built_tiny; the rebuild from an
+    jobs load the kernels the test process compiled, wfhelp.start_tiny; the rebuild from an
     empty cache is ``tiny_elsewhere``'s).  Shared: a test
     only reads it; one that edits, reruns or deletes works on a copy (wfhelp.copy_run),
     and a fresh copy of the workflow takes its compiled kernels (wfhelp.copy_workflow's
     ``kernels``)."""
-    from wfhelp import built_tiny
+    from wfhelp import session_build
 
-    return built_tiny(tmp_path_factory, "tiny")
+    d, r = session_build("tiny_build", tmp_path_factory)
+    assert r.returncode == 0, r.stdout + r.stderr
+    return d
 
 
 @pytest.fixture(scope="session")
 def tiny_absorbers(tmp_path_factory, tiny_build):
     """The session's tiny build with the main run's absorber study added (``snakemake
-    absorbers`` in a copy of it): built once for the study's tests and the variants' (whose
-    robustness table needs it).  Read-only like ``tiny_build``."""
-    from wfhelp import copy_run, smk
+    absorbers`` in a copy of it, wfhelp.start_absorbers): built once for the study's tests
+    and the variants' (whose robustness table needs it).  Read-only like ``tiny_build``."""
+    from wfhelp import session_build
 
-    d = copy_run(tiny_build, tmp_path_factory.mktemp("tiny_absorbers") / "work")
-    r = smk(d, "absorbers")
+    d, r = session_build("tiny_absorbers", tmp_path_factory)
     assert r.returncode == 0, r.stdout + r.stderr
     return d
 
@@ -83,8 +107,8 @@ def tiny_absorbers(tmp_path_factory, tiny_build):
 def tiny_elsewhere(tmp_path_factory):
     """(project, CompletedProcess): the tiny config's ``all`` and ``absorbers`` rebuilt from
     scratch by a project that uses a fresh copy of the workflow as a module, its kernels
-    compiled for the generic x86-64 CPU (wfhelp.built_elsewhere).  Read-only; its
+    compiled for the generic x86-64 CPU (wfhelp.start_elsewhere).  Read-only; its
     returncode is asserted by the tests that use it."""
-    from wfhelp import built_elsewhere
+    from wfhelp import session_build
 
-    return built_elsewhere(tmp_path_factory)
+    return session_build("tiny_elsewhere", tmp_path_factory)

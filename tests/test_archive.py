@@ -123,7 +123,7 @@ def test_archive_of_the_tiny_build_verifies_on_a_fresh_rebuild(tiny_absorbers, t
     assert r.returncode == 0, r.stdout + r.stderr
     assert tgz.read_bytes() == first
     # a clean rebuild of the same config elsewhere passes: the session's rebuild by another
-    # project, its kernels compiled there (wfhelp.built_elsewhere), copied to be spoiled below
+    # project, its kernels compiled there (wfhelp.start_elsewhere), copied to be spoiled below
     project, r = tiny_elsewhere
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
     fresh = copy_run(project, tmp_path / "fresh")
@@ -152,7 +152,7 @@ def test_kernels_compiled_for_the_generic_cpu_give_the_same_bytes(tiny_absorbers
     Lyapunov, accuracy, absorbers, figures) with numba compiling for the generic x86-64 CPU
     (SSE2, no AVX, LLVM's own vector width) equals the native build (AVX2 8 lanes wide here,
     or AVX-512 16 wide) byte for byte (docs/model.md §18.3).  The generic build is the
-    session's rebuild elsewhere (wfhelp.built_elsewhere: no kernel cache, NUMBA_CPU_NAME=generic)."""
+    session's rebuild elsewhere (wfhelp.start_elsewhere: no kernel cache, NUMBA_CPU_NAME=generic)."""
     from wfhelp import outputs
 
     d, r = tiny_elsewhere

@@ -17,8 +17,8 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
-from wfhelp import (REPO, copy_workflow, outputs, smk, smk_umask, snapshot, tiny_config,
-                    write_config)
+from wfhelp import (REPO, copy_workflow, early, early_result, outputs, smk, smk_cmd, snapshot,
+                    tiny_config, write_config)
 
 from vivnes import ParameterError, Parameters
 
@@ -41,10 +41,16 @@ def fixture_config():
     return cfg
 
 
+@early("tiny_build")
+def _hostile_build(run, tiny_build, tmp):
+    """The module's outputs, built in the background as soon as the session's build is."""
+    d = copy_workflow(tmp, fixture_config(), kernels=tiny_build)
+    return d, run(smk_cmd(d, *TARGETS), umask=0o022)
+
+
 @pytest.fixture(scope="module")
 def built(tmp_path_factory, tiny_build):
-    d = copy_workflow(tmp_path_factory.mktemp("hostile"), fixture_config(), kernels=tiny_build)
-    r = smk_umask(d, 0o022, *TARGETS)
+    d, r = early_result(_hostile_build, tmp_path_factory)
     assert r.returncode == 0, r.stderr[-3000:]
     return d
 

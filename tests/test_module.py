@@ -11,7 +11,7 @@ from wfhelp import copy_workflow, deployed_project, outputs, tiny_config
 
 @pytest.mark.slow
 def test_the_workflow_runs_as_a_module_of_another_project(tiny_elsewhere, tiny_absorbers):
-    """The session's rebuild elsewhere (wfhelp.built_elsewhere: a project with a space in its
+    """The session's rebuild elsewhere (wfhelp.start_elsewhere: a project with a space in its
     path, the workflow a module of it, its kernels compiled there from an empty cache)
     builds what the session's clone built, byte for byte."""
     project, r = tiny_elsewhere

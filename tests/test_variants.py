@@ -2,7 +2,8 @@
 import pandas as pd
 import pytest
 
-from wfhelp import copy_run, copy_workflow, outputs, planned, smk, tiny_config, write_config
+from wfhelp import (copy_run, copy_workflow, early, early_result, outputs, planned, smk, smk_cmd,
+                    tiny_config, write_config)
 
 pytestmark = pytest.mark.slow  # runs Snakemake (README, "Conventions and CI")
 
@@ -22,15 +23,20 @@ def variant_config(variants=VARIANTS, absorber_variants=("D_0.05",)):
     return cfg
 
 
-@pytest.fixture(scope="module")
-def work(tmp_path_factory, tiny_absorbers):
+@early("tiny_absorbers")
+def _variants_build(run, tiny_absorbers, tmp):
     """The main results built first (a copy of the session's build with the main absorber
     study, which the robustness table reads), then two variants configured and the
-    robustness table built."""
-    d = copy_run(tiny_absorbers, tmp_path_factory.mktemp("variants") / "work")
+    robustness table built: in the background, as soon as the session's build is."""
+    d = copy_run(tiny_absorbers, tmp / "work")
     write_config(d, variant_config())
     before = outputs(d)
-    r = smk(d, "robustness")
+    return d, before, run(smk_cmd(d, "robustness"))
+
+
+@pytest.fixture(scope="module")
+def work(tmp_path_factory, tiny_absorbers):
+    d, before, r = early_result(_variants_build, tmp_path_factory)
     assert r.returncode == 0, r.stdout + r.stderr
     return d, before
 

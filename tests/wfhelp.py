@@ -4,6 +4,7 @@ import re
 import shutil
 import subprocess
 import sys
+import threading
 from pathlib import Path
 
 import yaml
@@ -68,16 +69,141 @@ def compile_here() -> None:
               p.replace(absorber="cubic", zeta_a=0.1, kappa=1.0)])
 
 
-def built_tiny(tmp_path_factory, name: str) -> Path:
-    """A copy of the workflow with the tiny config, ``snakemake all`` run once in it.  Its
-    compile jobs load the kernels this process compiled (:func:`compile_here`, copied in),
-    so that the session compiles them once; a clean rebuild that compiles from an empty
-    cache is :func:`built_elsewhere`'s."""
+class Started:
+    """``work(run, *args)`` in a thread from the moment it is started, so that a session build
+    runs while the tests that need none run in the test process (one core each on 2 cores);
+    :meth:`result` waits for it and returns its value or raises its error.  ``run`` is
+    subprocess.run's capture of one command, as :func:`smk`; :meth:`stop` ends the commands
+    still running (the session's end, a ^C)."""
+
+    def __init__(self, work, *args):
+        self._procs, self._stopped = [], False
+        self._value = self._error = None
+        self._thread = threading.Thread(target=self._work, args=(work, args), daemon=True)
+        self._thread.start()
+
+    def _work(self, work, args):
+        try:
+            self._value = work(self.run, *args)
+        except BaseException as exc:  # handed to the fixture that waits for it
+            self._error = exc
+
+    def run(self, cmd, **kw) -> subprocess.CompletedProcess:
+        if self._stopped:
+            raise RuntimeError("the session ended before this build")
+        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw)
+        self._procs.append(proc)
+        out, err = proc.communicate()
+        return subprocess.CompletedProcess(cmd, proc.returncode, out, err)
+
+    def result(self):
+        self._thread.join()
+        if self._error is not None:
+            raise self._error
+        return self._value
+
+    def stop(self) -> None:
+        self._stopped = True
+        for proc in self._procs:
+            if proc.poll() is None:
+                proc.terminate()
+                proc.wait()
+
+
+def start_tiny(tmp_path_factory, name: str) -> Started:
+    """A copy of the workflow with the tiny config, ``snakemake all`` started in it; the
+    Started's value is (directory, CompletedProcess).  Its compile jobs load the kernels this
+    process compiled (:func:`compile_here`, copied in), so that the session compiles them
+    once; a clean rebuild that compiles from an empty cache is :func:`start_elsewhere`'s."""
     compile_here()
     d = copy_workflow(tmp_path_factory.mktemp(name), kernels=REPO)
-    r = smk(d, "all")
-    assert r.returncode == 0, r.stdout + r.stderr
+    return Started(lambda run: (d, run(smk_cmd(d, "all"))))
+
+
+def start_absorbers(tiny: Started, dst: Path) -> Started:
+    """``snakemake absorbers`` in a copy (``dst``) of the tiny build ``tiny`` once that is
+    built: the Started's value is (directory, CompletedProcess)."""
+    def work(run):
+        d, r = tiny.result()
+        assert r.returncode == 0, r.stdout + r.stderr
+        copy_run(d, dst)
+        return dst, run(smk_cmd(dst, "absorbers"))
+
+    return Started(work)
+
+
+#: the session's builds (tests/conftest.py's fixtures of these names), each run once, in the
+#: background from the session's first test (:func:`start_session_builds`)
+SESSION_BUILDS = ("tiny_build", "tiny_absorbers", "tiny_elsewhere")
+#: a test module's own builds from a session build, started in the background as soon as that
+#: is built (:func:`early`): {module.function: (session build, work)}
+EARLY = {}
+_started: dict[str, Started] = {}
+
+
+def early(after: str):
+    """Decorator of ``work(run, base, tmp)``, a test module's build that starts from the session
+    build ``after`` (one of SESSION_BUILDS): started in the background as soon as ``after`` is
+    built, if the session runs a test of that module that needs ``after``; ``base`` is that
+    build's directory, ``tmp`` a fresh directory and ``run`` :meth:`Started.run`.  The
+    module's fixture takes its value with :func:`early_result`."""
+    def register(work):
+        EARLY[f"{work.__module__}.{work.__name__}"] = (after, work)
+        return work
+
+    return register
+
+
+def early_result(work, tmp_path_factory):
+    """The value of the :func:`early` build ``work`` (waited for; started now if it was not)."""
+    return _start(f"{work.__module__}.{work.__name__}", tmp_path_factory).result()
+
+
+def session_build(name: str, tmp_path_factory):
+    """The value of the session build ``name`` (waited for; started now if it was not)."""
+    return _start(name, tmp_path_factory).result()
+
+
+def start_session_builds(items, tmp_path_factory) -> None:
+    """The builds the session's tests ``items`` need, started in the background: the rebuild
+    elsewhere (the longest), then the tiny build (after this process compiled the kernels it
+    copies in), the absorber study in a copy of it, and the test modules' :func:`early`
+    builds, each as soon as the build it starts from is ready."""
+    needed = {(getattr(getattr(item, "module", None), "__name__", None), name) for item in items
+              for name in set(getattr(item, "fixturenames", ())) & set(SESSION_BUILDS)}
+    for name in SESSION_BUILDS:
+        if name in {n for _, n in needed}:
+            _start(name, tmp_path_factory)
+    for name, (after, _) in EARLY.items():  # a module's test that needs ``after`` runs
+        if (name.rpartition(".")[0], after) in needed:
+            _start(name, tmp_path_factory)
+
+
+def stop_session_builds() -> None:
+    for build in _started.values():
+        build.stop()
+
+
+def _base(build: Started) -> Path:
+    d, r = build.result()
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
     return d
+
+
+def _start(name: str, tmp_path_factory) -> Started:
+    if name not in _started:
+        if name == "tiny_elsewhere":
+            _started[name] = start_elsewhere(tmp_path_factory)
+        elif name == "tiny_build":
+            _started[name] = start_tiny(tmp_path_factory, "tiny")
+        elif name == "tiny_absorbers":
+            tiny = _start("tiny_build", tmp_path_factory)
+            _started[name] = start_absorbers(tiny, tmp_path_factory.mktemp("tiny_absorbers") / "work")
+        else:
+            after, work = EARLY[name]
+            base, tmp = _start(after, tmp_path_factory), tmp_path_factory.mktemp(work.__name__.strip("_"))
+            _started[name] = Started(lambda run: work(run, _base(base), tmp))
+    return _started[name]
 
 
 DEPLOYED = """configfile: "config/config.yaml"
@@ -106,21 +232,20 @@ def deployed_project(project: Path, checkout: Path, cfg: dict | None = None) -> 
     return project
 
 
-def built_elsewhere(tmp_path_factory):
+def start_elsewhere(tmp_path_factory) -> Started:
     """The tiny config's ``all`` and ``absorbers`` built a second time, from scratch, as unlike
     the session's build as one run can be: by a project that uses a fresh copy of the workflow
     as a module (a space in its path), and with no kernel cache, compiled for numba's generic
-    x86-64 CPU (SSE2, no AVX).  Returns the project and the CompletedProcess.  One build
-    for the tests that each need a clean rebuild elsewhere (tests/test_module.py, the
-    archive's verify and the generic CPU's bytes in tests/test_archive.py), in place of one
-    clean rebuild each."""
+    x86-64 CPU (SSE2, no AVX).  The Started's value is the project and the CompletedProcess.
+    One build for the tests that each need a clean rebuild elsewhere (tests/test_module.py,
+    the archive's verify and the generic CPU's bytes in tests/test_archive.py), in place of
+    one clean rebuild each."""
     base = tmp_path_factory.mktemp("elsewhere")
     checkout = copy_workflow(base / "vivnes-checkout")  # no kernel cache: its compile jobs compile
     project = deployed_project(base / "my project", checkout)
     env = dict(os.environ, NUMBA_CPU_NAME="generic")
-    r = subprocess.run([sys.executable, "-m", "snakemake", "-j2", "vivnes_all", "vivnes_absorbers"],
-                       cwd=project, capture_output=True, text=True, env=env)
-    return project, r
+    cmd = [sys.executable, "-m", "snakemake", "-j2", "vivnes_all", "vivnes_absorbers"]
+    return Started(lambda run: (project, run(cmd, cwd=project, env=env)))
 
 
 def write_config(d, cfg):
@@ -169,14 +294,6 @@ def outputs(d: Path) -> dict[str, bytes]:
     res = d / "results"
     return {str(p.relative_to(res)): p.read_bytes() for p in sorted(res.rglob("*"))
             if p.suffix in (".parquet", ".csv", ".md", ".pdf", ".png") and not p.name.startswith(".")}
-
-
-def smk_umask(d, umask, *args):
-    """:func:`smk` with the given umask in the Snakemake process (and so its jobs)."""
-    import os
-
-    return subprocess.run(smk_cmd(d, *args), capture_output=True, text=True,
-                          preexec_fn=lambda: os.umask(umask))
 
 
 def snapshot(d: Path) -> dict[str, tuple[bytes, int, int]]:
