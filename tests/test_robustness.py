@@ -64,3 +64,37 @@ def test_optima_per_variant_and_markdown():
 def test_flat_overrides():
     assert flat_overrides({"run": {"tau_end": 1e4, "tau_permanent": 9e3}, "physics": {"D": 0.02}}) == [
         "run.tau_end=10000.0", "run.tau_permanent=9000.0", "physics.D=0.02"]
+
+
+def test_the_script_joins_the_absorber_studys_and_the_design_charts_verdicts_of_their_runs(tmp_path):
+    """workflow/scripts/robustness.py: each run's claims, then its absorber study's and its design
+    chart's verdicts (absorbers.variants, cylinders.variants); a run without them shows n/a."""
+    import logging
+    import runpy
+
+    from vivnes.io import read_csv, write_csv
+    from wfhelp import REPO
+
+    main = runpy.run_path(str(REPO / "workflow" / "scripts" / "robustness.py"), run_name="x")["main"]
+    optima = pd.DataFrame({"flow": ["band"], "criterion": ["S"], "m_r": [0.1], "r_r": [0.05], "S": [0.5],
+                           "regime": ["locked"]})
+    chart = pd.DataFrame({"claim": ["the TMD wins at every cylinder"], "where": ["design chart"],
+                          "evidence": ["e"], "rule": ["r"], "verdict": ["holds"]})
+    paths = {}
+    for name, t in {"c_main": claims(["reproduced"] * 3), "c_v": claims(["reproduced"] * 3), "o": optima,
+                    "chart_main": chart, "chart_v": chart.assign(verdict="does not hold")}.items():
+        paths[name] = tmp_path / f"{name}.csv"
+        write_csv(t, paths[name])
+    out = {k: tmp_path / f"robustness.{k}" for k in ("md", "html", "csv")}
+    run = {"names": ["main", "v"], "absorber_runs": [], "overrides": {"v": {"physics": {"D": 0.05}}},
+           "log": logging.getLogger("test")}
+    both = [paths["c_main"], paths["c_v"]], [paths["o"], paths["o"]], []
+    main(*both, [paths["chart_main"], paths["chart_v"]], out["md"], out["html"], out["csv"],
+         design_runs=["main", "v"], **run)
+    t = read_csv(out["csv"])
+    row = t[t.claim == "the TMD wins at every cylinder"].iloc[0]
+    assert (row["where"], row["main"], row["v"]) == ("design chart", "holds", "does not hold")
+    assert row["changes"] == "v"
+    main(*both, [paths["chart_main"]], out["md"], out["html"], out["csv"], design_runs=["main"], **run)
+    line = [x for x in out["csv"].read_text().splitlines() if x.startswith("the TMD wins at every cylinder")]
+    assert line and line[0].startswith("the TMD wins at every cylinder,design chart,holds,n/a,"), line
