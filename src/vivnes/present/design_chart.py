@@ -246,7 +246,8 @@ def design_pareto_figure(
         where = (
             f"the paper's cylinder, m* = {c.m_star:.3g}, $\\zeta$ = {c.zeta:g}"
             if same
-            else f"m* = {c.m_star:.3g}, $\\zeta$ = {c.zeta:g}, the grid's nearest cell:\nthe paper's cylinder "
+            else f"m* = {c.m_star:.3g}, $\\zeta$ = {c.zeta:g}, the grid's nearest cell:\n"
+            "the paper's cylinder "
             f"(m* = {paper_m_star:.3g}, $\\zeta$ = {paper_zeta:g}) is not in the grid"
         )
         ax.set_title(
