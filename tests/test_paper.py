@@ -277,7 +277,8 @@ def test_with_paper_design_chart_the_article_shows_the_charts_claims(tiny_absorb
     raw = subprocess.run(["pdftotext", str(pdf), "-"], capture_output=True, text=True, check=True).stdout
     text = " ".join(raw.replace("’", "'").split())
     claims = read_csv(d / "results" / "tables" / "design_chart_claims.csv")
-    assert len(claims) == 10 and set(claims["where"]) == {"design chart"}  # five rules, and with the limit
+    # five rules, and with the limit, and the paper's cell against the absorber study
+    assert len(claims) == 11 and set(claims["where"]) == {"design chart"}
     for c in claims.claim:
         assert c in text, c
     assert "snakemake results/fig_design_chart.pdf" in text and "not part of this build" not in text.split(
