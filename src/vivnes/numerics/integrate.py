@@ -280,7 +280,7 @@ def _make_step(model: str, f, add_lane, fused: bool):
     return rk4_step
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _load_block(rows, coef, y_init, shadow, d0, rec, record):
     """The flat per-lane arrays of a block: coefficients cf, states Y, shadow states Ys
     (displaced d0 along (1, ..., 1) / sqrt(6); empty without ``shadow``), cf's rows
@@ -307,7 +307,7 @@ def _load_block(rows, coef, y_init, shadow, d0, rec, record):
     return cf, Y, Ys
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _stop_blown(Y, Ys, shadow, alive, A, final, rows, tau, L, bound):
     """Stop the live lanes whose state left the trusted range at tau: flag them, keep
     their last state in ``final`` and zero them (a dead lane's arithmetic stays finite,
@@ -324,7 +324,7 @@ def _stop_blown(Y, Ys, shadow, alive, A, final, rows, tau, L, bound):
                     Ys[i * LANES + j] = 0.0
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _record(rec, rows, k, Y, alive, L):
     """Store sample k of the live lanes in rec."""
     for j in range(L):
@@ -333,7 +333,7 @@ def _record(rec, rows, k, Y, alive, L):
                 rec[rows[j], k, i] = Y[i * LANES + j]
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _renormalise(Y, Ys, A, L, d0, span, count):
     """Bring each shadow back to distance d0 from its trajectory along their separation,
     adding log(separation / d0) over ``span`` [tau] to the Lyapunov sums if ``count``.
@@ -353,7 +353,7 @@ def _renormalise(Y, Ys, A, L, d0, span, count):
             Ys[i * LANES + j] = Y[i * LANES + j] + f * (Ys[i * LANES + j] - Y[i * LANES + j])
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _add_peaks(A, peaks, rows, S, alive, npk, L):
     """Record the maxima of eta that the last accumulation marked (S's rows S_MAX, S_ETA2)
     in the live lanes."""
@@ -362,7 +362,7 @@ def _add_peaks(A, peaks, rows, S, alive, npk, L):
             npk[j] = add_peak(A, j, peaks, rows[j], npk[j], S[S_ETA2 * LANES + j])
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _store_block(rows, A, Y, alive, npk, n_acc, acc, final, L):
     """Write the block's counts, sums and live final states to the rows of acc, final
     (lanes that repeat a row, the padding, write the same values again: harmless)."""
@@ -415,12 +415,21 @@ def _make_run_block(name: str, step, advance, advance_locked=None):
     same kernel also integrates locked blocks (chosen by its argument ``lock``): one function
     compiled for the paper's two models, not two, about 2 s of the compile.  Which functions
     it calls is fixed when it compiles; the model is a branch per step, none in the lane
-    loops."""
+    loops.
+
+    Numba-inlined into its kernel's entry point (:func:`_integrate_blocks`), which calls it
+    once: one function fewer that LLVM optimises and emits with everything it inlines, 0.6
+    CPU s of the paper's compile and 0.4 of the translational absorbers' (docs/performance.md).
+    Its rare paths (:func:`_load_block`, :func:`_stop_blown`, :func:`_record`,
+    :func:`_renormalise`, :func:`_add_peaks`, :func:`_store_block`) are compiled functions of
+    their own instead, which LLVM still inlines (:func:`vivnes.jit.target.rk4_compile_options`):
+    the same types in both kernels, so the translational absorbers' compile job loads the
+    paper's from the cache instead of typing them again (``tests/test_kernel_sharing.py``)."""
     # a compile-time constant: without a locked part, numba drops the branch that calls it
     # (advance_locked is None there; were the branch kept, compiling would fail, loudly)
     with_locked = advance_locked is not None
 
-    @njit_as(f"run_block_{name}", cache=True, error_model="numpy")
+    @njit_as(f"run_block_{name}", cache=True, inline="always", error_model="numpy")
     def run_block(rows, coef, y_init, h, n_steps, i_perm, bound, lyap_on, d0, renorm,
                   acc, peaks, final, rec, record, lock):
         """Integrate the trajectories ``rows`` (one block: they share h, n_steps, i_perm
@@ -442,8 +451,9 @@ def _make_run_block(name: str, step, advance, advance_locked=None):
         npk = np.zeros(L, dtype=np.int64)
         n_acc = 0.0
         # the per-step code is written out here or in the model's advance (numba-inlined); only
-        # rare paths are helpers.  An inlined helper with array arguments called on every step
-        # once cost about 2 % of the kernel's time; the advance measured no cost
+        # rare paths are helpers (compiled apart, inlined by LLVM).  An inlined helper with array
+        # arguments called on every step once cost about 2 % of the kernel's time; the advance
+        # measured no cost
         for k in range(n_steps + 1):
             permanent, last = k >= i_perm, k == n_steps
             n_acc += 1.0 if permanent else 0.0
