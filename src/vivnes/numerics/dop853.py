@@ -342,6 +342,7 @@ def _trajectory(r, cf, y_init, dt, n_steps, i_perm, model, rtol, atol, bound, A,
         _add(A, y, args, 1.0 / n_acc, n_acc == 1.0)  # as below: one signature, one compile
     eta_m1, eta_m2 = y[0], math.nan
     npk = np.int64(0)
+    lane = np.int64(0)  # lane 0 of A, an int64 as the RK4 kernels' (one add_peak for both)
     k = 1  # next grid sample
     t = 0.0
     n_taken = np.int64(0)
@@ -362,7 +363,7 @@ def _trajectory(r, cf, y_init, dt, n_steps, i_perm, model, rtol, atol, bound, A,
                     _add(A, z, args, 1.0 / n_acc, n_acc == 1.0)
                 # sample k - 1 is a maximum if it and both its neighbours are permanent
                 if k - 2 >= i_perm and is_peak(eta_m2, eta_m1, z[0]):
-                    npk = add_peak(A, 0, peaks, r, npk, eta_m1)
+                    npk = add_peak(A, lane, peaks, r, npk, eta_m1)
                 eta_m2, eta_m1 = eta_m1, z[0]
                 k += 1
         t = t_new

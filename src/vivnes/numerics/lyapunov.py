@@ -133,7 +133,9 @@ def _f_state(y, c):
     """d/dtau of the state by the kernel's own accelerations (eom_nes)."""
     e, t, qq = eom_nes(y[0], y[1], y[2], y[3], y[4], y[5],
                        c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8])
-    return np.array([y[1], e, y[3], t, y[5], qq])
+    out = np.empty(6)  # element by element: np.array of a list compiles a list and its copy
+    out[0], out[1], out[2], out[3], out[4], out[5] = y[1], e, y[3], t, y[5], qq
+    return out
 
 
 @njit(cache=True, error_model="numpy")
