@@ -418,8 +418,9 @@ def _make_run_block(name: str, step, advance, advance_locked=None):
     loops.
 
     Numba-inlined into its kernel's entry point (:func:`_integrate_blocks`), which calls it
-    once: one function fewer that LLVM optimises and emits with everything it inlines, 0.6
-    CPU s of the paper's compile and 0.4 of the translational absorbers' (docs/performance.md).
+    once: one function fewer that LLVM optimises and emits with everything it inlines (with
+    the helpers below, the paper's compile 0.73 of what it was and the translational
+    absorbers' 0.55: docs/performance.md, "The compile jobs").
     Its rare paths (:func:`_load_block`, :func:`_stop_blown`, :func:`_record`,
     :func:`_renormalise`, :func:`_add_peaks`, :func:`_store_block`) are compiled functions of
     their own instead, which LLVM still inlines (:func:`vivnes.jit.target.rk4_compile_options`):
