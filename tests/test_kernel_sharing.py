@@ -11,6 +11,7 @@ reads the index of the checkout's cache, refreshed at the session's start
 """
 from __future__ import annotations
 
+import pytest
 from wfhelp import compile_here
 
 from vivnes.numerics import integrate, summary
@@ -25,6 +26,7 @@ def _cached_signatures(dispatcher) -> list:
     return [key[0] for key in dispatcher._cache._cache_file._load_index()]
 
 
+@pytest.mark.slow  # from an empty cache, compile_here compiles every kernel (as the quick loop never does)
 def test_each_shared_helper_is_compiled_once_for_every_kernel():
     compile_here()  # every kernel of the three compile jobs, compiled or loaded
     for name in BLOCK_HELPERS:
