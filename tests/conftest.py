@@ -20,10 +20,17 @@ def pytest_sessionstart(session):
     module the kernels inline, the session compiles them afresh instead of loading stale
     machine code; unchanged sources remove nothing.  Its kernels are copied into the
     session's tiny build (wfhelp.start_tiny), so that they are compiled once."""
+    import fcntl
+
     from vivnes.numerics.cache import REFERENCE_MODULES, refresh_cache
 
-    refresh_cache(exclude=REFERENCE_MODULES)
-    refresh_cache(REFERENCE_MODULES)
+    package = os.open(Path(_SRC) / "vivnes", os.O_RDONLY)  # a pytest-xdist run's workers one at a time
+    try:
+        fcntl.flock(package, fcntl.LOCK_EX)
+        refresh_cache(exclude=REFERENCE_MODULES)
+        refresh_cache(REFERENCE_MODULES)
+    finally:
+        os.close(package)
 
 
 def pytest_collection_modifyitems(config, items):
@@ -49,12 +56,18 @@ def pytest_collection_modifyitems(config, items):
 def _session_builds(request, tmp_path_factory):
     """The builds that the session's tests need, started at its first test in the background
     (wfhelp.start_session_builds); each build's fixture waits for it, and on 2 cores the tests
-    that need none run meanwhile.  Those still running at the session's end are stopped."""
-    from wfhelp import start_session_builds, stop_session_builds
+    that need none run meanwhile.  Those still running at the session's end are stopped; in a
+    pytest-xdist run the worker that builds them waits for them first (tests/workers.py)."""
+    from wfhelp import start_session_builds, stop_session_builds, wait_session_builds
+    from workers import WORKER
 
     start_session_builds(request.session.items, tmp_path_factory)
-    yield
-    stop_session_builds()
+    try:
+        yield
+        if WORKER:
+            wait_session_builds()
+    finally:
+        stop_session_builds()
 
 
 @pytest.fixture(scope="session")

@@ -9,6 +9,8 @@ from pathlib import Path
 
 import yaml
 
+import workers
+
 REPO = Path(__file__).resolve().parents[1]
 
 
@@ -76,9 +78,10 @@ class Started:
     subprocess.run's capture of one command, as :func:`smk`; :meth:`stop` ends the commands
     still running (the session's end, a ^C)."""
 
-    def __init__(self, work, *args):
+    def __init__(self, work, *args, publish: Path | None = None):
         self._procs, self._stopped = [], False
         self._value = self._error = None
+        self._publish = publish  # where the other workers of a pytest-xdist run read its value
         self._thread = threading.Thread(target=self._work, args=(work, args), daemon=True)
         self._thread.start()
 
@@ -87,6 +90,8 @@ class Started:
             self._value = work(self.run, *args)
         except BaseException as exc:  # handed to the fixture that waits for it
             self._error = exc
+        if self._publish is not None:
+            workers.publish(self._publish, self._value, self._error)
 
     def run(self, cmd, **kw) -> subprocess.CompletedProcess:
         if self._stopped:
@@ -102,6 +107,9 @@ class Started:
             raise self._error
         return self._value
 
+    def wait(self) -> None:
+        self._thread.join()
+
     def stop(self) -> None:
         self._stopped = True
         for proc in self._procs:
@@ -116,11 +124,14 @@ def start_tiny(tmp_path_factory, name: str) -> Started:
     process compiled (:func:`compile_here`, copied in), so that the session compiles them
     once; a clean rebuild that compiles from an empty cache is :func:`start_elsewhere`'s."""
     compile_here()
+    if workers.WORKER:
+        workers.mark_compiled(tmp_path_factory)
     d = copy_workflow(tmp_path_factory.mktemp(name), kernels=REPO)
-    return Started(lambda run: (d, run(smk_cmd(d, "all"))))
+    publish = _published("tiny_build", tmp_path_factory)
+    return Started(lambda run: (d, run(smk_cmd(d, "all"))), publish=publish)
 
 
-def start_absorbers(tiny: Started, dst: Path) -> Started:
+def start_absorbers(tiny: Started, dst: Path, publish: Path | None = None) -> Started:
     """``snakemake absorbers`` in a copy (``dst``) of the tiny build ``tiny`` once that is
     built: the Started's value is (directory, CompletedProcess)."""
     def work(run):
@@ -129,7 +140,7 @@ def start_absorbers(tiny: Started, dst: Path) -> Started:
         copy_run(d, dst)
         return dst, run(smk_cmd(dst, "absorbers"))
 
-    return Started(work)
+    return Started(work, publish=publish)
 
 
 #: the session's builds (tests/conftest.py's fixtures of these names), each run once, in the
@@ -168,15 +179,29 @@ def start_session_builds(items, tmp_path_factory) -> None:
     """The builds the session's tests ``items`` need, started in the background: the rebuild
     elsewhere (the longest), then the tiny build (after this process compiled the kernels it
     copies in), the absorber study in a copy of it, and the test modules' :func:`early`
-    builds, each as soon as the build it starts from is ready."""
+    builds, each as soon as the build it starts from is ready.  In a pytest-xdist run one
+    worker builds them and the others wait for its values (tests/workers.py)."""
     needed = {(getattr(getattr(item, "module", None), "__name__", None), name) for item in items
               for name in set(getattr(item, "fixturenames", ())) & set(SESSION_BUILDS)}
-    for name in SESSION_BUILDS:
-        if name in {n for _, n in needed}:
-            _start(name, tmp_path_factory)
-    for name, (after, _) in EARLY.items():  # a module's test that needs ``after`` runs
-        if (name.rpartition(".")[0], after) in needed:
-            _start(name, tmp_path_factory)
+    names = [name for name in SESSION_BUILDS if name in {n for _, n in needed}]
+    names += [name for name, (after, _) in EARLY.items()  # a module's test that needs ``after`` runs
+              if (name.rpartition(".")[0], after) in needed]
+    if names and workers.WORKER and not workers.become_builder(tmp_path_factory):
+        for name in names:
+            _started[name] = workers.Remote(name, tmp_path_factory)
+        if "tiny_build" in names:  # the builder compiles the kernels first: none compiled twice
+            workers.wait_compiled(tmp_path_factory)
+        return
+    for name in names:
+        _start(name, tmp_path_factory)
+
+
+def wait_session_builds() -> None:
+    """Every build this process started, waited for (in a pytest-xdist run the other workers
+    may still need them)."""
+    for build in _started.values():
+        if isinstance(build, Started):
+            build.wait()
 
 
 def stop_session_builds() -> None:
@@ -190,19 +215,26 @@ def _base(build: Started) -> Path:
     return d
 
 
+def _published(name: str, tmp_path_factory) -> Path | None:
+    """Where the builder of a pytest-xdist run publishes the build ``name`` (None without workers)."""
+    return workers.Remote(name, tmp_path_factory).path if workers.WORKER else None
+
+
 def _start(name: str, tmp_path_factory) -> Started:
     if name not in _started:
+        publish = _published(name, tmp_path_factory)
         if name == "tiny_elsewhere":
-            _started[name] = start_elsewhere(tmp_path_factory)
+            _started[name] = start_elsewhere(tmp_path_factory, publish)
         elif name == "tiny_build":
             _started[name] = start_tiny(tmp_path_factory, "tiny")
         elif name == "tiny_absorbers":
             tiny = _start("tiny_build", tmp_path_factory)
-            _started[name] = start_absorbers(tiny, tmp_path_factory.mktemp("tiny_absorbers") / "work")
+            dst = tmp_path_factory.mktemp("tiny_absorbers") / "work"
+            _started[name] = start_absorbers(tiny, dst, publish)
         else:
             after, work = EARLY[name]
             base, tmp = _start(after, tmp_path_factory), tmp_path_factory.mktemp(work.__name__.strip("_"))
-            _started[name] = Started(lambda run: work(run, _base(base), tmp))
+            _started[name] = Started(lambda run: work(run, _base(base), tmp), publish=publish)
     return _started[name]
 
 
@@ -232,7 +264,7 @@ def deployed_project(project: Path, checkout: Path, cfg: dict | None = None) -> 
     return project
 
 
-def start_elsewhere(tmp_path_factory) -> Started:
+def start_elsewhere(tmp_path_factory, publish: Path | None = None) -> Started:
     """The tiny config's ``all`` and ``absorbers`` built a second time, from scratch, as unlike
     the session's build as one run can be: by a project that uses a fresh copy of the workflow
     as a module (a space in its path), and with no kernel cache, compiled for numba's generic
@@ -245,7 +277,7 @@ def start_elsewhere(tmp_path_factory) -> Started:
     project = deployed_project(base / "my project", checkout)
     env = dict(os.environ, NUMBA_CPU_NAME="generic")
     cmd = [sys.executable, "-m", "snakemake", "-j2", "vivnes_all", "vivnes_absorbers"]
-    return Started(lambda run: (project, run(cmd, cwd=project, env=env)))
+    return Started(lambda run: (project, run(cmd, cwd=project, env=env)), publish=publish)
 
 
 def write_config(d, cfg):
