@@ -254,6 +254,17 @@ def test_the_paper_entry_counts_as_its_mass_ratio_among_the_others():
                for p in griffin_problems(cfg)), griffin_problems(cfg)
 
 
+@pytest.mark.parametrize("m", [0.0004, 0.0])  # m* = 0.46 and 0: below the critical mass
+def test_a_paper_entry_whose_cylinder_is_below_the_critical_mass_is_refused_naming_it(m):
+    cfg = tiny_config()
+    cfg["cylinders"]["m_star"] = [5.0, "paper"]
+    assert griffin_problems(cfg) == []
+    cfg["physics"]["m"] = m
+    problems = griffin_problems(cfg)
+    assert len(problems) == 1 and problems[0].startswith("cylinders.m_star[1] = paper"), problems
+    assert f"physics.m = {m}" in problems[0] and "above 0.54" in problems[0], problems
+
+
 @pytest.mark.slow
 def test_the_chart_end_to_end_on_the_tiny_config(chart_run):
     d = chart_run

@@ -32,8 +32,12 @@ LOCKIN, BAND = "lockin", "band"
 
 def m_star_value(entry, m: float, rho: float, D: float) -> float:
     """The mass ratio [-] of one ``cylinders.m_star`` entry: a number, or :data:`PAPER` for the
-    cylinder of ``m`` [kg/m], ``rho`` [kg/m^3] and ``D`` [m] (``physics``)."""
-    return float(mass_ratio(m, rho, D)) if entry == PAPER else float(entry)
+    cylinder of ``m`` [kg/m], ``rho`` [kg/m^3] and ``D`` [m] (``physics``); inf where D^2
+    underflows (a D that the configuration checks refuse for its frequency)."""
+    if entry != PAPER:
+        return float(entry)
+    with np.errstate(divide="ignore", over="ignore"):
+        return float(mass_ratio(m, rho, D))
 
 
 def paper_cell_index(m_stars, zetas, zeta: float) -> int | None:

@@ -25,7 +25,8 @@ from vivnes.model.absorbers import ROWS
 from vivnes.config.limits import size_problems
 from vivnes.model.params import FIELDS, ParameterError, Parameters, U_at_Omega, check_fields, is_number
 from vivnes.analysis.robustness import TABLE_COLUMNS
-from vivnes.analysis.design_chart import m_star_value
+from vivnes.analysis.design_chart import PAPER, m_star_value
+from vivnes.analysis.griffin import CRITICAL_MASS
 from vivnes.model.stepbound import OVERRIDE_KEY, dt_bound, within_bound
 from vivnes.config.settings import (
     curve_values,
@@ -221,6 +222,12 @@ def griffin_problems(config: dict) -> list[str]:
         seen = {}
         for i, v in enumerate(c[key]):
             v = m_star_value(v, ph["m"], ph["rho"], ph["D"]) if key == "m_star" else v
+            if key == "m_star" and c[key][i] == PAPER and not v > CRITICAL_MASS:
+                problems.append(
+                    f"cylinders.m_star[{i}] = paper is physics' cylinder, m* = m / (rho pi D^2 / 4) = {v:g} "
+                    f"(physics.m = {ph['m']}, physics.rho = {ph['rho']}, physics.D = {ph['D']}); allowed: "
+                    f"m* above {CRITICAL_MASS} (Govardhan & Williamson's critical mass), as for a number")
+                continue
             if f"{float(v):g}" in seen:
                 problems.append(f"cylinders.{key}[{seen[f'{float(v):g}']}] and cylinders.{key}[{i}] are one "
                                 f"value ({float(v):g}); allowed: values distinct to 6 significant figures")
