@@ -118,7 +118,7 @@ class Started:
                 proc.wait()
 
 
-def start_tiny(tmp_path_factory, name: str) -> Started:
+def start_tiny(tmp_path_factory, name: str, publish: Path | None = None) -> Started:
     """A copy of the workflow with the tiny config, ``snakemake all`` started in it; the
     Started's value is (directory, CompletedProcess).  Its compile jobs load the kernels this
     process compiled (:func:`compile_here`, copied in), so that the session compiles them
@@ -127,7 +127,6 @@ def start_tiny(tmp_path_factory, name: str) -> Started:
     if workers.WORKER:
         workers.mark_compiled(tmp_path_factory)
     d = copy_workflow(tmp_path_factory.mktemp(name), kernels=REPO)
-    publish = _published("tiny_build", tmp_path_factory)
     return Started(lambda run: (d, run(smk_cmd(d, "all"))), publish=publish)
 
 
@@ -217,7 +216,7 @@ def _base(build: Started) -> Path:
 
 def _published(name: str, tmp_path_factory) -> Path | None:
     """Where the builder of a pytest-xdist run publishes the build ``name`` (None without workers)."""
-    return workers.Remote(name, tmp_path_factory).path if workers.WORKER else None
+    return workers.published(name, tmp_path_factory) if workers.WORKER else None
 
 
 def _start(name: str, tmp_path_factory) -> Started:
@@ -226,7 +225,7 @@ def _start(name: str, tmp_path_factory) -> Started:
         if name == "tiny_elsewhere":
             _started[name] = start_elsewhere(tmp_path_factory, publish)
         elif name == "tiny_build":
-            _started[name] = start_tiny(tmp_path_factory, "tiny")
+            _started[name] = start_tiny(tmp_path_factory, "tiny", publish)
         elif name == "tiny_absorbers":
             tiny = _start("tiny_build", tmp_path_factory)
             dst = tmp_path_factory.mktemp("tiny_absorbers") / "work"

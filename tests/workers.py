@@ -73,12 +73,17 @@ def _wait_for(path: Path, tmp_path_factory, what: str) -> None:
         time.sleep(0.2)
 
 
+def published(name: str, tmp_path_factory) -> Path:
+    """The file in which the builder publishes the session build ``name``."""
+    return shared_dir(tmp_path_factory) / f"{name}.pickle"
+
+
 class Remote:
     """A session build another worker runs: :meth:`result` waits for its published value."""
 
     def __init__(self, name: str, tmp_path_factory):
         self.name, self._factory = name, tmp_path_factory
-        self.path = shared_dir(tmp_path_factory) / f"{name}.pickle"
+        self.path = published(name, tmp_path_factory)
 
     def result(self):
         _wait_for(self.path, self._factory, self.name)

@@ -3,14 +3,22 @@
 # that lines up their claims.  Only the main workflow includes this file (a variant has no
 # variants of its own).
 VARIANTS = variant_configs(CONFIG_AS_WRITTEN)
-# the runs whose absorber study joins the robustness table: main and absorbers.variants
-ABSORBER_RUNS = (
-    ["main", *config["absorbers"].get("variants", [])] if config["absorbers"].get("variants") else []
-)
-# ... and those whose design chart's verdicts join it: main and cylinders.variants
-DESIGN_RUNS = (
-    ["main", *config["cylinders"].get("variants", [])] if config["cylinders"].get("variants") else []
-)
+
+
+def runs_named(section):
+    """The runs whose study of ``section`` joins the robustness table: main and the variants
+    ``<section>.variants`` names (none if it names none)."""
+    named = config[section].get("variants", [])
+    return ["main", *named] if named else []
+
+
+def run_rule(run, name):
+    """The rule ``name`` of the run ``run``: the main workflow's, or a variant's module's."""
+    return getattr(rules, name) if run == "main" else variant_rule(run, name)
+
+
+ABSORBER_RUNS = runs_named("absorbers")  # main and absorbers.variants
+DESIGN_RUNS = runs_named("cylinders")  # main and cylinders.variants
 
 for _variant, _vconfig in VARIANTS.items():
     _vmodule = variant_module(_variant)
@@ -35,22 +43,8 @@ rule robustness_table:
             rules.pso_optima.output.csv,
             *(variant_rule(v, "pso_optima").output.csv for v in VARIANTS),
         ],
-        absorbers=[
-            (
-                rules.absorbers_table.output.verdicts
-                if v == "main"
-                else variant_rule(v, "absorbers_table").output.verdicts
-            )
-            for v in ABSORBER_RUNS
-        ],
-        design=[
-            (
-                rules.design_table.output.claims
-                if v == "main"
-                else variant_rule(v, "design_table").output.claims
-            )
-            for v in DESIGN_RUNS
-        ],
+        absorbers=[run_rule(v, "absorbers_table").output.verdicts for v in ABSORBER_RUNS],
+        design=[run_rule(v, "design_table").output.claims for v in DESIGN_RUNS],
         code=code("robustness.py"),
     output:
         md="results/robustness.md",

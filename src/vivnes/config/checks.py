@@ -218,16 +218,16 @@ def griffin_problems(config: dict) -> list[str]:
     c = config["cylinders"]
     problems += _grid_problem("cylinders.U_r", c["U_r"])
     ph = config["physics"]
-    for key in ("m_star", "zeta", "m_r"):
+    m_stars = [m_star_value(v, ph["m"], ph["rho"], ph["D"]) for v in c["m_star"]]
+    problems += [
+        f"cylinders.m_star[{i}] = paper is physics' cylinder, m* = m / (rho pi D^2 / 4) = {v:g} "
+        f"(physics.m = {ph['m']}, physics.rho = {ph['rho']}, physics.D = {ph['D']}); allowed: "
+        f"m* above {CRITICAL_MASS} (Govardhan & Williamson's critical mass), as for a number"
+        for i, (entry, v) in enumerate(zip(c["m_star"], m_stars)) if entry == PAPER and not v > CRITICAL_MASS
+    ]
+    for key, values in (("m_star", m_stars), ("zeta", c["zeta"]), ("m_r", c["m_r"])):
         seen = {}
-        for i, v in enumerate(c[key]):
-            v = m_star_value(v, ph["m"], ph["rho"], ph["D"]) if key == "m_star" else v
-            if key == "m_star" and c[key][i] == PAPER and not v > CRITICAL_MASS:
-                problems.append(
-                    f"cylinders.m_star[{i}] = paper is physics' cylinder, m* = m / (rho pi D^2 / 4) = {v:g} "
-                    f"(physics.m = {ph['m']}, physics.rho = {ph['rho']}, physics.D = {ph['D']}); allowed: "
-                    f"m* above {CRITICAL_MASS} (Govardhan & Williamson's critical mass), as for a number")
-                continue
+        for i, v in enumerate(values):
             if f"{float(v):g}" in seen:
                 problems.append(f"cylinders.{key}[{seen[f'{float(v):g}']}] and cylinders.{key}[{i}] are one "
                                 f"value ({float(v):g}); allowed: values distinct to 6 significant figures")
