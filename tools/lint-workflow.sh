@@ -13,4 +13,9 @@ if [ -n "$other" ]; then
   exit 1
 fi
 n=$(printf '%s\n' "$out" | grep -cE '^\s+\* ')
+if [ "$n" -eq 0 ] && ! grep -q "your workflow is in a good condition" <<<"$out"; then
+  printf '%s\n' "$out"
+  echo "snakemake --lint: neither lints nor Snakemake's all-clear (did the lint run?)"
+  exit 1
+fi
 echo "snakemake --lint: clean but for $n 'conda environment or container' warnings (one per rule)"

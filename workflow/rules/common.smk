@@ -170,6 +170,18 @@ def variant_rule(name, rule):
     return getattr(rules, f"{variant_module(name)}{rule}")
 
 
+def runs_named(section):
+    """The runs whose study of ``section`` joins the robustness table: main and the variants
+    ``<section>.variants`` names (none if it names none)."""
+    named = config[section].get("variants", [])
+    return ["main", *named] if named else []
+
+
+def run_rule(run, name):
+    """``rules.<name>`` of the run ``run`` (the main workflow's, or the variant's module's)."""
+    return getattr(rules, name) if run == "main" else variant_rule(run, name)
+
+
 def variant_intermediates(name):
     """The intermediates of the variant ``name`` that its claims and optima are built from:
     what its `all` lists as data but the basins, the hysteresis loop and the lock-in

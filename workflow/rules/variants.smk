@@ -4,19 +4,6 @@
 # variants of its own).
 VARIANTS = variant_configs(CONFIG_AS_WRITTEN)
 
-
-def runs_named(section):
-    """The runs whose study of ``section`` joins the robustness table: main and the variants
-    ``<section>.variants`` names (none if it names none)."""
-    named = config[section].get("variants", [])
-    return ["main", *named] if named else []
-
-
-def run_rule(run, name):
-    """The rule ``name`` of the run ``run``: the main workflow's, or a variant's module's."""
-    return getattr(rules, name) if run == "main" else variant_rule(run, name)
-
-
 ABSORBER_RUNS = runs_named("absorbers")  # main and absorbers.variants
 DESIGN_RUNS = runs_named("cylinders")  # main and cylinders.variants
 
