@@ -97,6 +97,32 @@ def test_the_stroke_of_a_tmd_run_is_its_recorded_largest_relative_displacement()
     assert np.isnan(rate[0])  # no rotation rate for a translational absorber
 
 
+def test_the_cases_strokes_read_from_the_band_runs_of_evaluate_are_the_strokes_run_again():
+    """The chart takes each evaluated case's stroke and rotation rate from the band runs that
+    :func:`evaluate_runs` made, instead of integrating those runs again: bit for bit the same."""
+    from vivnes.model.params import Parameters
+    from vivnes.study.absorbers import evaluate, evaluate_runs
+    from vivnes.study.design import band_strokes, runs_strokes
+    from vivnes.study.objective import Flow
+
+    base = Parameters(tau_end=120.0, tau_permanent=60.0)
+    nan = math.nan
+    cases = pd.DataFrame([
+        {"absorber": "rotational", "kind": "rotational", "m_r": 0.05, "r_r": 0.4, "zeta_theta": 0.2, "f": nan,
+         "zeta_a": nan, "kappa": nan},
+        {"absorber": "tmd", "kind": "tmd", "m_r": 0.05, "r_r": nan, "zeta_theta": nan, "f": 0.95,
+         "zeta_a": 0.05, "kappa": nan},
+    ])
+    band, wide = Flow(Omega_lo=0.9, Omega_hi=1.1, n=2), Flow(Omega_lo=0.5, Omega_hi=1.5, n=2)
+    table, res = evaluate_runs(cases, base, band, wide)
+    pd.testing.assert_frame_equal(table, evaluate(cases, base, band, wide))
+    assert len(res.A) == 2 * 2 + 2  # the designs' runs, then the two distinct locked baselines
+    read, again = runs_strokes(cases, res, band.n_flow), band_strokes(cases, base, band)
+    for a, b in zip(read, again):
+        np.testing.assert_array_equal(a, b)
+    assert read[0][0] > 0 and read[0][1] > 0 and np.isnan(read[1][1])  # a TMD has no rotation rate
+
+
 def test_the_seed_spread_is_max_minus_min_of_the_seeds_best():
     assert seed_spread([0.61, 0.7, 0.65]) == pytest.approx(0.09)
     assert seed_spread([0.5]) == 0.0

@@ -34,7 +34,7 @@ from vivnes.analysis.survival import band_suppression
 from vivnes.study.swarm import run_pso
 from vivnes.study.cases import run_with_baseline
 from vivnes.numerics.dop853 import simulate_dop853
-from vivnes.numerics.integrate import simulate
+from vivnes.numerics.integrate import BatchResult, simulate
 
 
 def row_bounds(row: str, bounds: dict) -> dict[str, tuple[float, float]]:
@@ -212,7 +212,17 @@ def band_runs(cases: pd.DataFrame, base: Parameters, flow: Flow, sim_options: di
 
 def evaluate(cases: pd.DataFrame, base: Parameters, band: Flow, wide: Flow, thresholds=None,
              lockin_A_LO_min: float = 0.05, sim_options: dict | None = None) -> pd.DataFrame:
-    """Every case by RK4 at the run's step: over the band, over the wide range, at Omega = 1.
+    """Every case by RK4 at the run's step: over the band, over the wide range, at Omega = 1
+    (the table of :func:`evaluate_runs`)."""
+    return evaluate_runs(cases, base, band, wide, thresholds, lockin_A_LO_min, sim_options)[0]
+
+
+def evaluate_runs(cases: pd.DataFrame, base: Parameters, band: Flow, wide: Flow, thresholds=None,
+                  lockin_A_LO_min: float = 0.05,
+                  sim_options: dict | None = None) -> tuple[pd.DataFrame, BatchResult]:
+    """Every case by RK4 at the run's step: over the band, over the wide range, at Omega = 1;
+    and the band's :class:`~vivnes.numerics.integrate.BatchResult` (:func:`band_runs`: the
+    designs' runs first, case-major), for a caller that reads more of those runs.
 
     Columns: ``cases``' and
     ``A``, ``A_LO`` (band means) [-], ``S`` (band suppression, the swarm's criterion) [-],
@@ -232,6 +242,7 @@ def evaluate(cases: pd.DataFrame, base: Parameters, band: Flow, wide: Flow, thre
         nf = flow.n_flow
         n = len(cases) * nf  # the designs' runs come first
         if name == "band":
+            band_res = res
             out["A"], out["A_LO"], out["S"] = A.mean(1), A_LO.mean(1), S
             dis = res.dissipated[:n].reshape(len(cases), nf).sum(1)
             work = res.fluid_work[:n].reshape(len(cases), nf).sum(1)
@@ -247,7 +258,7 @@ def evaluate(cases: pd.DataFrame, base: Parameters, band: Flow, wide: Flow, thre
                              for c in cases.itertuples()], thresholds=thresholds, **opts)
     out["regime"] = [str(r) for r in at1.regime]
     out["peak_share"] = at1.nes.nes_share_max
-    return out
+    return out, band_res
 
 
 def dop853_band(cases: pd.DataFrame, base: Parameters, band: Flow, rtol: float = 1e-10,

@@ -31,7 +31,7 @@ from vivnes.study.absorbers import (
     band_runs,
     case_parameters,
     dop853_band,
-    evaluate,
+    evaluate_runs,
     evaluation_cases,
     nominal_design,
     objective,
@@ -93,11 +93,18 @@ def band_strokes(designs: pd.DataFrame, base: Parameters, flow: Flow, sim_option
     ]
     if not runs:
         return np.empty(0), np.empty(0)
-    res = simulate(runs, **dict(sim_options or {}))
-    kind = np.repeat(designs.kind.to_numpy(), flow.n_flow)
-    r_r = np.repeat(designs.r_r.to_numpy(float), flow.n_flow)
-    stroke = stroke_over_D(kind, r_r, res.theta_min, res.theta_max)
-    return band_max(stroke, flow.n_flow), band_max(max_theta_rate(kind, res.theta_dot_abs_max), flow.n_flow)
+    return runs_strokes(designs, simulate(runs, **dict(sim_options or {})), flow.n_flow)
+
+
+def runs_strokes(designs: pd.DataFrame, res, n_flow: int):
+    """:func:`band_strokes` of ``designs`` from runs already made: ``res``'s first
+    ``len(designs) * n_flow`` runs are each design's runs over the band's ``n_flow`` speeds,
+    design-major (as :func:`band_strokes` and :func:`vivnes.study.absorbers.band_runs` make them)."""
+    n = len(designs) * int(n_flow)
+    kind = np.repeat(designs.kind.to_numpy(), n_flow)
+    r_r = np.repeat(designs.r_r.to_numpy(float), n_flow)
+    stroke = stroke_over_D(kind, r_r, res.theta_min[:n], res.theta_max[:n])
+    return band_max(stroke, n_flow), band_max(max_theta_rate(kind, res.theta_dot_abs_max[:n]), n_flow)
 
 
 def _design_row(row: str, m_r: float, zeta_theta: float, free: dict, **extra) -> dict:
@@ -235,9 +242,8 @@ def _optimised_rows(
                     meta["S_seed_spread"],
                 )
     cases = evaluation_cases(optima, masses, detunes, zeta_theta)
-    out = evaluate(cases, cb, flow, wide, thresholds, lockin_A_LO_min, opts).rename(
-        columns={"S": score, "A": f"A_{objective}", "A_LO": f"A_LO_{objective}"}
-    )
+    out, band = evaluate_runs(cases, cb, flow, wide, thresholds, lockin_A_LO_min, opts)
+    out = out.rename(columns={"S": score, "A": f"A_{objective}", "A_LO": f"A_LO_{objective}"})
     for name, other in flows.items():
         if name != objective:  # the same designs over the other band
             A, A_LO, out[f"S_{name}"] = band_runs(cases, cb, other, opts)[:3]
@@ -249,12 +255,9 @@ def _optimised_rows(
         out["integrator_dependent"] = integrator_dependent(out[score], out.S_dop853, reference["S_tol"])
     found = pd.DataFrame(found)
     found["objective"] = objective
-    both = pd.concat(
-        [cases[["kind", "m_r", *DESIGN_FIELDS]], found[["kind", "m_r", *DESIGN_FIELDS]]], ignore_index=True
-    )
-    stroke, rate = band_strokes(both, cb, flow, opts)
-    out["stroke_over_D"], out["max_theta_rate"] = stroke[: len(cases)], rate[: len(cases)]
-    found["stroke_over_D"], found["max_theta_rate"] = stroke[len(cases) :], rate[len(cases) :]
+    # the cases' strokes from the band's runs evaluate_runs made; the found designs' run now
+    out["stroke_over_D"], out["max_theta_rate"] = runs_strokes(cases, band, flow.n_flow)
+    found["stroke_over_D"], found["max_theta_rate"] = band_strokes(found, cb, flow, opts)
     spread = {(o["row"], float(o["m_r"])): o["S_seed_spread"] for o in optima}
     out["S_seed_spread"] = [spread.get((a, float(m)), math.nan) for a, m in zip(out.absorber, out.m_r)]
     return out, found
