@@ -9,6 +9,7 @@ from pathlib import Path
 
 import yaml
 
+import forkrun
 import workers
 
 REPO = Path(__file__).resolve().parents[1]
@@ -290,7 +291,9 @@ def smk_cmd(d, *args):
 
 
 def smk(d, *args):
-    return subprocess.run(smk_cmd(d, *args), capture_output=True, text=True)
+    """``snakemake -j2 ... args`` in ``d``, its output captured (forked from a process that has
+    imported Snakemake: :mod:`forkrun`)."""
+    return forkrun.run(smk_cmd(d, *args))
 
 
 def planned(d, *args, target="all"):

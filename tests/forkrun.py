@@ -1,0 +1,121 @@
+"""The tests' Snakemake commands, each run in a fork of a process that has imported Snakemake.
+
+A dry run of the tiny workflow spends about half its CPU importing Snakemake, its plugins (the
+SLURM executor's imports pandas) and the libraries they load, the same in every command; the
+tests run about a hundred of them (docs/performance.md, "The test suite").  So :func:`run` hands
+``python -m snakemake ...`` to a server: a Python process, started at the first command, that
+has imported those and nothing of vivnes (each workflow copy's Snakefile imports its own
+checkout's library, and refuses one imported before it ran).  For each command the server forks
+a child that takes the test's environment and working directory, sends its output to files and
+runs Snakemake's ``main`` on the arguments, as ``python -m snakemake`` does; the server waits
+for it and returns its exit code.
+
+Only :func:`wfhelp.smk` (and so ``planned``) uses it; the builds, and every test that starts
+Snakemake itself (to interrupt it, to time it, ...), run it as a process of its own.  A command
+runs as its own process too when its environment differs from the server's in a variable Python
+reads at start-up (``PYTHON*``), and every command does with ``VIVNES_TESTS_FORK=0``.
+"""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import threading
+
+#: The server: import what every Snakemake command imports, then one child per request line.
+SERVER = r"""
+import json, os, sys, traceback
+import snakemake, snakemake.api, snakemake.cli, snakemake.dag, snakemake.workflow
+from snakemake.scheduling import job_scheduler
+from snakemake_interface_executor_plugins.registry import ExecutorPluginRegistry
+import jsonschema, numpy, pandas, pyarrow, yaml
+ExecutorPluginRegistry()  # imports every installed executor plugin, as each command would
+assert not any(m == "vivnes" or m.startswith("vivnes.") for m in sys.modules)
+MAIN = os.path.join(os.path.dirname(snakemake.__file__), "__main__.py")
+
+
+def child(req):
+    code = 1
+    try:
+        os.chdir(req["cwd"])
+        os.environ.clear()
+        os.environ.update(req["env"])
+        os.dup2(os.open(os.devnull, os.O_RDONLY), 0)
+        for fd, path in ((1, req["out"]), (2, req["err"])):
+            os.dup2(os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600), fd)
+        sys.argv = [MAIN, *req["argv"]]
+        sys.path[0] = os.getcwd()  # python -m puts the working directory first
+        try:
+            snakemake.cli.main(req["argv"])
+            code = 0
+        except SystemExit as e:  # as the interpreter reads it
+            if e.code is None or isinstance(e.code, int):
+                code = e.code or 0
+            else:
+                print(e.code, file=sys.stderr)
+        except BaseException:
+            traceback.print_exc()
+        sys.stdout.flush()
+        sys.stderr.flush()
+    finally:
+        os._exit(code)
+
+
+print(json.dumps({"ready": True}), flush=True)
+for line in sys.stdin:
+    req = json.loads(line)
+    pid = os.fork()
+    if pid == 0:
+        child(req)
+    _, status = os.waitpid(pid, 0)
+    print(json.dumps({"rc": os.waitstatus_to_exitcode(status)}), flush=True)
+"""
+
+_LOCK = threading.Lock()
+_SERVER: dict = {}
+
+
+def _startup_env(env) -> dict:
+    return {k: v for k, v in env.items() if k.startswith("PYTHON")}
+
+
+def _server() -> subprocess.Popen:
+    proc = _SERVER.get("proc")
+    if proc is None or proc.poll() is not None:
+        proc = subprocess.Popen([sys.executable, "-c", SERVER], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                text=True, env=dict(os.environ))
+        line = proc.stdout.readline()
+        if not line:
+            raise RuntimeError(f"the Snakemake fork server did not start (exit code {proc.wait()})")
+        _SERVER.update(proc=proc, env=_startup_env(os.environ))
+    return proc
+
+
+def forkable(cmd) -> bool:
+    """Whether :func:`run` forks ``cmd`` from the server (else it runs it as a process)."""
+    return (
+        list(cmd[:3]) == [sys.executable, "-m", "snakemake"]
+        and os.environ.get("VIVNES_TESTS_FORK") != "0"
+        and ("env" not in _SERVER or _SERVER["env"] == _startup_env(os.environ))
+    )
+
+
+def run(cmd) -> subprocess.CompletedProcess:
+    """``subprocess.run(cmd, capture_output=True, text=True)`` in this process's environment and
+    working directory, for a ``python -m snakemake`` command forked from the server."""
+    if not forkable(cmd):
+        return subprocess.run(cmd, capture_output=True, text=True)
+    with _LOCK, tempfile.TemporaryDirectory() as tmp:
+        out, err = os.path.join(tmp, "out"), os.path.join(tmp, "err")
+        proc = _server()
+        req = {"argv": list(cmd[3:]), "cwd": os.getcwd(), "env": dict(os.environ), "out": out, "err": err}
+        proc.stdin.write(json.dumps(req) + "\n")
+        proc.stdin.flush()
+        line = proc.stdout.readline()
+        if not line:
+            raise RuntimeError(f"the Snakemake fork server exited (code {proc.wait()}) running {cmd}")
+        rc = json.loads(line)["rc"]
+        with open(out) as o, open(err) as e:
+            return subprocess.CompletedProcess(cmd, rc, o.read(), e.read())

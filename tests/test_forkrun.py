@@ -1,0 +1,67 @@
+"""The tests' Snakemake commands forked from a process that has imported Snakemake (forkrun):
+the same exit codes and output as a process of their own, in the test's environment."""
+import subprocess
+import sys
+
+import pytest
+
+import forkrun
+from wfhelp import smk_cmd
+
+pytestmark = pytest.mark.slow  # runs Snakemake (README, "Conventions and CI")
+
+PROBE = """import os, sys
+with open(os.path.join(os.environ["FORKRUN_OUT"], "seen.txt"), "w") as f:
+    print(os.environ.get("FORKRUN_PROBE"), os.getcwd(), sys.argv[0], sys.path[0], sep="\\n", file=f)
+if os.environ.get("FORKRUN_FAIL"):
+    raise ValueError("refused: FORKRUN_FAIL is set")
+
+rule all:
+    output: "x.txt"
+    shell: "echo made > {output}"
+"""
+
+
+@pytest.fixture
+def probe(tmp_path, monkeypatch):
+    d = tmp_path / "wf"
+    (d / "workflow").mkdir(parents=True)
+    (d / "workflow" / "Snakefile").write_text(PROBE)
+    monkeypatch.setenv("FORKRUN_OUT", str(tmp_path))
+    return d
+
+
+def test_a_forked_command_sees_the_tests_environment_as_python_m_snakemake(probe, monkeypatch, tmp_path):
+    monkeypatch.setenv("FORKRUN_PROBE", "42")
+    cmd = smk_cmd(probe, "all")
+    assert forkrun.forkable(cmd)
+    r = forkrun.run(cmd)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert (probe / "x.txt").read_text() == "made\n"  # its job ran
+    seen = (tmp_path / "seen.txt").read_text()
+    value, cwd, argv0, _ = seen.splitlines()
+    assert value == "42" and cwd == str(probe) and argv0.endswith("snakemake/__main__.py")
+    assert subprocess.run(cmd, capture_output=True, text=True).returncode == 0
+    assert (tmp_path / "seen.txt").read_text() == seen  # as its own process saw them, sys.path[0] too
+    monkeypatch.setenv("FORKRUN_PROBE", "43")  # each command takes the environment as it is then
+    assert forkrun.run(smk_cmd(probe, "-n")).returncode == 0
+    assert (tmp_path / "seen.txt").read_text().splitlines()[0] == "43"
+
+
+def test_a_failing_command_gives_the_code_and_message_of_its_own_process(probe, monkeypatch):
+    monkeypatch.setenv("FORKRUN_FAIL", "1")
+    cmd = smk_cmd(probe, "-n")
+    forked, alone = forkrun.run(cmd), subprocess.run(cmd, capture_output=True, text=True)
+    assert forked.returncode == alone.returncode == 1
+    assert "refused: FORKRUN_FAIL is set" in forked.stderr + forked.stdout
+    assert forked.stdout == alone.stdout and forked.stderr.splitlines()[-3:] == alone.stderr.splitlines()[-3:]
+
+
+def test_a_command_that_python_would_start_differently_runs_as_its_own_process(probe, monkeypatch):
+    assert forkrun.run(smk_cmd(probe, "-n")).returncode == 0  # the server is up, in this environment
+    monkeypatch.setenv("PYTHONSAFEPATH", "1")  # read by the interpreter at start-up
+    assert not forkrun.forkable(smk_cmd(probe, "-n"))
+    monkeypatch.delenv("PYTHONSAFEPATH")
+    monkeypatch.setenv("VIVNES_TESTS_FORK", "0")
+    assert not forkrun.forkable(smk_cmd(probe, "-n"))
+    assert not forkrun.forkable([sys.executable, "-c", "pass"])
