@@ -38,16 +38,25 @@ def pytest_collection_modifyitems(config, items):
     that do (left out of the quick loop, run by CI).  The test files that need none of the
     session's builds run first, while the builds run in the background (``_session_builds``),
     then those that read the tiny build, the absorber study, and last the rebuild elsewhere
-    (the longest build); each file's tests keep their order and stay together."""
-    from wfhelp import SESSION_BUILDS
+    (the longest build); a file with a build of its own (``wfhelp.early``) comes after the
+    files that read the build it starts from, which is ready before it; each file's tests
+    keep their order and stay together."""
+    from wfhelp import EARLY, SESSION_BUILDS
 
     for item in items:
         if item.nodeid.endswith("tutorial.md::tutorial.md"):
             item.add_marker(pytest.mark.slow)
+    order = {"tiny_build": 1, "tiny_absorbers": 2, "tiny_elsewhere": 3}
+    own = {}  # module: the rank of the session build its early build starts from, and a half
+    for name, (after, _) in EARLY.items():
+        module = name.rpartition(".")[0]
+        own[module] = max(own.get(module, 0), order[after] + 0.5)
     rank = {}
     for item in items:
         uses = set(getattr(item, "fixturenames", ())) & set(SESSION_BUILDS)
-        r = 3 if "tiny_elsewhere" in uses else 2 if "tiny_absorbers" in uses else 1 if uses else 0
+        r = max([0, *(order[u] for u in uses)])
+        if uses:
+            r = max(r, own.get(getattr(getattr(item, "module", None), "__name__", None), 0))
         rank[item.path] = max(rank.get(item.path, 0), r)
     items.sort(key=lambda item: rank[item.path])
 
