@@ -67,6 +67,7 @@ def _session_builds(request, tmp_path_factory):
     (wfhelp.start_session_builds); each build's fixture waits for it, and on 2 cores the tests
     that need none run meanwhile.  Those still running at the session's end are stopped; in a
     pytest-xdist run the worker that builds them waits for them first (tests/workers.py)."""
+    import forkrun
     from wfhelp import start_session_builds, stop_session_builds, wait_session_builds
     from workers import WORKER
 
@@ -77,6 +78,7 @@ def _session_builds(request, tmp_path_factory):
             wait_session_builds()
     finally:
         stop_session_builds()
+        forkrun.stop()  # the server of the tests' Snakemake commands, reaped
 
 
 @pytest.fixture(scope="session")

@@ -17,6 +17,7 @@ reads at start-up (``PYTHON*``), and every command does with ``VIVNES_TESTS_FORK
 """
 from __future__ import annotations
 
+import atexit
 import json
 import os
 import subprocess
@@ -91,6 +92,23 @@ def _server() -> subprocess.Popen:
             raise RuntimeError(f"the Snakemake fork server did not start (exit code {proc.wait()})")
         _SERVER.update(proc=proc, env=_startup_env(os.environ))
     return proc
+
+
+@atexit.register
+def stop() -> None:
+    """End the server, if one runs (its input closed), and reap it, so that its CPU and its
+    children's count as this process's children's (``/usr/bin/time``, ``RUSAGE_CHILDREN``).
+    The session's end calls it (tests/conftest.py), and this process's exit."""
+    proc = _SERVER.pop("proc", None)
+    _SERVER.pop("env", None)
+    if proc is None or proc.poll() is not None:
+        return
+    proc.stdin.close()
+    try:
+        proc.wait(timeout=60)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
 
 
 def forkable(cmd) -> bool:
