@@ -46,7 +46,7 @@ def pytest_collection_modifyitems(config, items):
     for item in items:
         if item.nodeid.endswith("tutorial.md::tutorial.md"):
             item.add_marker(pytest.mark.slow)
-    order = {"tiny_build": 1, "tiny_absorbers": 2, "tiny_elsewhere": 3}
+    order = {name: i + 1 for i, name in enumerate(SESSION_BUILDS)}  # tiny, absorbers, elsewhere
     own = {}  # module: the rank of the session build its early build starts from, and a half
     for name, (after, _) in EARLY.items():
         module = name.rpartition(".")[0]
