@@ -31,7 +31,8 @@ from vivnes.io.logs import JobError
 from vivnes.io.sources import PACKAGE, sources_digest
 
 STAMP = "vivnes-sources.sha256"  # the digest the cache was built from, beside the cache
-REFERENCE_MODULES = ("dop853", "lyapunov")  # the reference kernels' modules (their own compile job)
+#: the reference kernels' modules (their own compile job)
+REFERENCE_MODULES = ("dop853", "jacobian", "lyapunov")
 
 
 def _package_dirs() -> list[str]:

@@ -7,9 +7,10 @@ logarithmic growth accumulated over tau >= tau_permanent.  This module gives
 
 * :func:`tangent_lyapunov`, an independent estimate of the same exponent: the
   variational (tangent-linear) equations ``v' = J(x) v``, with the Jacobian
-  ``J`` derived by sympy from Eq. (2) itself (:func:`equations`: the two
+  ``J`` derived by sympy from Eq. (2) itself (:func:`~vivnes.numerics.symbolic.equations`: the two
   coupled accelerations solved symbolically from the equations as written,
-  not from :func:`vivnes.model.equations.eom_nes`), integrated together with the state
+  not from :func:`vivnes.model.equations.eom_nes`; printed once as the cached kernel
+  :func:`vivnes.numerics.jacobian.fj`, so that no run imports sympy), integrated with the state
   and renormalised after every step.  ``trajectory="dop853"`` (default)
   integrates state and tangent with DOP853 (scipy's method, compiled) along
   its *own* trajectory; ``trajectory="rk4"`` applies the exact linearisation
@@ -34,61 +35,18 @@ All exponents are per unit of dimensionless time: [1/tau].
 from __future__ import annotations
 
 import math
-from functools import lru_cache
 from typing import Sequence
 
 import numpy as np
 import pandas as pd
 
 from vivnes.numerics.dop853 import N_STAGES, accept_step, make_dop853
+from vivnes.numerics.jacobian import fj
+from vivnes.numerics.symbolic import COEFFICIENTS, equations
 from vivnes.numerics.integrate import simulate
 from vivnes.model.equations import eom_nes
 from vivnes.model.params import Parameters
 from vivnes.jit.target import njit
-
-#: Coefficients of Eq. (2), in the order the compiled functions take them.
-COEFFICIENTS = ("a", "r_r", "zeta", "c_d", "c_l", "zeta_theta", "lam", "Omega", "A0")
-
-
-@lru_cache(maxsize=1)
-def equations():
-    """Eq. (2) as a first-order system, symbolically: ``(x, c, f, J)``.
-
-    ``x``: the six state symbols (eta, eta', theta, theta', q, q'); ``c``: the
-    coefficient symbols of :data:`COEFFICIENTS`; ``f``: the 6x1 right-hand side
-    dx/dtau; ``J``: its 6x6 Jacobian df/dx.  The accelerations are obtained by
-    solving the two coupled lines of Eq. (2) for eta'' and theta'' with sympy::
-
-        eta'' + (2 zeta + c_d) eta' + eta - c_l q = a r_r (theta'' sin(theta) + theta'^2 cos(theta))
-        theta'' + 2 zeta_theta theta'           = (1 / r_r) eta'' sin(theta)
-        q'' + lam Omega (q^2 - 1) q' + Omega^2 q = A0 eta''
-    """
-    import sympy as sp
-
-    x = sp.symbols("eta eta_d theta theta_d q q_d")
-    c = sp.symbols(" ".join(COEFFICIENTS))
-    eta, eta_d, th, th_d, q, q_d = x
-    a, r_r, zeta, c_d, c_l, zt, lam, Om, A0 = c
-    edd, tdd = sp.symbols("eta_dd theta_dd")
-    line1 = sp.Eq(edd + (2 * zeta + c_d) * eta_d + eta - c_l * q,
-                  a * r_r * (tdd * sp.sin(th) + th_d ** 2 * sp.cos(th)))
-    line2 = sp.Eq(tdd + 2 * zt * th_d, edd * sp.sin(th) / r_r)
-    sol = sp.solve([line1, line2], [edd, tdd], dict=True)[0]
-    qdd = -lam * Om * (q ** 2 - 1) * q_d - Om ** 2 * q + A0 * sol[edd]
-    f = sp.Matrix([eta_d, sol[edd], th_d, sol[tdd], q_d, qdd])
-    return x, c, f, f.jacobian(sp.Matrix(x))
-
-
-@lru_cache(maxsize=1)
-def _compiled():
-    """numba-compiled ``fj(x0..x5, c0..c8) -> (f0..f5, J00, J01, ..., J55)``."""
-    import sympy as sp
-
-    x, c, f, J = equations()
-    # constant entries as floats, so that the compiled function returns 42 floats
-    exprs = tuple(sp.Float(e) if e.is_Number else e for e in (*f, *J))
-    fn = sp.lambdify(list(x) + list(c), exprs, modules="math", cse=True)
-    return njit(error_model="numpy")(fn)
 
 
 def coefficients(p: Parameters) -> tuple[float, ...]:
@@ -98,28 +56,14 @@ def coefficients(p: Parameters) -> tuple[float, ...]:
 
 def rhs_and_jacobian(p: Parameters, y) -> tuple[np.ndarray, np.ndarray]:
     """dx/dtau (6,) and its Jacobian (6, 6) at the state ``y``, from :func:`equations`."""
-    out = np.array(_compiled()(*(float(v) for v in y), *coefficients(p)))
+    out = np.array(fj(*(float(v) for v in y), *coefficients(p)))
     return out[:6], out[6:].reshape(6, 6)
-
-
-_fj = None  # the compiled Jacobian (set by _kernels(); a global, so that its callers cache)
-
-
-def _kernels():
-    """(augmented right-hand side, rk4 tangent runner, dop853 tangent runner).
-
-    The functions below are compiled once and cached on disk by numba (they
-    call the sympy-generated ``_fj``, which must be defined first)."""
-    global _fj
-    if _fj is None:
-        _fj = _compiled()
-    return _aug_rhs, _rk4_tangent, _dop853_tangent
 
 
 @njit(cache=True, error_model="numpy")
 def _aug_rhs(y, c, out):
     """d/dtau of (x, v), (f(x), J(x) v), into out (c: the values of :data:`COEFFICIENTS`)."""
-    r = _fj(y[0], y[1], y[2], y[3], y[4], y[5], c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8])
+    r = fj(y[0], y[1], y[2], y[3], y[4], y[5], c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8])
     for i in range(6):
         out[i] = r[i]
         s = 0.0
@@ -140,7 +84,7 @@ def _f_state(y, c):
 
 @njit(cache=True, error_model="numpy")
 def _jv(x, v, c):
-    r = _fj(x[0], x[1], x[2], x[3], x[4], x[5], c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8])
+    r = fj(x[0], x[1], x[2], x[3], x[4], x[5], c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8])
     out = np.empty(6)
     for i in range(6):
         s = 0.0
@@ -313,7 +257,6 @@ def tangent_window_exponents(p: Parameters, windows: Sequence[tuple[float, float
         raise ValueError("tangent_window_exponents: windows must be consecutive and start at tau >= 0")
     if not all(b > a for a, b in zip(edges[:-1], edges[1:])):
         raise ValueError(f"tangent_window_exponents: empty window in {list(windows)}")
-    aug_rhs, rk4_tangent, dop853_tangent = _kernels()
     c = np.array(coefficients(p))
     x0 = np.array(p.initial_state, dtype=float)
     v = _unit(v0)
@@ -321,13 +264,13 @@ def tangent_window_exponents(p: Parameters, windows: Sequence[tuple[float, float
         k = np.array([math.ceil(e / p.dt - 1e-9) for e in edges], dtype=np.int64)
         if (np.diff(k) < renorm).any():
             raise ValueError("tangent_window_exponents: a window is shorter than one renormalisation")
-        return rk4_tangent(x0, v, c, float(p.dt), k, int(renorm))
+        return _rk4_tangent(x0, v, c, float(p.dt), k, int(renorm))
     y = np.concatenate([x0, v])
     if trajectory == "dop853":
-        return dop853_tangent(y, c, 0.0, np.array(edges), float(rtol), float(atol))
+        return _dop853_tangent(y, c, 0.0, np.array(edges), float(rtol), float(atol))
     if trajectory != "scipy":
         raise ValueError(f"trajectory {trajectory!r}: expected 'dop853', 'scipy' or 'rk4'")
-    return _scipy_window_exponents(aug_rhs, c, y, edges, rtol, atol)
+    return _scipy_window_exponents(_aug_rhs, c, y, edges, rtol, atol)
 
 
 def _scipy_window_exponents(aug_rhs, c, y, edges: list[float], rtol: float, atol: float) -> np.ndarray:
