@@ -19,7 +19,9 @@ from __future__ import annotations
 
 import atexit
 import json
+import math
 import os
+import signal
 import subprocess
 import sys
 import tempfile
@@ -27,7 +29,7 @@ import threading
 
 #: The server: import what every Snakemake command imports, then one child per request line.
 SERVER = r"""
-import json, os, sys, traceback
+import json, os, signal, sys, traceback
 import snakemake, snakemake.api, snakemake.cli, snakemake.dag, snakemake.workflow
 from snakemake.scheduling import job_scheduler
 from snakemake_interface_executor_plugins.registry import ExecutorPluginRegistry
@@ -48,6 +50,8 @@ def child(req):
             os.dup2(os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600), fd)
         sys.argv = [MAIN, *req["argv"]]
         sys.path[0] = os.getcwd()  # python -m puts the working directory first
+        if req["timeout"]:
+            signal.alarm(req["timeout"])  # SIGALRM's default action ends the child
         try:
             snakemake.cli.main(req["argv"])
             code = 0
@@ -120,20 +124,25 @@ def forkable(cmd) -> bool:
     )
 
 
-def run(cmd) -> subprocess.CompletedProcess:
-    """``subprocess.run(cmd, capture_output=True, text=True)`` in this process's environment and
-    working directory, for a ``python -m snakemake`` command forked from the server."""
+def run(cmd, timeout: int | None = None) -> subprocess.CompletedProcess:
+    """``subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)`` in this process's
+    environment and working directory, for a ``python -m snakemake`` command forked from the
+    server.  ``timeout`` [s, whole] guards against a hang: past it the child is ended by SIGALRM
+    and :class:`subprocess.TimeoutExpired` raised, as ``subprocess.run`` would."""
     if not forkable(cmd):
-        return subprocess.run(cmd, capture_output=True, text=True)
+        return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
     with _LOCK, tempfile.TemporaryDirectory() as tmp:
         out, err = os.path.join(tmp, "out"), os.path.join(tmp, "err")
         proc = _server()
-        req = {"argv": list(cmd[3:]), "cwd": os.getcwd(), "env": dict(os.environ), "out": out, "err": err}
+        req = {"argv": list(cmd[3:]), "cwd": os.getcwd(), "env": dict(os.environ), "out": out, "err": err,
+               "timeout": int(math.ceil(timeout)) if timeout else 0}
         proc.stdin.write(json.dumps(req) + "\n")
         proc.stdin.flush()
         line = proc.stdout.readline()
         if not line:
             raise RuntimeError(f"the Snakemake fork server exited (code {proc.wait()}) running {cmd}")
         rc = json.loads(line)["rc"]
+        if timeout and rc == -signal.SIGALRM:
+            raise subprocess.TimeoutExpired(cmd, timeout)
         with open(out) as o, open(err) as e:
             return subprocess.CompletedProcess(cmd, rc, o.read(), e.read())

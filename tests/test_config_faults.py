@@ -1,13 +1,12 @@
 """Configurations a careless user writes: refused before any work with one line that names the
 key (or built correctly), and in a few seconds whatever the input."""
-import subprocess
 
 import pandas as pd
 import pytest
 import yaml
 
 from vivnes.config.checks import precheck_problems
-from wfhelp import copy_workflow, smk, smk_cmd, tiny_config
+from wfhelp import copy_workflow, smk, tiny_config
 
 F0D_PER_M = 62.8 / (2 * 3.141592653589793)  # m/s per unit U_r per metre of D (omega0 = 62.8 rad/s)
 
@@ -15,7 +14,7 @@ F0D_PER_M = 62.8 / (2 * 3.141592653589793)  # m/s per unit U_r per metre of D (o
 def refused(d, target="all", timeout=120):
     """A dry run of ``target``: its text; assert it failed, made no results/ and gave no
     traceback.  ``timeout`` only guards against a hang (speed is measured elsewhere)."""
-    r = subprocess.run(smk_cmd(d, "-n", target), capture_output=True, text=True, timeout=timeout)
+    r = smk(d, "-n", target, timeout=timeout)
     text = r.stdout + r.stderr
     assert r.returncode != 0, text[-2000:]
     assert not (d / "results").exists()

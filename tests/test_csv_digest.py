@@ -2,7 +2,6 @@
 ``pso_optima.csv`` rounded to 3 significant figures, as a spreadsheet saves it, reran 19
 downstream jobs from the altered optima with no integrity error."""
 import hashlib
-import subprocess
 import time
 
 import pandas as pd
@@ -10,7 +9,7 @@ import pytest
 
 from vivnes.io import (CorruptFileError, UndigestedFileError, corrupt_csv_files, csv_digest_path, read_csv,
                        write_csv)
-from wfhelp import copy_workflow, smk_cmd
+from wfhelp import copy_workflow, smk
 
 TABLE = pd.DataFrame({"criterion": ["S", "total_energy"], "flow": "band", "m_r": [0.1934567891, 0.2987654321],
                       "r_r": [0.05, 0.0512345678]})
@@ -55,7 +54,7 @@ def test_the_workflow_refuses_an_altered_csv_before_any_job(tmp_path):
     _spreadsheet(p)
     before = {q: q.read_bytes() for q in (d / "results").rglob("*") if q.is_file()}
     t = time.perf_counter()
-    r = subprocess.run(smk_cmd(d, "all"), capture_output=True, text=True, timeout=120)
+    r = smk(d, "all", timeout=120)
     text = r.stdout + r.stderr
     assert r.returncode != 0 and "pso_optima.csv: content does not match its digest" in text, text[-1500:]
     assert "Traceback" not in text and time.perf_counter() - t < 60  # a guard against a hang

@@ -15,6 +15,9 @@ with open(os.path.join(os.environ["FORKRUN_OUT"], "seen.txt"), "w") as f:
     print(os.environ.get("FORKRUN_PROBE"), os.getcwd(), sys.argv[0], sys.path[0], sep="\\n", file=f)
 if os.environ.get("FORKRUN_FAIL"):
     raise ValueError("refused: FORKRUN_FAIL is set")
+if os.environ.get("FORKRUN_HANG"):
+    import time
+    time.sleep(60)
 
 rule all:
     output: "x.txt"
@@ -65,3 +68,11 @@ def test_a_command_that_python_would_start_differently_runs_as_its_own_process(p
     monkeypatch.setenv("VIVNES_TESTS_FORK", "0")
     assert not forkrun.forkable(smk_cmd(probe, "-n"))
     assert not forkrun.forkable([sys.executable, "-c", "pass"])
+
+
+def test_a_hanging_command_is_ended_at_its_timeout_and_the_server_serves_the_next(probe, monkeypatch):
+    monkeypatch.setenv("FORKRUN_HANG", "1")
+    with pytest.raises(subprocess.TimeoutExpired):
+        forkrun.run(smk_cmd(probe, "-n"), timeout=2)
+    monkeypatch.delenv("FORKRUN_HANG")
+    assert forkrun.run(smk_cmd(probe, "-n"), timeout=60).returncode == 0

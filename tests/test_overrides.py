@@ -1,12 +1,11 @@
 """A value set by ``--config`` is refused as such, with the ``--configfile`` form that
 works (issue 38, item 11): Snakemake reads ``--config 'physics={m: 0.05}'`` as the string
 '0.05', and the refusal blamed config.yaml."""
-import subprocess
 
 import pytest
 
 from vivnes.config.overrides import flat_keys, refusal_text
-from wfhelp import copy_workflow, smk_cmd
+from wfhelp import copy_workflow, smk
 
 
 def test_a_problem_at_a_key_set_by_config_names_config_and_the_configfile_form():
@@ -29,12 +28,10 @@ def test_without_config_the_refusal_is_as_before():
 @pytest.mark.slow
 def test_the_workflow_names_config_and_the_configfile_form_works(tmp_path):
     d = copy_workflow(tmp_path)
-    r = subprocess.run(smk_cmd(d, "-n", "all", "--config", "physics={m: 0.05}"), capture_output=True,
-                       text=True, timeout=120)
+    r = smk(d, "-n", "all", "--config", "physics={m: 0.05}", timeout=120)
     text = r.stdout + r.stderr
     assert r.returncode != 0 and "invalid config/config.yaml with --config:" in text, text[-1500:]
     assert "physics.m: '0.05' is not of type 'number' (this value came from --config" in text
     (d / "override.yaml").write_text("{physics: {m: 0.05}}\n")
-    r = subprocess.run(smk_cmd(d, "-n", "all", "--configfile", str(d / "override.yaml")), capture_output=True,
-                       text=True, timeout=120)
+    r = smk(d, "-n", "all", "--configfile", str(d / "override.yaml"), timeout=120)
     assert r.returncode == 0, (r.stdout + r.stderr)[-1500:]

@@ -4,7 +4,6 @@ explicit override that the outputs then name, and ``simulate --check`` at dt/2."
 import hashlib
 import json
 import math
-import subprocess
 import time
 
 import numpy as np
@@ -17,7 +16,7 @@ from vivnes.present.reports import claims_markdown
 from vivnes.config.checks import step_problems
 from vivnes.model.stepbound import (RK4_IMAG_LIMIT, RK4_REAL_LIMIT, _R, dt_bound, frequency_error,
                               numerical_damping, override_note, time_scales)
-from wfhelp import copy_workflow, smk_cmd, tiny_config
+from wfhelp import copy_workflow, smk, tiny_config
 
 
 def test_the_rk4_stability_limits_and_the_leading_order_errors():
@@ -104,7 +103,7 @@ def test_the_workflow_refuses_dt_2_before_any_job_and_keeps_the_results(tmp_path
     (d / "results" / "tables" / "claims.csv").write_text("claim,verdict\n")
     before = _hashes(d / "results")
     t = time.perf_counter()
-    r = subprocess.run(smk_cmd(d, "-n", "all"), capture_output=True, text=True, timeout=120)
+    r = smk(d, "-n", "all", timeout=120)
     text = r.stdout + r.stderr
     assert r.returncode != 0 and "run.dt = 2.0 is past the RK4 accuracy bound" in text, text[-2000:]
     assert "Traceback" not in text and time.perf_counter() - t < 60  # a guard against a hang
@@ -145,6 +144,6 @@ def test_under_the_override_the_workflow_plans_and_says_so(tmp_path):
     cfg = tiny_config()
     cfg["run"].update(dt=2.0, dt_override=True)
     d = copy_workflow(tmp_path, cfg)
-    r = subprocess.run(smk_cmd(d, "-n", "all"), capture_output=True, text=True, timeout=120)
+    r = smk(d, "-n", "all", timeout=120)
     assert r.returncode == 0, (r.stdout + r.stderr)[-2000:]
     assert "run.dt = 2.0 runs under run.dt_override: true" in r.stderr

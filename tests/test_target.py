@@ -257,12 +257,13 @@ def test_the_scheduling_options_are_set_inside_the_block_and_reset_after_it(monk
     assert names == {opt.split("=")[0] for opt in target.DEFAULT_SCHEDULING}
 
 
-_SCHEDULE_PROBE = """
-import json, sys
-import numpy as np
+_LLVM_SCHEDULING = """
 from vivnes.jit import target
-if sys.argv[1] == "default":
-    target.KERNEL_SCHEDULING = target.DEFAULT_SCHEDULING  # LLVM's own scheduling
+target.KERNEL_SCHEDULING = target.DEFAULT_SCHEDULING  # LLVM's own scheduling
+"""
+_SCHEDULE_PROBE = """
+import json
+import numpy as np
 from vivnes.model.params import Parameters
 from vivnes.numerics.integrate import simulate
 ps = [Parameters(m_r=0.1, r_r=0.1, zeta_theta=0.0, U=u, tau_end=300.0, tau_permanent=150.0)
@@ -274,23 +275,26 @@ for name, kw in (("rot", {}), ("locked", {"locked": True}),
     r = simulate(rows, lyapunov=True, locked=kw.get("locked", False))
     out[name] = [r.A.tolist(), r.lyapunov.tolist(), r.final_state.tolist(), r.E.tolist(),
                  r.peaks.tolist(), r.dissipated.tolist()]
-print(json.dumps(out))
 """
 
 
-@pytest.mark.slow  # compiles the kernels afresh twice in other processes (about 40 s of CPU)
+@pytest.mark.slow  # compiles the kernels afresh in another process (about 20 s of CPU)
 def test_the_scheduling_never_changes_the_numbers(tmp_path):
-    """The RK4 kernels compiled with LLVM's own scheduling and with KERNEL_SCHEDULING (each
-    from an empty numba cache) give the same numbers, bit for bit, chaotic points included:
-    the option reorders instructions, never an operation."""
+    """The RK4 kernels compiled with LLVM's own scheduling (in a process of its own, from an
+    empty numba cache) and with KERNEL_SCHEDULING (this process's, compiled at the session's
+    start by the compile jobs' calls) give the same numbers, bit for bit, chaotic points
+    included: the option reorders instructions, never an operation."""
     import json
     import subprocess
     import sys
 
-    runs = {}
-    for mode in ("default", "kernel"):
-        env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / mode)}
-        out = subprocess.run([sys.executable, "-c", _SCHEDULE_PROBE, mode], env=env,
-                             capture_output=True, text=True, check=True)
-        runs[mode] = json.loads(out.stdout.splitlines()[-1])
-    assert runs["default"] == runs["kernel"]
+    from vivnes.jit import target
+
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "default")}
+    code = _LLVM_SCHEDULING + _SCHEDULE_PROBE + "print(json.dumps(out))\n"
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    default = json.loads(out.stdout.splitlines()[-1])
+    here = {}
+    exec(_SCHEDULE_PROBE, here)  # the same runs, by this process's kernels
+    assert target.KERNEL_SCHEDULING != target.DEFAULT_SCHEDULING
+    assert default == json.loads(json.dumps(here["out"]))

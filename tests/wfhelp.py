@@ -290,10 +290,10 @@ def smk_cmd(d, *args):
             "--snakefile", str(d / "workflow" / "Snakefile"), *args]
 
 
-def smk(d, *args):
+def smk(d, *args, timeout: int | None = None):
     """``snakemake -j2 ... args`` in ``d``, its output captured (forked from a process that has
-    imported Snakemake: :mod:`forkrun`)."""
-    return forkrun.run(smk_cmd(d, *args))
+    imported Snakemake: :mod:`forkrun`); ``timeout`` [s] only guards against a hang."""
+    return forkrun.run(smk_cmd(d, *args), timeout=timeout)
 
 
 def planned(d, *args, target="all"):
