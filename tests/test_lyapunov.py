@@ -47,24 +47,9 @@ def test_the_compiled_jacobian_is_what_sympy_derives_now():
     """vivnes/numerics/jacobian.py is generated from the symbolic Eq. (2)
     (vivnes.numerics.symbolic.equations) and committed, so that no job derives or compiles it
     at run time; an edit of the derivation without regenerating it is refused here."""
-    import importlib.util
-    from pathlib import Path
+    from vivnes.numerics.symbolic import JACOBIAN_FILE, jacobian_source
 
-    from vivnes.numerics.symbolic import JACOBIAN_MODULE, jacobian_source
-
-    committed = Path(importlib.util.find_spec(JACOBIAN_MODULE).origin).read_text()
-    assert committed == jacobian_source(), "run: python tools/generate_jacobian.py"
-
-
-@pytest.mark.slow  # a fresh interpreter
-def test_no_job_side_import_of_the_tangent_method_loads_sympy():
-    import subprocess
-    import sys
-
-    code = ("import sys, vivnes.numerics.lyapunov as l; from vivnes import Parameters; "
-            "l.rhs_and_jacobian(Parameters(), [0.1] * 6); print('sympy' in sys.modules)")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.split() == ["False"]
+    assert JACOBIAN_FILE.read_text() == jacobian_source(), "run: python tools/generate_jacobian.py"
 
 
 @pytest.mark.parametrize("trajectory", ["dop853", "rk4"])

@@ -33,24 +33,24 @@ print(json.dumps(sorted(m for m in {heavy!r} if m in sys.modules)))
 """
 
 
-def loaded_heavy(modules, script: str = "") -> list[str]:
-    """Which of :data:`HEAVY` a fresh interpreter holds after running ``script``'s imports
+def loaded_heavy(modules, script: str = "", heavy=HEAVY) -> list[str]:
+    """Which of ``heavy`` a fresh interpreter holds after running ``script``'s imports
     (none if empty) and importing ``modules``."""
     env = {**os.environ, "PYTHONPATH": str(REPO / "src")}
-    out = subprocess.run([sys.executable, "-c", _CHECK.format(heavy=HEAVY), script, *modules],
+    out = subprocess.run([sys.executable, "-c", _CHECK.format(heavy=tuple(heavy)), script, *modules],
                          env=env, capture_output=True, text=True, check=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def heavy_modules(script: str) -> list[str]:
-    """Which of :data:`HEAVY` a fresh interpreter holds after importing ``script``'s modules."""
+def heavy_modules(script: str, heavy=HEAVY) -> list[str]:
+    """Which of ``heavy`` a fresh interpreter holds after importing ``script``'s modules."""
     path = SCRIPTS / f"{script}.py"
     modules = []
     for rel in code_inputs(str(path), str(PACKAGE), str(REPO)):
         parts = Path(rel).with_suffix("").parts
         if parts[:2] == ("src", "vivnes"):
             modules.append(".".join(p for p in parts[1:] if p != "__init__"))
-    return loaded_heavy(modules, str(path))
+    return loaded_heavy(modules, str(path), heavy)
 
 
 def test_every_script_named_here_exists():
@@ -70,6 +70,14 @@ def test_plot_and_table_scripts_import_neither_numba_nor_scipy(script):
 def test_the_check_sees_numba_where_a_script_integrates(script):
     """The check can fail: a simulation script's modules do load numba."""
     assert "numba" in heavy_modules(script)
+
+
+@pytest.mark.parametrize("script", ["lyapunov_check", "compile_reference"])
+@pytest.mark.slow  # seconds on its own (README: the quick loop)
+def test_the_tangents_jobs_load_no_sympy(script):
+    """The tangent's Jacobian is the committed vivnes.numerics.jacobian, printed by sympy
+    once (tools/generate_jacobian.py): the jobs that run it derive nothing."""
+    assert heavy_modules(script, heavy=("sympy",)) == []
 
 
 @pytest.mark.slow  # seconds on its own (README: the quick loop)

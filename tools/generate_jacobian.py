@@ -6,12 +6,8 @@ derived by sympy (``vivnes.numerics.symbolic.equations``) and printed as a numba
 Run it after an edit of ``equations``; ``tests/test_lyapunov.py`` fails until the file is
 what sympy generates.
 """
-import importlib.util
-from pathlib import Path
-
-from vivnes.numerics.symbolic import JACOBIAN_MODULE, jacobian_source
+from vivnes.numerics.symbolic import JACOBIAN_FILE, jacobian_source
 
 if __name__ == "__main__":
-    path = Path(importlib.util.find_spec(JACOBIAN_MODULE).origin)
-    path.write_text(jacobian_source())
-    print(f"wrote {path}")
+    JACOBIAN_FILE.write_text(jacobian_source())
+    print(f"wrote {JACOBIAN_FILE}")

@@ -10,6 +10,7 @@ here, and only when these are called: never by a job.
 from __future__ import annotations
 
 from functools import lru_cache
+from pathlib import Path
 
 #: Coefficients of Eq. (2), in the order the compiled functions take them.
 COEFFICIENTS = ("a", "r_r", "zeta", "c_d", "c_l", "zeta_theta", "lam", "Omega", "A0")
@@ -44,7 +45,7 @@ def equations():
     return x, c, f, f.jacobian(sp.Matrix(x))
 
 
-JACOBIAN_MODULE = "vivnes.numerics.jacobian"  # the generated module of fj, beside this one
+JACOBIAN_FILE = Path(__file__).with_name("jacobian.py")  # the generated module of fj, beside this one
 _JACOBIAN_HEADER = '''"""``fj``: the right-hand side of Eq. (2) and its Jacobian, one compiled function.
 
 Generated from :func:`vivnes.numerics.symbolic.equations` (sympy) by
@@ -63,11 +64,11 @@ from vivnes.jit.target import njit
 
 
 def jacobian_source() -> str:
-    """The source of :data:`JACOBIAN_MODULE`: :func:`equations`' right-hand side and
-    Jacobian, common subexpressions eliminated and printed by sympy's ``lambdify`` (Python's
-    ``math``; constant entries as floats, so that ``fj`` returns 42 floats), as a numba
-    kernel cached on disk like the others.  Committed, so that no job imports sympy or
-    compiles it at run time."""
+    """The source of :data:`JACOBIAN_FILE` (:mod:`vivnes.numerics.jacobian`): the
+    right-hand side and Jacobian of :func:`equations`, common subexpressions eliminated and
+    printed by sympy's ``lambdify`` (Python's ``math``; constant entries as floats, so that
+    ``fj`` returns 42 floats), as a numba kernel cached on disk like the others.  Committed,
+    so that no job imports sympy or compiles it at run time."""
     import inspect
 
     import sympy as sp
