@@ -1,7 +1,8 @@
 """A job that runs a kernel starts with what that kernel needs: loading one cached kernel
-loads only that kernel, and no ``scipy.linalg`` (numba's BLAS check, about 0.2 s of CPU a
-job, answered by :func:`vivnes.jit.target.import_array_library_without_scipy`).  The plot,
-table and Markdown jobs, which run none, are tests/test_startup.py's."""
+loads only that kernel, no ``scipy.linalg`` (numba's BLAS check, about 0.2 s of CPU a job,
+answered by :func:`vivnes.jit.target.import_array_library_without_scipy`), and without
+numba's refresh of its registries (about 0.1 s a job, :mod:`vivnes.jit.cacheload`).  The
+plot, table and Markdown jobs, which run none, are tests/test_startup.py's."""
 import json
 import os
 import re
@@ -61,3 +62,81 @@ def test_no_kernel_calls_what_runs_without_blas():
     found = [f"{p.relative_to(REPO)}:{n}" for d in COMPILED for p in sorted(d.glob("*.py"))
              for n, line in enumerate(p.read_text().splitlines(), 1) if calls.search(line)]
     assert found == []
+
+
+#: Counts numba's refreshes of its target context (each also refreshes the typing context).
+_COUNT_REFRESHES = """
+import json, sys
+from numba.core import base
+refreshes = []
+_refresh = base.BaseContext.refresh
+def counted(self):
+    refreshes.append(type(self).__name__)
+    return _refresh(self)
+base.BaseContext.refresh = counted
+"""
+
+_LOAD = _COUNT_REFRESHES + """
+from vivnes.model.params import Parameters
+from vivnes.numerics.integrate import _integrate_blocks, simulate
+
+p = Parameters(tau_end=20.0, tau_permanent=10.0)
+r = simulate([p, p.replace(m_r=0.02)])
+print(json.dumps({"refreshes": refreshes, "hits": sum(_integrate_blocks.stats.cache_hits.values()),
+                  "misses": sum(_integrate_blocks.stats.cache_misses.values()),
+                  "A": r.A.tobytes().hex(), "peaks": r.peaks.tobytes().hex()}))
+"""
+
+
+@pytest.mark.slow  # a fresh interpreter, seconds on its own (README: the quick loop)
+def test_a_cached_kernel_loads_without_numbas_refresh_and_gives_the_same_numbers():
+    from vivnes.model.params import Parameters
+    from vivnes.numerics.integrate import simulate
+
+    p = Parameters(tau_end=20.0, tau_permanent=10.0)
+    here = simulate([p, p.replace(m_r=0.02)])  # compiled or loaded in this process
+    env = {**os.environ, "PYTHONPATH": str(REPO / "src")}
+    out = subprocess.run([sys.executable, "-c", _LOAD], env=env, capture_output=True, text=True, check=True)
+    seen = json.loads(out.stdout.strip().splitlines()[-1])
+    assert (seen["hits"], seen["misses"]) == (1, 0)  # loaded from the cache, not compiled
+    assert seen["refreshes"] == []
+    assert (seen["A"], seen["peaks"]) == (here.A.tobytes().hex(), here.peaks.tobytes().hex())
+
+
+_OTHERS = _COUNT_REFRESHES + """
+sys.path.insert(0, sys.argv[1])
+import vivnes.jit.target  # installs vivnes's load
+import plus_one
+
+print(json.dumps({"value": plus_one.plus_one(1.0), "refreshes": len(refreshes),
+                  "hits": sum(plus_one.plus_one.stats.cache_hits.values())}))
+"""
+
+
+@pytest.mark.slow  # two fresh interpreters and a compile
+def test_a_cached_function_of_another_package_is_loaded_as_numba_loads_it(tmp_path):
+    (tmp_path / "plus_one.py").write_text(
+        "from numba import njit\n\n\n@njit(cache=True)\ndef plus_one(x):\n    return x + 1.0\n")
+    env = {**os.environ, "PYTHONPATH": str(REPO / "src"), "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+
+    def run():
+        out = subprocess.run([sys.executable, "-c", _OTHERS, str(tmp_path)], env=env, capture_output=True,
+                             text=True, check=True)
+        return json.loads(out.stdout.strip().splitlines()[-1])
+
+    first, second = run(), run()
+    assert first["value"] == second["value"] == 2.0
+    assert first["hits"] == 0 and second["hits"] == 1
+    assert second["refreshes"] >= 1  # numba's own load, its refresh included
+
+
+def test_the_load_of_vivnes_functions_alone_is_changed():
+    from numba.core import caching
+
+    from vivnes.jit import cacheload
+    from vivnes.numerics import integrate
+
+    assert caching.Cache.load_overload is cacheload.load_overload  # installed by vivnes.jit.target
+    assert cacheload.is_vivnes_function(integrate._integrate_blocks.py_func)
+    assert not cacheload.is_vivnes_function(json.dumps)
+    assert not cacheload.is_vivnes_function(None)

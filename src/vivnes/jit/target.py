@@ -74,6 +74,8 @@ if FEATURES is not None:
 import numba  # noqa: E402  (after the environment is set)
 from numba import njit, prange  # noqa: E402, F401
 
+from vivnes.jit import cacheload  # noqa: E402
+
 if FEATURES is not None and numba.config.CPU_FEATURES is None:  # numba was imported before us
     numba.config.CPU_FEATURES = FEATURES
 
@@ -112,6 +114,7 @@ def import_array_library_without_scipy() -> None:
 
 
 import_array_library_without_scipy()
+cacheload.install()  # a cached kernel of vivnes loads without numba's registry refresh
 
 
 def njit_as(name: str, **options):
