@@ -1,8 +1,8 @@
 """A job that runs a kernel starts with what that kernel needs: loading one cached kernel
-loads only that kernel, no ``scipy.linalg`` (numba's BLAS check, about 0.2 s of CPU a job,
-answered by :func:`vivnes.jit.target.import_array_library_without_scipy`), and without
-numba's refresh of its registries (about 0.1 s a job, :mod:`vivnes.jit.cacheload`).  The
-plot, table and Markdown jobs, which run none, are tests/test_startup.py's."""
+loads only that kernel, without numba's refresh of its registries and its array library
+(:mod:`vivnes.jit.startup`); where numba does refresh them (a compile), no ``scipy.linalg``
+(numba's BLAS check, answered by :func:`vivnes.jit.startup.import_array_library_without_scipy`).
+The plot, table and Markdown jobs, which run none, are tests/test_startup.py's."""
 import json
 import os
 import re
@@ -44,19 +44,36 @@ def test_a_kernel_job_loads_its_own_kernel_and_not_scipy_linalg():
     assert not seen["scipy.linalg"]
 
 
+_COMPILE = """
+import json, sys
+import vivnes.jit.target
+from numba import njit
+
+@njit
+def plus_one(x):
+    return x + 1.0
+
+plus_one(1.0)  # a compile: numba refreshes its registries, its array library imported
+import numba.np.arraymath, numba.np.linalg
+print(json.dumps({"blas": numba.np.arraymath._HAVE_BLAS, "scipy.linalg": "scipy.linalg" in sys.modules,
+                  "check": numba.np.linalg.ensure_blas.__module__}))
+"""
+
+
+@pytest.mark.slow  # a fresh interpreter and a compile
 def test_numbas_blas_check_is_answered_without_scipy_and_its_matrix_check_kept():
-    import numba.np.arraymath
-    import numba.np.linalg
-
-    import vivnes.jit.target  # noqa: F401
-
-    assert numba.np.arraymath._HAVE_BLAS is False  # np.correlate, np.convolve: numba's own loop
-    assert numba.np.linalg.ensure_blas.__module__ == "numba.np.linalg"  # np.dot, np.linalg: numba's check
+    env = {**os.environ, "PYTHONPATH": str(REPO / "src")}
+    out = subprocess.run([sys.executable, "-c", _COMPILE], env=env, capture_output=True, text=True,
+                         check=True)
+    seen = json.loads(out.stdout.strip().splitlines()[-1])
+    assert seen["blas"] is False  # np.correlate, np.convolve: numba's own loop
+    assert not seen["scipy.linalg"]
+    assert seen["check"] == "numba.np.linalg"  # np.dot, np.linalg: numba's check
 
 
 def test_no_kernel_calls_what_runs_without_blas():
     """numba's ``np.correlate`` and ``np.convolve`` run without BLAS in vivnes's processes
-    (:func:`vivnes.jit.target.import_array_library_without_scipy`): a kernel that called them
+    (:func:`vivnes.jit.startup.import_array_library_without_scipy`): a kernel that called them
     would sum in another order than in a process where numba had found BLAS."""
     calls = re.compile(r"\b(?:correlate|convolve)\(")
     found = [f"{p.relative_to(REPO)}:{n}" for d in COMPILED for p in sorted(d.glob("*.py"))
@@ -82,7 +99,8 @@ from vivnes.numerics.integrate import _integrate_blocks, simulate
 
 p = Parameters(tau_end=20.0, tau_permanent=10.0)
 r = simulate([p, p.replace(m_r=0.02)])
-print(json.dumps({"refreshes": refreshes, "hits": sum(_integrate_blocks.stats.cache_hits.values()),
+print(json.dumps({"refreshes": refreshes, "arraymath": "numba.np.arraymath" in sys.modules,
+                  "hits": sum(_integrate_blocks.stats.cache_hits.values()),
                   "misses": sum(_integrate_blocks.stats.cache_misses.values()),
                   "A": r.A.tobytes().hex(), "peaks": r.peaks.tobytes().hex()}))
 """
@@ -99,7 +117,7 @@ def test_a_cached_kernel_loads_without_numbas_refresh_and_gives_the_same_numbers
     out = subprocess.run([sys.executable, "-c", _LOAD], env=env, capture_output=True, text=True, check=True)
     seen = json.loads(out.stdout.strip().splitlines()[-1])
     assert (seen["hits"], seen["misses"]) == (1, 0)  # loaded from the cache, not compiled
-    assert seen["refreshes"] == []
+    assert seen["refreshes"] == [] and not seen["arraymath"]
     assert (seen["A"], seen["peaks"]) == (here.A.tobytes().hex(), here.peaks.tobytes().hex())
 
 
@@ -131,12 +149,14 @@ def test_a_cached_function_of_another_package_is_loaded_as_numba_loads_it(tmp_pa
 
 
 def test_the_load_of_vivnes_functions_alone_is_changed():
-    from numba.core import caching
+    from numba.core import caching, cpu
 
-    from vivnes.jit import cacheload
+    from vivnes.jit import startup
     from vivnes.numerics import integrate
 
-    assert caching.Cache.load_overload is cacheload.load_overload  # installed by vivnes.jit.target
-    assert cacheload.is_vivnes_function(integrate._integrate_blocks.py_func)
-    assert not cacheload.is_vivnes_function(json.dumps)
-    assert not cacheload.is_vivnes_function(None)
+    # installed by vivnes.jit.target
+    assert caching.Cache.load_overload is startup.load_overload
+    assert cpu.CPUContext.load_additional_registries is startup.load_additional_registries
+    assert startup.is_vivnes_function(integrate._integrate_blocks.py_func)
+    assert not startup.is_vivnes_function(json.dumps)
+    assert not startup.is_vivnes_function(None)

@@ -74,47 +74,13 @@ if FEATURES is not None:
 import numba  # noqa: E402  (after the environment is set)
 from numba import njit, prange  # noqa: E402, F401
 
-from vivnes.jit import cacheload  # noqa: E402
+from vivnes.jit import startup  # noqa: E402
 
 if FEATURES is not None and numba.config.CPU_FEATURES is None:  # numba was imported before us
     numba.config.CPU_FEATURES = FEATURES
 
 
-def _no_blas() -> None:
-    raise ImportError("vivnes.jit.target: numba's np.correlate and np.convolve without BLAS")
-
-
-def import_array_library_without_scipy() -> None:
-    """Import numba's array library (``numba.np.arraymath``) with its BLAS check answered
-    "no BLAS", so that no kernel job imports ``scipy.linalg``.
-
-    numba imports that library at a process's first compile or first cached-kernel load,
-    and the library checks once, as it is imported, whether BLAS is there, by importing
-    ``scipy.linalg.cython_blas``: ``scipy.linalg`` and ``numpy.f2py``, about 0.2 s of CPU
-    in every kernel job (docs/performance.md, job start-up).  Its answer is used only by
-    numba's ``np.correlate`` and ``np.convolve``, whose inner product is then numba's own
-    loop instead of BLAS's dot; vivnes's kernels call neither.  ``np.dot``, ``np.vdot``,
-    matrix products and ``np.linalg`` check BLAS themselves when a kernel that calls them is
-    typed (importing scipy then), and are not changed.  If numba's array library was
-    imported before this module, its check has run already and stands; a numba without
-    ``numba.np.linalg.ensure_blas`` runs its own check (``tests/test_kernel_startup.py``
-    says so)."""
-    if "numba.np.arraymath" in sys.modules:
-        return
-    from numba.np import linalg
-
-    check = getattr(linalg, "ensure_blas", None)
-    if check is None:
-        return
-    linalg.ensure_blas = _no_blas  # what the array library binds and calls as it is imported
-    try:
-        import numba.np.arraymath  # noqa: F401
-    finally:
-        linalg.ensure_blas = check  # np.dot, np.linalg and the rest keep numba's own check
-
-
-import_array_library_without_scipy()
-cacheload.install()  # a cached kernel of vivnes loads without numba's registry refresh
+startup.install()  # numba's registries: not refreshed to load vivnes's kernels; no scipy when they are
 
 
 def njit_as(name: str, **options):
@@ -291,5 +257,5 @@ def _forced_width(binding, width: int):
 
 
 __all__ = ["DEFAULT_SCHEDULING", "FEATURES", "FORCED_WIDTH", "KERNEL_INLINE_THRESHOLD",
-           "KERNEL_SCHEDULING", "default_inline_threshold", "import_array_library_without_scipy", "njit",
+           "KERNEL_SCHEDULING", "default_inline_threshold", "njit",
            "njit_as", "prange", "rk4_compile_options", "wide_vector_features"]
