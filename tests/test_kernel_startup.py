@@ -94,31 +94,47 @@ base.BaseContext.refresh = counted
 """
 
 _LOAD = _COUNT_REFRESHES + """
+import vivnes.jit.target  # installs vivnes's load
+from vivnes.jit import startup
+if sys.argv[1] == "numba":
+    startup.uninstall()  # numba's own load, its refresh included
+from vivnes.bench import run_peer
 from vivnes.model.params import Parameters
 from vivnes.numerics.integrate import _integrate_blocks, simulate
 
 p = Parameters(tau_end=20.0, tau_permanent=10.0)
 r = simulate([p, p.replace(m_r=0.02)])
+peer = run_peer([p, p.replace(m_r=0.02)])  # a parallel=True kernel: numba's threads
 print(json.dumps({"refreshes": refreshes, "arraymath": "numba.np.arraymath" in sys.modules,
                   "hits": sum(_integrate_blocks.stats.cache_hits.values()),
                   "misses": sum(_integrate_blocks.stats.cache_misses.values()),
-                  "A": r.A.tobytes().hex(), "peaks": r.peaks.tobytes().hex()}))
+                  "A": r.A.tobytes().hex(), "peaks": r.peaks.tobytes().hex(), "peer": peer.tobytes().hex()}))
 """
 
 
-@pytest.mark.slow  # a fresh interpreter, seconds on its own (README: the quick loop)
+@pytest.mark.slow  # fresh interpreters, seconds on their own (README: the quick loop)
 def test_a_cached_kernel_loads_without_numbas_refresh_and_gives_the_same_numbers():
+    from vivnes.bench import run_peer
     from vivnes.model.params import Parameters
     from vivnes.numerics.integrate import simulate
 
     p = Parameters(tau_end=20.0, tau_permanent=10.0)
     here = simulate([p, p.replace(m_r=0.02)])  # compiled or loaded in this process
+    run_peer([p, p.replace(m_r=0.02)])  # and the peer kernel, in the cache for the children
     env = {**os.environ, "PYTHONPATH": str(REPO / "src")}
-    out = subprocess.run([sys.executable, "-c", _LOAD], env=env, capture_output=True, text=True, check=True)
-    seen = json.loads(out.stdout.strip().splitlines()[-1])
-    assert (seen["hits"], seen["misses"]) == (1, 0)  # loaded from the cache, not compiled
-    assert seen["refreshes"] == [] and not seen["arraymath"]
-    assert (seen["A"], seen["peaks"]) == (here.A.tobytes().hex(), here.peaks.tobytes().hex())
+
+    def load(how):
+        out = subprocess.run([sys.executable, "-c", _LOAD, how], env=env, capture_output=True, text=True,
+                             check=True)
+        return json.loads(out.stdout.strip().splitlines()[-1])
+
+    ours, numbas = load("vivnes"), load("numba")
+    for seen in ours, numbas:
+        assert (seen["hits"], seen["misses"]) == (1, 0)  # loaded from the cache, not compiled
+    assert ours["refreshes"] == [] and not ours["arraymath"]
+    assert numbas["refreshes"] and numbas["arraymath"]  # numba's own load refreshes
+    assert (ours["A"], ours["peaks"]) == (here.A.tobytes().hex(), here.peaks.tobytes().hex())
+    assert [ours[k] for k in ("A", "peaks", "peer")] == [numbas[k] for k in ("A", "peaks", "peer")]
 
 
 _OTHERS = _COUNT_REFRESHES + """
@@ -160,3 +176,14 @@ def test_the_load_of_vivnes_functions_alone_is_changed():
     assert startup.is_vivnes_function(integrate._integrate_blocks.py_func)
     assert not startup.is_vivnes_function(json.dumps)
     assert not startup.is_vivnes_function(None)
+
+    def named(module):
+        def f():
+            pass
+
+        f.__module__ = module
+        return f
+
+    assert startup.is_vivnes_function(named("vivnes"))
+    assert not startup.is_vivnes_function(named("vivnesx.kernels"))
+    assert not startup.is_vivnes_function(named("__main__"))

@@ -8,21 +8,29 @@ installing their registries, and refreshing the typing context the same way. A c
 all of that, and numba's compiler refreshes both contexts itself before every compile
 (``numba.core.compiler.CompilerBase``).
 
-A cached function's machine code needs none of it. To link and run that code, numba needs two
-things:
+A cached function's machine code needs little of it. To link and run that code, numba needs:
 
-- its code generator, which is built with the target context;
-- its runtime (NRT, which allocates the arrays a kernel makes). The refresh starts NRT, and
-  :func:`load_overload` starts it instead.
+- its code generator, built with the target context, and the symbols of numba's C helpers,
+  added as the context is built (``numba.core.base``);
+- its runtime (NRT, which allocates the arrays a kernel makes), which the refresh starts and
+  :func:`load_overload` starts instead;
+- the symbols of Python's hash secrets, which numba's hashing module adds as it is imported
+  (code that hashes a string refers to them); :func:`load_overload` imports that module
+  (about 0.02 s): of the modules the refresh imports, the only one that adds symbols as it is
+  imported;
+- for a ``parallel=True`` kernel, its threading layer, which the cached code's own reload step
+  starts (``reload_init``), as in numba's load.
 
-So :func:`install` loads the functions of vivnes's own modules with NRT started and no refresh;
+So :func:`install` loads the functions of vivnes's own modules that way, with no refresh;
 every other package's functions are loaded as numba loads them. A kernel job that loads its
-kernels from the cache thus imports neither numba's implementations nor its array library
-(about 0.4 CPU s of a job's start-up together, docs/performance.md, "Job start-up"). A load
-that lacked something the refresh provides would fail as its code is linked, with the missing
-symbol named, before any number is computed. vivnes's kernels are all nopython code (``njit``),
-with no object-mode blocks. The default build loads every kernel this way, and its result files
-are byte-identical to those of a build that loaded with the refresh (docs/performance.md).
+kernels from the cache thus imports neither numba's libraries of implementations nor its
+array library: the tiny build's ``map_chunk`` job takes 0.95 CPU s instead of 1.13
+(docs/performance.md, "Job start-up"). Were a load to lack a symbol that a skipped import
+adds, LLVM would end the process at the link, naming the symbol, before any number is
+computed. vivnes's kernels are all nopython code (``njit``), with no object-mode blocks,
+and numba extensions installed as packages are not loaded for them. The default build loads
+every kernel this way, and its result files are byte-identical to those of a build that
+loaded with the refresh (docs/performance.md).
 
 **Its BLAS check.** When the refresh does run (a compile, or another package's load), numba's
 array library is imported through :func:`import_array_library_without_scipy`, which answers
@@ -35,8 +43,8 @@ import sys
 from numba.core import caching, cpu
 from numba.core.runtime import nrt
 
-_NUMBAS_LOAD = caching.Cache.load_overload
-_NUMBAS_REGISTRIES = cpu.CPUContext.load_additional_registries
+_numba_load_overload = caching.Cache.load_overload
+_numba_load_additional_registries = cpu.CPUContext.load_additional_registries
 
 
 def _no_blas() -> None:
@@ -78,12 +86,14 @@ def is_vivnes_function(py_func) -> bool:
 
 
 def load_overload(self, sig, target_context):
-    """``Cache.load_overload`` for a function of vivnes: NRT started, and the function loaded
-    from the cache (None if it is not there, as numba's load returns), with no refresh.
-    Any other function goes to numba's own load."""
+    """``Cache.load_overload`` for a function of vivnes: NRT started, the hash secrets'
+    symbols added, and the function loaded from the cache (None if it is not there, as
+    numba's load returns), with no refresh.  Any other function goes to numba's own load."""
     if not is_vivnes_function(getattr(self, "_py_func", None)):
-        return _NUMBAS_LOAD(self, sig, target_context)
+        return _numba_load_overload(self, sig, target_context)
     nrt.rtsys.initialize(target_context)
+    import numba.cpython.hashing  # noqa: F401  (adds the hash secrets' symbols)
+
     with self._guard_against_spurious_io_errors():
         return self._load_overload(sig, target_context)
 
@@ -93,20 +103,26 @@ def load_additional_registries(self):
     implementations), with numba's array library imported first by
     :func:`import_array_library_without_scipy`."""
     import_array_library_without_scipy()
-    return _NUMBAS_REGISTRIES(self)
+    return _numba_load_additional_registries(self)
+
+
+#: The private parts of numba's cache that :func:`load_overload` calls (as in numba 0.68).
+_CACHE_PARTS = ("_load_overload", "_guard_against_spurious_io_errors")
 
 
 def install() -> None:
     """Put :func:`load_overload` and :func:`load_additional_registries` in numba's place
-    (``vivnes.jit.target`` calls it as it is imported; calling it again changes nothing)."""
-    caching.Cache.load_overload = load_overload
+    (``vivnes.jit.target`` calls it as it is imported; calling it again changes nothing).  A
+    numba whose cache lacks the parts :func:`load_overload` calls keeps its own load."""
+    if all(hasattr(caching.Cache, part) for part in _CACHE_PARTS):
+        caching.Cache.load_overload = load_overload
     cpu.CPUContext.load_additional_registries = load_additional_registries
 
 
 def uninstall() -> None:
     """numba's own load and refresh again (for tests)."""
-    caching.Cache.load_overload = _NUMBAS_LOAD
-    cpu.CPUContext.load_additional_registries = _NUMBAS_REGISTRIES
+    caching.Cache.load_overload = _numba_load_overload
+    cpu.CPUContext.load_additional_registries = _numba_load_additional_registries
 
 
 __all__ = ["import_array_library_without_scipy", "install", "is_vivnes_function",
