@@ -15,6 +15,15 @@ import pytest
 REPO = Path(__file__).resolve().parents[1]
 COMPILED = [REPO / "src" / "vivnes" / d for d in ("jit", "model", "numerics")]
 
+
+def fresh(code: str, *argv: str, **env: str) -> dict:
+    """The JSON a fresh interpreter prints last, running ``code`` with ``argv``, this
+    checkout's library first on its path and ``env`` added to its environment."""
+    out = subprocess.run([sys.executable, "-c", code, *argv], capture_output=True, text=True, check=True,
+                         env={**os.environ, "PYTHONPATH": str(REPO / "src"), **env})
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
 _RUN = """
 import json, sys
 import numba
@@ -36,9 +45,7 @@ def test_a_kernel_job_loads_its_own_kernel_and_not_scipy_linalg():
     from vivnes.numerics.integrate import simulate
 
     simulate(Parameters(tau_end=2.0, tau_permanent=1.0))  # in this checkout's cache, as after a compile job
-    env = {**os.environ, "PYTHONPATH": str(REPO / "src")}
-    out = subprocess.run([sys.executable, "-c", _RUN], env=env, capture_output=True, text=True, check=True)
-    seen = json.loads(out.stdout.strip().splitlines()[-1])
+    seen = fresh(_RUN)
     # loaded from the cache: the one kernel it ran, none of the functions it calls compiled here
     assert seen["kernels"] == ["vivnes.numerics.integrate._integrate_blocks"]
     assert not seen["scipy.linalg"]
@@ -62,10 +69,7 @@ print(json.dumps({"blas": numba.np.arraymath._HAVE_BLAS, "scipy.linalg": "scipy.
 
 @pytest.mark.slow  # a fresh interpreter and a compile
 def test_numbas_blas_check_is_answered_without_scipy_and_its_matrix_check_kept():
-    env = {**os.environ, "PYTHONPATH": str(REPO / "src")}
-    out = subprocess.run([sys.executable, "-c", _COMPILE], env=env, capture_output=True, text=True,
-                         check=True)
-    seen = json.loads(out.stdout.strip().splitlines()[-1])
+    seen = fresh(_COMPILE)
     assert seen["blas"] is False  # np.correlate, np.convolve: numba's own loop
     assert not seen["scipy.linalg"]
     assert seen["check"] == "numba.np.linalg"  # np.dot, np.linalg: numba's check
@@ -121,14 +125,7 @@ def test_a_cached_kernel_loads_without_numbas_refresh_and_gives_the_same_numbers
     p = Parameters(tau_end=20.0, tau_permanent=10.0)
     here = simulate([p, p.replace(m_r=0.02)])  # compiled or loaded in this process
     run_peer([p, p.replace(m_r=0.02)])  # and the peer kernel, in the cache for the children
-    env = {**os.environ, "PYTHONPATH": str(REPO / "src")}
-
-    def load(how):
-        out = subprocess.run([sys.executable, "-c", _LOAD, how], env=env, capture_output=True, text=True,
-                             check=True)
-        return json.loads(out.stdout.strip().splitlines()[-1])
-
-    ours, numbas = load("vivnes"), load("numba")
+    ours, numbas = fresh(_LOAD, "vivnes"), fresh(_LOAD, "numba")
     for seen in ours, numbas:
         assert (seen["hits"], seen["misses"]) == (1, 0)  # loaded from the cache, not compiled
     assert ours["refreshes"] == [] and not ours["arraymath"]
@@ -151,14 +148,7 @@ print(json.dumps({"value": plus_one.plus_one(1.0), "refreshes": len(refreshes),
 def test_a_cached_function_of_another_package_is_loaded_as_numba_loads_it(tmp_path):
     (tmp_path / "plus_one.py").write_text(
         "from numba import njit\n\n\n@njit(cache=True)\ndef plus_one(x):\n    return x + 1.0\n")
-    env = {**os.environ, "PYTHONPATH": str(REPO / "src"), "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
-
-    def run():
-        out = subprocess.run([sys.executable, "-c", _OTHERS, str(tmp_path)], env=env, capture_output=True,
-                             text=True, check=True)
-        return json.loads(out.stdout.strip().splitlines()[-1])
-
-    first, second = run(), run()
+    first, second = (fresh(_OTHERS, str(tmp_path), NUMBA_CACHE_DIR=str(tmp_path / "cache")) for _ in range(2))
     assert first["value"] == second["value"] == 2.0
     assert first["hits"] == 0 and second["hits"] == 1
     assert second["refreshes"] >= 1  # numba's own load, its refresh included
