@@ -4,11 +4,13 @@ A dry run of the tiny workflow spends about half its CPU importing Snakemake, it
 SLURM executor's imports pandas) and the libraries they load, the same in every command; the
 tests run about a hundred of them (docs/performance.md, "The test suite").  So :func:`run` hands
 ``python -m snakemake ...`` to a server: a Python process, started at the first command, that
-has imported those and nothing of vivnes (each workflow copy's Snakefile imports its own
-checkout's library, and refuses one imported before it ran).  For each command the server forks
-a child that takes the test's environment and working directory, sends its output to files and
-runs Snakemake's ``main`` on the arguments, as ``python -m snakemake`` does; the server waits
-for it and returns its exit code.
+has imported those, every other module a dry run of the tiny workflow imports outside vivnes
+(the report's templates, requests, smart_open, ...) and every plugin registry, and nothing of
+vivnes (each workflow copy's Snakefile imports its own checkout's library, and refuses one
+imported before it ran) nor numba (which reads its ``NUMBA_*`` settings as it is imported).
+For each command the server forks a child that takes the test's environment and working
+directory, sends its output to files and runs Snakemake's ``main`` on the arguments, as
+``python -m snakemake`` does; the server waits for it and returns its exit code.
 
 Only :func:`wfhelp.smk` (and so ``planned``) uses it; the builds, and every test that starts
 Snakemake itself (to interrupt it, to time it, ...), run it as a process of its own.  A command
@@ -31,11 +33,20 @@ import threading
 SERVER = r"""
 import json, os, signal, sys, traceback
 import snakemake, snakemake.api, snakemake.cli, snakemake.dag, snakemake.workflow
+import snakemake.assets, snakemake.profiles, snakemake.report.html_reporter, snakemake.storage
 from snakemake.scheduling import job_scheduler
 from snakemake_interface_executor_plugins.registry import ExecutorPluginRegistry
-import jsonschema, numpy, pandas, pyarrow, yaml
-ExecutorPluginRegistry()  # imports every installed executor plugin, as each command would
-assert not any(m == "vivnes" or m.startswith("vivnes.") for m in sys.modules)
+from snakemake_interface_logger_plugins.registry import LoggerPluginRegistry
+from snakemake_interface_report_plugins.registry import ReportPluginRegistry
+from snakemake_interface_scheduler_plugins.registry import SchedulerPluginRegistry
+from snakemake_interface_storage_plugins.registry import StoragePluginRegistry
+import dpath, jsonschema, numpy, pandas, pyarrow, pyarrow.parquet, requests, smart_open, yaml, yte
+# each registry imports every installed plugin of its kind, as each command's parser would
+for registry in (ExecutorPluginRegistry, LoggerPluginRegistry, ReportPluginRegistry,
+                 SchedulerPluginRegistry, StoragePluginRegistry):
+    registry()
+# nothing of vivnes (each copy imports its own), nor numba (it reads NUMBA_* as it is imported)
+assert not any(m.partition(".")[0] in ("vivnes", "numba") for m in sys.modules)
 MAIN = os.path.join(os.path.dirname(snakemake.__file__), "__main__.py")
 
 
