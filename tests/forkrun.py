@@ -12,8 +12,9 @@ For each command the server forks a child that takes the test's environment and 
 directory, sends its output to files and runs Snakemake's ``main`` on the arguments, as
 ``python -m snakemake`` does; the server waits for it and returns its exit code.
 
-Only :func:`wfhelp.smk` (and so ``planned``) uses it; the builds, and every test that starts
-Snakemake itself (to interrupt it, to time it, ...), run it as a process of its own.  A command
+:func:`wfhelp.smk` (and so ``planned``) uses it, and the few tests that run a command in a
+directory or an environment of its own (``run(cmd, cwd=, env=)``); the builds, and every test
+that starts Snakemake itself (to interrupt it, to time it, ...), run it as a process of its own.  A command
 runs as its own process too when its environment differs from the server's in a variable Python
 reads at start-up (``PYTHON*``), and every command does with ``VIVNES_TESTS_FORK=0``.
 """
@@ -126,26 +127,31 @@ def stop() -> None:
         proc.wait()
 
 
-def forkable(cmd) -> bool:
-    """Whether :func:`run` forks ``cmd`` from the server (else it runs it as a process)."""
+def forkable(cmd, env=None) -> bool:
+    """Whether :func:`run` forks ``cmd`` (in the environment ``env``, default this process's)
+    from the server (else it runs it as a process)."""
+    env = os.environ if env is None else env
     return (
         list(cmd[:3]) == [sys.executable, "-m", "snakemake"]
         and os.environ.get("VIVNES_TESTS_FORK") != "0"
-        and ("env" not in _SERVER or _SERVER["env"] == _startup_env(os.environ))
+        # the server's start-up environment, or the one it would start in
+        and _SERVER.get("env", _startup_env(os.environ)) == _startup_env(env)
     )
 
 
-def run(cmd, timeout: int | None = None) -> subprocess.CompletedProcess:
-    """``subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)`` in this process's
-    environment and working directory, for a ``python -m snakemake`` command forked from the
-    server.  ``timeout`` [s, whole] guards against a hang: past it the child is ended by SIGALRM
-    and :class:`subprocess.TimeoutExpired` raised, as ``subprocess.run`` would."""
-    if not forkable(cmd):
-        return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+def run(cmd, timeout: int | None = None, cwd=None, env=None) -> subprocess.CompletedProcess:
+    """``subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=cwd, env=env)``
+    (default: this process's environment and working directory), for a ``python -m snakemake``
+    command forked from the server.  ``timeout`` [s, whole] guards against a hang: past it the
+    child is ended by SIGALRM and :class:`subprocess.TimeoutExpired` raised, as
+    ``subprocess.run`` would."""
+    if not forkable(cmd, env):
+        return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=cwd, env=env)
     with _LOCK, tempfile.TemporaryDirectory() as tmp:
         out, err = os.path.join(tmp, "out"), os.path.join(tmp, "err")
         proc = _server()
-        req = {"argv": list(cmd[3:]), "cwd": os.getcwd(), "env": dict(os.environ), "out": out, "err": err,
+        req = {"argv": list(cmd[3:]), "cwd": os.path.abspath(cwd or os.getcwd()),
+               "env": dict(os.environ if env is None else env), "out": out, "err": err,
                "timeout": int(math.ceil(timeout)) if timeout else 0}
         proc.stdin.write(json.dumps(req) + "\n")
         proc.stdin.flush()

@@ -3,7 +3,6 @@ for, and the larger grid meant for the SLURM profile (config/cylinders-slurm.yam
 import copy
 import re
 import shutil
-import subprocess
 import sys
 
 import pytest
@@ -12,6 +11,7 @@ import yaml
 from vivnes.config.checks import griffin_problems
 from vivnes.config.limits import design_cell_integrations, design_cell_minutes
 
+import forkrun
 from wfhelp import REPO, copy_workflow
 
 MAIN = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
@@ -72,7 +72,7 @@ def test_the_slurm_profile_plans_the_large_grid_with_its_runtime(tmp_path):
     shutil.copy(REPO / "config" / "cylinders-slurm.yaml", d / "config")
     cmd = [sys.executable, "-m", "snakemake", "-n", "cylinders", "--profile", "profiles/slurm",
            "--configfile", "config/config.yaml", "config/cylinders-slurm.yaml"]
-    r = subprocess.run(cmd, cwd=d, capture_output=True, text=True)
+    r = forkrun.run(cmd, cwd=d)
     assert r.returncode == 0, r.stdout + r.stderr
     c = LARGE["cylinders"]
     assert re.search(rf"^design_cell +{len(c['m_star']) * len(c['zeta'])}$", r.stdout, re.M), r.stdout[-2000:]

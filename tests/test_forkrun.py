@@ -1,5 +1,6 @@
 """The tests' Snakemake commands forked from a process that has imported Snakemake (forkrun):
 the same exit codes and output as a process of their own, in the test's environment."""
+import os
 import subprocess
 import sys
 
@@ -76,3 +77,18 @@ def test_a_hanging_command_is_ended_at_its_timeout_and_the_server_serves_the_nex
         forkrun.run(smk_cmd(probe, "-n"), timeout=2)
     monkeypatch.delenv("FORKRUN_HANG")
     assert forkrun.run(smk_cmd(probe, "-n"), timeout=60).returncode == 0
+
+
+def test_a_command_runs_in_the_directory_and_environment_it_is_given(probe, monkeypatch, tmp_path):
+    monkeypatch.chdir(tmp_path)
+    cmd = [sys.executable, "-m", "snakemake", "-j1", "all"]  # no --directory: its working directory's
+    env = dict(os.environ, FORKRUN_PROBE="44")
+    r = forkrun.run(cmd, cwd=probe, env=env)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert (probe / "x.txt").read_text() == "made\n"
+    seen = (tmp_path / "seen.txt").read_text()
+    assert seen.splitlines()[:2] == ["44", str(probe)]
+    assert subprocess.run(cmd, capture_output=True, text=True, cwd=probe, env=env).returncode == 0
+    assert (tmp_path / "seen.txt").read_text() == seen  # as its own process saw them
+    assert "FORKRUN_PROBE" not in os.environ and os.getcwd() == str(tmp_path)  # this process's are kept
+    assert not forkrun.forkable(cmd, dict(env, PYTHONSAFEPATH="1"))  # one Python starts differently in

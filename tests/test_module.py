@@ -2,9 +2,9 @@
 usage (and ``snakedeploy deploy-workflow``) sets it up: that project's own
 ``config/config.yaml`` and a ``workflow/Snakefile`` with a ``module`` block and ``use rule *``.
 The module runs its own checkout's library and builds what a clone builds, byte for byte."""
-import subprocess
 import sys
 
+import forkrun
 import pytest
 from wfhelp import copy_workflow, deployed_project, outputs, tiny_config
 
@@ -30,8 +30,7 @@ def test_a_module_refuses_a_bad_config_before_any_job(tmp_path):
     cfg = tiny_config()
     cfg["physics"]["m"] = -1.0
     project = deployed_project(tmp_path / "project", checkout, cfg)
-    r = subprocess.run([sys.executable, "-m", "snakemake", "-j2", "-n"], cwd=project,
-                       capture_output=True, text=True)
+    r = forkrun.run([sys.executable, "-m", "snakemake", "-j2", "-n"], cwd=project)
     assert r.returncode != 0
     assert "physics.m" in r.stdout + r.stderr
     assert not (project / "results").exists()

@@ -290,6 +290,7 @@ def test_with_paper_design_chart_the_article_shows_the_charts_claims(tiny_absorb
 
 @pytest.mark.slow
 def test_paper_without_tex_stops_before_any_job_naming_the_install(tmp_path):
+    import forkrun
     from wfhelp import copy_workflow, smk_cmd
 
     d = copy_workflow(tmp_path)
@@ -300,7 +301,7 @@ def test_paper_without_tex_stops_before_any_job_naming_the_install(tmp_path):
         if p.name not in article.TEX_PROGRAMS and not (bindir / p.name).exists():
             (bindir / p.name).symlink_to(p)
     env = dict(os.environ, PATH=str(bindir))
-    r = subprocess.run(smk_cmd(d, "paper"), capture_output=True, text=True, env=env)
+    r = forkrun.run(smk_cmd(d, "paper"), env=env)
     assert r.returncode != 0
     problem = [line for line in (r.stdout + r.stderr).splitlines() if article.TEX_INSTALL in line]
     assert problem and "latexmk" in problem[0], r.stdout + r.stderr
