@@ -113,7 +113,7 @@ review:              # the reviewer's view: claims report and integrator accurac
                              # three ways (so are the regime examples and every PSO optimum at each flow point)
     points_in_lockin: 8      # ... and this many more spread over the curve's lock-in band
                              # (its rows with A_LO >= lockin_A_LO_min; all of them if fewer)
-    dt_fine: 0.025           # the finer RK4 step
+    dt_fine: 0.025           # the finer RK4 step, below run.dt (here run.dt / 4)
     rtol: 1.0e-10            # DOP853 tolerances
     atol: 1.0e-12
     rel_tol: 0.01            # relative: |A - A_DOP853| / A_DOP853 above this, the point is cross-checked
@@ -235,7 +235,7 @@ variants:            # named deep overrides of this file, each built into result
     sweeps: *sweeps_U_r
   dt_0.025:          # RK4 at a quarter of the paper's step
     run: {dt: 0.025}
-    review: *variant_review
+    review: {lyapunov: {map_sample: 0}, accuracy: {dt_fine: 0.00625}}  # the finer step a quarter of it too
   long:              # is the paper's "permanent regime" permanent? judged on tau 9000-10000
     run: {tau_end: 10000.0, tau_permanent: 9000.0}
     review: *variant_review

@@ -181,3 +181,53 @@ def test_a_build_past_max_hours_is_refused_naming_its_keys():
     cfg["limits"] = {"max_hours": hours * 1.01}
     assert config_problems(cfg) == []
     assert runtime_note(cfg).startswith(f"vivnes: about {hours:.3g} h of CPU")
+
+
+def _main_config():
+    import yaml
+
+    from wfhelp import REPO
+    return yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+
+
+def _set(cfg, path, value):
+    *keys, last = path.split(".")
+    for k in keys:
+        cfg = cfg[k]
+    if value is None and last in cfg:
+        del cfg[last]
+    else:
+        cfg[last] = value
+
+
+@pytest.mark.parametrize("path, value, words", [
+    # a curve that leaves a design field out would take the library's default (0.05), not the paper's
+    ("sweeps.fig07.fixed.zeta_theta", None, ["sweeps.fig07.fixed: zeta_theta missing", "m_r, zeta_theta",
+                                              "all but the varied r_r"]),
+    ("sweeps.fig08.fixed", {}, ["sweeps.fig08.fixed: r_r, zeta_theta missing"]),
+    # the accuracy check's finer step must be finer than the run's
+    ("review.accuracy.dt_fine", 0.1, ["review.accuracy.dt_fine (0.1) must be below run.dt (0.1)",
+                                      "run.dt / 4 = 0.025"]),
+    ("review.lyapunov.check_window", [2000.0, 1000.0], ["review.lyapunov.check_window = [2000.0, 1000.0]",
+                                                        "the end must be above the start"]),
+    ("review.lyapunov.windows", {"start": 1000.0, "stop": 5500.0, "width": 1000.0},
+     ["review.lyapunov.windows: stop - start (5500.0 - 1000.0) must be a positive whole multiple of width"]),
+    ("review.lyapunov.windows", {"start": 5000.0, "stop": 1000.0, "width": 1000.0},
+     ["review.lyapunov.windows: stop - start"]),
+    # criteria the swarm does not run
+    ("pso.criteria", ["total_energy", "nes_share"],
+     ["frequency.baseline_of: S is not one of pso.criteria",
+      "hysteresis.criterion: S is not one of pso.criteria",
+      "basins.cases[0]: S_optimum: the optimum of S is not one"]),
+    # Welch's segment longer than the series it is cut from
+    ("frequency.welch.nperseg", 20000, ["frequency.welch.nperseg (20000) is longer than the permanent "
+                                        "regime's 10000 samples", "allowed: 16 <= nperseg <= 10000"]),
+    ("run.dt", 1500.0, ["run.dt (1500.0) must not exceed run.tau_end - run.tau_permanent (1000)"]),
+])
+def test_a_setting_that_would_silently_change_a_result_is_refused_naming_its_key(path, value, words):
+    cfg = _main_config()
+    assert config_problems(cfg) == []
+    _set(cfg, path, value)
+    text = "\n".join(config_problems(cfg))
+    for w in words:
+        assert w in text, text

@@ -12,8 +12,9 @@ import pytest
 
 from vivnes import Parameters
 from vivnes.numerics.integrate import simulate
+from vivnes.config.settings import lyapunov_windows as windows
 from vivnes.numerics.lyapunov import (chaotic_sample, rhs_and_jacobian, tangent_lyapunov,
-                             tangent_window_exponents, window_exponents, windows)
+                             tangent_window_exponents, window_exponents)
 from vivnes.analysis.lyapunov_review import chaos_end
 from vivnes.model.equations import eom_nes
 

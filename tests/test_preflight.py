@@ -58,15 +58,18 @@ def test_a_file_modified_in_the_future_is_named(tmp_path):
     assert future_mtime_problems([tmp_path], now=now) == []
 
 
-def test_the_slurm_executor_needs_sbatch_and_sacct(tmp_path):
+def test_the_slurm_executor_needs_sbatch_and_sacct_or_squeue(tmp_path):
     ns = argparse.Namespace
     profile = ns(executor=None, profile=["slurm"])
     msg = executor_problem(profile, REPO, which=lambda p: None)
-    assert msg.startswith("--profile slurm submits every job through slurm, but sbatch and sacct are not "
-                          "on PATH")
+    assert msg.startswith("--profile slurm submits every job through slurm, but sbatch is not on PATH and "
+                          "neither sacct nor squeue is on PATH;")
     assert executor_problem(profile, REPO, which=lambda p: f"/usr/bin/{p}") is None
-    assert "sacct is not on PATH" in executor_problem(ns(executor="slurm", profile=None), REPO,
-                                                      which=lambda p: None if p == "sacct" else p)
+    slurm = ns(executor="slurm", profile=None)
+    # without accounting the plugin asks squeue for the jobs' states (README: --slurm-status-command squeue)
+    assert executor_problem(slurm, REPO, which=lambda p: None if p == "sacct" else p) is None
+    msg = executor_problem(slurm, REPO, which=lambda p: None if p in ("sacct", "squeue") else p)
+    assert "but neither sacct nor squeue is on PATH;" in msg and "sbatch" not in msg
     assert executor_problem(ns(executor=None, profile=None), REPO, which=lambda p: None) is None
     assert executor_problem(None, REPO) is None
 

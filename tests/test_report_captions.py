@@ -1,5 +1,6 @@
 """Every report caption (workflow/report/*.rst) renders without a docutils system message
 (Snakemake's report shows them in a "Docutils System Messages" box)."""
+import copy
 import io
 from pathlib import Path
 
@@ -52,9 +53,25 @@ def test_the_check_sees_a_bare_substitution():
 
 @pytest.mark.parametrize("path", CAPTIONS, ids=[p.name for p in CAPTIONS])
 def test_caption_has_no_docutils_message(path):
-    text = jinja2.Environment(undefined=Anything).from_string(path.read_text()).render(
-        snakemake=Snakemake, categories=Anything(), files=Anything())
-    assert messages(text) == "", path.name
+    assert messages(_render(path, Snakemake)) == "", path.name
+
+
+def _render(path: Path, snakemake) -> str:
+    return jinja2.Environment(undefined=Anything).from_string(path.read_text()).render(
+        snakemake=snakemake, categories=Anything(), files=Anything())
+
+
+def test_the_swarm_captions_name_the_settings_a_criterion_overrides():
+    class Overridden(Snakemake):
+        config = copy.deepcopy(Snakemake.config)
+
+    Overridden.config["pso"]["per_criterion"] = {"S": {"n_particles": 40}}
+    for name in ("pso_convergence.rst", "pso_landscape.rst"):
+        path = ROOT / "workflow" / "report" / name
+        text = _render(path, Overridden)
+        assert "``pso.per_criterion``): {'S': {'n_particles': 40}}." in text, text
+        assert messages(text) == "", name
+        assert "per_criterion" not in _render(path, Snakemake)  # the default config overrides nothing
 
 
 def _report_calls():

@@ -7,7 +7,7 @@ from vivnes.numerics.integrate import set_threads
 from vivnes.io import read_parquet, write_parquet
 from vivnes.io.logs import describe
 from vivnes.pipeline.jobrecord import job_logger
-from vivnes.numerics.lyapunov import chaotic_sample, review_table, windows
+from vivnes.numerics.lyapunov import chaotic_sample, review_table
 
 
 def main(paths_to_maps, path_to_table, *, physics, run, cases, lyapunov, map_names, log):
@@ -23,7 +23,8 @@ def main(paths_to_maps, path_to_table, *, physics, run, cases, lyapunov, map_nam
     picked = chaotic_sample(maps, int(L["map_sample"]))
     sample = {f"{r['map']}:{r['row']}": (r["regime"], design(r)) for _, r in picked.iterrows()}
     log.info("%d chaotic map points sampled", len(sample))
-    table = review_table(checked, sample, check_window=L["check_window"], windows=windows(**L["windows"]),
+    table = review_table(checked, sample, check_window=L["check_window"],
+                         windows=settings.lyapunov_windows(**L["windows"]),
                          ensemble=int(L["ensemble"]), ensemble_rel=float(L["ensemble_rel"]),
                          check_members=int(L["check_members"]),
                          dop853_windows=bool(L["dop853_windows"]), rtol=float(L["rtol"]),

@@ -31,6 +31,7 @@ from vivnes.model.stepbound import OVERRIDE_KEY, dt_bound, within_bound
 from vivnes.config.settings import (
     curve_values,
     grid,
+    lyapunov_windows,
     parameters,
     flow_speeds_in_m_per_s,
     map_names,
@@ -46,12 +47,21 @@ def _grid_problem(path: str, g: dict) -> list[str]:
     return []
 
 
+#: The design fields of a bifurcation curve: ``sweeps.figNN`` varies one, ``fixed`` gives the others.
+DESIGN_FIELDS = ("m_r", "r_r", "zeta_theta")
+
+
 def _sweep_problems(config: dict) -> list[str]:
     problems = _grid_problem("regimes.scan_U", config["regimes"]["scan_U"])
     for fig, sw in config["sweeps"].items():
         problems += _grid_problem(f"sweeps.{fig}.U", sw["U"])
         if sw["vary"] in sw["fixed"]:
             problems.append(f"sweeps.{fig}.fixed: must not contain the varied key {sw['vary']!r}")
+        missing = [f for f in DESIGN_FIELDS if f != sw["vary"] and f not in sw["fixed"]]
+        if missing:
+            problems.append(f"sweeps.{fig}.fixed: {', '.join(missing)} missing; allowed: fixed gives each of "
+                            f"{', '.join(f for f in DESIGN_FIELDS if f != sw['vary'])} (all but the varied "
+                            f"{sw['vary']}), so that no curve takes a default of the library's")
         if sw["vary"] == "r_r" and min(sw["values"]) <= 0:
             problems.append(f"sweeps.{fig}.values: r_r must be > 0")
     return problems
@@ -84,9 +94,19 @@ def _beyond_problems(config: dict) -> list[str]:
         problems += _grid_problem(f"maps.{name}.values", config["maps"][name]["values"])
     problems += _grid_problem("hysteresis.U", config["hysteresis"]["U"])
     problems += _grid_problem("frequency.U", config["frequency"]["U"])
-    if config["frequency"]["baseline_of"] not in config["pso"]["criteria"]:
-        problems.append(f"frequency.baseline_of: {config['frequency']['baseline_of']} is not one of "
-                        f"pso.criteria ({', '.join(config['pso']['criteria'])})")
+    criteria = config["pso"]["criteria"]
+    named = [("frequency.baseline_of", config["frequency"]["baseline_of"], ""),
+             ("hysteresis.criterion", config["hysteresis"]["criterion"], "")]
+    named += [(f"basins.cases[{i}]", case.removesuffix("_optimum"), f"{case}: the optimum of ")
+              for i, case in enumerate(config["basins"]["cases"]) if case.endswith("_optimum")]
+    problems += [f"{path}: {what}{c} is not one of pso.criteria ({', '.join(criteria)})"
+                 for path, c, what in named if c not in criteria]
+    run, nperseg = config["run"], config["frequency"]["welch"]["nperseg"]
+    n_perm = int(round((run["tau_end"] - run["tau_permanent"]) / run["dt"]))
+    if nperseg > n_perm > 0:
+        problems.append(f"frequency.welch.nperseg ({nperseg}) is longer than the permanent regime's "
+                        f"{n_perm} samples ((run.tau_end - run.tau_permanent) / run.dt), and Welch's "
+                        f"segments would be cut to it; allowed: 16 <= nperseg <= {n_perm}")
     td = config["basins"]["theta_dot0"]
     if td["n"] > 1:
         problems += _grid_problem("basins.theta_dot0", td)
@@ -190,7 +210,31 @@ def _run_problems(run: dict) -> list[str]:
         problems.append(f"run.tau_end ({run['tau_end']}) must be greater than run.tau_permanent "
                         f"({run['tau_permanent']})")
     if run["dt"] > run["tau_end"] - run["tau_permanent"]:
-        problems.append("run.dt must not exceed run.tau_end - run.tau_permanent")
+        problems.append(f"run.dt ({run['dt']}) must not exceed run.tau_end - run.tau_permanent "
+                        f"({run['tau_end'] - run['tau_permanent']:g}), the permanent regime")
+    return problems
+
+
+def review_problems(config: dict) -> list[str]:
+    """``review``: the accuracy check's finer RK4 step below ``run.dt``, the Lyapunov check's
+    window ordered, its finite-time windows a whole number of widths (as the job cuts them:
+    :func:`vivnes.config.settings.lyapunov_windows`)."""
+    problems, dt = [], config["run"]["dt"]
+    dt_fine = config["review"]["accuracy"]["dt_fine"]
+    if not dt_fine < dt:
+        problems.append(f"review.accuracy.dt_fine ({dt_fine}) must be below run.dt ({dt}): it is the "
+                        f"accuracy check's finer RK4 step; allowed: 0 < dt_fine < run.dt (run.dt / 4 = "
+                        f"{dt / 4:g}, say)")
+    L = config["review"]["lyapunov"]
+    if L["check_window"] is not None and not L["check_window"][1] > L["check_window"][0]:
+        a, b = L["check_window"]
+        problems.append(f"review.lyapunov.check_window = [{a}, {b}]: the end must be above the start; "
+                        f"allowed: [a, b] with 0 <= a < b [tau], or null ([run.tau_permanent, run.tau_end])")
+    if L["windows"] is not None:
+        try:
+            lyapunov_windows(**L["windows"])
+        except ValueError as exc:
+            problems.append(f"review.lyapunov.windows: {exc}")
     return problems
 
 
@@ -256,8 +300,8 @@ def config_problems(config: dict) -> list[str]:
     Returns one message per problem, each naming the key's path in the YAML.
     """
     problems = (_sweep_problems(config) + _pso_problems(config["pso"]) + _beyond_problems(config)
-                + _run_problems(config["run"]) + _curve_problems(config) + absorber_problems(config)
-                + griffin_problems(config))
+                + _run_problems(config["run"]) + review_problems(config) + _curve_problems(config)
+                + absorber_problems(config) + griffin_problems(config))
     if problems:  # the checks below assume ordered grids and distinct curves
         return problems
     problems = size_problems(config)

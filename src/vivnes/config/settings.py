@@ -11,6 +11,7 @@ integrator's code.
 """
 from __future__ import annotations
 
+import math
 import re
 
 import numpy as np
@@ -201,6 +202,16 @@ def variant_configs(config: dict) -> dict[str, dict]:
                     cfg["regimes"][fig].pop(other, None)
         out[name] = cfg
     return out
+
+
+def lyapunov_windows(start: float, stop: float, width: float) -> list[tuple[float, float]]:
+    """Consecutive windows [start, start + width], ..., ending at ``stop`` [tau], for the
+    finite-time Lyapunov exponents (``review.lyapunov.windows``)."""
+    n = int(round((stop - start) / width))
+    if n < 1 or not math.isclose(start + n * width, stop):
+        raise ValueError(f"stop - start ({stop} - {start}) must be a positive whole multiple of width "
+                         f"({width}); allowed: stop = start + n width, n >= 1")
+    return [(start + i * width, start + (i + 1) * width) for i in range(n)]
 
 
 def lyapunov_settings(lyapunov: dict, run: dict) -> dict:

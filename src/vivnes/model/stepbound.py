@@ -113,12 +113,6 @@ def dt_bound(p: Parameters, rel_tol: float = DEFAULT_REL_TOL) -> tuple[float, st
     return best, why
 
 
-def dt_text(p: Parameters, rel_tol: float) -> str:
-    """``dtau <= B (set by S)``: the bound of design ``p`` in words."""
-    bound, why = dt_bound(p, rel_tol)
-    return f"dtau <= {bound:.3g} (set by {why}, at accuracy {rel_tol:g})"
-
-
 #: The config key that lets a run take a step past the bound.
 OVERRIDE_KEY = "run.dt_override"
 

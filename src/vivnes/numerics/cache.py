@@ -1,8 +1,8 @@
 """numba's cache of the compiled kernels: compile them once, and keep the cache current.
 
 numba checks a cached kernel against the source file of the module that defines it,
-not against the modules it inlines: the RK4 kernels inline ``model.eom_nes``, so after
-an edit of ``model.py`` alone they would load stale machine code.  :func:`refresh_cache`
+not against the modules it inlines: the RK4 kernels inline ``model.equations.eom_nes``, so
+after an edit of ``model/equations.py`` alone they would load stale machine code.  :func:`refresh_cache`
 therefore keeps a digest of every source file of the package beside the cache and
 clears the cache when the digest changes; the workflow's compile jobs call it before
 compiling (they rerun whenever a source they import changes).  Each job refreshes only

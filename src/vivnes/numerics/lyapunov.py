@@ -303,14 +303,6 @@ def _scipy_window_exponents(aug_rhs, c, y, edges: list[float], rtol: float, atol
     return np.array(out)
 
 
-def windows(start: float = 1000.0, stop: float = 10000.0, width: float = 1000.0) -> list[tuple[float, float]]:
-    """Consecutive windows [start, start + width], ..., ending at ``stop`` [tau]."""
-    n = int(round((stop - start) / width))
-    if n < 1 or not math.isclose(start + n * width, stop):
-        raise ValueError(f"windows: ({stop} - {start}) must be a positive multiple of {width}")
-    return [(start + i * width, start + (i + 1) * width) for i in range(n)]
-
-
 def window_exponents(params: Parameters | Sequence[Parameters], windows: Sequence[tuple[float, float]],
                      **simulate_kw) -> np.ndarray:
     """Finite-time Benettin exponents of the RK4 kernel over each window, batched.
@@ -475,5 +467,5 @@ def review_table(cases: dict, sample: dict, *, check_window=(1000.0, 2000.0),
 
 
 __all__ = ["COEFFICIENTS", "equations", "coefficients", "rhs_and_jacobian", "tangent_lyapunov",
-           "tangent_window_exponents", "windows", "window_exponents", "chaotic_sample",
+           "tangent_window_exponents", "window_exponents", "chaotic_sample",
            "review_table", "REVIEW_COLUMNS"]

@@ -10,7 +10,8 @@ the outputs it was replacing, found before any job, each one line naming what to
   the future (copied from a machine with a fast clock, ``touch -d``): every job that reads
   it fails Snakemake's clock-skew check *after* running, and its outputs are lost;
 * :func:`executor_problem`: the SLURM executor (``--executor slurm``, or a profile that
-  names it) without ``sbatch`` or ``sacct`` on PATH: every job would fail on submission.
+  names it) without ``sbatch``, or without both ``sacct`` and ``squeue``, on PATH: every job
+  would fail on submission.
 
 Knows nothing of Snakemake's objects: the Snakefile passes the paths and the parsed command
 line (:func:`vivnes.pipeline.cmdline.parsed`).
@@ -118,8 +119,10 @@ def _profile_executor(profile: str, workflow_dir: str | os.PathLike) -> str | No
     return None
 
 
-#: The programs each cluster executor calls (snakemake-executor-plugin-slurm).
-EXECUTOR_PROGRAMS = {"slurm": ("sbatch", "sacct")}
+#: The programs each cluster executor calls, as groups of which it needs one program each
+#: (snakemake-executor-plugin-slurm: sbatch to submit; sacct for the jobs' states, or squeue
+#: where sacct is missing, which the plugin falls back on by itself).
+EXECUTOR_PROGRAMS = {"slurm": (("sbatch",), ("sacct", "squeue"))}
 
 
 def executor_problem(args, workflow_dir: str | os.PathLike,
@@ -136,12 +139,13 @@ def executor_problem(args, workflow_dir: str | os.PathLike,
             named = _profile_executor(profile, workflow_dir)
             if named:
                 executor, how = named, f"--profile {profile}"
-    missing = [p for p in EXECUTOR_PROGRAMS.get(str(executor), ()) if which(p) is None]
+    missing = [g for g in EXECUTOR_PROGRAMS.get(str(executor), ()) if all(which(p) is None for p in g)]
     if not missing:
         return None
-    return (f"{how} submits every job through {executor}, but {' and '.join(missing)} "
-            f"{'is' if len(missing) == 1 else 'are'} not on PATH; run on a machine with {executor}'s "
-            f"commands, or locally without {how}")
+    parts = [f"{g[0]} is not on PATH" if len(g) == 1 else f"neither {' nor '.join(g)} is on PATH"
+             for g in missing]
+    return (f"{how} submits every job through {executor}, but {' and '.join(parts)}; run on a machine "
+            f"with {executor}'s commands, or locally without {how}")
 
 
 def workflow_problems(workflow_dir: str | os.PathLike, args, results: str = "results") -> list[str]:

@@ -1,7 +1,7 @@
 """The absorber comparison's figure (docs/model.md §17): the band's residual amplitude of each
 absorber's optimum against the mass ratio, and against the mistuning of the structure at one
-mass ratio.  Takes the study's table (:func:`vivnes.study.absorbers.study_table`), returns a Figure;
-names, palette and sizes from :mod:`vivnes.present.figstyle`.
+mass ratio.  Takes the study's table (:func:`vivnes.analysis.absorber_verdicts.study_table`),
+returns a Figure; names, palette and sizes from :mod:`vivnes.present.figstyle`.
 """
 from __future__ import annotations
 

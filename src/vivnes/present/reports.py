@@ -341,8 +341,8 @@ ABSORBER_OPTIMA_COLUMNS = ("absorber", "m_r", "r_r", "zeta_theta", "f", "zeta_a"
 def absorbers_markdown(table: pd.DataFrame, verdicts: pd.DataFrame, winners: pd.DataFrame,
                        mechanisms: pd.DataFrame, S_tol: float, study: dict) -> str:
     """``results/absorbers.md``: the absorber comparison (docs/model.md §17) from its table
-    (:func:`vivnes.study.absorbers.study_table`) and what :mod:`vivnes.analysis.absorber_verdicts` computed
-    from it (``verdicts``, ``winners``, ``mechanisms``): verdicts, the winner at each m_r
+    (:func:`vivnes.analysis.absorber_verdicts.study_table`) and what that module computed from
+    it (``verdicts``, ``winners``, ``mechanisms``): verdicts, the winner at each m_r
     nominal and mistuned, the mechanism of each absorber's suppression, and the optima (a
     parameter an absorber does not have left empty).
 
