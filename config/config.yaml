@@ -98,7 +98,8 @@ frequency:           # the lock-in frequency figure: f/f_n of eta and q against 
   U: {start: 0.9, stop: 2.0, n: 89}   # m/s; every band optimum and the baseline, recorded
   welch: {window: hann, nperseg: 4096}  # scipy.signal.welch over tau >= run.tau_permanent
                          # (ASSUMED: 4096 samples of dtau 0.1 resolve 1/410 cycles per unit tau,
-                         # about 1.5 % of f_n, before the peak's parabolic refinement)
+                         # about 1.5 % of f_n, before the peak's parabolic refinement; a series
+                         # shorter than nperseg is taken whole, one segment)
 
 basins:              # basins of attraction over (theta(0), theta'(0)); eta(0) etc. as in `run`
   points_per_job: 1600

@@ -219,9 +219,6 @@ def _set(cfg, path, value):
      ["frequency.baseline_of: S is not one of pso.criteria",
       "hysteresis.criterion: S is not one of pso.criteria",
       "basins.cases[0]: S_optimum: the optimum of S is not one"]),
-    # Welch's segment longer than the series it is cut from
-    ("frequency.welch.nperseg", 20000, ["frequency.welch.nperseg (20000) is longer than the permanent "
-                                        "regime's 10000 samples", "allowed: 16 <= nperseg <= 10000"]),
     ("run.dt", 1500.0, ["run.dt (1500.0) must not exceed run.tau_end - run.tau_permanent (1000)"]),
 ])
 def test_a_setting_that_would_silently_change_a_result_is_refused_naming_its_key(path, value, words):

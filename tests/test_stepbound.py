@@ -63,6 +63,15 @@ def test_the_time_scales_name_the_wake_the_structure_and_the_nes():
     assert dt_bound(Parameters(zeta_theta=2.0, r_r=0.1), 1.0)[0] <= RK4_REAL_LIMIT / 4.0 + 1e-12
 
 
+def test_the_griffin_studys_cylinders_are_held_to_the_bound_too():
+    cfg = tiny_config()
+    assert step_problems(cfg) == []
+    cfg["griffin"]["U_r"]["stop"] = 40.0  # the wake at U_r 40: Omega = 8, a bound of 0.089 at rel_tol 0.01
+    (msg,) = step_problems(cfg)
+    assert msg.startswith("run.dt = 0.1 is past the RK4 accuracy bound dtau <= 0.0891, set by the wake")
+    assert "griffin.U_r.stop" in msg and "griffin (a bare cylinder)" in msg
+
+
 def test_the_default_step_is_inside_the_bound_and_dt_2_is_not():
     cfg = tiny_config()
     assert config_problems(cfg) == []

@@ -26,12 +26,13 @@ from vivnes.config.limits import size_problems
 from vivnes.model.params import FIELDS, ParameterError, Parameters, U_at_Omega, check_fields, is_number
 from vivnes.analysis.robustness import TABLE_COLUMNS
 from vivnes.analysis.design_chart import PAPER, m_star_value
-from vivnes.analysis.griffin import CRITICAL_MASS
+from vivnes.analysis.griffin import CRITICAL_MASS, fluid_of
 from vivnes.model.stepbound import OVERRIDE_KEY, dt_bound, within_bound
 from vivnes.config.settings import (
     curve_values,
     grid,
     lyapunov_windows,
+    m_per_s_per_U_r,
     parameters,
     flow_speeds_in_m_per_s,
     map_names,
@@ -101,12 +102,6 @@ def _beyond_problems(config: dict) -> list[str]:
               for i, case in enumerate(config["basins"]["cases"]) if case.endswith("_optimum")]
     problems += [f"{path}: {what}{c} is not one of pso.criteria ({', '.join(criteria)})"
                  for path, c, what in named if c not in criteria]
-    run, nperseg = config["run"], config["frequency"]["welch"]["nperseg"]
-    n_perm = int(round((run["tau_end"] - run["tau_permanent"]) / run["dt"]))
-    if nperseg > n_perm > 0:
-        problems.append(f"frequency.welch.nperseg ({nperseg}) is longer than the permanent regime's "
-                        f"{n_perm} samples ((run.tau_end - run.tau_permanent) / run.dt), and Welch's "
-                        f"segments would be cut to it; allowed: 16 <= nperseg <= {n_perm}")
     td = config["basins"]["theta_dot0"]
     if td["n"] > 1:
         problems += _grid_problem("basins.theta_dot0", td)
@@ -617,12 +612,38 @@ def _accuracy_cases(config: dict) -> list[dict]:
     return [{**_regime_design(config, figs[0]), "dt": dt_fine}] if figs else []
 
 
+def _griffin_cases(config: dict) -> list[dict]:
+    """The Griffin study's bare cylinders (no absorber, as :func:`vivnes.study.griffin.cells`
+    makes them) at the lightest and heaviest m*, the ends of its alpha and U_r grids, under
+    each wake (its run's length, ``griffin.tau_end``, is :func:`griffin_problems`' to check)."""
+    g, ph = config["griffin"], config["physics"]
+    wakes = [((ph["lam"], "physics.lam"), (ph["A0"], "physics.A0"))]
+    wakes += [((w["lam"], f"griffin.wakes.{name}.lam"), (w["A0"], f"griffin.wakes.{name}.A0"))
+              for name, w in g["wakes"].items()]
+    bare = {"m_r": (0.0, "griffin (a bare cylinder)")}
+    U_r = [(float(u) * m_per_s_per_U_r(ph), path) for u, path in _ends(g["U_r"], "griffin.U_r")]
+    cases = []
+    by_mass = sorted(range(len(g["m_star"])), key=lambda k: float(g["m_star"][k]))
+    for i in sorted({by_mass[0], by_mass[-1]}):
+        ms = float(g["m_star"][i])
+        fluid = fluid_of(ms, g["water_below_m_star"])
+        rho = float(g["fluids"][fluid]["rho"])
+        cell = {"m": (ms * rho * math.pi * float(ph["D"]) ** 2 / 4.0, f"griffin.m_star[{i}]"),
+                "rho": (rho, f"griffin.fluids.{fluid}.rho")}
+        for alpha, a_path in _ends(g["alpha"], "griffin.alpha"):
+            zeta = (float(alpha) / (ms + float(g["C_A"])), f"{a_path} / (griffin.m_star[{i}] + griffin.C_A)")
+            cases += [{**bare, **cell, "zeta": zeta, "lam": lam, "A0": A0, "U": U}
+                      for lam, A0 in wakes for U in U_r]
+    return cases
+
+
 def configured_cases(config: dict) -> list[dict[str, tuple[float, str]]]:
     """The designs at the corners of everything the workflow will integrate: every
     regime example, sweep curve, PSO bound, flow, map and basin grid, at the ends of
-    its U grid, as {field: (value, key path)}."""
+    its U grid, and the Griffin study's cylinders, as {field: (value, key path)}."""
     return (_regime_cases(config) + _sweep_cases(config) + _pso_cases(config) + _map_cases(config)
-            + _basin_cases(config) + _accuracy_cases(config) + _absorber_cases(config))
+            + _basin_cases(config) + _accuracy_cases(config) + _absorber_cases(config)
+            + _griffin_cases(config))
 
 
 def _physics_only(config: dict) -> Parameters:
