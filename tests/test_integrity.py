@@ -125,12 +125,37 @@ def test_a_job_reading_a_corrupt_file_fails_with_one_line(table_file, tmp_path):
 
 
 def test_every_parquet_read_and_write_goes_through_vivnes_io():
-    direct = re.compile(r"\bpd\.read_parquet\(|\.to_parquet\(|\bpq\.|^\s*(import|from) pyarrow")
-    found = [f"{p.relative_to(REPO)}:{n}: {line.strip()}"
-             for p in [*(REPO / "src" / "vivnes").glob("*.py"), *(REPO / "workflow" / "scripts").glob("*.py")]
-             if p.name != "io.py"
+    direct = re.compile(r"\bpd\.read_parquet\(|\.to_parquet\(|\bpq\."
+                        r"|pyarrow\.parquet|from pyarrow import parquet")
+    own = REPO / "src" / "vivnes" / "io" / "parquet.py"
+    sources = [*(REPO / "src" / "vivnes").rglob("*.py"), *(REPO / "workflow" / "scripts").glob("*.py")]
+    found = [f"{p.relative_to(REPO)}:{n}: {line.strip()}" for p in sources if p != own
              for n, line in enumerate(p.read_text().splitlines(), 1) if direct.search(line)]
     assert not found, found
+
+
+def test_a_read_and_a_write_start_no_thread_of_arrows_and_read_as_pandas_does(tmp_path):
+    """:func:`vivnes.io.read_parquet` gives the frame ``pandas.read_parquet`` gives, every
+    column or some, and a process that reads and writes Parquet starts no thread of Arrow's
+    pools, whose threads can abort a finished job as it exits (vivnes.io.parquet.decoded)."""
+    path = tmp_path / "t.parquet"
+    write_parquet(curve_table(), path, metadata={"k": 1})
+    for columns in (None, ["regime", "U"]):
+        pd.testing.assert_frame_equal(read_parquet(path, columns=columns),
+                                      pd.read_parquet(path, columns=columns), check_exact=True)
+    code = ("import os, pandas\n"
+            "from vivnes.io import read_parquet, write_parquet\n"
+            "threads = lambda: len(os.listdir('/proc/self/task'))\n"
+            "before = threads()\n"
+            f"d = read_parquet({str(path)!r})\n"
+            f"write_parquet(d[d.regime.str.startswith('c')], {str(tmp_path / 'u.parquet')!r})\n"
+            "after = threads()\n"
+            f"pandas.read_parquet({str(path)!r})\n"
+            "print(before, after, threads())")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    before, after, pandas_read = map(int, r.stdout.split())
+    assert after == before, r.stdout
+    assert pandas_read > after  # the check sees the pool threads that pandas' own read starts
 
 
 # ---- the workflow: a corrupt intermediate stops it before any job ----------------------

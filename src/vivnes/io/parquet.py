@@ -11,7 +11,6 @@ number).
 from __future__ import annotations
 
 import hashlib
-import io
 import json
 import os
 from pathlib import Path
@@ -171,12 +170,25 @@ def write_parquet(df: pd.DataFrame, path: str | os.PathLike, metadata: dict | No
         tmp.write_bytes(data)
 
 
+def decoded(data: bytes, columns: list[str] | None = None) -> pa.Table:
+    """The table of a whole Parquet file's bytes (only ``columns`` if given), decoded in
+    the calling thread.  No thread of Arrow's pools starts: ``pyarrow.parquet.read_table``
+    (and so ``pandas.read_parquet``) scans through them even with ``use_threads=False``, and
+    a process whose pool threads are still joinable as its interpreter exits can abort
+    there (``terminate called without an active exception``, SIGABRT) after finishing its
+    work, apache/arrow#34314: seen once in a tiny build's job, which Snakemake then failed
+    and whose outputs it deleted."""
+    return pq.ParquetFile(pa.BufferReader(data), pre_buffer=False).read(
+        columns=columns, use_threads=False, use_pandas_metadata=True)
+
+
 def read_parquet(path: str | os.PathLike, columns: list[str] | None = None) -> pd.DataFrame:
     """The table of the Parquet file ``path`` (only ``columns`` if given), once its bytes
-    match their digest (:func:`verified_bytes`) and it was written under this name."""
+    match their digest (:func:`verified_bytes`) and it was written under this name; the
+    frame ``pandas.read_parquet`` gives, decoded without Arrow's threads (:func:`decoded`)."""
     data = verified_bytes(path)
     _check_path(path, pq.read_schema(pa.BufferReader(data)).metadata)
-    return pd.read_parquet(io.BytesIO(data), columns=columns)
+    return decoded(data, columns).to_pandas(use_threads=False)
 
 
 def read_curves(paths, *by: str) -> dict:

@@ -182,10 +182,9 @@ def _column(name: str, here, archived, rule: dict, out: Numbers) -> None:
 def compare_parquet(here: bytes, archived: bytes, rule: dict) -> Numbers:
     """Two Parquet files' tables: the same column names, types, row count and schema
     metadata, equal non-float values, float values within ``rule``'s tolerance."""
-    import pyarrow as pa
-    import pyarrow.parquet as pq
+    from vivnes.io.parquet import decoded
 
-    a, b = pq.read_table(pa.BufferReader(here)), pq.read_table(pa.BufferReader(archived))
+    a, b = decoded(here), decoded(archived)
     out = Numbers()
     if a.schema.names != b.schema.names:
         return Numbers(f"other columns: {a.schema.names} here, {b.schema.names} in the archive")
