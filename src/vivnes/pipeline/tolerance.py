@@ -144,10 +144,14 @@ def _json_numbers(where: str, here, archived, rule: dict, out: Numbers) -> None:
 
 def _schema_metadata(here, archived, rule: dict, out: Numbers) -> None:
     """The schema metadata, ``pandas`` (pyarrow's record of the index; the types are compared
-    column by column) aside; the ``vivnes`` results by :func:`_json_numbers`."""
+    column by column) and the file's digest (of its bytes, which differ) aside; the ``vivnes``
+    results by :func:`_json_numbers`."""
+    from vivnes.io.parquet import DIGEST_KEY
+
     def kept(table):
         meta = dict(table.schema.metadata or {})
         meta.pop(b"pandas", None)
+        meta.pop(DIGEST_KEY.encode(), None)
         return meta, json.loads(meta.pop(b"vivnes", b"null"))
 
     (a, results_here), (b, results_archived) = kept(here), kept(archived)
