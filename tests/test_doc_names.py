@@ -4,6 +4,7 @@ library's docstrings, the workflow and the tools names a module, or a module and
 top-level names; each file ``….py`` the README and docs/ name in backticks exists.  Read from
 the sources (``ast``), nothing imported."""
 import ast
+import functools
 import re
 from pathlib import Path
 
@@ -17,6 +18,7 @@ DOTTED = re.compile(r"(?<![\w./-])vivnes(?:\.[A-Za-z_]\w*)+")
 FILE = re.compile(r"`([\w./-]+\.py)`")
 
 
+@functools.cache
 def top_level_names(path: Path) -> set[str]:
     """The names a module defines, assigns, imports or lists in ``__all__`` at its top level,
     and those its ``__getattr__`` compares its argument with (a name looked up on first use)."""
