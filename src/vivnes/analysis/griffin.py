@@ -149,6 +149,17 @@ def fluid_of(m_star: float, water_below_m_star: float) -> str:
     return "water" if m_star < water_below_m_star else "air"
 
 
+def grid_cylinder(m_star: float, alpha: float, C_A: float, fluids: dict, water_below_m_star: float,
+                  D: float) -> dict:
+    """The cylinder of one cell of the Griffin grid (``griffin.m_star`` by ``griffin.alpha``):
+    its ``fluid`` (:func:`fluid_of`), that fluid's ``rho`` [kg/m^3] and ``nu`` [m^2/s], ``zeta`` =
+    alpha / (m* + C_A) [-] and ``m`` = m* rho pi D^2 / 4 [kg/m] (diameter ``D`` [m])."""
+    fluid = fluid_of(float(m_star), water_below_m_star)
+    rho = float(fluids[fluid]["rho"])
+    return {"fluid": fluid, "rho": rho, "nu": float(fluids[fluid]["nu"]),
+            "zeta": float(alpha) / (float(m_star) + C_A), "m": float(m_star) * rho * math.pi * D**2 / 4.0}
+
+
 def with_fits(table: pd.DataFrame, St: float, C_A: float) -> pd.DataFrame:
     """``table`` (one row per cell and wake: m_star, zeta, peak_A_over_D, Re, f_over_f_n ...)
     with S_G, each fit at the row's own alpha, S_G and Re, the model over each fit, whether

@@ -26,7 +26,7 @@ from vivnes.config.limits import size_problems
 from vivnes.model.params import FIELDS, ParameterError, Parameters, U_at_Omega, check_fields, is_number
 from vivnes.analysis.robustness import TABLE_COLUMNS
 from vivnes.analysis.design_chart import PAPER, m_star_value
-from vivnes.analysis.griffin import CRITICAL_MASS, fluid_of
+from vivnes.analysis.griffin import CRITICAL_MASS, grid_cylinder
 from vivnes.model.stepbound import OVERRIDE_KEY, dt_bound, within_bound
 from vivnes.config.settings import (
     curve_values,
@@ -625,15 +625,13 @@ def _griffin_cases(config: dict) -> list[dict]:
     cases = []
     by_mass = sorted(range(len(g["m_star"])), key=lambda k: float(g["m_star"][k]))
     for i in sorted({by_mass[0], by_mass[-1]}):
-        ms = float(g["m_star"][i])
-        fluid = fluid_of(ms, g["water_below_m_star"])
-        rho = float(g["fluids"][fluid]["rho"])
-        cell = {"m": (ms * rho * math.pi * float(ph["D"]) ** 2 / 4.0, f"griffin.m_star[{i}]"),
-                "rho": (rho, f"griffin.fluids.{fluid}.rho")}
         for alpha, a_path in _ends(g["alpha"], "griffin.alpha"):
-            zeta = (float(alpha) / (ms + float(g["C_A"])), f"{a_path} / (griffin.m_star[{i}] + griffin.C_A)")
-            cases += [{**bare, **cell, "zeta": zeta, "lam": lam, "A0": A0, "U": U}
-                      for lam, A0 in wakes for U in U_r]
+            c = grid_cylinder(g["m_star"][i], alpha, g["C_A"], g["fluids"], g["water_below_m_star"],
+                              float(ph["D"]))
+            cell = {"m": (c["m"], f"griffin.m_star[{i}]"),
+                    "rho": (c["rho"], f"griffin.fluids.{c['fluid']}.rho"),
+                    "zeta": (c["zeta"], f"{a_path} / (griffin.m_star[{i}] + griffin.C_A)")}
+            cases += [{**bare, **cell, "lam": lam, "A0": A0, "U": U} for lam, A0 in wakes for U in U_r]
     return cases
 
 

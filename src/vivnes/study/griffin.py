@@ -23,7 +23,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from vivnes.analysis.griffin import fluid_of, lockin_band, mass_damping, mass_ratio, reynolds
+from vivnes.analysis.griffin import grid_cylinder, lockin_band, mass_damping, mass_ratio, reynolds
 from vivnes.model.params import Parameters
 from vivnes.numerics.integrate import simulate, steps
 from vivnes.study.frequency import RECORD_BUDGET_BYTES, dominant_frequency, f_over_f_n
@@ -43,20 +43,19 @@ def cells(
     zeta, in air)."""
     rows = []
     for ms in m_stars:
-        fluid = fluid_of(float(ms), water_below_m_star)
-        rho, nu = float(fluids[fluid]["rho"]), float(fluids[fluid]["nu"])
         for a in alphas:
+            c = grid_cylinder(ms, a, C_A, fluids, water_below_m_star, base.D)
             rows.append(
                 {
                     "cell": f"m*={float(ms):g} alpha={float(a):.4g}",
-                    "fluid": fluid,
+                    "fluid": c["fluid"],
                     "m_star": float(ms),
-                    "zeta": float(a) / (float(ms) + C_A),
+                    "zeta": c["zeta"],
                     "alpha": float(a),
-                    "rho": rho,
-                    "m": float(ms) * rho * math.pi * base.D**2 / 4.0,
+                    "rho": c["rho"],
+                    "m": c["m"],
                     "D": base.D,
-                    "nu": nu,
+                    "nu": c["nu"],
                 }
             )
     ms = float(mass_ratio(base.m, base.rho, base.D))
