@@ -1,5 +1,9 @@
 """The machine's ceiling in vivnes.bench is timed on the clock the kernels are charged by."""
 import itertools
+import re
+
+import numpy as np
+from numba import njit
 
 from vivnes import bench
 
@@ -45,3 +49,17 @@ def test_the_operation_counts_add_up_by_mode():
         assert ly == s if k == "locked" else ly[0] > 1.8 * s[0]
         assert bench.lane_step_ops(k, "summary", 1.0)[0] > bench.lane_step_ops(k, "summary", 0.0)[0]
     assert bench.lane_step_ops("rotational", "summary", 0.5) == (427.0, 8.5)
+
+
+def test_the_probes_compile_to_vector_arithmetic_as_the_kernels_do():
+    """Compiled under the options they are declared with, both probes' loops are vectorised,
+    as the kernels' are.  The division probe once had Python's error model, which checks each
+    divisor for zero: its loop stayed scalar, and the ceiling's divisions read 4 times too
+    low."""
+    x = np.linspace(0.05, 0.1, 64)
+    for probe, op in ((bench._div_probe, "fdiv"), (bench._add_mul_probe, "fmul"),
+                      (bench._add_mul_probe, "fadd")):
+        options = {k: v for k, v in probe.targetoptions.items() if k not in ("cache", "nopython")}
+        fresh = njit(**options)(probe.py_func)
+        fresh(x, np.empty_like(x), 1)
+        assert re.search(rf"= {op} <\d+ x double>", "".join(fresh.inspect_llvm().values())), probe

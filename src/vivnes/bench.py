@@ -22,11 +22,11 @@ empty ``NUMBA_CACHE_DIR`` to measure compiling; so is that of the reference kern
 (DOP853 and the tangent-linear ones, :func:`reference_first_calls`).
 
 Last, the machine's ceiling (:func:`machine_peak`): additions and multiplications per
-second on one core, in a loop of independent 512-bit (AVX-512) or 256-bit operations,
-and divisions per second likewise (in thread CPU time, like the kernels; the fastest of
-``repeat``); with the count of operations per lane step of each kernel and mode
-(:data:`LOOP_OPS`), the steps per second the arithmetic alone would allow, and the fraction
-of it each reaches, one line per kernel and mode:
+second on one core, in a loop of independent 512-bit (AVX-512) or 256-bit operations
+(8 independent chains per element), and divisions per second likewise (in thread CPU
+time, like the kernels; the fastest of ``repeat``); with the count of operations per
+lane step of each kernel and mode (:data:`LOOP_OPS`), the steps per second the arithmetic
+alone would allow, and the fraction of it each reaches, one line per kernel and mode:
 ``<kernel> <mode>: <rate> M steps/s per thread, <pct> % of the ceiling``.
 """
 from __future__ import annotations
@@ -160,28 +160,35 @@ def ceiling(add_mul: float, div: float, ops: tuple[float, float]) -> float:
     return min(add_mul / ops[0], div / ops[1] if ops[1] > 0 else math.inf)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _add_mul_probe(x, out, reps):
-    """20 additions and multiplications per element, elements independent [-]."""
+    """95 additions and multiplications per element: 8 independent chains (4 of
+    multiplications, 4 of additions) of 11 operations each, and their sum.  Elements are
+    independent, and so are the chains within one: the core has independent work to fill
+    its pipelines while each result is pending.  One chain per element times the
+    operations' latency, not the core's throughput (the probe read 1.6 times too low
+    with one, paired on an AVX2 EPYC).  A lower bound of the core's peak: more chains
+    were no faster [-]."""
     for _ in range(reps):
         for i in range(x.shape[0]):
             v = x[i]
-            p = v * 1.0001 + 0.5
-            p = p * v + 0.25
-            p = p * v + 0.125
-            p = p * v + 0.0625
-            p = p * v + 0.25
-            p = p * v + 0.125
-            p = p * v + 0.0625
-            p = p * v + 0.25
-            p = p * v + 0.125
-            p = p * v + 0.0625
-            out[i] = p
+            m0, m1, m2, m3 = v * 1.0001, v * 1.0002, v * 0.9999, v * 0.9998
+            a0, a1, a2, a3 = v + 0.5, v + 0.25, v + 0.125, v + 0.0625
+            for _k in range(10):
+                m0, m1, m2, m3 = m0 * v, m1 * v, m2 * v, m3 * v
+                a0, a1, a2, a3 = a0 + 0.5, a1 + 0.25, a2 + 0.125, a3 + 0.0625
+            out[i] = ((m0 + m1) + (m2 + m3)) + ((a0 + a1) + (a2 + a3))
 
 
-@njit(cache=True)
+#: Additions and multiplications per element of :func:`_add_mul_probe`.
+ADD_MUL_PROBE_OPS = 95
+
+
+@njit(cache=True, error_model="numpy")
 def _div_probe(x, out, reps):
-    """One division per element, elements independent [-]."""
+    """One division per element, elements independent [-].  NumPy's error model, as the
+    kernels': Python's checks each divisor for zero, and the loop is not vectorised (the
+    probe read 4 times too low with it, paired on an AVX2 EPYC)."""
     for _ in range(reps):
         for i in range(x.shape[0]):
             out[i] = 1.5 / x[i]
@@ -200,7 +207,7 @@ def machine_peak(repeat: int = 3) -> tuple[float, float]:
     x = np.linspace(0.05, 0.1, 512)
     out = np.empty_like(x)
     rates = []
-    for probe, ops, reps in ((_add_mul_probe, 20, 40_000), (_div_probe, 1, 40_000)):
+    for probe, ops, reps in ((_add_mul_probe, ADD_MUL_PROBE_OPS, 10_000), (_div_probe, 1, 40_000)):
         probe(x, out, 1)
         times = []
         for _ in range(repeat):

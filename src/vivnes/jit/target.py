@@ -190,7 +190,7 @@ def rk4_compile_options(width: int | None = None):
 
     **Width.**  One lane step of the RK4 kernel is a chain of about 500 cycles of dependent
     arithmetic; with one 8-lane vector per operation the CPU's scheduler fills with
-    operations waiting on their inputs, and the kernel runs at about half the machine's
+    operations waiting on their inputs, and the kernel runs far below the machine's
     arithmetic throughput (docs/performance.md).  At 16 lanes, LLVM writes each operation
     as two independent 512-bit instructions side by side (at 8 lanes on AVX2, two 256-bit
     ones), and the CPU works on both chains at once.  Each lane still does the same
