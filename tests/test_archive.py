@@ -1,6 +1,7 @@
 """The results archive: deterministic bytes, its manifest, and `python -m vivnes verify`,
 which passes on the same results and names every file that differs, is missing or extra."""
 import gzip
+import io
 import os
 import tarfile
 from pathlib import Path
@@ -85,7 +86,51 @@ def test_verify_lists_missing_and_extra_files_from_a_manifest_file(tmp_path, cap
     (root / "results" / "fig08.pdf").write_bytes(b"new")
     assert cli(["verify", str(tmp_path / "MANIFEST.sha256"), "--root", str(root)]) == 1
     out = capsys.readouterr().out.splitlines()
-    assert "missing: results/fig07.pdf" in out and "extra: results/fig08.pdf" in out
+    assert "missing: results/fig07.pdf" in out
+    assert "extra (not in the archive, not compared): results/fig08.pdf" in out
+
+
+def test_an_extra_file_is_listed_and_does_not_fail(tmp_path, capsys):
+    """The archive holds what its configuration makes; a file saved under results/ by hand,
+    or made by an older config, is no part of it (it once failed the tree's own archive)."""
+    root = _tree(tmp_path)
+    tgz = _write(root)
+    (root / "results" / "tmd.parquet").write_bytes(b"a CLI run")
+    assert cli(["verify", str(tgz), "--root", str(root)]) == 0
+    out = capsys.readouterr().out
+    assert "extra (not in the archive, not compared): results/tmd.parquet" in out
+    assert out.strip().endswith("ok: 3 files match, 0 within tolerance (bytes differ), 0 differ, "
+                                "0 missing, 1 extra") and out.startswith("extra")
+
+
+def test_a_damaged_or_false_archive_is_refused_in_one_line(tmp_path, capsys):
+    """Exit 2, one line, for an archive that cannot be read (truncated, no tar though named
+    one), whose own files do not match its manifest, or a --root without results/; a
+    failed reproduction alone exits 1."""
+    root = _tree(tmp_path)
+    tgz = _write(root)
+    cut = tmp_path / "cut.tar.gz"
+    cut.write_bytes(tgz.read_bytes()[:200])
+    fake = tmp_path / "fake.tar.gz"
+    fake.write_text("hello\n")
+    for source, words in ((cut, "not a readable results archive"), (fake, "not a results archive")):
+        assert cli(["verify", str(source), "--root", str(root)]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and words in err, err
+    assert cli(["verify", str(tgz), "--root", str(tmp_path / "nowhere")]) == 2
+    assert "no results/ here" in capsys.readouterr().err
+    # a member altered, its manifest line not: the deposit is damaged
+    with tarfile.open(tgz) as tar:
+        members = {m.name: tar.extractfile(m).read() for m in tar.getmembers()}
+    members["results/fig07.pdf"] = b"%PDF-1.4 another figure"
+    bad = tmp_path / "bad.tar.gz"
+    with tarfile.open(bad, "w:gz") as tar:
+        for name, data in members.items():
+            info = tarfile.TarInfo(name)
+            info.size = len(data)
+            tar.addfile(info, io.BytesIO(data))
+    assert cli(["verify", str(bad), "--root", str(root)]) == 2
+    assert "its copy of results/fig07.pdf is missing or does not match" in capsys.readouterr().err
 
 
 def test_verify_refuses_an_unreadable_manifest_in_one_line(tmp_path, capsys):
@@ -115,10 +160,16 @@ def test_archive_of_the_tiny_build_verifies_on_a_fresh_rebuild(tiny_absorbers, t
     from wfhelp import copy_run, smk
 
     d = copy_run(tiny_absorbers, tmp_path / "a")
+    (d / "results" / "tmd.parquet").write_bytes(b"a CLI run saved under results/")  # no result
     r = smk(d, "archive")
     assert r.returncode == 0, r.stdout + r.stderr
     (tgz,) = (d / "results" / "archive").glob("vivnes-*-results.tar.gz")
     first = tgz.read_bytes()
+    # the archive holds every file the configuration makes, and nothing else under results/
+    with tarfile.open(tgz) as tar:
+        members = {m.name for m in tar.getmembers() if m.name.startswith("results/")}
+    assert members == set(archive.result_files(d)) - {"results/tmd.parquet"} and len(members) > 100
+    assert archive.verify(tgz, d).ok  # the stray file listed as extra, not failed
     r = smk(d, "archive", "--forcerun", "archive_results")  # the same results: the same bytes
     assert r.returncode == 0, r.stdout + r.stderr
     assert tgz.read_bytes() == first

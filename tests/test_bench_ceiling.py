@@ -26,18 +26,37 @@ def test_one_line_per_kernel_and_mode_in_the_fixed_form(monkeypatch, capsys):
 
     from vivnes.model.params import Parameters
 
-    monkeypatch.setattr(bench, "machine_peak", lambda repeat: (20e9, 0.5e9))
     rate = {(k, m): 10e6 for k in bench.KERNELS for m in bench.MODES}
-    bench.print_peak(rate, [Parameters()], 1)
-    lines = [ln for ln in capsys.readouterr().out.splitlines()
+    peak = {(k, m): (20e9, 0.5e9) for k in bench.KERNELS for m in bench.MODES}
+    peak["rotational", "lyapunov"] = (10e9, 0.5e9)  # the machine at half speed beside that one
+    bench.print_peak(rate, peak, [Parameters()], 1)
+    out = capsys.readouterr().out
+    lines = [ln for ln in out.splitlines()
              if re.fullmatch(r"\w+ \w+: [\d.]+ M steps/s per thread, \d+ % of the ceiling", ln)]
     assert [tuple(ln.split(":")[0].split()) for ln in lines] == [(k, m) for k in bench.KERNELS
                                                                 for m in bench.MODES]
     p = Parameters()
     permanent = 1.0 - bench.sample_index(p.tau_permanent, p.dt) / bench.sample_index(p.tau_end, p.dt)
-    ops = bench.lane_step_ops("rotational", "summary", permanent)
-    pct = round(100 * 10e6 / min(20e9 / ops[0], 0.5e9 / ops[1]))
-    assert lines[0] == f"rotational summary: 10.0 M steps/s per thread, {pct} % of the ceiling"
+    for line, mode, add_mul in ((lines[0], "summary", 20e9), (lines[1], "lyapunov", 10e9)):
+        ops = bench.lane_step_ops("rotational", mode, permanent)
+        pct = round(100 * 10e6 / min(add_mul / ops[0], 0.5e9 / ops[1]))
+        assert line == f"rotational {mode}: 10.0 M steps/s per thread, {pct} % of the ceiling"
+    assert "10.0-20.0 G additions and multiplications per s" in out
+
+
+def test_the_probe_is_timed_beside_each_kernel_and_mode(monkeypatch):
+    """Each rate's ceiling is the probe timed right after it: a machine whose speed changes
+    within the run (the project's VMs do, by 1.5x within seconds) changes both alike."""
+    from vivnes.model.params import Parameters
+
+    calls = []
+    monkeypatch.setattr(bench, "simulate", lambda sel, **kw: calls.append("kernel"))
+    monkeypatch.setattr(bench, "machine_peak",
+                        lambda repeat: calls.append("probe") or (float(len(calls)), 1.0))
+    rate, first, peak = bench.kernel_table([Parameters(tau_end=2.0, tau_permanent=1.0)] * 2, 1)
+    assert set(peak) == set(rate) == {(k, m) for k in bench.KERNELS for m in bench.MODES}
+    assert calls[:3] == ["kernel", "kernel", "probe"]  # first call, one timing, the probe
+    assert sorted(v[0] for v in peak.values()) == [3.0 * (i + 1) for i in range(len(peak))]
 
 
 def test_the_operation_counts_add_up_by_mode():

@@ -45,3 +45,12 @@ def test_a_per_criterion_setting_equal_to_the_common_one_is_folded():
     cfg["pso"]["per_criterion"] = {"S": {"n_particles": cfg["pso"]["n_particles"], "iterations": 7},
                                    "nes_share": {"c1": cfg["pso"]["c1"]}}
     assert canonical(cfg, SCHEMA)["pso"]["per_criterion"] == {"S": {"iterations": 7}}
+
+
+def test_the_default_dt_override_written_out_is_folded():
+    """``run.dt_override: false`` spelled out once reran every simulation job."""
+    cfg = tiny_config()
+    cfg["run"]["dt_override"] = False
+    assert repr(canonical(cfg, SCHEMA)) == repr(canonical(tiny_config(), SCHEMA))
+    cfg["run"]["dt_override"] = True
+    assert canonical(cfg, SCHEMA)["run"]["dt_override"] is True

@@ -214,6 +214,10 @@ def _set(cfg, path, value):
      ["review.lyapunov.windows: stop - start (5500.0 - 1000.0) must be a positive whole multiple of width"]),
     ("review.lyapunov.windows", {"start": 5000.0, "stop": 1000.0, "width": 1000.0},
      ["review.lyapunov.windows: stop - start"]),
+    # the claim "the chaos persists" needs a chaotic case (a bare StopIteration once)
+    ("review.lyapunov.cases", ["fig03"], ["review.lyapunov.cases = [fig03] holds no regime example",
+                                          "at least one"]),
+    ("regimes.fig06.regime", "periodic", ["review.lyapunov.cases = [fig06, fig03] holds no regime"]),
     # criteria the swarm does not run
     ("pso.criteria", ["total_energy", "nes_share"],
      ["frequency.baseline_of: S is not one of pso.criteria",

@@ -211,6 +211,10 @@ def test_reference_verdicts_from_the_confirmed_regimes_and_the_optima_survival()
         assert t.loc["the band optima's S holds under a converged integrator", "verdict"] == PARTLY
     plain = claims_table([base], fig, fig, optima, bounds).set_index("claim")
     assert plain.loc["the SMR regime exists", "reference_verdict"] == ""
+    # the evidence names the step that judged chaos, as configured (it once said dtau/4 always)
+    for dt_fine in (0.05, 0.00625):
+        t = claims_table([inside], fig, fig, optima, bounds, dt_fine=dt_fine).set_index("claim")
+        assert f"chaos by RK4 at dtau = {dt_fine:g})" in t.loc["the SMR regime exists", "evidence"]
 
 
 def test_band_S_reference_verdict_counts_differences_that_are_not_integrator_dependent():

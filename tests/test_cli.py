@@ -35,6 +35,9 @@ def test_baseline_keeps_theta_frozen(tmp_path, vivnes_cli):
 @pytest.mark.parametrize("args, word", [
     (["--r-r", "0"], "--r-r"), (["--r-r", "-1"], "--r-r"), (["--m-r", "-0.1"], "--m-r"),
     (["--dt", "0"], "--dt"), (["--U", "nan"], "--U"), (["--dt", "abc"], "--dt"),
+    # a flag twice kept the last value; an initial state past the trusted range "diverged" (rc 0)
+    (["--U", "1.35", "--U", "1.4"], "--U given twice"), (["--theta0", "1e300"], "--theta0 = 1e+300"),
+    (["--absorber", "tmd", "--f", "1", "--zeta-a", "0.05", "--xi0=-2e6"], "--xi0 = -2000000.0"),
 ])
 def test_bad_input_one_line_no_output(tmp_path, vivnes_cli, args, word):
     out = tmp_path / "x.parquet"

@@ -153,3 +153,25 @@ def test_review_table_and_report_on_short_windows():
     assert v.loc["fig06", "starts"] == 3 and math.isnan(v.loc["fig03", "starts"])
     md = lyapunov_markdown(t, THRESHOLD, 0.2)
     assert md.startswith("# The largest Lyapunov exponent") and "fig06:" in md and "Map sample" in md
+
+
+def test_a_case_that_does_not_agree_says_why():
+    """The report once said "does NOT agree" beside three equal exponents: the periodic
+    example above the threshold.  Each line now gives the rule's reason."""
+    from types import SimpleNamespace
+
+    from vivnes.present.reports import _own_reason
+
+    def row(expected, k, own, same, agrees):
+        return SimpleNamespace(expected=expected, kernel=k, dop853_tangent=own, rk4_tangent=same,
+                               rel_diff_dop853=abs(own - k) / abs(k), agrees=agrees)
+
+    assert _own_reason(row("periodic", 0.011, 0.011, 0.011, False), 0.01, 0.2) == \
+        "all three at or above 0.01 in magnitude: not periodic by the exponent"
+    assert _own_reason(row("periodic", 0.002, 0.03, 0.001, False), 0.01, 0.2).startswith("DOP853 at or above")
+    assert _own_reason(row("periodic", 0.002, 0.003, 0.001, True), 0.01, 0.2) == \
+        "all three below 0.01 in magnitude"
+    assert _own_reason(row("chaotic", 0.1, 0.005, 0.1, False), 0.01, 0.2) == "DOP853 not above 0.01"
+    assert _own_reason(row("chaotic", 0.1, 0.15, 0.1, False), 0.01, 0.2) == \
+        "both above 0.01, 50.0 % apart, more than 20 %"
+    assert _own_reason(row("chaotic", 0.1, 0.11, 0.1, True), 0.01, 0.2) == "both above 0.01, 10.0 % apart"

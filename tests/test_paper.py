@@ -112,7 +112,18 @@ def test_claims_table_escapes_and_counts():
     assert article.latex_text("a\\b {c}") == r"a\textbackslash{}b \{c\}"
     assert r"\textbf{reproduced}" in tex and r"\textit{not reproduced}" in tex
     assert article.claim_counts(claims) == {"claimsTotal": 2, "claimsReproduced": 1, "claimsPartly": 0,
-                                            "claimsNotReproduced": 1}
+                                            "claimsNotReproduced": 1, "claimsUndetermined": 0}
+
+
+def test_the_counts_of_the_claims_add_up_to_their_total():
+    """An undetermined claim is counted (the abstract once printed 7 + 3 + 8 of 20); a
+    verdict of no kind is refused."""
+    claims = pd.DataFrame({"verdict": [article.REPRODUCED, article.UNDETERMINED, article.PARTLY]})
+    counts = article.claim_counts(claims)
+    assert counts["claimsUndetermined"] == 1
+    assert counts["claimsTotal"] == sum(v for k, v in counts.items() if k != "claimsTotal")
+    with pytest.raises(article.ArticleError, match="verdicts \\['maybe'\\]"):
+        article.claim_counts(pd.DataFrame({"verdict": [article.REPRODUCED, "maybe"]}))
 
 
 def test_a_sentence_that_states_a_verdict_reads_it_from_the_claims():
@@ -318,3 +329,14 @@ def test_saved_figures_embed_truetype_not_type3_fonts(tmp_path):
     save_figure(fig, tmp_path / "f.pdf")
     data = (tmp_path / "f.pdf").read_bytes()
     assert b"/Type3" not in data and b"/FontFile2" in data
+
+
+def test_an_optimum_of_a_flow_the_article_does_not_discuss_gets_no_macro():
+    """``pso.flows`` may add a reading (here ``fixedU``): the article's numbers job once failed
+    on it with a bare KeyError, after `all` had run."""
+    row = {"criterion": "S", "m_r": 0.2, "r_r": 0.1, "S": 0.5, "A": 0.1, "A_LO": 0.3, "U": 1.3,
+           "nes_share": 40.0, "dissipated_share": 30.0, "regime": "SMR"}
+    optima = pd.DataFrame([{**row, "flow": "band"}, {**row, "flow": "fixedU"}])
+    numbers = article.optima_numbers(optima)
+    assert numbers["bandSoptimumMr"] == 0.2 and numbers["bandSoptimumRegime"] == "SMR"
+    assert not [k for k in numbers if "fixed" in k.lower()]

@@ -197,7 +197,7 @@ def _div_probe(x, out, reps):
 def machine_peak(repeat: int = 3) -> tuple[float, float]:
     """(additions and multiplications per second, divisions per second) on one core:
     independent operations on 512 doubles (they stay in the L1 cache), the fastest of
-    ``repeat`` timings of about 0.2 s each [1/s].
+    ``repeat`` timings of each probe (10-20 ms each on an AVX2 EPYC) [1/s].
 
     Timed in the CPU time of the calling thread (``time.thread_time``), the clock the
     kernel table charges the kernels by: on a shared machine a wall-clock timing also
@@ -218,22 +218,25 @@ def machine_peak(repeat: int = 3) -> tuple[float, float]:
     return rates[0], rates[1]
 
 
-def print_peak(rate: dict, ps: list[Parameters], repeat: int) -> None:
+def print_peak(rate: dict, peak: dict, ps: list[Parameters], repeat: int) -> None:
     """The machine's ceiling and each kernel's fraction of it, one line per kernel and mode:
-    ``<kernel> <mode>: <rate> M steps/s per thread, <pct> % of the ceiling``."""
-    add_mul, div = machine_peak(repeat)
+    ``<kernel> <mode>: <rate> M steps/s per thread, <pct> % of the ceiling``; ``peak``: for
+    each kernel and mode, the probe (:func:`machine_peak`) timed right after its rate, whose
+    ceiling its fraction is of (a change of the machine's speed within the run hits both)."""
     p = ps[0]
     permanent = 1.0 - sample_index(p.tau_permanent, p.dt) / sample_index(p.tau_end, p.dt)
-    print(f"machine, one core: {add_mul / 1e9:.1f} G additions and multiplications per s, "
-          f"{div / 1e9:.2f} G divisions per s (independent operations, thread CPU time, fastest "
-          f"of {repeat})")
+    add_mul, div = (sorted(v[i] for v in peak.values()) for i in (0, 1))
+    print(f"machine, one core: {add_mul[0] / 1e9:.1f}-{add_mul[-1] / 1e9:.1f} G additions and "
+          f"multiplications per s, {div[0] / 1e9:.2f}-{div[-1] / 1e9:.2f} G divisions per s "
+          f"(independent operations, thread CPU time, fastest of {repeat}, timed beside each kernel "
+          "and mode)")
     ops = lane_step_ops("rotational", "summary", permanent)
     print(f"ceilings: each kernel's operations per lane step (rotational NES, summary mode: "
           f"{ops[0]:.0f} additions and multiplications, {ops[1]:.1f} divisions; {permanent:.0%} "
-          f"of the steps in the permanent regime) at those rates")
+          f"of the steps in the permanent regime) at the rates timed beside it")
     for kernel in KERNELS:
         for mode in MODES:
-            top = ceiling(add_mul, div, lane_step_ops(kernel, mode, permanent))
+            top = ceiling(*peak[kernel, mode], lane_step_ops(kernel, mode, permanent))
             print(f"{kernel} {mode}: {rate[kernel, mode] / 1e6:.1f} M steps/s per thread, "
                   f"{100.0 * rate[kernel, mode] / top:.0f} % of the ceiling")
 
@@ -287,11 +290,12 @@ def _cpu_time(f) -> float:
     return time.process_time() - t0
 
 
-def kernel_table(ps: list[Parameters], repeat: int) -> tuple[dict, dict]:
-    """({(kernel, mode): steps per second per thread}, {(kernel, mode): first call [CPU s]})
+def kernel_table(ps: list[Parameters], repeat: int) -> tuple[dict, dict, dict]:
+    """({(kernel, mode): steps per second per thread}, {(kernel, mode): first call [CPU s]},
+    {(kernel, mode): the machine's peak, :func:`machine_peak`, timed right after its rate})
     for :data:`KERNELS` x :data:`MODES` (the locked baseline carries no shadow: its
     Lyapunov mode is its summary mode)."""
-    rate, first = {}, {}
+    rate, first, peak = {}, {}, {}
     for kernel in KERNELS:
         rows, kw = kernel_designs(ps, kernel)
         for mode in MODES:
@@ -301,7 +305,8 @@ def kernel_table(ps: list[Parameters], repeat: int) -> tuple[dict, dict]:
             n_steps = sum(sample_index(p.tau_end, p.dt) for p in sel)
             rate[kernel, mode] = n_steps / float(np.median([_cpu_time(lambda: simulate(sel, **opts))
                                                             for _ in range(repeat)]))
-    return rate, first
+            peak[kernel, mode] = machine_peak(repeat)
+    return rate, first, peak
 
 
 def reference_first_calls() -> dict:
@@ -377,8 +382,8 @@ def main(argv: list[str] | None = None) -> None:
         print(f"batched RK4 (fixed step dtau {ps[0].dt:g}) / solve_ivp (RK45, adaptive, rtol 1e-6), "
               f"trajectories per second: {rate * t_ref:.0f}x; different methods at different "
               "accuracies, not a speed-up at equal accuracy")
-    print_kernel_table(*table, args.repeat)
-    print_peak(table[0], ps, args.repeat)
+    print_kernel_table(*table[:2], args.repeat)
+    print_peak(table[0], table[2], ps, args.repeat)
 
 
 if __name__ == "__main__":

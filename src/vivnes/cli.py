@@ -55,9 +55,12 @@ def _flag(name: str) -> str:
 
 
 class _Given(argparse.Action):
-    """Store the value and remember that the flag was typed (``given``: a default is not)."""
+    """Store the value and remember that the flag was typed (``given``: a default is not).
+    A flag typed twice is refused: argparse would keep the last value without a word."""
 
     def __call__(self, parser, namespace, values, option_string=None):
+        if self.dest in getattr(namespace, "given", ()):
+            parser.error(f"{option_string} given twice; give it once")
         setattr(namespace, self.dest, values)
         namespace.given = {*getattr(namespace, "given", ()), self.dest}
 
@@ -74,6 +77,22 @@ def _check_used(args: argparse.Namespace) -> None:
         its_own = ", ".join(_flag(f) for f in ABSORBER_ONLY[args.absorber])
         raise ParameterError(", ".join(_flag(f) for f in unused) + f" not used with --absorber = "
                              f"{args.absorber!r} (its own: {its_own})")
+
+
+#: The integrator's trusted range of a state (``simulate``'s default ``blowup_bound``, which
+#: ``simulate`` here runs with): an initial state at or past it blows up at the first step.
+STATE_BOUND = 1e6
+
+
+def _check_initial(p: Parameters) -> None:
+    """Refuse an initial state the integrator would count as a blow-up at once."""
+    names = ("eta0", "eta_dot0", "theta0", "theta_dot0") if p.absorber == "rotational" else (
+        "eta0", "eta_dot0", "xi0", "xi_dot0")
+    for name, value in zip((*names, "q0", "q_dot0"), p.initial_state):
+        if not abs(value) < STATE_BOUND:
+            raise ParameterError(f"{_flag(name)} = {value!r} is out of range; allowed: |{_flag(name)}| < "
+                                 f"{STATE_BOUND:g} (the integrator's trusted range: past it the run "
+                                 "counts as diverged at its first step)")
 
 
 def plain(text: str) -> str:
@@ -130,7 +149,9 @@ def build_parser() -> argparse.ArgumentParser:
                            "in the current directory)")
     ver = sub.add_parser("verify", help="compare a built tree with a results archive or its manifest",
                          description="List every result file that differs from, is missing from or "
-                                     "is not in the archive's MANIFEST.sha256; exit 1 on any.  A "
+                                     "is not in the archive's MANIFEST.sha256; exit 1 if one differs "
+                                     "or is missing (one not in the archive is listed, not "
+                                     "compared).  A "
                                      "Parquet or CSV table whose bytes differ has its numbers compared "
                                      "with the archive's copy to the tolerance its TOLERANCE.json "
                                      "states: within it, the table is listed as within tolerance and "
@@ -157,9 +178,10 @@ def verify_command(args: argparse.Namespace) -> int:
     -------
     int
         0 if every file matches the manifest or (a table the archive compares by numbers)
-        is within its tolerance, each of those listed; 1 if a file differs, is missing or
-        is extra (with a note when the archive was made on another CPU), 2 if the archive
-        cannot be read.
+        is within its tolerance, each of those listed; 1 if a file differs or is missing
+        (with a note when the archive was made on another CPU); 2 if the archive cannot be
+        read or its own files do not match its manifest, or ``root`` holds no ``results/``.
+        A result file the archive does not hold is listed as extra, not compared.
     """
     from vivnes.pipeline.archive import ArchiveError, archive_cpu, cpu_info, cpu_note, verify
 
@@ -307,6 +329,7 @@ def simulate_command(args: argparse.Namespace) -> dict:
     if not args.every >= 1:
         raise ParameterError(f"--every = {args.every!r} is out of range; allowed: an integer >= 1")
     _check_memory(p, args.max_memory_gib)
+    _check_initial(p)
     step = _check_step(p, args.dt_override)
     _check_out(args.out)
     cr = run_with_baseline([p], record=True)

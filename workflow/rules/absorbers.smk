@@ -56,7 +56,7 @@ rule absorbers_optimise:
         runtime=30,
     params:
         physics=config["physics"],
-        run=config["run"],
+        run=RUN,
         m_r=lambda w: ABSORBER_MASSES[w.m],
         zeta_theta=PSO["zeta_theta"],
         flow=PSO["flows"]["band"],
@@ -89,7 +89,7 @@ rule absorbers_evaluate:
         runtime=20,
     params:
         physics=config["physics"],
-        run=config["run"],
+        run=RUN,
         classifier=config["classifier"],
         zeta_theta=PSO["zeta_theta"],
         band=PSO["flows"]["band"],
@@ -119,7 +119,7 @@ rule absorbers_dop853:
         runtime=30,
     params:
         physics=config["physics"],
-        run=config["run"],
+        run=RUN,
         zeta_theta=PSO["zeta_theta"],
         band=PSO["flows"]["band"],
         masses=ABSORBERS["m_r"],

@@ -19,7 +19,7 @@ rule map_chunk:
         runtime=20,
     params:
         physics=config["physics"],
-        run=config["run"],
+        run=RUN,
         classifier=config["classifier"],
         spec=lambda w: map_spec(w.map),
         size=MAPS["points_per_job"],
@@ -45,7 +45,7 @@ rule basin_chunk:
         runtime=20,
     params:
         physics=config["physics"],
-        run=config["run"],
+        run=RUN,
         classifier=config["classifier"],
         theta0_n=BASINS["theta0_n"],
         theta_dot0=BASINS["theta_dot0"],
@@ -141,7 +141,7 @@ rule hysteresis_curve:
         runtime=60,  # four chains
     params:
         physics=config["physics"],
-        run=config["run"],
+        run=RUN,
         criterion=HYST["criterion"],
         zeta_theta=PSO["zeta_theta"],
         U=HYST["U"],
@@ -224,7 +224,7 @@ rule frequency_curve:
         runtime=30,
     params:
         physics=config["physics"],
-        run=config["run"],
+        run=RUN,
         criteria=PSO["criteria"],
         zeta_theta=PSO["zeta_theta"],
         baseline_of=FREQ["baseline_of"],

@@ -86,6 +86,9 @@ MAP_NAMES = map_names(config)
 BASINS = config["basins"]
 HYST = config["hysteresis"]
 REVIEW = config["review"]
+# what the jobs read of `run`: run.dt_override is the config checks' and the claims' alone, so
+# that setting it reruns only the claims
+RUN = {k: v for k, v in config["run"].items() if k != "dt_override"}
 U_PER_U_R = m_per_s_per_U_r(config["physics"])  # m/s per unit of reduced velocity: f0 D
 
 

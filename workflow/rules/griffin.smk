@@ -34,7 +34,7 @@ rule griffin_sweep:
         runtime=20,
     params:
         physics=config["physics"],
-        run=config["run"],
+        run=RUN,
         griffin=GRIFFIN_SWEEP,
         wake=lambda w: {"name": w.wake, **GRIFFIN_WAKES[w.wake]},
         U_per_U_r=U_PER_U_R,
@@ -141,7 +141,7 @@ rule design_cell:
         runtime=lambda wildcards: design_cell_minutes(config, paper=int(wildcards.k) == PAPER_CELL),
     params:
         physics=config["physics"],
-        run=config["run"],
+        run=RUN,
         classifier=config["classifier"],
         griffin={k: GRIFFIN[k] for k in ("C_A", "fluids", "water_below_m_star", "lockin_fraction")},
         cylinders=CYLINDERS,

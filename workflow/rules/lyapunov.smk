@@ -2,7 +2,7 @@
 # estimate, finite-time exponents by window, and nearby starts of the chaotic example.
 # Settings: review.lyapunov (its null windows follow the run section, so that a short test
 # run gets short windows).
-LYAP = lyapunov_settings(REVIEW["lyapunov"], config["run"])
+LYAP = lyapunov_settings(REVIEW["lyapunov"], RUN)
 LYAP_MAPS = MAP_NAMES if LYAP["map_sample"] > 0 else []
 
 
@@ -26,7 +26,7 @@ rule lyapunov_check:
         runtime=10,
     params:
         physics=config["physics"],
-        run=config["run"],
+        run=RUN,
         cases={k: config["regimes"][k] for k in LYAP["cases"]},
         lyapunov={k: v for k, v in LYAP.items() if k != "rel_tol"},  # rel_tol: lyapunov_md's
         map_names=LYAP_MAPS,

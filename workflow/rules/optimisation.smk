@@ -20,7 +20,7 @@ rule pso_run:
         runtime=30,
     params:
         physics=config["physics"],
-        run=config["run"],
+        run=RUN,
         zeta_theta=PSO["zeta_theta"],
         flow=lambda w: PSO["flows"][w.flow],
         swarm=lambda w: settings_for(w.criterion),
@@ -46,7 +46,7 @@ rule pso_landscape:
         runtime=30,
     params:
         physics=config["physics"],
-        run=config["run"],
+        run=RUN,
         zeta_theta=PSO["zeta_theta"],
         flow=lambda w: PSO["flows"][w.flow],
         bounds=PSO["bounds"],
@@ -81,7 +81,7 @@ rule pso_optima:
         runtime=15,
     params:
         physics=config["physics"],
-        run=config["run"],
+        run=RUN,
         classifier=config["classifier"],
         zeta_theta=PSO["zeta_theta"],
         flows=PSO["flows"],
@@ -128,7 +128,7 @@ rule optimum_timeseries:
         runtime=45,  # three criteria
     params:
         physics=config["physics"],
-        run=config["run"],
+        run=RUN,
         classifier=config["classifier"],
         zeta_theta=PSO["zeta_theta"],
         criteria=PSO["criteria"],
@@ -156,7 +156,7 @@ rule optimum_curve:
         runtime=45,  # three criteria
     params:
         physics=config["physics"],
-        run=config["run"],
+        run=RUN,
         classifier=config["classifier"],
         zeta_theta=PSO["zeta_theta"],
         U=PSO["fig10_U"],

@@ -4,6 +4,8 @@
 import glob
 
 from vivnes import __version__ as VIVNES_VERSION
+from vivnes.pipeline.archive import is_result
+from vivnes.pipeline.jobplan import made_for
 from vivnes.present.article import tex_problem
 
 PAPER = {"robustness": False, "design_chart": False, **(config.get("paper") or {})}  # the schema's defaults
@@ -193,18 +195,29 @@ rule paper:
 
 
 # what `all` and `absorbers` request (and, with paper.robustness, the robustness table; with
-# paper.design_chart, the chart): the archive job runs once they are built, and packs every
-# result file (vivnes.pipeline.archive)
+# paper.design_chart, the chart): the archive job runs once they are built
 ARCHIVE_NEEDS = ["results/tables/robustness.csv", "results/robustness.md"] if PAPER["robustness"] else []
 ARCHIVE_NEEDS += PAPER_CHART
 
 
+def archive_files():
+    """The result files the archive packs: every output of the jobs that make what the
+    archive job's inputs name (with paper.robustness every variant's files, as `robustness`
+    requests them), upstream included (vivnes.pipeline.jobplan.made_for); nothing else under
+    results/ (a curve an older config made, a file saved there by hand)."""
+    wanted = [*rules.all.input, *rules.absorbers.input, *ARCHIVE_NEEDS]
+    if PAPER["robustness"] and hasattr(rules, "robustness"):
+        wanted += rules.robustness.input
+    if PAPER_CHART:
+        wanted += rules.cylinders.input
+    return [f for f in made_for(workflow.rules, wanted) if is_result(f)]
+
+
 rule archive_results:
-    """Every result file under results/ (vivnes.pipeline.archive.result_files: once `all` and
-    `absorbers`, and with paper.robustness the variants, with paper.design_chart the chart, are
-    built), their MANIFEST.sha256,
-    the config as read, the packages' versions, the commit and the CPU, as one deterministic
-    .tar.gz."""
+    """The result files this configuration makes (archive_files: `all` and `absorbers`, and
+    with paper.robustness the variants, with paper.design_chart the chart), their
+    MANIFEST.sha256, the config as read, the packages' versions, the commit and the CPU, as
+    one deterministic .tar.gz."""
     input:
         results=lambda w: sorted({str(f) for f in [*rules.all.input, *rules.absorbers.input, *ARCHIVE_NEEDS]}),
         code=code("archive_results.py"),
@@ -220,6 +233,7 @@ rule archive_results:
     params:
         config=config,
         workdir=CHECKOUT,
+        files=lambda w: archive_files(),
     script:
         "../scripts/archive_results.py"
 

@@ -22,7 +22,7 @@ rule regime_example:
         runtime=15,
     params:
         physics=config["physics"],
-        run=config["run"],
+        run=RUN,
         classifier=config["classifier"],
         case=lambda w: config["regimes"][w.fig],
         scan_U=config["regimes"]["scan_U"],

@@ -27,7 +27,7 @@ rule accuracy_sample:
         runtime=20,
     params:
         physics=config["physics"],
-        run=config["run"],
+        run=RUN,
         classifier=config["classifier"],
         accuracy={
             k: REVIEW["accuracy"][k] for k in (*ACCURACY_COMPARE, "points_per_curve", "points_in_lockin")
@@ -55,7 +55,7 @@ rule accuracy_regimes:
         runtime=20,
     params:
         physics=config["physics"],
-        run=config["run"],
+        run=RUN,
         classifier=config["classifier"],
         accuracy={k: REVIEW["accuracy"][k] for k in ACCURACY_COMPARE},
         cases={k: config["regimes"][k] for k in REGIME_CASES},
@@ -83,7 +83,7 @@ rule accuracy_optima:
         runtime=20,
     params:
         physics=config["physics"],
-        run=config["run"],
+        run=RUN,
         classifier=config["classifier"],
         accuracy={k: REVIEW["accuracy"][k] for k in ACCURACY_COMPARE},
         zeta_theta=PSO["zeta_theta"],
@@ -152,5 +152,6 @@ rule claims:
         chaos_case=next(k for k in LYAP["cases"] if config["regimes"][k]["regime"] == "chaotic"),
         dt=config["run"]["dt"],
         dt_override=config["run"].get("dt_override", False),
+        dt_fine=REVIEW["accuracy"]["dt_fine"],
     script:
         "../scripts/claims.py"

@@ -20,7 +20,7 @@ rule sweep_curve:
         runtime=15,
     params:
         physics=config["physics"],
-        run=config["run"],
+        run=RUN,
         classifier=config["classifier"],
         fixed=lambda w: config["sweeps"][w.fig]["fixed"],
         U=lambda w: config["sweeps"][w.fig]["U"],

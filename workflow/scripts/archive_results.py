@@ -3,13 +3,11 @@ config as read, the environment, the commit and the CPU (vivnes.pipeline.archive
 import yaml
 
 from vivnes import __version__
-from vivnes.pipeline.archive import (commit_of, cpu_info, environment_text, provenance_text, result_files,
-                                     write_archive)
+from vivnes.pipeline.archive import commit_of, cpu_info, environment_text, provenance_text, write_archive
 from vivnes.pipeline.jobrecord import job_logger
 
 
-def main(path, *, config, workdir, log):
-    files = result_files(".")  # every result file of the tree the inputs guarantee is built
+def main(path, *, config, workdir, files, log):
     extra = {"config.yaml": yaml.safe_dump(config, sort_keys=False, allow_unicode=True),
              "environment.txt": environment_text(),
              "provenance.json": provenance_text(__version__, commit_of(workdir), cpu_info())}
@@ -18,5 +16,5 @@ def main(path, *, config, workdir, log):
 
 
 if __name__ == "__main__":
-    main(snakemake.output[0], config=snakemake.params.config,
-         workdir=snakemake.params.workdir, log=job_logger(snakemake.log[0], snakemake.params))
+    main(snakemake.output[0], config=snakemake.params.config, workdir=snakemake.params.workdir,
+         files=snakemake.params.files, log=job_logger(snakemake.log[0], snakemake.params))

@@ -8,7 +8,7 @@ from vivnes.model.stepbound import override_note
 
 
 def main(inputs, path_to_md, path_to_html, path_to_csv, *, lockin_A_LO_min, bounds, criteria, tau_permanent,
-         chaos_from, lyapunov_min, share_level, chaos_case, dt, dt_override, log):
+         chaos_from, lyapunov_min, share_level, chaos_case, dt, dt_override, dt_fine, log):
     table = claims_table([read_metadata(p) for p in inputs.regimes],
                          [read_parquet(p) for p in inputs.fig07],
                          [read_parquet(p) for p in inputs.fig08],
@@ -18,7 +18,7 @@ def main(inputs, path_to_md, path_to_html, path_to_csv, *, lockin_A_LO_min, boun
                          tau_permanent=tau_permanent, share_level=share_level,
                          lyapunov=read_parquet(inputs.lyapunov), lyapunov_min=lyapunov_min,
                          chaos_case=chaos_case, chaos_from=chaos_from,
-                         accuracy_optima=read_csv(inputs.accuracy_optima))
+                         accuracy_optima=read_csv(inputs.accuracy_optima), dt_fine=dt_fine)
     write_csv(table, path_to_csv, float_format=None)
     note = override_note({"dt": dt, "dt_override": dt_override})
     write_markdown(claims_markdown(table, lockin_A_LO_min, note), path_to_md, path_to_html)

@@ -133,13 +133,16 @@ def _row(claim, where, evidence, rule, verdict, reference=""):
             "reference_verdict": reference}
 
 
-def _confirmation(r: dict, name: str, A_LO_of: dict, th: float) -> tuple[str, str]:
+def _confirmation(r: dict, name: str, A_LO_of: dict, th: float,
+                  dt_fine: float | None) -> tuple[str, str]:
     """(evidence text, verdict) of a regime example under the reference integrator, from
-    its metadata (``checked_at``, ``confirmed_at``, ``U_confirmed``; empty if absent)."""
+    its metadata (``checked_at``, ``confirmed_at``, ``U_confirmed``; empty if absent);
+    ``dt_fine``: the step of the RK4 run that judges chaos (``review.accuracy.dt_fine``)."""
     if "confirmed_at" not in r:
         return "", ""
     ok = [u for u in r["confirmed_at"] if A_LO_of.get(round(u, 9), 0.0) >= th]
-    text = (f"; the reference (DOP853; chaos by RK4 at dtau/4) confirms it at {len(r['confirmed_at'])} "
+    fine = f"dtau = {dt_fine:g}" if dt_fine is not None else "the accuracy check's finer step"
+    text = (f"; the reference (DOP853; chaos by RK4 at {fine}) confirms it at {len(r['confirmed_at'])} "
             f"of {len(r.get('checked_at', []))} checked U ({len(ok)} inside lock-in), the figure's "
             f"U {r['U']:g} m/s " + ("confirmed" if r.get("U_confirmed") else "not confirmed"
                                     + (f" (nearest confirmed {r['nearest_confirmed_U']:.4g} m/s)"
@@ -155,7 +158,8 @@ def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.
                  fig09: dict | None = None, tau_permanent: float = 1000.0, share_level: float = 90.0,
                  lyapunov: pd.DataFrame | None = None, lyapunov_min: float = 0.01,
                  chaos_case: str = "fig06", chaos_from: float = 2000.0,
-                 accuracy_optima: pd.DataFrame | None = None) -> pd.DataFrame:
+                 accuracy_optima: pd.DataFrame | None = None,
+                 dt_fine: float | None = None) -> pd.DataFrame:
     """All claims with evidence and verdict.
 
     ``regimes``: the regime examples' metadata (expected, m_r, r_r, zeta_theta,
@@ -171,10 +175,12 @@ def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.
     exponents by window against ``lyapunov_min`` [1/tau]); ``accuracy_optima``, the table of
     :func:`vivnes.analysis.survival.optima_survival`, gives whether the band optima's S holds under
     the converged integrator.  Column ``reference_verdict``: a claim's verdict under the
-    converged integrator where this run knows it (regime examples re-checked by DOP853).
+    converged integrator where this run knows it (regime examples re-checked by DOP853, chaos
+    judged by RK4 at the step ``dt_fine``, ``review.accuracy.dt_fine``, which the evidence names).
     """
     th = lockin_A_LO_min
-    rows = [*_regime_rows(regimes, th), *_trend_rows(fig07, fig08, th), *_optima_rows(optima, bounds)]
+    rows = [*_regime_rows(regimes, th, dt_fine), *_trend_rows(fig07, fig08, th),
+            *_optima_rows(optima, bounds)]
     if fig09:
         rows.append(_share_row(fig09, optima, tau_permanent, share_level))
     if lyapunov is not None:
@@ -184,7 +190,7 @@ def claims_table(regimes: list[dict], fig07: list[pd.DataFrame], fig08: list[pd.
     return pd.DataFrame(rows)
 
 
-def _regime_rows(regimes: list[dict], th: float) -> list[dict]:
+def _regime_rows(regimes: list[dict], th: float, dt_fine: float | None) -> list[dict]:
     """Claims 1a-e: each regime example's regime exists inside the lock-in band."""
     rows = []
     for r in regimes:
@@ -194,7 +200,8 @@ def _regime_rows(regimes: list[dict], th: float) -> list[dict]:
         ev = (f"m_r={r['m_r']:g}, r_r={r['r_r']:g}, zeta_theta={r['zeta_theta']:g}: {name} at "
               f"{int((reg == name).sum())} of {len(U)} scanned U, {len(inside)} inside lock-in"
               + (f" (U {inside.min():.3g}-{inside.max():.3g} m/s)" if len(inside) else ""))
-        more, ref_verdict = _confirmation(r, name, dict(zip(np.round(U.astype(float), 9), A_LO)), th)
+        more, ref_verdict = _confirmation(r, name, dict(zip(np.round(U.astype(float), 9), A_LO)), th,
+                                          dt_fine)
         rows.append(_row(f"the {name} regime exists", "Sec. 4.1, Figs 2-6", ev + more,
                          "reproduced if found at a U inside the lock-in band; partly if only "
                          "outside; else not reproduced (reference: the same rule on the U it confirms)",

@@ -74,7 +74,11 @@ def typed(value, node: dict, root: dict):
 
 def fold_defaults(config: dict) -> dict:
     """``config`` without the ``pso.per_criterion`` settings equal to the common ``pso``
-    ones (and without the criteria left with none)."""
+    ones (and without the criteria left with none), and without ``run.dt_override: false``
+    (the default)."""
+    run = config.get("run")
+    if isinstance(run, dict) and run.get("dt_override", None) is False:
+        config = {**config, "run": {k: v for k, v in run.items() if k != "dt_override"}}
     pso = config.get("pso")
     if not isinstance(pso, dict) or not isinstance(pso.get("per_criterion"), dict):
         return config

@@ -213,7 +213,7 @@ def _run_problems(run: dict) -> list[str]:
 def review_problems(config: dict) -> list[str]:
     """``review``: the accuracy check's finer RK4 step below ``run.dt``, the Lyapunov check's
     window ordered, its finite-time windows a whole number of widths (as the job cuts them:
-    :func:`vivnes.config.settings.lyapunov_windows`)."""
+    :func:`vivnes.config.settings.lyapunov_windows`), a chaotic regime example among its cases."""
     problems, dt = [], config["run"]["dt"]
     dt_fine = config["review"]["accuracy"]["dt_fine"]
     if not dt_fine < dt:
@@ -230,6 +230,12 @@ def review_problems(config: dict) -> list[str]:
             lyapunov_windows(**L["windows"])
         except ValueError as exc:
             problems.append(f"review.lyapunov.windows: {exc}")
+    regimes = config.get("regimes", {})
+    if not any(isinstance(regimes.get(k), dict) and regimes[k].get("regime") == "chaotic"
+               for k in L["cases"]):
+        problems.append(f"review.lyapunov.cases = [{', '.join(L['cases'])}] holds no regime example whose "
+                        f"regimes.<name>.regime is chaotic; allowed: at least one (the claim \"the chaos "
+                        f"persists\" follows it)")
     return problems
 
 

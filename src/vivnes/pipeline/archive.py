@@ -35,6 +35,8 @@ import json
 import os
 import re
 import tarfile
+import zlib
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -179,11 +181,28 @@ def _member_bytes(tar: tarfile.TarFile, name: str) -> bytes | None:
     return member.read() if member is not None else None
 
 
+#: File names of an archive: a file so named that is no tar archive is refused, not read as
+#: a manifest.
+ARCHIVE_SUFFIXES = (".tar.gz", ".tgz", ".tar")
+
+
+@contextmanager
+def _readable(path):
+    """A damaged archive (truncated, or not gzip) raised by tarfile, gzip or zlib, as one
+    :class:`ArchiveError` naming the file."""
+    try:
+        yield
+    except (EOFError, tarfile.TarError, zlib.error, gzip.BadGzipFile) as exc:
+        raise ArchiveError(f"{path}: not a readable results archive ({type(exc).__name__}: {exc})") from None
+
+
 def read_manifest(path: str | os.PathLike) -> dict[str, str]:
     """The manifest of an archive (its ``MANIFEST.sha256`` member) or of a manifest file."""
     path = Path(path)
     if not path.is_file():
         raise ArchiveError(f"{path}: no such file")
+    if path.name.endswith(ARCHIVE_SUFFIXES) and not tarfile.is_tarfile(path):
+        raise ArchiveError(f"{path}: not a results archive (no tar archive, though named as one)")
     if tarfile.is_tarfile(path):
         with tarfile.open(path, "r:*") as tar:
             data = _member_bytes(tar, MANIFEST)
@@ -222,7 +241,10 @@ class Comparison:
 
     @property
     def ok(self) -> bool:
-        return not (self.differing or self.missing or self.extra)
+        """No file differs or is missing.  An extra file (under results/, not in the archive:
+        a curve an older config made, a file saved there by hand) is listed, not compared:
+        the archive holds what its configuration makes, and those files are all here."""
+        return not (self.differing or self.missing)
 
     def _line(self, word: str, f: str) -> str:
         return f"{word}: {f}" + (f": {self.why[f]}" if f in self.why else "")
@@ -230,7 +252,7 @@ class Comparison:
     def report(self) -> str:
         lines = [self._line("within tolerance", f) for f in self.within]
         lines += [self._line("differs", f) for f in self.differing] + [f"missing: {f}" for f in self.missing]
-        lines += [f"extra: {f}" for f in self.extra]
+        lines += [f"extra (not in the archive, not compared): {f}" for f in self.extra]
         summary = (f"{len(self.matching)} files match, {len(self.within)} within tolerance (bytes differ), "
                    f"{len(self.differing)} differ, {len(self.missing)} missing, {len(self.extra)} extra")
         return "\n".join([*lines, ("ok: " if self.ok else "FAILED: ") + summary])
@@ -248,6 +270,14 @@ class _Source:
     def close(self) -> None:
         if self.tar is not None:
             self.tar.close()
+
+    def check_members(self) -> None:
+        """Every result file the archive holds matches its manifest line, and every line has
+        its file (nothing to check for a manifest file)."""
+        if self.tar is None:
+            return
+        for f in sorted(self.expected):
+            self.archived(f)
 
     def archived(self, f: str) -> bytes:
         """The archive's copy of the result file ``f``, once it matches its manifest line."""
@@ -293,10 +323,24 @@ def verify(manifest_or_archive: str | os.PathLike, root: str | os.PathLike = "."
     """Compare the tree ``root`` with the manifest of ``manifest_or_archive``: by bytes, and
     for a differing file that the archive's policy compares by numbers (not with
     ``bytes_only``), by its numbers against the archive's copy."""
-    src = _Source(manifest_or_archive, bytes_only)
     root = Path(root)
+    with _readable(manifest_or_archive):
+        src = _Source(manifest_or_archive, bytes_only)
+        if not (root / "results").is_dir():
+            src.close()
+            raise ArchiveError(f"{root}: no results/ here; --root is the workflow directory that holds "
+                               "results/")
+        out = _compare(src, root)
+    out.extra = [f for f in result_files(root) if f not in src.expected]
+    return out
+
+
+def _compare(src: _Source, root: Path) -> Comparison:
+    """The tree's files against the source's manifest (the archive's members first checked
+    against it: a damaged deposit is refused, not compared)."""
     out = Comparison()
     try:
+        src.check_members()
         for f, digest in sorted(src.expected.items()):
             p = root / f
             if not p.is_file():
@@ -307,7 +351,6 @@ def verify(manifest_or_archive: str | os.PathLike, root: str | os.PathLike = "."
                 out.matching.append(f)
     finally:
         src.close()
-    out.extra = [f for f in result_files(root) if f not in src.expected]
     return out
 
 

@@ -24,6 +24,22 @@ def producer(rules, path: str):
     return None
 
 
+def made_for(rules, files) -> list[str]:
+    """Every output of every job that building ``files`` from scratch runs, sorted: the
+    jobs that make them (:func:`producer`) and theirs upstream, each with all its outputs
+    (a figure's PNG beside the PDF a target names, the Parquet files a table is made from).
+    A file no rule makes is kept as given."""
+    out, start = {str(f) for f in files}, []
+    for f in sorted(out):
+        found = producer(rules, f)
+        if found is not None:
+            start.append(found)
+    for rule, wildcards in _jobs_upstream(rules, start):
+        out.update(apply_wildcards(str(o), wildcards) if rule.wildcard_names else str(o)
+                   for o in rule.output)
+    return sorted(out)
+
+
 def _static_inputs(rule, wildcards: dict) -> list[str]:
     """The rule's input files that are written out (not input functions), with the job's
     wildcards filled in.  Input functions only name files ``all`` requests too."""
@@ -35,26 +51,30 @@ def _static_inputs(rule, wildcards: dict) -> list[str]:
     return out
 
 
-def planned_jobs(rules, target) -> dict[str, int]:
-    """{rule: jobs} of building ``target`` (a rule) from scratch: the target's job, the
-    job that makes each file it requests, and theirs upstream."""
-    seen: set[tuple[str, tuple]] = set()
-    todo = [(target, {})]
-    jobs: Counter[str] = Counter()
+def _jobs_upstream(rules, start) -> list[tuple]:
+    """The jobs ``start`` ((rule, wildcards) each) and, recursively, the job that makes each
+    of their static inputs: every job of building them from scratch, once each."""
+    seen: dict[tuple[str, tuple], tuple] = {}
+    todo = list(start)
     by_path: dict[str, tuple | None] = {}
     while todo:
         rule, wildcards = todo.pop()
         key = (rule.name, tuple(sorted(wildcards.items())))
         if key in seen:
             continue
-        seen.add(key)
-        jobs[rule.name] += 1
+        seen[key] = (rule, wildcards)
         for path in _static_inputs(rule, wildcards):
             if path not in by_path:
                 by_path[path] = producer(rules, path)
             if by_path[path] is not None:
                 todo.append(by_path[path])
-    return dict(jobs)
+    return list(seen.values())
+
+
+def planned_jobs(rules, target) -> dict[str, int]:
+    """{rule: jobs} of building ``target`` (a rule) from scratch: the target's job, the
+    job that makes each file it requests, and theirs upstream."""
+    return dict(Counter(rule.name for rule, _ in _jobs_upstream(rules, [(target, {})])))
 
 
 def job_count_problem(rules, target, limit: int, worst_grid: tuple | None) -> str | None:

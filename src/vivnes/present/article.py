@@ -108,10 +108,17 @@ def macro(name: str, value) -> str:
 
 
 def claim_counts(claims: pd.DataFrame) -> dict[str, int]:
-    """The claims' totals by verdict."""
+    """The claims' totals by verdict: reproduced, partly, not and undetermined add up to the
+    total (any other verdict is refused)."""
     v = claims.verdict
-    return {"claimsTotal": len(v), "claimsReproduced": int((v == REPRODUCED).sum()),
-            "claimsPartly": int((v == PARTLY).sum()), "claimsNotReproduced": int((v == NOT).sum())}
+    out = {"claimsTotal": len(v), "claimsReproduced": int((v == REPRODUCED).sum()),
+           "claimsPartly": int((v == PARTLY).sum()), "claimsNotReproduced": int((v == NOT).sum()),
+           "claimsUndetermined": int((v == UNDETERMINED).sum())}
+    other = sorted(set(v) - {REPRODUCED, PARTLY, NOT, UNDETERMINED})
+    if other:
+        raise ArticleError(f"claims: verdicts {other} are none of {REPRODUCED!r}, {PARTLY!r}, {NOT!r}, "
+                           f"{UNDETERMINED!r}")
+    return out
 
 
 def verdict_macros(claims: pd.DataFrame) -> dict[str, str]:
@@ -129,9 +136,13 @@ def _claim_list(claims: pd.DataFrame, verdict: str) -> str:
 
 
 def optima_numbers(optima: pd.DataFrame) -> dict:
-    """Every optimum's design and results: ``\\bandSoptimumS``, ``\\omegaOneNesShareoptimumMr``, ..."""
+    """Every optimum's design and results: ``\\bandSoptimumS``, ``\\omegaOneNesShareoptimumMr``, ...
+    for the two flow readings the article discusses (:data:`FLOW_NAMES`); the optima of any
+    other flow a configuration adds (``pso.flows``) are in the optima table, not the text."""
     out = {}
     for o in optima.itertuples():
+        if o.flow not in FLOW_NAMES:
+            continue
         head = f"{FLOW_NAMES[o.flow]}{CRITERION_NAMES[o.criterion]}optimum"
         for q, col in (("Mr", "m_r"), ("Rr", "r_r"), ("S", "S"), ("A", "A"), ("ALO", "A_LO"), ("U", "U"),
                        ("Share", "nes_share"), ("Dissipated", "dissipated_share")):
@@ -247,6 +258,7 @@ def article_numbers(claims: pd.DataFrame, optima: pd.DataFrame, regimes: dict[st
     out["claimsListNotReproduced"] = _claim_list(claims, NOT)
     out["claimsListPartly"] = _claim_list(claims, PARTLY)
     out["claimsListReproduced"] = _claim_list(claims, REPRODUCED)
+    out["claimsListUndetermined"] = _claim_list(claims, UNDETERMINED)
     out.update(verdict_macros(claims))
     out.update(optima_numbers(optima))
     out.update(regime_numbers(regimes))

@@ -211,8 +211,8 @@ def _lyapunov_check_section(table: pd.DataFrame, threshold: float, rel_tol: floa
     for r in chk.itertuples(index=False):
         text.append(f"- {r.case} ({r.expected}), from its own start: "
                     + ("agrees" if r.agrees else "does NOT agree")
-                    + f" (kernel {r.kernel:.4g}, DOP853 {r.dop853_tangent:.4g}, same-trajectory "
-                    f"tangent {r.rk4_tangent:.4g}).")
+                    + f": {_own_reason(r, threshold, rel_tol)} (kernel {r.kernel:.4g}, DOP853 "
+                    f"{r.dop853_tangent:.4g}, same-trajectory tangent {r.rk4_tangent:.4g}).")
         if "starts" in chk.columns and not pd.isna(getattr(r, "starts")):
             text.append(f"- {r.case} over {int(r.starts)} starts: chaotic in the window on "
                         f"{int(r.kernel_chaotic)} by the kernel, {int(r.dop853_chaotic)} by DOP853; mean "
@@ -220,6 +220,25 @@ def _lyapunov_check_section(table: pd.DataFrame, threshold: float, rel_tol: floa
                         f"{100 * r.rel_diff_mean:.1f} % apart: "
                         + ("agrees" if r.agrees_mean else "does NOT agree") + ".")
     return text + [""]
+
+
+def _own_reason(r, threshold: float, rel_tol: float) -> str:
+    """Why a case's own-start verdict of :func:`_lyapunov_check_section` is what it is, by the
+    rule stated there: which estimates are on which side of the threshold, and how far apart
+    the kernel and DOP853 are."""
+    if r.expected == "chaotic":
+        low = [name for name, v in (("the kernel", r.kernel), ("DOP853", r.dop853_tangent))
+               if not v > threshold]
+        if low:
+            return f"{' and '.join(low)} not above {threshold:g}"
+        apart = f"{100 * r.rel_diff_dop853:.1f} % apart"
+        return f"both above {threshold:g}, {apart}" + ("" if r.agrees else f", more than {100 * rel_tol:g} %")
+    high = [name for name, v in (("the kernel", r.kernel), ("DOP853", r.dop853_tangent),
+                                 ("the same-trajectory tangent", r.rk4_tangent)) if not abs(v) < threshold]
+    if high:
+        return (("all three" if len(high) == 3 else " and ".join(high))
+                + f" at or above {threshold:g} in magnitude: not {r.expected} by the exponent")
+    return f"all three below {threshold:g} in magnitude"
 
 
 def _lyapunov_window_section(table: pd.DataFrame, threshold: float) -> list[str]:
