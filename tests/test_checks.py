@@ -232,3 +232,22 @@ def test_a_setting_that_would_silently_change_a_result_is_refused_naming_its_key
     text = "\n".join(config_problems(cfg))
     for w in words:
         assert w in text, text
+
+
+def test_the_runtime_estimate_follows_the_lyapunov_windows():
+    """The Lyapunov check was counted as a run of run.tau_end per case and start, whatever its
+    windows: a check window a thousand times the run left the estimate as it was."""
+    from vivnes.config.limits import LYAPUNOV_COST, lyapunov_integrations
+
+    cfg = _main_config()
+    L = cfg["review"]["lyapunov"]
+    L.update(check_members=0, ensemble=0, map_sample=0, dop853_windows=False, check_window=None, windows=None)
+    three = sum(LYAPUNOV_COST.values())
+    # fig06 and fig03 by the three methods over [tau_permanent, tau_end]; fig06 by the kernel
+    # to the windows' stop, tau_permanent + 9 (tau_end - tau_permanent) = 5 tau_end
+    assert lyapunov_integrations(cfg) == pytest.approx(2 * three + 5)
+    L["check_window"] = [1000.0, 2e6]
+    assert lyapunov_integrations(cfg) == pytest.approx(2 * three * 1000 + 5)
+    L.update(check_members=10, map_sample=3)  # fig06's starts by the kernel and DOP853; 3 per map
+    extra = 10 * (LYAPUNOV_COST["kernel"] + LYAPUNOV_COST["dop853_tangent"]) * 1000 + 3 * 2 * 5
+    assert lyapunov_integrations(cfg) == pytest.approx(2 * three * 1000 + 5 + extra)

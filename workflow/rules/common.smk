@@ -5,6 +5,8 @@ import re
 
 from vivnes.pipeline.codeinputs import ImportCache, code_inputs, code_stamp
 from vivnes.pipeline.snakemake_internals import shared
+from vivnes.pipeline.archive import is_result
+from vivnes.pipeline.jobplan import made_for
 from vivnes.config.limits import basin_shards, map_shards
 from vivnes.pipeline.report_order import figure_labels
 from vivnes.config.settings import curve_stems as settings_curve_stems
@@ -103,6 +105,19 @@ def declared_outputs():
         if not r.has_wildcards():
             out += [str(f) for f in r.output]
     return out
+
+
+def archive_files():
+    """The result files the archive packs: every output of the jobs that make what the
+    archive job's inputs name (rules/paper.smk; with paper.robustness every variant's files, as
+    `robustness` requests them), upstream included (vivnes.pipeline.jobplan.made_for); nothing
+    else under results/ (a curve an older config made, a file saved there by hand)."""
+    wanted = [*rules.all.input, *rules.absorbers.input, *ARCHIVE_NEEDS]
+    if PAPER["robustness"] and hasattr(rules, "robustness"):
+        wanted += rules.robustness.input
+    if PAPER_CHART:
+        wanted += rules.cylinders.input
+    return [f for f in made_for(workflow.rules, wanted) if is_result(f)]
 
 
 def data_outputs():

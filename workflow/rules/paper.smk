@@ -4,8 +4,6 @@
 import glob
 
 from vivnes import __version__ as VIVNES_VERSION
-from vivnes.pipeline.archive import is_result
-from vivnes.pipeline.jobplan import made_for
 from vivnes.present.article import tex_problem
 
 PAPER = {"robustness": False, "design_chart": False, **(config.get("paper") or {})}  # the schema's defaults
@@ -198,19 +196,6 @@ rule paper:
 # paper.design_chart, the chart): the archive job runs once they are built
 ARCHIVE_NEEDS = ["results/tables/robustness.csv", "results/robustness.md"] if PAPER["robustness"] else []
 ARCHIVE_NEEDS += PAPER_CHART
-
-
-def archive_files():
-    """The result files the archive packs: every output of the jobs that make what the
-    archive job's inputs name (with paper.robustness every variant's files, as `robustness`
-    requests them), upstream included (vivnes.pipeline.jobplan.made_for); nothing else under
-    results/ (a curve an older config made, a file saved there by hand)."""
-    wanted = [*rules.all.input, *rules.absorbers.input, *ARCHIVE_NEEDS]
-    if PAPER["robustness"] and hasattr(rules, "robustness"):
-        wanted += rules.robustness.input
-    if PAPER_CHART:
-        wanted += rules.cylinders.input
-    return [f for f in made_for(workflow.rules, wanted) if is_result(f)]
 
 
 rule archive_results:

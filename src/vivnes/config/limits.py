@@ -14,7 +14,7 @@ import math
 
 from vivnes.model.absorbers import OPTIMISED, ROWS
 from vivnes.config.shards import n_shards
-from vivnes.config.settings import map_names, regime_cases
+from vivnes.config.settings import lyapunov_settings, map_names, regime_cases
 
 #: Defaults of the optional ``limits`` section of the config.  ``step_rate``: design-point
 #: RK4 steps per CPU second of a whole build (each with its share of the locked baseline,
@@ -108,7 +108,7 @@ def job_integrations(config: dict) -> list[tuple[str, float, str]]:
     pso, maps, basins = config["pso"], config["maps"], config["basins"]
     n_flow = sum(_flow_points(f) for f in pso["flows"].values())
     swarms = sum(_swarm(pso, c, "n_particles") * _swarm(pso, c, "iterations") for c in pso["criteria"])
-    ls, review = pso["landscape"], config["review"]
+    ls = pso["landscape"]
     out = [("regime_example", len(regime_cases(config)) * (config["regimes"]["scan_U"]["n"] + 1),
             "regimes.scan_U.n x the regime examples"),
            ("sweep_curve", sum(sw["U"]["n"] * len(sw["values"]) for sw in config["sweeps"].values()),
@@ -123,14 +123,40 @@ def job_integrations(config: dict) -> list[tuple[str, float, str]]:
             "basins.theta0_n x basins.theta_dot0.n x basins.cases"),
            ("hysteresis_curve", 2 * config["hysteresis"]["U"]["n"], "hysteresis.U.n"),
            ("frequency_curve", (1 + len(pso["criteria"])) * config["frequency"]["U"]["n"], "frequency.U.n"),
-           ("lyapunov_check", len(review["lyapunov"]["cases"]) * (1 + review["lyapunov"]["ensemble"]),
-            "review.lyapunov.cases x review.lyapunov.ensemble")]
+           ("lyapunov_check", lyapunov_integrations(config),
+            "review.lyapunov.check_window, windows.stop, cases, ensemble, check_members, map_sample")]
     g = config.get("griffin")
     if g:  # bare cylinders (4 states against a design point's 6 + its baseline's 4), run griffin.tau_end
         n = len(g["m_star"]) * g["alpha"]["n"] * g["U_r"]["n"] * (1 + len(g["wakes"]))
         out.append(("griffin_sweep", n * 0.4 * g["tau_end"] / config["run"]["tau_end"],
                     "griffin.m_star x griffin.alpha.n x griffin.U_r.n x the wakes, at griffin.tau_end"))
     return out
+
+
+#: CPU of one run of each Lyapunov method over the same tau, in RK4 runs (the kernel, 1):
+#: the tangent-linear equations along RK4 and along DOP853, at the review's tolerances
+#: (rtol 1e-10, atol 1e-12), on the chaotic regime example (Fig 6), medians of three
+#: (docs/performance.md, "Runtime estimate").
+LYAPUNOV_COST = {"kernel": 1.0, "rk4_tangent": 6.0, "dop853_tangent": 23.0}
+
+
+def lyapunov_integrations(config: dict) -> float:
+    """The ``lyapunov_check`` job's integrations (:func:`vivnes.numerics.lyapunov.review_table`),
+    each run from tau 0 to its window's end, counted as that end over ``run.tau_end`` times its
+    method's cost (:data:`LYAPUNOV_COST`): every case over the check window by the three
+    methods, each chaotic case's ``check_members`` nearby starts by the kernel and DOP853, and
+    to ``windows.stop`` each chaotic case and its ``ensemble`` starts and ``map_sample`` points
+    of each map by the kernel, the chaotic cases by DOP853 too with ``dop853_windows``."""
+    L = lyapunov_settings(config["review"]["lyapunov"], config["run"])
+    T, c = float(config["run"]["tau_end"]), LYAPUNOV_COST
+    regimes = config["regimes"]
+    chaotic = sum(1 for k in L["cases"] if isinstance(regimes.get(k), dict)
+                  and regimes[k].get("regime") == "chaotic")
+    check = (len(L["cases"]) * sum(c.values())
+             + chaotic * L["check_members"] * (c["kernel"] + c["dop853_tangent"]))
+    windows = (chaotic * (1 + L["ensemble"]) + L["map_sample"] * len(map_names(config))
+               + (chaotic * c["dop853_tangent"] if L["dop853_windows"] else 0.0))
+    return check * float(L["check_window"][1]) / T + windows * float(L["windows"]["stop"]) / T
 
 
 def runtime_estimate(config: dict) -> tuple[float, list[tuple[str, float, str]]]:
