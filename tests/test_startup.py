@@ -19,7 +19,7 @@ SCRIPTS = REPO / "workflow" / "scripts"
 PACKAGE = REPO / "src" / "vivnes"
 HEAVY = ("numba", "scipy")
 #: the table and Markdown scripts that run no integrator (with every ``plot_*.py``)
-TABLES = ("accuracy_table", "claims", "gather_chunks", "lyapunov_md", "pso_optima_md",
+TABLES = ("accuracy_table", "claims", "gather_chunks", "lyapunov_md", "pso_check", "pso_optima_md",
           "robustness")
 LIGHT = sorted(p.stem for p in SCRIPTS.glob("plot_*.py")) + list(TABLES)
 

@@ -109,14 +109,16 @@ def test_a_broken_variant_is_refused_before_any_job(tmp_path, override, words):
 @pytest.mark.parametrize("map_sample", [10, 0])
 def test_robustness_requests_the_intermediates_of_a_variants_claims(tmp_path, map_sample):
     """What a variant's `all` builds but figures and Markdown, robustness builds too, but for the data
-    no claim reads: basins, hysteresis, the lock-in frequencies, and the regime maps unless the
-    Lyapunov check samples them (the configured variants' map_sample: 0)."""
+    no claim reads: basins, hysteresis, the lock-in frequencies, the swarm's check against its
+    landscapes, and the regime maps unless the Lyapunov check samples them (the configured
+    variants' map_sample: 0)."""
     variant = {**VARIANTS["D_0.05"], "review": {"lyapunov": {"map_sample": map_sample}}}
     d = copy_workflow(tmp_path, variant_config({"D_0.05": variant}))
     prefix = "variant_D_0_05_"
     everything = planned(d, target=f"{prefix}all")
     robustness = planned(d, target="robustness")
-    unread = {"basin_chunk", "gather_basin", "hysteresis_curve", "frequency_curve"} | (
+    unread = {"basin_chunk", "gather_basin", "hysteresis_curve", "frequency_curve", "pso_landscape",
+              "pso_check"} | (
         set() if map_sample else {"map_chunk", "gather_map"})
     data = {k: n for k, n in everything.items() if k.startswith(prefix)
             and not k[len(prefix):].startswith(("plot_", "pso_optima_md", "lyapunov_md", "all"))

@@ -146,6 +146,21 @@ def test_pso_setting_reruns_the_optimisation_only(work):
     assert jobs["pso_run"] == 6 and "sweep_curve" not in jobs and "regime_example" not in jobs
 
 
+def test_the_landscape_grid_reruns_the_check_not_the_optima(work):
+    """The optima table once read the landscapes too: a grid edit reran the optima and the 17
+    jobs after them, whose outputs came out byte-identical."""
+    grid = tiny_config()["pso"]["landscape"]
+    jobs = planned_after(work, lambda c: c["pso"]["landscape"].update(n_m_r=grid["n_m_r"] + 1))
+    assert jobs == {"all": 1, "pso_landscape": 2, "pso_check": 1, "pso_optima_md": 1,
+                    "plot_pso_diagnostics": 1}
+
+
+def test_the_dt_override_reruns_the_claims_only(work):
+    """Written out as false (the default) it reran every simulation; true changes the claims' note."""
+    assert planned_after(work, lambda c: c["run"].update(dt_override=False)) == {}
+    assert planned_after(work, lambda c: c["run"].update(dt_override=True)) == {"all": 1, "claims": 1}
+
+
 def test_invalid_config_is_refused_before_any_job(work, tmp_path):
     before = {p: p.stat().st_mtime_ns for p in (work / "results").rglob("*") if p.is_file()}
     cfg = tiny_config()

@@ -202,10 +202,11 @@ def run_rule(run, name):
 
 def variant_intermediates(name):
     """The intermediates of the variant ``name`` that its claims and optima are built from:
-    what its `all` lists as data but the basins, the hysteresis loop and the lock-in
-    frequencies (no claim reads them) and, unless its Lyapunov check samples them, the
-    regime maps (a variant's figures alone do not justify their cost)."""
-    unread = ["basin_chunk", "gather_basin", "hysteresis_curve", "frequency_curve"]
+    what its `all` lists as data but the basins, the hysteresis loop, the lock-in
+    frequencies and the swarm's check landscapes (no claim reads them) and, unless its
+    Lyapunov check samples them, the regime maps (a variant's figures alone do not justify
+    their cost)."""
+    unread = ["basin_chunk", "gather_basin", "hysteresis_curve", "frequency_curve", "pso_landscape"]
     if not variant_rule(name, "lyapunov_check").input.maps:
         unread += ["map_chunk", "gather_map"]
     skip = [variant_rule(name, r).rule for r in unread]

@@ -56,11 +56,10 @@ rule pso_landscape:
 
 
 rule pso_optima:
-    """The optima table: a fresh evaluation of each optimum, its regime at Omega = 1,
-    and PSO's best cost beside the grid's."""
+    """The optima table: a fresh evaluation of each optimum and its regime at Omega = 1
+    (the landscapes are pso_check's: an edit of the grid reruns only the check)."""
     input:
         runs=expand(rules.pso_run.output[0], flow=PSO_FLOWS, criterion=PSO["criteria"]),
-        landscapes=expand(rules.pso_landscape.output[0], flow=PSO_FLOWS),
         code=code("pso_optima.py"),
         kernels=rules.compile_kernels.output.done,
     output:
@@ -69,7 +68,6 @@ rule pso_optima:
             category="Tables",
             caption="../report/pso_optima.rst",
         ),
-        check="results/tables/pso_check.csv",
     log:
         "results/logs/pso_optima.log",
     benchmark:
@@ -89,11 +87,30 @@ rule pso_optima:
         "../scripts/pso_optima.py"
 
 
+rule pso_check:
+    """PSO's best cost beside the grid's (vivnes.analysis.swarm_check)."""
+    input:
+        runs=rules.pso_optima.input.runs,
+        landscapes=expand(rules.pso_landscape.output[0], flow=PSO_FLOWS),
+        code=code("pso_check.py"),
+    output:
+        "results/tables/pso_check.csv",
+    log:
+        "results/logs/pso_check.log",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    script:
+        "../scripts/pso_check.py"
+
+
 rule pso_optima_md:
     """The optima table and the swarm-versus-grid check as Markdown."""
     input:
         optima=rules.pso_optima.output.csv,
-        check=rules.pso_optima.output.check,
+        check=rules.pso_check.output[0],
         code=code("pso_optima_md.py"),
     output:
         "results/tables/pso_optima.md",
@@ -224,7 +241,7 @@ rule plot_pso_diagnostics:
     """The cost landscapes with the swarm's path, and the convergence of the best cost."""
     input:
         runs=rules.pso_optima.input.runs,
-        landscapes=rules.pso_optima.input.landscapes,
+        landscapes=rules.pso_check.input.landscapes,
         code=code("plot_pso_diagnostics.py"),
     output:
         landscape_pdf="results/fig_pso_landscape.pdf",

@@ -3,8 +3,9 @@ optima table.
 
 :func:`run_pso` minimises a cost of :class:`vivnes.study.objective.Objective` with pyswarms'
 GlobalBestPSO (pyswarms kept from writing its log file into the working directory);
-:func:`optima_table` evaluates the optima afresh and checks them against the grid
-landscape, and :func:`optimum_design` reads an optimum back from the table.
+:func:`optima_table` evaluates the optima afresh (their check against the grid landscape is
+:func:`vivnes.analysis.swarm_check.swarm_check`), and :func:`optimum_design` reads an optimum
+back from the table.
 """
 from __future__ import annotations
 
@@ -147,20 +148,18 @@ OPTIMA_COLUMNS = ("criterion", "flow", "Omega_lo", "Omega_hi", "n_flow", "m_r", 
                   "A", "A_LO", "S", "nes_share", "dissipated_share", "regime", "U")
 
 
-def optima_table(runs: list[dict], landscapes: dict[str, pd.DataFrame], base: Parameters,
-                 zeta_theta: float, flows: dict[str, Flow], thresholds=None,
-                 sim_options: dict | None = None) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """The optima table and the swarm-versus-grid check.
+def optima_table(runs: list[dict], base: Parameters, zeta_theta: float, flows: dict[str, Flow],
+                 thresholds=None, sim_options: dict | None = None) -> pd.DataFrame:
+    """The optima table.
 
     ``runs`` are the metadata of :func:`run_pso` outputs (criterion, flow,
-    best_m_r, best_r_r, best_cost); ``landscapes`` the :func:`~vivnes.study.objective.landscape` tables
-    by flow name.  Each optimum is evaluated afresh (its ``cost`` column) and
+    best_m_r, best_r_r, best_cost).  Each optimum is evaluated afresh (its ``cost`` column) and
     classified at Omega = 1, where its ``dissipated_share`` is also taken: the share [%]
     of the fluid force's work on the cylinder that the NES damper dissipates over the
     permanent regime (docs/model.md §16.4), from the same run.
     """
     sim_options = sim_options or {}
-    rows, checks = [], []
+    rows = []
     designs = [design_at_omega1(base, r["best_m_r"], r["best_r_r"], zeta_theta) for r in runs]
     at1 = run_with_baseline(designs, thresholds=thresholds, **sim_options)
     for i, r in enumerate(runs):
@@ -174,15 +173,4 @@ def optima_table(runs: list[dict], landscapes: dict[str, pd.DataFrame], base: Pa
                      "nes_share": float(ev.nes_share),
                      "dissipated_share": float(at1.nes.dissipated_share[i]), "regime": str(at1.regime[i]),
                      "U": designs[i].U})
-        land = landscapes[r["flow"]]
-        k = int(np.argmin(land[f"cost_{r['criterion']}"].to_numpy()))
-        gm, gr = np.unique(land.m_r), np.unique(land.r_r)
-        checks.append({"criterion": r["criterion"], "flow": r["flow"], "pso_cost": r["best_cost"],
-                       "grid_cost": float(land[f"cost_{r['criterion']}"].iloc[k]),
-                       "pso_m_r": r["best_m_r"], "pso_r_r": r["best_r_r"],
-                       "grid_m_r": float(land.m_r.iloc[k]), "grid_r_r": float(land.r_r.iloc[k]),
-                       "dm_r": float(gm[1] - gm[0]), "dr_r": float(gr[1] - gr[0]),
-                       "pso_at_least_as_good": r["best_cost"]
-                       <= float(land[f"cost_{r['criterion']}"].iloc[k])})
-    table = pd.DataFrame(rows, columns=list(OPTIMA_COLUMNS))
-    return table, pd.DataFrame(checks)
+    return pd.DataFrame(rows, columns=list(OPTIMA_COLUMNS))
