@@ -160,7 +160,7 @@ def test_archive_of_the_tiny_build_verifies_on_a_fresh_rebuild(tiny_absorbers, t
     from wfhelp import copy_run, smk
 
     d = copy_run(tiny_absorbers, tmp_path / "a")
-    (d / "results" / "tmd.parquet").write_bytes(b"a CLI run saved under results/")  # no result
+    (d / "results" / "my_plot.pdf").write_bytes(b"%PDF-1.4 a figure saved under results/ by hand")
     r = smk(d, "archive")
     assert r.returncode == 0, r.stdout + r.stderr
     (tgz,) = (d / "results" / "archive").glob("vivnes-*-results.tar.gz")
@@ -168,7 +168,7 @@ def test_archive_of_the_tiny_build_verifies_on_a_fresh_rebuild(tiny_absorbers, t
     # the archive holds every file the configuration makes, and nothing else under results/
     with tarfile.open(tgz) as tar:
         members = {m.name for m in tar.getmembers() if m.name.startswith("results/")}
-    assert members == set(archive.result_files(d)) - {"results/tmd.parquet"} and len(members) > 100
+    assert members == set(archive.result_files(d)) - {"results/my_plot.pdf"} and len(members) > 100
     assert archive.verify(tgz, d).ok  # the stray file listed as extra, not failed
     r = smk(d, "archive", "--forcerun", "archive_results")  # the same results: the same bytes
     assert r.returncode == 0, r.stdout + r.stderr
