@@ -2,7 +2,8 @@
 a ``MANIFEST.sha256``, and :func:`verify`, which compares a built tree with it.
 
 The archive (:func:`write_archive`) holds, under ``results/``, the files it is given (the
-workflow's declared results), and beside them
+workflow's: the outputs of the jobs its targets need, :func:`vivnes.pipeline.jobplan.made_for`),
+and beside them
 
 - ``MANIFEST.sha256``: one ``<sha256>  <path>`` line per result file, sorted by path, in
   the format of ``sha256sum`` (so ``sha256sum -c MANIFEST.sha256`` checks it too);
@@ -18,11 +19,12 @@ It is byte-deterministic: members sorted by name, every mtime 0, owner and group
 no names, modes 0644, and a gzip header with no time and no file name.  The same results,
 config, environment, commit and CPU give the same bytes.
 
-:func:`verify` reads the manifest (from an archive or a ``MANIFEST.sha256``) and lists
-every file of the tree whose bytes differ, every listed file that is missing and every
-result file the manifest does not list (:func:`result_files`); any of them is a failure,
-except a table the archive's ``TOLERANCE.json`` compares by numbers whose numbers are
-within its tolerance (:func:`vivnes.pipeline.tolerance.compare_tables`, against the
+:func:`verify` reads the manifest (from an archive or a ``MANIFEST.sha256``; an archive's own
+result files are first checked against it) and lists every file of the tree whose bytes
+differ, every listed file that is missing and every result file the manifest does not list
+(:func:`result_files`: listed as extra, not compared, no failure); a differing or missing
+file is a failure, except a table the archive's ``TOLERANCE.json`` compares by numbers whose
+numbers are within its tolerance (:func:`vivnes.pipeline.tolerance.compare_tables`, against the
 archive's copy): that one passes, listed as "within tolerance" with its largest relative
 difference.  A ``MANIFEST.sha256`` alone holds no data: every file is compared by bytes.
 """
