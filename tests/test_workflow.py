@@ -146,6 +146,13 @@ def test_pso_setting_reruns_the_optimisation_only(work):
     assert jobs["pso_run"] == 6 and "sweep_curve" not in jobs and "regime_example" not in jobs
 
 
+def test_the_no_viv_level_reruns_the_regime_maps_only(work):
+    """Every plot job got the whole plot section, so plot.no_viv_A, which only the regime maps
+    draw, reran all of them."""
+    jobs = planned_after(work, lambda c: c["plot"].update(no_viv_A=2 * tiny_config()["plot"]["no_viv_A"]))
+    assert jobs == {"all": 1, "plot_regime_map": 2}
+
+
 def test_the_landscape_grid_reruns_the_check_not_the_optima(work):
     """The optima table once read the landscapes too: a grid edit reran the optima and the 17
     jobs after them, whose outputs came out byte-identical."""

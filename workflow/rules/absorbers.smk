@@ -188,7 +188,7 @@ rule absorbers_figure:
         mem_mb=500,
         runtime=5,
     params:
-        plot=config["plot"],
+        plot=PLOT,
         figure_m_r=ABSORBERS["figure_m_r"],
     script:
         "../scripts/absorbers_figure.py"

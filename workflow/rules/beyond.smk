@@ -109,7 +109,7 @@ rule plot_regime_map:
         mem_mb=500,
         runtime=5,
     params:
-        plot=config["plot"],
+        plot=config["plot"],  # no_viv_A too
         vary=lambda w: map_spec(w.map)["vary"],
         fixed=lambda w: map_spec(w.map)["fixed"],
         lockin_A_LO_min=REVIEW["lockin_A_LO_min"],
@@ -168,7 +168,7 @@ rule plot_hysteresis:
         mem_mb=500,
         runtime=5,
     params:
-        plot=config["plot"],
+        plot=PLOT,
         band_tol=HYST["band_tol"],
         U_per_U_r=U_PER_U_R,
     script:
@@ -194,7 +194,7 @@ rule plot_basins:
         mem_mb=500,
         runtime=5,
     params:
-        plot=config["plot"],
+        plot=PLOT,
         cases=BASINS["cases"],
         lyapunov_min=config["classifier"]["lyapunov_min"],
         initial=config["run"]["initial"],  # the paper's initial state, starred
@@ -254,7 +254,7 @@ rule plot_frequency:
         mem_mb=500,
         runtime=5,
     params:
-        plot=config["plot"],
+        plot=PLOT,
         U_per_U_r=U_PER_U_R,
         baseline_of=FREQ["baseline_of"],
     script:

@@ -91,6 +91,8 @@ REVIEW = config["review"]
 # what the jobs read of `run`: run.dt_override is the config checks' and the claims' alone, so
 # that setting it reruns only the claims
 RUN = {k: v for k, v in config["run"].items() if k != "dt_override"}
+# the layout every figure reads; plot.no_viv_A is the regime maps' alone (an edit reruns those)
+PLOT = {k: v for k, v in config["plot"].items() if k != "no_viv_A"}
 U_PER_U_R = m_per_s_per_U_r(config["physics"])  # m/s per unit of reduced velocity: f0 D
 
 

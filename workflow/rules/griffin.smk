@@ -95,7 +95,7 @@ rule griffin_figure:
         mem_mb=500,
         runtime=5,
     params:
-        plot=config["plot"],
+        plot=PLOT,
         factor=GRIFFIN["factor"],
     script:
         "../scripts/griffin_figure.py"
@@ -210,7 +210,7 @@ rule design_figure:
         mem_mb=500,
         runtime=5,
     params:
-        plot=config["plot"],
+        plot=PLOT,
     script:
         "../scripts/design_figure.py"
 
@@ -232,7 +232,7 @@ rule design_pareto:
         mem_mb=500,
         runtime=5,
     params:
-        plot=config["plot"],
+        plot=PLOT,
         m_r=CYLINDERS["pareto_m_r"],
         stroke_limit_D=CYLINDERS["stroke_limit_D"],
         paper={k: config["physics"][k] for k in ("m", "rho", "D", "zeta")},

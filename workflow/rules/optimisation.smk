@@ -204,7 +204,7 @@ rule plot_fig09:
         mem_mb=500,
         runtime=5,
     params:
-        plot=config["plot"],
+        plot=PLOT,
     script:
         "../scripts/plot_fig09.py"
 
@@ -230,7 +230,7 @@ rule plot_fig10:
         mem_mb=500,
         runtime=5,
     params:
-        plot=config["plot"],
+        plot=PLOT,
         zeta_theta=PSO["zeta_theta"],
         U_per_U_r=U_PER_U_R,
     script:
@@ -264,6 +264,6 @@ rule plot_pso_diagnostics:
         mem_mb=500,
         runtime=5,
     params:
-        plot=config["plot"],
+        plot=PLOT,
     script:
         "../scripts/plot_pso_diagnostics.py"

@@ -53,7 +53,7 @@ rule plot_regime:
         mem_mb=500,
         runtime=5,
     params:
-        plot=config["plot"],
+        plot=PLOT,
     script:
         "../scripts/plot_regime.py"
 
@@ -79,7 +79,7 @@ rule plot_phase:
         mem_mb=500,
         runtime=5,
     params:
-        plot=config["plot"],
+        plot=PLOT,
         figs=REGIME_CASES,
     script:
         "../scripts/plot_phase.py"

@@ -56,7 +56,7 @@ rule plot_bifurcation:
         mem_mb=500,
         runtime=5,
     params:
-        plot=config["plot"],
+        plot=PLOT,
         vary=lambda w: config["sweeps"][w.fig]["vary"],
         fixed=lambda w: config["sweeps"][w.fig]["fixed"],
         U_per_U_r=U_PER_U_R,
