@@ -7,7 +7,7 @@ from vivnes.pipeline.codeinputs import ImportCache, code_inputs, code_stamp
 from vivnes.pipeline.snakemake_internals import shared
 from vivnes.pipeline.archive import is_result
 from vivnes.pipeline.jobplan import made_for
-from vivnes.config.limits import basin_shards, map_shards
+from vivnes.config.limits import basin_shards, chaotic_cases, map_shards
 from vivnes.pipeline.report_order import figure_labels
 from vivnes.config.settings import curve_stems as settings_curve_stems
 from vivnes.config.settings import curve_value as settings_curve_value

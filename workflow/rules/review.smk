@@ -149,7 +149,7 @@ rule claims:
         chaos_from=config["run"]["tau_end"],
         lyapunov_min=config["classifier"]["lyapunov_min"],
         share_level=REVIEW["share_level"],
-        chaos_case=next(k for k in LYAP["cases"] if config["regimes"][k]["regime"] == "chaotic"),
+        chaos_case=chaotic_cases(config, LYAP["cases"])[0],  # the config checks hold one
         dt=config["run"]["dt"],
         dt_override=config["run"].get("dt_override", False),
         dt_fine=REVIEW["accuracy"]["dt_fine"],

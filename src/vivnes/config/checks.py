@@ -22,7 +22,7 @@ import re
 import numpy as np
 
 from vivnes.model.absorbers import ROWS
-from vivnes.config.limits import size_problems
+from vivnes.config.limits import chaotic_cases, size_problems
 from vivnes.model.params import FIELDS, ParameterError, Parameters, U_at_Omega, check_fields, is_number
 from vivnes.analysis.robustness import TABLE_COLUMNS
 from vivnes.analysis.design_chart import PAPER, m_star_value
@@ -230,9 +230,7 @@ def review_problems(config: dict) -> list[str]:
             lyapunov_windows(**L["windows"])
         except ValueError as exc:
             problems.append(f"review.lyapunov.windows: {exc}")
-    regimes = config.get("regimes", {})
-    if not any(isinstance(regimes.get(k), dict) and regimes[k].get("regime") == "chaotic"
-               for k in L["cases"]):
+    if not chaotic_cases(config, L["cases"]):
         problems.append(f"review.lyapunov.cases = [{', '.join(L['cases'])}] holds no regime example whose "
                         f"regimes.<name>.regime is chaotic; allowed: at least one (the claim \"the chaos "
                         f"persists\" follows it)")

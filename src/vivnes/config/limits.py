@@ -133,6 +133,13 @@ def job_integrations(config: dict) -> list[tuple[str, float, str]]:
     return out
 
 
+def chaotic_cases(config: dict, cases) -> list[str]:
+    """The regime examples among ``cases`` (names of ``regimes``) whose regime is chaotic, in
+    order (names the section lacks are left out)."""
+    regimes = config.get("regimes", {})
+    return [k for k in cases if isinstance(regimes.get(k), dict) and regimes[k].get("regime") == "chaotic"]
+
+
 #: CPU of one run of each Lyapunov method over the same tau, in RK4 runs (the kernel, 1):
 #: the tangent-linear equations along RK4 and along DOP853, at the review's tolerances
 #: (rtol 1e-10, atol 1e-12), on the chaotic regime example (Fig 6), medians of three
@@ -149,9 +156,7 @@ def lyapunov_integrations(config: dict) -> float:
     of each map by the kernel, the chaotic cases by DOP853 too with ``dop853_windows``."""
     L = lyapunov_settings(config["review"]["lyapunov"], config["run"])
     T, c = float(config["run"]["tau_end"]), LYAPUNOV_COST
-    regimes = config["regimes"]
-    chaotic = sum(1 for k in L["cases"] if isinstance(regimes.get(k), dict)
-                  and regimes[k].get("regime") == "chaotic")
+    chaotic = len(chaotic_cases(config, L["cases"]))
     check = (len(L["cases"]) * sum(c.values())
              + chaotic * L["check_members"] * (c["kernel"] + c["dop853_tangent"]))
     windows = (chaotic * (1 + L["ensemble"]) + L["map_sample"] * len(map_names(config))

@@ -94,10 +94,10 @@ def refusal_text(problems: list[str], overrides: dict | None, configfile: str = 
         m = _PATH.match(p)
         path = m.group(0) if m else None
         k = _set_by(path, keys) if path else None
-        setter = next((f for f, fk in reversed(by_file) if path and _sets_under(path, fk)), None)
-        from_file = setter is not None and (k is None or _set_by(path, dict(by_file)[setter]) == k
-                                            and dict(by_file)[setter][k] == keys[k])
-        if from_file:
+        setter, fk = next(((f, fk) for f, fk in reversed(by_file) if path and _sets_under(path, fk)),
+                          (None, {}))
+        # the file's, unless --config (merged after the files) gave the key another value
+        if setter is not None and (k is None or (k in fk and fk[k] == keys[k])):
             sources.append(f"--configfile {setter}")
             lines.append(f"{p} (this value came from --configfile {setter})")
         elif k is not None:

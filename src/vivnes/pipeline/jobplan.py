@@ -35,9 +35,13 @@ def made_for(rules, files) -> list[str]:
         if found is not None:
             start.append(found)
     for rule, wildcards in _jobs_upstream(rules, start):
-        out.update(apply_wildcards(str(o), wildcards) if rule.wildcard_names else str(o)
-                   for o in rule.output)
+        out.update(_filled(rule, o, wildcards) for o in rule.output)
     return sorted(out)
+
+
+def _filled(rule, pattern, wildcards: dict) -> str:
+    """One of the rule's file patterns with the job's wildcards filled in."""
+    return apply_wildcards(str(pattern), wildcards) if rule.wildcard_names else str(pattern)
 
 
 def _static_inputs(rule, wildcards: dict) -> list[str]:
@@ -47,7 +51,7 @@ def _static_inputs(rule, wildcards: dict) -> list[str]:
     for f in rule.input:
         if callable(f):
             continue
-        out.append(apply_wildcards(str(f), wildcards) if rule.wildcard_names else str(f))
+        out.append(_filled(rule, f, wildcards))
     return out
 
 
