@@ -46,6 +46,21 @@ def test_the_rules_read_the_winners():
     assert "c m_r 0.05: rotational_nes" in nes.evidence.iloc[1]
 
 
+def test_with_no_mistuned_row_the_mistuning_rules_are_undetermined_not_failed():
+    nominal = _rows({"tmd": 0.8, "cubic_nes": 0.6})
+    none = verdicts(winners(nominal[nominal.detune == 0.0]))  # cylinders.detune: []
+    assert list(none.verdict) == ["holds", "does not hold", "does not hold", "undetermined", "undetermined"]
+    assert "1 without a mistuned row to judge (cylinders.detune)" in none.evidence.iloc[3]
+    # one cell judged and robust, one without a mistuned row: a rule on every cell is undetermined ...
+    other = _rows({"tmd": 0.7, "cubic_nes": 0.6}).assign(cell="d")
+    two = pd.concat([_rows({"tmd": 0.8, "cubic_nes": 0.6}), other[other.detune == 0.0]])
+    assert list(verdicts(winners(two)).verdict[3:]) == ["undetermined", "undetermined"]
+    # ... and fails where the judged cell's winner changes under mistuning
+    flips = _rows({"tmd": 0.8, "cubic_nes": 0.6}, {"tmd": 0.5, "cubic_nes": 0.6})
+    assert list(verdicts(winners(pd.concat([flips, other[other.detune == 0.0]]))).verdict[3:]) == [
+        "does not hold", "does not hold"]
+
+
 def test_the_verdicts_in_the_claims_form_keep_their_words():
     rows = verdicts(winners(_rows({"tmd": 0.5, "rotational_nes": 0.7}, {"tmd": 0.6, "rotational_nes": 0.4})))
     c = claims_like(rows)
@@ -163,12 +178,52 @@ def test_the_pareto_front_keeps_the_undominated_points_and_the_paper_cell_is_fou
     (lambda c: c.update(zeta=[0.02, 0.0200000001]), "cylinders.zeta[0] and cylinders.zeta[1] are one value"),
     (lambda c: c["U_r"].update(start=9.0, stop=3.0), "cylinders.U_r: stop (3.0) must be greater than start"),
     (lambda c: c.update(detune=[0.0]), "cylinders.detune[0] = 0.0 is the nominal structure"),
+    (lambda c: c.update(detune=[0.1, 0.1000000001]), "cylinders.detune[0] and cylinders.detune[1] are one "
+                                                      "mistuning"),
     (lambda c: c.update(pareto_m_r=0.07), "cylinders.pareto_m_r (0.07) is not one of cylinders.m_r"),
 ])
 def test_wrong_grid_values_are_refused_naming_the_key(edit, words):
     cfg = tiny_config()
     edit(cfg["cylinders"])
     assert any(words in p for p in griffin_problems(cfg)), griffin_problems(cfg)
+
+
+@pytest.mark.parametrize("edit, words", [
+    # a reduced velocity of 500: the wake past one RK4 step per shedding period
+    (lambda c: c.update(U_r={"start": 0.01, "stop": 500.0, "n": 7}), "cylinders.U_r.stop = "),
+    (lambda c: c.update(landscape_n=1000), "design_cell (landscape): would need about"),
+])
+def test_the_charts_cylinders_and_grids_are_checked_as_the_other_studies(edit, words):
+    from vivnes.config.checks import config_problems
+
+    cfg = tiny_config()
+    assert config_problems(cfg) == []
+    edit(cfg["cylinders"])
+    assert any(p.startswith(words) for p in config_problems(cfg)), config_problems(cfg)
+
+
+def test_a_mass_ratio_below_the_critical_mass_is_refused_naming_what_is_allowed():
+    cfg = tiny_config()
+    cfg["cylinders"]["m_star"] = [0.5]
+    schema = str(REPO / "workflow" / "schemas" / "config.schema.yaml")
+    assert schema_problems(cfg, schema) == ["cylinders.m_star[0]: 0.5 is not valid under any of the given "
+                                            "schemas; allowed: a number above 0.54 or paper"]
+
+
+@pytest.mark.parametrize("key, value", [("zeta", [0.0, 0.02]), ("m_r", [0.05, 1.5])])
+def test_a_zero_damping_or_a_budget_past_1_is_refused_by_the_schema(key, value):
+    cfg = tiny_config()
+    cfg["cylinders"][key] = value
+    schema = str(REPO / "workflow" / "schemas" / "config.schema.yaml")
+    problems = schema_problems(cfg, schema)
+    assert any(p.startswith(f"cylinders.{key}[") for p in problems), problems
+
+
+def test_a_griffin_wake_named_as_another_wakes_curves_is_refused():
+    cfg = tiny_config()
+    cfg["griffin"]["wakes"]["paper_curves"] = {"lam": 0.3, "A0": 11.0}
+    (msg,) = [p for p in griffin_problems(cfg) if "_curves" in p]
+    assert msg.startswith("griffin.wakes.paper_curves: a name ending in _curves is the file of wake paper's")
 
 
 def test_the_paper_entry_is_the_physics_cylinder_exactly_and_its_cell_is_found():
@@ -383,3 +438,29 @@ def test_the_paper_cell_is_the_absorber_study_at_the_same_settings(chart_run):
         flag = flags.loc[(b.absorber, b.m_r, b.detune)]
         ok = (b.S_band == b.S and flag == "same") if same else flag == "better"
         assert ok, (b.absorber, b.detune, flag)
+
+
+@pytest.mark.slow
+def test_a_deleted_cell_or_study_intermediate_is_rebuilt_by_its_target_and_edits_rerun_only_what_they_touch(
+        chart_run, tmp_path):
+    from wfhelp import planned, write_config
+
+    d = copy_run(chart_run, tmp_path / "work")
+    assert planned(d, target="cylinders") == {} and planned(d, target="absorbers") == {}
+
+    def after(edit):
+        cfg = tiny_config()
+        edit(cfg["cylinders"])
+        write_config(d, cfg)
+        try:
+            return planned(d, target="cylinders")
+        finally:
+            write_config(d, tiny_config())
+
+    # the table's keys and a cylinder added at the end rerun no other cell
+    assert "design_cell" not in after(lambda c: c.update(stroke_limit_D=0.5))
+    assert after(lambda c: c["m_star"].append(10.0))["design_cell"] == len(tiny_config()["cylinders"]["zeta"])
+    (d / "results" / "data" / "design" / "cell0.parquet").unlink()
+    (d / "results" / "data" / "absorbers" / "dop853.parquet").unlink()
+    assert planned(d, target="cylinders").get("design_cell") == 1
+    assert planned(d, target="absorbers").get("absorbers_dop853") == 1

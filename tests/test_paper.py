@@ -312,11 +312,15 @@ def test_paper_without_tex_stops_before_any_job_naming_the_install(tmp_path):
         if p.name not in article.TEX_PROGRAMS and not (bindir / p.name).exists():
             (bindir / p.name).symlink_to(p)
     env = dict(os.environ, PATH=str(bindir))
-    r = forkrun.run(smk_cmd(d, "paper"), env=env)
-    assert r.returncode != 0
-    problem = [line for line in (r.stdout + r.stderr).splitlines() if article.TEX_INSTALL in line]
-    assert problem and "latexmk" in problem[0], r.stdout + r.stderr
-    assert not (d / "results").exists()  # no job ran
+    # `paper`, and whatever else plans the article's compile (its rule, its files)
+    for target in ("paper", "paper_pdf", "results/paper/article.log"):
+        r = forkrun.run(smk_cmd(d, target), env=env)
+        assert r.returncode != 0, target
+        problem = [line for line in (r.stdout + r.stderr).splitlines() if article.TEX_INSTALL in line]
+        assert problem and "latexmk" in problem[0], r.stdout + r.stderr
+        assert not (d / "results").exists()  # no job ran
+    # a target that compiles no article is not refused
+    assert forkrun.run(smk_cmd(d, "-n", "results/fig02.pdf"), env=env).returncode == 0
 
 
 def test_saved_figures_embed_truetype_not_type3_fonts(tmp_path):

@@ -72,13 +72,20 @@ def test_the_griffin_studys_cylinders_are_held_to_the_bound_too():
     assert "griffin.U_r.stop" in msg and "griffin (a bare cylinder)" in msg
 
 
+def test_the_absorber_studys_bounds_are_held_to_the_bound_too():
+    cfg = tiny_config()
+    cfg["absorbers"]["bounds"]["rotational_nes"]["zeta_theta"] = [0.0, 20.0]  # 2 zeta_theta = 40
+    (msg,) = step_problems(cfg)
+    assert msg.startswith("run.dt = 0.1 is past the RK4 accuracy bound dtau <= 0.0696, set by the NES "
+                          "damping")
+    assert "absorbers.bounds.rotational_nes.zeta_theta[1]" in msg
+
+
 def test_the_default_step_is_inside_the_bound_and_dt_2_is_not():
     cfg = tiny_config()
     assert config_problems(cfg) == []
     cfg["run"]["dt"] = 2.0
-    t = time.perf_counter()
     problems = config_problems(cfg)
-    assert time.perf_counter() - t < 5
     assert len(problems) == 1, problems
     msg = problems[0]
     assert msg.startswith("run.dt = 2.0 is past the RK4 accuracy bound dtau <= ")

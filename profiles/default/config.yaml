@@ -1,6 +1,7 @@
 # the local run: 2 cores (snakemake uses this profile automatically)
 cores: 2
-rerun-incomplete: false
+# (no rerun-incomplete here: Snakemake applies this profile over --profile's, key by key, so
+# a value here would overrule profiles/slurm's rerun-incomplete: true)
 printshellcmds: false
 # Snakemake's default (ilp) solves a linear programme in a CBC subprocess at every pass of
 # its scheduling loop; on 2 cores that takes CPU from the jobs (docs/performance.md).  Every

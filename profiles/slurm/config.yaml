@@ -1,7 +1,9 @@
 # Run the pipeline on a SLURM cluster through snakemake-executor-plugin-slurm:
 #   snakemake --profile profiles/slurm all
-# Set your site's partition (and account, or pass --slurm-no-account) below or on the
-# command line, e.g. --default-resources slurm_partition=short slurm_account=myproj.
+# Set your site's partition (and slurm_account, or pass --slurm-no-account) below, in
+# default-resources: a --default-resources on the command line replaces that whole list
+# (mem_mb, runtime and cpus_per_task too), so repeat them there if you use it.
+# profiles/default (cores: 2, the greedy scheduler) applies too, as the workflow's profile.
 executor: slurm
 jobs: 50                  # at most this many jobs queued or running at once
 latency-wait: 60          # seconds to wait for outputs on a shared file system

@@ -199,6 +199,9 @@ rule absorbers:
     input:
         rules.absorbers_table.output,
         rules.absorbers_figure.output,
+        # the intermediates too, so that a deleted one is rebuilt (as `all` requests its own)
+        rules.absorbers_evaluate.output,
+        rules.absorbers_dop853.output,
         ABSORBER_OPTIMA,
         expand(rules.absorbers_optimise.output.landscape, row=ABSORBER_OPTIMISED, m=ABSORBER_MASSES),
     localrule: True

@@ -117,6 +117,12 @@ GRIFFIN_OUTPUTS = (
 # Issue 35, item 2: the design chart (docs/model.md §20.7), `snakemake -j2 cylinders` (not in `all`)
 CYLINDERS = config["cylinders"]
 DESIGN_CELLS = range(len(CYLINDERS["m_star"]) * len(CYLINDERS["zeta"]))
+# cell k's own cylinder (m* then zeta, chart_cells' order): each job gets its own, so that a
+# cylinder added at the end of cylinders.m_star reruns no other cell
+DESIGN_CYLINDERS = [(m, z) for m in CYLINDERS["m_star"] for z in CYLINDERS["zeta"]]
+# the cylinders keys a cell reads (stroke_limit_D, pareto_m_r and variants are the table's and
+# the robustness study's)
+CELL_KEYS = ("U_r", "band_n", "m_r", "detune", "swarm", "landscape_n", "seeds")
 # the paper's own cylinder (cylinders.m_star's `paper` at physics.zeta), or None: there the chart
 # also optimises for the paper's band, as the absorber study, and is held to the study's rows
 PAPER_CELL = paper_cell_index(CYLINDERS["m_star"], CYLINDERS["zeta"], config["physics"]["zeta"])
@@ -144,7 +150,9 @@ rule design_cell:
         run=RUN,
         classifier=config["classifier"],
         griffin={k: GRIFFIN[k] for k in ("C_A", "fluids", "water_below_m_star", "lockin_fraction")},
-        cylinders=CYLINDERS,
+        cylinders={k: CYLINDERS[k] for k in CELL_KEYS},
+        m_star=lambda w: DESIGN_CYLINDERS[int(w.k)][0],
+        zeta=lambda w: DESIGN_CYLINDERS[int(w.k)][1],
         zeta_theta=PSO["zeta_theta"],
         band=PSO["flows"]["band"],
         wide=ABSORBERS["wide"],
@@ -246,4 +254,7 @@ rule cylinders:
         rules.design_table.output,
         rules.design_figure.output,
         rules.design_pareto.output,
+        # the cells too, so that a deleted one is rebuilt
+        expand(rules.design_cell.output.table, k=DESIGN_CELLS),
+        expand(rules.design_cell.output.designs, k=DESIGN_CELLS),
     localrule: True

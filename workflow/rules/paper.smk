@@ -4,7 +4,6 @@
 import glob
 
 from vivnes import __version__ as VIVNES_VERSION
-from vivnes.present.article import tex_problem
 
 PAPER = {"robustness": False, "design_chart": False, **(config.get("paper") or {})}  # the schema's defaults
 PAPER_SOURCES = sorted(
@@ -32,13 +31,9 @@ PAPER_FIGURES = [
 # paper.design_chart: the chart's outputs, which `paper` requests (never a variant's: the
 # robustness table does not run the chart per variant, docs/model.md §18.1)
 PAPER_CHART = [str(f) for f in rules.cylinders.input] if PAPER["design_chart"] else []
-# the targets that need TeX, and (with paper.robustness) the variants' modules
+# the article's targets, which (with paper.robustness) need the variants' modules
 PAPER_TARGETS = {"paper", "results/paper/article.pdf"}
 PAPER_VARIANT_TARGETS = PAPER_TARGETS if PAPER["robustness"] else set()
-if VARIANT is None and PAPER_TARGETS & set(map(os.path.normpath, command_line_targets())):
-    _problem = tex_problem()
-    if _problem:
-        raise ValueError(_problem)
 
 
 rule paper_numbers:
@@ -204,7 +199,7 @@ rule archive_results:
     MANIFEST.sha256, the config as read, the packages' versions, the commit and the CPU, as
     one deterministic .tar.gz."""
     input:
-        results=lambda w: sorted({str(f) for f in [*rules.all.input, *rules.absorbers.input, *ARCHIVE_NEEDS]}),
+        results=lambda w: archive_files(),
         code=code("archive_results.py"),
     output:
         f"results/archive/vivnes-{VIVNES_VERSION}-results.tar.gz",
@@ -228,5 +223,5 @@ rule archive:
     `all`), and every file it packs (a deleted one is rebuilt)."""
     input:
         rules.archive_results.output,
-        lambda w: sorted({str(f) for f in [*rules.all.input, *rules.absorbers.input, *ARCHIVE_NEEDS]}),
+        lambda w: archive_files(),
     localrule: True

@@ -456,16 +456,16 @@ properties:
           anyOf:
             - {type: number, exclusiveMinimum: 0.54}
             - {const: paper}
-      zeta:
-        type: array
-        minItems: 1
-        uniqueItems: true
-        items: {type: number, minimum: 0}
-      m_r:
+      zeta:  # above 0: the chart places each cell at alpha = (m* + C_A) zeta on a log axis
         type: array
         minItems: 1
         uniqueItems: true
         items: {type: number, exclusiveMinimum: 0}
+      m_r:  # as absorbers.m_r
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0, maximum: 1}
       U_r: {$ref: "#/$defs/grid"}
       band_n: {type: integer, minimum: 2}
       swarm:

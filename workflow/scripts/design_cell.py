@@ -14,13 +14,14 @@ from vivnes.study.objective import Flow
 def main(
     path_to_output,
     path_to_designs,
-    k,
     *,
     physics,
     run,
     classifier,
     griffin,
     cylinders,
+    m_star,
+    zeta,
     zeta_theta,
     band,
     wide,
@@ -33,15 +34,9 @@ def main(
     log,
 ):
     base = settings.parameters(physics, run)
-    cells = chart_cells(
-        base,
-        cylinders["m_star"],
-        cylinders["zeta"],
-        griffin["C_A"],
-        griffin["fluids"],
-        griffin["water_below_m_star"],
-    )
-    cell = list(cells.itertuples(index=False))[int(k)]
+    g = griffin
+    cells = chart_cells(base, [m_star], [zeta], g["C_A"], g["fluids"], g["water_below_m_star"])
+    cell = next(cells.itertuples(index=False))
     log.info(
         "design chart cell %s: m = %g kg/m, rho = %g kg/m^3 (%s)", cell.cell, cell.m, cell.rho, cell.fluid
     )
@@ -88,7 +83,6 @@ if __name__ == "__main__":
     main(
         snakemake.output.table,
         snakemake.output.designs,
-        snakemake.wildcards.k,
         log=job_logger(snakemake.log[0], snakemake.params),
         **snakemake.params,
     )

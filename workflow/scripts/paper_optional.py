@@ -9,11 +9,11 @@ from vivnes.present.article import design_chart_tex, robustness_tex
 ROBUSTNESS = ("The claims' verdicts under each variant of the assumptions (generated from "
               r"\texttt{results/tables/robustness.csv}; \texttt{snakemake -j2 robustness}).")
 NO_ROBUSTNESS = (r"The robustness table is not part of this build (\texttt{paper.robustness: false}); "
-                 r"with \texttt{paper.robustness: true} the article includes it, after "
-                 r"\texttt{snakemake -j2 robustness} has run the variants.")
+                 r"with \texttt{paper.robustness: true}, \texttt{snakemake -j2 paper} runs the variants "
+                 r"(as \texttt{snakemake -j2 robustness}) and the article includes it.")
 NO_DESIGN_CHART = (r"The design chart is not part of this build (\texttt{paper.design\_chart: false}); "
-                   r"with \texttt{paper.design\_chart: true} the article includes its figure and "
-                   r"verdicts, after \texttt{snakemake -j2 cylinders} has built it.")
+                   r"with \texttt{paper.design\_chart: true}, \texttt{snakemake -j2 paper} builds it (as "
+                   r"\texttt{snakemake -j2 cylinders}) and the article includes its figure and verdicts.")
 
 #: part (the ``paper.*`` key, the rule's input, output and param) -> (its LaTeX from its CSV,
 #: the sentence when it is not built)

@@ -248,12 +248,21 @@ def verdicts(w: pd.DataFrame, stroke_limit: float | None = None) -> pd.DataFrame
     tag = "" if stroke_limit is None else f" (stroke <= {float(stroke_limit):g} D)"
     among = "" if stroke_limit is None else f" among the rows of stroke_over_D <= {float(stroke_limit):g}"
 
-    def row(claim, hits, rule, want_all, note=False):
-        k = int(hits.sum())
+    def row(claim, hits, rule, want_all, note=False, known=None):
+        # known: where the rule can be judged at all (a mistuning rule: where a mistuned row was
+        # run); a rule on every cell with one unknown cannot hold, and none known is undetermined
+        known = np.ones(n, bool) if known is None else known
+        k, u = int(hits.sum()), int(n - known.sum())
         where = "; ".join(f"{c} m_r {m:g}: {a}" for c, m, a in zip(w.cell[hits], w.m_r[hits], w.winner[hits]))
-        ok = (k == n) if want_all else (k > 0)
-        verdict = "undetermined" if n == 0 else ("holds" if ok else "does not hold")
+        if want_all:
+            fails = int((known & ~hits).sum())
+            verdict = "does not hold" if fails else ("undetermined" if u else "holds")
+        else:
+            verdict = "holds" if k > 0 else ("undetermined" if u else "does not hold")
+        verdict = "undetermined" if n == 0 else verdict
         evidence = f"{k} of {n} cells and budgets" + (f" ({where})" if where and not want_all else "")
+        if u:
+            evidence += f"; {u} without a mistuned row to judge (cylinders.detune)"
         return {
             "claim": claim + tag,
             "evidence": evidence + (_spread_note(w) if note else ""),
@@ -261,10 +270,10 @@ def verdicts(w: pd.DataFrame, stroke_limit: float | None = None) -> pd.DataFrame
             "verdict": verdict,
         }
 
-    rob = w.robust_to_mistuning.astype("boolean").fillna(False).to_numpy(bool) if n else w.winner.isna()
-    fam = (
-        w.family_robust_to_mistuning.astype("boolean").fillna(False).to_numpy(bool) if n else w.winner.isna()
-    )
+    rob = w.robust_to_mistuning.astype("boolean")
+    fam = w.family_robust_to_mistuning.astype("boolean")
+    mistuned = rob.notna().to_numpy(bool)  # a cell and budget with no mistuned row has None
+    rob, fam = rob.fillna(False).to_numpy(bool), fam.fillna(False).to_numpy(bool)
     return pd.DataFrame(
         [
             row(
@@ -294,6 +303,7 @@ def verdicts(w: pd.DataFrame, stroke_limit: float | None = None) -> pd.DataFrame
                 "at every (m*, zeta, m_r) WIN still has the largest S_lockin on every "
                 "mistuned structure (cylinders.detune)",
                 True,
+                known=mistuned,
             ),
             row(
                 "the winner's family is robust to the mistunings",
@@ -302,6 +312,7 @@ def verdicts(w: pd.DataFrame, stroke_limit: float | None = None) -> pd.DataFrame
                 "NES: the rotational and cubic rows) still has the largest S_lockin on every mistuned "
                 "structure",
                 True,
+                known=mistuned,
             ),
         ]
     )

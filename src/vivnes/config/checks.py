@@ -33,7 +33,6 @@ from vivnes.config.settings import (
     grid,
     lyapunov_windows,
     m_per_s_per_U_r,
-    parameters,
     flow_speeds_in_m_per_s,
     map_names,
     regime_cases,
@@ -113,18 +112,19 @@ def _beyond_problems(config: dict) -> list[str]:
 DETUNE_RESOLUTION = 1e-6
 
 
-def _detune_problems(detune) -> list[str]:
-    """``absorbers.detune``: values at least :data:`DETUNE_RESOLUTION` apart, and none that
-    close to 0 but 0 itself (the nominal structure, always in the study)."""
+def _detune_problems(detune, key: str = "absorbers.detune", zero: bool = True) -> list[str]:
+    """``absorbers.detune`` (or ``cylinders.detune``, ``key``): values at least
+    :data:`DETUNE_RESOLUTION` apart, and none that close to 0 but (if ``zero``) 0 itself (the
+    nominal structure, always in the study; the chart refuses 0 too)."""
     problems, d = [], [float(x) for x in detune]
+    allowed = f"0 or |d| >= {DETUNE_RESOLUTION:g}" if zero else f"|d| >= {DETUNE_RESOLUTION:g}"
     for j, b in enumerate(d):
-        if b != 0.0 and abs(b) < DETUNE_RESOLUTION:
-            problems.append(f"absorbers.detune[{j}] = {detune[j]!r} is the nominal structure (|d| < "
-                            f"{DETUNE_RESOLUTION:g}), which the study always includes; allowed: 0 or "
-                            f"|d| >= {DETUNE_RESOLUTION:g}")
+        if (b != 0.0 or not zero) and abs(b) < DETUNE_RESOLUTION:
+            problems.append(f"{key}[{j}] = {detune[j]!r} is the nominal structure (|d| < "
+                            f"{DETUNE_RESOLUTION:g}), which the study always includes; allowed: {allowed}")
         for i, a in enumerate(d[:j]):
             if abs(a - b) < DETUNE_RESOLUTION:
-                problems.append(f"absorbers.detune[{i}] and absorbers.detune[{j}] are one mistuning "
+                problems.append(f"{key}[{i}] and {key}[{j}] are one mistuning "
                                 f"({detune[i]!r} and {detune[j]!r}); allowed: values at least "
                                 f"{DETUNE_RESOLUTION:g} apart")
                 break
@@ -278,10 +278,10 @@ def griffin_problems(config: dict) -> list[str]:
     if not any(abs(float(m) - float(c["pareto_m_r"])) <= 1e-9 * float(m) for m in c["m_r"]):
         problems.append(f"cylinders.pareto_m_r ({c['pareto_m_r']}) is not one of cylinders.m_r "
                         f"({', '.join(f'{float(m):g}' for m in c['m_r'])}); allowed: one of them")
-    for j, d in enumerate(c["detune"]):
-        if abs(float(d)) < DETUNE_RESOLUTION:
-            problems.append(f"cylinders.detune[{j}] = {d!r} is the nominal structure, which the chart always "
-                            f"includes; allowed: |d| >= {DETUNE_RESOLUTION:g}")
+    problems += _detune_problems(c["detune"], "cylinders.detune", zero=False)
+    problems += [f"griffin.wakes.{name}: a name ending in _curves is the file of wake "
+                 f"{name.removesuffix('_curves')}'s curves (results/data/griffin/{name}.parquet); "
+                 f"allowed: a name not ending in _curves" for name in g["wakes"] if name.endswith("_curves")]
     if not g["tau_permanent"] < g["tau_end"]:
         problems.append(f"griffin.tau_permanent ({g['tau_permanent']}) must be below griffin.tau_end "
                         f"({g['tau_end']})")
@@ -459,8 +459,25 @@ def schema_problems(config: dict, schema_path: str) -> list[str]:
     out = []
     for e in sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path))):
         msg = e.message if len(e.message) <= 300 else e.message[:297] + "..."
+        if e.validator in ("anyOf", "oneOf"):  # "... is not valid under any of the given schemas"
+            msg += "; allowed: " + " or ".join(_described(s) for s in e.validator_value)
         out.append(f"{key_path(e.absolute_path) or '(top level)'}: {msg}")
     return out
+
+
+def _described(schema: dict) -> str:
+    """A schema alternative in words, for a refused value of an ``anyOf``: ``paper``, a number
+    above 0.54, ..."""
+    if "const" in schema:
+        return repr(schema["const"]) if not isinstance(schema["const"], str) else schema["const"]
+    if "enum" in schema:
+        return "one of " + ", ".join(map(str, schema["enum"]))
+    kind = {"number": "a number", "integer": "an integer", "string": "a string", "boolean": "true or false",
+            "array": "a list", "object": "a mapping", "null": "null"}.get(schema.get("type"), "a value")
+    bounds = [f"{w} {schema[k]:g}" for k, w in (("exclusiveMinimum", "above"), ("minimum", "at least"),
+                                                 ("exclusiveMaximum", "below"), ("maximum", "at most"))
+              if isinstance(schema.get(k), (int, float))]
+    return " ".join([kind, " and ".join(bounds)]).strip()
 
 
 #: The configuration's sections: a key path in a message starts with one of them.
@@ -502,9 +519,10 @@ def _labels(config: dict) -> dict[str, str]:
     return lab
 
 
-def case_problem(config: dict, design: dict[str, tuple[float, str]], plausible: bool = True) -> str | None:
-    """Why the Parameters of ``physics`` + ``run`` + ``design`` ({field: (value, key
-    path)}) are refused, naming key paths, or None."""
+def _case_parameters(config: dict, design: dict[str, tuple[float, str]]):
+    """The Parameters of ``physics`` + ``run`` + ``design`` ({field: (value, key path)}; an
+    absorber's name too), and the key path of each field; ``ParameterError`` naming the key
+    path of a refused field."""
     physics, run = config["physics"], config["run"]
     values = {f: getattr(Parameters, f) for f in FIELDS}  # class defaults
     values.update(physics)
@@ -515,11 +533,16 @@ def case_problem(config: dict, design: dict[str, tuple[float, str]], plausible: 
         values[f] = v
         lab[f] = path
     label = lambda f: lab.get(f, f"{f} (default)")  # noqa: E731
+    return Parameters(**check_fields(values, label)), label
+
+
+def case_problem(config: dict, design: dict[str, tuple[float, str]], plausible: bool = True) -> str | None:
+    """Why the Parameters of ``physics`` + ``run`` + ``design`` ({field: (value, key
+    path)}) are refused, naming key paths, or None."""
     try:
-        v = check_fields(values, label)
+        p, label = _case_parameters(config, design)
     except ParameterError as exc:
         return str(exc)
-    p = Parameters(**v)
     if plausible and p.Omega * p.dt > MAX_OMEGA_DT:
         U_max = U_at_Omega(MAX_OMEGA_DT / p.dt, p)
         return (f"{label('U')} = {p.U!r} m/s is implausible: Omega = {p.Omega:.4g} at {label('dt')} = "
@@ -639,13 +662,40 @@ def _griffin_cases(config: dict) -> list[dict]:
     return cases
 
 
+def _cylinder_cases(config: dict) -> list[dict]:
+    """The design chart's bare cylinders (as :func:`vivnes.study.design.chart_cells` makes them)
+    at the lightest and heaviest m*, the smallest and largest zeta, and the ends of its U_r grid;
+    the absorbers on them are the absorber study's rows, whose bounds :func:`_absorber_cases` holds."""
+    c, g, ph = config["cylinders"], config["griffin"], config["physics"]
+    m_stars = [m_star_value(v, ph["m"], ph["rho"], ph["D"]) for v in c["m_star"]]
+    by_mass = sorted(range(len(m_stars)), key=lambda k: m_stars[k])
+    by_zeta = sorted(range(len(c["zeta"])), key=lambda k: float(c["zeta"][k]))
+    U_r = [(float(u) * m_per_s_per_U_r(ph), path) for u, path in _ends(c["U_r"], "cylinders.U_r")]
+    cases = []
+    for i in sorted({by_mass[0], by_mass[-1]}):
+        for j in sorted({by_zeta[0], by_zeta[-1]}):
+            z = float(c["zeta"][j])
+            if c["m_star"][i] == PAPER:
+                m, rho = (ph["m"], "physics.m"), (ph["rho"], "physics.rho")
+            else:
+                cyl = grid_cylinder(m_stars[i], (m_stars[i] + g["C_A"]) * z, g["C_A"], g["fluids"],
+                                    g["water_below_m_star"], float(ph["D"]))
+                m = (cyl["m"], f"cylinders.m_star[{i}]")
+                rho = (cyl["rho"], f"griffin.fluids.{cyl['fluid']}.rho")
+            cell = {"m_r": (0.0, "cylinders (a bare cylinder)"), "m": m, "rho": rho,
+                    "zeta": (z, f"cylinders.zeta[{j}]")}
+            cases += [{**cell, "U": U} for U in U_r]
+    return cases
+
+
 def configured_cases(config: dict) -> list[dict[str, tuple[float, str]]]:
     """The designs at the corners of everything the workflow will integrate: every
     regime example, sweep curve, PSO bound, flow, map and basin grid, at the ends of
-    its U grid, and the Griffin study's cylinders, as {field: (value, key path)}."""
+    its U grid, and the Griffin study's and the design chart's cylinders, as {field: (value, key
+    path)}."""
     return (_regime_cases(config) + _sweep_cases(config) + _pso_cases(config) + _map_cases(config)
             + _basin_cases(config) + _accuracy_cases(config) + _absorber_cases(config)
-            + _griffin_cases(config))
+            + _griffin_cases(config) + _cylinder_cases(config))
 
 
 def _physics_only(config: dict) -> Parameters:
@@ -685,8 +735,8 @@ def step_problems(config: dict) -> list[str]:
         if "dt" in case:  # the review's own finer step
             continue
         try:
-            p = parameters(config["physics"], run, **{f: v for f, (v, _) in case.items()})
-        except (ValueError, TypeError):
+            p = _case_parameters(config, case)[0]
+        except ParameterError:
             continue  # refused by the case checks
         if within_bound(p, run["dt"], rel_tol):
             continue

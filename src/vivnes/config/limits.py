@@ -94,6 +94,10 @@ def job_sizes(config: dict) -> list[tuple[str, int, int, str]]:
         cases = len(ROWS) * len(ab["m_r"]) * (1 + len(ab["detune"]))
         out.append(("absorbers_evaluate", cases * max(band, ab["wide"]["n"]), 0,
                     "absorbers.m_r, absorbers.detune and absorbers.wide.n"))
+    cyl = config.get("cylinders")
+    if cyl:  # the design chart (`snakemake cylinders`): a cell's grid check, over its lock-in band
+        out.append(("design_cell (landscape)", cyl["landscape_n"] ** 2 * cyl["band_n"], 0,
+                    "cylinders.landscape_n^2 x cylinders.band_n"))
     return out
 
 

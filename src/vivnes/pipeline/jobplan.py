@@ -75,6 +75,21 @@ def _jobs_upstream(rules, start) -> list[tuple]:
     return list(seen.values())
 
 
+def runs_rule(rules, targets, name: str, default: str) -> bool:
+    """Whether building ``targets`` (rule names or files, as on the command line; none: the
+    rule ``default``) from scratch runs a job of the rule ``name`` (the TeX check: whether the
+    article is compiled)."""
+    by_name = {r.name: r for r in rules}
+    start = []
+    for t in targets or [default]:
+        if t in by_name:
+            if not by_name[t].has_wildcards():
+                start.append((by_name[t], {}))
+        elif (found := producer(rules, t)) is not None:
+            start.append(found)
+    return any(rule.name == name for rule, _ in _jobs_upstream(rules, start))
+
+
 def planned_jobs(rules, target) -> dict[str, int]:
     """{rule: jobs} of building ``target`` (a rule) from scratch: the target's job, the
     job that makes each file it requests, and theirs upstream."""

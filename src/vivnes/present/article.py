@@ -327,7 +327,9 @@ DESIGN_CHART_FIGURE = "\n".join([
     r"\caption{The design chart: the winning absorber row (largest $S$ over the cylinder's own lock-in "
     r"band, nominal structure) at each cylinder $(m^*, \zeta)$ and added-mass budget $m_r$, and each "
     r"row's residual $1 - S$ against the mass-damping $\alpha$.",
-    r"\rebuild{fig\_design\_chart}{cylinders, griffin, absorbers.bounds, absorbers.wide, pso, plot}}",
+    r"\rebuild{fig\_design\_chart}{cylinders, griffin.C\_A, griffin.fluids, griffin.water\_below\_m\_star, "
+    r"griffin.lockin\_fraction, absorbers.bounds, absorbers.wide, pso, classifier, review.accuracy, "
+    r"review.lockin\_A\_LO\_min, physics, run, plot}}",
     r"\label{fig:design_chart}", r"\end{figure}", ""])
 DESIGN_CHART_TEXT = (r"Of the chart's \designChartVerdictsTotal{} rules (Table~\ref{tab:design_chart}, "
                      r"Fig.~\ref{fig:design_chart}), \designChartVerdictsHold{} hold, "
@@ -392,8 +394,8 @@ def tex_problem() -> str | None:
 
     missing = [p for p in TEX_PROGRAMS if shutil.which(p) is None]
     if missing:
-        return (f"`snakemake paper` needs TeX Live ({', '.join(missing)} not found): install it with "
-                f"`{TEX_INSTALL}`")
+        return (f"the article (`snakemake paper`) needs TeX Live ({', '.join(missing)} not found): install "
+                f"it with `{TEX_INSTALL}`")
     return None
 
 
