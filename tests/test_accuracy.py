@@ -76,6 +76,14 @@ def test_optima_survival_on_synthetic_amplitudes():
     assert "RK4 S > nes_share; DOP853 S > nes_share (the same order)" in md
 
 
+def test_the_lockin_summary_gives_each_step_its_own_median():
+    t = synthetic_points().assign(source="x", U=1.0, dA_rk4=0.004, dA_rk4_fine=0.0003, in_lockin=True)
+    md = accuracy_markdown(t, {"dt_fine": 0.025, "rtol": 1e-10, "atol": 1e-12, "rel_tol": 0.01,
+                               "points_per_curve": 4, "points_in_lockin": 8})
+    assert ("Inside the curves' lock-in bands: 1 of 6 points depend on the integrator; median dA_rk4 "
+            "over the others: 4.00e-03, dA_rk4_fine: 3.00e-04.") in md
+
+
 def test_optimum_points_are_the_swarms_flow_points():
     base = Parameters()
     optima = pd.DataFrame({"criterion": ["S", "S"], "flow": ["band", "omega1"], "m_r": [0.2, 0.1],

@@ -106,6 +106,16 @@ def test_every_grid_problem_is_reported_in_order():
     assert keys == ["regimes.scan_U", "pso.fig10_U", "hysteresis.U", "run.tau_end", "run.dt"]
 
 
+def test_a_grid_of_one_value_twice_and_an_r_r_sweep_through_zero_are_refused():
+    cfg = tiny_config()
+    cfg["regimes"]["scan_U"]["stop"] = cfg["regimes"]["scan_U"]["start"]  # n points all at one U
+    cfg["sweeps"]["fig07"]["values"] = [0.0, 0.1]  # r_r = 0: no pendulum arm
+    msgs = config_problems(cfg)
+    assert any(m.startswith("regimes.scan_U: stop (1.2) must be greater than start (1.2)")
+               for m in msgs), msgs
+    assert "sweeps.fig07.values: r_r must be > 0" in msgs, msgs
+
+
 def test_the_shared_schema_is_parsed_once_and_left_as_it_was(tmp_path):
     """load_schema gives every caller of one schema text the same object (parsed once, as
     the workflow checks the main config and each variant): the checks and the canonical

@@ -22,6 +22,7 @@ def test_monotone():
     assert monotone([1, 2, 3], [1.0, 0.5, 3.0], increasing=True) == PARTLY
     assert monotone([1, 2, 3], [3.0, 2.0, 1.0], increasing=True) == NOT
     assert monotone([1, 2, 3], [3.0, 2.0, 1.0], increasing=False) == REPRODUCED
+    assert monotone([1, 2, 3], [1.0, 1.0, 2.0], increasing=True) == PARTLY  # a flat step: not strictly
 
 
 def test_larger_effect_and_counts():
@@ -33,6 +34,8 @@ def test_similar_with_less_mass():
     assert similar_with_less_mass(0.19, 0.91, [0.29, 0.3], [0.90, 0.89]) == REPRODUCED
     assert similar_with_less_mass(0.19, 0.70, [0.29, 0.3], [0.90, 0.89]) == PARTLY
     assert similar_with_less_mass(0.30, 0.70, [0.29, 0.3], [0.90, 0.89]) == NOT
+    # within tol of the worst energy optimum but not of the best: not similar
+    assert similar_with_less_mass(0.19, 0.85, [0.29, 0.3], [0.95, 0.80]) == PARTLY
 
 
 def curve(value, name, A, A_LO):

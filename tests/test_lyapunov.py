@@ -153,6 +153,10 @@ def test_review_table_and_report_on_short_windows():
     assert v.loc["fig06", "starts"] == 3 and math.isnan(v.loc["fig03", "starts"])
     md = lyapunov_markdown(t, THRESHOLD, 0.2)
     assert md.startswith("# The largest Lyapunov exponent") and "fig06:" in md and "Map sample" in md
+    for case, r in v.iterrows():  # each method's exponent under its own label
+        assert len({r.kernel, r.dop853_tangent, r.rk4_tangent}) == 3
+        assert (f"(kernel {r.kernel:.4g}, DOP853 {r.dop853_tangent:.4g}, same-trajectory tangent "
+                f"{r.rk4_tangent:.4g})") in md, case
 
 
 def test_a_case_that_does_not_agree_says_why():
@@ -175,3 +179,14 @@ def test_a_case_that_does_not_agree_says_why():
     assert _own_reason(row("chaotic", 0.1, 0.15, 0.1, False), 0.01, 0.2) == \
         "both above 0.01, 50.0 % apart, more than 20 %"
     assert _own_reason(row("chaotic", 0.1, 0.11, 0.1, True), 0.01, 0.2) == "both above 0.01, 10.0 % apart"
+
+
+def test_the_kernels_exponent_counts_the_permanent_regimes_intervals_as_the_tangent_does():
+    """The shadow's renormalisation intervals that count are those inside [tau_permanent,
+    tau_end], as the variational equations' window along the same RK4 trajectory: over a short
+    window (20 intervals) one interval more or less moves the exponent by percents, the two
+    methods agree to about 1e-6."""
+    for tau_permanent in (100.0, 95.0):
+        p = FIG06.replace(tau_end=120.0, tau_permanent=tau_permanent)
+        kernel = simulate(p, lyapunov=True).lyapunov[0]
+        assert kernel == pytest.approx(tangent_lyapunov(p, trajectory="rk4"), rel=1e-4)

@@ -53,6 +53,15 @@ def test_thresholds_move_the_verdict():
     assert classify(CONSTRUCTED["SMR"], RegimeThresholds(smr_modulation_min=0.9))[0] == "periodic"
 
 
+def test_a_backward_rotation_is_a_rotation_and_a_modulated_swing_short_of_a_turn_is_not_smr():
+    backward = signal(0.01 * np.sin(TAU), -0.5 * TAU + 0.05 * np.sin(TAU))
+    assert classify(backward)[0] == "rotation"
+    # strongly modulated, theta swinging 4 rad (less than one revolution, 2 pi): periodic
+    modulated = signal(0.3 * (1 + 0.8 * np.sin(2 * np.pi * TAU / 40)) * np.sin(TAU), 2.0 * np.sin(TAU))
+    assert modulation(modulated["peak_min"], modulated["peak_max"]) > 0.5
+    assert classify(modulated)[0] == "periodic"
+
+
 def test_modulation_definition():
     assert modulation(0.5, 0.5) == 0.0
     assert modulation(0.1, 0.3) == pytest.approx(0.5)

@@ -73,3 +73,25 @@ def test_a_blown_up_row_reports_no_metrics():
     assert r.blew_up[0] and r.tau_blowup[0] == 12.5
     assert np.isnan([r.A[0], r.E[0], r.nes_share[0], r.revolutions[0]]).all()
     assert r.n_peaks[0] == 0 and np.isnan(r.peaks).all()
+
+
+@pytest.mark.parametrize("which", ["rk4", "dop853"])
+def test_a_maximum_at_the_permanent_regimes_first_sample_is_not_counted(which):
+    """The maxima are those of the permanent samples alone (local_maxima(eta[i_perm:])): a
+    maximum at sample i_perm itself has its left neighbour outside the regime."""
+    from vivnes import Parameters
+    from vivnes.numerics.dop853 import simulate_dop853
+    from vivnes.numerics.integrate import simulate
+
+    p = Parameters(m_r=0.1, U=1.3, tau_end=120.0, tau_permanent=0.0, dt=0.05)
+    eta = simulate(p, record=True).states[0][:, 0]
+    m = next(j for j in range(800, len(eta) - 1) if eta[j - 1] < eta[j] >= eta[j + 1])  # a maximum
+    q = p.replace(tau_permanent=m * p.dt)
+    expected = local_maxima(eta[m:])
+    r = simulate(q) if which == "rk4" else simulate_dop853(q, max_peaks=4096)
+    assert r.n_peaks[0] == len(expected) > 10
+    got = r.peaks_of(0)
+    if which == "rk4":  # the same trajectory, bit for bit
+        assert np.array_equal(got, expected)
+    else:  # DOP853's own trajectory, its first maximum the one after sample m
+        np.testing.assert_allclose(got[:3], expected[:3], rtol=1e-4)

@@ -190,3 +190,16 @@ def test_a_pass_by_tolerance_against_another_cpu_says_where_the_archive_was_made
     _tables(root, a=1.0 * (1 + 1e-15))
     status, lines = _verify(capsys, out, root)
     assert status == 0 and lines[0].startswith("within tolerance:") and "Another CPU" in lines[-1]
+
+
+def test_the_tolerance_is_relative_for_large_values_and_absolute_near_zero():
+    from vivnes.pipeline import tolerance
+
+    def problem(here, archived):
+        out = tolerance.Numbers()
+        tolerance.close("x", [here], [archived], tolerance.RTOL, tolerance.ATOL, out)
+        return out.problem
+
+    assert problem(1000.0 * (1 + 5e-10), 1000.0) is None  # 5e-7 apart: within rtol 1e-9 of 1000
+    assert problem(1000.0 * (1 + 5e-9), 1000.0) is not None  # 5e-6: outside
+    assert problem(5e-13, 0.0) is None and problem(5e-12, 0.0) is not None  # atol 1e-12 at zero
