@@ -443,19 +443,13 @@ def test_the_paper_cell_is_the_absorber_study_at_the_same_settings(chart_run):
 @pytest.mark.slow
 def test_a_deleted_cell_or_study_intermediate_is_rebuilt_by_its_target_and_edits_rerun_only_what_they_touch(
         chart_run, tmp_path):
-    from wfhelp import planned, write_config
+    from wfhelp import planned, planned_after
 
     d = copy_run(chart_run, tmp_path / "work")
     assert planned(d, target="cylinders") == {} and planned(d, target="absorbers") == {}
 
     def after(edit):
-        cfg = tiny_config()
-        edit(cfg["cylinders"])
-        write_config(d, cfg)
-        try:
-            return planned(d, target="cylinders")
-        finally:
-            write_config(d, tiny_config())
+        return planned_after(d, lambda cfg: edit(cfg["cylinders"]), target="cylinders")
 
     # the table's keys and a cylinder added at the end rerun no other cell
     assert "design_cell" not in after(lambda c: c.update(stroke_limit_D=0.5))

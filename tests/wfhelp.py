@@ -312,13 +312,14 @@ def planned(d, *args, target="all"):
     return jobs
 
 
-def planned_after(d, edit):
-    """The jobs a dry run plans in ``d`` after ``edit(cfg)`` of the tiny config (then restored)."""
+def planned_after(d, edit, target="all"):
+    """The jobs a dry run of ``target`` plans in ``d`` after ``edit(cfg)`` of the tiny config
+    (then restored)."""
     cfg = tiny_config()
     edit(cfg)
     write_config(d, cfg)
     try:
-        return planned(d)
+        return planned(d, target=target)
     finally:
         write_config(d, tiny_config())
 

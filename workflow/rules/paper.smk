@@ -213,7 +213,7 @@ rule archive_results:
     params:
         config=config,
         workdir=CHECKOUT,
-        files=lambda w: archive_files(),
+        files=lambda w, input: list(input.results),  # archive_files(), walked once for the input
     script:
         "../scripts/archive_results.py"
 
